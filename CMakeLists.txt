@@ -1,0 +1,47 @@
+# Copyright Contributors to the gardner project.
+# SPDX-License-Identifier: Apache-2.0
+
+cmake_minimum_required(VERSION 3.20)
+project(gardner VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Gardner's procedural clouds for OpenImageIO pipelines")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # lib/ is linked into a plug-in
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O3 lets g++ vectorise the bulk evaluator for the baseline x86-64 ISA;
+# nothing here needs -march=native.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra)
+
+option(GARDNER_BUILD_TESTS "Build the Catch2 and end-to-end tests" ON)
+
+find_package(OpenImageIO 2.4 CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+
+# Debian 12's OpenImageIO exports /usr/include/opencv4 among its include
+# directories although libopenimageio-dev does not depend on OpenCV; CMake
+# refuses imported targets with missing paths, so keep only those that exist.
+foreach(_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+    get_target_property(_dirs ${_target} INTERFACE_INCLUDE_DIRECTORIES)
+    set(_existing)
+    foreach(_dir IN LISTS _dirs)
+        if(EXISTS "${_dir}")
+            list(APPEND _existing "${_dir}")
+        endif()
+    endforeach()
+    set_target_properties(${_target} PROPERTIES
+                          INTERFACE_INCLUDE_DIRECTORIES "${_existing}")
+endforeach()
+
+add_subdirectory(lib)
+add_subdirectory(plugin)
+add_subdirectory(tools)
+
+if(GARDNER_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,156 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "gardner/camera.h"
+
+#include "gardner/util/math.h"
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+
+namespace gardner {
+
+namespace {
+
+bool
+make_basis(const glm::dvec3& forward, const glm::dvec3& up, glm::dvec3& f,
+           glm::dvec3& r, glm::dvec3& u, std::string* error)
+{
+    double lf = glm::length(forward);
+    if (!(lf > 0) || !std::isfinite(lf)) {
+        if (error)
+            *error = "the view direction is zero or not finite";
+        return false;
+    }
+    f            = forward / lf;
+    glm::dvec3 x = glm::cross(f, up);
+    double lx    = glm::length(x);
+    if (!(lx > 1e-9 * glm::length(up))) {
+        if (error)
+            *error = "the up vector is zero or parallel to the view direction";
+        return false;
+    }
+    r = x / lx;
+    u = glm::cross(r, f);
+    return true;
+}
+
+bool
+check_resolution(int width, int height, std::string* error)
+{
+    if (width >= 1 && height >= 1)
+        return true;
+    if (error)
+        *error = "the resolution must be at least 1x1";
+    return false;
+}
+
+}  // namespace
+
+
+
+std::optional<Camera>
+Camera::pinhole(const glm::dvec3& position, const glm::dvec3& forward,
+                const glm::dvec3& up, double vfov_deg, int width, int height,
+                std::string* error)
+{
+    Camera c;
+    if (!make_basis(forward, up, c.m_forward, c.m_right, c.m_up, error)
+        || !check_resolution(width, height, error))
+        return std::nullopt;
+    if (!(vfov_deg > 0 && vfov_deg < 180)) {
+        if (error)
+            *error = "the vertical field of view must be in (0, 180) degrees";
+        return std::nullopt;
+    }
+    c.m_position = position;
+    c.m_width    = width;
+    c.m_height   = height;
+    c.m_half_h   = std::tan(vfov_deg * kPi / 360);
+    c.m_half_w   = c.m_half_h * double(width) / double(height);
+    return c;
+}
+
+
+
+std::optional<Camera>
+Camera::orthographic(const glm::dvec3& position, const glm::dvec3& forward,
+                     const glm::dvec3& up, double view_height, int width,
+                     int height, std::string* error)
+{
+    Camera c;
+    if (!make_basis(forward, up, c.m_forward, c.m_right, c.m_up, error)
+        || !check_resolution(width, height, error))
+        return std::nullopt;
+    if (!(view_height > 0) || !std::isfinite(view_height)) {
+        if (error)
+            *error = "the orthographic view height must be > 0";
+        return std::nullopt;
+    }
+    c.m_orthographic = true;
+    c.m_position     = position;
+    c.m_width        = width;
+    c.m_height       = height;
+    c.m_half_h       = view_height / 2;
+    c.m_half_w       = c.m_half_h * double(width) / double(height);
+    return c;
+}
+
+
+
+void
+Camera::orientation(double heading_deg, double pitch_deg, double roll_deg,
+                    glm::dvec3& forward, glm::dvec3& up)
+{
+    double h = heading_deg * kPi / 180, p = pitch_deg * kPi / 180,
+           r = roll_deg * kPi / 180;
+    forward  = { std::sin(h) * std::cos(p), std::cos(h) * std::cos(p),
+                 std::sin(p) };
+    // Up with no roll: the world's +Z made orthogonal to forward.
+    glm::dvec3 up0    = { -std::sin(h) * std::sin(p), -std::cos(h) * std::sin(p),
+                          std::cos(p) };
+    glm::dvec3 right0 = glm::cross(forward, up0);
+    // Banking right: up turns towards right.
+    up = std::cos(r) * up0 + std::sin(r) * right0;
+}
+
+
+
+Ray
+Camera::generate_ray(double px, double py) const
+{
+    // Normalised device coordinates in [-1, 1], +y up.
+    double sx = 2 * px / m_width - 1;
+    double sy = 1 - 2 * py / m_height;
+    glm::dvec3 du = m_right * (2 * m_half_w / m_width);
+    glm::dvec3 dv = -m_up * (2 * m_half_h / m_height);
+    Ray ray;
+    if (m_orthographic) {
+        ray.o    = m_position + m_right * (sx * m_half_w) + m_up * (sy * m_half_h);
+        ray.d    = m_forward;
+        ray.dodu = du;
+        ray.dodv = dv;
+    } else {
+        ray.o    = m_position;
+        ray.d    = m_forward + m_right * (sx * m_half_w) + m_up * (sy * m_half_h);
+        ray.dddu = du;
+        ray.dddv = dv;
+    }
+    return ray;
+}
+
+
+
+void
+hit_differentials(const Ray& ray, double s, const glm::dvec3& N,
+                  glm::dvec3& dPdu, glm::dvec3& dPdv)
+{
+    double Nd    = glm::dot(N, ray.d);
+    glm::dvec3 a = ray.dodu + s * ray.dddu;
+    glm::dvec3 b = ray.dodv + s * ray.dddv;
+    dPdu         = a - (glm::dot(N, a) / Nd) * ray.d;
+    dPdv         = b - (glm::dot(N, b) / Nd) * ray.d;
+}
+
+}  // namespace gardner

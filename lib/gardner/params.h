@@ -1,0 +1,133 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// The model's parameters (SPEC §3-7), each with the SPEC's name, default
+/// and range, and the one place where they are parsed from text and
+/// validated.  The plug-in's names, preset files and scene files all set
+/// parameters through set_param(), so a value means the same thing and is
+/// refused with the same message everywhere.
+
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace gardner {
+
+/// SPEC §5.3: how each term's weight follows from its phase rate.
+enum class AAMode { None, Truncate, Fade, Box };
+
+constexpr int kMaxTerms     = 16;  ///< largest explicit `terms`
+constexpr int kAutoMaxTerms = 24;  ///< SPEC §5.4: `terms=auto` stops by then
+constexpr int kAutoKTerms   = 16;  ///< SPEC §5.4: K uses the first 16 terms
+
+/// SPEC §3-4: the texture function.
+struct TextureParams {
+    int terms         = 6;  ///< n; 0 stands for `auto` (SPEC §5.4)
+    double fx         = 1;  ///< base frequency, cycles per unit
+    double fy         = 1;
+    double lacunarity = 2;      ///< eq. 4
+    double c1         = 1;      ///< eq. 5
+    double gain       = 0.707;  ///< eq. 5, C(i+1)/C(i)
+    std::optional<double> t0;   ///< unset: `auto` = ΣCi
+    double phase  = 1.57079632679489661923;  ///< eq. 6, π/2
+    double zphase = 3.14159265358979323846;  ///< eq. 7, π
+    uint64_t seed = 0;  ///< 0: the paper's texture (all phases 0)
+    glm::dvec3 offset { 0.0 };
+    double time = 0;  ///< SPEC §4, seconds
+    glm::dvec3 wind { 0.0 };  ///< units per second
+    double evolve    = 0;  ///< radians per second
+    AAMode aa        = AAMode::Fade;
+    double aa_cutoff = 1;  ///< q of SPEC §5.3
+};
+
+/// SPEC §6: shading, eq. 8.
+struct ShadingParams {
+    double ambient   = 0.5;
+    double texmix    = 0.4;
+    double specmix   = 0.25;
+    double shininess = 8;
+    glm::dvec3 color { 1.0 };
+};
+
+/// SPEC §7: translucency, eq. 9 and 11.
+struct TranslucencyParams {
+    double t1 = 0.25;
+    double t2 = 0.45;
+    double d  = 0.25;
+    std::optional<double> coverage;  ///< when set, T1 is solved from it
+};
+
+/// Every model parameter, grouped as the SPEC groups them.
+struct ModelParams {
+    TextureParams texture;
+    ShadingParams shading;
+    TranslucencyParams translucency;
+};
+
+/// True when `key` names a model parameter (a SPEC name).
+bool
+is_model_key(std::string_view key);
+
+/// Parse `value` as parameter `key` and store it in `params`.  Returns an
+/// empty string on success, otherwise a message that names the key, quotes
+/// the value and says what is accepted, e.g.
+/// "key 'gain': '1.5' is out of range; expected a number in (0, 1)".
+std::string
+set_param(ModelParams& params, std::string_view key, std::string_view value);
+
+/// Every model parameter as (SPEC name, value as text), in the SPEC's order;
+/// `auto` values print as `auto`.  set_param() reads each one back to the
+/// same value.
+std::vector<std::pair<std::string, std::string>>
+param_strings(const ModelParams& params);
+
+/// The names of the model parameters, in the SPEC's order.
+std::vector<std::string>
+model_keys();
+
+/// "name=value name=value ..." for log lines and metadata.
+std::string
+to_string(const ModelParams& params);
+
+const char*
+aa_mode_name(AAMode mode);
+
+/// \name Value parsers shared by every key, in the model and outside it
+/// (the plug-in's `res` and `window`, a scene's camera).  Each returns an
+/// empty string or the reason, in the words of set_param()'s messages.
+/// Numbers are read in the C locale, and NaN and infinities are refused.
+/// @{
+std::string
+parse_number(std::string_view text, double& out);
+std::string
+parse_integer(std::string_view text, int64_t& out);
+/// Exactly `n` comma-separated numbers.
+std::string
+parse_numbers(std::string_view text, int n, double* out);
+/// @}
+
+/// The message format of set_param(), for keys validated outside the model:
+/// "key 'res': '0x5' is out of range; expected WxH with W, H >= 1".
+std::string
+bad_value_message(std::string_view key, std::string_view value,
+                  std::string_view reason, std::string_view expected);
+
+}  // namespace gardner
+
+namespace gardner {
+
+/// Check a parameter set built in code against the same ranges set_param()
+/// enforces (each value is printed and read back through set_param()).
+/// Returns an empty string, or the first message.
+std::string
+validate(const ModelParams& params);
+
+}  // namespace gardner

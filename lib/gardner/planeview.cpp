@@ -1,0 +1,156 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "gardner/planeview.h"
+
+#include "gardner/shading.h"
+#include "gardner/util/math.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace gardner {
+
+PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
+                     int width, int height, const Window& window)
+    : m_texture(texture)
+    , m_T1(T1)
+    , m_D(D)
+    , m_width(width)
+    , m_height(height)
+    , m_window(window)
+{
+    m_footprint.dx = std::fabs(window.x1 - window.x0) / width;
+    m_footprint.dy = std::fabs(window.y1 - window.y0) / height;
+    m_footprint.dz = 0;
+    // The footprint is the same at every pixel, and so are the weights.
+    texture.weights(m_footprint, false, m_wx, &m_nx, m_wy, &m_ny);
+}
+
+
+
+double
+PlaneView::x_center(int i) const
+{
+    return m_window.x0 + (i + 0.5) * (m_window.x1 - m_window.x0) / m_width;
+}
+
+
+
+double
+PlaneView::y_center(int j) const
+{
+    return m_window.y0 + (j + 0.5) * (m_window.y1 - m_window.y0) / m_height;
+}
+
+
+
+double
+PlaneView::plain_T(int i, int j) const
+{
+    return m_texture.eval2d(x_center(i), y_center(j), m_footprint);
+}
+
+
+
+double
+PlaneView::plain_TR(int i, int j) const
+{
+    return translucency_plane(plain_T(i, j), m_T1, m_D);
+}
+
+
+
+void
+PlaneView::render(int xbegin, int xend, int ybegin, int yend, float* T,
+                  float* TR, std::ptrdiff_t xstride,
+                  std::ptrdiff_t ystride) const
+{
+    const int w = xend - xbegin;
+    if (w <= 0 || yend <= ybegin)
+        return;
+    const auto& terms  = m_texture.terms();
+    const double phase = m_texture.params().phase;
+    const glm::dvec3 shift = m_texture.to_texture_space(glm::dvec3(0.0));
+    const int nx = m_nx, ny = m_ny;
+
+    // Column tables, term-major: sin/cos of A_i(x) (for Sx) and of PY_i(x)
+    // (for Sy).  Angles in cycles, reduced in double.
+    std::vector<float> sinA(size_t(nx) * w), cosA(size_t(nx) * w);
+    std::vector<float> sinPY(size_t(ny) * w), cosPY(size_t(ny) * w);
+    for (int k = 0; k < w; ++k) {
+        double x = x_center(xbegin + k) + shift.x;
+        for (int i = 0; i < std::max(nx, ny); ++i) {
+            const auto& t = terms[i];
+            if (i < nx) {
+                double a               = reduce_cycles(t.fx * x + t.psix);
+                sinA[size_t(i) * w + k] = float(sin2pi_reduced(a));
+                cosA[size_t(i) * w + k] = float(cos2pi(a));
+            }
+            if (i < ny) {
+                double PY = phase * sin2pi(t.fx * x / 2 + t.phix);  // eq. 6
+                sinPY[size_t(i) * w + k] = float(std::sin(PY));
+                cosPY[size_t(i) * w + k] = float(std::cos(PY));
+            }
+        }
+    }
+
+    const float K = float(m_texture.K()), T0 = float(m_texture.T0());
+    const float T1 = float(m_T1), invD = float(1.0 / m_D);
+    std::vector<float> sx(w), sy(w), coef(4 * size_t(kAutoMaxTerms));
+    for (int j = ybegin; j < yend; ++j) {
+        double y = y_center(j) + shift.y;
+        // Row coefficients: w·C·cos PX, w·C·sin PX, w·C·sin C, w·C·cos C.
+        float* a = coef.data();
+        float* b = a + kAutoMaxTerms;
+        float* c = b + kAutoMaxTerms;
+        float* d = c + kAutoMaxTerms;
+        for (int i = 0; i < std::max(nx, ny); ++i) {
+            const auto& t = terms[i];
+            if (i < nx) {
+                double PX = phase * sin2pi(t.fy * y / 2 + t.phiy);  // eq. 6
+                a[i]      = float(m_wx[i] * t.C * std::cos(PX));
+                b[i]      = float(m_wx[i] * t.C * std::sin(PX));
+            }
+            if (i < ny) {
+                double cy = reduce_cycles(t.fy * y + t.psiy);
+                c[i]      = float(m_wy[i] * t.C * sin2pi_reduced(cy));
+                d[i]      = float(m_wy[i] * t.C * cos2pi(cy));
+            }
+        }
+        float* __restrict px = sx.data();
+        float* __restrict py = sy.data();
+        std::fill(px, px + w, 0.0f);
+        std::fill(py, py + w, 0.0f);
+        for (int i = 0; i < nx; ++i) {
+            const float* __restrict sa = &sinA[size_t(i) * w];
+            const float* __restrict ca = &cosA[size_t(i) * w];
+            const float ai = a[i], bi = b[i];
+            for (int k = 0; k < w; ++k)
+                px[k] += ai * sa[k] + bi * ca[k];
+        }
+        for (int i = 0; i < ny; ++i) {
+            const float* __restrict sp = &sinPY[size_t(i) * w];
+            const float* __restrict cp = &cosPY[size_t(i) * w];
+            const float ci = c[i], di = d[i];
+            for (int k = 0; k < w; ++k)
+                py[k] += ci * cp[k] + di * sp[k];
+        }
+        // eq. 3 and eq. 9, in place: sx becomes T and sy becomes TR.
+        for (int k = 0; k < w; ++k) {
+            float t = clamp01(K * (px[k] + T0) * (py[k] + T0));
+            px[k]   = t;
+            py[k]   = clamp01(1.0f - (t - T1) * invD);
+        }
+        std::ptrdiff_t row = std::ptrdiff_t(j - ybegin) * ystride;
+        if (T)
+            for (int k = 0; k < w; ++k)
+                T[row + k * xstride] = px[k];
+        if (TR)
+            for (int k = 0; k < w; ++k)
+                TR[row + k * xstride] = py[k];
+    }
+}
+
+}  // namespace gardner

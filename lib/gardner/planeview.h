@@ -1,0 +1,70 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// The plane view (SPEC §8): an image looking straight at the sky plane,
+/// and its bulk evaluator.
+///
+/// The planar texture is separable.  PX_i depends only on y and PY_i only
+/// on x (eq. 6), so with A_i(x) = FX_i·x + ψx_i and C_i(y) = FY_i·y + ψy_i,
+///     sin(A_i + PX_i) = sin A_i · cos PX_i + cos A_i · sin PX_i,
+///     sin(C_i + PY_i) = sin C_i · cos PY_i + cos C_i · sin PY_i.
+/// The sines and cosines of A_i and PY_i are tabulated once per column and
+/// those of C_i and PX_i once per row; each pixel is then a dot product of
+/// 4·n terms, which g++ vectorises at -O3 on any x86-64 (no -march needed).
+/// A pixel's value depends only on its column and row, never on the region
+/// rendered, so every tile layout gives the same bits.
+
+#include "gardner/texture.h"
+
+#include <cstddef>
+
+namespace gardner {
+
+/// The part of the plane an image covers, in world units on the plane.
+struct Window {
+    double x0 = 0, y0 = 0, x1 = 1, y1 = 1;
+};
+
+class PlaneView {
+public:
+    /// A `width` × `height` image of `window`.  `T1` is the resolved
+    /// threshold (resolve_t1()) and `D` the range of eq. 9.
+    PlaneView(const GardnerTexture& texture, double T1, double D, int width,
+              int height, const Window& window);
+
+    /// SPEC §8: x = x0 + (i + 0.5)·(x1 - x0)/W, y = y0 + (j + 0.5)·(y1 - y0)/H.
+    double x_center(int i) const;
+    double y_center(int j) const;
+    /// SPEC §8: Δx = |x1 - x0|/W, Δy = |y1 - y0|/H, Δz = 0.
+    Footprint footprint() const { return m_footprint; }
+
+    /// T (It, eq. 3) and TR (eq. 9) for pixels [xbegin, xend) × [ybegin,
+    /// yend), written to `T` and `TR` (either may be null) with strides in
+    /// floats between pixels and between rows.  Pixel (xbegin, ybegin) goes
+    /// to T[0].
+    void render(int xbegin, int xend, int ybegin, int yend, float* T,
+                float* TR, std::ptrdiff_t xstride,
+                std::ptrdiff_t ystride) const;
+
+    /// The plain path: one pixel through GardnerTexture::eval2d().
+    double plain_T(int i, int j) const;
+    double plain_TR(int i, int j) const;
+
+    int width() const { return m_width; }
+    int height() const { return m_height; }
+    const GardnerTexture& texture() const { return m_texture; }
+
+private:
+    const GardnerTexture& m_texture;
+    double m_T1, m_D;
+    int m_width, m_height;
+    Window m_window;
+    Footprint m_footprint;
+    double m_wx[kAutoMaxTerms], m_wy[kAutoMaxTerms];
+    int m_nx = 0, m_ny = 0;
+};
+
+}  // namespace gardner

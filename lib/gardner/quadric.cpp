@@ -1,0 +1,201 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "gardner/quadric.h"
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/matrix.hpp>
+
+#include <cmath>
+
+namespace gardner {
+
+double
+Quadric::eval(const glm::dvec3& p) const
+{
+    const double x = p.x, y = p.y, z = p.z;
+    return q[0] * x * x + q[1] * y * y + q[2] * z * z + q[3] * x * y
+           + q[4] * y * z + q[5] * x * z + q[6] * x + q[7] * y + q[8] * z
+           + q[9];
+}
+
+
+
+glm::dmat3
+Quadric::A() const
+{
+    // glm is column-major; A is symmetric, so the order does not matter.
+    return glm::dmat3(q[0], q[3] / 2, q[5] / 2,  //
+                      q[3] / 2, q[1], q[4] / 2,  //
+                      q[5] / 2, q[4] / 2, q[2]);
+}
+
+
+
+glm::dvec3
+Quadric::b() const
+{
+    return { q[6], q[7], q[8] };
+}
+
+
+
+glm::dvec3
+Quadric::gradient(const glm::dvec3& p) const
+{
+    return 2.0 * (A() * p) + b();
+}
+
+
+
+namespace {
+
+bool
+fail(std::string* error, const std::string& why)
+{
+    if (error)
+        *error = why;
+    return false;
+}
+
+}  // namespace
+
+
+
+std::optional<Ellipsoid>
+Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
+                             std::string* error)
+{
+    for (double v : q_in)
+        if (!std::isfinite(v)) {
+            fail(error, "a coefficient is not a finite number");
+            return std::nullopt;
+        }
+    Quadric Q { q_in };
+    // Scale-free tests: normalise by the largest quadratic coefficient.
+    double scale = 0;
+    for (int i = 0; i < 6; ++i)
+        scale = std::max(scale, std::fabs(Q.q[i]));
+    if (scale == 0) {
+        fail(error, "the quadratic part is zero: a plane, not an ellipsoid");
+        return std::nullopt;
+    }
+    // Sign normalisation: inside is where Q < 0, so a negative definite
+    // quadratic part (the whole equation negated) is flipped.
+    glm::dmat3 A = Q.A() / scale;
+    if (A[0][0] + A[1][1] + A[2][2] < 0) {
+        for (double& v : Q.q)
+            v = -v;
+        A = -A;
+    }
+    // Positive definite iff every pivot of A's Cholesky factorisation is
+    // positive (Sylvester: the pivots are ratios of leading minors).  A
+    // relative tolerance on the pivots keeps numerically flat (degenerate)
+    // quadrics out while accepting axis ratios up to about 10⁶.
+    const double eps = 1e-12;
+    double m1        = A[0][0];
+    double m2        = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+    double m3        = glm::determinant(A);
+    double p1 = m1, p2 = m1 > 0 ? m2 / m1 : m2, p3 = m2 > 0 ? m3 / m2 : m3;
+    if (!(p1 > eps && p2 > eps && p3 > eps)) {
+        bool degenerate = std::fabs(p1) <= eps || std::fabs(p2) <= eps
+                          || std::fabs(p3) <= eps;
+        fail(error, degenerate
+                        ? "the quadratic part is singular: a cylinder, "
+                          "paraboloid or pair of planes, not an ellipsoid"
+                        : "the quadratic part is not positive definite: a "
+                          "hyperboloid or cone, not an ellipsoid");
+        return std::nullopt;
+    }
+    Ellipsoid e;
+    e.m_quadric = Q;
+    // Centre: ∇Q = 0 → p = -A⁻¹b/2.
+    glm::dmat3 Ainv = glm::inverse(Q.A());
+    e.m_center      = -0.5 * (Ainv * Q.b());
+    double qc       = Q.eval(e.m_center);
+    if (!(qc < 0)) {
+        fail(error, qc == 0 ? "empty: the quadric is a single point"
+                            : "empty: Q is positive everywhere (no real "
+                              "points)");
+        return std::nullopt;
+    }
+    // Points satisfy (p-c)ᵀ A (p-c) = -Q(c); the box half-extent along axis
+    // k is sqrt(-Q(c)·(A⁻¹)_kk).
+    for (int k = 0; k < 3; ++k)
+        e.m_half_extent[k] = std::sqrt(-qc * Ainv[k][k]);
+    return e;
+}
+
+
+
+std::optional<Ellipsoid>
+Ellipsoid::from_center_radii(const glm::dvec3& center, const glm::dvec3& radii,
+                             const glm::dvec3& rotation_deg, std::string* error)
+{
+    for (int k = 0; k < 3; ++k) {
+        if (!std::isfinite(center[k]) || !std::isfinite(rotation_deg[k])
+            || !std::isfinite(radii[k])) {
+            fail(error, "centre, radii and rotation must be finite numbers");
+            return std::nullopt;
+        }
+        if (!(radii[k] > 0)) {
+            fail(error, "every radius must be > 0");
+            return std::nullopt;
+        }
+    }
+    glm::dvec3 r = glm::radians(rotation_deg);
+    glm::dmat4 I(1.0);
+    // Z·Y·X: X is applied first.
+    glm::dmat3 R = glm::dmat3(glm::rotate(I, r.z, glm::dvec3(0, 0, 1))
+                              * glm::rotate(I, r.y, glm::dvec3(0, 1, 0))
+                              * glm::rotate(I, r.x, glm::dvec3(1, 0, 0)));
+    // (p-c)ᵀ R D⁻² Rᵀ (p-c) - 1 = 0.
+    glm::dmat3 Dinv2(0.0);
+    for (int k = 0; k < 3; ++k)
+        Dinv2[k][k] = 1.0 / (radii[k] * radii[k]);
+    glm::dmat3 A = R * Dinv2 * glm::transpose(R);
+    glm::dvec3 b = -2.0 * (A * center);
+    double c     = glm::dot(center, A * center) - 1.0;
+    std::array<double, 10> q = { A[0][0],     A[1][1],     A[2][2],
+                                 2 * A[1][0], 2 * A[2][1], 2 * A[2][0],
+                                 b.x,         b.y,         b.z,
+                                 c };
+    return from_coefficients(q, error);
+}
+
+
+
+std::optional<QuadricHit>
+Ellipsoid::intersect(const glm::dvec3& o, const glm::dvec3& d) const
+{
+    // Q(o + s d) = α s² + 2β s + γ.
+    glm::dmat3 A  = m_quadric.A();
+    glm::dvec3 Ad = A * d;
+    double alpha  = glm::dot(d, Ad);
+    double beta   = glm::dot(o, Ad) + 0.5 * glm::dot(m_quadric.b(), d);
+    double gamma  = m_quadric.eval(o);
+    if (gamma <= 0)
+        return std::nullopt;  // the ray starts inside (or on) the surface
+    double disc = beta * beta - alpha * gamma;  // quarter discriminant
+    if (disc <= 0 || alpha <= 0)
+        return std::nullopt;
+    double root = std::sqrt(disc);
+    // Numerically stable pair: s0·s1 = γ/α.
+    double qq = -(beta + std::copysign(root, beta));
+    double s0 = qq / alpha, s1 = gamma / qq;
+    QuadricHit hit { std::min(s0, s1), std::max(s0, s1) };
+    if (!(hit.s_entry > 0))
+        return std::nullopt;
+    return hit;
+}
+
+
+
+glm::dvec3
+Ellipsoid::normal(const glm::dvec3& p) const
+{
+    return glm::normalize(m_quadric.gradient(p));
+}
+
+}  // namespace gardner

@@ -1,0 +1,86 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// Shading (SPEC §6, eq. 8) and translucency (SPEC §7, eq. 9 and 11).
+
+#include "gardner/params.h"
+#include "gardner/texture.h"
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gardner {
+
+/// eq. 8: I = (1-a)·((1-t)·((1-s)·Id + s·Is) + t·It) + a.
+inline double
+shade(const ShadingParams& p, double Id, double Is, double It)
+{
+    double a = p.ambient, t = p.texmix, s = p.specmix;
+    return (1 - a) * ((1 - t) * ((1 - s) * Id + s * Is) + t * It) + a;
+}
+
+/// Lambert's Id = max(0, N·L).  N, L unit; L points towards the light.
+inline double
+lambert(const glm::dvec3& N, const glm::dvec3& L)
+{
+    return std::max(0.0, glm::dot(N, L));
+}
+
+/// Phong's Is = max(0, R·V)^shininess, R = L mirrored about N, V towards
+/// the eye.  All unit vectors.
+inline double
+phong(const glm::dvec3& N, const glm::dvec3& L, const glm::dvec3& V,
+      double shininess)
+{
+    glm::dvec3 R = 2.0 * glm::dot(N, L) * N - L;
+    return std::pow(std::max(0.0, glm::dot(R, V)), shininess);
+}
+
+/// eq. 8 at a surface point with unit normal N, unit vector V towards the
+/// eye and unit vector L towards the light: Lambert's Id, Phong's Is.
+inline double
+shade_surface(const ShadingParams& p, const glm::dvec3& N,
+              const glm::dvec3& V, const glm::dvec3& L, double It)
+{
+    return shade(p, lambert(N, L), phong(N, L, V, p.shininess), It);
+}
+
+/// eq. 9, the sky plane: TR = clamp(1 - (It - T1)/D, 0, 1).
+inline double
+translucency_plane(double It, double T1, double D)
+{
+    return std::clamp(1 - (It - T1) / D, 0.0, 1.0);
+}
+
+/// eq. 11, an ellipsoid with normalised limb value g (1 at the centre of the
+/// silhouette, 0 on the limb):
+/// TR = clamp(1 - (It - T1 - (T2 - T1)·(1 - g))/D, 0, 1).
+inline double
+translucency_ellipsoid(double It, double g, double T1, double T2, double D)
+{
+    return std::clamp(1 - (It - T1 - (T2 - T1) * (1 - g)) / D, 0.0, 1.0);
+}
+
+/// SPEC §7 `coverage`: the T1 at which that fraction of the plane is not
+/// fully transparent, i.e. P(T > T1) = coverage.  Implementation-defined
+/// estimator: T is sampled without antialiasing (`aa=none`: the texture's
+/// own distribution, not a band-limited view of it) at 256 × 256 points of a
+/// rank-1 lattice with the golden-ratio generator, spread over a window of
+/// 8 × 8 base periods (8/fx × 8/fy units) at the texture's origin; T1 is the
+/// (1 - coverage) quantile of those samples (linear interpolation between
+/// order statistics).  Deterministic: same parameters, same T1.
+double
+solve_t1_for_coverage(const TextureParams& texture, double coverage);
+
+/// T1 as the model uses it: solved from `coverage` when that is set,
+/// otherwise `t1`.
+double
+resolve_t1(const TextureParams& texture, const TranslucencyParams& p);
+
+}  // namespace gardner

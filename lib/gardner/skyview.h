@@ -1,0 +1,66 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// The sky view: the sky plane Z = A (eq. 1) seen through a camera, each
+/// pixel's footprint carried to the plane by the ray's analytic
+/// differentials (SPEC §5.1, §8), so the series is truncated per pixel all
+/// the way to the horizon.
+
+#include "gardner/camera.h"
+#include "gardner/shading.h"
+#include "gardner/texture.h"
+
+#include <cstddef>
+#include <optional>
+
+namespace gardner {
+
+/// One pixel's ray where it meets the sky plane.
+struct PlaneHit {
+    glm::dvec3 P { 0.0 };   ///< the hit point (world)
+    glm::dvec3 V { 0.0 };   ///< unit vector from P towards the eye
+    Footprint footprint;    ///< SPEC §5.1 at P
+    double distance = 0;    ///< |P - eye|
+};
+
+/// Where the ray of pixel position (px, py) meets the plane Z = altitude in
+/// front of the camera; nothing when it runs parallel to the plane or away
+/// from it (at and below the horizon for a camera under the plane).
+std::optional<PlaneHit>
+intersect_sky_plane(const Camera& camera, double altitude, double px,
+                    double py);
+
+class SkyView {
+public:
+    /// `T1` is the resolved threshold (resolve_t1()), `D` the range of
+    /// eq. 9; `shading` and `sun` (unit, towards the sun) give I.
+    SkyView(const GardnerTexture& texture, double T1, double D,
+            const Camera& camera, double altitude,
+            const ShadingParams& shading = ShadingParams(),
+            const glm::dvec3& sun = glm::dvec3(0.0, 0.0, 1.0));
+
+    /// T, TR and I (eq. 3, 9, 8) for pixels [xbegin, xend) × [ybegin,
+    /// yend), strided as PlaneView::render(); any output may be null.
+    /// Pixels whose ray meets no plane are fully transparent: T = 0,
+    /// TR = 1, I = 0.  On the plane seen from below N = (0, 0, -1) (SPEC §6),
+    /// from above (0, 0, 1).
+    void render(int xbegin, int xend, int ybegin, int yend, float* T,
+                float* TR, float* I, std::ptrdiff_t xstride,
+                std::ptrdiff_t ystride) const;
+
+    const Camera& camera() const { return m_camera; }
+    double altitude() const { return m_altitude; }
+
+private:
+    const GardnerTexture& m_texture;
+    double m_T1, m_D;
+    Camera m_camera;
+    double m_altitude;
+    ShadingParams m_shading;
+    glm::dvec3 m_sun;
+};
+
+}  // namespace gardner

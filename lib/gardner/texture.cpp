@@ -1,0 +1,204 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "gardner/texture.h"
+
+#include "gardner/util/hash.h"
+#include "gardner/util/math.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace gardner {
+
+Footprint
+footprint_from_derivatives(const glm::dvec3& dPdu, const glm::dvec3& dPdv)
+{
+    return { std::max(std::fabs(dPdu.x), std::fabs(dPdv.x)),
+             std::max(std::fabs(dPdu.y), std::fabs(dPdv.y)),
+             std::max(std::fabs(dPdu.z), std::fabs(dPdv.z)) };
+}
+
+
+
+double
+aa_weight(AAMode mode, double q, double rho)
+{
+    switch (mode) {
+    case AAMode::None: return 1.0;
+    case AAMode::Truncate: return rho <= q * kPi ? 1.0 : 0.0;
+    case AAMode::Fade: return 1.0 - smoothstep(q * kPi / 2, q * kPi, rho);
+    case AAMode::Box: return rho < kTwoPi * q ? sinc(rho / 2) : 0.0;
+    }
+    return 1.0;
+}
+
+
+
+std::optional<GardnerTexture>
+GardnerTexture::Create(const TextureParams& params, std::string* error)
+{
+    ModelParams mp;
+    mp.texture      = params;
+    std::string err = validate(mp);
+    if (!err.empty()) {
+        if (error)
+            *error = err;
+        return std::nullopt;
+    }
+
+    GardnerTexture tex;
+    tex.m_params = params;
+    bool is_auto = params.terms == 0;
+    int n        = is_auto ? kAutoMaxTerms : params.terms;
+    int n_K      = is_auto ? kAutoKTerms : params.terms;
+
+    double sumC = 0;
+    for (int i = 1; i <= n; ++i) {
+        Term t;
+        double scale = std::pow(params.lacunarity, i - 1);
+        t.fx         = params.fx * scale;  // eq. 4: FX_i = 2π·fx·lac^(i-1)
+        t.fy         = params.fy * scale;
+        t.C          = params.c1 * std::pow(params.gain, i - 1);  // eq. 5
+        if (i <= n_K)
+            sumC += t.C;
+        // SPEC §3: seed 0 is the paper's texture, every phase 0.
+        bool seeded = params.seed != 0;
+        t.phix = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PhiX)) : 0;
+        t.phiy = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PhiY)) : 0;
+        t.psix = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PsiX)) : 0;
+        t.psiy = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PsiY)) : 0;
+        // SPEC §4, implementation-defined rate: term i's ψ advance
+        // evolve·time·lac^((i-1)/2) radians.  It grows more slowly than the
+        // frequency (lac^(i-1)), so evolution is not a translation: small
+        // detail changes faster than the large forms, as in real clouds.
+        double advance = params.evolve * params.time
+                         * std::pow(params.lacunarity, 0.5 * (i - 1)) / kTwoPi;
+        t.psix = reduce_cycles(t.psix + advance);
+        t.psiy = reduce_cycles(t.psiy + advance);
+        tex.m_terms.push_back(t);
+    }
+    tex.m_T0 = params.t0 ? *params.t0 : sumC;  // t0 = auto: ΣC_i
+    tex.m_K  = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
+    return tex;
+}
+
+
+
+glm::dvec3
+GardnerTexture::to_texture_space(const glm::dvec3& P) const
+{
+    return P - m_params.offset - m_params.wind * m_params.time;
+}
+
+
+
+void
+GardnerTexture::weights(const Footprint& fp, bool three_d, double* wx, int* nx,
+                        double* wy, int* ny) const
+{
+    const double phase = m_params.phase, zphase = m_params.zphase;
+    int n = int(m_terms.size());
+    *nx = *ny = n;
+    bool x_done = false, y_done = false;
+    for (int i = 0; i < n; ++i) {
+        const Term& t = m_terms[i];
+        double FX = kTwoPi * t.fx, FY = kTwoPi * t.fy;
+        // SPEC §5.2: the most each term's phase moves over one pixel step.
+        double rho_x = FX * fp.dx + phase * (FY / 2) * fp.dy;
+        double rho_y = FY * fp.dy + phase * (FX / 2) * fp.dx;
+        if (three_d) {
+            rho_x += zphase * (FX / 2) * fp.dz;
+            rho_y += zphase * (FX / 2) * fp.dz;
+        }
+        if (!x_done) {
+            wx[i] = aa_weight(m_params.aa, m_params.aa_cutoff, rho_x);
+            if (wx[i] == 0) {
+                *nx    = i;
+                x_done = true;
+            }
+        }
+        if (!y_done) {
+            wy[i] = aa_weight(m_params.aa, m_params.aa_cutoff, rho_y);
+            if (wy[i] == 0) {
+                *ny    = i;
+                y_done = true;
+            }
+        }
+        if (x_done && y_done)
+            break;
+    }
+}
+
+
+
+double
+GardnerTexture::eval(const glm::dvec3& p, bool three_d, const double* wx,
+                     int nx, const double* wy, int ny) const
+{
+    const double phase = m_params.phase, zphase = m_params.zphase;
+    double Sx = 0, Sy = 0;
+    for (int i = 0; i < std::max(nx, ny); ++i) {
+        const Term& t = m_terms[i];
+        // eq. 7 as printed: both series take zphase·sin(FX_i·z/2).
+        double Pz = three_d ? zphase * sin2pi(t.fx * p.z / 2) : 0.0;
+        if (i < nx) {
+            double PX = phase * sin2pi(t.fy * p.y / 2 + t.phiy) + Pz;  // eq. 6
+            Sx += wx[i] * t.C * sin2pi(t.fx * p.x + PX / kTwoPi + t.psix);
+        }
+        if (i < ny) {
+            double PY = phase * sin2pi(t.fx * p.x / 2 + t.phix) + Pz;  // eq. 6
+            Sy += wy[i] * t.C * sin2pi(t.fy * p.y + PY / kTwoPi + t.psiy);
+        }
+    }
+    return clamp01(m_K * (Sx + m_T0) * (Sy + m_T0));  // eq. 3
+}
+
+
+
+double
+GardnerTexture::eval2d(double X, double Y, const Footprint& fp) const
+{
+    double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
+    int nx, ny;
+    weights(fp, false, wx, &nx, wy, &ny);
+    return eval(to_texture_space({ X, Y, 0.0 }), false, wx, nx, wy, ny);
+}
+
+
+
+double
+GardnerTexture::eval3d(const glm::dvec3& P, const Footprint& fp) const
+{
+    double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
+    int nx, ny;
+    weights(fp, true, wx, &nx, wy, &ny);
+    return eval(to_texture_space(P), true, wx, nx, wy, ny);
+}
+
+
+
+std::string
+GardnerTexture::to_string() const
+{
+    ModelParams mp;
+    mp.texture    = m_params;
+    std::string s = "GardnerTexture[";
+    for (auto& kv : param_strings(mp)) {
+        if (kv.first == "ambient")
+            break;  // texture keys come first in the SPEC's order
+        s += " " + kv.first + "=" + kv.second;
+    }
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), " K=%.9g T0=%.9g terms:", m_K, m_T0);
+    s += buf;
+    for (const Term& t : m_terms) {
+        std::snprintf(buf, sizeof(buf), " (fx=%.9g fy=%.9g C=%.9g)", t.fx,
+                      t.fy, t.C);
+        s += buf;
+    }
+    return s + " ]";
+}
+
+}  // namespace gardner

@@ -1,0 +1,96 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// Gardner's texture function, the "poor man's Fourier series" (SPEC §3,
+/// eq. 3-7), with its antialiasing by series truncation against the sample
+/// footprint (SPEC §5).
+
+#include "gardner/params.h"
+
+#include <glm/vec3.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gardner {
+
+/// SPEC §5.1: the extent of one pixel step in texture space,
+/// Δx = max(|∂x/∂u|, |∂x/∂v|) and likewise Δy, Δz.
+struct Footprint {
+    double dx = 0;
+    double dy = 0;
+    double dz = 0;
+};
+
+/// SPEC §5.1 from the world-space derivatives of a surface point.
+Footprint
+footprint_from_derivatives(const glm::dvec3& dPdu, const glm::dvec3& dPdv);
+
+/// SPEC §5.3: the weight of a term whose phase rate is `rho` (radians per
+/// pixel step) under `mode` with cutoff q = `aa_cutoff`.
+double
+aa_weight(AAMode mode, double aa_cutoff, double rho);
+
+/// The texture function of one parameter set, with its per-term constants
+/// precomputed.  Thread-safe: every method is const.
+class GardnerTexture {
+public:
+    /// One term of the two series.  Frequencies and phases are kept in
+    /// cycles (the SPEC's radians divided by 2π) so that arguments can be
+    /// reduced exactly in double before the sine is taken.
+    struct Term {
+        double fx;    ///< FX_i / 2π, cycles per unit (eq. 4)
+        double fy;    ///< FY_i / 2π
+        double C;     ///< C_i (eq. 5)
+        double phix;  ///< φx_i / 2π, in PY_i (eq. 6)
+        double phiy;  ///< φy_i / 2π, in PX_i
+        double psix;  ///< ψx_i / 2π, in Sx, including evolve·time (SPEC §4)
+        double psiy;  ///< ψy_i / 2π, in Sy
+    };
+
+    /// Validate `params` (the ranges of set_param()) and build the texture;
+    /// on failure returns nothing and sets `error`.
+    static std::optional<GardnerTexture> Create(const TextureParams& params,
+                                                std::string* error = nullptr);
+
+    /// The terms the series may use: n, or 24 for `terms=auto`.
+    const std::vector<Term>& terms() const { return m_terms; }
+    double K() const { return m_K; }    ///< 1/(ΣC_i + T0)², eq. 3
+    double T0() const { return m_T0; }  ///< contrast offset, resolved
+    const TextureParams& params() const { return m_params; }
+
+    /// World space to texture space: (X,Y,Z) - offset - wind·time.
+    glm::dvec3 to_texture_space(const glm::dvec3& P) const;
+
+    /// SPEC §5.2-5.3: the weights of the x and y series at footprint `fp`.
+    /// Writes w^x_i for i < *nx and w^y_i for i < *ny, where *nx and *ny
+    /// count the terms up to the first whose weight is 0 (the evaluator
+    /// stops there).  `three_d` adds the zphase term of the rate.
+    void weights(const Footprint& fp, bool three_d, double* wx, int* nx,
+                 double* wy, int* ny) const;
+
+    /// T on the sky plane at world (X, Y) (eq. 3-6).
+    double eval2d(double X, double Y, const Footprint& fp) const;
+
+    /// T on an ellipsoid surface at world point P (eq. 3-7).
+    double eval3d(const glm::dvec3& P, const Footprint& fp) const;
+
+    /// What was built: the resolved parameters and per-term constants.
+    std::string to_string() const;
+
+private:
+    /// The two series at texture-space (x, y, z), weights given.
+    double eval(const glm::dvec3& p, bool three_d, const double* wx, int nx,
+                const double* wy, int ny) const;
+
+    TextureParams m_params;
+    std::vector<Term> m_terms;
+    double m_K  = 1;
+    double m_T0 = 0;
+};
+
+}  // namespace gardner

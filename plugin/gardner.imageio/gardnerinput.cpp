@@ -1,0 +1,537 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+/// \file
+/// gardner.imageio: an OpenImageIO input plug-in that serves Gardner cloud
+/// textures as pseudo-files (`gardner:res=512x256:seed=3`,
+/// `clouds.gardner?seed=3&res=512x256`, or a `.gardner` preset file).
+///
+/// The image is generated, never stored: each read renders the requested
+/// region straight into the caller's buffer, at the footprint of its MIP
+/// level (SPEC §8), so a virtual texture of any size opens at once and
+/// serves any tile.  Every pixel depends only on its level, column and row,
+/// so tiles, scanlines and thread counts all give the same bits.
+///
+/// Thread safety: open(), close() and seek_subimage() change state and
+/// take the ImageInput's lock; reads take it too, and render from the
+/// immutable state built by open(), splitting large regions over
+/// OpenImageIO's thread pool.
+
+#include "gardnername.h"
+
+#include "gardner/camera.h"
+#include "gardner/shading.h"
+#include "gardner/skyview.h"
+#include "gardner/texture.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/hash.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/parallel.h>
+#include <OpenImageIO/strutil.h>
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <vector>
+
+OIIO_PLUGIN_NAMESPACE_BEGIN
+
+namespace {
+
+/// OpenImageIO 2.4's hosts drop a reader's message for a name that is not
+/// a file on disk: the try-all-readers path that `gardner:` names take
+/// discards it, and oiiotool reports any unreadable name that does not
+/// exist as "File does not exist".  So when open() fails for a Gardner name
+/// that is not a file, the message is also written to stderr, once per
+/// process and message, so that a user sees which key was wrong.  (Errors in
+/// a preset file on disk reach the host through errorfmt() alone.)
+void
+report_dropped_error(const std::string& message)
+{
+    static std::mutex mutex;
+    static std::set<std::string> reported;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (reported.insert(message).second)
+        std::fprintf(stderr, "%s\n", message.c_str());
+}
+
+/// resolve_t1() solves `coverage` from 65536 texture samples; ImageCache
+/// reopens files after eviction, so the result is kept per fingerprint to
+/// keep open() cheap.
+double
+cached_t1(const std::string& fingerprint, const gardner::ModelParams& model)
+{
+    static std::mutex mutex;
+    static std::map<std::string, double> cache;
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        auto found = cache.find(fingerprint);
+        if (found != cache.end())
+            return found->second;
+    }
+    double T1 = gardner::resolve_t1(model.texture, model.translucency);
+    std::lock_guard<std::mutex> lock(mutex);
+    cache.emplace(fingerprint, T1);
+    return T1;
+}
+
+TypeDesc
+native_type(gardner::PixelType t)
+{
+    switch (t) {
+    case gardner::PixelType::Float: return TypeFloat;
+    case gardner::PixelType::Half: return TypeHalf;
+    case gardner::PixelType::UInt16: return TypeUInt16;
+    case gardner::PixelType::UInt8: return TypeUInt8;
+    }
+    return TypeFloat;
+}
+
+}  // namespace
+
+
+
+class GardnerInput final : public ImageInput {
+public:
+    GardnerInput() { init(); }
+    ~GardnerInput() override {}
+    const char* format_name() const override { return "gardner"; }
+    int supports(string_view feature) const override
+    {
+        return feature == "procedural";
+    }
+    bool valid_file(const std::string& filename) const override;
+    bool open(const std::string& name, ImageSpec& newspec) override
+    {
+        return open(name, newspec, ImageSpec());
+    }
+    bool open(const std::string& name, ImageSpec& newspec,
+              const ImageSpec& /*config*/) override;
+    bool close() override
+    {
+        lock_guard lock(*this);
+        init();
+        return true;
+    }
+    int current_subimage() const override { return m_subimage; }
+    int current_miplevel() const override { return m_miplevel; }
+    bool seek_subimage(int subimage, int miplevel) override;
+
+    bool read_native_scanline(int subimage, int miplevel, int y, int z,
+                              void* data) override
+    {
+        return read_native_scanlines(subimage, miplevel, y, y + 1, z, 0,
+                                     m_topspec.nchannels, data);
+    }
+    bool read_native_scanlines(int subimage, int miplevel, int ybegin,
+                               int yend, int z, void* data) override
+    {
+        return read_native_scanlines(subimage, miplevel, ybegin, yend, z, 0,
+                                     m_topspec.nchannels, data);
+    }
+    bool read_native_scanlines(int subimage, int miplevel, int ybegin,
+                               int yend, int z, int chbegin, int chend,
+                               void* data) override;
+    bool read_native_tile(int subimage, int miplevel, int x, int y, int z,
+                          void* data) override;
+    bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend,
+                           int ybegin, int yend, int zbegin, int zend,
+                           void* data) override
+    {
+        return read_native_tiles(subimage, miplevel, xbegin, xend, ybegin,
+                                 yend, zbegin, zend, 0, m_topspec.nchannels,
+                                 data);
+    }
+    bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend,
+                           int ybegin, int yend, int zbegin, int zend,
+                           int chbegin, int chend, void* data) override;
+
+private:
+    gardner::ImageRequest m_request;                   ///< what the name asks
+    std::optional<gardner::GardnerTexture> m_texture;  ///< built from it
+    double m_T1 = 0;          ///< resolved threshold (eq. 9)
+    int m_nlevels = 0;        ///< MIP levels served
+    ImageSpec m_topspec;      ///< level 0
+    int m_subimage = -1;      ///< current subimage
+    int m_miplevel = -1;      ///< current MIP level
+
+    /// Reset everything to the initial state.
+    void init()
+    {
+        m_request = gardner::ImageRequest();
+        m_texture.reset();
+        m_T1       = 0;
+        m_nlevels  = 0;
+        m_topspec  = ImageSpec();
+        m_spec     = ImageSpec();
+        m_subimage = -1;
+        m_miplevel = -1;
+    }
+
+    /// SPEC §8: level m is max(1, W>>m) × max(1, H>>m).
+    int level_width(int m) const { return std::max(1, m_request.width >> m); }
+    int level_height(int m) const
+    {
+        return std::max(1, m_request.height >> m);
+    }
+
+    /// The caller's subimage/level/region/channels are those of this image.
+    bool check_read(int subimage, int miplevel, int xbegin, int xend,
+                    int ybegin, int yend, int zbegin, int zend, int chbegin,
+                    int chend);
+
+    /// Render [xbegin, xend) × [ybegin, yend) of level `m`, channels
+    /// [chbegin, chend), in the native type, into `data` with `ystride`
+    /// bytes between rows; rows split over the thread pool when large.
+    void render_region(int m, int xbegin, int xend, int ybegin, int yend,
+                       int chbegin, int chend, char* data,
+                       stride_t ystride) const;
+
+    /// The same for a band of rows, on the calling thread.
+    void render_rows(int m, int xbegin, int xend, int ybegin, int yend,
+                     int chbegin, int chend, char* data,
+                     stride_t ystride) const;
+};
+
+
+
+// Obligatory material to make this a recognizable imageio plugin:
+OIIO_PLUGIN_EXPORTS_BEGIN
+
+OIIO_EXPORT int gardner_imageio_version = OIIO_PLUGIN_VERSION;
+
+OIIO_EXPORT const char*
+gardner_imageio_library_version()
+{
+    return "gardner " GARDNER_VERSION;
+}
+
+OIIO_EXPORT ImageInput*
+gardner_input_imageio_create()
+{
+    return new GardnerInput;
+}
+
+OIIO_EXPORT const char* gardner_input_extensions[] = { "gardner", nullptr };
+
+OIIO_PLUGIN_EXPORTS_END
+
+
+
+bool
+GardnerInput::valid_file(const std::string& filename) const
+{
+    // Exactly the names open() serves: the right form and keys that parse.
+    gardner::ImageRequest request;
+    return gardner::is_gardner_name(filename)
+           && gardner::parse_gardner_name(filename, request).empty();
+}
+
+
+
+bool
+GardnerInput::open(const std::string& name, ImageSpec& newspec,
+                   const ImageSpec& /*config*/)
+{
+    lock_guard lock(*this);
+    init();
+    std::string err = gardner::parse_gardner_name(name, m_request);
+    if (err.empty()) {
+        std::string texture_err;
+        m_texture = gardner::GardnerTexture::Create(m_request.model.texture,
+                                                    &texture_err);
+        err       = texture_err;
+    }
+    if (!err.empty()) {
+        std::string message = "gardner: " + err;
+        errorfmt("{}", message);
+        if (gardner::is_gardner_name(name)
+            && !Filesystem::exists(name.substr(0, name.find('?'))))
+            report_dropped_error(message);
+        init();
+        return false;
+    }
+
+    // The fingerprint hashes every resolved key and the version: it changes
+    // whenever a pixel could.
+    std::vector<gardner::KeyValue> resolved = m_request.resolved();
+    std::string canonical = "gardner " GARDNER_VERSION "\n";
+    for (const auto& kv : resolved)
+        canonical += kv.key + "=" + kv.value + "\n";
+    std::string sha1 = SHA1::digest(canonical.data(), canonical.size());
+    m_T1             = cached_t1(sha1, m_request.model);
+
+    const auto& r = m_request;
+    m_nlevels     = 1;
+    if (r.mip)
+        while (level_width(m_nlevels - 1) > 1 || level_height(m_nlevels - 1) > 1)
+            ++m_nlevels;
+
+    ImageSpec& s = m_topspec;
+    s = ImageSpec(r.width, r.height, int(r.channels.size()),
+                  native_type(r.type));
+    s.channelnames.clear();
+    for (gardner::Channel c : r.channels)
+        s.channelnames.emplace_back(gardner::channel_name(c));
+    s.alpha_channel = -1;
+    for (size_t i = 0; i < r.channels.size(); ++i)
+        if (r.channels[i] == gardner::Channel::A)
+            s.alpha_channel = int(i);
+    if (r.tile_width) {
+        s.tile_width  = r.tile_width;
+        s.tile_height = r.tile_height;
+        s.tile_depth  = 1;
+    }
+    s.attribute("Software", "gardner " GARDNER_VERSION);
+    s.attribute("ImageDescription",
+                r.view == gardner::View::Sky
+                    ? "Gardner cloud texture, sky plane seen from the ground"
+                    : "Gardner cloud texture, plane view");
+    s.attribute("oiio:SHA-1", sha1);
+    for (const auto& kv : resolved)
+        s.attribute("gardner:" + kv.key, kv.value);
+    s.attribute("gardner:T1", float(m_T1));
+    if (!r.preset.empty())
+        s.attribute("gardner:preset", r.preset);
+    if (r.has_channel(gardner::Channel::R))
+        s.attribute("oiio:ColorSpace", "Linear");
+    if (r.mip) {
+        s.attribute("textureformat", "Plain Texture");
+        s.attribute("wrapmodes", r.tileable ? "periodic,periodic" : "black,black");
+    }
+
+    bool ok = seek_subimage(0, 0);
+    newspec = m_spec;
+    return ok;
+}
+
+
+
+bool
+GardnerInput::seek_subimage(int subimage, int miplevel)
+{
+    lock_guard lock(*this);
+    if (subimage == m_subimage && miplevel == m_miplevel)
+        return true;
+    if (subimage != 0 || miplevel < 0 || miplevel >= m_nlevels)
+        return false;  // one subimage; levels only as far as 1×1
+    m_subimage        = subimage;
+    m_miplevel        = miplevel;
+    m_spec            = m_topspec;
+    m_spec.width      = level_width(miplevel);
+    m_spec.height     = level_height(miplevel);
+    m_spec.full_width = m_spec.width;
+    m_spec.full_height = m_spec.height;
+    return true;
+}
+
+
+
+bool
+GardnerInput::check_read(int subimage, int miplevel, int xbegin, int xend,
+                         int ybegin, int yend, int zbegin, int zend,
+                         int chbegin, int chend)
+{
+    if (!m_texture) {
+        errorfmt("gardner: no image is open");
+        return false;
+    }
+    if (subimage != 0 || miplevel < 0 || miplevel >= m_nlevels) {
+        errorfmt("gardner: subimage {} MIP level {} does not exist (one "
+                 "subimage, {} levels)",
+                 subimage, miplevel, m_nlevels);
+        return false;
+    }
+    if (xbegin < 0 || xend > level_width(miplevel) || xbegin >= xend
+        || ybegin < 0 || yend > level_height(miplevel) || ybegin > yend
+        || zbegin != 0 || zend != 1 || chbegin < 0
+        || chend > m_topspec.nchannels || chbegin >= chend) {
+        errorfmt("gardner: region x {}-{} y {}-{} z {}-{} channels {}-{} is "
+                 "outside MIP level {} ({}x{}, {} channels)",
+                 xbegin, xend, ybegin, yend, zbegin, zend, chbegin, chend,
+                 miplevel, level_width(miplevel), level_height(miplevel),
+                 m_topspec.nchannels);
+        return false;
+    }
+    return true;
+}
+
+
+
+bool
+GardnerInput::read_native_scanlines(int subimage, int miplevel, int ybegin,
+                                    int yend, int z, int chbegin, int chend,
+                                    void* data)
+{
+    lock_guard lock(*this);
+    if (!check_read(subimage, miplevel, 0, level_width(miplevel), ybegin,
+                    yend, z, z + 1, chbegin, chend))
+        return false;
+    stride_t ystride = stride_t(level_width(miplevel)) * (chend - chbegin)
+                       * m_topspec.format.size();
+    render_region(miplevel, 0, level_width(miplevel), ybegin, yend, chbegin,
+                  chend, static_cast<char*>(data), ystride);
+    return true;
+}
+
+
+
+bool
+GardnerInput::read_native_tile(int subimage, int miplevel, int x, int y, int z,
+                               void* data)
+{
+    lock_guard lock(*this);
+    const int tw = m_topspec.tile_width, th = m_topspec.tile_height;
+    if (!tw) {
+        errorfmt("gardner: the image is not tiled (name it with tile=WxH)");
+        return false;
+    }
+    if (x % tw || y % th) {
+        errorfmt("gardner: tile origin {},{} is not a multiple of the tile "
+                 "size {}x{}",
+                 x, y, tw, th);
+        return false;
+    }
+    int xend = std::min(x + tw, level_width(miplevel));
+    int yend = std::min(y + th, level_height(miplevel));
+    if (!check_read(subimage, miplevel, x, xend, y, yend, z, z + 1, 0,
+                    m_topspec.nchannels))
+        return false;
+    // A tile is always tile_width × tile_height; beyond the edge it is 0.
+    const size_t pixel_bytes = m_topspec.pixel_bytes(true);
+    if (xend - x < tw || yend - y < th)
+        std::memset(data, 0, pixel_bytes * tw * th);
+    render_region(miplevel, x, xend, y, yend, 0, m_topspec.nchannels,
+                  static_cast<char*>(data), stride_t(pixel_bytes) * tw);
+    return true;
+}
+
+
+
+bool
+GardnerInput::read_native_tiles(int subimage, int miplevel, int xbegin,
+                                int xend, int ybegin, int yend, int zbegin,
+                                int zend, int chbegin, int chend, void* data)
+{
+    lock_guard lock(*this);
+    if (!m_topspec.tile_width) {
+        errorfmt("gardner: the image is not tiled (name it with tile=WxH)");
+        return false;
+    }
+    // The region is contiguous, rows of (xend - xbegin) pixels; it may run
+    // past the image edge to the end of its last tiles.
+    int xclip = std::min(xend, level_width(miplevel));
+    int yclip = std::min(yend, level_height(miplevel));
+    if (!check_read(subimage, miplevel, xbegin, xclip, ybegin, yclip, zbegin,
+                    zend, chbegin, chend))
+        return false;
+    const size_t pixel_bytes = size_t(chend - chbegin) * m_topspec.format.size();
+    const stride_t ystride   = stride_t(pixel_bytes) * (xend - xbegin);
+    if (xclip < xend || yclip < yend)
+        std::memset(data, 0, size_t(ystride) * (yend - ybegin));
+    render_region(miplevel, xbegin, xclip, ybegin, yclip, chbegin, chend,
+                  static_cast<char*>(data), ystride);
+    return true;
+}
+
+
+
+void
+GardnerInput::render_region(int m, int xbegin, int xend, int ybegin, int yend,
+                            int chbegin, int chend, char* data,
+                            stride_t ystride) const
+{
+    int64_t pixels = int64_t(yend - ybegin) * (xend - xbegin);
+    if (pixels < 65536 || threads() == 1 || yend - ybegin < 2) {
+        render_rows(m, xbegin, xend, ybegin, yend, chbegin, chend, data,
+                    ystride);
+        return;
+    }
+    parallel_for_chunked(
+        ybegin, yend, 0,
+        [&](int64_t y0, int64_t y1) {
+            render_rows(m, xbegin, xend, int(y0), int(y1), chbegin, chend,
+                        data + (y0 - ybegin) * ystride, ystride);
+        },
+        paropt(threads(), paropt::SplitDir::Y, 1));
+}
+
+
+
+void
+GardnerInput::render_rows(int m, int xbegin, int xend, int ybegin, int yend,
+                          int chbegin, int chend, char* data,
+                          stride_t ystride) const
+{
+    using gardner::Channel;
+    const gardner::ImageRequest& r = m_request;
+    const int w = xend - xbegin, h = yend - ybegin;
+    if (w <= 0 || h <= 0)
+        return;
+    const bool need_I = r.has_channel(Channel::I) || r.has_channel(Channel::R)
+                        || r.has_channel(Channel::G)
+                        || r.has_channel(Channel::B);
+    const double D = r.model.translucency.d;
+    // Scratch for one band: T, TR and I, row-major over the band.
+    std::vector<float> T(size_t(w) * h), TR(size_t(w) * h);
+    std::vector<float> I(need_I ? size_t(w) * h : 0);
+    if (r.view == gardner::View::Plane) {
+        gardner::PlaneView view(*m_texture, m_T1, D, level_width(m),
+                                level_height(m), r.resolved_window());
+        view.render(xbegin, xend, ybegin, yend, T.data(), TR.data(), 1, w);
+        if (need_I) {
+            // Looking straight at the plane from below: N = V = (0,0,-1)
+            // at every pixel, so I is affine in T (eq. 8).
+            const glm::dvec3 N(0.0, 0.0, -1.0);
+            double I0 = gardner::shade_surface(r.model.shading, N, N, r.sun, 0);
+            double I1 = gardner::shade_surface(r.model.shading, N, N, r.sun, 1);
+            for (size_t k = 0; k < I.size(); ++k)
+                I[k] = float(I0 + (I1 - I0) * T[k]);
+        }
+    } else {
+        glm::dvec3 forward, up;
+        gardner::Camera::orientation(r.sky.heading, r.sky.pitch, r.sky.roll,
+                                     forward, up);
+        auto camera = gardner::Camera::pinhole(
+            glm::dvec3(0.0, 0.0, r.sky.camera_height), forward, up, r.sky.fov,
+            level_width(m), level_height(m));
+        gardner::SkyView view(*m_texture, m_T1, D, *camera, r.sky.altitude,
+                              r.model.shading, r.sun);
+        view.render(xbegin, xend, ybegin, yend, T.data(), TR.data(),
+                    need_I ? I.data() : nullptr, 1, w);
+    }
+
+    // Assemble the requested channels, then convert each row to the native
+    // type straight into the caller's buffer.
+    const int nch       = chend - chbegin;
+    const glm::dvec3 rgb = r.model.shading.color * r.sun_color;
+    std::vector<float> row(size_t(w) * nch);
+    const TypeDesc format = m_topspec.format;
+    for (int j = 0; j < h; ++j) {
+        for (int i = 0; i < w; ++i) {
+            size_t k = size_t(j) * w + i;
+            float A  = 1.0f - TR[k];
+            for (int c = 0; c < nch; ++c) {
+                float v = 0;
+                switch (r.channels[chbegin + c]) {
+                case Channel::T: v = T[k]; break;
+                case Channel::TR: v = TR[k]; break;
+                case Channel::A: v = A; break;
+                case Channel::I: v = I[k]; break;
+                case Channel::R: v = float(I[k] * rgb.r) * A; break;
+                case Channel::G: v = float(I[k] * rgb.g) * A; break;
+                case Channel::B: v = float(I[k] * rgb.b) * A; break;
+                }
+                row[size_t(i) * nch + c] = v;
+            }
+        }
+        convert_pixel_values(TypeFloat, row.data(), format, data + j * ystride,
+                             w * nch);
+    }
+}
+
+OIIO_PLUGIN_NAMESPACE_END

@@ -1,0 +1,507 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "gardnername.h"
+
+#include <glm/geometric.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <sys/stat.h>
+
+namespace gardner {
+
+namespace {
+
+std::string
+format_number(double v)
+{
+    char buf[64];
+    auto r = std::to_chars(buf, buf + sizeof(buf), v);
+    return std::string(buf, r.ptr);
+}
+
+std::string
+format_vec3(const glm::dvec3& v)
+{
+    return format_number(v.x) + "," + format_number(v.y) + ","
+           + format_number(v.z);
+}
+
+std::string_view
+trim(std::string_view s)
+{
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front())))
+        s.remove_prefix(1);
+    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
+        s.remove_suffix(1);
+    return s;
+}
+
+/// `WxH` with both sides in [1, max].
+std::string
+parse_size(std::string_view key, std::string_view value, int max, int& w,
+           int& h)
+{
+    const std::string expected = "WxH with W and H integers from 1 to "
+                                 + std::to_string(max);
+    size_t x = value.find('x');
+    if (x == std::string_view::npos)
+        return bad_value_message(key, value, "is not of the form WxH",
+                                 expected);
+    int64_t iw = 0, ih = 0;
+    std::string why = parse_integer(value.substr(0, x), iw);
+    if (why.empty())
+        why = parse_integer(value.substr(x + 1), ih);
+    if (!why.empty())
+        return bad_value_message(key, value, "has a side that " + why,
+                                 expected);
+    if (iw < 1 || ih < 1 || iw > max || ih > max)
+        return bad_value_message(key, value, "is out of range", expected);
+    w = int(iw);
+    h = int(ih);
+    return {};
+}
+
+std::string
+parse_flag(std::string_view key, std::string_view value, bool& out)
+{
+    std::string_view t = trim(value);
+    if (t == "0" || t == "1") {
+        out = t == "1";
+        return {};
+    }
+    return bad_value_message(key, value, "is not 0 or 1", "0 or 1");
+}
+
+std::string
+parse_real(std::string_view key, std::string_view value, double lo, double hi,
+           bool open, const char* expected, double& out)
+{
+    double v = 0;
+    std::string why = parse_number(value, v);
+    if (!why.empty())
+        return bad_value_message(key, value, why, expected);
+    bool inside = open ? (v > lo && v < hi) : (v >= lo && v <= hi);
+    if (!inside)
+        return bad_value_message(key, value, "is out of range", expected);
+    out = v;
+    return {};
+}
+
+std::string
+parse_channels(std::string_view value, std::vector<Channel>& out)
+{
+    const char* expected = "a comma-separated list of distinct channels "
+                           "from T, TR, A, I, R, G, B, or 'rgba'";
+    std::string_view t = trim(value);
+    if (t == "rgba") {
+        out = { Channel::R, Channel::G, Channel::B, Channel::A };
+        return {};
+    }
+    static const std::pair<const char*, Channel> names[]
+        = { { "T", Channel::T }, { "TR", Channel::TR }, { "A", Channel::A },
+            { "I", Channel::I }, { "R", Channel::R },   { "G", Channel::G },
+            { "B", Channel::B } };
+    std::vector<Channel> list;
+    std::vector<KeyValue> none;
+    size_t start = 0;
+    while (start <= t.size()) {
+        size_t comma          = t.find(',', start);
+        std::string_view item = trim(t.substr(start, comma - start));
+        if (item.empty())
+            return bad_value_message("channels", value,
+                                     t.empty() ? "is empty"
+                                               : "has an empty channel name",
+                                     expected);
+        bool found = false;
+        for (auto& n : names)
+            if (item == n.first) {
+                for (Channel c : list)
+                    if (c == n.second)
+                        return bad_value_message("channels", value,
+                                                 "repeats '" + std::string(item)
+                                                     + "'",
+                                                 expected);
+                list.push_back(n.second);
+                found = true;
+            }
+        if (!found)
+            return bad_value_message("channels", value,
+                                     "has the unknown channel '"
+                                         + std::string(item) + "'",
+                                     expected);
+        if (comma == std::string_view::npos)
+            break;
+        start = comma + 1;
+    }
+    out = list;
+    return {};
+}
+
+/// The image keys, in the order the metadata lists them.
+const char* const kImageKeys[]
+    = { "res",   "window",   "view",    "camera_height", "heading", "pitch",
+        "roll",  "fov",      "altitude", "channels",     "type",    "tile",
+        "mip",   "tileable", "sun",     "sun_color" };
+
+std::string
+unknown_key_message(std::string_view key, std::string_view value)
+{
+    std::string m = "unknown key '" + std::string(key) + "' (in '"
+                    + std::string(key) + "=" + std::string(value)
+                    + "'); expected one of ";
+    bool first = true;
+    for (const char* k : kImageKeys) {
+        m += first ? "" : ", ";
+        m += k;
+        first = false;
+    }
+    for (const std::string& k : model_keys())
+        m += ", " + k;
+    return m;
+}
+
+bool
+is_regular_file(const std::string& path)
+{
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+bool
+path_exists(const std::string& path)
+{
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0;
+}
+
+/// Split the REST form: base, then `&`-separated pairs after the first `?`.
+std::string
+split_rest(std::string_view name, std::string& base,
+           std::vector<KeyValue>& pairs)
+{
+    size_t q = name.find('?');
+    base     = std::string(name.substr(0, q));
+    if (q == std::string_view::npos)
+        return {};
+    std::string_view rest = name.substr(q + 1);
+    while (!rest.empty()) {
+        size_t amp         = rest.find('&');
+        std::string_view p = trim(rest.substr(0, amp));
+        if (!p.empty()) {
+            size_t eq = p.find('=');
+            if (eq == std::string_view::npos || eq == 0)
+                return "'" + std::string(p) + "' is not of the form key=value";
+            pairs.push_back({ std::string(trim(p.substr(0, eq))),
+                              std::string(trim(p.substr(eq + 1))) });
+        }
+        if (amp == std::string_view::npos)
+            break;
+        rest.remove_prefix(amp + 1);
+    }
+    return {};
+}
+
+bool
+ends_with(std::string_view s, std::string_view suffix)
+{
+    return s.size() >= suffix.size()
+           && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+}  // namespace
+
+
+
+const char*
+channel_name(Channel c)
+{
+    switch (c) {
+    case Channel::T: return "T";
+    case Channel::TR: return "TR";
+    case Channel::A: return "A";
+    case Channel::I: return "I";
+    case Channel::R: return "R";
+    case Channel::G: return "G";
+    case Channel::B: return "B";
+    }
+    return "T";
+}
+
+
+
+Window
+ImageRequest::resolved_window() const
+{
+    if (window)
+        return *window;
+    return { 0, 0, double(width) / double(height), 1 };
+}
+
+
+
+bool
+ImageRequest::has_channel(Channel c) const
+{
+    for (Channel k : channels)
+        if (k == c)
+            return true;
+    return false;
+}
+
+
+
+std::vector<KeyValue>
+ImageRequest::resolved() const
+{
+    static const char* const type_names[] = { "float", "half", "uint16",
+                                              "uint8" };
+    Window w = resolved_window();
+    std::vector<KeyValue> kv;
+    kv.push_back({ "res", std::to_string(width) + "x" + std::to_string(height) });
+    kv.push_back({ "window", format_number(w.x0) + "," + format_number(w.y0)
+                                 + "," + format_number(w.x1) + ","
+                                 + format_number(w.y1) });
+    kv.push_back({ "view", view == View::Sky ? "sky" : "plane" });
+    if (view == View::Sky) {
+        kv.push_back({ "camera_height", format_number(sky.camera_height) });
+        kv.push_back({ "heading", format_number(sky.heading) });
+        kv.push_back({ "pitch", format_number(sky.pitch) });
+        kv.push_back({ "roll", format_number(sky.roll) });
+        kv.push_back({ "fov", format_number(sky.fov) });
+        kv.push_back({ "altitude", format_number(sky.altitude) });
+    }
+    std::string ch;
+    for (Channel c : channels)
+        ch += (ch.empty() ? "" : ",") + std::string(channel_name(c));
+    kv.push_back({ "channels", ch });
+    kv.push_back({ "type", type_names[int(type)] });
+    kv.push_back({ "tile", tile_width ? std::to_string(tile_width) + "x"
+                                            + std::to_string(tile_height)
+                                      : std::string("none") });
+    kv.push_back({ "mip", mip ? "1" : "0" });
+    kv.push_back({ "tileable", tileable ? "1" : "0" });
+    kv.push_back({ "sun", format_vec3(sun) });
+    kv.push_back({ "sun_color", format_vec3(sun_color) });
+    for (auto& p : param_strings(model))
+        kv.push_back({ p.first, p.second });
+    return kv;
+}
+
+
+
+bool
+is_gardner_name(std::string_view name)
+{
+    if (name.substr(0, kNamePrefix.size()) == kNamePrefix)
+        return true;
+    return ends_with(name.substr(0, name.find('?')), kExtension);
+}
+
+
+
+std::string
+apply_key(ImageRequest& r, std::string_view key, std::string_view value)
+{
+    if (is_model_key(key))
+        return set_param(r.model, key, value);
+    if (key == "res")
+        return parse_size(key, value, kMaxResolution, r.width, r.height);
+    if (key == "window") {
+        const char* expected = "four numbers x0,y0,x1,y1 with x0 != x1 and "
+                               "y0 != y1";
+        double v[4];
+        std::string why = parse_numbers(value, 4, v);
+        if (!why.empty())
+            return bad_value_message(key, value, why, expected);
+        if (v[0] == v[2] || v[1] == v[3])
+            return bad_value_message(key, value, "is empty", expected);
+        r.window = Window { v[0], v[1], v[2], v[3] };
+        return {};
+    }
+    if (key == "view") {
+        std::string_view t = trim(value);
+        if (t == "plane" || t == "sky") {
+            r.view = t == "sky" ? View::Sky : View::Plane;
+            return {};
+        }
+        return bad_value_message(key, value, "is not a view",
+                                 "one of plane, sky");
+    }
+    const double inf = HUGE_VAL;
+    if (key == "camera_height")
+        return parse_real(key, value, -inf, inf, false, "a number",
+                          r.sky.camera_height);
+    if (key == "heading")
+        return parse_real(key, value, -inf, inf, false, "a number of degrees",
+                          r.sky.heading);
+    if (key == "pitch")
+        return parse_real(key, value, -90, 90, false,
+                          "a number of degrees in [-90, 90]", r.sky.pitch);
+    if (key == "roll")
+        return parse_real(key, value, -inf, inf, false, "a number of degrees",
+                          r.sky.roll);
+    if (key == "fov")
+        return parse_real(key, value, 0, 180, true,
+                          "a number of degrees in (0, 180)", r.sky.fov);
+    if (key == "altitude")
+        return parse_real(key, value, -inf, inf, false, "a number",
+                          r.sky.altitude);
+    if (key == "channels")
+        return parse_channels(value, r.channels);
+    if (key == "type") {
+        static const std::pair<const char*, PixelType> types[]
+            = { { "float", PixelType::Float },
+                { "half", PixelType::Half },
+                { "uint16", PixelType::UInt16 },
+                { "uint8", PixelType::UInt8 } };
+        for (auto& t : types)
+            if (trim(value) == t.first) {
+                r.type = t.second;
+                return {};
+            }
+        return bad_value_message(key, value, "is not a supported type",
+                                 "one of float, half, uint16, uint8");
+    }
+    if (key == "tile")
+        return parse_size(key, value, kMaxTileSide, r.tile_width,
+                          r.tile_height);
+    if (key == "mip")
+        return parse_flag(key, value, r.mip);
+    if (key == "tileable")
+        return parse_flag(key, value, r.tileable);
+    if (key == "sun") {
+        const char* expected = "three numbers x,y,z, not all 0: the "
+                               "direction towards the sun";
+        double v[3];
+        std::string why = parse_numbers(value, 3, v);
+        if (!why.empty())
+            return bad_value_message(key, value, why, expected);
+        glm::dvec3 s(v[0], v[1], v[2]);
+        if (!(glm::length(s) > 0))
+            return bad_value_message(key, value, "is zero", expected);
+        r.sun = glm::normalize(s);
+        return {};
+    }
+    if (key == "sun_color") {
+        const char* expected = "three numbers r,g,b, each >= 0";
+        double v[3];
+        std::string why = parse_numbers(value, 3, v);
+        if (!why.empty())
+            return bad_value_message(key, value, why, expected);
+        if (v[0] < 0 || v[1] < 0 || v[2] < 0)
+            return bad_value_message(key, value, "is out of range", expected);
+        r.sun_color = glm::dvec3(v[0], v[1], v[2]);
+        return {};
+    }
+    return unknown_key_message(key, value);
+}
+
+
+
+std::string
+read_preset(const std::string& path, ImageRequest& request)
+{
+    std::ifstream in(path);
+    if (!in) {
+        std::string why = errno ? std::strerror(errno) : "cannot be opened";
+        return "cannot read preset file '" + path + "': " + why;
+    }
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        std::string_view l = line;
+        l                  = trim(l.substr(0, l.find('#')));
+        if (l.empty())
+            continue;
+        size_t eq      = l.find('=');
+        std::string at = path + ":" + std::to_string(number) + ": ";
+        if (eq == std::string_view::npos || trim(l.substr(0, eq)).empty())
+            return at + "'" + std::string(l)
+                   + "' is not of the form key = value";
+        std::string err = apply_key(request, trim(l.substr(0, eq)),
+                                    trim(l.substr(eq + 1)));
+        if (!err.empty())
+            return at + err;
+    }
+    if (in.bad())
+        return "cannot read preset file '" + path + "'";
+    request.preset = path;
+    return {};
+}
+
+
+
+std::string
+finish_request(ImageRequest& r)
+{
+    bool colour = r.has_channel(Channel::R) || r.has_channel(Channel::G)
+                  || r.has_channel(Channel::B);
+    if (colour && !r.has_channel(Channel::A))
+        return "key 'channels': R, G and B are premultiplied by opacity and "
+               "need 'A' in the list too";
+    if (r.view == View::Sky && r.sky.camera_height == r.sky.altitude)
+        return "key 'camera_height': the camera lies in the sky plane "
+               "(camera_height = altitude); expected a height other than "
+               + format_number(r.sky.altitude);
+    if (r.tileable) {
+        if (r.view != View::Plane)
+            return "key 'tileable': a tileable texture needs view=plane";
+        // Every sinusoid of eq. 3-6 must complete whole cycles across the
+        // window, the half-frequency phase terms PX_i, PY_i included:
+        // fx·|x1-x0|/2 a whole number >= 1, and a whole lacunarity.
+        Window w           = r.resolved_window();
+        TextureParams& tp  = r.model.texture;
+        auto round_base    = [](double f, double span) {
+            double n = std::max(1.0, std::round(f * span / 2));
+            return 2 * n / span;
+        };
+        tp.fx         = round_base(tp.fx, std::fabs(w.x1 - w.x0));
+        tp.fy         = round_base(tp.fy, std::fabs(w.y1 - w.y0));
+        tp.lacunarity = std::max(2.0, std::round(tp.lacunarity));
+    }
+    return {};
+}
+
+
+
+std::string
+parse_gardner_name(std::string_view name, ImageRequest& request)
+{
+    std::string err;
+    if (name.substr(0, kNamePrefix.size()) == kNamePrefix) {
+        std::vector<KeyValue> pairs;
+        err = split_key_values(name.substr(kNamePrefix.size()), pairs);
+        for (size_t i = 0; err.empty() && i < pairs.size(); ++i)
+            err = apply_key(request, pairs[i].key, pairs[i].value);
+    } else if (is_gardner_name(name)) {
+        std::string base;
+        std::vector<KeyValue> pairs;
+        err = split_rest(name, base, pairs);
+        // A base that names a file is a preset; any other base is only a
+        // label (the REST form of a texture that no file holds).
+        if (err.empty() && path_exists(base)) {
+            if (!is_regular_file(base))
+                err = "cannot read preset file '" + base
+                      + "': not a regular file";
+            else
+                err = read_preset(base, request);
+        }
+        for (size_t i = 0; err.empty() && i < pairs.size(); ++i)
+            err = apply_key(request, pairs[i].key, pairs[i].value);
+    } else {
+        return "'" + std::string(name)
+               + "' is not a Gardner name (gardner:... or *.gardner)";
+    }
+    if (err.empty())
+        err = finish_request(request);
+    return err;
+}
+
+}  // namespace gardner

@@ -1,0 +1,111 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// What a Gardner name asks for.  Three forms name a texture, with the same
+/// keys:
+///   - `gardner:key=value:key=value...` (separators as in keyvalues.h);
+///   - OpenImageIO's REST form `anything.gardner?key=value&key=value`,
+///     reached through the `.gardner` extension;
+///   - a preset file on disk, `cumulus.gardner` (`key = value` lines, `#`
+///     comments), which the REST form extends: `cumulus.gardner?seed=4`.
+/// Model keys go to gardner::set_param(), the one parser of the SPEC's
+/// parameters; the keys that belong to the image (resolution, view,
+/// channels, layout) are parsed and validated here, once, for every form.
+
+#include "gardner/keyvalues.h"
+#include "gardner/params.h"
+#include "gardner/planeview.h"
+
+#include <glm/vec3.hpp>
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gardner {
+
+/// The prefix that names a Gardner pseudo-file.
+constexpr std::string_view kNamePrefix = "gardner:";
+/// The extension of the REST form and of preset files.
+constexpr std::string_view kExtension = ".gardner";
+
+/// The largest `res` side.  With at most 7 channels of 4 bytes this keeps
+/// every byte count of an image, a level or a scanline far inside 64 bits.
+constexpr int kMaxResolution = 1 << 20;
+/// The largest `tile` side.
+constexpr int kMaxTileSide = 4096;
+
+enum class View { Plane, Sky };
+enum class Channel { T, TR, A, I, R, G, B };
+enum class PixelType { Float, Half, UInt16, UInt8 };
+
+/// `view=sky`: a pinhole camera on the ground looking at the sky plane.
+struct SkyCamera {
+    double camera_height = 0;   ///< camera Z
+    double heading       = 0;   ///< degrees; 0 looks along +Y, 90 along +X
+    double pitch         = 15;  ///< degrees above the horizon
+    double roll          = 0;   ///< degrees, > 0 banks right
+    double fov           = 60;  ///< vertical field of view, degrees
+    double altitude      = 10;  ///< the sky plane Z = A (eq. 1)
+};
+
+struct ImageRequest {
+    ModelParams model;
+    int width  = 1024;  ///< `res=WxH`
+    int height = 1024;
+    std::optional<Window> window;  ///< unset: 0,0,W/H,1 (SPEC §8)
+    View view = View::Plane;
+    SkyCamera sky;
+    std::vector<Channel> channels { Channel::T, Channel::TR };
+    PixelType type   = PixelType::Float;
+    int tile_width   = 0;  ///< 0: scanlines
+    int tile_height  = 0;
+    bool mip         = false;
+    bool tileable    = false;
+    glm::dvec3 sun { 0.0, 0.0, 1.0 };  ///< unit, towards the sun
+    glm::dvec3 sun_color { 1.0 };
+    std::string preset;  ///< the preset file read, if any
+
+    /// The window in force: the one given, or the SPEC's default.
+    Window resolved_window() const;
+    /// Every key of the request, resolved, as (key, value) text in a fixed
+    /// order: what the metadata shows and what the fingerprint hashes.
+    std::vector<KeyValue> resolved() const;
+    bool has_channel(Channel c) const;
+};
+
+/// True for names of the plug-in's forms: `gardner:...`, or a name whose
+/// part before any `?` ends with `.gardner`.  Says nothing of their keys.
+bool
+is_gardner_name(std::string_view name);
+
+/// Parse a name of any of the three forms, reading the preset file when
+/// there is one, then check the request as a whole.  Returns an empty
+/// string on success, otherwise a message naming the key (or the preset
+/// file and line), the value and what is accepted.
+std::string
+parse_gardner_name(std::string_view name, ImageRequest& request);
+
+/// Set one key, image key or model key.  The one place a key's text is
+/// read, for every name form and preset files.
+std::string
+apply_key(ImageRequest& request, std::string_view key, std::string_view value);
+
+/// Read `key = value` lines from a preset file into `request`.
+std::string
+read_preset(const std::string& path, ImageRequest& request);
+
+/// The checks that span keys (R, G, B need A; tileable needs the plane
+/// view), and the `tileable` rounding of frequencies.  parse_gardner_name()
+/// calls it last.
+std::string
+finish_request(ImageRequest& request);
+
+const char*
+channel_name(Channel c);
+
+}  // namespace gardner

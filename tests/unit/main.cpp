@@ -1,0 +1,5 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#define CATCH_CONFIG_MAIN
+#include <catch2/catch.hpp>

@@ -1,0 +1,107 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// Reading a JSON document with the JSON path of every value at hand, so
+/// that each error names where it is (`layers[2].ellipsoids[5].radii`) and
+/// what is expected.  Errors are thrown as SceneError and caught where the
+/// scene is parsed; nothing here prints.
+
+#include <nlohmann/json.hpp>
+
+#include <glm/vec3.hpp>
+
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace gardner::composite {
+
+using Json = nlohmann::json;
+
+/// "<path>: <message>".
+class SceneError : public std::runtime_error {
+public:
+    SceneError(const std::string& path, const std::string& message)
+        : std::runtime_error(path.empty() ? message : path + ": " + message)
+    {
+    }
+};
+
+/// Parse JSON text; syntax errors and duplicate keys become SceneError
+/// naming the line and column, or the path of the repeated key.
+Json
+parse_json(const std::string& text);
+
+/// Short description of a value for messages: `"wide"`, `[1,2]`, `true`.
+std::string
+describe(const Json& value);
+
+/// `path` joined with `key` or `[index]`.
+std::string
+child_path(const std::string& path, const std::string& key);
+std::string
+child_path(const std::string& path, size_t index);
+
+/// One JSON object being read: each key read is marked, and finish()
+/// refuses the keys nobody read, listing what is accepted.
+class ObjectReader {
+public:
+    /// Throws unless `value` is an object.
+    ObjectReader(const Json& value, std::string path);
+
+    const std::string& path() const { return m_path; }
+    std::string path_of(const std::string& key) const
+    {
+        return child_path(m_path, key);
+    }
+
+    bool has(const std::string& key) const { return m_value.contains(key); }
+    /// The value of `key`, marking it read; nullptr when absent.
+    const Json* get(const std::string& key);
+    /// The value of `key`; throws "<path>: missing key 'key'" when absent.
+    const Json& require(const std::string& key);
+
+    /// Mark a key read that is handled elsewhere (e.g. model keys).
+    void accept(const std::string& key) { m_read.insert(key); }
+    /// Every key of the object, in document order of nlohmann (sorted).
+    std::vector<std::string> keys() const;
+
+    /// Throws for the first key not read: "<path>.<key>: unknown key;
+    /// expected one of <accepted>".
+    void finish(const std::string& accepted) const;
+
+private:
+    const Json& m_value;
+    std::string m_path;
+    std::set<std::string> m_read;
+};
+
+/// \name Typed reads; each throws SceneError("<path>: expected ...").
+/// @{
+double
+read_number(const Json& v, const std::string& path);
+/// A number in [lo, hi] (or the open ends when `lo_open`/`hi_open`).
+double
+read_number_in(const Json& v, const std::string& path, double lo, double hi,
+               bool lo_open, bool hi_open, const std::string& expected);
+bool
+read_bool(const Json& v, const std::string& path);
+std::string
+read_string(const Json& v, const std::string& path);
+/// Three numbers [x, y, z].
+glm::dvec3
+read_vec3(const Json& v, const std::string& path,
+          const std::string& expected = "three numbers [x, y, z]");
+/// @}
+
+/// A model value as the text set_param() reads: a number as its shortest
+/// round-trip text, an array of numbers as `x,y,z`, a string as itself.
+/// A string that spells a number is refused (wrong type): model values in
+/// a scene are JSON numbers, strings are for words (`auto`, `fade`).
+std::string
+model_value_text(const Json& v, const std::string& path);
+
+}  // namespace gardner::composite

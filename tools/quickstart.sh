@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Copyright Contributors to the gardner project.
+# SPDX-License-Identifier: Apache-2.0
+#
+# The README's quick start on a fresh Debian 12 machine:
+#   tools/quickstart.sh demo   install what is missing, build, render a sky
+#   tools/quickstart.sh test   install what is missing, build, run every test
+# Packages are installed with apt-get as root, or through sudo; the script
+# names each package before it installs it.  The build goes to build/.
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build="${GARDNER_BUILD:-$here/build}"
+jobs="${GARDNER_JOBS:-2}"
+
+# Debian 12 packages: the toolchain, OpenImageIO (library and oiiotool,
+# iinfo, idiff, maketx), OpenColorIO, OpenEXR/Imath, GLM, Catch2, JSON, and
+# Debian's Python with numpy and OpenImageIO bindings for the end-to-end
+# tests.
+packages=(
+    cmake g++ make pkg-config
+    libopenimageio-dev openimageio-tools
+    libopencolorio-dev libopenexr-dev libimath-dev
+    libglm-dev catch2 nlohmann-json3-dev libnoise-dev
+    python3 python3-numpy python3-openimageio
+)
+
+usage() {
+    echo "usage: $0 demo|test" >&2
+    exit 2
+}
+
+install_packages() {
+    local missing=()
+    for p in "${packages[@]}"; do
+        dpkg-query -W -f='${Status}' "$p" 2>/dev/null \
+            | grep -q "install ok installed" || missing+=("$p")
+    done
+    [ ${#missing[@]} -eq 0 ] && return 0
+    local sudo=()
+    if [ "$(id -u)" -ne 0 ]; then
+        command -v sudo >/dev/null || {
+            echo "quickstart: need root or sudo to install: ${missing[*]}" >&2
+            exit 1
+        }
+        sudo=(sudo)
+    fi
+    echo "quickstart: installing Debian packages: ${missing[*]}"
+    "${sudo[@]}" apt-get update -q
+    DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -q \
+        --no-install-recommends "${missing[@]}"
+}
+
+build_project() {
+    echo "quickstart: building in $build"
+    cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
+    cmake --build "$build" -j "$jobs"
+}
+
+demo() {
+    local out="$here/out"
+    mkdir -p "$out"
+    export OIIO_LIBRARY_PATH="$build/plugins${OIIO_LIBRARY_PATH:+:$OIIO_LIBRARY_PATH}"
+    local name="gardner:res=1024x512:seed=3"
+    oiiotool "$name" -d float -o "$out/sky.exr"
+    # A preview: cloud colour 0.55 + 0.45·T with opacity 1 - TR, over a
+    # blue sky, in the display's 8 bits (the compositor of a later issue
+    # does this properly, through OpenColorIO).
+    oiiotool "$out/sky.exr" --ch "R=T,G=T,B=T" --mulc 0.45 --addc 0.55 \
+        "$out/sky.exr" --ch "R=TR,G=TR,B=TR" --invert --mul \
+        "$out/sky.exr" --ch "R=TR,G=TR,B=TR" --mulc 0.22,0.42,0.78 --add \
+        -d uint8 -o "$out/sky.png"
+    echo "quickstart: rendered $name"
+    echo "quickstart: wrote $out/sky.exr (channels T, TR) and $out/sky.png"
+}
+
+[ $# -eq 1 ] || usage
+case "$1" in
+demo)
+    install_packages
+    build_project
+    demo
+    ;;
+test)
+    install_packages
+    build_project
+    ctest --test-dir "$build" --output-on-failure -j "$jobs"
+    ;;
+*) usage ;;
+esac
