@@ -30,3 +30,12 @@ foreach(_script ${GARDNER_E2E_TESTS})
         ENVIRONMENT "OIIO_LIBRARY_PATH=${PROJECT_BINARY_DIR}/plugins;GARDNER_BUILD_DIR=${PROJECT_BINARY_DIR};GARDNER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
         TIMEOUT 300)
 endforeach()
+
+# A C++ client of the plug-in through ImageCache and TextureSystem, from
+# 8 threads.
+add_executable(gardner_texture_client clients/texture_threads.cpp)
+target_link_libraries(gardner_texture_client PRIVATE OpenImageIO::OpenImageIO)
+add_test(NAME "client: texture_threads" COMMAND gardner_texture_client)
+set_tests_properties("client: texture_threads" PROPERTIES
+    ENVIRONMENT "OIIO_LIBRARY_PATH=${PROJECT_BINARY_DIR}/plugins"
+    TIMEOUT 300)

@@ -281,6 +281,10 @@ param_table()
                      [](ModelParams& p) -> double& { return p.translucency.d; }),
         { "coverage",
           [](ModelParams& p, std::string_view k, std::string_view v) {
+              if (trim(v) == "unset") {
+                  p.translucency.coverage.reset();
+                  return std::string();
+              }
               double c = 0;
               std::string err = number_into(k, v, kUnit, c);
               if (err.empty())
@@ -467,8 +471,6 @@ validate(const ModelParams& params)
 {
     ModelParams scratch;
     for (auto& kv : param_strings(params)) {
-        if (kv.first == "coverage" && !params.translucency.coverage)
-            continue;
         std::string err = set_param(scratch, kv.first, kv.second);
         if (!err.empty())
             return err;

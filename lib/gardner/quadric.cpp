@@ -114,10 +114,15 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
     glm::dmat3 Ainv = glm::inverse(Q.A());
     e.m_center      = -0.5 * (Ainv * Q.b());
     double qc       = Q.eval(e.m_center);
-    if (!(qc < 0)) {
-        fail(error, qc == 0 ? "empty: the quadric is a single point"
-                            : "empty: Q is positive everywhere (no real "
-                              "points)");
+    // Q(c) = Q0 + bᵀc + cᵀAc is a sum of terms that cancel; a value within
+    // rounding of their size is a single point, not an ellipsoid.
+    glm::dvec3 c    = e.m_center;
+    double terms    = std::fabs(Q.c()) + std::fabs(glm::dot(Q.b(), c))
+                   + std::fabs(glm::dot(c, Q.A() * c));
+    if (!(qc < -1e-12 * terms)) {
+        fail(error, qc > 1e-12 * terms
+                        ? "empty: Q is positive everywhere (no real points)"
+                        : "empty: the quadric is a single point");
         return std::nullopt;
     }
     // Points satisfy (p-c)ᵀ A (p-c) = -Q(c); the box half-extent along axis

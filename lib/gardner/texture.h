@@ -48,8 +48,9 @@ public:
         double C;     ///< C_i (eq. 5)
         double phix;  ///< φx_i / 2π, in PY_i (eq. 6)
         double phiy;  ///< φy_i / 2π, in PX_i
-        double psix;  ///< ψx_i / 2π, in Sx, including evolve·time (SPEC §4)
-        double psiy;  ///< ψy_i / 2π, in Sy
+        double psix;  ///< ψx_i / 2π, in Sx, including evolve·time (SPEC §4),
+                      ///< reduced to [-1/2, 1/2] (the same angle mod 2π)
+        double psiy;  ///< ψy_i / 2π, in Sy, likewise
     };
 
     /// Validate `params` (the ranges of set_param()) and build the texture;

@@ -45,13 +45,16 @@ namespace {
 /// OpenImageIO 2.4's hosts drop a reader's message for a name that is not
 /// a file on disk: the try-all-readers path that `gardner:` names take
 /// discards it, and oiiotool reports any unreadable name that does not
-/// exist as "File does not exist".  So when open() fails for a Gardner name
-/// that is not a file, the message is also written to stderr, once per
-/// process and message, so that a user sees which key was wrong.  (Errors in
-/// a preset file on disk reach the host through errorfmt() alone.)
+/// exist as "File does not exist".  So when valid_file() or open() refuses
+/// a Gardner name that is not a file, the message is also written to
+/// stderr, once per process and message, so that a user sees which key was
+/// wrong.  (Errors in a preset file on disk reach the host through
+/// errorfmt() alone.)
 void
-report_dropped_error(const std::string& message)
+report_dropped_error(const std::string& name, const std::string& message)
 {
+    if (Filesystem::exists(name.substr(0, name.find('?'))))
+        return;
     static std::mutex mutex;
     static std::set<std::string> reported;
     std::lock_guard<std::mutex> lock(mutex);
@@ -226,9 +229,15 @@ bool
 GardnerInput::valid_file(const std::string& filename) const
 {
     // Exactly the names open() serves: the right form and keys that parse.
+    // Hosts that probe with valid_file() never call open() on a name it
+    // refuses, so this is also where such a name's message is reported.
+    if (!gardner::is_gardner_name(filename))
+        return false;
     gardner::ImageRequest request;
-    return gardner::is_gardner_name(filename)
-           && gardner::parse_gardner_name(filename, request).empty();
+    std::string err = gardner::parse_gardner_name(filename, request);
+    if (!err.empty())
+        report_dropped_error(filename, "gardner: " + err);
+    return err.empty();
 }
 
 
@@ -249,9 +258,8 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     if (!err.empty()) {
         std::string message = "gardner: " + err;
         errorfmt("{}", message);
-        if (gardner::is_gardner_name(name)
-            && !Filesystem::exists(name.substr(0, name.find('?'))))
-            report_dropped_error(message);
+        if (gardner::is_gardner_name(name))
+            report_dropped_error(name, message);
         init();
         return false;
     }

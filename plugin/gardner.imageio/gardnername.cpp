@@ -9,8 +9,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <functional>
-#include <sstream>
 #include <sys/stat.h>
 
 namespace gardner {
@@ -108,7 +106,6 @@ parse_channels(std::string_view value, std::vector<Channel>& out)
             { "I", Channel::I }, { "R", Channel::R },   { "G", Channel::G },
             { "B", Channel::B } };
     std::vector<Channel> list;
-    std::vector<KeyValue> none;
     size_t start = 0;
     while (start <= t.size()) {
         size_t comma          = t.find(',', start);

@@ -25,9 +25,9 @@ mix64(uint64_t z)
 /// Which of a term's four phases is drawn (SPEC §3: φx, φy, ψx, ψy).
 enum class PhaseSlot : uint64_t { PhiX = 0, PhiY = 1, PsiX = 2, PsiY = 3 };
 
-/// hash(seed, term, slot): mix64 of the seed, then of the term index (1-based)
-/// and slot packed as 4·term + slot, each step xor-ed with the golden-ratio
-/// increment of SplitMix64.
+/// hash(seed, term, slot): h = mix64(seed + γ); h ^= 4·term + slot (term
+/// 1-based); result mix64(h + γ), with γ = 0x9e3779b97f4a7c15, the
+/// golden-ratio increment of SplitMix64 (added, not xor-ed).
 constexpr uint64_t
 phase_hash(uint64_t seed, int term, PhaseSlot slot)
 {

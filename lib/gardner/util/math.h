@@ -17,10 +17,16 @@ constexpr double kTwoPi = 6.28318530717958647692;
 
 /// Fractional part of `t` in cycles, in [-0.5, 0.5]: the argument reduction
 /// that keeps sin accurate when t is large (SPEC §3, coordinates to 1e5).
+/// Rounds to the nearest integer by adding and subtracting 1.5·2⁵², exact
+/// for |t| < 2⁵¹ (beyond that a double has no fraction left to keep) and
+/// inline on baseline x86-64, where std::nearbyint is a library call.  The
+/// ISO build (no -ffast-math, no contraction) keeps the two additions.
 inline double
 reduce_cycles(double t)
 {
-    return t - std::nearbyint(t);
+    constexpr double kRound = 6755399441055744.0;  // 1.5·2⁵²
+    double n = (t + kRound) - kRound;
+    return t - n;
 }
 
 /// sin(2π·r) for r already reduced to [-0.5, 0.5].  The angle is folded to
