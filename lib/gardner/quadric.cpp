@@ -115,12 +115,13 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
     e.m_center      = -0.5 * (Ainv * Q.b());
     double qc       = Q.eval(e.m_center);
     // Q(c) = Q0 + bᵀc + cᵀAc is a sum of terms that cancel; a value within
-    // rounding of their size is a single point, not an ellipsoid.
+    // rounding of their size (about 50 ulps) is a single point, not an
+    // ellipsoid; a small ellipsoid far from the origin stays well above it.
     glm::dvec3 c    = e.m_center;
     double terms    = std::fabs(Q.c()) + std::fabs(glm::dot(Q.b(), c))
                    + std::fabs(glm::dot(c, Q.A() * c));
-    if (!(qc < -1e-12 * terms)) {
-        fail(error, qc > 1e-12 * terms
+    if (!(qc < -1e-14 * terms)) {
+        fail(error, qc > 1e-14 * terms
                         ? "empty: Q is positive everywhere (no real points)"
                         : "empty: the quadric is a single point");
         return std::nullopt;

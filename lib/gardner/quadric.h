@@ -41,9 +41,10 @@ class Ellipsoid {
 public:
     /// From the ten coefficients (Q1..Q9, Q0).  The sign is normalised so
     /// that the quadratic part is positive definite; anything that is then
-    /// not a real, non-empty ellipsoid is refused, `error` saying why
-    /// ("the quadratic part is indefinite: a hyperboloid, cone or
-    /// paraboloid", "empty: Q is positive at the centre", ...).
+    /// not a real, non-empty ellipsoid is refused, `error` saying why: the
+    /// quadratic part is zero (a plane), singular (a cylinder, paraboloid or
+    /// pair of planes) or not positive definite (a hyperboloid or cone), or
+    /// the quadric is empty (no real points, or a single point).
     static std::optional<Ellipsoid>
     from_coefficients(const std::array<double, 10>& q,
                       std::string* error = nullptr);

@@ -31,7 +31,10 @@ solve_t1_for_coverage(const TextureParams& texture, double coverage)
     int lo     = int(std::floor(pos));
     int hi     = std::min(lo + 1, kCount - 1);
     double f   = pos - lo;
-    return samples[lo] * (1 - f) + samples[hi] * f;
+    double T1  = samples[lo] * (1 - f) + samples[hi] * f;
+    if (coverage >= 1)
+        T1 = std::nextafter(samples[0], -HUGE_VAL);
+    return T1;
 }
 
 

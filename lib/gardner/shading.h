@@ -74,7 +74,11 @@ translucency_ellipsoid(double It, double g, double T1, double T2, double D)
 /// rank-1 lattice with the golden-ratio generator, spread over a window of
 /// 8 × 8 base periods (8/fx × 8/fy units) at the texture's origin; T1 is the
 /// (1 - coverage) quantile of those samples (linear interpolation between
-/// order statistics).  Deterministic: same parameters, same T1.
+/// order statistics); coverage 1 puts T1 just below the smallest sample so
+/// that every sample stays visible.  Deterministic: same parameters, same
+/// T1.  When t0 < ΣC_i, T is clamped to 0 over part of the plane and a
+/// coverage above the fraction where T > 0 cannot be reached: T1 is then
+/// 0, and that fraction is what is covered.
 double
 solve_t1_for_coverage(const TextureParams& texture, double coverage);
 
