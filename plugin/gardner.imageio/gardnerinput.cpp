@@ -48,12 +48,12 @@ namespace {
 /// exist as "File does not exist".  So when valid_file() or open() refuses
 /// a Gardner name that is not a file, the message is also written to
 /// stderr, once per process and message, so that a user sees which key was
-/// wrong.  (Errors in a preset file on disk reach the host through
-/// errorfmt() alone.)
+/// wrong.  (A preset file named alone, `cumulus.gardner`, is a file: its
+/// errors reach the host through errorfmt() alone.)
 void
 report_dropped_error(const std::string& name, const std::string& message)
 {
-    if (Filesystem::exists(name.substr(0, name.find('?'))))
+    if (Filesystem::exists(name))
         return;
     static std::mutex mutex;
     static std::set<std::string> reported;
@@ -194,10 +194,15 @@ private:
                        int chbegin, int chend, char* data,
                        stride_t ystride) const;
 
-    /// The same for a band of rows, on the calling thread.
+    /// The same for a range of rows, on the calling thread, in bands of
+    /// at most kBandRows rows so that no step holds the region twice.
     void render_rows(int m, int xbegin, int xend, int ybegin, int yend,
                      int chbegin, int chend, char* data,
                      stride_t ystride) const;
+    void render_band(int m, int xbegin, int xend, int ybegin, int yend,
+                     int chbegin, int chend, char* data,
+                     stride_t ystride) const;
+    static constexpr int kBandRows = 32;
 };
 
 
@@ -295,14 +300,19 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
         s.tile_depth  = 1;
     }
     s.attribute("Software", "gardner " GARDNER_VERSION);
-    s.attribute("ImageDescription",
-                r.view == gardner::View::Sky
-                    ? "Gardner cloud texture, sky plane seen from the ground"
-                    : "Gardner cloud texture, plane view");
+    // Writers keep ImageDescription but drop "gardner:" attributes (a
+    // format's own prefix), so the description also carries every key.
+    std::string description = r.view == gardner::View::Sky
+                                  ? "Gardner cloud texture, sky view:"
+                                  : "Gardner cloud texture, plane view:";
+    for (const auto& kv : resolved)
+        description += " " + kv.key + "=" + kv.value;
+    s.attribute("ImageDescription", description);
     s.attribute("oiio:SHA-1", sha1);
     for (const auto& kv : resolved)
         s.attribute("gardner:" + kv.key, kv.value);
-    s.attribute("gardner:T1", float(m_T1));
+    // (Attribute names ignore case: "gardner:T1" would replace "gardner:t1".)
+    s.attribute("gardner:resolved_t1", float(m_T1));
     if (!r.preset.empty())
         s.attribute("gardner:preset", r.preset);
     if (r.has_channel(gardner::Channel::R))
@@ -475,6 +485,18 @@ GardnerInput::render_rows(int m, int xbegin, int xend, int ybegin, int yend,
                           int chbegin, int chend, char* data,
                           stride_t ystride) const
 {
+    for (int y = ybegin; y < yend; y += kBandRows)
+        render_band(m, xbegin, xend, y, std::min(yend, y + kBandRows), chbegin,
+                    chend, data + stride_t(y - ybegin) * ystride, ystride);
+}
+
+
+
+void
+GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
+                          int chbegin, int chend, char* data,
+                          stride_t ystride) const
+{
     using gardner::Channel;
     const gardner::ImageRequest& r = m_request;
     const int w = xend - xbegin, h = yend - ybegin;
@@ -484,7 +506,7 @@ GardnerInput::render_rows(int m, int xbegin, int xend, int ybegin, int yend,
                         || r.has_channel(Channel::G)
                         || r.has_channel(Channel::B);
     const double D = r.model.translucency.d;
-    // Scratch for one band: T, TR and I, row-major over the band.
+    // Scratch for the band: T, TR and I, row-major.
     std::vector<float> T(size_t(w) * h), TR(size_t(w) * h);
     std::vector<float> I(need_I ? size_t(w) * h : 0);
     if (r.view == gardner::View::Plane) {

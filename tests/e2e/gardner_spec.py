@@ -1,0 +1,300 @@
+# Copyright Contributors to the gardner project.
+# SPDX-License-Identifier: Apache-2.0
+
+"""An independent float64 (numpy) implementation of the SPEC's plane texture.
+
+Written from /work/shared/SPEC.md (sections 3, 4, 5, 7 and 8), not from the
+C++: the end-to-end tests compare the plug-in's pixels against it.  Only the
+conventions the SPEC leaves implementation-defined follow the project's
+documented choices:
+
+* the phase hash (SPEC section 3) is lib/gardner/util/hash.h's
+  SplitMix64-based hash, re-implemented here with explicit 64-bit masking;
+* the evolve rate (SPEC section 4): term i's psi phases advance by
+  evolve * time * lacunarity**((i - 1) / 2) radians;
+* terms=auto (SPEC section 5.4): T0 = auto is the sum of the same first 16
+  amplitudes that K uses.
+
+Everything is evaluated directly from the formulas (no separable tables,
+no float32), so agreement with the plug-in is a real check.
+"""
+
+import math
+
+import numpy as np
+
+MASK64 = (1 << 64) - 1
+GOLDEN = 0x9E3779B97F4A7C15
+
+MAX_TERMS = 16       # SPEC section 3: terms in 1..16
+AUTO_MAX_TERMS = 24  # SPEC section 5.4
+AUTO_K_TERMS = 16    # SPEC section 5.4
+
+# Phase slots (lib/gardner/util/hash.h).
+PHI_X, PHI_Y, PSI_X, PSI_Y = 0, 1, 2, 3
+
+# SPEC section 3 and 5.3 defaults.
+DEFAULTS = {
+    "terms": 6,
+    "fx": 1.0,
+    "fy": 1.0,
+    "lacunarity": 2.0,
+    "c1": 1.0,
+    "gain": 0.707,
+    "t0": "auto",
+    "phase": math.pi / 2,
+    "seed": 0,
+    "offset": (0.0, 0.0, 0.0),
+    "time": 0.0,
+    "wind": (0.0, 0.0, 0.0),
+    "evolve": 0.0,
+    "aa": "fade",
+    "aa_cutoff": 1.0,
+    # SPEC section 7
+    "t1": 0.25,
+    "d": 0.25,
+}
+
+
+# --------------------------------------------------------------------------
+# The phase hash
+# --------------------------------------------------------------------------
+
+def mix64(z):
+    """SplitMix64's finaliser, on Python ints masked to 64 bits."""
+    z &= MASK64
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK64
+    return z ^ (z >> 31)
+
+
+def phase_hash(seed, term, slot):
+    """hash(seed, term (1-based), slot) as a 64-bit unsigned integer."""
+    h = mix64((seed & MASK64) + GOLDEN)
+    h ^= (term * 4 + slot) & MASK64
+    return mix64(h + GOLDEN)
+
+
+def phase_cycles(seed, term, slot):
+    """The phase as a fraction of a cycle in [0, 1): top 53 bits / 2^53."""
+    return (phase_hash(seed, term, slot) >> 11) / float(1 << 53)
+
+
+def phase_radians(seed, term, slot):
+    """SPEC section 3: 0 for seed 0, otherwise the hash's phase in [0, 2pi)."""
+    if seed & MASK64 == 0:
+        return 0.0
+    return 2.0 * math.pi * phase_cycles(seed, term, slot)
+
+
+# --------------------------------------------------------------------------
+# Parameters
+# --------------------------------------------------------------------------
+
+def resolve(params):
+    """The defaults overridden by `params` (a dict of SPEC names)."""
+    p = dict(DEFAULTS)
+    for k, v in params.items():
+        if k not in DEFAULTS and k != "coverage":
+            raise KeyError("gardner_spec: unknown parameter %r" % k)
+        p[k] = v
+    p["seed"] = int(p["seed"]) & MASK64
+    p["offset"] = tuple(float(c) for c in p["offset"])
+    p["wind"] = tuple(float(c) for c in p["wind"])
+    return p
+
+
+class Term:
+    """One term i (1-based) of both series, angles in radians."""
+
+    def __init__(self, p, i):
+        lac = p["lacunarity"]
+        self.i = i
+        self.FX = 2.0 * math.pi * p["fx"] * lac ** (i - 1)  # eq. 4
+        self.FY = 2.0 * math.pi * p["fy"] * lac ** (i - 1)
+        self.C = p["c1"] * p["gain"] ** (i - 1)              # eq. 5
+        seed = p["seed"]
+        self.phix = phase_radians(seed, i, PHI_X)  # in PY_i
+        self.phiy = phase_radians(seed, i, PHI_Y)  # in PX_i
+        # SPEC section 4, the project's rate: evolve*time*lac^((i-1)/2).
+        adv = p["evolve"] * p["time"] * lac ** ((i - 1) / 2.0)
+        self.psix = phase_radians(seed, i, PSI_X) + adv  # in Sx
+        self.psiy = phase_radians(seed, i, PSI_Y) + adv  # in Sy
+
+
+class Model:
+    """The texture of one parameter set (SPEC section 3)."""
+
+    def __init__(self, params=None):
+        p = resolve(params or {})
+        self.p = p
+        if p["terms"] == "auto":
+            self.auto = True
+            n, n_k = AUTO_MAX_TERMS, AUTO_K_TERMS
+        else:
+            self.auto = False
+            n = n_k = int(p["terms"])
+            if not 1 <= n <= MAX_TERMS:
+                raise ValueError("terms out of range")
+        self.terms = [Term(p, i) for i in range(1, n + 1)]
+        sum_c = sum(t.C for t in self.terms[:n_k])
+        self.T0 = sum_c if p["t0"] == "auto" else float(p["t0"])
+        self.K = 1.0 / (sum_c + self.T0) ** 2  # eq. 3
+
+    # ---- SPEC section 5 ---------------------------------------------------
+
+    def weight(self, rho):
+        """SPEC section 5.3: the weight of a term of phase rate rho."""
+        mode, q = self.p["aa"], self.p["aa_cutoff"]
+        if mode == "none":
+            return 1.0
+        if mode == "truncate":
+            return 1.0 if rho <= q * math.pi else 0.0
+        if mode == "fade":
+            e0, e1 = q * math.pi / 2, q * math.pi
+            t = min(max((rho - e0) / (e1 - e0), 0.0), 1.0)
+            return 1.0 - t * t * (3.0 - 2.0 * t)
+        if mode == "box":
+            if rho >= 2.0 * math.pi * q:
+                return 0.0
+            h = rho / 2.0
+            return 1.0 if h == 0 else math.sin(h) / h
+        raise ValueError("unknown aa mode %r" % mode)
+
+    def weights(self, dx, dy):
+        """Per-series weights (wx, wy), each cut at the first zero weight.
+
+        SPEC 5.2: rho_x = FX dx + phase FY/2 dy, rho_y = FY dy + phase FX/2 dx.
+        """
+        phase = self.p["phase"]
+        wx, wy = [], []
+        x_done = y_done = False
+        for t in self.terms:
+            if not x_done:
+                w = self.weight(t.FX * dx + phase * (t.FY / 2) * dy)
+                if w == 0:
+                    x_done = True
+                else:
+                    wx.append(w)
+            if not y_done:
+                w = self.weight(t.FY * dy + phase * (t.FX / 2) * dx)
+                if w == 0:
+                    y_done = True
+                else:
+                    wy.append(w)
+        return wx, wy
+
+    # ---- SPEC section 3, eq. 3 and 6 ----------------------------------------
+
+    def to_texture(self, X, Y):
+        """(x, y) = (X, Y) - offset - wind * time."""
+        p = self.p
+        x = X - p["offset"][0] - p["wind"][0] * p["time"]
+        y = Y - p["offset"][1] - p["wind"][1] * p["time"]
+        return x, y
+
+    def series(self, X, Y, dx, dy):
+        """(Sx, Sy) at world points X, Y (broadcastable float64 arrays)."""
+        X = np.asarray(X, dtype=np.float64)
+        Y = np.asarray(Y, dtype=np.float64)
+        x, y = self.to_texture(X, Y)
+        phase = self.p["phase"]
+        wx, wy = self.weights(dx, dy)
+        shape = np.broadcast(x, y).shape
+        Sx = np.zeros(shape)
+        Sy = np.zeros(shape)
+        for t, w in zip(self.terms, wx):
+            PX = phase * np.sin(t.FY * y / 2 + t.phiy)          # eq. 6
+            Sx = Sx + w * t.C * np.sin(t.FX * x + PX + t.psix)
+        for t, w in zip(self.terms, wy):
+            PY = phase * np.sin(t.FX * x / 2 + t.phix)          # eq. 6
+            Sy = Sy + w * t.C * np.sin(t.FY * y + PY + t.psiy)
+        return Sx, Sy
+
+    def T(self, X, Y, dx=0.0, dy=0.0):
+        """eq. 3: T = clamp(K (Sx + T0)(Sy + T0), 0, 1)."""
+        Sx, Sy = self.series(X, Y, dx, dy)
+        return np.clip(self.K * (Sx + self.T0) * (Sy + self.T0), 0.0, 1.0)
+
+
+def translucency(T, T1, D):
+    """eq. 9: TR = clamp(1 - (T - T1)/D, 0, 1)."""
+    return np.clip(1.0 - (np.asarray(T, dtype=np.float64) - T1) / D, 0.0, 1.0)
+
+
+# --------------------------------------------------------------------------
+# SPEC section 8: the plane view
+# --------------------------------------------------------------------------
+
+def default_window(width, height):
+    return (0.0, 0.0, width / height, 1.0)
+
+
+def pixel_grid(width, height, window=None):
+    """Pixel centres (X of shape (1, W), Y of shape (H, 1)) and (dx, dy)."""
+    x0, y0, x1, y1 = window if window is not None else default_window(
+        width, height)
+    i = np.arange(width, dtype=np.float64)
+    j = np.arange(height, dtype=np.float64)
+    X = x0 + (i + 0.5) * (x1 - x0) / width
+    Y = y0 + (j + 0.5) * (y1 - y0) / height
+    dx = abs(x1 - x0) / width
+    dy = abs(y1 - y0) / height
+    return X[np.newaxis, :], Y[:, np.newaxis], dx, dy
+
+
+def plane_image(width, height, params=None, window=None, T1=None):
+    """The plug-in's image per the SPEC: (T, TR), float64 arrays (H, W).
+
+    Row 0 is the first scanline.  `T1` overrides the model's t1 (for
+    `coverage`, whose T1 is solved by an implementation-defined estimator).
+    """
+    m = Model(params)
+    X, Y, dx, dy = pixel_grid(width, height, window)
+    T = m.T(X, Y, dx, dy)
+    if T1 is None:
+        T1 = m.p["t1"]
+    TR = translucency(T, T1, m.p["d"])
+    return T, TR
+
+
+def parse_name(name):
+    """Split a `gardner:` name into (width, height, window, params).
+
+    Only the forms the tests use: ':'-separated pairs, and ',' followed by
+    key= also separates.  Values stay strings except where the model needs
+    numbers.
+    """
+    import re
+    assert name.startswith("gardner:")
+    body = name[len("gardner:"):]
+    pieces = re.split(r":|,(?=[A-Za-z_][A-Za-z0-9_]*=)", body)
+    width, height, window, params = 1024, 1024, None, {}
+    for piece in pieces:
+        if not piece.strip():
+            continue
+        k, v = piece.split("=", 1)
+        k, v = k.strip(), v.strip()
+        if k == "res":
+            w, h = v.split("x")
+            width, height = int(w), int(h)
+        elif k == "window":
+            window = tuple(float(c) for c in v.split(","))
+        elif k in ("offset", "wind"):
+            params[k] = tuple(float(c) for c in v.split(","))
+        elif k in ("aa",):
+            params[k] = v
+        elif k in ("terms", "t0") and v == "auto":
+            params[k] = "auto"
+        elif k in ("terms", "seed"):
+            params[k] = int(v)
+        else:
+            params[k] = float(v)
+    return width, height, window, params
+
+
+def image_for_name(name, T1=None):
+    """plane_image() for a `gardner:` name."""
+    width, height, window, params = parse_name(name)
+    params.pop("coverage", None)
+    return plane_image(width, height, params, window, T1)
