@@ -3,6 +3,8 @@
 
 #include "gardner/keyvalues.h"
 
+#include "gardner/util/text.h"
+
 #include <cctype>
 
 namespace gardner {
@@ -25,16 +27,6 @@ starts_with_key(std::string_view s)
     while (i < s.size() && is_key_char(s[i]))
         ++i;
     return i > 0 && i < s.size() && s[i] == '=';
-}
-
-std::string_view
-trim(std::string_view s)
-{
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front())))
-        s.remove_prefix(1);
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
-        s.remove_suffix(1);
-    return s;
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include "gardner/params.h"
 
+#include "gardner/util/text.h"
+
 #include <charconv>
 #include <cmath>
 #include <functional>
@@ -10,31 +12,6 @@
 namespace gardner {
 
 namespace {
-
-std::string_view
-trim(std::string_view s)
-{
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
-        s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t'))
-        s.remove_suffix(1);
-    return s;
-}
-
-std::string
-format_number(double v)
-{
-    char buf[64];
-    auto r = std::to_chars(buf, buf + sizeof(buf), v);
-    return std::string(buf, r.ptr);
-}
-
-std::string
-format_vec3(const glm::dvec3& v)
-{
-    return format_number(v.x) + "," + format_number(v.y) + ","
-           + format_number(v.z);
-}
 
 /// A numeric range; the expected-value text of messages is made from it.
 struct Range {

@@ -3,9 +3,10 @@
 
 #include "gardnername.h"
 
+#include "gardner/util/text.h"
+
 #include <glm/geometric.hpp>
 
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -14,31 +15,6 @@
 namespace gardner {
 
 namespace {
-
-std::string
-format_number(double v)
-{
-    char buf[64];
-    auto r = std::to_chars(buf, buf + sizeof(buf), v);
-    return std::string(buf, r.ptr);
-}
-
-std::string
-format_vec3(const glm::dvec3& v)
-{
-    return format_number(v.x) + "," + format_number(v.y) + ","
-           + format_number(v.z);
-}
-
-std::string_view
-trim(std::string_view s)
-{
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front())))
-        s.remove_prefix(1);
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back())))
-        s.remove_suffix(1);
-    return s;
-}
 
 /// `WxH` with both sides in [1, max].
 std::string
