@@ -22,8 +22,10 @@ footprint_from_derivatives(const glm::dvec3& dPdu, const glm::dvec3& dPdv)
 
 
 
-double
-aa_weight(AAMode mode, double q, double rho)
+namespace {
+
+inline double
+weight(AAMode mode, double q, double rho)
 {
     switch (mode) {
     case AAMode::None: return 1.0;
@@ -32,6 +34,16 @@ aa_weight(AAMode mode, double q, double rho)
     case AAMode::Box: return rho < kTwoPi * q ? sinc(rho / 2) : 0.0;
     }
     return 1.0;
+}
+
+}  // namespace
+
+
+
+double
+aa_weight(AAMode mode, double q, double rho)
+{
+    return weight(mode, q, rho);
 }
 
 
@@ -113,14 +125,14 @@ GardnerTexture::weights(const Footprint& fp, bool three_d, double* wx, int* nx,
             rho_y += zphase * (FX / 2) * fp.dz;
         }
         if (!x_done) {
-            wx[i] = aa_weight(m_params.aa, m_params.aa_cutoff, rho_x);
+            wx[i] = weight(m_params.aa, m_params.aa_cutoff, rho_x);
             if (wx[i] == 0) {
                 *nx    = i;
                 x_done = true;
             }
         }
         if (!y_done) {
-            wy[i] = aa_weight(m_params.aa, m_params.aa_cutoff, rho_y);
+            wy[i] = weight(m_params.aa, m_params.aa_cutoff, rho_y);
             if (wy[i] == 0) {
                 *ny    = i;
                 y_done = true;
@@ -137,21 +149,31 @@ double
 GardnerTexture::eval(const glm::dvec3& p, bool three_d, const double* wx,
                      int nx, const double* wy, int ny) const
 {
+    // Term by term, as loops over the terms that g++ vectorises: the phase
+    // terms of eq. 6 (and 7) first, then the sines of the two series.
     const double phase = m_params.phase, zphase = m_params.zphase;
-    double Sx = 0, Sy = 0;
-    for (int i = 0; i < std::max(nx, ny); ++i) {
-        const Term& t = m_terms[i];
-        // eq. 7 as printed: both series take zphase·sin(FX_i·z/2).
-        double Pz = three_d ? zphase * sin2pi(t.fx * p.z / 2) : 0.0;
-        if (i < nx) {
-            double PX = phase * sin2pi(t.fy * p.y / 2 + t.phiy) + Pz;  // eq. 6
-            Sx += wx[i] * t.C * sin2pi(t.fx * p.x + PX / kTwoPi + t.psix);
-        }
-        if (i < ny) {
-            double PY = phase * sin2pi(t.fx * p.x / 2 + t.phix) + Pz;  // eq. 6
-            Sy += wy[i] * t.C * sin2pi(t.fy * p.y + PY / kTwoPi + t.psiy);
-        }
+    const int n        = std::max(nx, ny);
+    const Term* t      = m_terms.data();
+    double PX[kAutoMaxTerms], PY[kAutoMaxTerms];
+    for (int i = 0; i < n; ++i) {
+        PX[i] = phase * sin2pi(t[i].fy * (0.5 * p.y) + t[i].phiy);  // eq. 6
+        PY[i] = phase * sin2pi(t[i].fx * (0.5 * p.x) + t[i].phix);
     }
+    if (three_d)
+        for (int i = 0; i < n; ++i) {
+            // eq. 7 as printed: both series take zphase·sin(FX_i·z/2).
+            double Pz = zphase * sin2pi(t[i].fx * (0.5 * p.z));
+            PX[i] += Pz;
+            PY[i] += Pz;
+        }
+    constexpr double kInvTwoPi = 1.0 / kTwoPi;
+    double Sx = 0, Sy = 0;
+    for (int i = 0; i < nx; ++i)
+        Sx += wx[i] * t[i].C
+              * sin2pi(t[i].fx * p.x + PX[i] * kInvTwoPi + t[i].psix);
+    for (int i = 0; i < ny; ++i)
+        Sy += wy[i] * t[i].C
+              * sin2pi(t[i].fy * p.y + PY[i] * kInvTwoPi + t[i].psiy);
     return clamp01(m_K * (Sx + m_T0) * (Sy + m_T0));  // eq. 3
 }
 

@@ -68,7 +68,8 @@ cos2pi(double t)
 inline double
 smoothstep(double e0, double e1, double v)
 {
-    double t = std::fmin(std::fmax((v - e0) / (e1 - e0), 0.0), 1.0);
+    double t = (v - e0) / (e1 - e0);
+    t        = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);  // inline, unlike fmin
     return t * t * (3.0 - 2.0 * t);
 }
 
