@@ -315,7 +315,8 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     s.attribute("gardner:resolved_t1", float(m_T1));
     if (!r.preset.empty())
         s.attribute("gardner:preset", r.preset);
-    if (r.has_channel(gardner::Channel::R))
+    if (r.has_channel(gardner::Channel::R) || r.has_channel(gardner::Channel::G)
+        || r.has_channel(gardner::Channel::B))
         s.attribute("oiio:ColorSpace", "Linear");
     if (r.mip) {
         s.attribute("textureformat", "Plain Texture");

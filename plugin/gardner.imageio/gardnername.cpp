@@ -416,9 +416,14 @@ finish_request(ImageRequest& r)
 {
     bool colour = r.has_channel(Channel::R) || r.has_channel(Channel::G)
                   || r.has_channel(Channel::B);
-    if (colour && !r.has_channel(Channel::A))
-        return "key 'channels': R, G and B are premultiplied by opacity and "
-               "need 'A' in the list too";
+    if (colour && !r.has_channel(Channel::A)) {
+        std::string list;
+        for (Channel c : r.channels)
+            list += (list.empty() ? "" : ",") + std::string(channel_name(c));
+        return bad_value_message("channels", list, "has colour without 'A'",
+                                 "'A' in the list too: R, G and B are "
+                                 "premultiplied by opacity");
+    }
     if (r.view == View::Sky && r.sky.camera_height == r.sky.altitude)
         return "key 'camera_height': the camera lies in the sky plane "
                "(camera_height = altitude); expected a height other than "

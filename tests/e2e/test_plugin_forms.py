@@ -1,0 +1,208 @@
+# Copyright Contributors to the gardner project.
+# SPDX-License-Identifier: Apache-2.0
+
+"""End-to-end: the three forms of a name (gardnername.h) and preset files.
+
+* `gardner:res=96x64:seed=3:fx=1.5`, the REST form
+  `whatever.gardner?res=96x64&seed=3&fx=1.5` (a name that is no file) and
+  the preset file `p.gardner` (res, seed; comments, blank lines, spaces,
+  trailing comments) named `p.gardner?fx=1.5` give bit-identical pixels,
+  through oiiotool and through the bindings; a REST key overrides the
+  same key of the preset;
+* the metadata: gardner:preset for preset names only, one fingerprint for
+  one texture whatever its form;
+* preset errors: a malformed line and a bad value name the file and the
+  line (and the key), a directory or an unreadable file is refused; each
+  time oiiotool exits non-zero and writes nothing.
+"""
+
+import os
+import sys
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import plugin_helpers as ph  # noqa: E402  (imports gardner_e2e first)
+import gardner_e2e as e2e  # noqa: E402
+
+t = e2e.Test("plugin_forms")
+START_DIR = os.getcwd()
+os.chdir(t.dir)  # preset names are relative, as a user types them
+
+
+def write(name, text):
+    with open(t.path(name), "w") as f:
+        f.write(text)
+
+
+# --------------------------------------------------------------------------
+# Presets
+# --------------------------------------------------------------------------
+
+write("p.gardner",
+      "# A preset for the forms test: res and seed; fx comes from the name.\n"
+      "\n"
+      "   # an indented comment\n"
+      "res = 96x64     # trailing comment\n"
+      "\t\n"
+      "  seed=3\n"
+      "\n")
+# Every key the name also gives, with other values: the name must win.
+write("q.gardner",
+      "res = 96x64\n"
+      "seed = 7   # overridden by ?seed=3\n"
+      "fx = 2     # overridden by &fx=1.5\n")
+write("bad_syntax.gardner",
+      "# line 1\n"
+      "res = 96x64\n"
+      "\n"
+      "this line has no equals sign\n"
+      "seed = 3\n")
+write("bad_value.gardner",
+      "res = 96x64\n"
+      "# line 2\n"
+      "gain = 1.5   # out of (0, 1)\n")
+write("bad_key.gardner",
+      "res = 96x64\n"
+      "seeds = 3\n")
+write("no_key.gardner",
+      "res = 96x64\n"
+      "   = 3\n")
+os.mkdir(t.path("x.gardner"))
+write("ro.gardner", "res = 96x64\nseed = 3\n")
+os.chmod(t.path("ro.gardner"), 0)
+
+COLON = "gardner:res=96x64:seed=3:fx=1.5"
+REST = "whatever.gardner?res=96x64&seed=3&fx=1.5"
+PRESET = "p.gardner?fx=1.5"
+OVERRIDE = "q.gardner?seed=3&fx=1.5"
+FORMS = [("colon", COLON), ("rest", REST), ("preset", PRESET),
+         ("override", OVERRIDE)]
+t.check("whatever.gardner is not a file (the REST name is only a label)",
+        not os.path.exists(t.path("whatever.gardner")))
+
+# --------------------------------------------------------------------------
+# 1. The same pixels from every form
+# --------------------------------------------------------------------------
+
+args = []
+for tag, name in FORMS:
+    args += [name, "-d", "float", "-o", t.path(tag + ".exr")]
+r = e2e.oiiotool(*args, cwd=t.dir)
+t.check("oiiotool with the four forms exits 0", r.rc == 0, r)
+from_tool = {}
+for tag, name in FORMS:
+    p = t.path(tag + ".exr")
+    if t.check("oiiotool wrote %s.exr for %s" % (tag, name),
+               os.path.isfile(p)):
+        img = t.guard("read %s.exr" % tag, e2e.read_image, p)
+        if img is not None:
+            from_tool[tag] = img.pixels
+
+base = from_tool.get("colon")
+for tag, name in FORMS[1:]:
+    ph.check_bits(t, "oiiotool: %s and %s give bit-identical pixels"
+                  % (name, COLON), from_tool.get(tag), base)
+
+direct = {}
+for tag, name in FORMS:
+    direct[tag] = t.guard("bindings read %s" % name, ph.read_level, name)
+    ph.check_bits(t, "bindings: %s equals oiiotool's %s" % (name, COLON),
+                  direct[tag], base)
+t.check("the image is 96x64 with channels T, TR",
+        base is not None and base.shape == (64, 96, 2))
+
+# The preset alone (no REST) is another texture: the REST keys matter.
+for name in ("p.gardner", "q.gardner"):
+    other = t.guard("bindings read %s" % name, ph.read_level, name)
+    t.check("control: %s alone differs from %s" % (name, COLON),
+            other is not None and base is not None
+            and ph.bits_detail(other, base) != "")
+
+# --------------------------------------------------------------------------
+# 2. Metadata: preset, resolved keys, fingerprint
+# --------------------------------------------------------------------------
+
+infos = {tag: t.guard("describe %s" % name, ph.describe, name)
+         for tag, name in FORMS}
+for tag, name in FORMS:
+    info = infos.get(tag)
+    a = info["attribs"] if info else {}
+    t.check("%s: gardner:seed is 3 and gardner:fx is 1.5" % name,
+            a.get("gardner:seed") == "3" and a.get("gardner:fx") == "1.5",
+            "seed %r fx %r" % (a.get("gardner:seed"), a.get("gardner:fx")))
+    want = {"preset": "p.gardner", "override": "q.gardner"}.get(tag)
+    t.check("%s: gardner:preset is %r" % (name, want),
+            a.get("gardner:preset") == want,
+            "got %r" % a.get("gardner:preset"))
+shas = {tag: (infos[tag] or {}).get("attribs", {}).get("oiio:SHA-1")
+        for tag in infos}
+t.check("one texture, one oiio:SHA-1 in every form",
+        shas.get("colon") and len(set(shas.values())) == 1, shas)
+
+r = e2e.iinfo("-v", PRESET, cwd=t.dir)
+attrs = e2e.iinfo_attributes(r.out)
+t.check("iinfo -v %s exits 0" % PRESET, r.rc == 0, r)
+t.check("iinfo -v %s shows gardner:preset \"p.gardner\"" % PRESET,
+        attrs.get("gardner:preset") == "p.gardner", r.out)
+t.check("iinfo -v %s shows gardner:fx 1.5 and gardner:seed 3" % PRESET,
+        attrs.get("gardner:fx") == "1.5" and attrs.get("gardner:seed") == "3",
+        r.out)
+
+# --------------------------------------------------------------------------
+# 3. Preset errors
+# --------------------------------------------------------------------------
+
+ERRORS = [
+    # (name, texts the message must hold)
+    ("bad_syntax.gardner",
+     ["bad_syntax.gardner:4", "this line has no equals sign",
+      "key = value"]),
+    ("bad_value.gardner",
+     ["bad_value.gardner:3", "key 'gain'", "'1.5'", "out of range",
+      "(0, 1)"]),
+    ("bad_key.gardner",
+     ["bad_key.gardner:2", "unknown key 'seeds'", "expected one of"]),
+    ("no_key.gardner", ["no_key.gardner:2", "key = value"]),
+    ("x.gardner", ["cannot read preset file", "'x.gardner'",
+                   "not a regular file"]),
+    # The REST form over a bad preset, and a bad REST value over a good
+    # preset: names that are not files, so the message must reach stderr
+    # as for any such name (gardnerinput.cpp, report_dropped_error).
+    ("bad_value.gardner?seed=1",
+     ["bad_value.gardner:3", "key 'gain'", "'1.5'"]),
+    ("x.gardner?seed=1", ["'x.gardner'", "not a regular file"]),
+    ("p.gardner?fx=-1", ["key 'fx'", "'-1'", "> 0"]),
+]
+readable_when_0000 = os.access(t.path("ro.gardner"), os.R_OK)
+if readable_when_0000:
+    print("NOTE: running as uid %d, chmod 000 does not stop reads; the "
+          "unreadable-preset case uses the directory x.gardner only"
+          % os.geteuid())
+else:
+    ERRORS.append(("ro.gardner", ["cannot read preset file",
+                                  "'ro.gardner'"]))
+
+runs = [[e2e.OIIOTOOL, name, "-d", "float", "-o", t.path("err%d.exr" % k)]
+        for k, (name, _) in enumerate(ERRORS)]
+results = e2e.run_many(runs, cwd=t.dir)
+for k, ((name, texts), r) in enumerate(zip(ERRORS, results)):
+    ph.check_failure(t, "oiiotool %s" % name, r, texts,
+                     t.path("err%d.exr" % k))
+
+# The same names through the bindings (one child process): open() fails
+# and geterror() carries the same message.
+verdicts, r = ph.open_in_child([name for name, _ in ERRORS], cwd=t.dir)
+t.check("bindings child process ran", r.rc == 0, r)
+for name, texts in ERRORS:
+    ph.check_binding_failure(t, name, verdicts.get(name), texts)
+
+# The good presets still open after all that.
+verdicts, r = ph.open_in_child([PRESET, OVERRIDE], cwd=t.dir)
+for name in (PRESET, OVERRIDE):
+    t.check("control: bindings open %s" % name,
+            verdicts.get(name, (False, ""))[0], r)
+
+os.chmod(t.path("ro.gardner"), 0o644)
+os.chdir(START_DIR)
+t.finish()
