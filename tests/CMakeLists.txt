@@ -39,3 +39,7 @@ add_test(NAME "client: texture_threads" COMMAND gardner_texture_client)
 set_tests_properties("client: texture_threads" PROPERTIES
     ENVIRONMENT "OIIO_LIBRARY_PATH=${PROJECT_BINARY_DIR}/plugins"
     TIMEOUT 300)
+# The compositor's sources (tools/gardner-composite) for its unit tests.
+if(TARGET gardner_composite)
+    target_link_libraries(gardner_tests PRIVATE gardner_composite)
+endif()

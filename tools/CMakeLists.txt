@@ -13,3 +13,6 @@ if(LIBNOISE_INCLUDE_DIR AND LIBNOISE_LIBRARY)
     target_link_libraries(gardner-bench PRIVATE ${LIBNOISE_LIBRARY})
 endif()
 install(TARGETS gardner-bench RUNTIME DESTINATION bin)
+
+# The compositor (issue 4).
+add_subdirectory(gardner-composite)

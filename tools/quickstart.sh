@@ -3,7 +3,8 @@
 # SPDX-License-Identifier: Apache-2.0
 #
 # The README's quick start on a fresh Debian 12 machine:
-#   tools/quickstart.sh demo   install what is missing, build, render a sky
+#   tools/quickstart.sh demo   install what is missing, build, render the
+#                              default scene and a plug-in texture to out/
 #   tools/quickstart.sh test   install what is missing, build, run every test
 # Packages are installed with apt-get as root, or through sudo; the script
 # names each package before it installs it.  The build goes to build/.
@@ -20,7 +21,7 @@ jobs="${GARDNER_JOBS:-2}"
 packages=(
     cmake g++ make pkg-config
     libopenimageio-dev openimageio-tools
-    libopencolorio-dev libopenexr-dev libimath-dev
+    libopencolorio-dev opencolorio-tools libopenexr-dev libimath-dev
     libglm-dev catch2 nlohmann-json3-dev libnoise-dev
     python3 python3-numpy python3-openimageio
 )
@@ -60,18 +61,23 @@ build_project() {
 demo() {
     local out="$here/out"
     mkdir -p "$out"
+    # The compositor's built-in default scene: a sky plane and a cumulus
+    # group of ellipsoids under a sun.
+    "$build/tools/gardner-composite/gardner-composite" --default-scene \
+        -o "$out/clouds.exr" -o "$out/clouds.png"
+    echo "quickstart: wrote $out/clouds.exr (composite, layers, Z) and" \
+        "$out/clouds.png (sRGB display)"
+    # The plug-in's plane view through oiiotool, and a preview: cloud colour
+    # 0.55 + 0.45·T with opacity 1 - TR over a blue sky, in 8 bits.
     export OIIO_LIBRARY_PATH="$build/plugins${OIIO_LIBRARY_PATH:+:$OIIO_LIBRARY_PATH}"
     local name="gardner:res=1024x512:seed=3"
     oiiotool "$name" -d float -o "$out/sky.exr"
-    # A preview: cloud colour 0.55 + 0.45·T with opacity 1 - TR, over a
-    # blue sky, in the display's 8 bits (the compositor of a later issue
-    # does this properly, through OpenColorIO).
     oiiotool "$out/sky.exr" --ch "R=T,G=T,B=T" --mulc 0.45 --addc 0.55 \
         "$out/sky.exr" --ch "R=TR,G=TR,B=TR" --invert --mul \
         "$out/sky.exr" --ch "R=TR,G=TR,B=TR" --mulc 0.22,0.42,0.78 --add \
         -d uint8 -o "$out/sky.png"
-    echo "quickstart: rendered $name"
-    echo "quickstart: wrote $out/sky.exr (channels T, TR) and $out/sky.png"
+    echo "quickstart: wrote $out/sky.exr (channels T, TR of $name) and" \
+        "$out/sky.png"
 }
 
 [ $# -eq 1 ] || usage

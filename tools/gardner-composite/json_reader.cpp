@@ -22,7 +22,7 @@ struct PathTracker {
         long index = -1;
     };
     std::vector<Frame> stack;
-    std::string duplicate;  ///< path of the first repeated key
+    std::string duplicate; ///< path of the first repeated key
 
     std::string path() const
     {
@@ -35,16 +35,14 @@ struct PathTracker {
         }
         return p;
     }
-    void element()  ///< a value starts inside the current frame
+    void element() ///< a value starts inside the current frame
     {
         if (!stack.empty() && !stack.back().object)
             ++stack.back().index;
     }
 };
 
-}  // namespace
-
-
+} // namespace
 
 std::string
 child_path(const std::string& path, const std::string& key)
@@ -52,15 +50,11 @@ child_path(const std::string& path, const std::string& key)
     return path.empty() ? key : path + "." + key;
 }
 
-
-
 std::string
 child_path(const std::string& path, size_t index)
 {
     return path + "[" + std::to_string(index) + "]";
 }
-
-
 
 Json
 parse_json(const std::string& text)
@@ -72,11 +66,11 @@ parse_json(const std::string& text)
         switch (event) {
         case E::object_start:
             tracker.element();
-            tracker.stack.push_back({ true, {}, {}, -1 });
+            tracker.stack.push_back({true, {}, {}, -1});
             break;
         case E::array_start:
             tracker.element();
-            tracker.stack.push_back({ false, {}, {}, -1 });
+            tracker.stack.push_back({false, {}, {}, -1});
             break;
         case E::object_end:
         case E::array_end:
@@ -91,7 +85,9 @@ parse_json(const std::string& text)
                     tracker.duplicate = tracker.path();
             }
             break;
-        case E::value: tracker.element(); break;
+        case E::value:
+            tracker.element();
+            break;
         }
         return true;
     };
@@ -102,18 +98,15 @@ parse_json(const std::string& text)
         // "[json.exception.parse_error.101] parse error at line 3, ..."
         std::string what = e.what();
         size_t pos       = what.find("] ");
-        throw SceneError("", "invalid JSON: "
-                                 + (pos == std::string::npos
-                                        ? what
-                                        : what.substr(pos + 2)));
+        throw SceneError(
+            "", "invalid JSON: "
+                    + (pos == std::string::npos ? what : what.substr(pos + 2)));
     }
     if (!tracker.duplicate.empty())
         throw SceneError(tracker.duplicate,
                          "key given twice; each key may appear once");
     return j;
 }
-
-
 
 std::string
 describe(const Json& value)
@@ -124,17 +117,14 @@ describe(const Json& value)
     return s;
 }
 
-
-
 ObjectReader::ObjectReader(const Json& value, std::string path)
-    : m_value(value), m_path(std::move(path))
+    : m_value(value)
+    , m_path(std::move(path))
 {
     if (!value.is_object())
         throw SceneError(m_path.empty() ? "scene" : m_path,
                          "expected an object {...}, got " + describe(value));
 }
-
-
 
 const Json*
 ObjectReader::get(const std::string& key)
@@ -146,8 +136,6 @@ ObjectReader::get(const std::string& key)
     return &*it;
 }
 
-
-
 const Json&
 ObjectReader::require(const std::string& key)
 {
@@ -158,8 +146,6 @@ ObjectReader::require(const std::string& key)
     return *v;
 }
 
-
-
 std::vector<std::string>
 ObjectReader::keys() const
 {
@@ -169,8 +155,6 @@ ObjectReader::keys() const
     return out;
 }
 
-
-
 void
 ObjectReader::finish(const std::string& accepted) const
 {
@@ -179,8 +163,6 @@ ObjectReader::finish(const std::string& accepted) const
             throw SceneError(path_of(it.key()),
                              "unknown key; expected one of " + accepted);
 }
-
-
 
 double
 read_number(const Json& v, const std::string& path)
@@ -192,8 +174,6 @@ read_number(const Json& v, const std::string& path)
         throw SceneError(path, "expected a finite number");
     return d;
 }
-
-
 
 double
 read_number_in(const Json& v, const std::string& path, double lo, double hi,
@@ -209,8 +189,6 @@ read_number_in(const Json& v, const std::string& path, double lo, double hi,
     return d;
 }
 
-
-
 bool
 read_bool(const Json& v, const std::string& path)
 {
@@ -218,8 +196,6 @@ read_bool(const Json& v, const std::string& path)
         throw SceneError(path, "expected true or false, got " + describe(v));
     return v.get<bool>();
 }
-
-
 
 std::string
 read_string(const Json& v, const std::string& path)
@@ -230,8 +206,6 @@ read_string(const Json& v, const std::string& path)
     return v.get<std::string>();
 }
 
-
-
 glm::dvec3
 read_vec3(const Json& v, const std::string& path, const std::string& expected)
 {
@@ -240,16 +214,14 @@ read_vec3(const Json& v, const std::string& path, const std::string& expected)
         ok = v[i].is_number() && std::isfinite(v[i].get<double>());
     if (!ok)
         throw SceneError(path, "expected " + expected + ", got " + describe(v));
-    return { v[0].get<double>(), v[1].get<double>(), v[2].get<double>() };
+    return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
 }
-
-
 
 std::string
 model_value_text(const Json& v, const std::string& path)
 {
     if (v.is_number())
-        return v.dump();  // shortest text that reads back to the same value
+        return v.dump(); // shortest text that reads back to the same value
     if (v.is_array()) {
         std::string s;
         for (size_t i = 0; i < v.size(); ++i)
@@ -264,7 +236,7 @@ model_value_text(const Json& v, const std::string& path)
                                        + describe(v));
         return s;
     }
-    return v.dump();  // true, null, {...}: set_param() says what it expects
+    return v.dump(); // true, null, {...}: set_param() says what it expects
 }
 
-}  // namespace gardner::composite
+} // namespace gardner::composite

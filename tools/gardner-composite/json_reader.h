@@ -32,18 +32,14 @@ public:
 
 /// Parse JSON text; syntax errors and duplicate keys become SceneError
 /// naming the line and column, or the path of the repeated key.
-Json
-parse_json(const std::string& text);
+Json parse_json(const std::string& text);
 
 /// Short description of a value for messages: `"wide"`, `[1,2]`, `true`.
-std::string
-describe(const Json& value);
+std::string describe(const Json& value);
 
 /// `path` joined with `key` or `[index]`.
-std::string
-child_path(const std::string& path, const std::string& key);
-std::string
-child_path(const std::string& path, size_t index);
+std::string child_path(const std::string& path, const std::string& key);
+std::string child_path(const std::string& path, size_t index);
 
 /// One JSON object being read: each key read is marked, and finish()
 /// refuses the keys nobody read, listing what is accepted.
@@ -81,27 +77,22 @@ private:
 
 /// \name Typed reads; each throws SceneError("<path>: expected ...").
 /// @{
-double
-read_number(const Json& v, const std::string& path);
+double read_number(const Json& v, const std::string& path);
 /// A number in [lo, hi] (or the open ends when `lo_open`/`hi_open`).
-double
-read_number_in(const Json& v, const std::string& path, double lo, double hi,
-               bool lo_open, bool hi_open, const std::string& expected);
-bool
-read_bool(const Json& v, const std::string& path);
-std::string
-read_string(const Json& v, const std::string& path);
+double read_number_in(const Json& v, const std::string& path, double lo,
+                      double hi, bool lo_open, bool hi_open,
+                      const std::string& expected);
+bool read_bool(const Json& v, const std::string& path);
+std::string read_string(const Json& v, const std::string& path);
 /// Three numbers [x, y, z].
-glm::dvec3
-read_vec3(const Json& v, const std::string& path,
-          const std::string& expected = "three numbers [x, y, z]");
+glm::dvec3 read_vec3(const Json& v, const std::string& path,
+                     const std::string& expected = "three numbers [x, y, z]");
 /// @}
 
 /// A model value as the text set_param() reads: a number as its shortest
 /// round-trip text, an array of numbers as `x,y,z`, a string as itself.
 /// A string that spells a number is refused (wrong type): model values in
 /// a scene are JSON numbers, strings are for words (`auto`, `fade`).
-std::string
-model_value_text(const Json& v, const std::string& path);
+std::string model_value_text(const Json& v, const std::string& path);
 
-}  // namespace gardner::composite
+} // namespace gardner::composite

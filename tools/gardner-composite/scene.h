@@ -26,21 +26,21 @@ namespace gardner::composite {
 
 /// `camera`: where it is, where it looks, what it sees.
 struct CameraDesc {
-    glm::dvec3 position { 0.0 };
-    std::optional<glm::dvec3> look_at;  ///< else heading/pitch/roll
-    glm::dvec3 up { 0.0, 0.0, 1.0 };    ///< with look_at
-    double heading = 0, pitch = 0, roll = 0;  ///< degrees (Camera::orientation)
-    double vfov         = 50;   ///< degrees, pinhole
-    bool orthographic   = false;
-    double view_height  = 0;    ///< world units, orthographic
+    glm::dvec3 position {0.0};
+    std::optional<glm::dvec3> look_at;       ///< else heading/pitch/roll
+    glm::dvec3 up {0.0, 0.0, 1.0};           ///< with look_at
+    double heading = 0, pitch = 0, roll = 0; ///< degrees (Camera::orientation)
+    double vfov        = 50;                 ///< degrees, pinhole
+    bool orthographic  = false;
+    double view_height = 0; ///< world units, orthographic
     int width = 1280, height = 720;
 };
 
 /// `sun`: a directional light.
 struct SunDesc {
-    glm::dvec3 direction { 0.0, 0.70710678118654752, 0.70710678118654752 };
-    ///< unit, towards the sun
-    glm::dvec3 color { 1.0 };  ///< working space
+    /// Unit, towards the sun: azimuth 0 (north, +Y), elevation 45.
+    glm::dvec3 direction {0.0, 0.70710678118654752, 0.70710678118654752};
+    glm::dvec3 color {1.0}; ///< working space
     double intensity = 1;
 };
 
@@ -48,9 +48,9 @@ struct SunDesc {
 struct BackgroundDesc {
     enum class Kind { Color, Gradient, Image };
     Kind kind = Kind::Gradient;
-    glm::dvec4 color { 0.0, 0.0, 0.0, 1.0 };  ///< straight RGB, alpha
-    glm::dvec3 zenith { 0.045, 0.12, 0.40 };   ///< gradient, working space
-    glm::dvec3 horizon { 0.42, 0.55, 0.75 };
+    glm::dvec4 color {0.0, 0.0, 0.0, 1.0}; ///< straight RGB, alpha
+    glm::dvec3 zenith {0.045, 0.12, 0.40}; ///< gradient, working space
+    glm::dvec3 horizon {0.42, 0.55, 0.75};
     double exponent = 0.5;  ///< gradient: mix by max(0, dz)^exponent
     std::string image;      ///< file name (resolved) or `gardner:` name
     std::string colorspace; ///< declared; empty: the image's metadata
@@ -68,9 +68,9 @@ struct ColorDesc {
 /// One ellipsoid of an `ellipsoids` layer.
 struct EllipsoidDesc {
     Ellipsoid ellipsoid;
-    bool has_overrides = false;  ///< keys of its own on top of the layer's
-    ModelParams params;          ///< the layer's, with its overrides
-    std::string path;            ///< `layers[1].ellipsoids[4]`
+    bool has_overrides = false; ///< keys of its own on top of the layer's
+    ModelParams params;         ///< the layer's, with its overrides
+    std::string path;           ///< `layers[1].ellipsoids[4]`
 };
 
 /// A named layer: a sky plane or a group of ellipsoids.
@@ -78,14 +78,14 @@ struct LayerDesc {
     enum class Kind { Plane, Ellipsoids };
     std::string name;
     Kind kind       = Kind::Plane;
-    double altitude = 0;  ///< plane: A of eq. 1
-    ModelParams params;   ///< the layer's model keys
+    double altitude = 0; ///< plane: A of eq. 1
+    ModelParams params;  ///< the layer's model keys
     std::vector<EllipsoidDesc> ellipsoids;
-    std::string path;     ///< `layers[1]`
+    std::string path; ///< `layers[1]`
 };
 
 struct Scene {
-    std::string source;  ///< the scene file, or "built-in default scene"
+    std::string source; ///< the scene file, or "built-in default scene"
     CameraDesc camera;
     SunDesc sun;
     BackgroundDesc background;
@@ -96,27 +96,22 @@ struct Scene {
 /// Parse and validate a scene from JSON text.  `base_dir` resolves relative
 /// image file names.  Returns an empty string, or the first error as
 /// "<JSON path>: <what is wrong and what is expected>".
-std::string
-parse_scene(const std::string& text, const std::string& base_dir,
-            Scene& scene);
+std::string parse_scene(const std::string& text, const std::string& base_dir,
+                        Scene& scene);
 
 /// Read `path` and parse it; errors are prefixed with nothing (the caller
 /// names the file).
-std::string
-load_scene_file(const std::string& path, Scene& scene);
+std::string load_scene_file(const std::string& path, Scene& scene);
 
 /// The camera of `desc` (Camera::pinhole or Camera::orthographic); on
 /// failure returns nothing and sets `error` to the camera's reason.
-std::optional<Camera>
-make_camera(const CameraDesc& desc, std::string* error);
+std::optional<Camera> make_camera(const CameraDesc& desc, std::string* error);
 
 /// The built-in default scene (tools/scenes/default.json, compiled in).
-const std::string&
-default_scene_text();
+const std::string& default_scene_text();
 
 /// A layer name is usable as an OpenEXR channel prefix: letters, digits,
 /// `_` and `-`, starting with a letter or `_`.
-bool
-is_valid_layer_name(const std::string& name);
+bool is_valid_layer_name(const std::string& name);
 
-}  // namespace gardner::composite
+} // namespace gardner::composite

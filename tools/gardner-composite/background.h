@@ -1,0 +1,27 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// The background in the working space: a colour, a zenith-to-horizon
+/// gradient, or a plate image (any file OpenImageIO reads, `gardner:` names
+/// included) converted by OpenColorIO from its declared colour space, or
+/// the one its metadata names.
+
+#include "color.h"
+#include "render.h"
+#include "scene.h"
+
+#include <string>
+
+namespace gardner::composite {
+
+/// Build the background for a `width` × `height` render.  A plate of
+/// another size is resized (OpenImageIO's default filter) to the frame.
+/// Returns an empty string or the error, naming its JSON path.
+std::string prepare_background(const BackgroundDesc& desc,
+                               const ColorPipeline& color, int width,
+                               int height, Background& out);
+
+} // namespace gardner::composite

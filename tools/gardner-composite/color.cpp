@@ -1,0 +1,216 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "color.h"
+
+#include <OpenColorIO/OpenColorIO.h>
+
+#include <cstdlib>
+#include <sstream>
+#include <vector>
+
+namespace OCIO = OCIO_NAMESPACE;
+
+namespace gardner::composite {
+
+struct ColorPipeline::Impl {
+    OCIO::ConstConfigRcPtr config;
+    OCIO::ConstCPUProcessorRcPtr display;
+};
+
+ColorPipeline::ColorPipeline()
+    : m_impl(new Impl)
+{
+}
+ColorPipeline::~ColorPipeline() = default;
+
+namespace {
+
+std::string
+quoted_list(const std::vector<std::string>& items)
+{
+    std::string s;
+    for (const std::string& i : items)
+        s += (s.empty() ? "'" : ", '") + i + "'";
+    return s;
+}
+
+std::vector<std::string>
+colorspace_names(const OCIO::ConstConfigRcPtr& config)
+{
+    std::vector<std::string> names;
+    for (int i = 0; i < config->getNumColorSpaces(); ++i)
+        names.emplace_back(config->getColorSpaceNameByIndex(i));
+    return names;
+}
+
+std::string
+where(const std::string& from, const char* fallback)
+{
+    return from.empty() ? fallback : from;
+}
+
+} // namespace
+
+std::unique_ptr<ColorPipeline>
+ColorPipeline::Create(const ColorSettings& s, std::string* error)
+{
+    auto fail = [error](const std::string& why) {
+        if (error)
+            *error = why;
+        return nullptr;
+    };
+    std::unique_ptr<ColorPipeline> p(new ColorPipeline);
+    try {
+        // As every OCIO tool: --colorconfig, else $OCIO, else ours.
+        const char* env = std::getenv("OCIO");
+        if (!s.config_file.empty()) {
+            p->m_config_desc = s.config_file;
+            p->m_impl->config
+                = OCIO::Config::CreateFromFile(s.config_file.c_str());
+        } else if (env && *env) {
+            p->m_config_desc  = env;
+            p->m_impl->config = OCIO::Config::CreateFromFile(env);
+        } else {
+            p->m_config_desc = "built-in (tools/ocio/config.ocio)";
+            std::istringstream in(builtin_ocio_config_text());
+            p->m_impl->config = OCIO::Config::CreateFromStream(in);
+        }
+    } catch (const OCIO::Exception& e) {
+        std::string from = !s.config_file.empty() ? "--colorconfig" : "$OCIO";
+        return fail(from + ": cannot load the OpenColorIO config: " + e.what());
+    }
+    const OCIO::ConstConfigRcPtr& config = p->m_impl->config;
+    std::string cfg = " of the OpenColorIO config " + p->m_config_desc;
+
+    // The working space: a scene colour space of the config.
+    std::string ws
+        = s.working_space.empty() ? kDefaultWorkingSpace : s.working_space;
+    std::string ws_from = where(s.working_space_from, "color.working_space");
+    OCIO::ConstColorSpaceRcPtr wcs = config->getColorSpace(ws.c_str());
+    if (!wcs)
+        return fail(ws_from + ": '" + ws + "' is not a colour space" + cfg
+                    + "; expected one of "
+                    + quoted_list(colorspace_names(config)));
+    if (wcs->isData())
+        return fail(ws_from + ": '" + ws
+                    + "' is a data space; the working "
+                      "space must hold colours");
+    p->m_working = wcs->getName();
+
+    // Display and view: the config's defaults unless named.
+    std::string display
+        = s.display.empty() ? config->getDefaultDisplay() : s.display;
+    std::vector<std::string> displays;
+    bool display_ok = false;
+    for (int i = 0; i < config->getNumDisplays(); ++i) {
+        displays.emplace_back(config->getDisplay(i));
+        display_ok |= displays.back() == display;
+    }
+    if (!display_ok)
+        return fail(where(s.display_from, "color.display") + ": '" + display
+                    + "' is not a display" + cfg + "; expected one of "
+                    + quoted_list(displays));
+    std::string view
+        = s.view.empty() ? config->getDefaultView(display.c_str()) : s.view;
+    std::vector<std::string> views;
+    bool view_ok = false;
+    for (int i = 0; i < config->getNumViews(display.c_str()); ++i) {
+        views.emplace_back(config->getView(display.c_str(), i));
+        view_ok |= views.back() == view;
+    }
+    if (!view_ok)
+        return fail(where(s.view_from, "color.view") + ": '" + view
+                    + "' is not a view of display '" + display + "'" + cfg
+                    + "; expected one of " + quoted_list(views));
+    p->m_display = display;
+    p->m_view    = view;
+
+    if (!s.look.empty() && !config->getLook(s.look.c_str())) {
+        std::vector<std::string> looks;
+        for (int i = 0; i < config->getNumLooks(); ++i)
+            looks.emplace_back(config->getLookNameByIndex(i));
+        return fail(where(s.look_from, "color.look") + ": '" + s.look
+                    + "' is not a look" + cfg + "; expected one of "
+                    + (looks.empty() ? "(none)" : quoted_list(looks)));
+    }
+    p->m_look = s.look;
+
+    if (!s.display_outputs)
+        return p;
+    try {
+        // Look (in its process space, back to the working space), then
+        // the display's view.
+        OCIO::GroupTransformRcPtr group = OCIO::GroupTransform::Create();
+        if (!p->m_look.empty()) {
+            OCIO::LookTransformRcPtr look = OCIO::LookTransform::Create();
+            look->setSrc(p->m_working.c_str());
+            look->setDst(p->m_working.c_str());
+            look->setLooks(p->m_look.c_str());
+            group->appendTransform(look);
+        }
+        OCIO::DisplayViewTransformRcPtr dv
+            = OCIO::DisplayViewTransform::Create();
+        dv->setSrc(p->m_working.c_str());
+        dv->setDisplay(display.c_str());
+        dv->setView(view.c_str());
+        group->appendTransform(dv);
+        p->m_impl->display
+            = config->getProcessor(group)->getDefaultCPUProcessor();
+    } catch (const OCIO::Exception& e) {
+        return fail(where(s.view_from, "color.view")
+                    + ": cannot build the display transform: " + e.what());
+    }
+    return p;
+}
+
+std::string
+ColorPipeline::resolve_colorspace(const std::string& name) const
+{
+    OCIO::ConstColorSpaceRcPtr cs = m_impl->config->getColorSpace(name.c_str());
+    return cs ? cs->getName() : std::string();
+}
+
+std::string
+ColorPipeline::to_working(const std::string& from, float* rgb, size_t npixels,
+                          size_t stride) const
+{
+    if (npixels == 0)
+        return {};
+    try {
+        auto cpu = m_impl->config->getProcessor(from.c_str(), m_working.c_str())
+                       ->getDefaultCPUProcessor();
+        OCIO::PackedImageDesc desc(rgb, long(npixels), 1, 3,
+                                   OCIO::BIT_DEPTH_F32, sizeof(float),
+                                   ptrdiff_t(stride * sizeof(float)),
+                                   ptrdiff_t(npixels * stride * sizeof(float)));
+        cpu->apply(desc);
+    } catch (const OCIO::Exception& e) {
+        return std::string("cannot convert from '") + from + "' to '"
+               + m_working + "': " + e.what();
+    }
+    return {};
+}
+
+void
+ColorPipeline::to_display(float* rgba, size_t npixels) const
+{
+    // Un-premultiply where 0 < alpha < 1; colour with alpha 0 is left as it
+    // is (premultiplied black stays black).
+    for (size_t i = 0; i < npixels; ++i) {
+        float* p = rgba + 4 * i;
+        if (p[3] > 0 && p[3] < 1)
+            for (int c = 0; c < 3; ++c)
+                p[c] /= p[3];
+    }
+    OCIO::PackedImageDesc desc(rgba, long(npixels), 1, 4);
+    m_impl->display->apply(desc);
+    for (size_t i = 0; i < npixels; ++i) {
+        float* p = rgba + 4 * i;
+        if (p[3] < 1)
+            for (int c = 0; c < 3; ++c)
+                p[c] *= p[3];
+    }
+}
+
+} // namespace gardner::composite

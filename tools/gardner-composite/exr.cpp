@@ -1,0 +1,166 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "exr.h"
+
+#include <Imath/half.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
+
+#include <cstring>
+#include <exception>
+#include <thread>
+
+namespace gardner::composite {
+
+namespace {
+
+struct CompressionName {
+    const char* name;
+    Imf::Compression compression;
+};
+
+const CompressionName kCompressions[] = {
+    {"none", Imf::NO_COMPRESSION},   {"rle", Imf::RLE_COMPRESSION},
+    {"zips", Imf::ZIPS_COMPRESSION}, {"zip", Imf::ZIP_COMPRESSION},
+    {"piz", Imf::PIZ_COMPRESSION},   {"pxr24", Imf::PXR24_COMPRESSION},
+    {"b44", Imf::B44_COMPRESSION},   {"b44a", Imf::B44A_COMPRESSION},
+    {"dwaa", Imf::DWAA_COMPRESSION}, {"dwab", Imf::DWAB_COMPRESSION},
+};
+
+/// `name` or `name:level` (zip and zips only, level 1..9); level 0 if none.
+bool
+parse_compression(const std::string& text, Imf::Compression& c, int& level)
+{
+    std::string name = text.substr(0, text.find(':'));
+    level            = 0;
+    if (name.size() < text.size()) {
+        std::string l = text.substr(name.size() + 1);
+        if ((name != "zip" && name != "zips") || l.size() != 1 || l[0] < '1'
+            || l[0] > '9')
+            return false;
+        level = l[0] - '0';
+    }
+    for (const CompressionName& k : kCompressions)
+        if (name == k.name) {
+            c = k.compression;
+            return true;
+        }
+    return false;
+}
+
+} // namespace
+
+bool
+is_exr_compression(const std::string& name)
+{
+    Imf::Compression c;
+    int level;
+    return parse_compression(name, c, level);
+}
+
+ExrImage::ExrImage(int width, int height, std::vector<std::string> names,
+                   bool half)
+    : m_width(width)
+    , m_height(height)
+    , m_names(std::move(names))
+{
+    for (const std::string& n : m_names) {
+        bool h = half && n != "Z"; // distances need float's digits
+        m_half.push_back(h);
+        m_offset.push_back(m_pixel_bytes);
+        m_pixel_bytes += h ? sizeof(Imath::half) : sizeof(float);
+    }
+    size_t bytes = m_pixel_bytes * size_t(width) * height;
+    m_storage.allocate((bytes + sizeof(float) - 1) / sizeof(float));
+}
+
+void
+ExrImage::store_row(int j, const float* row)
+{
+    auto* dst = reinterpret_cast<unsigned char*>(m_storage.data())
+                + size_t(j) * m_width * m_pixel_bytes;
+    const size_t nch = m_names.size();
+    for (int i = 0; i < m_width; ++i, dst += m_pixel_bytes) {
+        const float* src = row + size_t(i) * nch;
+        for (size_t c = 0; c < nch; ++c) {
+            if (m_half[c]) {
+                Imath::half h(src[c]); // round to nearest
+                std::memcpy(dst + m_offset[c], &h, sizeof(h));
+            } else {
+                std::memcpy(dst + m_offset[c], &src[c], sizeof(float));
+            }
+        }
+    }
+}
+
+std::string
+ExrImage::write(const std::string& path, const std::string& compression,
+                const OIIO::ParamValueList& metadata,
+                const std::string& working_space) const
+{
+    Imf::Compression comp;
+    int level;
+    if (!parse_compression(compression, comp, level))
+        return "unknown EXR compression '" + compression + "'";
+    try {
+        static bool threads_set = false;
+        if (!threads_set) {
+            Imf::setGlobalThreadCount(
+                int(std::max(1u, std::thread::hardware_concurrency())));
+            threads_set = true;
+        }
+        Imf::Header header(m_width, m_height);
+        header.compression() = comp;
+        if (level > 0)
+            header.zipCompressionLevel() = level;
+        for (const OIIO::ParamValue& p : metadata) {
+            std::string name = p.name().string();
+            if (p.type() == OIIO::TypeString)
+                header.insert(name, Imf::StringAttribute(p.get_string()));
+            else if (p.type() == OIIO::TypeInt)
+                header.insert(name, Imf::IntAttribute(p.get_int()));
+            else if (p.type() == OIIO::TypeFloat)
+                header.insert(name, Imf::FloatAttribute(p.get_float()));
+        }
+        // The primaries of the working space, where we know them: Rec.709
+        // (D65), ACES AP1 and AP0 (ACES white).
+        const Imath::V2f aces_white(0.32168f, 0.33767f);
+        if (working_space == "Linear Rec.709 (sRGB)")
+            Imf::addChromaticities(header, Imf::Chromaticities());
+        else if (working_space == "ACEScg")
+            Imf::addChromaticities(
+                header, Imf::Chromaticities({0.713f, 0.293f}, {0.165f, 0.830f},
+                                            {0.128f, 0.044f}, aces_white));
+        else if (working_space == "ACES2065-1")
+            Imf::addChromaticities(
+                header, Imf::Chromaticities({0.7347f, 0.2653f}, {0.0f, 1.0f},
+                                            {0.0001f, -0.077f}, aces_white));
+
+        Imf::FrameBuffer fb;
+        char* base
+            = reinterpret_cast<char*>(const_cast<float*>(m_storage.data()));
+        const size_t ystride = m_pixel_bytes * m_width;
+        for (size_t c = 0; c < m_names.size(); ++c) {
+            Imf::PixelType t = m_half[c] ? Imf::HALF : Imf::FLOAT;
+            header.channels().insert(m_names[c], Imf::Channel(t));
+            fb.insert(m_names[c], Imf::Slice(t, base + m_offset[c],
+                                             m_pixel_bytes, ystride));
+        }
+        Imf::OutputFile file(path.c_str(), header);
+        file.setFrameBuffer(fb);
+        file.writePixels(m_height);
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return {};
+}
+
+} // namespace gardner::composite

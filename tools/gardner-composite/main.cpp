@@ -1,0 +1,413 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+/// \file
+/// gardner-composite: render a cloud scene (sky-plane layers and ellipsoid
+/// layers over a background, SPEC §5-9) into a multi-layer scene-linear
+/// OpenEXR and display-referred images, colour through OpenColorIO.
+///
+///   gardner-composite [options] scene.json -o out.exr [-o out.png ...]
+///   gardner-composite --default-scene -o out/clouds.exr -o out/clouds.png
+
+#include "background.h"
+#include "color.h"
+#include "exr.h"
+#include "output.h"
+#include "progress.h"
+#include "render.h"
+#include "scene.h"
+
+#include "gardner/params.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <set>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+using namespace gardner::composite;
+
+namespace {
+
+const char* kUsage
+    = R"(usage: gardner-composite [options] SCENE.json -o FILE [-o FILE ...]
+       gardner-composite [options] --default-scene -o FILE [-o FILE ...]
+
+Render a Gardner cloud scene.  Outputs by extension:
+  .exr               scene-linear, working space: R,G,B,A, <layer>.R,G,B,A, Z
+  .png .jpg .tif     display-referred through the OCIO display and view
+
+Options:
+  -o FILE              an output (several allowed)
+  --default-scene      render the built-in default scene
+  --print-default-scene
+                       print the built-in default scene (JSON) and exit
+  --type half|float    EXR channel type (default half; Z is always float)
+  --compression NAME   EXR compression: none, rle, zips, zip, piz, pxr24,
+                       b44, b44a, dwaa, dwab; zip and zips may add
+                       :LEVEL (1..9) (default zip)
+  --samples N          N x N samples per pixel (default 1: antialiasing is
+                       the texture's own series truncation)
+  --res WxH            override camera.resolution
+  --threads N          render threads (default: every core)
+  --colorconfig FILE   OpenColorIO config (default: $OCIO, else the one
+                       shipped with gardner)
+  --working-space NAME, --display NAME, --view NAME, --look NAME
+                       override the scene's color settings
+  -q, --quiet          no progress bar, no summary (both are drawn only on
+                       a terminal anyway)
+  -v, --verbose        the summary line (sizes and times) even when stderr
+                       is not a terminal
+  -h, --help           this text
+  --version            the version
+)";
+
+[[noreturn]] void
+usage_error(const std::string& why)
+{
+    std::fprintf(stderr, "gardner-composite: %s\n%s", why.c_str(), kUsage);
+    std::exit(2);
+}
+
+[[noreturn]] void
+fatal(const std::string& why)
+{
+    std::fprintf(stderr, "gardner-composite: %s\n", why.c_str());
+    std::exit(1);
+}
+
+struct Options {
+    std::string scene_file;
+    bool default_scene = false;
+    std::vector<std::string> outputs;
+    OIIO::TypeDesc type     = OIIO::TypeDesc::HALF;
+    std::string compression = "zip";
+    int samples = 1, threads = 0;
+    int res_w = 0, res_h = 0;
+    bool quiet = false, verbose = false;
+    ColorSettings color;
+};
+
+int
+parse_int(const std::string& opt, const std::string& text, int lo, int hi)
+{
+    int64_t v;
+    if (!gardner::parse_integer(text, v).empty() || v < lo || v > hi)
+        usage_error(opt + ": '" + text + "' is not an integer in "
+                    + std::to_string(lo) + ".." + std::to_string(hi));
+    return int(v);
+}
+
+Options
+parse_args(int argc, char** argv)
+{
+    Options o;
+    auto value = [&](int& k) -> std::string {
+        if (k + 1 >= argc)
+            usage_error(std::string(argv[k]) + " needs a value");
+        return argv[++k];
+    };
+    for (int k = 1; k < argc; ++k) {
+        std::string a = argv[k];
+        if (a == "-o")
+            o.outputs.push_back(value(k));
+        else if (a == "--default-scene")
+            o.default_scene = true;
+        else if (a == "--print-default-scene") {
+            std::fputs(default_scene_text().c_str(), stdout);
+            std::exit(0);
+        } else if (a == "--type") {
+            std::string t = value(k);
+            if (t == "half")
+                o.type = OIIO::TypeDesc::HALF;
+            else if (t == "float")
+                o.type = OIIO::TypeDesc::FLOAT;
+            else
+                usage_error("--type: '" + t + "'; expected half or float");
+        } else if (a == "--compression") {
+            o.compression = value(k);
+            bool ok       = is_exr_compression(o.compression);
+            if (!ok)
+                usage_error("--compression: '" + o.compression
+                            + "'; expected none, rle, zips, zip, piz, pxr24, "
+                              "b44, b44a, dwaa or dwab (zip and zips may "
+                              "add :LEVEL, 1..9)");
+        } else if (a == "--samples")
+            o.samples = parse_int(a, value(k), 1, 64);
+        else if (a == "--threads")
+            o.threads = parse_int(a, value(k), 1, 1024);
+        else if (a == "--res") {
+            std::string r = value(k);
+            size_t x      = r.find('x');
+            if (x == std::string::npos)
+                usage_error("--res: '" + r + "'; expected WxH");
+            o.res_w = parse_int(a, r.substr(0, x), 1, 65536);
+            o.res_h = parse_int(a, r.substr(x + 1), 1, 65536);
+        } else if (a == "--colorconfig")
+            o.color.config_file = value(k);
+        else if (a == "--working-space")
+            o.color.working_space = value(k), o.color.working_space_from = a;
+        else if (a == "--display")
+            o.color.display = value(k), o.color.display_from = a;
+        else if (a == "--view")
+            o.color.view = value(k), o.color.view_from = a;
+        else if (a == "--look")
+            o.color.look = value(k), o.color.look_from = a;
+        else if (a == "-q" || a == "--quiet")
+            o.quiet = true;
+        else if (a == "-v" || a == "--verbose")
+            o.verbose = true;
+        else if (a == "-h" || a == "--help") {
+            std::fputs(kUsage, stdout);
+            std::exit(0);
+        } else if (a == "--version") {
+            std::printf("gardner-composite %s\n", GARDNER_VERSION);
+            std::exit(0);
+        } else if (!a.empty() && a[0] == '-')
+            usage_error("unknown option '" + a + "'");
+        else if (o.scene_file.empty())
+            o.scene_file = a;
+        else
+            usage_error("one scene file only (got '" + o.scene_file + "' and '"
+                        + a + "')");
+    }
+    if (o.default_scene && !o.scene_file.empty())
+        usage_error("give a scene file or --default-scene, not both");
+    if (!o.default_scene && o.scene_file.empty())
+        usage_error("no scene: give a scene file or --default-scene");
+    if (o.outputs.empty())
+        usage_error("no output: give -o FILE");
+    return o;
+}
+
+/// Let OpenImageIO find the gardner plug-in (for `gardner:` backgrounds)
+/// next to this program: in the build tree and where it is installed.
+void
+add_plugin_paths()
+{
+    char exe[4096];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+    if (n <= 0)
+        return;
+    exe[n]          = 0;
+    std::string dir = exe;
+    dir             = dir.substr(0, dir.find_last_of('/'));
+    std::string path;
+    OIIO::getattribute("plugin_searchpath", path);
+    for (const char* rel : {"/../../plugins", "/../lib/OpenImageIO-plugins"})
+        path += (path.empty() ? "" : ":") + dir + rel;
+    OIIO::attribute("plugin_searchpath", path);
+}
+
+std::string
+vec_text(const glm::dvec3& v)
+{
+    char buf[128];
+    std::snprintf(buf, sizeof(buf), "%.9g,%.9g,%.9g", v.x, v.y, v.z);
+    return buf;
+}
+
+/// What the outputs' headers say about the render.  The prefix is not
+/// `gardner:`: OpenImageIO's writers drop attributes named after another
+/// format, and `gardner` is the plug-in's.
+OIIO::ParamValueList
+metadata(const Scene& scene, const ColorPipeline& color, const Options& o)
+{
+    OIIO::ParamValueList m;
+    m.attribute("Software",
+                std::string("gardner-composite ") + GARDNER_VERSION);
+    m.attribute("composite:scene", scene.source);
+    m.attribute("composite:colorconfig", color.config_description());
+    m.attribute("composite:working_space", color.working_space());
+    const CameraDesc& c = scene.camera;
+    std::string cam     = (c.orthographic ? "orthographic" : "pinhole")
+                      + std::string(" position=") + vec_text(c.position);
+    if (c.look_at)
+        cam += " look_at=" + vec_text(*c.look_at) + " up=" + vec_text(c.up);
+    else
+        cam += " heading/pitch/roll=" + vec_text({c.heading, c.pitch, c.roll});
+    cam += c.orthographic ? " view_height=" + std::to_string(c.view_height)
+                          : " vfov=" + std::to_string(c.vfov);
+    cam += " resolution=" + std::to_string(c.width) + "x"
+           + std::to_string(c.height);
+    m.attribute("composite:camera", cam);
+    m.attribute("composite:sun",
+                "direction=" + vec_text(scene.sun.direction)
+                    + " color=" + vec_text(scene.sun.color)
+                    + " intensity=" + std::to_string(scene.sun.intensity));
+    m.attribute("composite:samples", o.samples);
+    std::string names;
+    for (const LayerDesc& l : scene.layers) {
+        names += (names.empty() ? "" : ",") + l.name;
+        std::string text;
+        if (l.kind == LayerDesc::Kind::Plane) {
+            char buf[64];
+            std::snprintf(buf, sizeof(buf), "type=plane altitude=%.9g ",
+                          l.altitude);
+            text = buf;
+        } else {
+            size_t overrides = 0;
+            for (const EllipsoidDesc& e : l.ellipsoids)
+                overrides += e.has_overrides;
+            text
+                = "type=ellipsoids count=" + std::to_string(l.ellipsoids.size())
+                  + " with_overrides=" + std::to_string(overrides) + " ";
+        }
+        m.attribute("composite:layer:" + l.name,
+                    text + gardner::to_string(l.params));
+    }
+    m.attribute("composite:layers", names);
+    return m;
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+    Options o = parse_args(argc, argv);
+    auto t0   = std::chrono::steady_clock::now();
+    add_plugin_paths();
+
+    // 1. The scene, then everything that can still be wrong, before any
+    //    pixel is rendered or any file touched.
+    Scene scene;
+    std::string err;
+    if (o.default_scene) {
+        scene.source = "built-in default scene";
+        err          = parse_scene(default_scene_text(), "", scene);
+    } else {
+        err = load_scene_file(o.scene_file, scene);
+    }
+    std::string where = o.default_scene ? "default scene" : o.scene_file;
+    if (!err.empty())
+        fatal(where + ": " + err);
+    if (o.res_w > 0) {
+        scene.camera.width  = o.res_w;
+        scene.camera.height = o.res_h;
+    }
+
+    std::vector<OutputFile> files;
+    std::set<std::string> seen;
+    for (const std::string& path : o.outputs) {
+        OutputFile f;
+        std::string why = plan_output(path, f);
+        if (!why.empty())
+            fatal("-o " + path + ": " + why);
+        if (!seen.insert(path).second)
+            fatal("-o " + path + ": given twice");
+        files.push_back(f);
+    }
+
+    ColorSettings cs = o.color;
+    auto pick        = [](std::string& value, std::string& from,
+                   const std::string& scene_value, const char* path) {
+        if (value.empty() && !scene_value.empty()) {
+            value = scene_value;
+            from  = path;
+        }
+    };
+    pick(cs.working_space, cs.working_space_from, scene.color.working_space,
+         "color.working_space");
+    pick(cs.display, cs.display_from, scene.color.display, "color.display");
+    pick(cs.view, cs.view_from, scene.color.view, "color.view");
+    pick(cs.look, cs.look_from, scene.color.look, "color.look");
+    cs.display_outputs = false;
+    for (const OutputFile& f : files)
+        cs.display_outputs |= !f.exr;
+    std::unique_ptr<ColorPipeline> color = ColorPipeline::Create(cs, &err);
+    if (!color)
+        fatal(where + ": " + err);
+
+    Background bg;
+    err = prepare_background(scene.background, *color, scene.camera.width,
+                             scene.camera.height, bg);
+    if (!err.empty())
+        fatal(where + ": " + err);
+    std::unique_ptr<Renderer> renderer
+        = Renderer::Create(scene, std::move(bg), &err);
+    if (!renderer)
+        fatal(where + ": " + err);
+
+    // 2. Render.
+    auto t_setup = std::chrono::steady_clock::now();
+    ProgressBar bar(stderr, !o.quiet);
+    RenderOptions ro;
+    ro.threads = o.threads;
+    ro.samples = o.samples;
+    if (bar.active())
+        ro.progress = [&bar](int done, int total) { bar.update(done, total); };
+    // Each finished row goes straight into the EXR's own layout and into
+    // the composite's RGBA for display outputs: no full float image.
+    const int W = renderer->width(), H = renderer->height();
+    const int nch = renderer->nchannels();
+    bool want_exr = false, want_display = false;
+    for (const OutputFile& f : files)
+        (f.exr ? want_exr : want_display) = true;
+    std::unique_ptr<ExrImage> exr;
+    if (want_exr)
+        exr = std::make_unique<ExrImage>(W, H, renderer->channel_names(),
+                                         o.type == OIIO::TypeDesc::HALF);
+    PixelBuffer display; // premultiplied RGBA, working space, then display
+    if (want_display)
+        display.allocate(size_t(W) * H * 4);
+    renderer->render(ro, [&](int j, const float* row) {
+        if (exr)
+            exr->store_row(j, row);
+        if (want_display)
+            for (int i = 0; i < W; ++i)
+                std::copy(row + size_t(i) * nch, row + size_t(i) * nch + 4,
+                          display.data() + (size_t(j) * W + i) * 4);
+    });
+    bar.finish();
+    auto t1 = std::chrono::steady_clock::now();
+
+    // 3. Write every output to its temporary, then rename them all.
+    OIIO::ParamValueList meta = metadata(scene, *color, o);
+    {
+        OutputSet outputs(std::move(files)); // removes temporaries on error
+        if (want_display)
+            color->to_display(display.data(), size_t(W) * H);
+        for (OutputFile& f : outputs.files()) {
+            std::string why;
+            if (f.exr) {
+                why = outputs.write_exr(f, *exr, o.compression, meta,
+                                        color->working_space());
+            } else {
+                OIIO::ParamValueList m = meta;
+                m.attribute("composite:display", color->display());
+                m.attribute("composite:view", color->view());
+                if (!color->look().empty())
+                    m.attribute("composite:look", color->look());
+                why = outputs.write_display(f, display.data(), W, H, m);
+            }
+            if (!why.empty()) {
+                err = "-o " + f.path + ": " + why;
+                break;
+            }
+        }
+        if (err.empty())
+            err = outputs.commit();
+    }
+    if (!err.empty())
+        fatal(err);
+    auto t2 = std::chrono::steady_clock::now();
+    if (o.verbose || (!o.quiet && isatty(fileno(stderr))))
+        std::fprintf(stderr,
+                     "gardner-composite: %dx%d, %zu layer(s), %zu visible "
+                     "ellipsoid(s): setup %.2f s, render %.2f s, write "
+                     "%.2f s\n",
+                     W, H, scene.layers.size(), renderer->visible_ellipsoids(),
+                     std::chrono::duration<double>(t_setup - t0).count(),
+                     std::chrono::duration<double>(t1 - t_setup).count(),
+                     std::chrono::duration<double>(t2 - t1).count());
+    return 0;
+}

@@ -1,0 +1,69 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// The compositor's outputs, written so that no output file is ever partial
+/// or clobbered by a failed run: each file is written to a temporary file in
+/// its own folder and renamed into place only when every output of the run
+/// has been written.  SIGINT and SIGTERM remove the temporary files.
+
+#include "exr.h"
+
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/paramlist.h>
+#include <OpenImageIO/typedesc.h>
+
+#include <string>
+#include <vector>
+
+namespace gardner::composite {
+
+/// One `-o` of the command line.
+struct OutputFile {
+    std::string path;   ///< as given
+    bool exr = false;   ///< scene-linear OpenEXR, else display-referred
+    std::string format; ///< OpenImageIO format name: openexr, png, ...
+    std::string temp;   ///< the temporary file while it is being written
+};
+
+/// Check `path` before anything is rendered: a known extension (.exr, .png,
+/// .jpg/.jpeg, .tif/.tiff) and an existing, writable folder.  Returns an
+/// empty string or the reason.
+std::string plan_output(const std::string& path, OutputFile& out);
+
+/// The outputs of one run.  Files are written to temporaries; commit()
+/// renames them all into place; the destructor removes whatever was not
+/// committed.
+class OutputSet {
+public:
+    explicit OutputSet(std::vector<OutputFile> files);
+    ~OutputSet();
+    OutputSet(const OutputSet&)            = delete;
+    OutputSet& operator=(const OutputSet&) = delete;
+
+    std::vector<OutputFile>& files() { return m_files; }
+
+    /// Write the scene-linear image (see ExrImage::write()).
+    std::string write_exr(OutputFile& f, const ExrImage& image,
+                          const std::string& compression,
+                          const OIIO::ParamValueList& metadata,
+                          const std::string& working_space);
+
+    /// Write a display-referred image from premultiplied RGBA in [0, 1]:
+    /// 8 bits for PNG and JPEG (JPEG without alpha), 16 for TIFF.
+    std::string write_display(OutputFile& f, const float* rgba, int width,
+                              int height, const OIIO::ParamValueList& metadata);
+
+    /// Rename every temporary into place.  Returns an empty string or the
+    /// first failure.
+    std::string commit();
+
+private:
+    std::string write(OutputFile& f, const OIIO::ImageSpec& spec,
+                      const void* pixels, OIIO::TypeDesc format);
+    std::vector<OutputFile> m_files;
+};
+
+} // namespace gardner::composite

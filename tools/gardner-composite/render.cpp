@@ -1,0 +1,465 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "render.h"
+
+#include "gardner/shading.h"
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace gardner::composite {
+
+namespace {
+
+constexpr int kTile = 16; ///< bin size in pixels
+
+/// tan(vfov/2)·aspect and tan(vfov/2) (pinhole), or half the view's width
+/// and height (orthographic), from the camera's own ray differentials.
+void
+half_extents(const Camera& camera, double& half_w, double& half_h)
+{
+    Ray r  = camera.generate_ray(0, 0);
+    bool o = camera.is_orthographic();
+    half_w = glm::length(o ? r.dodu : r.dddu) * camera.width() / 2;
+    half_h = glm::length(o ? r.dodv : r.dddv) * camera.height() / 2;
+}
+
+/// [lo, hi] in image-plane units to a pixel range along an axis of `n`
+/// pixels, one pixel of margin either side.
+void
+to_pixels(double lo, double hi, int n, int& p0, int& p1)
+{
+    lo = std::max(lo, -1.0);
+    hi = std::min(hi, double(n) + 1);
+    if (!(lo <= hi)) {
+        p0 = p1 = 0;
+        return;
+    }
+    p0 = std::max(0, int(std::floor(lo)) - 1);
+    p1 = std::min(n, int(std::floor(hi)) + 2);
+}
+
+} // namespace
+
+PixelRect
+screen_bounds(const Ellipsoid& e, const Camera& camera)
+{
+    const int W = camera.width(), H = camera.height();
+    PixelRect all {0, W, 0, H};
+    double half_w, half_h;
+    half_extents(camera, half_w, half_h);
+    // The ellipsoid is {p : (p-c)ᵀ S⁻¹ (p-c) <= 1}, S = -Q(c)·A⁻¹; its
+    // support along a unit direction n is sqrt(nᵀ S n).
+    const Quadric& Q = e.quadric();
+    glm::dvec3 c     = e.center();
+    glm::dmat3 S     = -Q.eval(c) * glm::inverse(Q.A());
+    glm::dvec3 F = camera.forward(), R = camera.right(), U = camera.up();
+    glm::dvec3 oc = c - camera.position();
+    double cF = glm::dot(F, oc), cR = glm::dot(R, oc), cU = glm::dot(U, oc);
+    double SFF = glm::dot(F, S * F), SRR = glm::dot(R, S * R),
+           SUU = glm::dot(U, S * U);
+    double aR0, aR1, aU0, aU1; // image-plane extents along right and up
+    if (camera.is_orthographic()) {
+        aR0 = cR - std::sqrt(SRR);
+        aR1 = cR + std::sqrt(SRR);
+        aU0 = cU - std::sqrt(SUU);
+        aU1 = cU + std::sqrt(SUU);
+    } else {
+        double reach = std::sqrt(SFF);
+        if (cF + reach <= 0)
+            return {}; // wholly behind the eye's plane: no ray meets it
+        if (cF - reach <= 1e-9 * reach)
+            return all; // reaches behind the eye: no bounded silhouette
+        // The plane through the eye containing the image column a = a0 has
+        // normal n = R - a0·F; it touches the ellipsoid when
+        // (n·(c-O))² = nᵀSn, a quadratic in a0 whose roots bound the
+        // silhouette (likewise for rows with U).
+        auto roots = [&](double cX, const glm::dvec3& X, double SXX, double& lo,
+                         double& hi) {
+            double SXF = glm::dot(X, S * F);
+            double a2 = cF * cF - SFF, b = cX * cF - SXF, c0 = cX * cX - SXX;
+            double disc = std::max(0.0, b * b - a2 * c0);
+            lo          = (b - std::sqrt(disc)) / a2;
+            hi          = (b + std::sqrt(disc)) / a2;
+        };
+        roots(cR, R, SRR, aR0, aR1);
+        roots(cU, U, SUU, aU0, aU1);
+    }
+    // a = sx·half_w with px = (sx + 1)·W/2; b = sy·half_h, py = (1 - sy)·H/2.
+    PixelRect r;
+    to_pixels((aR0 / half_w + 1) * W / 2, (aR1 / half_w + 1) * W / 2, W, r.x0,
+              r.x1);
+    to_pixels((1 - aU1 / half_h) * H / 2, (1 - aU0 / half_h) * H / 2, H, r.y0,
+              r.y1);
+    if (!std::isfinite(aR0 + aR1 + aU0 + aU1))
+        return all;
+    return r.empty() ? PixelRect {} : r;
+}
+
+/// One surface a ray meets, before shading: where along the ray and what.
+struct Renderer::Hit {
+    double s;  ///< ray parameter
+    int order; ///< ties in s: planes by layer, then ellipsoids by index
+    int layer;
+    int object; ///< index into m_objects, or -1 for the layer's plane
+};
+
+void
+PixelBuffer::Free::operator()(float* p) const
+{
+    std::free(p);
+}
+
+void
+PixelBuffer::allocate(size_t count)
+{
+    constexpr size_t kHuge = size_t(2) << 20;
+    size_t bytes = (count * sizeof(float) + kHuge - 1) / kHuge * kHuge;
+    void* p      = std::aligned_alloc(kHuge, std::max(bytes, kHuge));
+    if (!p)
+        throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+    madvise(p, bytes, MADV_HUGEPAGE); // a hint: failure changes nothing
+#endif
+    m_data.reset(static_cast<float*>(p));
+    m_size = count;
+}
+
+Renderer::~Renderer() = default;
+
+std::unique_ptr<Renderer>
+Renderer::Create(const Scene& scene, Background background, std::string* error)
+{
+    auto fail = [error](const std::string& why) {
+        if (error)
+            *error = why;
+        return nullptr;
+    };
+    std::string why;
+    std::optional<Camera> camera = make_camera(scene.camera, &why);
+    if (!camera)
+        return fail("camera: " + why);
+    std::unique_ptr<Renderer> r(new Renderer(*camera));
+    r->m_sun_dir    = glm::normalize(scene.sun.direction);
+    r->m_sun_rgb    = scene.sun.color * scene.sun.intensity;
+    r->m_background = std::move(background);
+
+    // One material per distinct parameter set: ellipsoids whose overrides
+    // agree share one (and solve `coverage` once).
+    std::map<std::string, int> materials;
+    auto add_material
+        = [&](const ModelParams& p, const std::string& path) -> int {
+        std::string key = to_string(p);
+        auto found      = materials.find(key);
+        if (found != materials.end())
+            return found->second;
+        Material m;
+        m.texture = GardnerTexture::Create(p.texture, &why);
+        if (!m.texture)
+            throw std::runtime_error(path + ": " + why);
+        m.shading = p.shading;
+        m.T1      = resolve_t1(p.texture, p.translucency);
+        m.T2      = p.translucency.t2;
+        m.D       = p.translucency.d;
+        r->m_materials.push_back(std::move(m));
+        return materials[key] = int(r->m_materials.size()) - 1;
+    };
+
+    bool sees_something = false;
+    try {
+        for (size_t l = 0; l < scene.layers.size(); ++l) {
+            const LayerDesc& desc = scene.layers[l];
+            Layer layer;
+            layer.name     = desc.name;
+            layer.plane    = desc.kind == LayerDesc::Kind::Plane;
+            layer.altitude = desc.altitude;
+            layer.material = add_material(desc.params, desc.path);
+            if (layer.plane) {
+                // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a
+                // corner pixel: both factors are linear over the image.
+                const int W = r->width(), H = r->height();
+                for (double py : {0.5, H - 0.5})
+                    for (double px : {0.5, W - 0.5}) {
+                        Ray ray = r->m_camera.generate_ray(px, py);
+                        if ((layer.altitude - ray.o.z) * ray.d.z > 0)
+                            sees_something = true;
+                    }
+            }
+            for (const EllipsoidDesc& ed : desc.ellipsoids) {
+                std::optional<LimbFunction> limb
+                    = LimbFunction::for_camera(ed.ellipsoid, r->m_camera);
+                if (!limb)
+                    continue; // SPEC §7.1: a camera inside sees it absent
+                PixelRect rect = screen_bounds(ed.ellipsoid, r->m_camera);
+                if (rect.empty())
+                    continue;
+                Object o {ed.ellipsoid, *limb, int(l), layer.material, rect};
+                if (ed.has_overrides)
+                    o.material = add_material(ed.params, ed.path);
+                r->m_objects.push_back(std::move(o));
+                sees_something = true;
+            }
+            r->m_layers.push_back(std::move(layer));
+        }
+    } catch (const std::runtime_error& e) {
+        return fail(e.what());
+    }
+    if (!sees_something)
+        return fail("camera: sees nothing: every plane layer is out of view "
+                    "and every ellipsoid is outside the frame, behind the "
+                    "camera or around it");
+
+    r->m_tiles_x = (r->width() + kTile - 1) / kTile;
+    r->m_tiles_y = (r->height() + kTile - 1) / kTile;
+    r->m_tile_objects.resize(size_t(r->m_tiles_x) * r->m_tiles_y);
+    for (size_t k = 0; k < r->m_objects.size(); ++k) {
+        const PixelRect& b = r->m_objects[k].rect;
+        for (int ty = b.y0 / kTile; ty <= (b.y1 - 1) / kTile; ++ty)
+            for (int tx = b.x0 / kTile; tx <= (b.x1 - 1) / kTile; ++tx)
+                r->m_tile_objects[size_t(ty) * r->m_tiles_x + tx].push_back(
+                    int(k));
+    }
+    return r;
+}
+
+std::vector<std::string>
+Renderer::channel_names() const
+{
+    std::vector<std::string> names = {"R", "G", "B", "A"};
+    for (const Layer& l : m_layers)
+        for (const char* c : {".R", ".G", ".B", ".A"})
+            names.push_back(l.name + c);
+    names.push_back("Z");
+    return names;
+}
+
+glm::dvec4
+Renderer::background(int i, int j, const glm::dvec3& d) const
+{
+    const Background& b = m_background;
+    switch (b.kind) {
+    case BackgroundDesc::Kind::Color:
+        return b.color;
+    case BackgroundDesc::Kind::Gradient: {
+        double up = std::max(0.0, d.z / glm::length(d));
+        double t  = std::pow(up, b.exponent);
+        return glm::dvec4(b.horizon + (b.zenith - b.horizon) * t, 1.0);
+    }
+    case BackgroundDesc::Kind::Image: {
+        const float* p = &b.plate[(size_t(j) * b.plate_width + i) * 4];
+        return {p[0], p[1], p[2], p[3]};
+    }
+    }
+    return b.color;
+}
+
+void
+Renderer::color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
+                   double T, double alpha, double* rgba) const
+{
+    const glm::dvec3& L = m_sun_dir;
+    glm::dvec3 V        = -glm::normalize(d); // towards the eye
+    double Id           = lambert(N, L);
+    double Is           = phong(N, L, V, m.shading.shininess);
+    double I            = shade(m.shading, Id, Is, T); // eq. 8, It = T
+    glm::dvec3 c        = I * m.shading.color * m_sun_rgb;
+    for (int k = 0; k < 3; ++k)
+        rgba[k] = c[k] * alpha; // premultiplied (SPEC §9)
+    rgba[3] = alpha;
+}
+
+void
+Renderer::shade_plane(const Ray& ray, double s, const Layer& layer,
+                      double* rgba) const
+{
+    const Material& m = m_materials[layer.material];
+    glm::dvec3 P      = ray.o + s * ray.d;
+    // SPEC §6: seen from below N = (0,0,-1); from above, (0,0,1).
+    glm::dvec3 N(0.0, 0.0, ray.d.z > 0 ? -1.0 : 1.0);
+    glm::dvec3 dPdu, dPdv;
+    hit_differentials(ray, s, N, dPdu, dPdv);
+    double T
+        = m.texture->eval2d(P.x, P.y, footprint_from_derivatives(dPdu, dPdv));
+    double alpha = 1 - translucency_plane(T, m.T1, m.D); // eq. 9
+    color_of(m, N, ray.d, T, alpha, rgba);
+}
+
+void
+Renderer::shade_ellipsoid(const Ray& ray, double s, const Object& o,
+                          double* rgba) const
+{
+    const Material& m = m_materials[o.material];
+    glm::dvec3 P      = ray.o + s * ray.d;
+    glm::dvec3 N      = o.ellipsoid.normal(P);
+    glm::dvec3 dPdu, dPdv;
+    hit_differentials(ray, s, N, dPdu, dPdv);
+    double T     = m.texture->eval3d(P, footprint_from_derivatives(dPdu, dPdv));
+    double g     = o.limb.g(ray.o, ray.d); // SPEC §7.1
+    double alpha = 1 - translucency_ellipsoid(T, g, m.T1, m.T2, m.D);
+    color_of(m, N, ray.d, T, alpha, rgba); // eq. 11 above, eq. 8 here
+}
+
+void
+Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
+                       std::vector<Hit>& hits, double* acc, float& z) const
+{
+    Ray ray = m_camera.generate_ray(px, py);
+    // Differentials per sample step: 1/N of a pixel with N×N samples.
+    ray.dodu *= scale;
+    ray.dodv *= scale;
+    ray.dddu *= scale;
+    ray.dddv *= scale;
+
+    // 1. Every surface ahead: the planes (eq. 1: Z = A) and the entry
+    //    points of the ellipsoids whose screen bounds hold this pixel.
+    hits.clear();
+    const int nl = int(m_layers.size());
+    for (int l = 0; l < nl; ++l) {
+        if (!m_layers[l].plane || ray.d.z == 0)
+            continue;
+        double s = (m_layers[l].altitude - ray.o.z) / ray.d.z;
+        if (s > 0 && std::isfinite(s))
+            hits.push_back({s, l, l, -1});
+    }
+    const int i = int(px), j = int(py);
+    auto test = [&](int k) {
+        const Object& o = m_objects[k];
+        if (std::optional<QuadricHit> q = o.ellipsoid.intersect(ray.o, ray.d))
+            hits.push_back({q->s_entry, nl + k, o.layer, k});
+    };
+    if (cull) {
+        for (int k : m_tile_objects[tile]) {
+            const PixelRect& b = m_objects[k].rect;
+            if (i >= b.x0 && i < b.x1 && j >= b.y0 && j < b.y1)
+                test(k);
+        }
+    } else {
+        for (size_t k = 0; k < m_objects.size(); ++k)
+            test(int(k));
+    }
+    std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+        return a.s < b.s || (a.s == b.s && a.order < b.order);
+    });
+
+    // 2. *over*, nearest first (SPEC §9), into the composite (acc[0..3])
+    //    and each layer alone (acc[4 + 4l ..]).  A hit behind an opaque
+    //    composite and an opaque layer adds exactly zero to both, so it is
+    //    not shaded at all.
+    double* C         = acc;
+    double dist       = std::numeric_limits<double>::infinity();
+    const double dlen = glm::length(ray.d);
+    for (const Hit& h : hits) {
+        double* L = acc + 4 + 4 * h.layer;
+        if (C[3] == 1 && L[3] == 1 && dist != HUGE_VAL)
+            continue;
+        double c[4];
+        if (h.object < 0)
+            shade_plane(ray, h.s, m_layers[h.layer], c);
+        else
+            shade_ellipsoid(ray, h.s, m_objects[h.object], c);
+        double w = 1 - C[3], wl = 1 - L[3];
+        for (int k = 0; k < 4; ++k) {
+            C[k] += w * c[k];
+            L[k] += wl * c[k];
+        }
+        if (c[3] > 0.5 && dist == HUGE_VAL)
+            dist = h.s * dlen; // Z: the nearest hit whose opacity passes 0.5
+    }
+    glm::dvec4 bg = background(i, j, ray.d);
+    double w      = 1 - C[3];
+    for (int k = 0; k < 4; ++k)
+        C[k] += w * bg[k];
+    z = float(dist);
+}
+
+void
+Renderer::render_pixel(int i, int j, int samples, bool cull, float* out) const
+{
+    const int nch = nchannels();
+    thread_local std::vector<Hit> hits;
+    thread_local std::vector<double> acc, sum;
+    const int tile = (j / kTile) * m_tiles_x + i / kTile;
+    const int n    = std::max(1, samples);
+    float zmin     = std::numeric_limits<float>::infinity();
+    sum.assign(size_t(nch - 1), 0.0);
+    for (int sy = 0; sy < n; ++sy)
+        for (int sx = 0; sx < n; ++sx) {
+            float z;
+            acc.assign(size_t(nch - 1), 0.0);
+            shade_sample(i + (sx + 0.5) / n, j + (sy + 0.5) / n, 1.0 / n, cull,
+                         tile, hits, acc.data(), z);
+            for (int c = 0; c < nch - 1; ++c)
+                sum[c] += acc[c];
+            zmin = std::min(zmin, z);
+        }
+    const double inv = 1.0 / (double(n) * n);
+    for (int c = 0; c < nch - 1; ++c)
+        out[c] = float(n > 1 ? sum[c] * inv : sum[c]);
+    out[nch - 1] = zmin; // Z: the nearest of the samples'
+}
+
+void
+Renderer::render(const RenderOptions& options, const RowSink& sink) const
+{
+    const int W = width(), H = height(), nch = nchannels();
+    std::atomic<int> next_row {0}, rows_done {0};
+    std::mutex mutex;
+    std::condition_variable finished;
+    auto work = [&]() {
+        // One row at a time, in a buffer that stays in cache.
+        std::vector<float> row(size_t(W) * nch);
+        for (int j; (j = next_row.fetch_add(1)) < H;) {
+            for (int i = 0; i < W; ++i)
+                render_pixel(i, j, options.samples, options.cull,
+                             row.data() + size_t(i) * nch);
+            sink(j, row.data());
+            if (rows_done.fetch_add(1) + 1 == H) {
+                std::lock_guard<std::mutex> lock(mutex);
+                finished.notify_all();
+            }
+        }
+    };
+    int nthreads = options.threads > 0
+                       ? options.threads
+                       : int(std::max(1u, std::thread::hardware_concurrency()));
+    nthreads     = std::min(nthreads, H);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < nthreads; ++t)
+        threads.emplace_back(work);
+    if (options.progress) {
+        std::unique_lock<std::mutex> lock(mutex);
+        while (!finished.wait_for(lock, std::chrono::milliseconds(100),
+                                  [&] { return rows_done.load() == H; }))
+            options.progress(rows_done.load(), H);
+        options.progress(H, H);
+    }
+    for (std::thread& t : threads)
+        t.join();
+}
+
+void
+Renderer::render(const RenderOptions& options, PixelBuffer& pixels) const
+{
+    const size_t row_floats = size_t(width()) * nchannels();
+    pixels.allocate(row_floats * height());
+    render(options, [&](int j, const float* row) {
+        std::copy(row, row + row_floats, pixels.data() + j * row_floats);
+    });
+}
+
+} // namespace gardner::composite

@@ -1,0 +1,174 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// The compositor's renderer (SPEC §5-9): one ray per pixel (or N×N with
+/// supersampling), every surface it meets in front of the camera shaded by
+/// eq. 8 and made translucent by eq. 9 (sky planes) or eq. 11 (ellipsoids),
+/// antialiased by series truncation against the footprint of the analytic
+/// ray differentials at each hit, and composited premultiplied with *over*
+/// in distance order over the background.
+///
+/// Only rays that can hit an ellipsoid test it: each ellipsoid's exact
+/// screen-space bounding rectangle (the tangent planes through the eye,
+/// see screen_bounds()) is binned into 16×16-pixel tiles.  Every pixel is
+/// computed on its own from its column and row, so any thread count gives
+/// the same bits.
+
+#include "scene.h"
+
+#include "gardner/camera.h"
+#include "gardner/limb.h"
+#include "gardner/texture.h"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gardner::composite {
+
+/// A background in the working space, ready to sample.
+struct Background {
+    BackgroundDesc::Kind kind = BackgroundDesc::Kind::Color;
+    glm::dvec4 color {0.0, 0.0, 0.0, 1.0}; ///< premultiplied
+    glm::dvec3 zenith {0.0}, horizon {0.0};
+    double exponent = 1;
+    /// Image: premultiplied RGBA at the output resolution, row 0 at the top.
+    std::vector<float> plate;
+    int plate_width = 0, plate_height = 0;
+};
+
+/// A pixel rectangle [x0, x1) × [y0, y1).
+struct PixelRect {
+    int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+    bool empty() const { return x0 >= x1 || y0 >= y1; }
+};
+
+/// The pixels whose rays can meet `e` (conservative by one pixel), from the
+/// planes through the eye tangent to the ellipsoid (pinhole) or its support
+/// along the image axes (orthographic); the whole image where the
+/// ellipsoid reaches behind the eye's plane, nothing where it lies wholly
+/// behind.
+PixelRect screen_bounds(const Ellipsoid& e, const Camera& camera);
+
+/// Uninitialised float storage for a whole image: every value is written
+/// by the render, so none is zeroed first, and the block is 2 MiB-aligned
+/// and offered to the kernel for huge pages (a 1080p multi-layer image is
+/// some 100 MB: far fewer page faults).
+class PixelBuffer {
+public:
+    void allocate(size_t count);
+    float* data() { return m_data.get(); }
+    const float* data() const { return m_data.get(); }
+    size_t size() const { return m_size; }
+    float& operator[](size_t k) { return m_data.get()[k]; }
+    const float& operator[](size_t k) const { return m_data.get()[k]; }
+
+private:
+    struct Free {
+        void operator()(float* p) const;
+    };
+    std::unique_ptr<float, Free> m_data;
+    size_t m_size = 0;
+};
+
+struct RenderOptions {
+    int threads = 0; ///< 0: every core
+    int samples = 1; ///< N: N×N samples per pixel
+    /// false: every ray tests every ellipsoid (the plain path the binned
+    /// one must equal, for tests).
+    bool cull = true;
+    /// Called on the calling thread about ten times a second, with the
+    /// rows done so far.
+    std::function<void(int rows_done, int rows)> progress;
+};
+
+class Renderer {
+public:
+    /// Everything the render needs, built once: camera, textures, resolved
+    /// T1, limb functions, screen bounds and tile bins.  Fails (naming the
+    /// JSON path) for a camera that sees nothing.
+    static std::unique_ptr<Renderer>
+    Create(const Scene& scene, Background background, std::string* error);
+    ~Renderer();
+
+    /// Channel names in pixel order: R,G,B,A, then <layer>.R,G,B,A for each
+    /// layer, then Z.
+    std::vector<std::string> channel_names() const;
+    int nchannels() const { return 4 + 4 * int(m_layers.size()) + 1; }
+    int width() const { return m_camera.width(); }
+    int height() const { return m_camera.height(); }
+    const Camera& camera() const { return m_camera; }
+
+    /// Render every pixel into `pixels` (width × height × nchannels floats,
+    /// row 0 at the top).
+    void render(const RenderOptions& options, PixelBuffer& pixels) const;
+
+    /// Receives each finished row: width × nchannels floats.  Called from
+    /// the render threads, once per row, rows in any order.
+    using RowSink = std::function<void(int row, const float* pixels)>;
+    /// Render every pixel, handing each row to `sink` as it is done (the
+    /// whole image in float never needs to exist).
+    void render(const RenderOptions& options, const RowSink& sink) const;
+
+    /// One pixel's channels (what render() writes there).
+    void render_pixel(int i, int j, int samples, bool cull, float* out) const;
+
+    /// How many ellipsoids are visible (non-empty screen bounds).
+    size_t visible_ellipsoids() const { return m_objects.size(); }
+
+private:
+    Renderer(const Camera& camera)
+        : m_camera(camera)
+    {
+    }
+
+    /// A texture with its shading and translucency constants (eq. 8-11).
+    struct Material {
+        std::optional<GardnerTexture> texture;
+        ShadingParams shading;
+        double T1 = 0, T2 = 0, D = 1;
+    };
+    struct Object { ///< a visible ellipsoid
+        Ellipsoid ellipsoid;
+        LimbFunction limb;
+        int layer    = 0;
+        int material = 0;
+        PixelRect rect;
+    };
+    struct Layer {
+        std::string name;
+        bool plane      = false;
+        double altitude = 0;
+        int material    = 0; ///< plane layers
+    };
+    struct Hit;
+
+    /// One sample: adds its composite and layers (premultiplied RGBA, in
+    /// channel order without Z) to `acc`; its Z to `z`.
+    void shade_sample(double px, double py, double scale, bool cull, int tile,
+                      std::vector<Hit>& hits, double* acc, float& z) const;
+    void shade_plane(const Ray& ray, double s, const Layer& layer,
+                     double* rgba) const;
+    void shade_ellipsoid(const Ray& ray, double s, const Object& o,
+                         double* rgba) const;
+    /// eq. 8 for normal N and view ray d, premultiplied by alpha.
+    void color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
+                  double T, double alpha, double* rgba) const;
+    glm::dvec4 background(int i, int j, const glm::dvec3& d) const;
+
+    Camera m_camera;
+    glm::dvec3 m_sun_dir {0.0}, m_sun_rgb {1.0};
+    Background m_background;
+    std::vector<Material> m_materials;
+    std::vector<Layer> m_layers;
+    std::vector<Object> m_objects;
+    int m_tiles_x = 0, m_tiles_y = 0;
+    std::vector<std::vector<int>> m_tile_objects; ///< per tile, sorted
+};
+
+} // namespace gardner::composite

@@ -1,0 +1,439 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "scene.h"
+
+#include "json_reader.h"
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace gardner::composite {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The model keys as one comma-separated list, for "expected one of".
+std::string
+model_key_list()
+{
+    std::string s;
+    for (const std::string& k : model_keys())
+        s += (s.empty() ? "" : ", ") + k;
+    return s;
+}
+
+/// Apply every model key of `obj` to `params` through set_param(), the one
+/// parser and validator of the model's parameters.  Returns whether any was
+/// given.
+bool
+read_model_keys(ObjectReader& obj, const Json& value, ModelParams& params)
+{
+    bool any = false;
+    for (const std::string& key : obj.keys()) {
+        if (!is_model_key(key))
+            continue;
+        obj.accept(key);
+        std::string path = obj.path_of(key);
+        const Json& v    = value.at(key);
+        std::string text = model_value_text(v, path);
+        std::string err  = set_param(params, key, text);
+        if (!err.empty()) {
+            // set_param() says "key 'gain': '1.5' is out of range; ...": the
+            // path names the key, and the JSON value reads better quoted as
+            // JSON than as the text it was turned into.
+            std::string prefix = "key '" + key + "': ";
+            if (err.compare(0, prefix.size(), prefix) == 0)
+                err.erase(0, prefix.size());
+            std::string quoted = "'" + text + "'";
+            if (err.compare(0, quoted.size(), quoted) == 0)
+                err.replace(0, quoted.size(), describe(v));
+            throw SceneError(path, err);
+        }
+        any = true;
+    }
+    return any;
+}
+
+void
+read_camera(const Json& value, CameraDesc& cam)
+{
+    ObjectReader obj(value, "camera");
+    cam.position = read_vec3(obj.require("position"), obj.path_of("position"));
+    bool has_angles = obj.has("heading") || obj.has("pitch") || obj.has("roll");
+    if (const Json* v = obj.get("look_at")) {
+        if (has_angles)
+            throw SceneError("camera", "give look_at or heading/pitch/roll, "
+                                       "not both");
+        cam.look_at = read_vec3(*v, obj.path_of("look_at"));
+        if (const Json* u = obj.get("up"))
+            cam.up = read_vec3(*u, obj.path_of("up"));
+    } else if (has_angles) {
+        if (obj.has("up"))
+            throw SceneError(obj.path_of("up"),
+                             "'up' goes with look_at; with heading/pitch/roll "
+                             "use roll");
+        if (const Json* v = obj.get("heading"))
+            cam.heading = read_number(*v, obj.path_of("heading"));
+        if (const Json* v = obj.get("pitch"))
+            cam.pitch
+                = read_number_in(*v, obj.path_of("pitch"), -90, 90, false,
+                                 false, "a number of degrees in (-90, 90)");
+        if (const Json* v = obj.get("roll"))
+            cam.roll = read_number(*v, obj.path_of("roll"));
+    } else {
+        throw SceneError("camera", "missing key 'look_at' (or heading, pitch "
+                                   "and roll)");
+    }
+    if (const Json* v = obj.get("orthographic"))
+        cam.orthographic = read_bool(*v, obj.path_of("orthographic"));
+    if (cam.orthographic) {
+        if (obj.has("vfov"))
+            throw SceneError(obj.path_of("vfov"),
+                             "an orthographic camera has no field of view; "
+                             "give view_height");
+        cam.view_height = read_number_in(
+            obj.require("view_height"), obj.path_of("view_height"), 0, HUGE_VAL,
+            true, false, "a number > 0 (world units)");
+    } else {
+        if (obj.has("view_height"))
+            throw SceneError(obj.path_of("view_height"),
+                             "only an orthographic camera has a view height");
+        if (const Json* v = obj.get("vfov"))
+            cam.vfov = read_number_in(*v, obj.path_of("vfov"), 0, 180, true,
+                                      true, "a number of degrees in (0, 180)");
+    }
+    if (const Json* v = obj.get("resolution")) {
+        bool ok = v->is_array() && v->size() == 2;
+        for (size_t i = 0; ok && i < 2; ++i)
+            ok = (*v)[i].is_number_integer() && (*v)[i].get<int64_t>() >= 1
+                 && (*v)[i].get<int64_t>() <= 65536;
+        if (!ok)
+            throw SceneError(obj.path_of("resolution"),
+                             "expected two integers [width, height] in 1.."
+                             "65536, got "
+                                 + describe(*v));
+        cam.width  = (*v)[0].get<int>();
+        cam.height = (*v)[1].get<int>();
+    }
+    obj.finish("position, look_at, up, heading, pitch, roll, vfov, "
+               "orthographic, view_height, resolution");
+    std::string why;
+    if (!make_camera(cam, &why))
+        throw SceneError("camera", why);
+}
+
+void
+read_sun(const Json& value, SunDesc& sun)
+{
+    ObjectReader obj(value, "sun");
+    bool has_angles = obj.has("azimuth") || obj.has("elevation");
+    if (const Json* v = obj.get("direction")) {
+        if (has_angles)
+            throw SceneError("sun", "give direction or azimuth/elevation, "
+                                    "not both");
+        glm::dvec3 d = read_vec3(*v, obj.path_of("direction"));
+        double len   = glm::length(d);
+        if (!(len > 0))
+            throw SceneError(obj.path_of("direction"),
+                             "expected a non-zero vector [x, y, z] towards "
+                             "the sun");
+        sun.direction = d / len;
+    } else if (has_angles) {
+        // Azimuth as the camera's heading: 0 is +Y (north), 90 is +X (east).
+        double az = read_number(obj.require("azimuth"), obj.path_of("azimuth"));
+        double el = read_number_in(obj.require("elevation"),
+                                   obj.path_of("elevation"), -90, 90, false,
+                                   false, "a number of degrees in [-90, 90]");
+        az *= kPi / 180;
+        el *= kPi / 180;
+        sun.direction = {std::sin(az) * std::cos(el),
+                         std::cos(az) * std::cos(el), std::sin(el)};
+    }
+    if (const Json* v = obj.get("color")) {
+        sun.color = read_vec3(*v, obj.path_of("color"),
+                              "three numbers [r, g, b] >= 0");
+        if (sun.color.r < 0 || sun.color.g < 0 || sun.color.b < 0)
+            throw SceneError(obj.path_of("color"),
+                             "expected three numbers [r, g, b] >= 0, got "
+                                 + describe(*v));
+    }
+    if (const Json* v = obj.get("intensity"))
+        sun.intensity = read_number_in(*v, obj.path_of("intensity"), 0,
+                                       HUGE_VAL, false, false, "a number >= 0");
+    obj.finish("direction, azimuth, elevation, color, intensity");
+}
+
+glm::dvec3
+read_rgb(const Json& v, const std::string& path)
+{
+    glm::dvec3 c = read_vec3(v, path, "three numbers [r, g, b] >= 0");
+    if (c.r < 0 || c.g < 0 || c.b < 0)
+        throw SceneError(path, "expected three numbers [r, g, b] >= 0, got "
+                                   + describe(v));
+    return c;
+}
+
+void
+read_background(const Json& value, const std::string& base_dir,
+                BackgroundDesc& bg)
+{
+    ObjectReader obj(value, "background");
+    int kinds = int(obj.has("color")) + int(obj.has("gradient"))
+                + int(obj.has("image"));
+    if (kinds != 1)
+        throw SceneError("background", "expected exactly one of color, "
+                                       "gradient, image");
+    if (const Json* v = obj.get("color")) {
+        std::string path = obj.path_of("color");
+        bool ok          = v->is_array() && (v->size() == 3 || v->size() == 4);
+        for (size_t i = 0; ok && i < v->size(); ++i)
+            ok = (*v)[i].is_number() && (*v)[i].get<double>() >= 0
+                 && std::isfinite((*v)[i].get<double>())
+                 && (i < 3 || (*v)[i].get<double>() <= 1);
+        if (!ok)
+            throw SceneError(path, "expected [r, g, b] >= 0 or [r, g, b, a] "
+                                   "with a in [0, 1], got "
+                                       + describe(*v));
+        bg.kind  = BackgroundDesc::Kind::Color;
+        bg.color = {(*v)[0].get<double>(), (*v)[1].get<double>(),
+                    (*v)[2].get<double>(),
+                    v->size() == 4 ? (*v)[3].get<double>() : 1.0};
+    } else if (const Json* v = obj.get("gradient")) {
+        ObjectReader g(*v, obj.path_of("gradient"));
+        bg.kind = BackgroundDesc::Kind::Gradient;
+        if (const Json* z = g.get("zenith"))
+            bg.zenith = read_rgb(*z, g.path_of("zenith"));
+        if (const Json* h = g.get("horizon"))
+            bg.horizon = read_rgb(*h, g.path_of("horizon"));
+        if (const Json* e = g.get("exponent"))
+            bg.exponent = read_number_in(*e, g.path_of("exponent"), 0, HUGE_VAL,
+                                         true, false, "a number > 0");
+        g.finish("zenith, horizon, exponent");
+    } else {
+        bg.kind  = BackgroundDesc::Kind::Image;
+        bg.image = read_string(obj.require("image"), obj.path_of("image"));
+        // File names are relative to the scene file; `gardner:` names and
+        // absolute paths are used as they are.
+        if (bg.image.compare(0, 8, "gardner:") != 0 && bg.image[0] != '/'
+            && !base_dir.empty())
+            bg.image = base_dir + "/" + bg.image;
+    }
+    if (const Json* v = obj.get("colorspace")) {
+        if (bg.kind != BackgroundDesc::Kind::Image)
+            throw SceneError(obj.path_of("colorspace"),
+                             "only a background image has a colour space "
+                             "(colours are in the working space)");
+        bg.colorspace = read_string(*v, obj.path_of("colorspace"));
+    }
+    obj.finish("color, gradient, image, colorspace");
+}
+
+void
+read_color(const Json& value, ColorDesc& color)
+{
+    ObjectReader obj(value, "color");
+    if (const Json* v = obj.get("working_space"))
+        color.working_space = read_string(*v, obj.path_of("working_space"));
+    if (const Json* v = obj.get("display"))
+        color.display = read_string(*v, obj.path_of("display"));
+    if (const Json* v = obj.get("view"))
+        color.view = read_string(*v, obj.path_of("view"));
+    if (const Json* v = obj.get("look"))
+        color.look = read_string(*v, obj.path_of("look"));
+    obj.finish("working_space, display, view, look");
+}
+
+void
+read_ellipsoid(const Json& value, const std::string& path,
+               const ModelParams& layer_params, EllipsoidDesc& out)
+{
+    ObjectReader obj(value, path);
+    out.path          = path;
+    out.params        = layer_params;
+    out.has_overrides = read_model_keys(obj, value, out.params);
+    std::string why;
+    std::optional<Ellipsoid> e;
+    if (const Json* v = obj.get("q")) {
+        if (obj.has("center") || obj.has("radii") || obj.has("rotation"))
+            throw SceneError(path, "give q or center/radii/rotation, not "
+                                   "both");
+        std::string qpath = obj.path_of("q");
+        bool ok           = v->is_array() && v->size() == 10;
+        for (size_t i = 0; ok && i < 10; ++i)
+            ok = (*v)[i].is_number() && std::isfinite((*v)[i].get<double>());
+        if (!ok)
+            throw SceneError(qpath, "expected ten numbers [Q1, ..., Q9, Q0] "
+                                    "(eq. 2), got "
+                                        + describe(*v));
+        std::array<double, 10> q;
+        for (size_t i = 0; i < 10; ++i)
+            q[i] = (*v)[i].get<double>();
+        e = Ellipsoid::from_coefficients(q, &why);
+        if (!e)
+            throw SceneError(qpath, "not an ellipsoid: " + why);
+    } else {
+        if (!obj.has("center") && !obj.has("radii"))
+            throw SceneError(path, "expected q (ten coefficients) or center "
+                                   "and radii");
+        glm::dvec3 center
+            = read_vec3(obj.require("center"), obj.path_of("center"));
+        const Json& r          = obj.require("radii");
+        const char* expected_r = "three numbers > 0";
+        glm::dvec3 radii       = read_vec3(r, obj.path_of("radii"), expected_r);
+        if (!(radii.x > 0 && radii.y > 0 && radii.z > 0))
+            throw SceneError(obj.path_of("radii"), std::string("expected ")
+                                                       + expected_r + ", got "
+                                                       + describe(r));
+        glm::dvec3 rotation(0.0);
+        if (const Json* v = obj.get("rotation"))
+            rotation = read_vec3(*v, obj.path_of("rotation"),
+                                 "three angles [x, y, z] in degrees");
+        e = Ellipsoid::from_center_radii(center, radii, rotation, &why);
+        if (!e)
+            throw SceneError(path, "not an ellipsoid: " + why);
+    }
+    out.ellipsoid = *e;
+    obj.finish("q, center, radii, rotation, or a model key (" + model_key_list()
+               + ")");
+}
+
+void
+read_layer(const Json& value, const std::string& path, LayerDesc& layer)
+{
+    ObjectReader obj(value, path);
+    layer.path = path;
+    layer.name = read_string(obj.require("name"), obj.path_of("name"));
+    if (!is_valid_layer_name(layer.name))
+        throw SceneError(obj.path_of("name"),
+                         "expected a name of letters, digits, '_' and '-' "
+                         "that starts with a letter or '_' (it prefixes "
+                         "OpenEXR channels), got "
+                             + describe(value["name"]));
+    std::string type = read_string(obj.require("type"), obj.path_of("type"));
+    read_model_keys(obj, value, layer.params);
+    if (type == "plane") {
+        layer.kind = LayerDesc::Kind::Plane;
+        layer.altitude
+            = read_number(obj.require("altitude"), obj.path_of("altitude"));
+        obj.finish("name, type, altitude, or a model key (" + model_key_list()
+                   + ")");
+    } else if (type == "ellipsoids") {
+        layer.kind        = LayerDesc::Kind::Ellipsoids;
+        const Json& e     = obj.require("ellipsoids");
+        std::string epath = obj.path_of("ellipsoids");
+        if (!e.is_array() || e.empty())
+            throw SceneError(epath, "expected a non-empty array of "
+                                    "ellipsoids, got "
+                                        + describe(e));
+        layer.ellipsoids.resize(e.size());
+        for (size_t i = 0; i < e.size(); ++i)
+            read_ellipsoid(e[i], child_path(epath, i), layer.params,
+                           layer.ellipsoids[i]);
+        obj.finish("name, type, ellipsoids, or a model key (" + model_key_list()
+                   + ")");
+    } else {
+        throw SceneError(obj.path_of("type"), "expected \"plane\" or "
+                                              "\"ellipsoids\", got "
+                                                  + describe(value["type"]));
+    }
+}
+
+} // namespace
+
+bool
+is_valid_layer_name(const std::string& name)
+{
+    if (name.empty() || name.size() > 64)
+        return false;
+    auto alpha = [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    };
+    if (!alpha(name[0]))
+        return false;
+    for (char c : name)
+        if (!alpha(c) && !(c >= '0' && c <= '9') && c != '-')
+            return false;
+    return true;
+}
+
+std::optional<Camera>
+make_camera(const CameraDesc& d, std::string* error)
+{
+    glm::dvec3 forward, up = d.up;
+    if (d.look_at) {
+        forward = *d.look_at - d.position;
+        if (!(glm::length(forward) > 0)) {
+            if (error)
+                *error = "look_at equals position: the camera looks nowhere";
+            return std::nullopt;
+        }
+    } else {
+        Camera::orientation(d.heading, d.pitch, d.roll, forward, up);
+    }
+    if (d.orthographic)
+        return Camera::orthographic(d.position, forward, up, d.view_height,
+                                    d.width, d.height, error);
+    return Camera::pinhole(d.position, forward, up, d.vfov, d.width, d.height,
+                           error);
+}
+
+std::string
+parse_scene(const std::string& text, const std::string& base_dir, Scene& scene)
+{
+    try {
+        Json root = parse_json(text);
+        ObjectReader obj(root, "");
+        read_camera(obj.require("camera"), scene.camera);
+        if (const Json* v = obj.get("sun"))
+            read_sun(*v, scene.sun);
+        if (const Json* v = obj.get("background"))
+            read_background(*v, base_dir, scene.background);
+        if (const Json* v = obj.get("color"))
+            read_color(*v, scene.color);
+        const Json& layers = obj.require("layers");
+        if (!layers.is_array() || layers.empty())
+            throw SceneError("layers", "expected a non-empty array of "
+                                       "layers, got "
+                                           + describe(layers));
+        scene.layers.resize(layers.size());
+        std::set<std::string> names;
+        for (size_t i = 0; i < layers.size(); ++i) {
+            std::string path = child_path("layers", i);
+            read_layer(layers[i], path, scene.layers[i]);
+            if (!names.insert(scene.layers[i].name).second)
+                throw SceneError(child_path(path, "name"),
+                                 "layer name \"" + scene.layers[i].name
+                                     + "\" is used twice; names must be "
+                                       "unique (they prefix the EXR "
+                                       "channels)");
+        }
+        obj.finish("camera, sun, background, color, layers");
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return {};
+}
+
+std::string
+load_scene_file(const std::string& path, Scene& scene)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        return "cannot read the scene file";
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad())
+        return "cannot read the scene file";
+    size_t slash     = path.find_last_of('/');
+    std::string base = slash == std::string::npos ? "" : path.substr(0, slash);
+    scene.source     = path;
+    return parse_scene(ss.str(), base, scene);
+}
+
+} // namespace gardner::composite
