@@ -16,3 +16,4 @@ install(TARGETS gardner-bench RUNTIME DESTINATION bin)
 
 # The compositor (issue 4).
 add_subdirectory(gardner-composite)
+add_subdirectory(gardner-aa)

@@ -1,0 +1,275 @@
+# Copyright Contributors to the gardner project.
+# SPDX-License-Identifier: Apache-2.0
+
+"""End-to-end: gardner-aa as a tool (issue 6).
+
+* Outputs: table.txt (with the targets), table.csv, profile.csv and, per
+  scene, the reference, every render and its difference image, with the
+  documented channels; each difference image is render - reference.
+* It measures what users get: its sky renders equal the plug-in's
+  `view=sky` T and TR bit for bit in every aa mode, and its shaded result
+  equals the plug-in's R (color 1, premultiplied).
+* Its own evaluators agree with the library's: with aa_cutoff so large
+  that fade keeps every term, fade, fade+wD and fade+pf all equal none.
+* Determinism: two runs on 1 and 2 threads write the same pixels and the
+  same table (all but the timing column).
+* Errors: bad options and keys exit 2 with a message naming the option
+  and what is expected; a failing run, or one stopped by SIGTERM, leaves
+  the output folder as it was (no partial outputs, no staging folder).
+* plot.py draws its two PNGs from the output folder.
+"""
+
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+
+sys.dont_write_bytecode = True
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+import gardner_e2e as e2e  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+t = e2e.Test("aa_tool")
+
+BUILD = os.environ.get("GARDNER_BUILD_DIR",
+                       os.path.join(e2e.SOURCE_DIR, "build"))
+TOOL = os.path.join(BUILD, "tools", "gardner-aa", "gardner-aa")
+PLOT = os.path.join(e2e.SOURCE_DIR, "tools", "gardner-aa", "plot.py")
+SMALL = ["-q", "--res", "48x32", "--ref", "4", "--zoom-res", "24x24",
+         "--zoom-frames", "3", "--frames", "3", "--frame-res", "24x16",
+         "--frame-ref", "2", "--time", "0"]
+MODES = ["none", "truncate", "fade", "box", "fade+wD", "box+wD", "fade+pf",
+         "box+pf", "box+pf+wD", "none 4x4"]
+TS_MODES = ["ts trilinear", "ts aniso"]
+
+if not os.path.isfile(TOOL):
+    print("FATAL: %s not found (build the gardner-aa target)" % TOOL)
+    sys.exit(2)
+
+
+def tool_env():
+    """The environment for gardner-aa: under the sanitizer build the
+    test's environment turns leak detection off for the uninstrumented
+    programs; gardner-aa is ours and keeps it on."""
+    env = os.environ.copy()
+    own = env.get("GARDNER_OWN_ASAN_OPTIONS")
+    if own:
+        env["ASAN_OPTIONS"] = own
+    return env
+
+
+def run_tool(args, timeout=240):
+    """Run gardner-aa with `args`; a gardner_e2e.Result."""
+    p = subprocess.run([TOOL] + list(args), stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, timeout=timeout,
+                       env=tool_env())
+    return e2e.Result([TOOL] + list(args), p.returncode,
+                      p.stdout.decode("utf-8", "replace"),
+                      p.stderr.decode("utf-8", "replace"))
+
+
+def stem(mode):
+    return mode.replace(" ", "_").replace("+", "_")
+
+
+def channels(path):
+    """{name: (H, W) array}, by name: OpenEXR stores channels sorted."""
+    img = e2e.read_image(path)
+    return {n: img.pixels[:, :, k] for k, n in enumerate(img.channels)}
+
+
+def listing(folder):
+    return sorted(os.listdir(folder)) if os.path.isdir(folder) else None
+
+
+def snapshot(folder):
+    return {f: e2e.file_bytes(os.path.join(folder, f))
+            for f in listing(folder) or []}
+
+
+# --------------------------------------------------------------------------
+# One run: its outputs
+# --------------------------------------------------------------------------
+out1 = t.path("run1")
+r = run_tool(SMALL + ["--threads", "1", "--out", out1, "seed=3"])
+if not t.check("a small run succeeds", r.rc == 0, r):
+    t.finish()
+files = listing(out1)
+expected = {"table.txt", "table.csv", "profile.csv"}
+for scene in ("sky", "zoom", "ellipsoids"):
+    expected.add("%s_reference.exr" % scene)
+    for m in MODES + (TS_MODES if scene != "ellipsoids" else []):
+        expected.add("%s_%s.exr" % (scene, stem(m)))
+        expected.add("%s_%s_diff.exr" % (scene, stem(m)))
+t.check("every output is written, nothing else (%d files)" % len(files),
+        set(files) == expected,
+        "missing %s, extra %s" % (sorted(expected - set(files)),
+                                  sorted(set(files) - expected)))
+table_txt = open(os.path.join(out1, "table.txt")).read()
+t.check("table.txt has the table and the targets",
+        "Targets (issue 6)" in table_txt and "rmse/4x4" in table_txt
+        and "ns/px" in table_txt, table_txt[:2000])
+t.check("the table goes to stdout too", r.out == table_txt,
+        "stdout and table.txt differ")
+with open(os.path.join(out1, "table.csv"), newline="") as f:
+    csv_rows = list(csv.DictReader(f))
+header = list(csv_rows[0].keys())
+t.check("table.csv has the documented columns",
+        header[:6] == ["scene", "channel", "mode", "spp", "rmse", "max"]
+        and "alias_rms" in header and "flicker" in header
+        and "pop" in header and "ns_per_pixel" in header, header)
+t.check("table.csv: one row per scene, channel and render, and one per "
+        "reference", len(csv_rows) == 3 + 3 * (2 * (len(MODES) + 2)
+                                                + len(MODES)), len(csv_rows))
+prof = open(os.path.join(out1, "profile.csv")).read().splitlines()
+t.check("profile.csv has rows for the plot",
+        prof[0] == "scene,mode,channel,quantity,lo,hi,pixels,rmse"
+        and len(prof) > 50, prof[:3])
+
+ref = channels(os.path.join(out1, "sky_reference.exr"))
+t.check("the reference holds T, TR, S, nu, distance and measured",
+        sorted(ref) == ["S", "T", "TR", "distance", "measured", "nu"],
+        sorted(ref))
+ok = True
+for m in MODES + TS_MODES:
+    img = channels(os.path.join(out1, "sky_%s.exr" % stem(m)))
+    diff = channels(os.path.join(out1, "sky_%s_diff.exr" % stem(m)))
+    for c in ("T", "TR", "S"):
+        if e2e.max_abs(diff[c], img[c] - ref[c]) > 1e-6:
+            ok = False
+t.check("every difference image is render - reference", ok)
+zoom = channels(os.path.join(out1, "zoom_fade.exr"))
+t.check("the zoom frames are stacked top to bottom (24 x 3*24)",
+        zoom["T"].shape == (72, 24), zoom["T"].shape)
+
+# --------------------------------------------------------------------------
+# What the plug-in serves
+# --------------------------------------------------------------------------
+for mode in ("none", "truncate", "fade", "box"):
+    mine = channels(os.path.join(out1, "sky_%s.exr" % mode))
+    name = ("gardner:res=48x32:view=sky:altitude=2:pitch=10:fov=40:seed=3:"
+            "aa=%s:channels=T,TR,R,A" % mode)
+    img = t.guard("read %s" % name, e2e.read_image, name)
+    if img is None:
+        continue
+    t.check("sky %s: T and TR equal the plug-in's view=sky bit for bit"
+            % mode, np.array_equal(mine["T"], img.channel("T"))
+            and np.array_equal(mine["TR"], img.channel("TR")),
+            "max |dT| %g, |dTR| %g" % (
+                e2e.max_abs(mine["T"], img.channel("T")),
+                e2e.max_abs(mine["TR"], img.channel("TR"))))
+    t.check_close("sky %s: S equals the plug-in's R" % mode, mine["S"],
+                  img.channel("R"), 1e-6)
+
+# --------------------------------------------------------------------------
+# Determinism and threads
+# --------------------------------------------------------------------------
+out2 = t.path("run2")
+r2 = run_tool(SMALL + ["--threads", "2", "--out", out2, "seed=3"])
+t.check("the second run succeeds", r2.rc == 0, r2)
+same = True
+for f in files:
+    if f.endswith(".exr"):
+        a = e2e.read_image(os.path.join(out1, f)).pixels
+        b = e2e.read_image(os.path.join(out2, f)).pixels
+        if not np.array_equal(a, b):
+            same = False
+            print("      differs: %s" % f)
+t.check("1 and 2 threads write the same pixels", same)
+
+
+def without_time(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    col = rows[0].index("ns_per_pixel")
+    return [r[:col] + r[col + 1:] for r in rows]
+
+
+t.check("... and the same table, but for the timings",
+        without_time(os.path.join(out1, "table.csv"))
+        == without_time(os.path.join(out2, "table.csv")))
+
+# --------------------------------------------------------------------------
+# The tool's evaluators against the library's
+# --------------------------------------------------------------------------
+out3 = t.path("run3")
+r3 = run_tool(SMALL + ["--scenes", "sky,ellipsoids", "--no-texture-system",
+                       "--out", out3, "aa_cutoff=1e9", "seed=5"])
+t.check("a run with aa_cutoff=1e9 succeeds", r3.rc == 0, r3)
+for scene in ("sky", "ellipsoids"):
+    base = channels(os.path.join(out3, "%s_none.exr" % scene))
+    for m in ("fade", "fade+wD", "fade+pf"):
+        other = channels(os.path.join(out3, "%s_%s.exr" % (scene, stem(m))))
+        t.check("%s, every term kept: %s equals none" % (scene, m),
+                all(e2e.max_abs(other[c], base[c]) <= 1e-6
+                    for c in ("T", "TR", "S")),
+                {c: e2e.max_abs(other[c], base[c]) for c in base})
+
+# --------------------------------------------------------------------------
+# Errors: message, exit code, no partial outputs
+# --------------------------------------------------------------------------
+before = snapshot(out1)
+BAD = [
+    (["--res", "0x5"], "option '--res'", "expected WxH"),
+    (["--ref", "6"], "option '--ref'", "a multiple of 4"),
+    (["--scenes", "sky,moon"], "option '--scenes'", "sky, zoom, ellipsoids"),
+    (["--bogus"], "unknown option '--bogus'", ""),
+    (["--out"], "option '--out' needs a value", ""),
+    (["gain=1.5"], "key 'gain'", "expected a number in (0, 1)"),
+    (["seeds=3"], "unknown key 'seeds'", "expected a model key"),
+    (["aa=box"], "key 'aa'", "every row sets its own mode"),
+    (["pitch=100"], "key 'pitch'", "degrees in [-90, 90]"),
+]
+saved_asan = os.environ.get("ASAN_OPTIONS")
+os.environ.update({k: v for k, v in tool_env().items()
+                   if k == "ASAN_OPTIONS"})
+results = e2e.run_many([[TOOL] + SMALL + ["--out", out1] + args
+                        for args, _, _ in BAD])
+if saved_asan is None:
+    os.environ.pop("ASAN_OPTIONS", None)
+else:
+    os.environ["ASAN_OPTIONS"] = saved_asan
+for (args, needle, expected_text), r in zip(BAD, results):
+    label = " ".join(args)
+    t.check("%s: exits 2 and says %r %r" % (label, needle, expected_text),
+            r.rc == 2 and needle in r.err and expected_text in r.err, r)
+r = run_tool(SMALL + ["--out", out1, "pitch=-30"])
+t.check("a camera that sees no plane: exits 1 and says so",
+        r.rc == 1 and "sees no plane" in r.err, r)
+t.check("after every failure the output folder is as it was",
+        snapshot(out1) == before, listing(out1))
+fresh = t.path("never")
+r = run_tool(SMALL + ["--out", fresh, "pitch=-30"])
+t.check("a failing run creates no output folder",
+        r.rc == 1 and not os.path.exists(fresh), listing(fresh))
+
+# Stopped half way: nothing new, nothing staged.
+p = subprocess.Popen([TOOL, "-q", "--res", "256x128", "--ref", "16",
+                      "--out", out1], stdout=subprocess.DEVNULL,
+                     stderr=subprocess.PIPE, env=tool_env())
+time.sleep(1.5)
+p.send_signal(signal.SIGTERM)
+p.wait(timeout=60)
+t.check("SIGTERM stops the run", p.returncode != 0, p.returncode)
+t.check("... and leaves the output folder as it was",
+        snapshot(out1) == before, listing(out1))
+
+# --------------------------------------------------------------------------
+# The plot
+# --------------------------------------------------------------------------
+r = e2e.run([sys.executable, PLOT, out1, "--dest", t.dir, "--prefix", "x_"])
+t.check("plot.py runs", r.rc == 0, r)
+for name in ("x_error_vs_distance.png", "x_horizon.png"):
+    path = t.path(name)
+    ok = os.path.isfile(path) and e2e.file_bytes(path)[:8] == b"\x89PNG\r\n\x1a\n"
+    t.check("plot.py writes %s" % name, ok)
+r = e2e.run([sys.executable, PLOT, t.path("nothing-here")])
+t.check("plot.py on a folder without results fails with a message",
+        r.rc != 0 and "plot.py:" in r.err, r)
+
+t.finish()

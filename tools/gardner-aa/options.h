@@ -1,0 +1,48 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// gardner-aa's command line: every option and key checked in one place,
+/// each refusal naming the option (or key) and what is expected.
+
+#include "scenes.h"
+
+#include "gardner/params.h"
+
+#include <string>
+#include <vector>
+
+namespace gardner::aa {
+
+/// What the command line asks for, with the defaults of --help.
+struct Options {
+    std::vector<std::string> scenes {"sky", "zoom", "ellipsoids"};
+    int width = 512, height = 256; ///< --res: sky and ellipsoids
+    int zoom_width = 128, zoom_height = 128, zoom_frames = 12;
+    int ref = 16; ///< the reference's n × n; a multiple of 4
+    /// Temporal frames; their size (0: half of --res) and reference.
+    int frames = 8, frame_width = 0, frame_height = 0, frame_ref = 8;
+    double widen_k      = 12;   ///< 0: no +wD rows
+    bool texture_system = true; ///< the ts rows
+    bool phase_filter   = true; ///< the +pf rows (pmdamp.h)
+    int bake_max        = 4096; ///< largest side of the baked texture
+    double time         = 0.1;  ///< seconds per timing run
+    int threads         = 0;    ///< 0: every core
+    std::string out;            ///< empty: the table on stdout only
+    bool quiet = false;
+    ModelParams model;   ///< key=value model keys (set_param())
+    SceneParams scene;   ///< key=value scene keys (set_scene_param())
+    std::string command; ///< the command line, for the table's header
+};
+
+/// Parse the command line; on a bad option or key print the message and
+/// exit 2 (nothing has been written yet).  --help prints and exits 0.
+Options parse_args(int argc, char** argv);
+
+/// Print "gardner-aa: why" and the --help hint, remove anything staged
+/// (cleanup.h) and exit 2.
+[[noreturn]] void usage_error(const std::string& why);
+
+} // namespace gardner::aa

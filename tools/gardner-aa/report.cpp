@@ -1,0 +1,353 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "report.h"
+
+#include "cleanup.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <dirent.h>
+
+namespace gardner::aa {
+
+namespace {
+
+std::string
+num(double v, const char* fmt = "%.4f")
+{
+    if (std::isnan(v))
+        return "-";
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), fmt, v);
+    return buf;
+}
+
+/// CSV numbers: full precision, empty when not measured.
+std::string
+csv(double v)
+{
+    if (std::isnan(v))
+        return "";
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.6g", v);
+    return buf;
+}
+
+std::string
+pad(const std::string& s, size_t w, bool right = true)
+{
+    if (s.size() >= w)
+        return s + " ";
+    std::string sp(w - s.size(), ' ');
+    return right ? sp + s + " " : s + sp + " ";
+}
+
+const Row*
+find(const std::vector<Row>& rows, const std::string& scene,
+     const std::string& mode)
+{
+    for (const Row& r : rows)
+        if (r.scene == scene && r.mode == mode)
+            return &r;
+    return nullptr;
+}
+
+void
+remove_tree(const std::string& dir)
+{
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d)) {
+            std::string n = e->d_name;
+            if (n != "." && n != "..")
+                std::remove((dir + "/" + n).c_str());
+        }
+        closedir(d);
+    }
+    rmdir(dir.c_str());
+}
+
+} // namespace
+
+bool
+targets_of(const std::vector<Row>& rows, const std::string& scene, int c,
+           const std::vector<std::string>& candidates, Targets& out)
+{
+    const Row* ss   = find(rows, scene, "none 4x4");
+    const Row* tr   = find(rows, scene, "truncate");
+    const Row* best = nullptr;
+    for (const std::string& m : candidates)
+        if (const Row* r = find(rows, scene, m))
+            if (!best || r->stats[c].rmse() < best->stats[c].rmse())
+                best = r;
+    if (!ss || !best)
+        return false;
+    out.best       = best->mode;
+    out.rmse_ratio = best->stats[c].rmse() / ss->stats[c].rmse();
+    out.time_ratio = best->ns_per_pixel / ss->ns_per_pixel;
+    out.flicker_ratio
+        = tr ? best->stats[c].mean_flicker() / tr->stats[c].mean_flicker()
+             : std::numeric_limits<double>::quiet_NaN();
+    return true;
+}
+
+std::string
+format_table(const std::vector<Row>& rows, const std::string& header)
+{
+    std::string t = header;
+    t += "Errors against the reference over the pixels whose reference samples"
+         " all saw one\nsurface; bands by the footprint in base periods, nu:"
+         " near < 1/32 <= middle < 1/4\n<= far < 2 <= horizon (RMSE per "
+         "band).  alias: RMS of the error power above\nNyquist (FFT).  "
+         "flicker: mean |frame-to-frame change - the reference's|; pop: mean "
+         "|its change\nfrom one frame to the next| (a jump shows, a gradual "
+         "change does not).\n\n";
+    std::string h = pad("scene", 11, false) + pad("ch", 3, false)
+                    + pad("mode", 13, false) + pad("spp", 4) + pad("rmse", 7)
+                    + pad("max", 6) + pad("near", 7) + pad("middle", 7)
+                    + pad("far", 7) + pad("horizon", 7) + pad("alias", 7)
+                    + pad("ns/px", 8) + pad("flicker", 7) + pad("pop", 7)
+                    + "\n";
+    t += h + std::string(h.size() - 1, '-') + "\n";
+    for (int c = 0; c < kChannels; ++c) {
+        std::string last_scene;
+        for (const Row& r : rows) {
+            if (r.reference) {
+                if (c != 0)
+                    continue;
+                t += pad(r.scene, 11, false) + pad("all", 3, false)
+                     + pad(r.mode, 13, false) + pad(std::to_string(r.spp), 4)
+                     + std::string(8 + 7 + 8 * kBands + 8, ' ')
+                     + pad(num(r.ns_per_pixel, "%.0f"), 8) + "\n";
+                continue;
+            }
+            const ChannelStats& s = r.stats[c];
+            t += pad(r.scene, 11, false) + pad(kChannelNames[c], 3, false)
+                 + pad(r.mode, 13, false) + pad(std::to_string(r.spp), 4)
+                 + pad(num(s.rmse()), 7) + pad(num(s.max, "%.3f"), 6);
+            for (int b = 0; b < kBands; ++b)
+                t += pad(num(s.band_rmse(b)), 7);
+            t += pad(num(s.alias_rms()), 7)
+                 + pad(num(r.ns_per_pixel, "%.0f"), 8)
+                 + pad(num(s.mean_flicker()), 7) + pad(num(s.mean_pop()), 7)
+                 + "\n";
+        }
+    }
+    t += "\nTargets (issue 6): at 1 spp, fade or box within 1.5x the RMSE of "
+         "the 4x4\naa=none render, in at most 1/8 of its time; fade's "
+         "flicker at most 1/3 of\ntruncate's.  Per channel, the best of fade "
+         "and box; of fade+wD and "
+         "box+wD;\nand of the phase-filter experiment's rows (not the SPEC's "
+         "modes).\n\n";
+    std::string scenes_seen;
+    for (const Row& r : rows) {
+        if (scenes_seen.find("|" + r.scene + "|") != std::string::npos)
+            continue;
+        scenes_seen += "|" + r.scene + "|";
+        for (int c = 0; c < kChannels; ++c) {
+            // The SPEC's modes; with D widened (TR and S only: T is the
+            // same); the phase-filter experiment.
+            std::vector<std::vector<std::string>> groups = {
+                {"fade", "box"},
+                {"fade+wD", "box+wD"},
+                {"fade+pf", "box+pf", "box+pf+wD"},
+            };
+            for (size_t gi = 0; gi < groups.size(); ++gi) {
+                Targets g;
+                if ((gi == 1 && c == 0)
+                    || !targets_of(rows, r.scene, c, groups[gi], g))
+                    continue;
+                auto verdict = [](bool ok) { return ok ? "met" : "MISSED"; };
+                t += pad(r.scene, 11, false) + pad(kChannelNames[c], 3, false)
+                     + pad(g.best, 10, false) + "rmse/4x4 "
+                     + num(g.rmse_ratio, "%.2f") + " ("
+                     + verdict(g.rmse_ratio <= 1.5) + ")  time/4x4 "
+                     + num(g.time_ratio, "%.3f") + " ("
+                     + verdict(g.time_ratio <= 0.125) + ")";
+                Targets f;
+                if (gi == 0 && targets_of(rows, r.scene, c, {"fade"}, f)
+                    && !std::isnan(f.flicker_ratio))
+                    t += "  flicker fade/truncate "
+                         + num(f.flicker_ratio, "%.2f") + " ("
+                         + verdict(f.flicker_ratio <= 1.0 / 3) + ")";
+                t += "\n";
+            }
+        }
+    }
+    return t;
+}
+
+std::string
+format_csv(const std::vector<Row>& rows)
+{
+    std::string t = "scene,channel,mode,spp,rmse,max";
+    for (int b = 0; b < kBands; ++b)
+        t += std::string(",rmse_") + kBandNames[b] + ",max_" + kBandNames[b]
+             + ",pixels_" + kBandNames[b];
+    t += ",alias_rms,ns_per_pixel,flicker,pop,frame_change,"
+         "reference_frame_change\n";
+    for (const Row& r : rows)
+        for (int c = 0; c < kChannels; ++c) {
+            if (r.reference && c > 0)
+                continue;
+            const ChannelStats& s = r.stats[c];
+            t += r.scene + "," + (r.reference ? "all" : kChannelNames[c]) + ","
+                 + r.mode + "," + std::to_string(r.spp);
+            if (r.reference) {
+                t += ",,";
+                for (int b = 0; b < kBands; ++b)
+                    t += ",,,";
+                t += ",," + csv(r.ns_per_pixel) + ",,,,\n"; // no alias
+                continue;
+            }
+            t += "," + csv(s.rmse()) + "," + csv(s.max);
+            for (int b = 0; b < kBands; ++b)
+                t += "," + csv(s.band_rmse(b)) + ","
+                     + (s.band_n[b] ? csv(s.band_max[b]) : "") + ","
+                     + std::to_string(s.band_n[b]);
+            t += "," + csv(s.alias_rms()) + "," + csv(r.ns_per_pixel) + ","
+                 + csv(s.mean_flicker()) + "," + csv(s.mean_pop()) + ","
+                 + csv(s.mean_raw()) + "," + csv(s.mean_raw_ref()) + "\n";
+        }
+    return t;
+}
+
+std::string
+format_profile(const std::vector<Row>& rows,
+               const std::vector<std::pair<std::string, Bins>>& bins)
+{
+    std::string t = "scene,mode,channel,quantity,lo,hi,pixels,rmse\n";
+    for (const Row& r : rows) {
+        if (r.reference)
+            continue;
+        const Bins* b = nullptr;
+        for (auto& sb : bins)
+            if (sb.first == r.scene)
+                b = &sb.second;
+        if (!b)
+            continue;
+        for (int c = 0; c < kChannels; ++c) {
+            const ChannelStats& s = r.stats[c];
+            for (int k = 0; k < b->count && k < int(s.profile_n.size()); ++k) {
+                if (!s.profile_n[k])
+                    continue;
+                t += r.scene + "," + r.mode + "," + kChannelNames[c] + ","
+                     + b->quantity + "," + csv(b->edge(k)) + ","
+                     + csv(b->edge(k + 1)) + ","
+                     + std::to_string(s.profile_n[k]) + ","
+                     + csv(std::sqrt(s.profile_sum2[k] / s.profile_n[k]))
+                     + "\n";
+            }
+        }
+    }
+    return t;
+}
+
+std::unique_ptr<OutputDir>
+OutputDir::open(const std::string& dir, std::string* error)
+{
+    struct stat st;
+    if (stat(dir.c_str(), &st) != 0) {
+        if (mkdir(dir.c_str(), 0777) != 0) {
+            *error = "option '--out': cannot create folder '" + dir
+                     + "': " + std::strerror(errno);
+            return nullptr;
+        }
+    } else if (!S_ISDIR(st.st_mode)) {
+        *error = "option '--out': '" + dir + "' exists and is not a folder";
+        return nullptr;
+    }
+    std::unique_ptr<OutputDir> out(new OutputDir);
+    out->m_dir     = dir;
+    std::string tp = dir + "/.gardner-aa.XXXXXX";
+    std::vector<char> buf(tp.begin(), tp.end());
+    buf.push_back('\0');
+    if (!mkdtemp(buf.data())) {
+        *error = "option '--out': cannot write in '" + dir
+                 + "': " + std::strerror(errno);
+        return nullptr;
+    }
+    out->m_stage = buf.data();
+    cleanup_register(out->m_stage);
+    return out;
+}
+
+OutputDir::~OutputDir()
+{
+    remove_tree(m_stage);
+}
+
+std::string
+OutputDir::scratch(const std::string& name) const
+{
+    return m_stage + "/" + name;
+}
+
+bool
+OutputDir::write_text(const std::string& name, const std::string& text,
+                      std::string* error)
+{
+    std::string path = scratch(name);
+    cleanup_register(path);
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+    f.close();
+    if (!f) {
+        *error = "cannot write '" + path + "'";
+        return false;
+    }
+    m_files.push_back(name);
+    return true;
+}
+
+bool
+OutputDir::write_image(const std::string& name,
+                       const std::vector<std::string>& channels, int width,
+                       int height, const std::vector<float>& pixels,
+                       std::string* error)
+{
+    std::string path = scratch(name);
+    cleanup_register(path);
+    auto out = OIIO::ImageOutput::create(path);
+    if (!out) {
+        *error = "cannot write '" + path + "': " + OIIO::geterror();
+        return false;
+    }
+    OIIO::ImageSpec spec(width, height, int(channels.size()),
+                         OIIO::TypeDesc::FLOAT);
+    spec.channelnames = channels;
+    spec.attribute("compression", "zip");
+    spec.attribute("Software", "gardner-aa");
+    if (!out->open(path, spec)
+        || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data())
+        || !out->close()) {
+        *error = "cannot write '" + path + "': " + out->geterror();
+        return false;
+    }
+    m_files.push_back(name);
+    return true;
+}
+
+bool
+OutputDir::commit(std::string* error)
+{
+    for (const std::string& f : m_files)
+        if (std::rename(scratch(f).c_str(), (m_dir + "/" + f).c_str()) != 0) {
+            *error = "cannot move '" + f + "' into '" + m_dir
+                     + "': " + std::strerror(errno);
+            return false;
+        }
+    m_files.clear();
+    return true;
+}
+
+} // namespace gardner::aa

@@ -1,0 +1,84 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// What gardner-aa writes: the table (text and CSV), the error profile
+/// for the plot, and images, all staged in a hidden folder inside the
+/// output folder and renamed into place only once every file is complete,
+/// so a run that fails leaves no partial outputs.
+
+#include "measure.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gardner::aa {
+
+/// One line of the table: one render of one scene.
+struct Row {
+    std::string scene;
+    std::string mode;   ///< none, truncate, fade, box, fade+wD, ..., reference
+    int spp        = 1; ///< samples per pixel
+    bool reference = false;
+    Stats stats;
+    double ns_per_pixel = 0;
+};
+
+/// The fixed-width text table, then the targets checked per scene
+/// and channel.
+std::string format_table(const std::vector<Row>& rows,
+                         const std::string& header);
+
+/// Every measured figure, one line per (scene, mode, channel).
+std::string format_csv(const std::vector<Row>& rows);
+
+/// RMSE per bin of distance (sky, ellipsoids) or ν (zoom), for the plot.
+std::string
+format_profile(const std::vector<Row>& rows,
+               const std::vector<std::pair<std::string, Bins>>& bins);
+
+/// The targets for one scene and channel, from the table's rows.
+struct Targets {
+    double rmse_ratio = 0;    ///< the best candidate's RMSE / 4×4 none's
+    std::string best;         ///< that candidate
+    double time_ratio    = 0; ///< its time / 4×4 none's
+    double flicker_ratio = 0; ///< its flicker / truncate's (NaN: none)
+};
+/// The best (lowest RMSE) of the `candidates` rows present, against the
+/// 4×4 render; false when none of them, or no 4×4 row, is there.
+bool targets_of(const std::vector<Row>& rows, const std::string& scene,
+                int channel, const std::vector<std::string>& candidates,
+                Targets& out);
+
+/// A staging folder inside `dir`; files are written there and moved into
+/// `dir` by commit().  Destruction removes the staging folder and anything
+/// not committed.
+class OutputDir {
+public:
+    static std::unique_ptr<OutputDir> open(const std::string& dir,
+                                           std::string* error);
+    ~OutputDir();
+
+    /// A path in the staging folder for a scratch file never committed.
+    std::string scratch(const std::string& name) const;
+
+    bool write_text(const std::string& name, const std::string& text,
+                    std::string* error);
+    /// A float OpenEXR of `nch` interleaved channels, row 0 at the top.
+    bool write_image(const std::string& name,
+                     const std::vector<std::string>& channels, int width,
+                     int height, const std::vector<float>& pixels,
+                     std::string* error);
+    /// Move every written file into the folder; false and `error` if a
+    /// rename fails.
+    bool commit(std::string* error);
+
+private:
+    std::string m_dir, m_stage;
+    std::vector<std::string> m_files;
+};
+
+} // namespace gardner::aa

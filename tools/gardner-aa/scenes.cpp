@@ -1,0 +1,366 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "scenes.h"
+
+#include "gardner/shading.h"
+#include "gardner/util/hash.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gardner::aa {
+
+namespace {
+
+/// Footprint in base periods (Sample::nu).
+double
+base_periods(const Footprint& fp, const Lighting& light, bool three_d)
+{
+    double nu = std::max(fp.dx * light.fx, fp.dy * light.fy);
+    return three_d ? std::max(nu, fp.dz * light.fx) : nu;
+}
+
+/// A uniform number in [0, 1) from (index, slot): the field's layout.
+double
+unit_hash(uint64_t index, uint64_t slot)
+{
+    return hash_to_unit(mix64(mix64(index + 0x9e3779b97f4a7c15ull) ^ slot));
+}
+
+/// The sky plane through a pinhole camera (the plug-in's view=sky).
+class SkyPlaneView final : public View {
+public:
+    SkyPlaneView(const Camera& camera, double altitude, const Lighting& light)
+        : m_camera(camera)
+        , m_altitude(altitude)
+        , m_light(light)
+        , m_N(0.0, 0.0, camera.position().z < altitude ? -1.0 : 1.0)
+    {
+    }
+    int width() const override { return m_camera.width(); }
+    int height() const override { return m_camera.height(); }
+
+    Sample sample(double px, double py, const Shader& shader) const override
+    {
+        Sample out;
+        Ray ray  = m_camera.generate_ray(px, py);
+        double s = (m_altitude - ray.o.z) / ray.d.z; // eq. 1: Z - A = 0
+        if (!(s > 0) || !std::isfinite(s))
+            return out; // at and below the horizon: nothing
+        glm::dvec3 P = ray.o + s * ray.d;
+        glm::dvec3 dPdu, dPdv;
+        hit_differentials(ray, s, m_N, dPdu, dPdv);
+        glm::dvec3 V = -glm::normalize(ray.d);
+        shader.plane(P, dPdu, dPdv, out.T, out.TR);
+        double alpha = 1 - out.TR;
+        out.S        = shade_surface(m_light.shading, m_N, V, m_light.sun,
+                                     out.T)
+                * m_light.shading.color.r * alpha; // eq. 8, premultiplied
+        out.nu = base_periods(footprint_from_derivatives(dPdu, dPdv), m_light,
+                              false);
+        out.distance = s * glm::length(ray.d);
+        out.id       = 0;
+        return out;
+    }
+
+private:
+    Camera m_camera;
+    double m_altitude;
+    Lighting m_light;
+    glm::dvec3 m_N; ///< the plane's normal, facing the camera
+};
+
+/// SPEC §8's plane view over a window: the plane straight on from below.
+class ZoomView final : public View {
+public:
+    ZoomView(int W, int H, double x0, double y0, double x1, double y1,
+             const Lighting& light)
+        : m_W(W)
+        , m_H(H)
+        , m_x0(x0)
+        , m_y0(y0)
+        , m_dx((x1 - x0) / W)
+        , m_dy((y1 - y0) / H)
+        , m_light(light)
+    {
+    }
+    int width() const override { return m_W; }
+    int height() const override { return m_H; }
+
+    Sample sample(double px, double py, const Shader& shader) const override
+    {
+        Sample out;
+        // SPEC §8: x = x0 + (i + 1/2)·(x1 - x0)/W at pixel centres.
+        glm::dvec3 P(m_x0 + px * m_dx, m_y0 + py * m_dy, 0.0);
+        glm::dvec3 dPdu(m_dx, 0.0, 0.0), dPdv(0.0, m_dy, 0.0);
+        shader.plane(P, dPdu, dPdv, out.T, out.TR);
+        const glm::dvec3 N(0.0, 0.0, -1.0), V(0.0, 0.0, -1.0);
+        out.S = shade_surface(m_light.shading, N, V, m_light.sun, out.T)
+                * m_light.shading.color.r * (1 - out.TR);
+        out.nu = base_periods(Footprint {std::fabs(m_dx), std::fabs(m_dy), 0},
+                              m_light, false);
+        out.distance = 0;
+        out.id       = 0;
+        return out;
+    }
+
+private:
+    int m_W, m_H;
+    double m_x0, m_y0, m_dx, m_dy;
+    Lighting m_light;
+};
+
+/// Ellipsoids composited nearest first (SPEC §9), eq. 11 with the limb
+/// function of each (SPEC §7.1).
+class EllipsoidFieldView final : public View {
+public:
+    struct Object {
+        Ellipsoid e;
+        LimbFunction limb;
+        double radius; ///< bounding sphere about the centre
+    };
+    EllipsoidFieldView(const Camera& camera, std::vector<Object> objects,
+                       const Lighting& light)
+        : m_camera(camera)
+        , m_objects(std::move(objects))
+        , m_light(light)
+    {
+    }
+    int width() const override { return m_camera.width(); }
+    int height() const override { return m_camera.height(); }
+
+    Sample sample(double px, double py, const Shader& shader) const override
+    {
+        Sample out;
+        Ray ray         = m_camera.generate_ray(px, py);
+        const double dd = glm::dot(ray.d, ray.d);
+        thread_local std::vector<std::pair<double, int>> hits;
+        hits.clear();
+        for (int k = 0; k < int(m_objects.size()); ++k) {
+            const Object& o = m_objects[k];
+            // The bounding sphere first: most rays miss most ellipsoids.
+            glm::dvec3 oc = o.e.center() - ray.o;
+            double along  = glm::dot(oc, ray.d);
+            if (glm::dot(oc, oc) - along * along / dd > o.radius * o.radius)
+                continue;
+            if (auto q = o.e.intersect(ray.o, ray.d))
+                hits.push_back({q->s_entry, k});
+        }
+        std::sort(hits.begin(), hits.end());
+        double C = 0, A = 0; // premultiplied composite
+        const glm::dvec3 V = -ray.d / std::sqrt(dd);
+        for (size_t h = 0; h < hits.size() && A < 1; ++h) {
+            const Object& o = m_objects[hits[h].second];
+            double s        = hits[h].first;
+            glm::dvec3 P    = ray.o + s * ray.d;
+            glm::dvec3 N    = o.e.normal(P);
+            glm::dvec3 dPdu, dPdv;
+            hit_differentials(ray, s, N, dPdu, dPdv);
+            double T, TR;
+            shader.ellipsoid(P, dPdu, dPdv, o.limb.g(ray.o, ray.d), T, TR);
+            double alpha = 1 - TR;
+            double I     = shade_surface(m_light.shading, N, V, m_light.sun, T)
+                       * m_light.shading.color.r; // eq. 8
+            C += (1 - A) * I * alpha;             // over, nearest first
+            A += (1 - A) * alpha;
+            if (h == 0) {
+                out.T  = T;
+                out.nu = base_periods(footprint_from_derivatives(dPdu, dPdv),
+                                      m_light, true);
+                out.distance = s * std::sqrt(dd);
+                out.id       = hits[h].second;
+            }
+        }
+        out.S  = C;
+        out.TR = 1 - A;
+        return out;
+    }
+
+private:
+    Camera m_camera;
+    std::vector<Object> m_objects;
+    Lighting m_light;
+};
+
+std::string
+check_number(const std::string& key, const std::string& value, double& out,
+             double lo, double hi, bool open_lo, bool open_hi,
+             const char* expected)
+{
+    std::string why = parse_number(value, out);
+    if (!why.empty())
+        return bad_value_message(key, value, why, expected);
+    bool ok
+        = (open_lo ? out > lo : out >= lo) && (open_hi ? out < hi : out <= hi);
+    return ok ? std::string()
+              : bad_value_message(key, value, "is out of range", expected);
+}
+
+} // namespace
+
+std::string
+set_scene_param(SceneParams& p, const std::string& key,
+                const std::string& value, bool& known)
+{
+    known                 = true;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    auto any              = [&](double& v) {
+        return check_number(key, value, v, -kInf, kInf, false, false,
+                                         "a number");
+    };
+    if (key == "altitude")
+        return any(p.altitude);
+    if (key == "camera_height")
+        return any(p.camera_height);
+    if (key == "heading")
+        return any(p.heading);
+    if (key == "roll")
+        return any(p.roll);
+    if (key == "pitch")
+        return check_number(key, value, p.pitch, -90, 90, false, false,
+                            "degrees in [-90, 90]");
+    if (key == "fov")
+        return check_number(key, value, p.fov, 0, 180, true, true,
+                            "degrees in (0, 180)");
+    if (key == "field_pitch")
+        return check_number(key, value, p.field_pitch, -90, 90, false, false,
+                            "degrees in [-90, 90]");
+    if (key == "field_fov")
+        return check_number(key, value, p.field_fov, 0, 180, true, true,
+                            "degrees in (0, 180)");
+    if (key == "step")
+        return check_number(key, value, p.step, 0, kInf, false, true,
+                            "a number >= 0");
+    if (key == "zoom" || key == "zoom_center") {
+        double v[2];
+        std::string why = parse_numbers(value, 2, v);
+        bool zoom       = key == "zoom";
+        const char* expected
+            = zoom ? "NU0,NU1: two footprints in base periods > 0"
+                   : "X,Y: two numbers";
+        if (!why.empty())
+            return bad_value_message(key, value, why, expected);
+        if (zoom && !(v[0] > 0 && v[1] > 0))
+            return bad_value_message(key, value, "is out of range", expected);
+        (zoom ? p.zoom_from : p.zoom_x) = v[0];
+        (zoom ? p.zoom_to : p.zoom_y)   = v[1];
+        return {};
+    }
+    known = false;
+    return {};
+}
+
+std::unique_ptr<View>
+make_sky_view(const SceneParams& p, const Lighting& light, int W, int H,
+              int frame, std::string* error)
+{
+    if (p.altitude == p.camera_height) {
+        if (error)
+            *error = "the camera is on the sky plane (altitude = "
+                     "camera_height): it sees the plane edge-on";
+        return nullptr;
+    }
+    glm::dvec3 forward, up;
+    Camera::orientation(p.heading, p.pitch, p.roll, forward, up);
+    double h       = std::fabs(p.altitude - p.camera_height);
+    glm::dvec3 pos = glm::dvec3(0.0, 0.0, p.camera_height)
+                     + (frame * p.step * h) * forward;
+    std::optional<Camera> camera
+        = Camera::pinhole(pos, forward, up, p.fov, W, H, error);
+    if (!camera)
+        return nullptr;
+    auto view = std::make_unique<SkyPlaneView>(*camera, p.altitude, light);
+    // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a corner.
+    bool sees = false;
+    for (double py : {0.5, H - 0.5})
+        for (double px : {0.5, W - 0.5}) {
+            Ray r = camera->generate_ray(px, py);
+            sees |= (p.altitude - r.o.z) * r.d.z > 0;
+        }
+    if (!sees) {
+        if (error)
+            *error = "the sky camera sees no plane: with the camera below "
+                     "the plane, raise pitch or fov";
+        return nullptr;
+    }
+    return view;
+}
+
+double
+zoom_footprint(const SceneParams& p, int k, int n)
+{
+    double f = n > 1 ? double(k) / (n - 1) : 0.0;
+    return p.zoom_from * std::pow(p.zoom_to / p.zoom_from, f);
+}
+
+std::unique_ptr<View>
+make_zoom_view(const SceneParams& p, const Lighting& light, int W, int H, int k,
+               int n)
+{
+    double h = zoom_footprint(p, k, n) * H / std::max(light.fx, light.fy);
+    double w = h * W / H;
+    return std::make_unique<ZoomView>(W, H, p.zoom_x - w / 2, p.zoom_y - h / 2,
+                                      p.zoom_x + w / 2, p.zoom_y + h / 2,
+                                      light);
+}
+
+std::unique_ptr<View>
+make_ellipsoid_view(const SceneParams& p, const Lighting& light, int W, int H,
+                    int frame, std::string* error)
+{
+    if (p.altitude == p.camera_height) {
+        if (error)
+            *error = "the ellipsoid deck is at the camera's height "
+                     "(altitude = camera_height)";
+        return nullptr;
+    }
+    glm::dvec3 view_dir, view_up;
+    Camera::orientation(p.heading, p.field_pitch, p.roll, view_dir, view_up);
+    glm::dvec3 pos
+        = glm::dvec3(0.0, 0.0, p.camera_height)
+          + (frame * p.step * std::fabs(p.altitude - p.camera_height))
+                * view_dir;
+    std::optional<Camera> camera
+        = Camera::pinhole(pos, view_dir, view_up, p.field_fov, W, H, error);
+    if (!camera)
+        return nullptr;
+    // The deck: 7 columns × 12 rows of flattened ellipsoids (radii about
+    // 0.9, 0.6, 0.3 times the deck's height above the camera), from 2 to
+    // 31 heights away along the heading, each jittered, resized and turned
+    // about Z by a fixed hash: a grazing view of many cloud undersides.
+    const double h  = p.altitude - p.camera_height;
+    const double ah = std::fabs(h);
+    glm::dvec3 fwd, up;
+    Camera::orientation(p.heading, 0, 0, fwd, up);
+    glm::dvec3 right = glm::normalize(glm::cross(fwd, glm::dvec3(0, 0, 1)));
+    std::vector<EllipsoidFieldView::Object> objects;
+    for (int row = 0; row < 12; ++row)
+        for (int col = -3; col <= 3; ++col) {
+            uint64_t idx = uint64_t(row * 16 + col + 8);
+            double along
+                = (2 + 2.6 * row + 0.8 * (unit_hash(idx, 1) - 0.5)) * ah;
+            double side  = (2.2 * col + 0.8 * (unit_hash(idx, 2) - 0.5)) * ah;
+            double z     = p.altitude + 0.2 * (unit_hash(idx, 3) - 0.5) * ah;
+            double size  = 0.8 + 0.4 * unit_hash(idx, 4);
+            glm::dvec3 c = glm::dvec3(0, 0, 0) + along * fwd + side * right;
+            c.z          = z;
+            glm::dvec3 radii(0.9 * size * ah, 0.6 * size * ah, 0.3 * size * ah);
+            glm::dvec3 rot(0.0, 0.0, 180 * unit_hash(idx, 5));
+            std::optional<Ellipsoid> e
+                = Ellipsoid::from_center_radii(c, radii, rot);
+            if (!e)
+                continue;
+            std::optional<LimbFunction> limb
+                = LimbFunction::for_camera(*e, *camera);
+            if (!limb)
+                continue; // SPEC §7.1: a camera inside sees it absent
+            objects.push_back({*e, *limb, radii.x * 1.000001});
+        }
+    return std::make_unique<EllipsoidFieldView>(*camera, std::move(objects),
+                                                light);
+}
+
+} // namespace gardner::aa

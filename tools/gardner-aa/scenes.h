@@ -1,0 +1,115 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// The three scenes of issue 6, each as a sequence of frames (Views): what
+/// one sample at a continuous pixel position sees, textured by any Shader.
+///
+///   sky         the sky plane Z = altitude receding to the horizon, seen
+///               through a pinhole camera on the ground (the plug-in's
+///               view=sky); its frames move the camera forward.
+///   zoom        the plane view (SPEC §8) in a geometric zoom sweep, from
+///               many pixels per base period to many periods per pixel.
+///   ellipsoids  a field of flattened ellipsoids at the cloud deck, seen
+///               at a grazing angle, composited with *over* in distance
+///               order (SPEC §9) over black, eq. 11 and the limb function.
+///
+/// Every sample carries its footprint for one pixel step from the analytic
+/// ray differentials, so the same View serves the 1-spp renders (where
+/// the footprint truncates the series) and the supersampled ones (aa=none,
+/// where it does nothing).
+
+#include "shaders.h"
+
+#include "gardner/camera.h"
+#include "gardner/limb.h"
+#include "gardner/params.h"
+#include "gardner/quadric.h"
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gardner::aa {
+
+/// What one sample sees.
+struct Sample {
+    double T  = 0; ///< It of the nearest surface; 0 where there is none
+    double TR = 1; ///< translucency of the composite, 1 - alpha
+    double S  = 0; ///< shaded result: eq. 8's I premultiplied by alpha,
+                   ///< composited (the plug-in's R with color = 1)
+    /// The nearest surface's footprint in base periods,
+    /// max(Δx·fx, Δy·fy, Δz·fx): what decides which terms alias.
+    double nu       = std::numeric_limits<double>::infinity();
+    double distance = 0;  ///< to the nearest surface
+    int id          = -1; ///< the nearest surface; -1 where there is none
+};
+
+/// Shading shared by every frame: eq. 8's constants, the sun, and the
+/// base frequencies that turn footprints into base periods.
+struct Lighting {
+    ShadingParams shading;
+    glm::dvec3 sun {0.0, 0.0, 1.0}; ///< unit, towards the sun
+    double fx = 1, fy = 1;
+};
+
+class View {
+public:
+    virtual ~View()            = default;
+    virtual int width() const  = 0;
+    virtual int height() const = 0;
+    /// The sample at continuous pixel position (px, py); pixel (i, j)'s
+    /// centre is (i + 0.5, j + 0.5).
+    virtual Sample sample(double px, double py, const Shader& shader) const = 0;
+};
+
+/// The scenes' geometry, set by `key=value` arguments next to the model's.
+struct SceneParams {
+    // sky (and the ellipsoid deck's height): the plug-in's view=sky keys.
+    double altitude      = 2; ///< the sky plane Z = A; two base periods
+    double camera_height = 0;
+    double heading = 0, pitch = 10, roll = 0, fov = 40;
+    /// Temporal frames: the sky and ellipsoid cameras move this far along
+    /// their view direction per frame, as a fraction of
+    /// |altitude - camera_height|.
+    double step = 0.01;
+    // zoom: the footprint in base periods (Sample::nu) of the first and
+    // last frame; the window follows from it at any resolution.
+    double zoom_from = 0.003, zoom_to = 4; // not powers of two: see aa.md
+    double zoom_x = 0.37, zoom_y = 0.61;   ///< the fixed centre
+    // ellipsoids: camera pitch and field of view for the grazing view.
+    double field_pitch = 6, field_fov = 40;
+};
+
+/// Set one scene key (altitude, camera_height, heading, pitch, roll, fov,
+/// step, zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov): an
+/// empty string, or the message in set_param()'s words; `known` tells
+/// whether `key` is a scene key at all.
+std::string set_scene_param(SceneParams& p, const std::string& key,
+                            const std::string& value, bool& known);
+
+/// The sky frame `frame` (0: the table's), W × H; nothing and `error` for
+/// a camera that sees no plane.
+std::unique_ptr<View> make_sky_view(const SceneParams& p, const Lighting& light,
+                                    int W, int H, int frame,
+                                    std::string* error);
+
+/// Zoom frame k of n: footprint ν_k = zoom_from·(zoom_to/zoom_from)^(k/(n-1))
+/// base periods, i.e. a window ν_k·H/max(fx, fy) units high (square
+/// pixels) centred on zoom_center.
+std::unique_ptr<View> make_zoom_view(const SceneParams& p,
+                                     const Lighting& light, int W, int H, int k,
+                                     int n);
+/// ν_k of zoom frame k of n.
+double zoom_footprint(const SceneParams& p, int k, int n);
+
+/// The ellipsoid field, W × H, seen from the camera of frame `frame`
+/// (moved forward as the sky's).
+std::unique_ptr<View> make_ellipsoid_view(const SceneParams& p,
+                                          const Lighting& light, int W, int H,
+                                          int frame, std::string* error);
+
+} // namespace gardner::aa

@@ -1,0 +1,143 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// How a surface sample gets its texture T and translucency TR, the one
+/// thing that differs between the renders gardner-aa compares:
+///   GardnerShader        the series itself in one `aa` mode (SPEC §5.3),
+///                        optionally with D widened by the footprint;
+///   TextureSystemShader  what a user would do instead: the texture baked
+///                        over one period, made a MIP-mapped tiled texture
+///                        by maketx's engine, filtered by OpenImageIO's
+///                        TextureSystem from the same ray differentials.
+
+#include "gardner/texture.h"
+
+#include <OpenImageIO/texture.h>
+
+#include <glm/vec3.hpp>
+
+#include <optional>
+#include <string>
+
+namespace gardner::aa {
+
+/// The translucency constants of eq. 9 and 11: T1 resolved (resolve_t1()).
+struct Translucency {
+    double T1 = 0.25, T2 = 0.45, D = 0.25;
+};
+
+class Shader {
+public:
+    virtual ~Shader() = default;
+
+    /// T (eq. 3) and TR (eq. 9) on the sky plane at world point P, whose
+    /// derivatives per pixel step are dPdu and dPdv.
+    virtual void plane(const glm::dvec3& P, const glm::dvec3& dPdu,
+                       const glm::dvec3& dPdv, double& T, double& TR) const = 0;
+
+    /// T (eq. 3, 7) and TR (eq. 11, limb value g) on an ellipsoid.
+    virtual void ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
+                           const glm::dvec3& dPdv, double g, double& T,
+                           double& TR) const = 0;
+
+    /// False when ellipsoid() cannot be served (a 2-D texture file).
+    virtual bool serves_ellipsoids() const { return true; }
+};
+
+/// The option this tool measures for the lead: eq. 9 and 11 with D
+/// widened by the variance of T the weights removed from the sample,
+///     D' = sqrt(D² + k·σ²),
+/// keeping the ramp's midpoint (TR = 1/2 at T = T1 + D/2 on the plane):
+///     TR = clamp(1/2 - (It - T1 - D/2)/D', 0, 1)   (eq. 9 widened).
+/// A ramp of width D smoothed by a spread of variance σ² has the slope
+/// variance D²/12 + σ² of a ramp of width sqrt(D² + 12σ²): k = 12.
+struct Widen {
+    bool on  = false;
+    double k = 12;
+};
+
+/// σ² of the widening: with removed variances Rx = Σ C_i²(1 - wx_i²)/2,
+/// Ry likewise, and kept variances Vx = Σ C_i² wx_i²/2, Vy, the variance
+/// of T = K(Sx + T0)(Sy + T0) over the removed terms, averaged over the
+/// kept ones: K²·((T0² + Vy)·Rx + (T0² + Vx)·Ry + Rx·Ry).
+double removed_variance(const GardnerTexture& texture, const Footprint& fp,
+                        bool three_d);
+
+class GardnerShader final : public Shader {
+public:
+    GardnerShader(const GardnerTexture& texture, const Translucency& tr,
+                  const Widen& widen = Widen())
+        : m_texture(texture)
+        , m_tr(tr)
+        , m_widen(widen)
+    {
+    }
+    void plane(const glm::dvec3& P, const glm::dvec3& dPdu,
+               const glm::dvec3& dPdv, double& T, double& TR) const override;
+    void ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
+                   const glm::dvec3& dPdv, double g, double& T,
+                   double& TR) const override;
+
+private:
+    /// eq. 9/11 with threshold `thr` (T1, or eq. 11's T1 + (T2-T1)(1-g)).
+    double translucency(double T, double thr, const Footprint& fp,
+                        bool three_d) const;
+
+    const GardnerTexture& m_texture;
+    Translucency m_tr;
+    Widen m_widen;
+};
+
+/// The smallest P > 0 over which the planar texture repeats exactly, or
+/// nothing.  Every sinusoid of eq. 3-6, including the half-frequency phase
+/// terms, completes whole cycles over P when fx·P and fy·P are even
+/// integers and the lacunarity is an integer; P = 2k/fx for the first
+/// k in 1..64 that makes fy·P even.
+std::optional<double> texture_period(const TextureParams& p);
+
+/// Texels per period for a bake that resolves the planar texture: four
+/// per cycle of its highest frequency, 2·max(fx_n, fy_n)·(1 + phase/2)
+/// (eq. 6's phase modulation widens each term, the product of eq. 3 adds
+/// the two series' frequencies), as a power of two, at most `max_side`.
+int bake_resolution(const GardnerTexture& texture, double period, int max_side);
+
+/// The sky plane over [0, P]² baked into `path`: the plane view (SPEC §8)
+/// at N × N, channels T and TR, through ImageBufAlgo::make_texture with
+/// maketx's defaults (box filter for the MIP levels, tiles 64 × 64) and
+/// periodic wrap, float texels.  `texture` should be the default aa=fade:
+/// at this resolution it keeps every term the bake resolves.  Returns an
+/// empty string or the error.
+std::string bake_texture(const GardnerTexture& texture, const Translucency& tr,
+                         double period, int N, const std::string& path);
+
+/// A texture file made by bake_texture() through one TextureSystem.
+class TextureSystemShader final : public Shader {
+public:
+    /// `mipmode` TextureOpt::MipModeTrilinear or MipModeAniso; `ts` must
+    /// outlive the shader.  World (X, Y) looks up (s, t) = (X, Y)/P with
+    /// periodic wrap; derivatives per pixel step are dP/du and dP/dv over P.
+    TextureSystemShader(OIIO::TextureSystem* ts, const std::string& path,
+                        double period, OIIO::TextureOpt::MipMode mipmode);
+    void plane(const glm::dvec3& P, const glm::dvec3& dPdu,
+               const glm::dvec3& dPdv, double& T, double& TR) const override;
+    void ellipsoid(const glm::dvec3&, const glm::dvec3&, const glm::dvec3&,
+                   double, double& T, double& TR) const override
+    {
+        T  = 0;
+        TR = 1;
+    }
+    bool serves_ellipsoids() const override { return false; }
+    /// OpenImageIO's error, if a lookup failed.
+    std::string error() const;
+
+private:
+    OIIO::TextureSystem* m_ts;
+    OIIO::TextureSystem::TextureHandle* m_handle;
+    double m_period;
+    OIIO::TextureOpt m_opt;
+};
+
+} // namespace gardner::aa
