@@ -19,6 +19,26 @@ add_compile_options(-Wall -Wextra)
 
 option(GARDNER_BUILD_TESTS "Build the Catch2 and end-to-end tests" ON)
 
+# Sanitizers for every target built here (the library, the plug-in, the
+# programs and the tests), e.g. -DGARDNER_SANITIZE=address,undefined or
+# =thread; see CMakePresets.json.  UBSan findings abort (no recovery) so that
+# a test cannot pass while printing one.
+set(GARDNER_SANITIZE "" CACHE STRING
+    "Sanitizers to build with (-fsanitize=...), e.g. address,undefined or thread")
+if(GARDNER_SANITIZE)
+    add_compile_options(-fsanitize=${GARDNER_SANITIZE} -fno-omit-frame-pointer -g)
+    add_link_options(-fsanitize=${GARDNER_SANITIZE})
+    if(GARDNER_SANITIZE MATCHES "undefined")
+        add_compile_options(-fno-sanitize-recover=undefined)
+    endif()
+endif()
+# libFuzzer targets (tests/fuzz), clang only; never part of the default build.
+# The code under test gets libFuzzer's coverage instrumentation too.
+option(GARDNER_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(GARDNER_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(OpenImageIO 2.4 CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 
@@ -44,4 +64,12 @@ add_subdirectory(tools)
 if(GARDNER_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+endif()
+if(GARDNER_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "GARDNER_FUZZ needs clang (libFuzzer), e.g. "
+                "-DCMAKE_CXX_COMPILER=clang++-14; this is ${CMAKE_CXX_COMPILER_ID}")
+    endif()
+    enable_testing()
+    add_subdirectory(tests/fuzz)
 endif()

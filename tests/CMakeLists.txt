@@ -13,7 +13,57 @@ target_include_directories(gardner_tests PRIVATE
                            ${PROJECT_SOURCE_DIR}/plugin/gardner.imageio)
 target_link_libraries(gardner_tests PRIVATE gardner Catch2::Catch2
                       OpenImageIO::OpenImageIO)
-catch_discover_tests(gardner_tests TEST_PREFIX "unit: ")
+catch_discover_tests(gardner_tests TEST_PREFIX "unit: "
+                     PROPERTIES ENVIRONMENT "${GARDNER_OWN_SANITIZER_ENV}")
+
+# Under GARDNER_SANITIZE the end-to-end tests run uninstrumented programs
+# (python3, oiiotool, iinfo, idiff, maketx) that dlopen our instrumented
+# plug-in: the ASan runtime must then be the first library loaded, so it is
+# preloaded, and their own leaks (Python's, OpenImageIO's) are not ours to
+# report.  Our own programs keep leak detection on: the unit tests and the
+# texture client run directly, and composite_e2e.py gives gardner-composite
+# GARDNER_OWN_ASAN_OPTIONS.  TSan is preloaded the same way.
+set(GARDNER_E2E_SANITIZER_ENV)
+set(GARDNER_OWN_SANITIZER_ENV)
+if(GARDNER_SANITIZE)
+    set(_lsan_supp ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp)
+    set(_tsan_supp ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/tsan.supp)
+    # new_delete_type_mismatch=0: OpenImageIO 2.4's TextureSystem::destroy()
+    # (inside libOpenImageIO) deletes its 184-byte implementation through
+    # the 1-byte interface type; ASan cannot suppress a report by library,
+    # and every TextureSystem user (the client, gardner-aa) would abort.
+    # detect_odr_violation=0: Debian's OpenImageIO and OpenColorIO both
+    # carry copies of the same third-party globals (yaml-cpp, pystring).
+    set(_asan_common "halt_on_error=1:detect_odr_violation=0:new_delete_type_mismatch=0")
+    set(_own_asan "detect_leaks=1:${_asan_common}")
+    set(_ubsan "print_stacktrace=1:halt_on_error=1")
+    if(GARDNER_SANITIZE MATCHES "address")
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                        OUTPUT_VARIABLE _runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+        # libstdc++ too: python3 is a C program, and ASan's __cxa_throw
+        # interceptor needs libstdc++ loaded when the runtime starts, or
+        # the first C++ exception (in OpenImageIO's Python module) aborts.
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                        OUTPUT_VARIABLE _stdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+        list(APPEND GARDNER_E2E_SANITIZER_ENV
+             "LD_PRELOAD=${_runtime}:${_stdcxx}"
+             "ASAN_OPTIONS=detect_leaks=0:${_asan_common}"
+             "GARDNER_OWN_ASAN_OPTIONS=${_own_asan}"
+             "LSAN_OPTIONS=suppressions=${_lsan_supp}:print_suppressions=0"
+             "UBSAN_OPTIONS=${_ubsan}")
+        list(APPEND GARDNER_OWN_SANITIZER_ENV
+             "ASAN_OPTIONS=${_own_asan}"
+             "LSAN_OPTIONS=suppressions=${_lsan_supp}:print_suppressions=0"
+             "UBSAN_OPTIONS=${_ubsan}")
+    elseif(GARDNER_SANITIZE MATCHES "thread")
+        execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libtsan.so
+                        OUTPUT_VARIABLE _runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+        set(_tsan "halt_on_error=1:history_size=7:second_deadlock_stack=1:suppressions=${_tsan_supp}")
+        list(APPEND GARDNER_E2E_SANITIZER_ENV "LD_PRELOAD=${_runtime}"
+             "TSAN_OPTIONS=${_tsan}")
+        list(APPEND GARDNER_OWN_SANITIZER_ENV "TSAN_OPTIONS=${_tsan}")
+    endif()
+endif()
 
 # End-to-end: each tests/e2e/test_*.py is one CTest test, run by Debian's
 # Python (which has numpy and OpenImageIO's bindings) against this build.
@@ -26,9 +76,12 @@ foreach(_script ${GARDNER_E2E_TESTS})
     add_test(NAME "e2e: ${_name}"
              COMMAND ${GARDNER_PYTHON} ${_script}
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties("e2e: ${_name}" PROPERTIES
-        ENVIRONMENT "OIIO_LIBRARY_PATH=${PROJECT_BINARY_DIR}/plugins;GARDNER_BUILD_DIR=${PROJECT_BINARY_DIR};GARDNER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-        TIMEOUT 300)
+    set(_env "OIIO_LIBRARY_PATH=${PROJECT_BINARY_DIR}/plugins"
+             "GARDNER_BUILD_DIR=${PROJECT_BINARY_DIR}"
+             "GARDNER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+             ${GARDNER_E2E_SANITIZER_ENV})
+    set_tests_properties("e2e: ${_name}" PROPERTIES ENVIRONMENT "${_env}"
+                         TIMEOUT 900)
 endforeach()
 
 # A C++ client of the plug-in through ImageCache and TextureSystem, from
@@ -36,9 +89,10 @@ endforeach()
 add_executable(gardner_texture_client clients/texture_threads.cpp)
 target_link_libraries(gardner_texture_client PRIVATE OpenImageIO::OpenImageIO)
 add_test(NAME "client: texture_threads" COMMAND gardner_texture_client)
-set_tests_properties("client: texture_threads" PROPERTIES
-    ENVIRONMENT "OIIO_LIBRARY_PATH=${PROJECT_BINARY_DIR}/plugins"
-    TIMEOUT 300)
+set(_env "OIIO_LIBRARY_PATH=${PROJECT_BINARY_DIR}/plugins"
+         ${GARDNER_OWN_SANITIZER_ENV})
+set_tests_properties("client: texture_threads" PROPERTIES ENVIRONMENT "${_env}"
+                     TIMEOUT 900)
 # The compositor's sources (tools/gardner-composite) for its unit tests.
 if(TARGET gardner_composite)
     target_link_libraries(gardner_tests PRIVATE gardner_composite)

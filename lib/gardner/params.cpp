@@ -7,6 +7,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 
 namespace gardner {
@@ -316,8 +317,12 @@ parse_number(std::string_view text, double& out)
     double v  = 0;
     auto r    = std::from_chars(t.data(), t.data() + t.size(), v);
     bool full = r.ec == std::errc() && r.ptr == t.data() + t.size();
+    // from_chars reports overflow and underflow alike: say which one (a
+    // value like 1e-400 is not "too large").
     if (r.ec == std::errc::result_out_of_range)
-        return "is too large";
+        return std::fabs(std::strtod(std::string(t).c_str(), nullptr)) < 1
+                   ? "is too small (below the smallest double)"
+                   : "is too large";
     if (t.empty() || !full)
         return "is not a number";
     if (!std::isfinite(v))

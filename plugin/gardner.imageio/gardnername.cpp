@@ -286,14 +286,18 @@ apply_key(ImageRequest& r, std::string_view key, std::string_view value)
     if (key == "res")
         return parse_size(key, value, kMaxResolution, r.width, r.height);
     if (key == "window") {
-        const char* expected = "four numbers x0,y0,x1,y1 with x0 != x1 and "
-                               "y0 != y1";
+        const char* expected = "four numbers x0,y0,x1,y1 with x0 != x1, "
+                               "y0 != y1 and finite sides x1-x0, y1-y0";
         double v[4];
         std::string why = parse_numbers(value, 4, v);
         if (!why.empty())
             return bad_value_message(key, value, why, expected);
         if (v[0] == v[2] || v[1] == v[3])
             return bad_value_message(key, value, "is empty", expected);
+        // Each corner is finite, but a side like 1e308 - -1e308 is not: the
+        // footprint |x1-x0|/W would be inf and every pixel NaN.
+        if (!std::isfinite(v[2] - v[0]) || !std::isfinite(v[3] - v[1]))
+            return bad_value_message(key, value, "is too large", expected);
         r.window = Window { v[0], v[1], v[2], v[3] };
         return {};
     }
@@ -428,6 +432,13 @@ finish_request(ImageRequest& r)
         return "key 'camera_height': the camera lies in the sky plane "
                "(camera_height = altitude); expected a height other than "
                + format_number(r.sky.altitude);
+    // The ray parameter to the plane is (altitude - camera_height) / d.z: a
+    // difference that overflows would make every hit inf.
+    if (r.view == View::Sky
+        && !std::isfinite(r.sky.altitude - r.sky.camera_height))
+        return "key 'camera_height': the distance to the sky plane "
+               "(altitude - camera_height) is not finite; expected heights "
+               "closer than 1.7e308";
     if (r.tileable) {
         if (r.view != View::Plane)
             return "key 'tileable': a tileable texture needs view=plane";
@@ -440,8 +451,16 @@ finish_request(ImageRequest& r)
             double n = std::max(1.0, std::round(f * span / 2));
             return 2 * n / span;
         };
-        tp.fx         = round_base(tp.fx, std::fabs(w.x1 - w.x0));
-        tp.fy         = round_base(tp.fy, std::fabs(w.y1 - w.y0));
+        double fx = round_base(tp.fx, std::fabs(w.x1 - w.x0));
+        double fy = round_base(tp.fy, std::fabs(w.y1 - w.y0));
+        // A window far narrower than a cycle rounds the base frequency up
+        // to 2/span, which overflows for spans below about 1e-308.
+        if (!std::isfinite(fx) || !std::isfinite(fy))
+            return "key 'tileable': the window is too small to tile (a "
+                   "whole cycle across it needs an infinite frequency); "
+                   "expected a wider window";
+        tp.fx         = fx;
+        tp.fy         = fy;
         tp.lacunarity = std::max(2.0, std::round(tp.lacunarity));
     }
     return {};

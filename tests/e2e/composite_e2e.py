@@ -36,6 +36,12 @@ def composite(*args, env=None, timeout=300):
     """Run gardner-composite with `args`; returns a gardner_e2e.Result."""
     saved = dict(os.environ)
     try:
+        # Under the sanitizer build the test's environment turns leak
+        # detection off for the uninstrumented programs; gardner-composite
+        # is ours and keeps it on.
+        own = os.environ.get("GARDNER_OWN_ASAN_OPTIONS")
+        if own:
+            os.environ["ASAN_OPTIONS"] = own
         if env is not None:
             for k, v in env.items():
                 if v is None:

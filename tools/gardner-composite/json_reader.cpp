@@ -101,6 +101,17 @@ parse_json(const std::string& text)
         throw SceneError(
             "", "invalid JSON: "
                     + (pos == std::string::npos ? what : what.substr(pos + 2)));
+    } catch (const Json::out_of_range& e) {
+        // A number beyond a double (1e999): nlohmann-json refuses it while
+        // reading the value, before the callback has counted it in its
+        // array, so count it here to name it.
+        PathTracker at = tracker;
+        at.element();
+        std::string what = e.what();
+        size_t pos       = what.find("] ");
+        throw SceneError(
+            at.path(), (pos == std::string::npos ? what : what.substr(pos + 2))
+                           + "; expected a finite number (within 1.8e308)");
     }
     if (!tracker.duplicate.empty())
         throw SceneError(tracker.duplicate,

@@ -24,7 +24,9 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -58,6 +60,9 @@ Options:
                        the texture's own series truncation)
   --res WxH            override camera.resolution
   --threads N          render threads (default: every core)
+  --max-memory SIZE    refuse to render when the estimated memory exceeds
+                       SIZE (bytes, or with K, M, G, T; default half of
+                       the physical memory)
   --colorconfig FILE   OpenColorIO config (default: $OCIO, else the one
                        shipped with gardner)
   --working-space NAME, --display NAME, --view NAME, --look NAME
@@ -92,6 +97,7 @@ struct Options {
     std::string compression = "zip";
     int samples = 1, threads = 0;
     int res_w = 0, res_h = 0;
+    uint64_t max_memory = 0; ///< 0: half of physical memory
     bool quiet = false, verbose = false;
     ColorSettings color;
 };
@@ -104,6 +110,31 @@ parse_int(const std::string& opt, const std::string& text, int lo, int hi)
         usage_error(opt + ": '" + text + "' is not an integer in "
                     + std::to_string(lo) + ".." + std::to_string(hi));
     return int(v);
+}
+
+/// `SIZE` of --max-memory: a whole number of bytes, or with a K, M, G or T
+/// suffix (powers of 1024).
+uint64_t
+parse_size(const std::string& opt, const std::string& text)
+{
+    std::string digits = text;
+    uint64_t unit      = 1;
+    if (!digits.empty()) {
+        const char* units = "KMGT";
+        const char* u
+            = std::strchr(units, std::toupper((unsigned char)digits.back()));
+        if (u && *u) {
+            unit = uint64_t(1) << (10 * (u - units + 1));
+            digits.pop_back();
+        }
+    }
+    int64_t v;
+    if (!gardner::parse_integer(digits, v).empty() || v < 1
+        || uint64_t(v) > UINT64_MAX / unit)
+        usage_error(opt + ": '" + text
+                    + "' is not a size; expected a whole "
+                      "number of bytes >= 1, optionally with K, M, G or T");
+    return uint64_t(v) * unit;
 }
 
 Options
@@ -151,7 +182,9 @@ parse_args(int argc, char** argv)
                 usage_error("--res: '" + r + "'; expected WxH");
             o.res_w = parse_int(a, r.substr(0, x), 1, 65536);
             o.res_h = parse_int(a, r.substr(x + 1), 1, 65536);
-        } else if (a == "--colorconfig")
+        } else if (a == "--max-memory")
+            o.max_memory = parse_size(a, value(k));
+        else if (a == "--colorconfig")
             o.color.config_file = value(k);
         else if (a == "--working-space")
             o.color.working_space = value(k), o.color.working_space_from = a;
@@ -186,6 +219,58 @@ parse_args(int argc, char** argv)
     if (o.outputs.empty())
         usage_error("no output: give -o FILE");
     return o;
+}
+
+/// The memory a render of `scene` needs, in bytes: the large buffers only
+/// (the EXR's pixels, the display image, a background plate and, while it
+/// is read, its source), each width × height × channels × bytes.  Counted
+/// in 64 bits: width and height are at most 65536 (2³² pixels), so a
+/// product could overflow only with about 2²⁸ layers, far more than a
+/// scene file can list.
+uint64_t
+estimate_memory(const Scene& scene, const std::vector<OutputFile>& files,
+                bool half)
+{
+    const uint64_t pixels = uint64_t(scene.camera.width) * scene.camera.height;
+    bool want_exr = false, want_display = false;
+    for (const OutputFile& f : files)
+        (f.exr ? want_exr : want_display) = true;
+    uint64_t bytes = 0;
+    if (want_exr) // colour channels half or float, Z float
+        bytes
+            += pixels
+               * ((4 + 4 * uint64_t(scene.layers.size())) * (half ? 2 : 4) + 4);
+    // Display outputs: float RGBA, then a JPEG's float RGB or the writer's
+    // 8- or 16-bit copy.
+    if (want_display)
+        bytes += pixels * 4 * (4 + 4);
+    // A background plate: float RGBA, and its source while it is resized.
+    if (!scene.background.image.empty())
+        bytes += pixels * 4 * 4 * 2;
+    return bytes;
+}
+
+/// Half of the physical memory: the default limit of --max-memory, so a
+/// mistyped resolution is refused instead of driving the machine into swap
+/// or the OOM killer.
+uint64_t
+default_memory_limit()
+{
+    long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || size <= 0)
+        return UINT64_MAX;
+    return uint64_t(pages) * uint64_t(size) / 2;
+}
+
+std::string
+size_text(uint64_t bytes)
+{
+    char buf[64];
+    if (bytes >= (uint64_t(1) << 30))
+        std::snprintf(buf, sizeof(buf), "%.1f GiB", bytes / 1073741824.0);
+    else
+        std::snprintf(buf, sizeof(buf), "%.1f MiB", bytes / 1048576.0);
+    return buf;
 }
 
 /// Let OpenImageIO find the gardner plug-in (for `gardner:` backgrounds)
@@ -306,6 +391,18 @@ main(int argc, char** argv)
             fatal("-o " + path + ": given twice");
         files.push_back(f);
     }
+
+    uint64_t need
+        = estimate_memory(scene, files, o.type == OIIO::TypeDesc::HALF);
+    uint64_t limit = o.max_memory ? o.max_memory : default_memory_limit();
+    if (need > limit)
+        fatal(where + ": the render needs about " + size_text(need) + " ("
+              + std::to_string(scene.camera.width) + "x"
+              + std::to_string(scene.camera.height) + ", "
+              + std::to_string(scene.layers.size()) + " layer(s)), more than "
+              + "the limit of " + size_text(limit)
+              + (o.max_memory ? "" : " (half of the physical memory)")
+              + "; lower the resolution or raise the limit with --max-memory");
 
     ColorSettings cs = o.color;
     auto pick        = [](std::string& value, std::string& from,

@@ -99,8 +99,10 @@ plan_output(const std::string& path, OutputFile& out)
     if (base.size() <= ext.size())
         return "the file name is empty";
     struct stat st;
-    if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    if (stat(dir.c_str(), &st) != 0)
         return "the folder '" + dir + "' does not exist";
+    if (!S_ISDIR(st.st_mode))
+        return "'" + dir + "' is not a folder";
     if (access(dir.c_str(), W_OK) != 0)
         return "the folder '" + dir + "' is not writable";
     if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))

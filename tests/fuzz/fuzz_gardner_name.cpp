@@ -1,0 +1,77 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+/// \file
+/// libFuzzer target for what a Gardner name asks for: the input is tried as
+/// a name of every form (parse_gardner_name) and, written to a temporary
+/// file, as a preset (read_preset).  A finding is a crash, a sanitizer
+/// report, an exception escaping the parser (the plug-in must never throw
+/// into its host), a leak or a timeout; a parse error is not one.
+
+#include "gardnername.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+namespace {
+
+/// One file per process, rewritten for each input: libFuzzer runs inputs
+/// one after another in a process.
+const std::string&
+preset_path()
+{
+    static const std::string path
+        = "/tmp/gardner-fuzz-" + std::to_string(getpid()) + ".gardner";
+    return path;
+}
+
+void
+exercise(const std::string& error, const gardner::ImageRequest& request)
+{
+    // A request that parsed must also describe itself: that is what the
+    // plug-in's metadata and fingerprint do right after open().
+    if (error.empty()) {
+        (void)request.resolved();
+        (void)request.resolved_window();
+    }
+}
+
+} // namespace
+
+extern "C" int
+LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
+{
+    std::string text(reinterpret_cast<const char*>(data), size);
+    {
+        gardner::ImageRequest request;
+        exercise(gardner::parse_gardner_name(text, request), request);
+    }
+    {
+        gardner::ImageRequest request;
+        exercise(gardner::parse_gardner_name("gardner:" + text, request),
+                 request);
+    }
+    {
+        gardner::ImageRequest request;
+        exercise(gardner::parse_gardner_name("fuzz.gardner?" + text, request),
+                 request);
+    }
+    {
+        std::ofstream(preset_path(), std::ios::binary | std::ios::trunc)
+            << text;
+        gardner::ImageRequest request;
+        std::string error = gardner::read_preset(preset_path(), request);
+        if (error.empty())
+            error = gardner::finish_request(request);
+        exercise(error, request);
+        // The preset extended by REST pairs, as `cumulus.gardner?seed=4`.
+        gardner::ImageRequest extended;
+        exercise(
+            gardner::parse_gardner_name(preset_path() + "?seed=4", extended),
+            extended);
+    }
+    return 0;
+}

@@ -1,0 +1,100 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+/// \file
+/// Limits (issue 7): numbers at the edges of a double that each key accepts
+/// one at a time but that break what is built from them, and the fuzzers'
+/// findings kept as regression cases.
+
+#include "gardner/params.h"
+#include "gardnername.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+using namespace gardner;
+using Catch::Matchers::Contains;
+
+TEST_CASE("Limits: underflow is 'too small', overflow 'too large'",
+          "[limits][params]")
+{
+    double v = 7;
+    CHECK(parse_number("1e-400", v)
+          == "is too small (below the smallest double)");
+    CHECK(parse_number("-1e-400", v)
+          == "is too small (below the smallest double)");
+    CHECK(parse_number("1e400", v) == "is too large");
+    CHECK(parse_number("-1e400", v) == "is too large");
+    CHECK(v == 7);
+    ModelParams p;
+    CHECK_THAT(set_param(p, "fx", "1e-400"),
+               Contains("key 'fx': '1e-400' is too small"));
+}
+
+TEST_CASE("Limits: a window whose side overflows is refused",
+          "[limits][gardnername]")
+{
+    for (const char* bad : {"-1e308,0,1e308,1", "0,-1.7e308,1,1.7e308"}) {
+        CAPTURE(bad);
+        ImageRequest r;
+        std::string error
+            = parse_gardner_name(std::string("gardner:window=") + bad, r);
+        CHECK_THAT(error, Contains("key 'window': '"));
+        CHECK_THAT(error, Contains("is too large"));
+        CHECK_THAT(error, Contains("finite sides"));
+    }
+    ImageRequest r;
+    CHECK(parse_gardner_name("gardner:window=-1e307,0,1e307,1", r) == "");
+}
+
+TEST_CASE("Limits: a sky plane at an infinite distance is refused",
+          "[limits][gardnername]")
+{
+    ImageRequest r;
+    std::string error = parse_gardner_name(
+        "gardner:view=sky:altitude=1.5e308:camera_height=-1.5e308", r);
+    CHECK_THAT(error, Contains("key 'camera_height'"));
+    CHECK_THAT(error, Contains("is not finite"));
+    ImageRequest ok;
+    CHECK(parse_gardner_name("gardner:view=sky:altitude=1e300", ok) == "");
+}
+
+TEST_CASE("Limits: tileable over a window too small to tile is refused",
+          "[limits][gardnername]")
+{
+    ImageRequest r;
+    std::string error = parse_gardner_name(
+        "gardner:tileable=1:window=1e-308,1e-308,2e-308,2e-308", r);
+    CHECK_THAT(error, Contains("key 'tileable'"));
+    CHECK_THAT(error, Contains("too small to tile"));
+    ImageRequest ok;
+    CHECK(parse_gardner_name("gardner:tileable=1:window=0,0,1e-6,1e-6", ok)
+          == "");
+    CHECK(std::isfinite(ok.model.texture.fx));
+}
+
+TEST_CASE("Limits: res is range-checked before any byte count is formed",
+          "[limits][gardnername]")
+{
+    // The largest image: 2^20 x 2^20 pixels x 7 channels x 4 bytes = 2^45
+    // bytes, far inside 64 bits; one more pixel a side is refused.
+    ImageRequest r;
+    CHECK(parse_gardner_name(
+              "gardner:res=1048576x1048576:channels=T,TR,A,I,R,G,B", r)
+          == "");
+    for (const char* bad : {"1048577x1", "1x1048577", "0x1", "-1x1",
+                            "4294967297x1", "99999999999999999999x1"}) {
+        CAPTURE(bad);
+        ImageRequest b;
+        CHECK_THAT(parse_gardner_name(std::string("gardner:res=") + bad, b),
+                   Contains("key 'res'"));
+    }
+    for (const char* bad : {"4097x64", "0x0", "64x-64"}) {
+        CAPTURE(bad);
+        ImageRequest b;
+        CHECK_THAT(parse_gardner_name(std::string("gardner:tile=") + bad, b),
+                   Contains("key 'tile'"));
+    }
+}
