@@ -31,14 +31,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
 import gardner_e2e as e2e  # noqa: E402
+from aa_e2e import TOOL, run_tool, tool_env  # noqa: E402
 
 import numpy as np  # noqa: E402
 
 t = e2e.Test("aa_tool")
 
-BUILD = os.environ.get("GARDNER_BUILD_DIR",
-                       os.path.join(e2e.SOURCE_DIR, "build"))
-TOOL = os.path.join(BUILD, "tools", "gardner-aa", "gardner-aa")
 PLOT = os.path.join(e2e.SOURCE_DIR, "tools", "gardner-aa", "plot.py")
 SMALL = ["-q", "--res", "48x32", "--ref", "4", "--zoom-res", "24x24",
          "--zoom-frames", "3", "--frames", "3", "--frame-res", "24x16",
@@ -47,30 +45,6 @@ MODES = ["none", "truncate", "fade", "box", "fade+wD", "box+wD", "fade+pf",
          "box+pf", "box+pf+wD", "none 4x4"]
 TS_MODES = ["ts trilinear", "ts aniso"]
 
-if not os.path.isfile(TOOL):
-    print("FATAL: %s not found (build the gardner-aa target)" % TOOL)
-    sys.exit(2)
-
-
-def tool_env():
-    """The environment for gardner-aa: under the sanitizer build the
-    test's environment turns leak detection off for the uninstrumented
-    programs; gardner-aa is ours and keeps it on."""
-    env = os.environ.copy()
-    own = env.get("GARDNER_OWN_ASAN_OPTIONS")
-    if own:
-        env["ASAN_OPTIONS"] = own
-    return env
-
-
-def run_tool(args, timeout=240):
-    """Run gardner-aa with `args`; a gardner_e2e.Result."""
-    p = subprocess.run([TOOL] + list(args), stdout=subprocess.PIPE,
-                       stderr=subprocess.PIPE, timeout=timeout,
-                       env=tool_env())
-    return e2e.Result([TOOL] + list(args), p.returncode,
-                      p.stdout.decode("utf-8", "replace"),
-                      p.stderr.decode("utf-8", "replace"))
 
 
 def stem(mode):
