@@ -93,6 +93,28 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
     }
     tex.m_T0 = params.t0 ? *params.t0 : sumC;  // t0 = auto: ΣC_i
     tex.m_K  = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
+    // Each value is in range alone, but their products may not be: the
+    // highest term's frequency fx·lacunarity^(n-1) and the amplitudes'
+    // sum must stay finite, and K positive.
+    for (size_t i = 0; i < tex.m_terms.size(); ++i) {
+        const Term& t = tex.m_terms[i];
+        if (!std::isfinite(t.fx) || !std::isfinite(t.fy)) {
+            if (error)
+                *error = "key 'lacunarity': term " + std::to_string(i + 1)
+                         + "'s frequency fx·lacunarity^" + std::to_string(i)
+                         + " (or fy's) is not a finite number; expected "
+                           "fx, fy and lacunarity whose products stay "
+                           "below 1.8e308";
+            return std::nullopt;
+        }
+    }
+    if (!(tex.m_K > 0) || !std::isfinite(tex.m_K)) {
+        if (error)
+            *error = "key 'c1': the amplitudes' sum ΣC_i + T0 is not a "
+                     "positive finite number; expected c1 and t0 whose sum "
+                     "over the terms stays finite";
+        return std::nullopt;
+    }
     return tex;
 }
 

@@ -98,3 +98,32 @@ TEST_CASE("Limits: res is range-checked before any byte count is formed",
                    Contains("key 'tile'"));
     }
 }
+
+
+
+TEST_CASE("Limits: products of in-range values that overflow are refused",
+          "[limits]")
+{
+    // fx and lacunarity are each in range, but term 16's frequency
+    // fx·lacunarity^15 is not a finite double.
+    gardner::TextureParams p;
+    p.fx         = 1e300;
+    p.lacunarity = 1e10;
+    p.terms      = 16;
+    std::string err;
+    CHECK_FALSE(gardner::GardnerTexture::Create(p, &err));
+    CHECK(err.find("key 'lacunarity'") != std::string::npos);
+    CHECK(err.find("term 2's frequency") != std::string::npos);
+    // The amplitudes' sum overflowing leaves no finite K.
+    gardner::TextureParams q;
+    q.c1 = 1e308;
+    q.t0 = 1e308;
+    CHECK_FALSE(gardner::GardnerTexture::Create(q, &err));
+    CHECK(err.find("key 'c1'") != std::string::npos);
+    // The largest products that stay finite are accepted.
+    gardner::TextureParams r;
+    r.fx         = 1e200;
+    r.lacunarity = 1e6;
+    r.terms      = 16;  // 1e200·1e90 = 1e290
+    CHECK(gardner::GardnerTexture::Create(r, &err));
+}
