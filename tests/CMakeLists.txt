@@ -97,3 +97,10 @@ set_tests_properties("client: texture_threads" PROPERTIES ENVIRONMENT "${_env}"
 if(TARGET gardner_composite)
     target_link_libraries(gardner_tests PRIVATE gardner_composite)
 endif()
+
+# The plug-in's read errors through ImageInput's native read calls.
+add_executable(gardner_read_errors clients/read_errors.cpp)
+target_link_libraries(gardner_read_errors PRIVATE OpenImageIO::OpenImageIO)
+add_test(NAME "client: read_errors" COMMAND gardner_read_errors)
+set_tests_properties("client: read_errors" PROPERTIES ENVIRONMENT "${_env}"
+                     TIMEOUT 120)
