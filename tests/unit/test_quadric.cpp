@@ -8,6 +8,8 @@
 
 #include "gardner/quadric.h"
 
+#include "test_matrix.h"
+
 #include <catch2/catch.hpp>
 
 #include <glm/geometric.hpp>
@@ -22,6 +24,7 @@
 using gardner::Ellipsoid;
 using gardner::Quadric;
 using glm::dvec3;
+using gardner_test::M3;
 using Catch::Matchers::Contains;
 
 namespace {
@@ -54,34 +57,6 @@ struct Rng {
             if (l > 0.1 && l <= 1)
                 return v / l;
         }
-    }
-};
-
-/// A row-major 3×3 matrix, independent of glm's conventions.
-struct M3 {
-    double m[3][3];
-    dvec3 operator*(const dvec3& v) const
-    {
-        return { m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-                 m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-                 m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z };
-    }
-    M3 operator*(const M3& o) const
-    {
-        M3 r {};
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-                for (int k = 0; k < 3; ++k)
-                    r.m[i][j] += m[i][k] * o.m[k][j];
-        return r;
-    }
-    M3 transposed() const
-    {
-        M3 r {};
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-                r.m[i][j] = m[j][i];
-        return r;
     }
 };
 
