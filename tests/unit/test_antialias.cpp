@@ -6,6 +6,8 @@
 
 #include "gardner/texture.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -13,20 +15,12 @@
 #include <vector>
 
 using namespace gardner;
+using gardner_test::make;
 
 namespace {
 
 const double kTestPi = 3.14159265358979323846;
 
-GardnerTexture
-make(const TextureParams& p)
-{
-    std::string err;
-    auto tex = GardnerTexture::Create(p, &err);
-    INFO(err);
-    REQUIRE(tex);
-    return *tex;
-}
 
 /// SPEC §5.3, written out independently.
 double

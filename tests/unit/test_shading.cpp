@@ -6,6 +6,8 @@
 
 #include "gardner/shading.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -13,34 +15,10 @@
 #include <vector>
 
 using namespace gardner;
+using gardner_test::TestRng;
 
 namespace {
 
-/// A SplitMix64 stream for deterministic test inputs.
-struct TestRng {
-    uint64_t state;
-    explicit TestRng(uint64_t s) : state(s) {}
-    uint64_t next()
-    {
-        uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-        z          = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z          = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    double uniform(double lo, double hi)
-    {
-        return lo + (hi - lo) * (double(next() >> 11) / 9007199254740992.0);
-    }
-    glm::dvec3 unit_vector()
-    {
-        while (true) {
-            glm::dvec3 v(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-            double l = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
-            if (l > 0.1 && l <= 1)
-                return v / l;
-        }
-    }
-};
 
 double
 dot3(const glm::dvec3& a, const glm::dvec3& b)

@@ -6,6 +6,8 @@
 
 #include "gardner/texture.h"
 
+#include "test_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -14,29 +16,14 @@
 #include <vector>
 
 using namespace gardner;
+using gardner_test::make;
+using gardner_test::TestRng;
 
 namespace {
 
 using LD = long double;
 const LD kRefPi = 3.141592653589793238462643383279502884L;
 
-/// A SplitMix64 stream for deterministic test points.
-struct TestRng {
-    uint64_t state;
-    explicit TestRng(uint64_t s) : state(s) {}
-    uint64_t next()
-    {
-        uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-        z          = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z          = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    /// Uniform in [lo, hi).
-    double uniform(double lo, double hi)
-    {
-        return lo + (hi - lo) * (double(next() >> 11) / 9007199254740992.0);
-    }
-};
 
 /// The SplitMix64 finaliser, written out independently of util/hash.h.
 uint64_t
@@ -159,15 +146,6 @@ ref_eval(const TextureParams& p, double X, double Y, double Z, bool three_d,
     return r;
 }
 
-GardnerTexture
-make(const TextureParams& p)
-{
-    std::string err;
-    auto tex = GardnerTexture::Create(p, &err);
-    INFO(err);
-    REQUIRE(tex);
-    return *tex;
-}
 
 TextureParams
 aa_none(TextureParams p)
