@@ -172,6 +172,20 @@ Ellipsoid::from_center_radii(const glm::dvec3& center, const glm::dvec3& radii,
 
 
 
+std::optional<Ellipsoid>
+Ellipsoid::translated(const glm::dvec3& t, std::string* error) const
+{
+    glm::dmat3 A = m_quadric.A();
+    glm::dvec3 b = m_quadric.b() - 2.0 * (A * t);
+    double c     = m_quadric.c() - glm::dot(m_quadric.b(), t)
+               + glm::dot(t, A * t);
+    std::array<double, 10> q = m_quadric.q;
+    q[6] = b.x, q[7] = b.y, q[8] = b.z, q[9] = c;
+    return from_coefficients(q, error);
+}
+
+
+
 std::optional<QuadricHit>
 Ellipsoid::intersect(const glm::dvec3& o, const glm::dvec3& d) const
 {

@@ -57,6 +57,11 @@ public:
                       const glm::dvec3& rotation_deg,
                       std::string* error = nullptr);
 
+    /// The same ellipsoid moved by `t`: Q'(p) = Q(p - t), so A is kept,
+    /// b' = b - 2At and Q0' = Q0 - bᵀt + tᵀAt.
+    std::optional<Ellipsoid> translated(const glm::dvec3& t,
+                                        std::string* error = nullptr) const;
+
     const Quadric& quadric() const { return m_quadric; }
     glm::dvec3 center() const { return m_center; }
     /// Half-extents of the axis-aligned bounding box.

@@ -26,6 +26,7 @@ file(READ ${_default_scene} GARDNER_DEFAULT_SCENE_TEXT)
 configure_file(embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp @ONLY)
 
 add_library(gardner_composite STATIC
+    animation.cpp
     background.cpp
     color.cpp
     exr.cpp

@@ -66,12 +66,16 @@ is_exr_compression(const std::string& name)
     return parse_compression(name, c, level);
 }
 
-ExrImage::ExrImage(int width, int height, std::vector<std::string> names,
-                   bool half)
-    : m_width(width)
-    , m_height(height)
+ExrImage::ExrImage(const PixelRect& data, int full_width, int full_height,
+                   std::vector<std::string> names, bool half)
+    : m_data(data)
+    , m_width(data.x1 - data.x0)
+    , m_height(data.y1 - data.y0)
+    , m_full_width(full_width)
+    , m_full_height(full_height)
     , m_names(std::move(names))
 {
+    const int width = m_width, height = m_height;
     for (const std::string& n : m_names) {
         bool h = half && n != "Z"; // distances need float's digits
         m_half.push_back(h);
@@ -86,7 +90,7 @@ void
 ExrImage::store_row(int j, const float* row)
 {
     auto* dst = reinterpret_cast<unsigned char*>(m_storage.data())
-                + size_t(j) * m_width * m_pixel_bytes;
+                + size_t(j - m_data.y0) * m_width * m_pixel_bytes;
     const size_t nch = m_names.size();
     for (int i = 0; i < m_width; ++i, dst += m_pixel_bytes) {
         const float* src = row + size_t(i) * nch;
@@ -117,7 +121,10 @@ ExrImage::write(const std::string& path, const std::string& compression,
                 int(std::max(1u, std::thread::hardware_concurrency())));
             threads_set = true;
         }
-        Imf::Header header(m_width, m_height);
+        Imath::Box2i display({0, 0}, {m_full_width - 1, m_full_height - 1});
+        Imath::Box2i window({m_data.x0, m_data.y0},
+                            {m_data.x1 - 1, m_data.y1 - 1});
+        Imf::Header header(display, window);
         header.compression() = comp;
         if (level > 0)
             header.zipCompressionLevel() = level;
@@ -145,9 +152,14 @@ ExrImage::write(const std::string& path, const std::string& compression,
                                             {0.0001f, -0.077f}, aces_white));
 
         Imf::FrameBuffer fb;
-        char* base
-            = reinterpret_cast<char*>(const_cast<float*>(m_storage.data()));
+        // OpenEXR addresses pixel (x, y) of the data window at base +
+        // x·xstride + y·ystride: the base is moved back by the window's
+        // origin.
         const size_t ystride = m_pixel_bytes * m_width;
+        char* base
+            = reinterpret_cast<char*>(const_cast<float*>(m_storage.data()))
+              - ptrdiff_t(m_data.x0) * ptrdiff_t(m_pixel_bytes)
+              - ptrdiff_t(m_data.y0) * ptrdiff_t(ystride);
         for (size_t c = 0; c < m_names.size(); ++c) {
             Imf::PixelType t = m_half[c] ? Imf::HALF : Imf::FLOAT;
             header.channels().insert(m_names[c], Imf::Channel(t));

@@ -27,11 +27,14 @@ bool is_exr_compression(const std::string& name);
 class ExrImage {
 public:
     /// `names` in pixel order; "Z" is always float, the others half when
-    /// `half`, else float.
-    ExrImage(int width, int height, std::vector<std::string> names, bool half);
+    /// `half`, else float.  The pixels are the data window `data` of a
+    /// `full_width` × `full_height` frame (the display window): a part of a
+    /// frame keeps its place, and `oiiotool --paste` puts parts together.
+    ExrImage(const PixelRect& data, int full_width, int full_height,
+             std::vector<std::string> names, bool half);
 
-    /// Store row `j` (width × names floats).  Distinct rows may be stored
-    /// from different threads at once.
+    /// Store row `j` of the frame (data width × names floats).  Distinct
+    /// rows may be stored from different threads at once.
     void store_row(int j, const float* row);
 
     /// Write the image to `path`.  `metadata` becomes header attributes
@@ -43,7 +46,9 @@ public:
                       const std::string& working_space) const;
 
 private:
-    int m_width, m_height;
+    PixelRect m_data;
+    int m_width, m_height; ///< of the data window
+    int m_full_width, m_full_height;
     std::vector<std::string> m_names;
     std::vector<bool> m_half;     ///< per channel
     std::vector<size_t> m_offset; ///< per channel, bytes into a pixel

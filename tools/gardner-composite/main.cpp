@@ -9,6 +9,7 @@
 ///   gardner-composite [options] scene.json -o out.exr [-o out.png ...]
 ///   gardner-composite --default-scene -o out/clouds.exr -o out/clouds.png
 
+#include "animation.h"
 #include "background.h"
 #include "color.h"
 #include "exr.h"
@@ -18,6 +19,7 @@
 #include "scene.h"
 
 #include "gardner/params.h"
+#include "gardner/util/text.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -25,6 +27,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -60,6 +63,20 @@ Options:
                        the texture's own series truncation)
   --res WxH            override camera.resolution
   --threads N          render threads (default: every core)
+
+Sequences and render farms:
+  --frames LIST        render these frames (oiiotool's syntax: 1-240,
+                       1-240x2, 1,5,9); every -o then needs a frame-number
+                       wildcard: # (4 digits each, as in oiiotool), @ (one
+                       digit each) or %04d
+  --fps N              frames per second: frame F is at time F/N seconds
+                       (default 24)
+  --framepadding N     digits of each # (default 4)
+  --time SECONDS       the time of a single frame (default 0)
+  --region X0,Y0,X1,Y1 render only pixels X0 <= x < X1, Y0 <= y < Y1 (an
+                       OpenEXR whose data window is the region)
+  --tile I/N           render only tile I (1..N) of an N-tile grid
+                       (rows x columns, as square as N allows)
   --max-memory SIZE    refuse to render when the estimated memory exceeds
                        SIZE (bytes, or with K, M, G, T; default half of
                        the physical memory)
@@ -99,6 +116,12 @@ struct Options {
     int res_w = 0, res_h = 0;
     uint64_t max_memory = 0; ///< 0: half of physical memory
     bool quiet = false, verbose = false;
+    std::vector<int> frames;  ///< empty: one frame at `time`
+    double fps = 24, time = 0;
+    bool time_given = false;
+    int frame_padding = 4;
+    std::string region_text;  ///< --region, as given
+    int tile = 0, tiles = 0;  ///< --tile I/N
     ColorSettings color;
 };
 
@@ -182,6 +205,36 @@ parse_args(int argc, char** argv)
                 usage_error("--res: '" + r + "'; expected WxH");
             o.res_w = parse_int(a, r.substr(0, x), 1, 65536);
             o.res_h = parse_int(a, r.substr(x + 1), 1, 65536);
+        } else if (a == "--frames") {
+            std::string f   = value(k);
+            std::string why = parse_frames(f, o.frames);
+            if (!why.empty())
+                usage_error("--frames: " + why);
+        } else if (a == "--fps") {
+            std::string f = value(k);
+            if (!gardner::parse_number(f, o.fps).empty() || !(o.fps > 0))
+                usage_error("--fps: '" + f + "' is not a number > 0");
+        } else if (a == "--framepadding")
+            o.frame_padding = parse_int(a, value(k), 1, 20);
+        else if (a == "--time") {
+            std::string t = value(k);
+            if (!gardner::parse_number(t, o.time).empty())
+                usage_error("--time: '" + t + "' is not a number of seconds");
+            o.time_given = true;
+        } else if (a == "--region")
+            o.region_text = value(k);
+        else if (a == "--tile") {
+            std::string t = value(k);
+            size_t slash  = t.find('/');
+            int64_t i, n;
+            if (slash == std::string::npos
+                || !gardner::parse_integer(t.substr(0, slash), i).empty()
+                || !gardner::parse_integer(t.substr(slash + 1), n).empty()
+                || n < 1 || n > 65536 || i < 1 || i > n)
+                usage_error("--tile: '" + t
+                            + "'; expected I/N with N in 1..65536 and I in "
+                              "1..N (tile I of N)");
+            o.tile = int(i), o.tiles = int(n);
         } else if (a == "--max-memory")
             o.max_memory = parse_size(a, value(k));
         else if (a == "--colorconfig")
@@ -218,6 +271,17 @@ parse_args(int argc, char** argv)
         usage_error("no scene: give a scene file or --default-scene");
     if (o.outputs.empty())
         usage_error("no output: give -o FILE");
+    if (!o.frames.empty() && o.time_given)
+        usage_error("give --frames or --time, not both");
+    if (!o.region_text.empty() && o.tiles)
+        usage_error("give --region or --tile, not both");
+    if (o.frames.size() > 1)
+        for (const std::string& out : o.outputs)
+            if (!has_frame_pattern(out))
+                usage_error("-o " + out
+                            + ": with several --frames every output needs a "
+                              "frame-number wildcard (# for 4 digits, @ for "
+                              "one, or %04d)");
     return o;
 }
 
@@ -228,10 +292,11 @@ parse_args(int argc, char** argv)
 /// product could overflow only with about 2²⁸ layers, far more than a
 /// scene file can list.
 uint64_t
-estimate_memory(const Scene& scene, const std::vector<OutputFile>& files,
-                bool half)
+estimate_memory(const Scene& scene, const PixelRect& region,
+                const std::vector<OutputFile>& files, bool half)
 {
-    const uint64_t pixels = uint64_t(scene.camera.width) * scene.camera.height;
+    const uint64_t pixels = uint64_t(region.x1 - region.x0)
+                            * uint64_t(region.y1 - region.y0);
     bool want_exr = false, want_display = false;
     for (const OutputFile& f : files)
         (f.exr ? want_exr : want_display) = true;
@@ -244,9 +309,11 @@ estimate_memory(const Scene& scene, const std::vector<OutputFile>& files,
     // 8- or 16-bit copy.
     if (want_display)
         bytes += pixels * 4 * (4 + 4);
-    // A background plate: float RGBA, and its source while it is resized.
+    // A background plate: float RGBA of the whole frame, and its source
+    // while it is resized.
     if (!scene.background.image.empty())
-        bytes += pixels * 4 * 4 * 2;
+        bytes += uint64_t(scene.camera.width) * scene.camera.height * 4 * 4
+                 * 2;
     return bytes;
 }
 
@@ -353,52 +420,117 @@ metadata(const Scene& scene, const ColorPipeline& color, const Options& o)
     return m;
 }
 
-} // namespace
-
-int
-main(int argc, char** argv)
+/// The pixels to render: --region, tile I of --tile's grid, or the whole
+/// frame.  The grid has `rows` × `cols` = N tiles with rows the largest
+/// divisor of N not above its square root (4: 2×2, 6: 2×3, 5: 1×5),
+/// numbered row by row from the top left; tile edges are at
+/// floor(W·c/cols) and floor(H·r/rows).
+PixelRect
+frame_region(const Options& o, int W, int H)
 {
-    Options o = parse_args(argc, argv);
-    auto t0   = std::chrono::steady_clock::now();
-    add_plugin_paths();
-
-    // 1. The scene, then everything that can still be wrong, before any
-    //    pixel is rendered or any file touched.
-    Scene scene;
-    std::string err;
-    if (o.default_scene) {
-        scene.source = "built-in default scene";
-        err          = parse_scene(default_scene_text(), "", scene);
-    } else {
-        err = load_scene_file(o.scene_file, scene);
+    PixelRect all {0, W, 0, H};
+    if (o.tiles) {
+        int rows = 1;
+        for (int r = 1; int64_t(r) * r <= o.tiles; ++r)
+            if (o.tiles % r == 0)
+                rows = r;
+        int cols = o.tiles / rows;
+        int r = (o.tile - 1) / cols, c = (o.tile - 1) % cols;
+        PixelRect t {int(int64_t(W) * c / cols), int(int64_t(W) * (c + 1) / cols),
+                     int(int64_t(H) * r / rows), int(int64_t(H) * (r + 1) / rows)};
+        if (t.empty())
+            usage_error("--tile " + std::to_string(o.tile) + "/"
+                        + std::to_string(o.tiles) + ": the " + std::to_string(rows)
+                        + "x" + std::to_string(cols) + " grid of a "
+                        + std::to_string(W) + "x" + std::to_string(H)
+                        + " frame leaves this tile empty; use fewer tiles");
+        return t;
     }
+    if (o.region_text.empty())
+        return all;
+    double v[4];
+    bool ok = gardner::parse_numbers(o.region_text, 4, v).empty();
+    for (int k = 0; ok && k < 4; ++k)
+        ok = v[k] == std::floor(v[k]);
+    PixelRect r;
+    if (ok) {
+        r = {int(v[0]), int(v[2]), int(v[1]), int(v[3])};
+        ok = v[0] >= 0 && v[1] >= 0 && v[2] <= W && v[3] <= H && !r.empty();
+    }
+    if (!ok)
+        usage_error("--region: '" + o.region_text
+                    + "'; expected X0,Y0,X1,Y1, whole pixels with 0 <= X0 < X1 "
+                      "<= " + std::to_string(W) + " and 0 <= Y0 < Y1 <= "
+                    + std::to_string(H) + " (the frame is "
+                    + std::to_string(W) + "x" + std::to_string(H) + ")");
+    return r;
+}
+
+/// Parse the scene at `time`, with --res applied; exits naming the scene
+/// on an error.
+Scene
+load_frame_scene(const Options& o, const std::string& text,
+                 const std::string& base_dir, double time, int frame)
+{
+    Scene scene;
+    scene.source    = o.default_scene ? "built-in default scene" : o.scene_file;
+    std::string err = parse_scene(text, base_dir, scene, time);
     std::string where = o.default_scene ? "default scene" : o.scene_file;
+    if (frame >= 0)
+        where += " at frame " + std::to_string(frame);
     if (!err.empty())
         fatal(where + ": " + err);
     if (o.res_w > 0) {
         scene.camera.width  = o.res_w;
         scene.camera.height = o.res_h;
     }
+    return scene;
+}
+
+/// Render one frame of the scene to `paths` (the -o names with the frame
+/// number in).  `frame` is -1 outside a sequence.
+void
+render_frame(const Options& o, const std::string& text,
+             const std::string& base_dir, double time, int frame,
+             const std::vector<std::string>& paths)
+{
+    auto t0 = std::chrono::steady_clock::now();
+    // 1. The scene, then everything that can still be wrong, before any
+    //    pixel is rendered or any file touched.
+    Scene scene = load_frame_scene(o, text, base_dir, time, frame);
+    std::string where = o.default_scene ? "default scene" : o.scene_file;
+    std::string err;
+    const PixelRect region
+        = frame_region(o, scene.camera.width, scene.camera.height);
+    const bool partial = region.x0 != 0 || region.y0 != 0
+                         || region.x1 != scene.camera.width
+                         || region.y1 != scene.camera.height;
 
     std::vector<OutputFile> files;
     std::set<std::string> seen;
-    for (const std::string& path : o.outputs) {
+    for (const std::string& path : paths) {
         OutputFile f;
         std::string why = plan_output(path, f);
         if (!why.empty())
             fatal("-o " + path + ": " + why);
         if (!seen.insert(path).second)
             fatal("-o " + path + ": given twice");
+        if (partial && !f.exr)
+            fatal("-o " + path
+                  + ": a part of a frame (--region, --tile) is written only "
+                    "as OpenEXR, whose data window keeps its place in the "
+                    "frame; make the display image from the assembled "
+                    "frame");
         files.push_back(f);
     }
 
-    uint64_t need
-        = estimate_memory(scene, files, o.type == OIIO::TypeDesc::HALF);
+    uint64_t need = estimate_memory(scene, region, files,
+                                    o.type == OIIO::TypeDesc::HALF);
     uint64_t limit = o.max_memory ? o.max_memory : default_memory_limit();
     if (need > limit)
         fatal(where + ": the render needs about " + size_text(need) + " ("
-              + std::to_string(scene.camera.width) + "x"
-              + std::to_string(scene.camera.height) + ", "
+              + std::to_string(region.x1 - region.x0) + "x"
+              + std::to_string(region.y1 - region.y0) + ", "
               + std::to_string(scene.layers.size()) + " layer(s)), more than "
               + "the limit of " + size_text(limit)
               + (o.max_memory ? "" : " (half of the physical memory)")
@@ -440,19 +572,21 @@ main(int argc, char** argv)
     RenderOptions ro;
     ro.threads = o.threads;
     ro.samples = o.samples;
+    ro.region  = region;
     if (bar.active())
         ro.progress = [&bar](int done, int total) { bar.update(done, total); };
     // Each finished row goes straight into the EXR's own layout and into
     // the composite's RGBA for display outputs: no full float image.
-    const int W = renderer->width(), H = renderer->height();
+    const int W = region.x1 - region.x0, H = region.y1 - region.y0;
     const int nch = renderer->nchannels();
     bool want_exr = false, want_display = false;
     for (const OutputFile& f : files)
         (f.exr ? want_exr : want_display) = true;
     std::unique_ptr<ExrImage> exr;
     if (want_exr)
-        exr = std::make_unique<ExrImage>(W, H, renderer->channel_names(),
-                                         o.type == OIIO::TypeDesc::HALF);
+        exr = std::make_unique<ExrImage>(
+            region, renderer->width(), renderer->height(),
+            renderer->channel_names(), o.type == OIIO::TypeDesc::HALF);
     PixelBuffer display; // premultiplied RGBA, working space, then display
     if (want_display)
         display.allocate(size_t(W) * H * 4);
@@ -462,13 +596,16 @@ main(int argc, char** argv)
         if (want_display)
             for (int i = 0; i < W; ++i)
                 std::copy(row + size_t(i) * nch, row + size_t(i) * nch + 4,
-                          display.data() + (size_t(j) * W + i) * 4);
+                          display.data() + (size_t(j - region.y0) * W + i) * 4);
     });
     bar.finish();
     auto t1 = std::chrono::steady_clock::now();
 
     // 3. Write every output to its temporary, then rename them all.
     OIIO::ParamValueList meta = metadata(scene, *color, o);
+    if (frame >= 0)
+        meta.attribute("composite:frame", frame);
+    meta.attribute("composite:time", gardner::format_number(time));
     {
         OutputSet outputs(std::move(files)); // removes temporaries on error
         if (want_display)
@@ -499,12 +636,47 @@ main(int argc, char** argv)
     auto t2 = std::chrono::steady_clock::now();
     if (o.verbose || (!o.quiet && isatty(fileno(stderr))))
         std::fprintf(stderr,
-                     "gardner-composite: %dx%d, %zu layer(s), %zu visible "
+                     "gardner-composite: %s%dx%d, %zu layer(s), %zu visible "
                      "ellipsoid(s): setup %.2f s, render %.2f s, write "
                      "%.2f s\n",
+                     frame >= 0 ? ("frame " + std::to_string(frame) + ": ").c_str()
+                                : "",
                      W, H, scene.layers.size(), renderer->visible_ellipsoids(),
                      std::chrono::duration<double>(t_setup - t0).count(),
                      std::chrono::duration<double>(t1 - t_setup).count(),
                      std::chrono::duration<double>(t2 - t1).count());
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+    Options o = parse_args(argc, argv);
+    add_plugin_paths();
+
+    std::string text, base_dir;
+    if (o.default_scene) {
+        text = default_scene_text();
+    } else {
+        std::string err = read_scene_file(o.scene_file, text, base_dir);
+        if (!err.empty())
+            fatal(o.scene_file + ": " + err);
+    }
+    if (o.frames.empty()) {
+        render_frame(o, text, base_dir, o.time, -1, o.outputs);
+        return 0;
+    }
+    // A sequence: every frame's scene is checked before the first is
+    // rendered, so a keyframed value that goes wrong late in the range
+    // stops the run before any file is written.
+    for (int f : o.frames)
+        load_frame_scene(o, text, base_dir, f / o.fps, f);
+    for (int f : o.frames) {
+        std::vector<std::string> paths;
+        for (const std::string& p : o.outputs)
+            paths.push_back(frame_file_name(p, f, o.frame_padding));
+        render_frame(o, text, base_dir, f / o.fps, f, paths);
+    }
     return 0;
 }

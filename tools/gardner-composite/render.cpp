@@ -413,21 +413,30 @@ Renderer::render_pixel(int i, int j, int samples, bool cull, float* out) const
     out[nch - 1] = zmin; // Z: the nearest of the samples'
 }
 
+PixelRect
+Renderer::region_of(const RenderOptions& options) const
+{
+    if (options.region.empty())
+        return {0, width(), 0, height()};
+    return options.region;
+}
+
 void
 Renderer::render(const RenderOptions& options, const RowSink& sink) const
 {
-    const int W = width(), H = height(), nch = nchannels();
+    const PixelRect R = region_of(options);
+    const int W = R.x1 - R.x0, H = R.y1 - R.y0, nch = nchannels();
     std::atomic<int> next_row {0}, rows_done {0};
     std::mutex mutex;
     std::condition_variable finished;
     auto work = [&]() {
         // One row at a time, in a buffer that stays in cache.
         std::vector<float> row(size_t(W) * nch);
-        for (int j; (j = next_row.fetch_add(1)) < H;) {
+        for (int k; (k = next_row.fetch_add(1)) < H;) {
             for (int i = 0; i < W; ++i)
-                render_pixel(i, j, options.samples, options.cull,
+                render_pixel(R.x0 + i, R.y0 + k, options.samples, options.cull,
                              row.data() + size_t(i) * nch);
-            sink(j, row.data());
+            sink(R.y0 + k, row.data());
             if (rows_done.fetch_add(1) + 1 == H) {
                 std::lock_guard<std::mutex> lock(mutex);
                 finished.notify_all();
@@ -455,10 +464,12 @@ Renderer::render(const RenderOptions& options, const RowSink& sink) const
 void
 Renderer::render(const RenderOptions& options, PixelBuffer& pixels) const
 {
-    const size_t row_floats = size_t(width()) * nchannels();
-    pixels.allocate(row_floats * height());
+    const PixelRect R       = region_of(options);
+    const size_t row_floats = size_t(R.x1 - R.x0) * nchannels();
+    pixels.allocate(row_floats * (R.y1 - R.y0));
     render(options, [&](int j, const float* row) {
-        std::copy(row, row + row_floats, pixels.data() + j * row_floats);
+        std::copy(row, row + row_floats,
+                  pixels.data() + (j - R.y0) * row_floats);
     });
 }
 

@@ -82,6 +82,10 @@ struct RenderOptions {
     /// false: every ray tests every ellipsoid (the plain path the binned
     /// one must equal, for tests).
     bool cull = true;
+    /// The pixels to render; empty: the whole image.  A pixel's value does
+    /// not depend on which others are rendered, so parts of a frame
+    /// stitched together equal the whole frame bit for bit.
+    PixelRect region;
     /// Called on the calling thread about ten times a second, with the
     /// rows done so far.
     std::function<void(int rows_done, int rows)> progress;
@@ -104,15 +108,19 @@ public:
     int height() const { return m_camera.height(); }
     const Camera& camera() const { return m_camera; }
 
-    /// Render every pixel into `pixels` (width × height × nchannels floats,
-    /// row 0 at the top).
+    /// Render every pixel of the region into `pixels` (its width × height ×
+    /// nchannels floats, its first row first).
     void render(const RenderOptions& options, PixelBuffer& pixels) const;
 
-    /// Receives each finished row: width × nchannels floats.  Called from
-    /// the render threads, once per row, rows in any order.
+    /// The region `options` asks for, or the whole image.
+    PixelRect region_of(const RenderOptions& options) const;
+
+    /// Receives each finished row of the region: its width × nchannels
+    /// floats; `row` counts from the top of the image.  Called from the
+    /// render threads, once per row, rows in any order.
     using RowSink = std::function<void(int row, const float* pixels)>;
-    /// Render every pixel, handing each row to `sink` as it is done (the
-    /// whole image in float never needs to exist).
+    /// Render every pixel of the region, handing each row to `sink` as it
+    /// is done (the whole image in float never needs to exist).
     void render(const RenderOptions& options, const RowSink& sink) const;
 
     /// One pixel's channels (what render() writes there).

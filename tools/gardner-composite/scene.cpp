@@ -3,7 +3,11 @@
 
 #include "scene.h"
 
+#include "animation.h"
 #include "json_reader.h"
+
+#include "gardner/cluster.h"
+#include "gardner/presets.h"
 
 #include <glm/geometric.hpp>
 
@@ -249,14 +253,33 @@ read_color(const Json& value, ColorDesc& color)
     obj.finish("working_space, display, view, look");
 }
 
+/// Move an ellipsoid by its texture's wind·time (SPEC §4 moves texture
+/// space by the same amount, so the texture rides on the cloud).
+void
+drift_with_wind(const std::string& path, EllipsoidDesc& e)
+{
+    const TextureParams& tp = e.params.texture;
+    glm::dvec3 shift        = tp.wind * tp.time;
+    if (shift == glm::dvec3(0.0))
+        return;
+    std::string why;
+    std::optional<Ellipsoid> moved = e.ellipsoid.translated(shift, &why);
+    if (!moved)
+        throw SceneError(path, "drifted by wind x time, it is no longer an "
+                               "ellipsoid (" + why + ")");
+    e.ellipsoid = *moved;
+}
+
 void
 read_ellipsoid(const Json& value, const std::string& path,
-               const ModelParams& layer_params, EllipsoidDesc& out)
+               const ModelParams& layer_params, double time,
+               EllipsoidDesc& out)
 {
     ObjectReader obj(value, path);
     out.path          = path;
     out.params        = layer_params;
     out.has_overrides = read_model_keys(obj, value, out.params);
+    out.params.texture.time += time;
     std::string why;
     std::optional<Ellipsoid> e;
     if (const Json* v = obj.get("q")) {
@@ -301,10 +324,182 @@ read_ellipsoid(const Json& value, const std::string& path,
     out.ellipsoid = *e;
     obj.finish("q, center, radii, rotation, or a model key (" + model_key_list()
                + ")");
+    drift_with_wind(path, out);
+}
+
+/// A number > 0 or two of them, [x, y]: a cluster's footprint.
+glm::dvec2
+read_footprint(const Json& v, const std::string& path)
+{
+    const char* expected = "a diameter > 0 or two, [x, y] (world units)";
+    glm::dvec2 f(0.0);
+    if (v.is_number()) {
+        f = glm::dvec2(v.get<double>());
+    } else if (v.is_array() && v.size() == 2 && v[0].is_number()
+               && v[1].is_number()) {
+        f = {v[0].get<double>(), v[1].get<double>()};
+    }
+    if (!(f.x > 0 && f.y > 0 && std::isfinite(f.x) && std::isfinite(f.y)))
+        throw SceneError(path,
+                         std::string("expected ") + expected + ", got "
+                             + describe(v));
+    return f;
+}
+
+/// The ellipsoids of one generated cluster, with the layer's keys.
+void
+add_cluster(const ClusterShape& shape, const LayerDesc& layer,
+            const std::string& path, std::vector<EllipsoidDesc>& out)
+{
+    for (const ClusterEllipsoid& c : build_cluster(shape)) {
+        EllipsoidDesc e;
+        e.params = layer.params;
+        e.path   = child_path(path, "ellipsoids") + "["
+                 + std::to_string(out.size()) + "] (generated)";
+        std::string why;
+        std::optional<Ellipsoid> q = Ellipsoid::from_center_radii(
+            c.center, c.radii, c.rotation, &why);
+        if (!q)
+            throw SceneError(path, "a generated ellipsoid is not one (" + why
+                                       + "): the cluster is too small or "
+                                         "too far out for double precision");
+        e.ellipsoid = *q;
+        drift_with_wind(path, e);
+        out.push_back(std::move(e));
+    }
+}
+
+/// `shape_seed`, else the texture's `seed`: the layout's seed.
+uint64_t
+read_shape_seed(ObjectReader& obj, const LayerDesc& layer)
+{
+    const Json* v = obj.get("shape_seed");
+    if (!v)
+        return layer.params.texture.seed;
+    if (!v->is_number_unsigned())
+        throw SceneError(obj.path_of("shape_seed"),
+                         "expected an integer >= 0, got " + describe(*v));
+    return v->get<uint64_t>();
 }
 
 void
-read_layer(const Json& value, const std::string& path, LayerDesc& layer)
+read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
+{
+    ClusterShape shape;
+    if (preset && preset->form == CloudForm::Heaped) {
+        shape.footprint = glm::dvec2(preset->footprint);
+        shape.height    = preset->height;
+        shape.count     = preset->count;
+        shape.anvil     = preset->anvil;
+    }
+    const Json& p     = obj.require("position");
+    std::string ppath = obj.path_of("position");
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number()
+        || !p[1].is_number() || !std::isfinite(p[0].get<double>())
+        || !std::isfinite(p[1].get<double>()))
+        throw SceneError(ppath, "expected [x, y], the centre of the cloud's "
+                                "footprint, got "
+                                    + describe(p));
+    if (const Json* v = obj.get("altitude"))
+        layer.altitude = read_number(*v, obj.path_of("altitude"));
+    else if (preset && preset->form == CloudForm::Heaped)
+        layer.altitude = preset->altitude;
+    else
+        throw SceneError(obj.path(), "missing key 'altitude' (the cloud "
+                                     "base; a heaped preset gives one)");
+    shape.base = {p[0].get<double>(), p[1].get<double>(), layer.altitude};
+    if (const Json* v = obj.get("footprint"))
+        shape.footprint = read_footprint(*v, obj.path_of("footprint"));
+    if (const Json* v = obj.get("height"))
+        shape.height = read_number_in(*v, obj.path_of("height"), 0, HUGE_VAL,
+                                      true, false, "a number > 0");
+    if (const Json* v = obj.get("count")) {
+        if (!v->is_number_integer() || v->get<int64_t>() < 1
+            || v->get<int64_t>() > 4096)
+            throw SceneError(obj.path_of("count"),
+                             "expected an integer in 1..4096, got "
+                                 + describe(*v));
+        shape.count = v->get<int>();
+    }
+    if (const Json* v = obj.get("heading"))
+        shape.heading = read_number(*v, obj.path_of("heading"));
+    if (const Json* v = obj.get("anvil"))
+        shape.anvil = read_bool(*v, obj.path_of("anvil"));
+    shape.seed = read_shape_seed(obj, layer);
+    std::string why = validate(shape);
+    if (!why.empty())
+        throw SceneError(layer.path, why);
+    add_cluster(shape, layer, layer.path, layer.ellipsoids);
+}
+
+void
+read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
+{
+    FieldShape field;
+    bool heaped = preset && preset->form == CloudForm::Heaped;
+    if (heaped) {
+        field.base   = preset->altitude;
+        field.aspect = preset->height / preset->footprint;
+        field.anvil  = preset->anvil;
+    }
+    const Json& r     = obj.require("region");
+    std::string rpath = obj.path_of("region");
+    bool ok           = r.is_array() && r.size() == 4;
+    for (size_t k = 0; ok && k < 4; ++k)
+        ok = r[k].is_number() && std::isfinite(r[k].get<double>());
+    if (ok)
+        ok = r[0].get<double>() < r[2].get<double>()
+             && r[1].get<double>() < r[3].get<double>();
+    if (!ok)
+        throw SceneError(rpath, "expected [x0, y0, x1, y1] with x0 < x1 and "
+                                "y0 < y1, got "
+                                    + describe(r));
+    field.min = {r[0].get<double>(), r[1].get<double>()};
+    field.max = {r[2].get<double>(), r[3].get<double>()};
+    if (const Json* v = obj.get("altitude"))
+        field.base = read_number(*v, obj.path_of("altitude"));
+    else if (!heaped)
+        throw SceneError(obj.path(), "missing key 'altitude' (the cloud "
+                                     "base; a heaped preset gives one)");
+    layer.altitude = field.base;
+    field.cover    = read_number_in(obj.require("cover"), obj.path_of("cover"),
+                                    0, 1, true, true,
+                                    "a fraction of the region in (0, 1)");
+    if (const Json* v = obj.get("sizes")) {
+        std::string p = obj.path_of("sizes");
+        if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number()
+            || !(*v)[1].is_number())
+            throw SceneError(p, "expected [min, max] footprint diameters, "
+                                "got "
+                                    + describe(*v));
+        field.size_min = (*v)[0].get<double>();
+        field.size_max = (*v)[1].get<double>();
+    }
+    if (const Json* v = obj.get("size_exponent"))
+        field.size_exponent = read_number(*v, obj.path_of("size_exponent"));
+    if (const Json* v = obj.get("aspect"))
+        field.aspect = read_number_in(*v, obj.path_of("aspect"), 0, HUGE_VAL,
+                                      true, false, "a number > 0");
+    if (const Json* v = obj.get("density"))
+        field.density = read_number_in(*v, obj.path_of("density"), 0, HUGE_VAL,
+                                       true, false, "a number > 0");
+    if (const Json* v = obj.get("anvil"))
+        field.anvil = read_bool(*v, obj.path_of("anvil"));
+    field.seed      = read_shape_seed(obj, layer);
+    std::string why = validate(field);
+    if (!why.empty())
+        throw SceneError(layer.path, why);
+    for (const ClusterShape& c : scatter_field(field))
+        add_cluster(c, layer, layer.path, layer.ellipsoids);
+    if (layer.ellipsoids.empty())
+        throw SceneError(layer.path, "the field holds no cloud: the region "
+                                     "is smaller than the smallest "
+                                     "footprint");
+}
+
+void
+read_layer(const Json& value, const std::string& path, double time,
+           LayerDesc& layer)
 {
     ObjectReader obj(value, path);
     layer.path = path;
@@ -315,14 +510,49 @@ read_layer(const Json& value, const std::string& path, LayerDesc& layer)
                          "that starts with a letter or '_' (it prefixes "
                          "OpenEXR channels), got "
                              + describe(value["name"]));
-    std::string type = read_string(obj.require("type"), obj.path_of("type"));
+    // A preset's keys first, then the layer's own: every key overrides.
+    const CloudPreset* preset = nullptr;
+    if (const Json* v = obj.get("preset")) {
+        layer.preset = read_string(*v, obj.path_of("preset"));
+        preset       = find_cloud_preset(layer.preset);
+        if (!preset)
+            throw SceneError(obj.path_of("preset"),
+                             "unknown cloud type " + describe(*v)
+                                 + "; expected one of "
+                                 + cloud_preset_names());
+    }
+    if (const Json* v = obj.get("type"))
+        layer.type = read_string(*v, obj.path_of("type"));
+    else if (preset)
+        layer.type = preset->form == CloudForm::Sheet ? "plane" : "cluster";
+    else
+        throw SceneError(path, "missing key 'type' (plane, ellipsoids, "
+                               "cluster or field; a preset implies one)");
+    const std::string& type = layer.type;
+    if (type != "plane" && type != "ellipsoids" && type != "cluster"
+        && type != "field")
+        throw SceneError(obj.path_of("type"),
+                         "expected \"plane\", \"ellipsoids\", \"cluster\" or "
+                         "\"field\", got "
+                             + describe(value["type"]));
+    if (preset) {
+        std::string err = apply_cloud_preset(*preset, type == "plane",
+                                             layer.params);
+        if (!err.empty())
+            throw SceneError(obj.path_of("preset"), err);
+    }
     read_model_keys(obj, value, layer.params);
+    const std::string keys = "or a model key (" + model_key_list() + ")";
     if (type == "plane") {
         layer.kind = LayerDesc::Kind::Plane;
-        layer.altitude
-            = read_number(obj.require("altitude"), obj.path_of("altitude"));
-        obj.finish("name, type, altitude, or a model key (" + model_key_list()
-                   + ")");
+        if (const Json* v = obj.get("altitude"))
+            layer.altitude = read_number(*v, obj.path_of("altitude"));
+        else if (preset)
+            layer.altitude = preset->altitude;
+        else
+            throw SceneError(path, "missing key 'altitude'");
+        obj.finish("name, type, preset, altitude, " + keys);
+        layer.params.texture.time += time;
     } else if (type == "ellipsoids") {
         layer.kind        = LayerDesc::Kind::Ellipsoids;
         const Json& e     = obj.require("ellipsoids");
@@ -333,14 +563,25 @@ read_layer(const Json& value, const std::string& path, LayerDesc& layer)
                                         + describe(e));
         layer.ellipsoids.resize(e.size());
         for (size_t i = 0; i < e.size(); ++i)
-            read_ellipsoid(e[i], child_path(epath, i), layer.params,
+            read_ellipsoid(e[i], child_path(epath, i), layer.params, time,
                            layer.ellipsoids[i]);
-        obj.finish("name, type, ellipsoids, or a model key (" + model_key_list()
-                   + ")");
+        obj.finish("name, type, preset, ellipsoids, " + keys);
+        layer.params.texture.time += time;
     } else {
-        throw SceneError(obj.path_of("type"), "expected \"plane\" or "
-                                              "\"ellipsoids\", got "
-                                                  + describe(value["type"]));
+        // Generated ellipsoids share the layer's keys, time included.
+        layer.kind = LayerDesc::Kind::Ellipsoids;
+        layer.params.texture.time += time;
+        if (type == "cluster") {
+            read_cluster(obj, preset, layer);
+            obj.finish("name, type, preset, position, altitude, footprint, "
+                       "height, count, heading, anvil, shape_seed, "
+                       + keys);
+        } else {
+            read_field(obj, preset, layer);
+            obj.finish("name, type, preset, region, altitude, cover, sizes, "
+                       "size_exponent, aspect, density, anvil, shape_seed, "
+                       + keys);
+        }
     }
 }
 
@@ -384,10 +625,13 @@ make_camera(const CameraDesc& d, std::string* error)
 }
 
 std::string
-parse_scene(const std::string& text, const std::string& base_dir, Scene& scene)
+parse_scene(const std::string& text, const std::string& base_dir, Scene& scene,
+            double time)
 {
+    scene.time = time;
     try {
         Json root = parse_json(text);
+        resolve_keyframes(root, time);
         ObjectReader obj(root, "");
         read_camera(obj.require("camera"), scene.camera);
         if (const Json* v = obj.get("sun"))
@@ -405,7 +649,7 @@ parse_scene(const std::string& text, const std::string& base_dir, Scene& scene)
         std::set<std::string> names;
         for (size_t i = 0; i < layers.size(); ++i) {
             std::string path = child_path("layers", i);
-            read_layer(layers[i], path, scene.layers[i]);
+            read_layer(layers[i], path, time, scene.layers[i]);
             if (!names.insert(scene.layers[i].name).second)
                 throw SceneError(child_path(path, "name"),
                                  "layer name \"" + scene.layers[i].name
@@ -421,7 +665,8 @@ parse_scene(const std::string& text, const std::string& base_dir, Scene& scene)
 }
 
 std::string
-load_scene_file(const std::string& path, Scene& scene)
+read_scene_file(const std::string& path, std::string& text,
+                std::string& base_dir)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in)
@@ -430,10 +675,21 @@ load_scene_file(const std::string& path, Scene& scene)
     ss << in.rdbuf();
     if (in.bad())
         return "cannot read the scene file";
-    size_t slash     = path.find_last_of('/');
-    std::string base = slash == std::string::npos ? "" : path.substr(0, slash);
-    scene.source     = path;
-    return parse_scene(ss.str(), base, scene);
+    text         = ss.str();
+    size_t slash = path.find_last_of('/');
+    base_dir     = slash == std::string::npos ? "" : path.substr(0, slash);
+    return {};
+}
+
+std::string
+load_scene_file(const std::string& path, Scene& scene, double time)
+{
+    std::string text, base;
+    std::string err = read_scene_file(path, text, base);
+    if (!err.empty())
+        return err;
+    scene.source = path;
+    return parse_scene(text, base, scene, time);
 }
 
 } // namespace gardner::composite

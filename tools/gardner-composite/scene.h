@@ -73,12 +73,17 @@ struct EllipsoidDesc {
     std::string path;           ///< `layers[1].ellipsoids[4]`
 };
 
-/// A named layer: a sky plane or a group of ellipsoids.
+/// A named layer: a sky plane or a group of ellipsoids.  The scene's
+/// `type`s `cluster` and `field` are groups of ellipsoids built by
+/// cluster.h; `preset` names a cloud type (presets.h) whose keys come
+/// before the layer's own.
 struct LayerDesc {
     enum class Kind { Plane, Ellipsoids };
     std::string name;
-    Kind kind       = Kind::Plane;
-    double altitude = 0; ///< plane: A of eq. 1
+    Kind kind = Kind::Plane;
+    std::string type;    ///< as given: plane, ellipsoids, cluster, field
+    std::string preset;  ///< cloud type, or empty
+    double altitude = 0; ///< plane: A of eq. 1; cluster, field: cloud base
     ModelParams params;  ///< the layer's model keys
     std::vector<EllipsoidDesc> ellipsoids;
     std::string path; ///< `layers[1]`
@@ -86,6 +91,7 @@ struct LayerDesc {
 
 struct Scene {
     std::string source; ///< the scene file, or "built-in default scene"
+    double time = 0;    ///< the frame time, seconds (animation.h)
     CameraDesc camera;
     SunDesc sun;
     BackgroundDesc background;
@@ -93,15 +99,25 @@ struct Scene {
     std::vector<LayerDesc> layers;
 };
 
-/// Parse and validate a scene from JSON text.  `base_dir` resolves relative
-/// image file names.  Returns an empty string, or the first error as
+/// Parse and validate a scene from JSON text at frame time `time` (seconds):
+/// keyframed values are resolved at that time (animation.h), every layer's
+/// `time` key is an offset added to it (SPEC §4), and every ellipsoid
+/// drifts by its `wind`·`time`, so the texture stays on the cloud as both
+/// move.  `base_dir` resolves relative image file names.  Returns an empty
+/// string, or the first error as
 /// "<JSON path>: <what is wrong and what is expected>".
 std::string parse_scene(const std::string& text, const std::string& base_dir,
-                        Scene& scene);
+                        Scene& scene, double time = 0);
+
+/// Read the scene file `path` into `text` (and its folder into `base_dir`);
+/// returns an empty string or the reason.
+std::string read_scene_file(const std::string& path, std::string& text,
+                            std::string& base_dir);
 
 /// Read `path` and parse it; errors are prefixed with nothing (the caller
 /// names the file).
-std::string load_scene_file(const std::string& path, Scene& scene);
+std::string load_scene_file(const std::string& path, Scene& scene,
+                            double time = 0);
 
 /// The camera of `desc` (Camera::pinhole or Camera::orthographic); on
 /// failure returns nothing and sets `error` to the camera's reason.

@@ -1,0 +1,133 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+// Sequences (tools/gardner-composite/animation.h): oiiotool's frame ranges
+// and frame-number wildcards, and keyframed scene values checked against
+// the interpolation written out here.
+
+#include "animation.h"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+using namespace gardner::composite;
+
+namespace {
+
+std::string
+frames_error(const std::string& text)
+{
+    std::vector<int> f;
+    return parse_frames(text, f);
+}
+
+/// The value of `value` (JSON text) at `time`, as JSON text.
+std::string
+at(const std::string& value, double time)
+{
+    Json j = parse_json("{\"v\": " + value + "}");
+    resolve_keyframes(j, time);
+    return j["v"].dump();
+}
+
+std::string
+keyframe_error(const std::string& value)
+{
+    try {
+        at(value, 0);
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return {};
+}
+
+} // namespace
+
+TEST_CASE("frame ranges read as oiiotool's --frames", "[animation]")
+{
+    std::vector<int> f;
+    REQUIRE(parse_frames("1-5", f).empty());
+    CHECK(f == std::vector<int> {1, 2, 3, 4, 5});
+    REQUIRE(parse_frames("1-9x4,20,30-31", f).empty());
+    CHECK(f == std::vector<int> {1, 5, 9, 20, 30, 31});
+    REQUIRE(parse_frames("7", f).empty());
+    CHECK(f == std::vector<int> {7});
+    CHECK(frames_error("5-1")
+          == "'5-1' in '5-1': the range ends before it starts");
+    const std::string expected
+        = "expected frames as oiiotool's --frames gives them: N, A-B or A-BxS "
+          "(step S >= 1), comma-separated, frames in 0..99999999";
+    CHECK(frames_error("1-10x0") == "'1-10x0' in '1-10x0': " + expected);
+    CHECK(frames_error("a-3") == "'a-3' in 'a-3': " + expected);
+    CHECK(frames_error("1,,2") == "'' in '1,,2': " + expected);
+    CHECK(frames_error("-3") == "'-3' in '-3': " + expected);
+}
+
+TEST_CASE("frame-number wildcards as oiiotool substitutes them", "[animation]")
+{
+    // oiiotool: each # is four digits, each @ one, %0Nd N.
+    CHECK(frame_file_name("c.#.exr", 7) == "c.0007.exr");
+    CHECK(frame_file_name("c.##.exr", 7) == "c.00000007.exr");
+    CHECK(frame_file_name("c.#.exr", 7, 2) == "c.07.exr");
+    CHECK(frame_file_name("c.@@@.exr", 7) == "c.007.exr");
+    CHECK(frame_file_name("c.%04d.exr", 42) == "c.0042.exr");
+    CHECK(frame_file_name("c.%d.exr", 42) == "c.42.exr");
+    CHECK(frame_file_name("c.#.exr", 123456) == "c.123456.exr");
+    CHECK(frame_file_name("100%.exr", 3) == "100%.exr");
+    CHECK(has_frame_pattern("a.#.exr"));
+    CHECK(has_frame_pattern("a.%03d.exr"));
+    CHECK(has_frame_pattern("a.@.exr"));
+    CHECK_FALSE(has_frame_pattern("a.exr"));
+    CHECK_FALSE(has_frame_pattern("100%.exr"));
+}
+
+TEST_CASE("keyframed values interpolate and hold", "[animation]")
+{
+    const std::string lin = "{\"keyframes\": [[1, 10], [3, 30], [4, 0]]}";
+    CHECK(at(lin, 0) == "10.0");  // held before the first key
+    CHECK(at(lin, 2) == "20.0");
+    CHECK(at(lin, 3.5) == "15.0");
+    CHECK(at(lin, 9) == "0.0");   // held after the last
+    // smooth: u²(3 - 2u) of the segment's fraction u.
+    const std::string smooth
+        = "{\"keyframes\": [[0, 0], [2, 8]], \"interpolation\": \"smooth\"}";
+    double u = 0.25;
+    CHECK(Json::parse(at(smooth, 0.5)).get<double>()
+          == Approx(8 * u * u * (3 - 2 * u)).epsilon(1e-15));
+    CHECK(at("{\"keyframes\": [[0, 1], [1, 5]], \"interpolation\": \"step\"}",
+             0.99)
+          == "1.0");
+    CHECK(at("{\"keyframes\": [[0, [0, 10, 2]], [2, [4, 20, 2]]]}", 1)
+          == "[2.0,15.0,2.0]");
+    // Nested anywhere: inside arrays and objects.
+    Json j = parse_json(
+        "{\"a\": [{\"b\": {\"keyframes\": [[0, 0], [1, 1]]}}, 3]}");
+    resolve_keyframes(j, 0.5);
+    CHECK(j.dump() == "{\"a\":[{\"b\":0.5},3]}");
+}
+
+TEST_CASE("malformed keyframes are refused with their path", "[animation]")
+{
+    CHECK(keyframe_error("{\"keyframes\": [[1, 0], [1, 2]]}")
+          == "v.keyframes[1]: keyframe times must increase; 1 follows 1");
+    CHECK(keyframe_error("{\"keyframes\": [[0, 1], [1, [1, 2]]]}")
+          == "v.keyframes[1][1]: every keyframe needs a value of the first's "
+             "shape (1), got [1,2]");
+    CHECK(keyframe_error("{\"keyframes\": [[0]]}")
+          == "v.keyframes[0]: expected [time in seconds, value], got [0]");
+    CHECK(keyframe_error("{\"keyframes\": []}")
+          == "v.keyframes: expected a non-empty array of [time, value] pairs, "
+             "got []");
+    CHECK(keyframe_error("{\"keyframes\": [[0, \"a\"]]}")
+          == "v.keyframes[0][1]: expected a number or an array of numbers, "
+             "got \"a\"");
+    CHECK(keyframe_error(
+              "{\"keyframes\": [[0, 1]], \"interpolation\": \"cubic\"}")
+          == "v.interpolation: expected \"linear\", \"smooth\" or \"step\", "
+             "got \"cubic\"");
+    CHECK(keyframe_error("{\"keyframes\": [[0, 1]], \"ease\": 1}").find(
+              "v.ease: unknown key")
+          == 0);
+}

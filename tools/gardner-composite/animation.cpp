@@ -1,0 +1,243 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "animation.h"
+
+#include "gardner/params.h"
+#include "gardner/util/math.h"
+#include "gardner/util/text.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace gardner::composite {
+
+namespace {
+
+/// A keyframe's value: one number or a fixed-length array of numbers.
+std::vector<double>
+key_value(const Json& v, const std::string& path)
+{
+    std::vector<double> out;
+    auto number = [&](const Json& x) {
+        if (!x.is_number() || !std::isfinite(x.get<double>()))
+            throw SceneError(path, "expected a number or an array of numbers, "
+                                   "got "
+                                       + describe(v));
+        out.push_back(x.get<double>());
+    };
+    if (v.is_array() && !v.empty())
+        for (const Json& x : v)
+            number(x);
+    else
+        number(v);
+    return out;
+}
+
+/// The value of one keyframed object at `time`.
+Json
+evaluate_keyframes(const Json& object, const std::string& path, double time)
+{
+    ObjectReader obj(object, path);
+    const Json& keys     = obj.require("keyframes");
+    std::string kpath    = obj.path_of("keyframes");
+    std::string interp   = "linear";
+    if (const Json* v = obj.get("interpolation")) {
+        interp = read_string(*v, obj.path_of("interpolation"));
+        if (interp != "linear" && interp != "smooth" && interp != "step")
+            throw SceneError(obj.path_of("interpolation"),
+                             "expected \"linear\", \"smooth\" or \"step\", "
+                             "got "
+                                 + describe(*v));
+    }
+    obj.finish("keyframes, interpolation");
+    if (!keys.is_array() || keys.empty())
+        throw SceneError(kpath, "expected a non-empty array of [time, value] "
+                                "pairs, got "
+                                    + describe(keys));
+    std::vector<double> times;
+    std::vector<std::vector<double>> values;
+    bool array = false;
+    for (size_t k = 0; k < keys.size(); ++k) {
+        std::string p = child_path(kpath, k);
+        const Json& key = keys[k];
+        if (!key.is_array() || key.size() != 2 || !key[0].is_number()
+            || !std::isfinite(key[0].get<double>()))
+            throw SceneError(p, "expected [time in seconds, value], got "
+                                    + describe(key));
+        double t = key[0].get<double>();
+        if (!times.empty() && !(t > times.back()))
+            throw SceneError(p, "keyframe times must increase; "
+                                    + format_number(t) + " follows "
+                                    + format_number(times.back()));
+        std::vector<double> v = key_value(key[1], child_path(p, 1));
+        if (k == 0)
+            array = key[1].is_array();
+        else if (array != key[1].is_array() || v.size() != values[0].size())
+            throw SceneError(child_path(p, 1),
+                             "every keyframe needs a value of the first's "
+                             "shape ("
+                                 + describe(keys[0][1]) + "), got "
+                                 + describe(key[1]));
+        times.push_back(t);
+        values.push_back(std::move(v));
+    }
+    // The segment [times[k], times[k+1]] holding `time`, held at the ends.
+    std::vector<double> v;
+    if (time <= times.front()) {
+        v = values.front();
+    } else if (time >= times.back()) {
+        v = values.back();
+    } else {
+        size_t k = 0;
+        while (time >= times[k + 1])
+            ++k;
+        double u = (time - times[k]) / (times[k + 1] - times[k]);
+        if (interp == "step")
+            u = 0;
+        else if (interp == "smooth")
+            u = smoothstep(0.0, 1.0, u);
+        v.resize(values[k].size());
+        for (size_t c = 0; c < v.size(); ++c)
+            v[c] = values[k][c] + (values[k + 1][c] - values[k][c]) * u;
+    }
+    if (!array)
+        return Json(v[0]);
+    Json out = Json::array();
+    for (double x : v)
+        out.push_back(x);
+    return out;
+}
+
+void
+resolve(Json& value, const std::string& path, double time)
+{
+    if (value.is_object()) {
+        if (value.contains("keyframes")) {
+            value = evaluate_keyframes(value, path, time);
+            return;
+        }
+        for (auto& [key, child] : value.items())
+            resolve(child, child_path(path, key), time);
+    } else if (value.is_array()) {
+        for (size_t k = 0; k < value.size(); ++k)
+            resolve(value[k], child_path(path, k), time);
+    }
+}
+
+bool
+parse_frame(const std::string& text, int& frame)
+{
+    int64_t v;
+    if (text.empty() || text[0] == '+' || text[0] == '-'
+        || !parse_integer(text, v).empty() || v < 0 || v > 99999999)
+        return false;
+    frame = int(v);
+    return true;
+}
+
+} // namespace
+
+void
+resolve_keyframes(Json& root, double time)
+{
+    resolve(root, "", time);
+}
+
+std::string
+parse_frames(const std::string& text, std::vector<int>& frames)
+{
+    frames.clear();
+    const std::string expected
+        = "expected frames as oiiotool's --frames gives them: N, A-B or "
+          "A-BxS (step S >= 1), comma-separated, frames in 0..99999999";
+    size_t start = 0;
+    while (start <= text.size()) {
+        size_t comma     = text.find(',', start);
+        std::string part = text.substr(start, comma == std::string::npos
+                                                  ? std::string::npos
+                                                  : comma - start);
+        std::string range = part, step_text;
+        size_t x          = part.find('x');
+        if (x != std::string::npos) {
+            range     = part.substr(0, x);
+            step_text = part.substr(x + 1);
+        }
+        size_t dash = range.find('-');
+        int a, b, step = 1;
+        bool ok = dash == std::string::npos
+                      ? parse_frame(range, a) && (b = a, step_text.empty())
+                      : parse_frame(range.substr(0, dash), a)
+                            && parse_frame(range.substr(dash + 1), b);
+        if (ok && !step_text.empty())
+            ok = parse_frame(step_text, step) && step >= 1;
+        if (!ok)
+            return "'" + part + "' in '" + text + "': " + expected;
+        if (b < a)
+            return "'" + part + "' in '" + text
+                   + "': the range ends before it starts";
+        for (int64_t f = a; f <= b; f += step) {
+            if (frames.size() >= 1000000)
+                return "'" + text + "': more than a million frames";
+            frames.push_back(int(f));
+        }
+        if (comma == std::string::npos)
+            break;
+        start = comma + 1;
+    }
+    return {};
+}
+
+bool
+has_frame_pattern(const std::string& name)
+{
+    if (name.find_first_of("#@") != std::string::npos)
+        return true;
+    for (size_t k = name.find('%'); k != std::string::npos;
+         k = name.find('%', k + 1)) {
+        size_t e = k + 1;
+        while (e < name.size() && name[e] >= '0' && name[e] <= '9')
+            ++e;
+        if (e < name.size() && name[e] == 'd')
+            return true;
+    }
+    return false;
+}
+
+std::string
+frame_file_name(const std::string& name, int frame, int padding)
+{
+    auto digits = [frame](int width) {
+        char buf[72];
+        std::snprintf(buf, sizeof(buf), "%0*d", width, frame);
+        return std::string(buf);
+    };
+    std::string out;
+    for (size_t k = 0; k < name.size(); ++k) {
+        char c = name[k];
+        if (c == '#' || c == '@') {
+            // A run of N `#` is one number of N·padding digits, N `@` of N.
+            size_t e = k;
+            while (e < name.size() && name[e] == c)
+                ++e;
+            out += digits(std::min(int(e - k) * (c == '#' ? padding : 1), 60));
+            k = e - 1;
+        } else if (c == '%') {
+            size_t e = k + 1;
+            while (e < name.size() && name[e] >= '0' && name[e] <= '9')
+                ++e;
+            if (e < name.size() && name[e] == 'd') {
+                int width = e > k + 1 ? std::atoi(name.c_str() + k + 1) : 0;
+                out += digits(std::min(width, 20));
+                k = e;
+            } else {
+                out += c;
+            }
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
+} // namespace gardner::composite

@@ -1,0 +1,49 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// Sequences: frame ranges and frame-numbered file names as oiiotool spells
+/// them, and scene values that depend on the frame time.
+///
+/// A frame's time is `frame / fps` seconds.  Any number, or array of
+/// numbers, of a scene file may instead be a keyframed value,
+///
+///     "heading": { "keyframes": [[0, 10], [10, 40]], "interpolation": "smooth" }
+///
+/// pairs of [time in seconds, value] with increasing times, interpolated
+/// `linear` (the default), `smooth` (smoothstep ease between keys) or
+/// `step`, and held before the first key and after the last.
+/// resolve_keyframes() replaces each such object by its value at one time,
+/// before the scene is read, so every reader of the scene sees plain
+/// values and checks them as it always does.
+
+#include "json_reader.h"
+
+#include <string>
+#include <vector>
+
+namespace gardner::composite {
+
+/// Replace every keyframed value in `root` by its value at `time`.  Throws
+/// SceneError naming the JSON path of a malformed one.
+void resolve_keyframes(Json& root, double time);
+
+/// The frames of oiiotool's `--frames` syntax: comma-separated `N`, `A-B`
+/// and `A-BxS` (every S-th frame from A to B), frames >= 0.  Returns an
+/// empty string or the reason.
+std::string parse_frames(const std::string& text, std::vector<int>& frames);
+
+/// Whether `name` holds a frame-number wildcard: `#` (four digits each),
+/// `@` (one digit each) or printf's `%d` / `%0Nd`.
+bool has_frame_pattern(const std::string& name);
+
+/// `name` with its wildcards replaced by `frame`, as oiiotool does it: a
+/// run of N `#` is the frame number with N × `padding` digits (4 unless
+/// --framepadding: `#` is 0007, `####` sixteen digits), a run of N `@` N
+/// digits, `%0Nd` N digits and `%d` as many as it takes.
+std::string frame_file_name(const std::string& name, int frame,
+                            int padding = 4);
+
+} // namespace gardner::composite
