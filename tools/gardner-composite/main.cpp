@@ -409,10 +409,12 @@ metadata(const Scene& scene, const ColorPipeline& color, const Options& o)
             size_t overrides = 0;
             for (const EllipsoidDesc& e : l.ellipsoids)
                 overrides += e.has_overrides;
-            text
-                = "type=ellipsoids count=" + std::to_string(l.ellipsoids.size())
-                  + " with_overrides=" + std::to_string(overrides) + " ";
+            text = "type=" + l.type
+                   + " count=" + std::to_string(l.ellipsoids.size())
+                   + " with_overrides=" + std::to_string(overrides) + " ";
         }
+        if (!l.preset.empty())
+            text = "preset=" + l.preset + " " + text;
         m.attribute("composite:layer:" + l.name,
                     text + gardner::to_string(l.params));
     }
