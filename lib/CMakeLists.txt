@@ -1,10 +1,12 @@
 # The model (SPEC.md): no knowledge of plug-ins, files or command lines.
 add_library(gardner STATIC
     gardner/camera.cpp
+    gardner/cluster.cpp
     gardner/keyvalues.cpp
     gardner/limb.cpp
     gardner/params.cpp
     gardner/planeview.cpp
+    gardner/presets.cpp
     gardner/quadric.cpp
     gardner/shading.cpp
     gardner/skyview.cpp

@@ -313,8 +313,9 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
         s.attribute("gardner:" + kv.key, kv.value);
     // (Attribute names ignore case: "gardner:T1" would replace "gardner:t1".)
     s.attribute("gardner:resolved_t1", float(m_T1));
-    if (!r.preset.empty())
-        s.attribute("gardner:preset", r.preset);
+    // (gardner:preset, the cloud type, is a resolved key.)
+    if (!r.preset_file.empty())
+        s.attribute("gardner:preset_file", r.preset_file);
     if (r.has_channel(gardner::Channel::R) || r.has_channel(gardner::Channel::G)
         || r.has_channel(gardner::Channel::B))
         s.attribute("oiio:ColorSpace", "Linear");

@@ -7,10 +7,12 @@
 
 #include <glm/geometric.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sys/stat.h>
+#include <utility>
 
 namespace gardner {
 
@@ -127,13 +129,9 @@ unknown_key_message(std::string_view key, std::string_view value)
 {
     std::string m = "unknown key '" + std::string(key) + "' (in '"
                     + std::string(key) + "=" + std::string(value)
-                    + "'); expected one of ";
-    bool first = true;
-    for (const char* k : kImageKeys) {
-        m += first ? "" : ", ";
-        m += k;
-        first = false;
-    }
+                    + "'); expected one of preset";
+    for (const char* k : kImageKeys)
+        m += std::string(", ") + k;
     for (const std::string& k : model_keys())
         m += ", " + k;
     return m;
@@ -187,6 +185,86 @@ ends_with(std::string_view s, std::string_view suffix)
            && s.substr(s.size() - suffix.size()) == suffix;
 }
 
+/// A pair of a name and where it was read: "FILE:LINE: " for a preset
+/// file's line, "" for the name itself; messages start with it.
+struct SourcedKey {
+    KeyValue pair;
+    std::string at;
+};
+
+std::vector<SourcedKey>
+from_name(const std::vector<KeyValue>& pairs)
+{
+    std::vector<SourcedKey> keys;
+    for (const KeyValue& kv : pairs)
+        keys.push_back({ kv, std::string() });
+    return keys;
+}
+
+/// The `key = value` lines of a preset file, appended to `out`.
+std::string
+read_preset_lines(const std::string& path, std::vector<SourcedKey>& out)
+{
+    std::ifstream in(path);
+    if (!in) {
+        std::string why = errno ? std::strerror(errno) : "cannot be opened";
+        return "cannot read preset file '" + path + "': " + why;
+    }
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        std::string_view l = line;
+        l                  = trim(l.substr(0, l.find('#')));
+        if (l.empty())
+            continue;
+        size_t eq      = l.find('=');
+        std::string at = path + ":" + std::to_string(number) + ": ";
+        if (eq == std::string_view::npos || trim(l.substr(0, eq)).empty())
+            return at + "'" + std::string(l)
+                   + "' is not of the form key = value";
+        out.push_back({ { std::string(trim(l.substr(0, eq))),
+                          std::string(trim(l.substr(eq + 1))) },
+                        at });
+    }
+    if (in.bad())
+        return "cannot read preset file '" + path + "'";
+    return {};
+}
+
+/// Apply `keys` in order, except the cloud type: `preset` goes first,
+/// wherever it stands, so that every other key overrides its keys.
+std::string
+apply_keys(ImageRequest& r, const std::vector<SourcedKey>& keys)
+{
+    const SourcedKey* preset = nullptr;
+    for (const SourcedKey& k : keys) {
+        if (k.pair.key != "preset")
+            continue;
+        if (preset)
+            return k.at
+                   + bad_value_message("preset", k.pair.value,
+                                       "is a second cloud type (the name "
+                                       "already gives '"
+                                           + preset->pair.value + "')",
+                                       "one preset per name");
+        preset = &k;
+    }
+    if (preset) {
+        std::string err = apply_key(r, "preset", preset->pair.value);
+        if (!err.empty())
+            return preset->at + err;
+    }
+    for (const SourcedKey& k : keys) {
+        if (&k == preset)
+            continue;
+        std::string err = apply_key(r, k.pair.key, k.pair.value);
+        if (!err.empty())
+            return k.at + err;
+    }
+    return {};
+}
+
 }  // namespace
 
 
@@ -213,7 +291,9 @@ ImageRequest::resolved_window() const
 {
     if (window)
         return *window;
-    return { 0, 0, double(width) / double(height), 1 };
+    // A cloud type's window is `extent` high, with SPEC §8's square pixels.
+    double side = preset ? preset->extent : 1.0;
+    return { 0, 0, side * double(width) / double(height), side };
 }
 
 
@@ -236,6 +316,10 @@ ImageRequest::resolved() const
                                               "uint8" };
     Window w = resolved_window();
     std::vector<KeyValue> kv;
+    // First, as it is applied first: every key after it overrides it, and
+    // every model key is listed, so reading these keys back as a name
+    // gives the same image.
+    kv.push_back({ "preset", preset ? std::string(preset->name) : "none" });
     kv.push_back({ "res", std::to_string(width) + "x" + std::to_string(height) });
     kv.push_back({ "window", format_number(w.x0) + "," + format_number(w.y0)
                                  + "," + format_number(w.x1) + ","
@@ -283,6 +367,25 @@ apply_key(ImageRequest& r, std::string_view key, std::string_view value)
 {
     if (is_model_key(key))
         return set_param(r.model, key, value);
+    if (key == "preset") {
+        std::string_view t = trim(value);
+        if (t == "none") {
+            r.preset = nullptr;
+            return {};
+        }
+        const CloudPreset* p = find_cloud_preset(t);
+        if (!p)
+            return bad_value_message(key, value, "is not a cloud type",
+                                     "one of " + cloud_preset_names()
+                                         + ", or 'none'");
+        std::string err = apply_cloud_preset(*p, true, r.model);
+        if (!err.empty())  // a table entry that does not parse: a bug
+            return "key 'preset': cloud type '" + std::string(p->name)
+                   + "': " + err;
+        r.preset       = p;
+        r.sky.altitude = p->altitude;
+        return {};
+    }
     if (key == "res")
         return parse_size(key, value, kMaxResolution, r.width, r.height);
     if (key == "window") {
@@ -345,9 +448,15 @@ apply_key(ImageRequest& r, std::string_view key, std::string_view value)
         return bad_value_message(key, value, "is not a supported type",
                                  "one of float, half, uint16, uint8");
     }
-    if (key == "tile")
+    if (key == "tile") {
+        // `none`, as resolved() writes scanlines, so its keys read back.
+        if (trim(value) == "none") {
+            r.tile_width = r.tile_height = 0;
+            return {};
+        }
         return parse_size(key, value, kMaxTileSide, r.tile_width,
                           r.tile_height);
+    }
     if (key == "mip")
         return parse_flag(key, value, r.mip);
     if (key == "tileable")
@@ -382,35 +491,15 @@ apply_key(ImageRequest& r, std::string_view key, std::string_view value)
 
 
 std::string
-read_preset(const std::string& path, ImageRequest& request)
+read_preset_file(const std::string& path, ImageRequest& request)
 {
-    std::ifstream in(path);
-    if (!in) {
-        std::string why = errno ? std::strerror(errno) : "cannot be opened";
-        return "cannot read preset file '" + path + "': " + why;
-    }
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-        ++number;
-        std::string_view l = line;
-        l                  = trim(l.substr(0, l.find('#')));
-        if (l.empty())
-            continue;
-        size_t eq      = l.find('=');
-        std::string at = path + ":" + std::to_string(number) + ": ";
-        if (eq == std::string_view::npos || trim(l.substr(0, eq)).empty())
-            return at + "'" + std::string(l)
-                   + "' is not of the form key = value";
-        std::string err = apply_key(request, trim(l.substr(0, eq)),
-                                    trim(l.substr(eq + 1)));
-        if (!err.empty())
-            return at + err;
-    }
-    if (in.bad())
-        return "cannot read preset file '" + path + "'";
-    request.preset = path;
-    return {};
+    std::vector<SourcedKey> keys;
+    std::string err = read_preset_lines(path, keys);
+    if (err.empty())
+        err = apply_keys(request, keys);
+    if (err.empty())
+        request.preset_file = path;
+    return err;
 }
 
 
@@ -475,23 +564,31 @@ parse_gardner_name(std::string_view name, ImageRequest& request)
     if (name.substr(0, kNamePrefix.size()) == kNamePrefix) {
         std::vector<KeyValue> pairs;
         err = split_key_values(name.substr(kNamePrefix.size()), pairs);
-        for (size_t i = 0; err.empty() && i < pairs.size(); ++i)
-            err = apply_key(request, pairs[i].key, pairs[i].value);
+        if (err.empty())
+            err = apply_keys(request, from_name(pairs));
     } else if (is_gardner_name(name)) {
         std::string base;
         std::vector<KeyValue> pairs;
         err = split_rest(name, base, pairs);
-        // A base that names a file is a preset; any other base is only a
-        // label (the REST form of a texture that no file holds).
-        if (err.empty() && path_exists(base)) {
+        // A base that names a file is a preset file, whose lines the REST
+        // pairs follow; any other base is only a label (the REST form of a
+        // texture that no file holds).
+        std::vector<SourcedKey> keys;
+        bool file = err.empty() && path_exists(base);
+        if (file) {
             if (!is_regular_file(base))
                 err = "cannot read preset file '" + base
                       + "': not a regular file";
             else
-                err = read_preset(base, request);
+                err = read_preset_lines(base, keys);
         }
-        for (size_t i = 0; err.empty() && i < pairs.size(); ++i)
-            err = apply_key(request, pairs[i].key, pairs[i].value);
+        if (err.empty()) {
+            for (SourcedKey& k : from_name(pairs))
+                keys.push_back(std::move(k));
+            err = apply_keys(request, keys);
+        }
+        if (err.empty() && file)
+            request.preset_file = base;
     } else {
         return "'" + std::string(name)
                + "' is not a Gardner name (gardner:... or *.gardner)";

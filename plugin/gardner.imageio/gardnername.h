@@ -14,10 +14,14 @@
 /// Model keys go to gardner::set_param(), the one parser of the SPEC's
 /// parameters; the keys that belong to the image (resolution, view,
 /// channels, layout) are parsed and validated here, once, for every form.
+/// `preset=NAME` names a cloud type (presets.h): its keys are applied
+/// first, wherever the key stands, so every other key of the name
+/// overrides them.
 
 #include "gardner/keyvalues.h"
 #include "gardner/params.h"
 #include "gardner/planeview.h"
+#include "gardner/presets.h"
 
 #include <glm/vec3.hpp>
 
@@ -57,7 +61,9 @@ struct ImageRequest {
     ModelParams model;
     int width  = 1024;  ///< `res=WxH`
     int height = 1024;
-    std::optional<Window> window;  ///< unset: 0,0,W/H,1 (SPEC §8)
+    /// Unset: 0,0,W/H,1 (SPEC §8), or with a cloud type
+    /// 0,0,extent·W/H,extent.
+    std::optional<Window> window;
     View view = View::Plane;
     SkyCamera sky;
     std::vector<Channel> channels { Channel::T, Channel::TR };
@@ -68,9 +74,13 @@ struct ImageRequest {
     bool tileable    = false;
     glm::dvec3 sun { 0.0, 0.0, 1.0 };  ///< unit, towards the sun
     glm::dvec3 sun_color { 1.0 };
-    std::string preset;  ///< the preset file read, if any
+    /// The cloud type, `preset=NAME` (presets.h); null for `preset=none`,
+    /// the default.  It sets the model keys (heaped types' with their
+    /// plane_keys), `sky.altitude` and the default window.
+    const CloudPreset* preset = nullptr;
+    std::string preset_file;  ///< the preset file read, if any
 
-    /// The window in force: the one given, or the SPEC's default.
+    /// The window in force: the one given, or the default (see `window`).
     Window resolved_window() const;
     /// Every key of the request, resolved, as (key, value) text in a fixed
     /// order: what the metadata shows and what the fingerprint hashes.
@@ -91,13 +101,16 @@ std::string
 parse_gardner_name(std::string_view name, ImageRequest& request);
 
 /// Set one key, image key or model key.  The one place a key's text is
-/// read, for every name form and preset files.
+/// read, for every name form and preset files.  `preset` sets the cloud
+/// type's model keys and sky-view altitude over what is already set, so
+/// callers give it first (parse_gardner_name() and read_preset_file() do).
 std::string
 apply_key(ImageRequest& request, std::string_view key, std::string_view value);
 
-/// Read `key = value` lines from a preset file into `request`.
+/// Read `key = value` lines from a preset file into `request`, a `preset`
+/// line first.
 std::string
-read_preset(const std::string& path, ImageRequest& request);
+read_preset_file(const std::string& path, ImageRequest& request);
 
 /// The checks that span keys (R, G, B need A; tileable needs the plane
 /// view), and the `tileable` rounding of frequencies.  parse_gardner_name()

@@ -9,8 +9,9 @@
   trailing comments) named `p.gardner?fx=1.5` give bit-identical pixels,
   through oiiotool and through the bindings; a REST key overrides the
   same key of the preset;
-* the metadata: gardner:preset for preset names only, one fingerprint for
-  one texture whatever its form;
+* the metadata: gardner:preset_file for preset files only (gardner:preset
+  is the cloud type, `none` here), one fingerprint for one texture
+  whatever its form;
 * preset errors: a malformed line and a bad value name the file and the
   line (and the key), a directory or an unreadable file is refused; each
   time oiiotool exits non-zero and writes nothing.
@@ -132,8 +133,11 @@ for tag, name in FORMS:
             a.get("gardner:seed") == "3" and a.get("gardner:fx") == "1.5",
             "seed %r fx %r" % (a.get("gardner:seed"), a.get("gardner:fx")))
     want = {"preset": "p.gardner", "override": "q.gardner"}.get(tag)
-    t.check("%s: gardner:preset is %r" % (name, want),
-            a.get("gardner:preset") == want,
+    t.check("%s: gardner:preset_file is %r" % (name, want),
+            a.get("gardner:preset_file") == want,
+            "got %r" % a.get("gardner:preset_file"))
+    t.check("%s: gardner:preset (the cloud type) is 'none'" % name,
+            a.get("gardner:preset") == "none",
             "got %r" % a.get("gardner:preset"))
 shas = {tag: (infos[tag] or {}).get("attribs", {}).get("oiio:SHA-1")
         for tag in infos}
@@ -143,8 +147,8 @@ t.check("one texture, one oiio:SHA-1 in every form",
 r = e2e.iinfo("-v", PRESET, cwd=t.dir)
 attrs = e2e.iinfo_attributes(r.out)
 t.check("iinfo -v %s exits 0" % PRESET, r.rc == 0, r)
-t.check("iinfo -v %s shows gardner:preset \"p.gardner\"" % PRESET,
-        attrs.get("gardner:preset") == "p.gardner", r.out)
+t.check("iinfo -v %s shows gardner:preset_file \"p.gardner\"" % PRESET,
+        attrs.get("gardner:preset_file") == "p.gardner", r.out)
 t.check("iinfo -v %s shows gardner:fx 1.5 and gardner:seed 3" % PRESET,
         attrs.get("gardner:fx") == "1.5" and attrs.get("gardner:seed") == "3",
         r.out)

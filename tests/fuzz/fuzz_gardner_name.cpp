@@ -4,9 +4,10 @@
 /// \file
 /// libFuzzer target for what a Gardner name asks for: the input is tried as
 /// a name of every form (parse_gardner_name) and, written to a temporary
-/// file, as a preset (read_preset).  A finding is a crash, a sanitizer
-/// report, an exception escaping the parser (the plug-in must never throw
-/// into its host), a leak or a timeout; a parse error is not one.
+/// file, as a preset file (read_preset_file).  A finding is a crash, a
+/// sanitizer report, an exception escaping the parser (the plug-in must
+/// never throw into its host), a leak or a timeout; a parse error is not
+/// one.
 
 #include "gardnername.h"
 
@@ -63,11 +64,12 @@ LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         std::ofstream(preset_path(), std::ios::binary | std::ios::trunc)
             << text;
         gardner::ImageRequest request;
-        std::string error = gardner::read_preset(preset_path(), request);
+        std::string error
+            = gardner::read_preset_file(preset_path(), request);
         if (error.empty())
             error = gardner::finish_request(request);
         exercise(error, request);
-        // The preset extended by REST pairs, as `cumulus.gardner?seed=4`.
+        // The preset file extended by REST pairs, as `cumulus.gardner?seed=4`.
         gardner::ImageRequest extended;
         exercise(
             gardner::parse_gardner_name(preset_path() + "?seed=4", extended),
