@@ -274,6 +274,9 @@ param_table()
                          ? format_number(*p.translucency.coverage)
                          : std::string("unset");
           } },
+        number_param("aa_widen", kNonNegative, [](ModelParams& p) -> double& {
+            return p.translucency.aa_widen;
+        }),
     };
     return table;
 }

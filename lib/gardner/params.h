@@ -63,6 +63,10 @@ struct TranslucencyParams {
     double t2 = 0.45;
     double d  = 0.25;
     std::optional<double> coverage;  ///< when set, T1 is solved from it
+    /// Beyond the SPEC: k of eq. 9 and 11 with D widened by the variance
+    /// the antialiasing weights removed (shading.h, widen_ramp()); 0 is
+    /// the SPEC's eq. 9 and 11 exactly.
+    double aa_widen = 0;
 };
 
 /// Every model parameter, grouped as the SPEC groups them.

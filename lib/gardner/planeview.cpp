@@ -13,7 +13,8 @@
 namespace gardner {
 
 PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
-                     int width, int height, const Window& window)
+                     int width, int height, const Window& window,
+                     double aa_widen)
     : m_texture(texture)
     , m_T1(T1)
     , m_D(D)
@@ -26,6 +27,12 @@ PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
     m_footprint.dz = 0;
     // The footprint is the same at every pixel, and so are the weights.
     texture.weights(m_footprint, false, m_wx, &m_nx, m_wy, &m_ny);
+    Ramp ramp = widen_ramp(Ramp { T1, T1, D }, aa_widen,
+                           aa_widen > 0
+                               ? texture.removed_variance(m_footprint, false)
+                               : 0.0);
+    m_T1 = ramp.T1;
+    m_D  = ramp.D;
 }
 
 

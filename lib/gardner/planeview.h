@@ -31,9 +31,10 @@ struct Window {
 class PlaneView {
 public:
     /// A `width` × `height` image of `window`.  `T1` is the resolved
-    /// threshold (resolve_t1()) and `D` the range of eq. 9.
+    /// threshold (resolve_t1()) and `D` the range of eq. 9, widened by
+    /// `aa_widen` (shading.h, widen_ramp(); 0: eq. 9 as the SPEC has it).
     PlaneView(const GardnerTexture& texture, double T1, double D, int width,
-              int height, const Window& window);
+              int height, const Window& window, double aa_widen = 0);
 
     /// SPEC §8: x = x0 + (i + 0.5)·(x1 - x0)/W, y = y0 + (j + 0.5)·(y1 - y0)/H.
     double x_center(int i) const;

@@ -67,6 +67,33 @@ translucency_ellipsoid(double It, double g, double T1, double T2, double D)
     return std::clamp(1 - (It - T1 - (T2 - T1) * (1 - g)) / D, 0.0, 1.0);
 }
 
+/// The thresholds of eq. 9 and 11 as one ramp: TR falls from 1 at
+/// T = threshold to 0 at threshold + D, the threshold T1 on a plane and
+/// T1 + (T2 - T1)(1 - g) on an ellipsoid.
+struct Ramp {
+    double T1, T2, D;
+};
+
+/// `aa_widen` (beyond the SPEC, off at k = 0): where the weights have
+/// replaced part of T by its mean, the ramp of the mean is not the mean
+/// of the ramp, and eq. 9's threshold re-sharpens what the weights
+/// smoothed.  A ramp of width D smoothed by a spread of variance σ² has
+/// the slope variance of a ramp of width D' = sqrt(D² + 12σ²), so with
+/// `k` = 12 the ramp is widened to D' = sqrt(D² + k·σ²) about its midpoint:
+///     TR = clamp(1/2 - (It - T1 - D/2)/D', 0, 1) = clamp(1 - (It - T1')/D')
+/// with T1' = T1 + (D - D')/2, and T2' likewise: the same eq. 9 and 11
+/// with moved thresholds.  σ² is GardnerTexture::removed_variance().
+/// k = 0 or σ² = 0 returns the ramp unchanged, bit for bit.
+inline Ramp
+widen_ramp(const Ramp& r, double k, double sigma2)
+{
+    if (!(k > 0) || !(sigma2 > 0))
+        return r;
+    double Dw    = std::sqrt(r.D * r.D + k * sigma2);
+    double shift = (r.D - Dw) / 2;
+    return Ramp { r.T1 + shift, r.T2 + shift, Dw };
+}
+
 /// SPEC §7 `coverage`: the T1 at which that fraction of the plane is not
 /// fully transparent, i.e. P(T > T1) = coverage.  Implementation-defined
 /// estimator: T is sampled without antialiasing (`aa=none`: the texture's

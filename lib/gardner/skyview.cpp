@@ -38,10 +38,12 @@ intersect_sky_plane(const Camera& camera, double altitude, double px,
 
 SkyView::SkyView(const GardnerTexture& texture, double T1, double D,
                  const Camera& camera, double altitude,
-                 const ShadingParams& shading, const glm::dvec3& sun)
+                 const ShadingParams& shading, const glm::dvec3& sun,
+                 double aa_widen)
     : m_texture(texture)
     , m_T1(T1)
     , m_D(D)
+    , m_aa_widen(aa_widen)
     , m_camera(camera)
     , m_altitude(altitude)
     , m_shading(shading)
@@ -64,7 +66,14 @@ SkyView::render(int xbegin, int xend, int ybegin, int yend, float* T,
             if (auto hit = intersect_sky_plane(m_camera, m_altitude, i + 0.5,
                                                j + 0.5)) {
                 t  = m_texture.eval2d(hit->P.x, hit->P.y, hit->footprint);
-                tr = translucency_plane(t, m_T1, m_D);
+                if (m_aa_widen > 0) {
+                    Ramp r = widen_ramp(
+                        Ramp { m_T1, m_T1, m_D }, m_aa_widen,
+                        m_texture.removed_variance(hit->footprint, false));
+                    tr = translucency_plane(t, r.T1, r.D);
+                } else {
+                    tr = translucency_plane(t, m_T1, m_D);
+                }
                 if (I)
                     in = shade_surface(m_shading, N, hit->V, m_sun, t);
             }

@@ -202,6 +202,27 @@ GardnerTexture::eval(const glm::dvec3& p, bool three_d, const double* wx,
 
 
 double
+GardnerTexture::removed_variance(const Footprint& fp, bool three_d) const
+{
+    double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
+    int nx = 0, ny = 0;
+    weights(fp, three_d, wx, &nx, wy, &ny);
+    double Rx = 0, Ry = 0, Vx = 0, Vy = 0;
+    for (int i = 0; i < int(m_terms.size()); ++i) {
+        double c2  = m_terms[i].C * m_terms[i].C / 2;  // a sinusoid's variance
+        double wxi = i < nx ? wx[i] : 0, wyi = i < ny ? wy[i] : 0;
+        Vx += c2 * wxi * wxi;
+        Vy += c2 * wyi * wyi;
+        Rx += c2 * (1 - wxi * wxi);
+        Ry += c2 * (1 - wyi * wyi);
+    }
+    double T02 = m_T0 * m_T0;
+    return m_K * m_K * ((T02 + Vy) * Rx + (T02 + Vx) * Ry + Rx * Ry);
+}
+
+
+
+double
 GardnerTexture::eval2d(double X, double Y, const Footprint& fp) const
 {
     double wx[kAutoMaxTerms], wy[kAutoMaxTerms];

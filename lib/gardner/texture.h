@@ -74,6 +74,14 @@ public:
     void weights(const Footprint& fp, bool three_d, double* wx, int* nx,
                  double* wy, int* ny) const;
 
+    /// The variance of T that the weights at `fp` remove, averaged over the
+    /// terms they keep: with the removed variances Rx = Σ C_i²(1 - wx_i²)/2
+    /// and Ry, and the kept ones Vx = Σ C_i² wx_i²/2 and Vy, the variance
+    /// of K(Sx + T0)(Sy + T0) over the removed terms is
+    /// K²·((T0² + Vy)·Rx + (T0² + Vx)·Ry + Rx·Ry).  0 where nothing is
+    /// removed.  For `aa_widen` (shading.h).
+    double removed_variance(const Footprint& fp, bool three_d) const;
+
     /// T on the sky plane at world (X, Y) (eq. 3-6).
     double eval2d(double X, double Y, const Footprint& fp) const;
 

@@ -513,7 +513,8 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
     std::vector<float> I(need_I ? size_t(w) * h : 0);
     if (r.view == gardner::View::Plane) {
         gardner::PlaneView view(*m_texture, m_T1, D, level_width(m),
-                                level_height(m), r.resolved_window());
+                                level_height(m), r.resolved_window(),
+                                r.model.translucency.aa_widen);
         view.render(xbegin, xend, ybegin, yend, T.data(), TR.data(), 1, w);
         if (need_I) {
             // Looking straight at the plane from below: N = V = (0,0,-1)
@@ -532,7 +533,8 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
             glm::dvec3(0.0, 0.0, r.sky.camera_height), forward, up, r.sky.fov,
             level_width(m), level_height(m));
         gardner::SkyView view(*m_texture, m_T1, D, *camera, r.sky.altitude,
-                              r.model.shading, r.sun);
+                              r.model.shading, r.sun,
+                              r.model.translucency.aa_widen);
         view.render(xbegin, xend, ybegin, yend, T.data(), TR.data(),
                     need_I ? I.data() : nullptr, 1, w);
     }

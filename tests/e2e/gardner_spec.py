@@ -50,6 +50,7 @@ DEFAULTS = {
     "evolve": 0.0,
     "aa": "fade",
     "aa_cutoff": 1.0,
+    "aa_widen": 0.0,
     # SPEC section 7
     "t1": 0.25,
     "d": 0.25,
@@ -211,6 +212,24 @@ class Model:
             Sy = Sy + w * t.C * np.sin(t.FY * y + PY + t.psiy)
         return Sx, Sy
 
+    def removed_variance(self, dx, dy):
+        """aa_widen's sigma^2: the variance of T over the terms the weights
+        remove, averaged over the kept ones.  A term is a sinusoid of
+        variance C^2/2; with removed variances Rx = sum C^2 (1 - wx^2)/2,
+        Ry, and kept ones Vx = sum C^2 wx^2/2, Vy, the variance of
+        K (Sx + T0)(Sy + T0)'s removed part is
+        K^2 ((T0^2 + Vy) Rx + (T0^2 + Vx) Ry + Rx Ry)."""
+        wx, wy = self.weights(dx, dy)
+        wx = wx + [0.0] * (len(self.terms) - len(wx))
+        wy = wy + [0.0] * (len(self.terms) - len(wy))
+        c2 = [t.C * t.C / 2.0 for t in self.terms]
+        Vx = sum(c * w * w for c, w in zip(c2, wx))
+        Vy = sum(c * w * w for c, w in zip(c2, wy))
+        Rx = sum(c * (1.0 - w * w) for c, w in zip(c2, wx))
+        Ry = sum(c * (1.0 - w * w) for c, w in zip(c2, wy))
+        T02 = self.T0 * self.T0
+        return self.K ** 2 * ((T02 + Vy) * Rx + (T02 + Vx) * Ry + Rx * Ry)
+
     def T(self, X, Y, dx=0.0, dy=0.0):
         """eq. 3: T = clamp(K (Sx + T0)(Sy + T0), 0, 1)."""
         Sx, Sy = self.series(X, Y, dx, dy)
@@ -254,7 +273,14 @@ def plane_image(width, height, params=None, window=None, T1=None):
     T = m.T(X, Y, dx, dy)
     if T1 is None:
         T1 = m.p["t1"]
-    TR = translucency(T, T1, m.p["d"])
+    D, k = m.p["d"], m.p["aa_widen"]
+    if k > 0:
+        # aa_widen: eq. 9 widened about its midpoint (T1 + D/2) to
+        # D' = sqrt(D^2 + k sigma^2).
+        Dw = math.sqrt(D * D + k * m.removed_variance(dx, dy))
+        TR = np.clip(0.5 - (np.asarray(T) - T1 - D / 2) / Dw, 0.0, 1.0)
+    else:
+        TR = translucency(T, T1, D)
     return T, TR
 
 

@@ -43,10 +43,11 @@ def sun_dir(az, el):
                      math.sin(el)])
 
 
-def scene(camera, el):
+def scene(camera, el, extra=None):
     layer = {"name": "sky", "type": "plane", "altitude": ALT,
              "t1": T1, "d": D, "color": list(COLOR)}
     layer.update(TEX)
+    layer.update(extra or {})
     layer.update(SHADE)
     return {
         "camera": camera,
@@ -57,10 +58,10 @@ def scene(camera, el):
     }
 
 
-def expected(N, V, L):
+def expected(N, V, L, extra=None):
     """Premultiplied RGBA (H, W, 4) per SPEC 3-9, rows as the plane view."""
     window = (CX - W / H / 2, CY - 0.5, CX + W / H / 2, CY + 0.5)
-    params = dict(TEX, t1=T1, d=D)
+    params = dict(TEX, t1=T1, d=D, **(extra or {}))
     T, TR = spec.plane_image(W, H, params, window)
     Id = max(0.0, float(N @ L))                       # Lambert
     R = 2 * (N @ L) * N - L                           # L mirrored about N
@@ -102,5 +103,24 @@ for label, z, look, up, N, flip in (
         t.check_close("%s: Z is the plane's distance where alpha > 0.5"
                       % tag, Z[solid], np.full(int(solid.sum()),
                                                abs(ALT - z)), 1e-3)
+
+# aa_widen (beyond the SPEC): eq. 9 widened by the variance the weights
+# removed, as gardner_spec computes it.
+cam = {"position": [CX, CY, 0.0], "look_at": [CX, CY, 1.0], "up": [0, -1, 0],
+       "orthographic": True, "view_height": 1.0, "resolution": [W, H]}
+for extra in ({"aa_widen": 12.0}, {"aa_widen": 3.0, "aa": "box"}):
+    tag = ", ".join("%s=%s" % kv for kv in extra.items())
+    r, img = ce.render(t, scene(cam, 40, extra), "widen.exr", "--type",
+                       "float")
+    if t.check("%s: render exits 0" % tag, r.rc == 0, r):
+        exp, _, _ = expected(np.array([0.0, 0, -1]), np.array([0.0, 0, -1]),
+                             sun_dir(70, 40), extra)
+        plain, _, _ = expected(np.array([0.0, 0, -1]), np.array([0.0, 0, -1]),
+                               sun_dir(70, 40))
+        t.check_close("%s: opacity is 1 - TR of eq. 9 widened" % tag,
+                      ce.rgba(img)[..., 3], exp[..., 3], 1e-4)
+        t.check("%s: widening changes the opacity (max change %.3f)"
+                % (tag, float(np.max(np.abs(exp[..., 3] - plain[..., 3])))),
+                float(np.max(np.abs(exp[..., 3] - plain[..., 3]))) > 0.01)
 
 t.finish()

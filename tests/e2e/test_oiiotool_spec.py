@@ -167,6 +167,9 @@ more = [
     "gardner:res=256x128:aa=truncate:aa_cutoff=2",
     "gardner:res=256x128:t1=0.4:d=0.1",
     "gardner:res=256x128:t1=-0.2:d=2.5:seed=9",
+    # aa_widen (beyond the SPEC): eq. 9 widened by the removed variance.
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=12:seed=3",
+    "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_widen=4:t1=0.3",
     # SPEC 4: time with wind translates, evolve changes the psi phases.
     "gardner:res=256x128:time=2:wind=0.3,-0.1,0",
     "gardner:res=256x128:seed=7:time=2:evolve=0.7",

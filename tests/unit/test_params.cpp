@@ -78,17 +78,20 @@ first_difference(const ModelParams& a, const ModelParams& b)
     GARDNER_CMP("t2", a.translucency.t2, b.translucency.t2)
     GARDNER_CMP("d", a.translucency.d, b.translucency.d)
     GARDNER_CMP("coverage", a.translucency.coverage, b.translucency.coverage)
+    GARDNER_CMP("aa_widen", a.translucency.aa_widen, b.translucency.aa_widen)
 #undef GARDNER_CMP
     return "";
 }
 
-/// The SPEC's names, in the SPEC's order (§3, §4, §5, §6, §7).
+/// The SPEC's names, in the SPEC's order (§3, §4, §5, §6, §7), then the
+/// one key beyond it, aa_widen.
 const std::vector<std::string> kSpecNames
     = { "terms",   "fx",     "fy",        "lacunarity", "c1",
         "gain",    "t0",     "phase",     "zphase",     "seed",
         "offset",  "time",   "wind",      "evolve",     "aa",
         "aa_cutoff", "ambient", "texmix", "specmix",    "shininess",
-        "color",   "t1",     "t2",        "d",          "coverage" };
+        "color",   "t1",     "t2",        "d",          "coverage",
+        "aa_widen" };
 
 /// A value that differs from every default, to see set_param() store.
 ModelParams
@@ -121,6 +124,7 @@ unusual_params()
     p.translucency.t2   = 0.9;
     p.translucency.d    = 0.05;
     p.translucency.coverage = 0.6;
+    p.translucency.aa_widen = 12.5;
     return p;
 }
 
@@ -188,7 +192,7 @@ TEST_CASE("Params: param_strings of the defaults lists the SPEC defaults",
                             { "ambient", 0.5 },  { "texmix", 0.4 },
                             { "specmix", 0.25 }, { "shininess", 8 },
                             { "t1", 0.25 },      { "t2", 0.45 },
-                            { "d", 0.25 } };
+                            { "d", 0.25 },       { "aa_widen", 0 } };
     for (const Num& n : scalars) {
         CAPTURE(n.key, value_of(p, n.key));
         CHECK(std::stod(value_of(p, n.key)) == n.value);
@@ -219,7 +223,8 @@ TEST_CASE("Params: every SPEC name accepts its default", "[params]")
             { "ambient", "0.5" },      { "texmix", "0.4" },
             { "specmix", "0.25" },     { "shininess", "8" },
             { "color", "1,1,1" },      { "t1", "0.25" },
-            { "t2", "0.45" },          { "d", "0.25" } };
+            { "t2", "0.45" },          { "d", "0.25" },
+            { "aa_widen", "0" } };
     ModelParams p = unusual_params();
     for (auto& kv : defaults) {
         CAPTURE(kv.first, kv.second);
@@ -262,6 +267,7 @@ TEST_CASE("Params: out-of-range values are refused with key, value, range",
         { "d", "0", "a number > 0" },
         { "coverage", "1.5", "a number in [0, 1]" },
         { "coverage", "-0.1", "a number in [0, 1]" },
+        { "aa_widen", "-1", "a number >= 0" },
         { "color", "1,-1,1",
           "three comma-separated numbers x,y,z, each a number >= 0" },
     };

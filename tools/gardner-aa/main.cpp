@@ -319,8 +319,12 @@ main(int argc, char** argv)
     setup.light.fx      = o.model.texture.fx;
     setup.light.fy      = o.model.texture.fy;
     std::vector<std::unique_ptr<Shader>> shaders;
+    // The model's own aa_widen, if given, applies to the SPEC's rows as it
+    // does in the plug-in and the compositor; --widen-k adds the +wD rows.
+    const double k = o.model.translucency.aa_widen;
     for (int m = 0; m < 4; ++m) {
-        shaders.push_back(std::make_unique<GardnerShader>(textures[m], tr));
+        shaders.push_back(std::make_unique<GardnerShader>(
+            textures[m], tr, Widen {k > 0, k}));
         setup.variants.push_back(
             {aa_mode_name(modes[m]), shaders.back().get()});
     }

@@ -3,6 +3,7 @@
 
 #include "pmdamp.h"
 
+#include "gardner/shading.h"
 #include "gardner/util/math.h"
 
 #include <algorithm>
@@ -107,8 +108,8 @@ PhaseFilteredShader::translucency(double T, double thr, double removed) const
     const double D = m_tr.D;
     if (!m_widen.on)
         return std::clamp(1 - (T - thr) / D, 0.0, 1.0);
-    double Dw = std::sqrt(D * D + m_widen.k * removed);
-    return std::clamp(0.5 - (T - thr - D / 2) / Dw, 0.0, 1.0);
+    Ramp r = widen_ramp({thr, thr, D}, m_widen.k, removed);
+    return translucency_plane(T, r.T1, r.D);
 }
 
 void

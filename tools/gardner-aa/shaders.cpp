@@ -17,36 +17,16 @@
 namespace gardner::aa {
 
 double
-removed_variance(const GardnerTexture& texture, const Footprint& fp,
-                 bool three_d)
-{
-    double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
-    int nx, ny;
-    texture.weights(fp, three_d, wx, &nx, wy, &ny);
-    const auto& terms = texture.terms();
-    double Rx = 0, Ry = 0, Vx = 0, Vy = 0;
-    for (int i = 0; i < int(terms.size()); ++i) {
-        double c2  = terms[i].C * terms[i].C / 2; // a sinusoid's variance
-        double wxi = i < nx ? wx[i] : 0, wyi = i < ny ? wy[i] : 0;
-        Vx += c2 * wxi * wxi;
-        Vy += c2 * wyi * wyi;
-        Rx += c2 * (1 - wxi * wxi);
-        Ry += c2 * (1 - wyi * wyi);
-    }
-    double T0 = texture.T0(), K = texture.K();
-    return K * K * ((T0 * T0 + Vy) * Rx + (T0 * T0 + Vx) * Ry + Rx * Ry);
-}
-
-double
 GardnerShader::translucency(double T, double thr, const Footprint& fp,
                             bool three_d) const
 {
     const double D = m_tr.D;
     if (!m_widen.on)
         return std::clamp(1 - (T - thr) / D, 0.0, 1.0); // eq. 9 / 11
-    double Dw = std::sqrt(
-        D * D + m_widen.k * removed_variance(m_texture, fp, three_d));
-    return std::clamp(0.5 - (T - thr - D / 2) / Dw, 0.0, 1.0);
+    // The library's aa_widen: the same ramp with moved thresholds.
+    Ramp r = widen_ramp({thr, thr, D}, m_widen.k,
+                        m_texture.removed_variance(fp, three_d));
+    return translucency_plane(T, r.T1, r.D);
 }
 
 void

@@ -47,24 +47,14 @@ public:
     virtual bool serves_ellipsoids() const { return true; }
 };
 
-/// The option this tool measures for the lead: eq. 9 and 11 with D
-/// widened by the variance of T the weights removed from the sample,
-///     D' = sqrt(D² + k·σ²),
-/// keeping the ramp's midpoint (TR = 1/2 at T = T1 + D/2 on the plane):
-///     TR = clamp(1/2 - (It - T1 - D/2)/D', 0, 1)   (eq. 9 widened).
-/// A ramp of width D smoothed by a spread of variance σ² has the slope
-/// variance D²/12 + σ² of a ramp of width sqrt(D² + 12σ²): k = 12.
+/// The library's `aa_widen` (shading.h, widen_ramp()): eq. 9 and 11 with
+/// D widened by the variance of T the weights removed from the sample,
+/// D' = sqrt(D² + k·σ²) about the ramp's midpoint; k = 12 matches a ramp
+/// smoothed by a spread of variance σ².
 struct Widen {
     bool on  = false;
     double k = 12;
 };
-
-/// σ² of the widening: with removed variances Rx = Σ C_i²(1 - wx_i²)/2,
-/// Ry likewise, and kept variances Vx = Σ C_i² wx_i²/2, Vy, the variance
-/// of T = K(Sx + T0)(Sy + T0) over the removed terms, averaged over the
-/// kept ones: K²·((T0² + Vy)·Rx + (T0² + Vx)·Ry + Rx·Ry).
-double removed_variance(const GardnerTexture& texture, const Footprint& fp,
-                        bool three_d);
 
 class GardnerShader final : public Shader {
 public:

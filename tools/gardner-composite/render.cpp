@@ -176,6 +176,7 @@ Renderer::Create(const Scene& scene, Background background, std::string* error)
         m.T1      = resolve_t1(p.texture, p.translucency);
         m.T2      = p.translucency.t2;
         m.D       = p.translucency.d;
+        m.widen   = p.translucency.aa_widen;
         r->m_materials.push_back(std::move(m));
         return materials[key] = int(r->m_materials.size()) - 1;
     };
@@ -293,9 +294,10 @@ Renderer::shade_plane(const Ray& ray, double s, const Layer& layer,
     glm::dvec3 N(0.0, 0.0, ray.d.z > 0 ? -1.0 : 1.0);
     glm::dvec3 dPdu, dPdv;
     hit_differentials(ray, s, N, dPdu, dPdv);
-    double T
-        = m.texture->eval2d(P.x, P.y, footprint_from_derivatives(dPdu, dPdv));
-    double alpha = 1 - translucency_plane(T, m.T1, m.D); // eq. 9
+    Footprint fp = footprint_from_derivatives(dPdu, dPdv);
+    double T     = m.texture->eval2d(P.x, P.y, fp);
+    Ramp ramp    = m.ramp(fp, false);
+    double alpha = 1 - translucency_plane(T, ramp.T1, ramp.D); // eq. 9
     color_of(m, N, ray.d, T, alpha, rgba);
 }
 
@@ -308,9 +310,11 @@ Renderer::shade_ellipsoid(const Ray& ray, double s, const Object& o,
     glm::dvec3 N      = o.ellipsoid.normal(P);
     glm::dvec3 dPdu, dPdv;
     hit_differentials(ray, s, N, dPdu, dPdv);
-    double T     = m.texture->eval3d(P, footprint_from_derivatives(dPdu, dPdv));
+    Footprint fp = footprint_from_derivatives(dPdu, dPdv);
+    double T     = m.texture->eval3d(P, fp);
     double g     = o.limb.g(ray.o, ray.d); // SPEC §7.1
-    double alpha = 1 - translucency_ellipsoid(T, g, m.T1, m.T2, m.D);
+    Ramp ramp    = m.ramp(fp, true);
+    double alpha = 1 - translucency_ellipsoid(T, g, ramp.T1, ramp.T2, ramp.D);
     color_of(m, N, ray.d, T, alpha, rgba); // eq. 11 above, eq. 8 here
 }
 
