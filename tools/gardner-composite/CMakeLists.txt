@@ -28,10 +28,12 @@ configure_file(embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp @ONLY)
 add_library(gardner_composite STATIC
     animation.cpp
     background.cpp
+    cloud_layers.cpp
     color.cpp
     exr.cpp
     json_reader.cpp
     output.cpp
+    parts.cpp
     progress.cpp
     render.cpp
     scene.cpp

@@ -14,6 +14,7 @@
 #include "color.h"
 #include "exr.h"
 #include "output.h"
+#include "parts.h"
 #include "progress.h"
 #include "render.h"
 #include "scene.h"
@@ -422,50 +423,24 @@ metadata(const Scene& scene, const ColorPipeline& color, const Options& o)
     return m;
 }
 
-/// The pixels to render: --region, tile I of --tile's grid, or the whole
-/// frame.  The grid has `rows` × `cols` = N tiles with rows the largest
-/// divisor of N not above its square root (4: 2×2, 6: 2×3, 5: 1×5),
-/// numbered row by row from the top left; tile edges are at
-/// floor(W·c/cols) and floor(H·r/rows).
+/// The pixels to render: --region, tile I of --tile's grid (parts.h), or
+/// the whole frame.
 PixelRect
 frame_region(const Options& o, int W, int H)
 {
-    PixelRect all {0, W, 0, H};
+    PixelRect part {0, W, 0, H};
+    std::string why;
     if (o.tiles) {
-        int rows = 1;
-        for (int r = 1; int64_t(r) * r <= o.tiles; ++r)
-            if (o.tiles % r == 0)
-                rows = r;
-        int cols = o.tiles / rows;
-        int r = (o.tile - 1) / cols, c = (o.tile - 1) % cols;
-        PixelRect t {int(int64_t(W) * c / cols), int(int64_t(W) * (c + 1) / cols),
-                     int(int64_t(H) * r / rows), int(int64_t(H) * (r + 1) / rows)};
-        if (t.empty())
+        why = tile_rect(o.tile, o.tiles, W, H, part);
+        if (!why.empty())
             usage_error("--tile " + std::to_string(o.tile) + "/"
-                        + std::to_string(o.tiles) + ": the " + std::to_string(rows)
-                        + "x" + std::to_string(cols) + " grid of a "
-                        + std::to_string(W) + "x" + std::to_string(H)
-                        + " frame leaves this tile empty; use fewer tiles");
-        return t;
+                        + std::to_string(o.tiles) + ": " + why);
+    } else if (!o.region_text.empty()) {
+        why = parse_region(o.region_text, W, H, part);
+        if (!why.empty())
+            usage_error("--region: '" + o.region_text + "'; " + why);
     }
-    if (o.region_text.empty())
-        return all;
-    double v[4];
-    bool ok = gardner::parse_numbers(o.region_text, 4, v).empty();
-    for (int k = 0; ok && k < 4; ++k)
-        ok = v[k] == std::floor(v[k]);
-    PixelRect r;
-    if (ok) {
-        r = {int(v[0]), int(v[2]), int(v[1]), int(v[3])};
-        ok = v[0] >= 0 && v[1] >= 0 && v[2] <= W && v[3] <= H && !r.empty();
-    }
-    if (!ok)
-        usage_error("--region: '" + o.region_text
-                    + "'; expected X0,Y0,X1,Y1, whole pixels with 0 <= X0 < X1 "
-                      "<= " + std::to_string(W) + " and 0 <= Y0 < Y1 <= "
-                    + std::to_string(H) + " (the frame is "
-                    + std::to_string(W) + "x" + std::to_string(H) + ")");
-    return r;
+    return part;
 }
 
 /// Parse the scene at `time`, with --res applied; exits naming the scene

@@ -1,0 +1,202 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "cloud_layers.h"
+
+#include "gardner/cluster.h"
+
+#include <cmath>
+#include <optional>
+
+namespace gardner::composite {
+
+namespace {
+
+/// A number > 0 or two of them, [x, y]: a cluster's footprint.
+glm::dvec2
+read_footprint(const Json& v, const std::string& path)
+{
+    const char* expected = "a diameter > 0 or two, [x, y] (world units)";
+    glm::dvec2 f(0.0);
+    if (v.is_number()) {
+        f = glm::dvec2(v.get<double>());
+    } else if (v.is_array() && v.size() == 2 && v[0].is_number()
+               && v[1].is_number()) {
+        f = {v[0].get<double>(), v[1].get<double>()};
+    }
+    if (!(f.x > 0 && f.y > 0 && std::isfinite(f.x) && std::isfinite(f.y)))
+        throw SceneError(path,
+                         std::string("expected ") + expected + ", got "
+                             + describe(v));
+    return f;
+}
+
+/// The ellipsoids of one generated cluster, with the layer's keys.
+void
+add_cluster(const ClusterShape& shape, const LayerDesc& layer,
+            const std::string& path, std::vector<EllipsoidDesc>& out)
+{
+    for (const ClusterEllipsoid& c : build_cluster(shape)) {
+        EllipsoidDesc e;
+        e.params = layer.params;
+        e.path   = child_path(path, "ellipsoids") + "["
+                 + std::to_string(out.size()) + "] (generated)";
+        std::string why;
+        std::optional<Ellipsoid> q = Ellipsoid::from_center_radii(
+            c.center, c.radii, c.rotation, &why);
+        if (!q)
+            throw SceneError(path, "a generated ellipsoid is not one (" + why
+                                       + "): the cluster is too small or "
+                                         "too far out for double precision");
+        e.ellipsoid = *q;
+        drift_with_wind(path, e);
+        out.push_back(std::move(e));
+    }
+}
+
+/// `shape_seed`, else the texture's `seed`: the layout's seed.
+uint64_t
+read_shape_seed(ObjectReader& obj, const LayerDesc& layer)
+{
+    const Json* v = obj.get("shape_seed");
+    if (!v)
+        return layer.params.texture.seed;
+    if (!v->is_number_unsigned())
+        throw SceneError(obj.path_of("shape_seed"),
+                         "expected an integer >= 0, got " + describe(*v));
+    return v->get<uint64_t>();
+}
+
+} // namespace
+
+void
+drift_with_wind(const std::string& path, EllipsoidDesc& e)
+{
+    const TextureParams& tp = e.params.texture;
+    glm::dvec3 shift        = tp.wind * tp.time;
+    if (shift == glm::dvec3(0.0))
+        return;
+    std::string why;
+    std::optional<Ellipsoid> moved = e.ellipsoid.translated(shift, &why);
+    if (!moved)
+        throw SceneError(path, "drifted by wind x time, it is no longer an "
+                               "ellipsoid (" + why + ")");
+    e.ellipsoid = *moved;
+}
+
+void
+read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
+{
+    ClusterShape shape;
+    if (preset && preset->form == CloudForm::Heaped) {
+        shape.footprint = glm::dvec2(preset->footprint);
+        shape.height    = preset->height;
+        shape.count     = preset->count;
+        shape.anvil     = preset->anvil;
+    }
+    const Json& p     = obj.require("position");
+    std::string ppath = obj.path_of("position");
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number()
+        || !p[1].is_number() || !std::isfinite(p[0].get<double>())
+        || !std::isfinite(p[1].get<double>()))
+        throw SceneError(ppath, "expected [x, y], the centre of the cloud's "
+                                "footprint, got "
+                                    + describe(p));
+    if (const Json* v = obj.get("altitude"))
+        layer.altitude = read_number(*v, obj.path_of("altitude"));
+    else if (preset && preset->form == CloudForm::Heaped)
+        layer.altitude = preset->altitude;
+    else
+        throw SceneError(obj.path(), "missing key 'altitude' (the cloud "
+                                     "base; a heaped preset gives one)");
+    shape.base = {p[0].get<double>(), p[1].get<double>(), layer.altitude};
+    if (const Json* v = obj.get("footprint"))
+        shape.footprint = read_footprint(*v, obj.path_of("footprint"));
+    if (const Json* v = obj.get("height"))
+        shape.height = read_number_in(*v, obj.path_of("height"), 0, HUGE_VAL,
+                                      true, false, "a number > 0");
+    if (const Json* v = obj.get("count")) {
+        if (!v->is_number_integer() || v->get<int64_t>() < 1
+            || v->get<int64_t>() > 4096)
+            throw SceneError(obj.path_of("count"),
+                             "expected an integer in 1..4096, got "
+                                 + describe(*v));
+        shape.count = v->get<int>();
+    }
+    if (const Json* v = obj.get("heading"))
+        shape.heading = read_number(*v, obj.path_of("heading"));
+    if (const Json* v = obj.get("anvil"))
+        shape.anvil = read_bool(*v, obj.path_of("anvil"));
+    shape.seed = read_shape_seed(obj, layer);
+    std::string why = validate(shape);
+    if (!why.empty())
+        throw SceneError(layer.path, why);
+    add_cluster(shape, layer, layer.path, layer.ellipsoids);
+}
+
+void
+read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
+{
+    FieldShape field;
+    bool heaped = preset && preset->form == CloudForm::Heaped;
+    if (heaped) {
+        field.base   = preset->altitude;
+        field.aspect = preset->height / preset->footprint;
+        field.anvil  = preset->anvil;
+    }
+    const Json& r     = obj.require("region");
+    std::string rpath = obj.path_of("region");
+    bool ok           = r.is_array() && r.size() == 4;
+    for (size_t k = 0; ok && k < 4; ++k)
+        ok = r[k].is_number() && std::isfinite(r[k].get<double>());
+    if (ok)
+        ok = r[0].get<double>() < r[2].get<double>()
+             && r[1].get<double>() < r[3].get<double>();
+    if (!ok)
+        throw SceneError(rpath, "expected [x0, y0, x1, y1] with x0 < x1 and "
+                                "y0 < y1, got "
+                                    + describe(r));
+    field.min = {r[0].get<double>(), r[1].get<double>()};
+    field.max = {r[2].get<double>(), r[3].get<double>()};
+    if (const Json* v = obj.get("altitude"))
+        field.base = read_number(*v, obj.path_of("altitude"));
+    else if (!heaped)
+        throw SceneError(obj.path(), "missing key 'altitude' (the cloud "
+                                     "base; a heaped preset gives one)");
+    layer.altitude = field.base;
+    field.cover    = read_number_in(obj.require("cover"), obj.path_of("cover"),
+                                    0, 1, true, true,
+                                    "a fraction of the region in (0, 1)");
+    if (const Json* v = obj.get("sizes")) {
+        std::string p = obj.path_of("sizes");
+        if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number()
+            || !(*v)[1].is_number())
+            throw SceneError(p, "expected [min, max] footprint diameters, "
+                                "got "
+                                    + describe(*v));
+        field.size_min = (*v)[0].get<double>();
+        field.size_max = (*v)[1].get<double>();
+    }
+    if (const Json* v = obj.get("size_exponent"))
+        field.size_exponent = read_number(*v, obj.path_of("size_exponent"));
+    if (const Json* v = obj.get("aspect"))
+        field.aspect = read_number_in(*v, obj.path_of("aspect"), 0, HUGE_VAL,
+                                      true, false, "a number > 0");
+    if (const Json* v = obj.get("density"))
+        field.density = read_number_in(*v, obj.path_of("density"), 0, HUGE_VAL,
+                                       true, false, "a number > 0");
+    if (const Json* v = obj.get("anvil"))
+        field.anvil = read_bool(*v, obj.path_of("anvil"));
+    field.seed      = read_shape_seed(obj, layer);
+    std::string why = validate(field);
+    if (!why.empty())
+        throw SceneError(layer.path, why);
+    for (const ClusterShape& c : scatter_field(field))
+        add_cluster(c, layer, layer.path, layer.ellipsoids);
+    if (layer.ellipsoids.empty())
+        throw SceneError(layer.path, "the field holds no cloud: the region "
+                                     "is smaller than the smallest "
+                                     "footprint");
+}
+
+} // namespace gardner::composite
