@@ -13,7 +13,9 @@
   different `shape_seed` gives another cloud) and has the preset's count;
 * a `field` layer scatters clusters (several clusters' ellipsoids);
 * errors name the JSON path: an unknown preset (listing the types), a
-  cluster without a position, a field's cover outside (0, 1).
+  cluster without a position, a field's cover outside (0, 1), a field
+  that would hold more than a million ellipsoids (a region in kilometres
+  typed as metres).
 """
 
 import copy
@@ -142,7 +144,10 @@ for lay, what, message in (
          "layers[0].cover: expected a fraction of the region in (0, 1), got "
          "1.5"),
         (dict(cu, count=0), "a cluster count of 0",
-         "layers[0].count: expected an integer in 1..4096, got 0")):
+         "layers[0].count: expected an integer in 1..4096, got 0"),
+        (dict(field, region=[-4e5, 1000, 4e5, 8e5], cover=0.6,
+              sizes=[2900, 3000]), "a field of millions of ellipsoids",
+         "layers[0]: the field would hold ")):
     path = ce.write_scene(t, "bad.json", scene(lay))
     r = ce.composite(path, "-q", "-o", t.path("bad.exr"))
     t.check("%s: exit 1 and the message names the path" % what,

@@ -191,7 +191,22 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     std::string why = validate(field);
     if (!why.empty())
         throw SceneError(layer.path, why);
-    for (const ClusterShape& c : scatter_field(field))
+    // A mistyped region (kilometres as metres) must not fill the memory:
+    // the ellipsoids are counted before any is built.
+    std::vector<ClusterShape> clusters = scatter_field(field);
+    size_t total                       = 0;
+    for (const ClusterShape& c : clusters)
+        total += size_t(c.count);
+    if (total > kMaxFieldEllipsoids)
+        throw SceneError(layer.path,
+                         "the field would hold " + std::to_string(total)
+                             + " ellipsoids in "
+                             + std::to_string(clusters.size())
+                             + " clusters, more than "
+                             + std::to_string(kMaxFieldEllipsoids)
+                             + "; shrink the region, lower the cover or the "
+                               "density, or raise the sizes");
+    for (const ClusterShape& c : clusters)
         add_cluster(c, layer, layer.path, layer.ellipsoids);
     if (layer.ellipsoids.empty())
         throw SceneError(layer.path, "the field holds no cloud: the region "

@@ -15,6 +15,7 @@
 
 #include "gardner/presets.h"
 
+#include <cstddef>
 #include <string>
 
 namespace gardner::composite {
@@ -28,6 +29,9 @@ void drift_with_wind(const std::string& path, EllipsoidDesc& e);
 /// `preset`), and its ellipsoids with the layer's model keys.
 void read_cluster(ObjectReader& obj, const CloudPreset* preset,
                   LayerDesc& layer);
+
+/// The most ellipsoids a field may hold (about 1.5 GB of scene).
+constexpr size_t kMaxFieldEllipsoids = 1000000;
 
 /// The keys of a `field` layer (region, altitude, cover, sizes,
 /// size_exponent, aspect, density, anvil, shape_seed), and the ellipsoids
