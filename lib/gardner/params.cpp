@@ -234,6 +234,21 @@ param_table()
         number_param("aa_cutoff", kPositive, [](ModelParams& p) -> double& {
             return p.texture.aa_cutoff;
         }),
+        { "aa_phase",
+          [](ModelParams& p, std::string_view k, std::string_view v) {
+              std::string_view t = trim(v);
+              if (t == "carson")
+                  p.texture.aa_phase = AAPhase::Carson;
+              else if (t == "filter")
+                  p.texture.aa_phase = AAPhase::Filter;
+              else
+                  return bad_value_message(k, v, "is not a mode",
+                                           "carson (SPEC 5.2) or filter");
+              return std::string();
+          },
+          [](const ModelParams& p) {
+              return std::string(aa_phase_name(p.texture.aa_phase));
+          } },
         number_param("ambient", kUnit, [](ModelParams& p) -> double& {
             return p.shading.ambient;
         }),
@@ -376,6 +391,14 @@ parse_numbers(std::string_view text, int n, double* out)
         return "has " + std::to_string(count) + " component"
                + (count == 1 ? "" : "s");
     return {};
+}
+
+
+
+const char*
+aa_phase_name(AAPhase mode)
+{
+    return mode == AAPhase::Filter ? "filter" : "carson";
 }
 
 

@@ -24,6 +24,13 @@ namespace gardner {
 /// SPEC §5.3: how each term's weight follows from its phase rate.
 enum class AAMode { None, Truncate, Fade, Box };
 
+/// How a term's phase modulation (eq. 6, 7) is antialiased.  `Carson` is
+/// SPEC §5.2: the modulation counts in the term's rate, so the whole term
+/// goes when it wobbles faster than Nyquist.  `Filter` (beyond the SPEC,
+/// texture.h) weights the carrier by its own rate and filters only the
+/// modulation's sidebands, keeping the carrier J₀(β)·sin a.
+enum class AAPhase { Carson, Filter };
+
 constexpr int kMaxTerms     = 16;  ///< largest explicit `terms`
 constexpr int kAutoMaxTerms = 24;  ///< SPEC §5.4: `terms=auto` stops by then
 constexpr int kAutoKTerms   = 16;  ///< SPEC §5.4: K uses the first 16 terms
@@ -46,6 +53,7 @@ struct TextureParams {
     double evolve    = 0;  ///< radians per second
     AAMode aa        = AAMode::Fade;
     double aa_cutoff = 1;  ///< q of SPEC §5.3
+    AAPhase aa_phase = AAPhase::Carson;  ///< beyond the SPEC: see AAPhase
 };
 
 /// SPEC §6: shading, eq. 8.
@@ -103,6 +111,9 @@ to_string(const ModelParams& params);
 
 const char*
 aa_mode_name(AAMode mode);
+
+const char*
+aa_phase_name(AAPhase mode);
 
 /// \name Value parsers shared by every key, in the model and outside it
 /// (the plug-in's `res` and `window`, a scene's camera).  Each returns an

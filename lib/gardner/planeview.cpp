@@ -26,7 +26,21 @@ PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
     m_footprint.dy = std::fabs(window.y1 - window.y0) / height;
     m_footprint.dz = 0;
     // The footprint is the same at every pixel, and so are the weights.
-    texture.weights(m_footprint, false, m_wx, &m_nx, m_wy, &m_ny);
+    m_filter = texture.params().aa_phase == AAPhase::Filter;
+    if (m_filter) {
+        FilterWeights fw;
+        texture.filter_weights(m_footprint, false, fw);
+        m_nx = fw.nx;
+        m_ny = fw.ny;
+        for (int i = 0; i < kAutoMaxTerms; ++i) {
+            m_wx[i] = i < m_nx ? fw.wcx[i] : 0;
+            m_gx[i] = i < m_nx ? fw.gx[i] : 0;
+            m_wy[i] = i < m_ny ? fw.wcy[i] : 0;
+            m_gy[i] = i < m_ny ? fw.gy[i] : 0;
+        }
+    } else {
+        texture.weights(m_footprint, false, m_wx, &m_nx, m_wy, &m_ny);
+    }
     Ramp ramp = widen_ramp(Ramp { T1, T1, D }, aa_widen,
                            aa_widen > 0
                                ? texture.removed_variance(m_footprint, false)
@@ -105,6 +119,7 @@ PlaneView::render(int xbegin, int xend, int ybegin, int yend, float* T,
 
     const float K = float(m_texture.K()), T0 = float(m_texture.T0());
     const float T1 = float(m_T1), invD = float(1.0 / m_D);
+    const double J0 = m_texture.J0();
     std::vector<float> sx(w), sy(w), coef(4 * size_t(kAutoMaxTerms));
     for (int j = ybegin; j < yend; ++j) {
         double y = y_center(j) + shift.y;
@@ -113,23 +128,40 @@ PlaneView::render(int xbegin, int xend, int ybegin, int yend, float* T,
         float* b = a + kAutoMaxTerms;
         float* c = b + kAutoMaxTerms;
         float* d = c + kAutoMaxTerms;
+        // aa_phase=filter: the carrier's J₀ part of Sy has no column
+        // dependence, a constant of the row.
+        double sy0 = 0;
         for (int i = 0; i < std::max(nx, ny); ++i) {
             const auto& t = terms[i];
             if (i < nx) {
                 double PX = phase * sin2pi(t.fy * y / 2 + t.phiy);  // eq. 6
-                a[i]      = float(m_wx[i] * t.C * std::cos(PX));
-                b[i]      = float(m_wx[i] * t.C * std::sin(PX));
+                if (m_filter) {
+                    // wc·C·[g·sin(A + PX) + (1 - g)·J₀·sin A] (texture.h).
+                    double g = m_gx[i];
+                    a[i] = float(m_wx[i] * t.C * (g * std::cos(PX) + (1 - g) * J0));
+                    b[i] = float(m_wx[i] * t.C * g * std::sin(PX));
+                } else {
+                    a[i] = float(m_wx[i] * t.C * std::cos(PX));
+                    b[i] = float(m_wx[i] * t.C * std::sin(PX));
+                }
             }
             if (i < ny) {
                 double cy = reduce_cycles(t.fy * y + t.psiy);
-                c[i]      = float(m_wy[i] * t.C * sin2pi_reduced(cy));
-                d[i]      = float(m_wy[i] * t.C * cos2pi(cy));
+                if (m_filter) {
+                    double g = m_gy[i], wc = m_wy[i] * t.C;
+                    c[i] = float(wc * g * sin2pi_reduced(cy));
+                    d[i] = float(wc * g * cos2pi(cy));
+                    sy0 += wc * (1 - g) * J0 * sin2pi_reduced(cy);
+                } else {
+                    c[i] = float(m_wy[i] * t.C * sin2pi_reduced(cy));
+                    d[i] = float(m_wy[i] * t.C * cos2pi(cy));
+                }
             }
         }
         float* __restrict px = sx.data();
         float* __restrict py = sy.data();
         std::fill(px, px + w, 0.0f);
-        std::fill(py, py + w, 0.0f);
+        std::fill(py, py + w, float(sy0));
         for (int i = 0; i < nx; ++i) {
             const float* __restrict sa = &sinA[size_t(i) * w];
             const float* __restrict ca = &cosA[size_t(i) * w];

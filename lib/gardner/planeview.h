@@ -64,6 +64,8 @@ private:
     int m_width, m_height;
     Window m_window;
     Footprint m_footprint;
+    bool m_filter = false;  ///< aa_phase=filter: m_wx, m_wy are carriers'
+    double m_gx[kAutoMaxTerms] = {}, m_gy[kAutoMaxTerms] = {};
     double m_wx[kAutoMaxTerms], m_wy[kAutoMaxTerms];
     int m_nx = 0, m_ny = 0;
 };

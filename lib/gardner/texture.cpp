@@ -92,6 +92,9 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
         tex.m_terms.push_back(t);
     }
     tex.m_T0 = params.t0 ? *params.t0 : sumC;  // t0 = auto: ΣC_i
+    // aa_phase=filter's carriers (libstdc++'s C++17 special functions).
+    tex.m_J0  = std::cyl_bessel_j(0.0, params.phase);
+    tex.m_J0z = std::cyl_bessel_j(0.0, params.zphase);
     tex.m_K  = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
     // Each value is in range alone, but their products may not be: the
     // highest term's frequency fx·lacunarity^(n-1) and the amplitudes'
@@ -201,20 +204,135 @@ GardnerTexture::eval(const glm::dvec3& p, bool three_d, const double* wx,
 
 
 
+void
+GardnerTexture::filter_weights(const Footprint& fp, bool three_d,
+                               FilterWeights& w) const
+{
+    auto weight_of = [this](double rho) {
+        return weight(m_params.aa, m_params.aa_cutoff, rho);
+    };
+    const int n = int(m_terms.size());
+    w.nx = w.ny = n;
+    bool x_done = false, y_done = false;
+    for (int i = 0; i < n; ++i) {
+        const Term& t = m_terms[i];
+        double FX = kTwoPi * t.fx, FY = kTwoPi * t.fy;
+        w.gz[i]   = three_d ? weight_of(FX / 2 * fp.dz) : 1.0;  // eq. 7
+        if (!x_done) {
+            w.wcx[i] = weight_of(FX * fp.dx);      // the carrier along x
+            w.gx[i]  = weight_of(FY / 2 * fp.dy);  // PX_i varies along y
+            if (w.wcx[i] == 0) {
+                w.nx   = i;
+                x_done = true;
+            }
+        }
+        if (!y_done) {
+            w.wcy[i] = weight_of(FY * fp.dy);
+            w.gy[i]  = weight_of(FX / 2 * fp.dx);  // PY_i varies along x
+            if (w.wcy[i] == 0) {
+                w.ny   = i;
+                y_done = true;
+            }
+        }
+        if (x_done && y_done)
+            break;
+    }
+}
+
+
+
+namespace {
+
+/// One filtered term (cycles): carrier `a`, modulations m1 = β1·sin θ1 and
+/// m2 = β2·sin θ2 already in cycles, sideband weights g1, g2 and carriers
+/// J₀(β1), J₀(β2).
+double
+filtered_term(double a, double m1, double g1, double j1, double m2, double g2,
+              double j2)
+{
+    double v = g1 * g2 * sin2pi(a + m1 + m2);
+    if (g1 < 1)
+        v += (1 - g1) * g2 * j1 * sin2pi(a + m2);
+    if (g2 < 1)
+        v += g1 * (1 - g2) * j2 * sin2pi(a + m1);
+    if (g1 < 1 && g2 < 1)
+        v += (1 - g1) * (1 - g2) * j1 * j2 * sin2pi(a);
+    return v;
+}
+
+}  // namespace
+
+
+
+double
+GardnerTexture::eval_filtered(const glm::dvec3& p, bool three_d,
+                              const FilterWeights& w) const
+{
+    constexpr double kInvTwoPi = 1.0 / kTwoPi;
+    const double phase = m_params.phase, zphase = m_params.zphase;
+    const Term* t      = m_terms.data();
+    double Sx = 0, Sy = 0;
+    for (int i = 0; i < std::max(w.nx, w.ny); ++i) {
+        // eq. 7's modulation, shared by both series (0 in 2-D).
+        double mz = three_d ? zphase * sin2pi(t[i].fx * (0.5 * p.z)) * kInvTwoPi
+                            : 0.0;
+        if (i < w.nx) {
+            double mx = phase * sin2pi(t[i].fy * (0.5 * p.y) + t[i].phiy)
+                        * kInvTwoPi;  // eq. 6, PX_i
+            Sx += w.wcx[i] * t[i].C
+                  * filtered_term(t[i].fx * p.x + t[i].psix, mx, w.gx[i], m_J0,
+                                  mz, w.gz[i], m_J0z);
+        }
+        if (i < w.ny) {
+            double my = phase * sin2pi(t[i].fx * (0.5 * p.x) + t[i].phix)
+                        * kInvTwoPi;  // eq. 6, PY_i
+            Sy += w.wcy[i] * t[i].C
+                  * filtered_term(t[i].fy * p.y + t[i].psiy, my, w.gy[i], m_J0,
+                                  mz, w.gz[i], m_J0z);
+        }
+    }
+    return clamp01(m_K * (Sx + m_T0) * (Sy + m_T0));  // eq. 3
+}
+
+
+
 double
 GardnerTexture::removed_variance(const Footprint& fp, bool three_d) const
 {
-    double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
-    int nx = 0, ny = 0;
-    weights(fp, three_d, wx, &nx, wy, &ny);
+    // kx_i, ky_i: the fraction of term i's variance C_i²/2 that is kept.
+    double kx[kAutoMaxTerms] = {}, ky[kAutoMaxTerms] = {};
+    if (m_params.aa_phase == AAPhase::Filter) {
+        // The carrier keeps J₀² of a modulated term's power and the
+        // sidebands 1 - J₀², each at its own weight.
+        FilterWeights w;
+        filter_weights(fp, three_d, w);
+        for (int i = 0; i < int(m_terms.size()); ++i) {
+            double ez = three_d ? m_J0z * m_J0z
+                                      + w.gz[i] * w.gz[i] * (1 - m_J0z * m_J0z)
+                                : 1.0;
+            if (i < w.nx)
+                kx[i] = w.wcx[i] * w.wcx[i] * ez
+                        * (m_J0 * m_J0 + w.gx[i] * w.gx[i] * (1 - m_J0 * m_J0));
+            if (i < w.ny)
+                ky[i] = w.wcy[i] * w.wcy[i] * ez
+                        * (m_J0 * m_J0 + w.gy[i] * w.gy[i] * (1 - m_J0 * m_J0));
+        }
+    } else {
+        double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
+        int nx = 0, ny = 0;
+        weights(fp, three_d, wx, &nx, wy, &ny);
+        for (int i = 0; i < nx; ++i)
+            kx[i] = wx[i] * wx[i];
+        for (int i = 0; i < ny; ++i)
+            ky[i] = wy[i] * wy[i];
+    }
     double Rx = 0, Ry = 0, Vx = 0, Vy = 0;
     for (int i = 0; i < int(m_terms.size()); ++i) {
-        double c2  = m_terms[i].C * m_terms[i].C / 2;  // a sinusoid's variance
-        double wxi = i < nx ? wx[i] : 0, wyi = i < ny ? wy[i] : 0;
-        Vx += c2 * wxi * wxi;
-        Vy += c2 * wyi * wyi;
-        Rx += c2 * (1 - wxi * wxi);
-        Ry += c2 * (1 - wyi * wyi);
+        double c2 = m_terms[i].C * m_terms[i].C / 2;  // a sinusoid's variance
+        Vx += c2 * kx[i];
+        Vy += c2 * ky[i];
+        Rx += c2 * (1 - kx[i]);
+        Ry += c2 * (1 - ky[i]);
     }
     double T02 = m_T0 * m_T0;
     return m_K * m_K * ((T02 + Vy) * Rx + (T02 + Vx) * Ry + Rx * Ry);
@@ -225,6 +343,11 @@ GardnerTexture::removed_variance(const Footprint& fp, bool three_d) const
 double
 GardnerTexture::eval2d(double X, double Y, const Footprint& fp) const
 {
+    if (m_params.aa_phase == AAPhase::Filter) {
+        FilterWeights w;
+        filter_weights(fp, false, w);
+        return eval_filtered(to_texture_space({ X, Y, 0.0 }), false, w);
+    }
     double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
     int nx, ny;
     weights(fp, false, wx, &nx, wy, &ny);
@@ -236,6 +359,11 @@ GardnerTexture::eval2d(double X, double Y, const Footprint& fp) const
 double
 GardnerTexture::eval3d(const glm::dvec3& P, const Footprint& fp) const
 {
+    if (m_params.aa_phase == AAPhase::Filter) {
+        FilterWeights w;
+        filter_weights(fp, true, w);
+        return eval_filtered(to_texture_space(P), true, w);
+    }
     double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
     int nx, ny;
     weights(fp, true, wx, &nx, wy, &ny);

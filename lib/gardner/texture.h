@@ -35,6 +35,28 @@ footprint_from_derivatives(const glm::dvec3& dPdu, const glm::dvec3& dPdv);
 double
 aa_weight(AAMode mode, double aa_cutoff, double rho);
 
+/// `aa_phase=filter` (beyond the SPEC): the weights of a term's carrier
+/// and of its phase modulations, per series.  A phase-modulated sinusoid
+/// is a carrier plus sidebands (Jacobi-Anger,
+/// sin(a + β sin θ) = Σ_n J_n(β) sin(a + nθ)), and a filter longer than
+/// the modulation's period keeps the carrier J₀(β)·sin a and removes only
+/// the sidebands.  So each x-series term is
+///     wcx_i · C_i · [gx_i·sin(A + PX_i) + (1 - gx_i)·J₀(phase)·sin A],
+/// A = FX_i·x + ψx_i, with wcx_i = w(FX_i·Δx), the carrier's own rate, and
+/// gx_i = w(FY_i/2·Δy), the modulation's (PX_i varies along y), w the
+/// mode's weight of SPEC §5.3; the y series likewise with FY_i·Δy and
+/// FX_i/2·Δx.  In 3-D eq. 7's zphase modulation, shared by both series, is
+/// filtered the same way and independently (gz_i = w(FX_i/2·Δz), J₀(zphase)):
+/// the four products of (g, 1 - g) and (gz, 1 - gz).  With every weight 1
+/// this is the SPEC's series exactly.  A series stops at its first zero
+/// carrier weight.
+struct FilterWeights {
+    double wcx[kAutoMaxTerms], gx[kAutoMaxTerms];
+    double wcy[kAutoMaxTerms], gy[kAutoMaxTerms];
+    double gz[kAutoMaxTerms];  ///< 1 in 2-D
+    int nx = 0, ny = 0;
+};
+
 /// The texture function of one parameter set, with its per-term constants
 /// precomputed.  Thread-safe: every method is const.
 class GardnerTexture {
@@ -74,6 +96,12 @@ public:
     void weights(const Footprint& fp, bool three_d, double* wx, int* nx,
                  double* wy, int* ny) const;
 
+    /// `aa_phase=filter`: the carrier and modulation weights at `fp`.
+    void filter_weights(const Footprint& fp, bool three_d,
+                        FilterWeights& w) const;
+    double J0() const { return m_J0; }    ///< J₀(phase), eq. 6's carrier
+    double J0z() const { return m_J0z; }  ///< J₀(zphase), eq. 7's
+
     /// The variance of T that the weights at `fp` remove, averaged over the
     /// terms they keep: with the removed variances Rx = Σ C_i²(1 - wx_i²)/2
     /// and Ry, and the kept ones Vx = Σ C_i² wx_i²/2 and Vy, the variance
@@ -95,11 +123,15 @@ private:
     /// The two series at texture-space (x, y, z), weights given.
     double eval(const glm::dvec3& p, bool three_d, const double* wx, int nx,
                 const double* wy, int ny) const;
+    /// The same with `aa_phase=filter`'s weights.
+    double eval_filtered(const glm::dvec3& p, bool three_d,
+                         const FilterWeights& w) const;
 
     TextureParams m_params;
     std::vector<Term> m_terms;
     double m_K  = 1;
     double m_T0 = 0;
+    double m_J0 = 1, m_J0z = 1;
 };
 
 }  // namespace gardner

@@ -51,6 +51,7 @@ DEFAULTS = {
     "aa": "fade",
     "aa_cutoff": 1.0,
     "aa_widen": 0.0,
+    "aa_phase": "carson",
     # SPEC section 7
     "t1": 0.25,
     "d": 0.25,
@@ -200,10 +201,27 @@ class Model:
         Y = np.asarray(Y, dtype=np.float64)
         x, y = self.to_texture(X, Y)
         phase = self.p["phase"]
-        wx, wy = self.weights(dx, dy)
         shape = np.broadcast(x, y).shape
         Sx = np.zeros(shape)
         Sy = np.zeros(shape)
+        if self.p["aa_phase"] == "filter":
+            # Jacobi-Anger: sin(a + b sin t) keeps its carrier J0(b) sin a
+            # where the modulation is filtered: wc C [g sin(a + P) +
+            # (1 - g) J0 sin a].
+            J = bessel_j0(phase)
+            fx, fy = self.filter_weights(dx, dy)
+            for t, (wc, g) in zip(self.terms, fx):
+                a = t.FX * x + t.psix
+                PX = phase * np.sin(t.FY * y / 2 + t.phiy)      # eq. 6
+                Sx = Sx + wc * t.C * (g * np.sin(a + PX)
+                                      + (1 - g) * J * np.sin(a))
+            for t, (wc, g) in zip(self.terms, fy):
+                a = t.FY * y + t.psiy
+                PY = phase * np.sin(t.FX * x / 2 + t.phix)      # eq. 6
+                Sy = Sy + wc * t.C * (g * np.sin(a + PY)
+                                      + (1 - g) * J * np.sin(a))
+            return Sx, Sy
+        wx, wy = self.weights(dx, dy)
         for t, w in zip(self.terms, wx):
             PX = phase * np.sin(t.FY * y / 2 + t.phiy)          # eq. 6
             Sx = Sx + w * t.C * np.sin(t.FX * x + PX + t.psix)
@@ -212,6 +230,27 @@ class Model:
             Sy = Sy + w * t.C * np.sin(t.FY * y + PY + t.psiy)
         return Sx, Sy
 
+    def filter_weights(self, dx, dy):
+        """aa_phase=filter (2-D): per term (carrier weight, modulation
+        weight) for each series, each list cut at the first zero carrier
+        weight.  x: carrier FX dx, modulation FY/2 dy; y: FY dy, FX/2 dx."""
+        fx, fy = [], []
+        x_done = y_done = False
+        for t in self.terms:
+            if not x_done:
+                wc = self.weight(t.FX * dx)
+                if wc == 0:
+                    x_done = True
+                else:
+                    fx.append((wc, self.weight(t.FY / 2 * dy)))
+            if not y_done:
+                wc = self.weight(t.FY * dy)
+                if wc == 0:
+                    y_done = True
+                else:
+                    fy.append((wc, self.weight(t.FX / 2 * dx)))
+        return fx, fy
+
     def removed_variance(self, dx, dy):
         """aa_widen's sigma^2: the variance of T over the terms the weights
         remove, averaged over the kept ones.  A term is a sinusoid of
@@ -219,14 +258,23 @@ class Model:
         Ry, and kept ones Vx = sum C^2 wx^2/2, Vy, the variance of
         K (Sx + T0)(Sy + T0)'s removed part is
         K^2 ((T0^2 + Vy) Rx + (T0^2 + Vx) Ry + Rx Ry)."""
-        wx, wy = self.weights(dx, dy)
-        wx = wx + [0.0] * (len(self.terms) - len(wx))
-        wy = wy + [0.0] * (len(self.terms) - len(wy))
+        if self.p["aa_phase"] == "filter":
+            # The carrier keeps J0^2 of the power, the sidebands 1 - J0^2.
+            J2 = bessel_j0(self.p["phase"]) ** 2
+            fx, fy = self.filter_weights(dx, dy)
+            kx = [wc * wc * (J2 + g * g * (1 - J2)) for wc, g in fx]
+            ky = [wc * wc * (J2 + g * g * (1 - J2)) for wc, g in fy]
+        else:
+            wx, wy = self.weights(dx, dy)
+            kx = [w * w for w in wx]
+            ky = [w * w for w in wy]
+        kx = kx + [0.0] * (len(self.terms) - len(kx))
+        ky = ky + [0.0] * (len(self.terms) - len(ky))
         c2 = [t.C * t.C / 2.0 for t in self.terms]
-        Vx = sum(c * w * w for c, w in zip(c2, wx))
-        Vy = sum(c * w * w for c, w in zip(c2, wy))
-        Rx = sum(c * (1.0 - w * w) for c, w in zip(c2, wx))
-        Ry = sum(c * (1.0 - w * w) for c, w in zip(c2, wy))
+        Vx = sum(c * k for c, k in zip(c2, kx))
+        Vy = sum(c * k for c, k in zip(c2, ky))
+        Rx = sum(c * (1.0 - k) for c, k in zip(c2, kx))
+        Ry = sum(c * (1.0 - k) for c, k in zip(c2, ky))
         T02 = self.T0 * self.T0
         return self.K ** 2 * ((T02 + Vy) * Rx + (T02 + Vx) * Ry + Rx * Ry)
 
@@ -234,6 +282,16 @@ class Model:
         """eq. 3: T = clamp(K (Sx + T0)(Sy + T0), 0, 1)."""
         Sx, Sy = self.series(X, Y, dx, dy)
         return np.clip(self.K * (Sx + self.T0) * (Sy + self.T0), 0.0, 1.0)
+
+
+def bessel_j0(x):
+    """J0(x) = sum_k (-1)^k (x/2)^(2k) / (k!)^2 (the series converges for
+    every x; 60 terms are ample for the phases used)."""
+    term, total, q = 1.0, 1.0, x * x / 4.0
+    for k in range(1, 60):
+        term *= -q / (k * k)
+        total += term
+    return total
 
 
 def translucency(T, T1, D):
@@ -308,7 +366,7 @@ def parse_name(name):
             window = tuple(float(c) for c in v.split(","))
         elif k in ("offset", "wind"):
             params[k] = tuple(float(c) for c in v.split(","))
-        elif k in ("aa",):
+        elif k in ("aa", "aa_phase"):
             params[k] = v
         elif k in ("terms", "t0") and v == "auto":
             params[k] = "auto"

@@ -170,6 +170,12 @@ more = [
     # aa_widen (beyond the SPEC): eq. 9 widened by the removed variance.
     "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=12:seed=3",
     "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_widen=4:t1=0.3",
+    # aa_phase=filter (beyond the SPEC): the modulation's sidebands filtered
+    # apart from the carrier.
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=filter:seed=3",
+    "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=filter:phase=2.5"
+    ":terms=auto",
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=filter:aa_widen=12",
     # SPEC 4: time with wind translates, evolve changes the psi phases.
     "gardner:res=256x128:time=2:wind=0.3,-0.1,0",
     "gardner:res=256x128:seed=7:time=2:evolve=0.7",

@@ -69,6 +69,8 @@ first_difference(const ModelParams& a, const ModelParams& b)
     if (s.aa != t.aa)
         return "aa";
     GARDNER_CMP("aa_cutoff", s.aa_cutoff, t.aa_cutoff)
+    if (s.aa_phase != t.aa_phase)
+        return "aa_phase";
     GARDNER_CMP("ambient", a.shading.ambient, b.shading.ambient)
     GARDNER_CMP("texmix", a.shading.texmix, b.shading.texmix)
     GARDNER_CMP("specmix", a.shading.specmix, b.shading.specmix)
@@ -83,13 +85,13 @@ first_difference(const ModelParams& a, const ModelParams& b)
     return "";
 }
 
-/// The SPEC's names, in the SPEC's order (§3, §4, §5, §6, §7), then the
-/// one key beyond it, aa_widen.
+/// The SPEC's names, in the SPEC's order (§3, §4, §5, §6, §7), with the two
+/// keys beyond it, aa_phase (by the other §5 keys) and aa_widen (last).
 const std::vector<std::string> kSpecNames
     = { "terms",   "fx",     "fy",        "lacunarity", "c1",
         "gain",    "t0",     "phase",     "zphase",     "seed",
         "offset",  "time",   "wind",      "evolve",     "aa",
-        "aa_cutoff", "ambient", "texmix", "specmix",    "shininess",
+        "aa_cutoff", "aa_phase", "ambient", "texmix", "specmix", "shininess",
         "color",   "t1",     "t2",        "d",          "coverage",
         "aa_widen" };
 
@@ -115,6 +117,7 @@ unusual_params()
     t.evolve         = 0.3;
     t.aa             = AAMode::Box;
     t.aa_cutoff      = 0.8;
+    t.aa_phase       = AAPhase::Filter;
     p.shading.ambient   = 0.125;
     p.shading.texmix    = 1;
     p.shading.specmix   = 0;
@@ -201,6 +204,7 @@ TEST_CASE("Params: param_strings of the defaults lists the SPEC defaults",
     CHECK(value_of(p, "t0") == "auto");
     CHECK(value_of(p, "seed") == "0");
     CHECK(value_of(p, "aa") == "fade");
+    CHECK(value_of(p, "aa_phase") == "carson");
     CHECK(numbers(value_of(p, "offset")) == std::vector<double> { 0, 0, 0 });
     CHECK(numbers(value_of(p, "wind")) == std::vector<double> { 0, 0, 0 });
     CHECK(numbers(value_of(p, "color")) == std::vector<double> { 1, 1, 1 });
@@ -220,6 +224,7 @@ TEST_CASE("Params: every SPEC name accepts its default", "[params]")
             { "offset", "0,0,0" },     { "time", "0" },
             { "wind", "0,0,0" },       { "evolve", "0" },
             { "aa", "fade" },          { "aa_cutoff", "1" },
+            { "aa_phase", "carson" },
             { "ambient", "0.5" },      { "texmix", "0.4" },
             { "specmix", "0.25" },     { "shininess", "8" },
             { "color", "1,1,1" },      { "t1", "0.25" },
@@ -422,6 +427,21 @@ TEST_CASE("Params: aa accepts exactly the four modes", "[params]")
                        "fade, box");
     }
     CHECK(p.texture.aa == AAMode::Box);
+}
+
+
+
+TEST_CASE("Params: aa_phase accepts carson and filter", "[params]")
+{
+    ModelParams p;
+    CHECK(set_param(p, "aa_phase", "filter") == "");
+    CHECK(p.texture.aa_phase == AAPhase::Filter);
+    CHECK(set_param(p, "aa_phase", " carson ") == "");
+    CHECK(p.texture.aa_phase == AAPhase::Carson);
+    CHECK(set_param(p, "aa_phase", "Filter")
+          == "key 'aa_phase': 'Filter' is not a mode; expected carson (SPEC "
+             "5.2) or filter");
+    CHECK(p.texture.aa_phase == AAPhase::Carson);
 }
 
 

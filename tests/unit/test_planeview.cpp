@@ -248,6 +248,7 @@ TEST_CASE("PlaneView: render equals the plain path for every aa mode and "
           "seed",
           "[planeview]")
 {
+    for (AAPhase phase : { AAPhase::Carson, AAPhase::Filter })
     for (AAMode mode :
          { AAMode::None, AAMode::Truncate, AAMode::Fade, AAMode::Box })
         for (uint64_t seed : { uint64_t(0), uint64_t(2), uint64_t(31337) })
@@ -255,6 +256,7 @@ TEST_CASE("PlaneView: render equals the plain path for every aa mode and "
                 ViewCase c;
                 c.name          = "mode sweep";
                 c.params.aa     = mode;
+                c.params.aa_phase = phase;
                 c.params.seed   = seed;
                 c.params.terms  = terms;
                 c.params.offset = { 0.5 * double(seed % 7), -1.25, 0 };
@@ -272,7 +274,7 @@ TEST_CASE("PlaneView: render equals the plain path for every aa mode and "
                             { worst, std::fabs(T[k] - b.view->plain_T(i, j)),
                               std::fabs(TR[k] - b.view->plain_TR(i, j)) });
                     }
-                CAPTURE(aa_mode_name(mode), seed, terms);
+                CAPTURE(aa_phase_name(phase), aa_mode_name(mode), seed, terms);
                 CHECK(worst <= 2e-6);
             }
 }

@@ -72,6 +72,45 @@ ref_weight(AAMode mode, LD q, LD rho)
     return 1;
 }
 
+/// Term i (1-based) of eq. 4-5 and its seeded phases (SPEC §3), radians.
+struct RefTerm {
+    LD FX, FY, C, phx, phy, psx, psy;
+};
+
+RefTerm
+ref_term(const TextureParams& p, int i)
+{
+    const LD scale = std::pow(LD(p.lacunarity), LD(i - 1));
+    RefTerm t;
+    t.FX  = 2 * kRefPi * LD(p.fx) * scale;
+    t.FY  = 2 * kRefPi * LD(p.fy) * scale;
+    t.C   = LD(p.c1) * std::pow(LD(p.gain), LD(i - 1));
+    t.phx = t.phy = t.psx = t.psy = 0;
+    if (p.seed != 0) {
+        t.phx = 2 * kRefPi * ref_phase_cycles(p.seed, i, 0);
+        t.phy = 2 * kRefPi * ref_phase_cycles(p.seed, i, 1);
+        t.psx = 2 * kRefPi * ref_phase_cycles(p.seed, i, 2);
+        t.psy = 2 * kRefPi * ref_phase_cycles(p.seed, i, 3);
+    }
+    return t;
+}
+
+/// The number of terms (n, and nK for K) and texture space (SPEC §3-4).
+struct RefSpace {
+    int n, nK;
+    LD x, y, z;
+};
+
+RefSpace
+ref_space(const TextureParams& p, double X, double Y, double Z)
+{
+    const bool is_auto = p.terms == 0;
+    return { is_auto ? 24 : p.terms, is_auto ? 16 : p.terms,
+             LD(X) - LD(p.offset.x) - LD(p.wind.x) * LD(p.time),
+             LD(Y) - LD(p.offset.y) - LD(p.wind.y) * LD(p.time),
+             LD(Z) - LD(p.offset.z) - LD(p.wind.z) * LD(p.time) };
+}
+
 struct RefResult {
     LD T;          ///< clamped, eq. 3
     LD unclamped;  ///< K·(Sx+T0)·(Sy+T0)
@@ -84,12 +123,9 @@ RefResult
 ref_eval(const TextureParams& p, double X, double Y, double Z, bool three_d,
          const Footprint& fp)
 {
-    const bool is_auto = p.terms == 0;
-    const int n        = is_auto ? 24 : p.terms;
-    const int nK       = is_auto ? 16 : p.terms;
-    const LD x = LD(X) - LD(p.offset.x) - LD(p.wind.x) * LD(p.time);
-    const LD y = LD(Y) - LD(p.offset.y) - LD(p.wind.y) * LD(p.time);
-    const LD z = LD(Z) - LD(p.offset.z) - LD(p.wind.z) * LD(p.time);
+    const RefSpace sp = ref_space(p, X, Y, Z);
+    const int n = sp.n, nK = sp.nK;
+    const LD x = sp.x, y = sp.y, z = sp.z;
     const LD phase = p.phase, zphase = p.zphase;
 
     LD sumC = 0;
@@ -103,17 +139,9 @@ ref_eval(const TextureParams& p, double X, double Y, double Z, bool three_d,
     LD Sx = 0, Sy = 0;
     bool x_done = false, y_done = false;
     for (int i = 1; i <= n; ++i) {
-        const LD scale = std::pow(LD(p.lacunarity), LD(i - 1));
-        const LD FX    = 2 * kRefPi * LD(p.fx) * scale;
-        const LD FY    = 2 * kRefPi * LD(p.fy) * scale;
-        const LD C     = LD(p.c1) * std::pow(LD(p.gain), LD(i - 1));
-        LD phx = 0, phy = 0, psx = 0, psy = 0;
-        if (p.seed != 0) {
-            phx = 2 * kRefPi * ref_phase_cycles(p.seed, i, 0);
-            phy = 2 * kRefPi * ref_phase_cycles(p.seed, i, 1);
-            psx = 2 * kRefPi * ref_phase_cycles(p.seed, i, 2);
-            psy = 2 * kRefPi * ref_phase_cycles(p.seed, i, 3);
-        }
+        const RefTerm rt = ref_term(p, i);
+        const LD FX = rt.FX, FY = rt.FY, C = rt.C;
+        const LD phx = rt.phx, phy = rt.phy, psx = rt.psx, psy = rt.psy;
         // SPEC §5.2
         LD rho_x = FX * fp.dx + phase * (FY / 2) * fp.dy;
         LD rho_y = FY * fp.dy + phase * (FX / 2) * fp.dx;
@@ -146,6 +174,70 @@ ref_eval(const TextureParams& p, double X, double Y, double Z, bool three_d,
     return r;
 }
 
+
+/// J₀(x) = Σ_k (-1)^k (x/2)^(2k) / (k!)², in long double.
+LD
+ref_J0(LD x)
+{
+    LD term = 1, sum = 1, q = x * x / 4;
+    for (int k = 1; k < 60; ++k) {
+        term *= -q / (LD(k) * LD(k));
+        sum += term;
+    }
+    return sum;
+}
+
+/// aa_phase=filter (texture.h, FilterWeights), written out from its
+/// documentation: each term's carrier weighted by its own rate, each
+/// modulation's sidebands by the modulation's rate, the carrier J₀(β)·sin a
+/// kept for the rest; a series stops at its first zero carrier weight.
+LD
+ref_eval_filtered(const TextureParams& p, double X, double Y, double Z,
+                  bool three_d, const Footprint& fp)
+{
+    const RefSpace sp = ref_space(p, X, Y, Z);
+    const int n = sp.n, nK = sp.nK;
+    const LD x = sp.x, y = sp.y, z = sp.z;
+    const LD phase = p.phase, zphase = three_d ? LD(p.zphase) : LD(0);
+    const LD J = ref_J0(phase), Jz = ref_J0(zphase);
+    LD sumC = 0;
+    for (int i = 1; i <= nK; ++i)
+        sumC += LD(p.c1) * std::pow(LD(p.gain), LD(i - 1));
+    const LD T0 = p.t0 ? LD(*p.t0) : sumC;
+    const LD K  = 1 / ((sumC + T0) * (sumC + T0));
+    // One term: carrier a, modulations m1 (weight g1, carrier J1) and m2.
+    auto term = [](LD a, LD m1, LD g1, LD J1, LD m2, LD g2, LD J2) {
+        return g1 * g2 * std::sin(a + m1 + m2)
+               + (1 - g1) * g2 * J1 * std::sin(a + m2)
+               + g1 * (1 - g2) * J2 * std::sin(a + m1)
+               + (1 - g1) * (1 - g2) * J1 * J2 * std::sin(a);
+    };
+    LD Sx = 0, Sy = 0;
+    bool x_on = true, y_on = true;
+    for (int i = 1; i <= n; ++i) {
+        const RefTerm rt = ref_term(p, i);
+        const LD FX = rt.FX, FY = rt.FY, C = rt.C;
+        const LD phx = rt.phx, phy = rt.phy, psx = rt.psx, psy = rt.psy;
+        LD wcx = ref_weight(p.aa, p.aa_cutoff, FX * fp.dx);
+        LD wcy = ref_weight(p.aa, p.aa_cutoff, FY * fp.dy);
+        LD gx  = ref_weight(p.aa, p.aa_cutoff, FY / 2 * fp.dy);
+        LD gy  = ref_weight(p.aa, p.aa_cutoff, FX / 2 * fp.dx);
+        LD gz  = three_d ? ref_weight(p.aa, p.aa_cutoff, FX / 2 * fp.dz) : 1;
+        x_on   = x_on && wcx != 0;
+        y_on   = y_on && wcy != 0;
+        LD mz  = zphase * std::sin(FX * z / 2);  // eq. 7
+        if (x_on)
+            Sx += wcx * C
+                  * term(FX * x + psx, phase * std::sin(FY * y / 2 + phy), gx,
+                         J, mz, gz, Jz);
+        if (y_on)
+            Sy += wcy * C
+                  * term(FY * y + psy, phase * std::sin(FX * x / 2 + phx), gy,
+                         J, mz, gz, Jz);
+    }
+    LD T = K * (Sx + T0) * (Sy + T0);
+    return T < 0 ? 0 : (T > 1 ? 1 : T);
+}
 
 TextureParams
 aa_none(TextureParams p)
@@ -684,4 +776,73 @@ TEST_CASE("Texture: eval with a footprint is the SPEC-weighted series",
                 CHECK(max_error(p, false, fp, 10, 60) <= 1e-6);
                 CHECK(max_error(p, true, fp, 10, 60) <= 1e-6);
             }
+}
+
+
+
+TEST_CASE("Texture: aa_phase=filter keeps J0 of each modulated carrier",
+          "[texture]")
+{
+    for (double beta : { 0.0, 0.5, 1.5707963267948966, 3.141592653589793 }) {
+        TextureParams p;
+        p.phase  = beta;
+        p.zphase = beta * 0.7;
+        GardnerTexture tex = make(p);
+        CHECK(tex.J0() == Approx(double(ref_J0(beta))).margin(1e-15));
+        CHECK(tex.J0z() == Approx(double(ref_J0(beta * 0.7))).margin(1e-15));
+    }
+    // J₀(π/2) = 0.472, J₀(π) = -0.304 (Abramowitz and Stegun, table 9.1).
+    CHECK(double(ref_J0(1.5707963267948966L)) == Approx(0.47200).margin(1e-5));
+    CHECK(double(ref_J0(kRefPi)) == Approx(-0.30424).margin(1e-5));
+}
+
+TEST_CASE("Texture: aa_phase=filter matches the filtered series",
+          "[texture]")
+{
+    TestRng rng(11);
+    for (AAMode mode : { AAMode::Truncate, AAMode::Fade, AAMode::Box })
+        for (bool three_d : { false, true })
+            for (int k = 0; k < 300; ++k) {
+                TextureParams p;
+                p.aa       = mode;
+                p.aa_phase = AAPhase::Filter;
+                p.terms    = k % 3 == 0 ? 0 : 8;
+                p.seed     = 1 + k;
+                p.phase    = rng.uniform(0, 3);
+                p.zphase   = rng.uniform(0, 3.5);
+                p.aa_cutoff = rng.uniform(0.5, 2);
+                Footprint fp { std::exp(rng.uniform(-7, 0)),
+                               std::exp(rng.uniform(-7, 0)),
+                               three_d ? std::exp(rng.uniform(-7, 0)) : 0 };
+                double X = rng.uniform(-50, 50), Y = rng.uniform(-50, 50);
+                double Z = rng.uniform(-50, 50);
+                GardnerTexture tex = make(p);
+                double got = three_d ? tex.eval3d({ X, Y, Z }, fp)
+                                     : tex.eval2d(X, Y, fp);
+                double want
+                    = double(ref_eval_filtered(p, X, Y, Z, three_d, fp));
+                CAPTURE(aa_mode_name(mode), three_d, k, fp.dx, fp.dy, fp.dz);
+                CHECK(got == Approx(want).margin(1e-9));
+            }
+}
+
+TEST_CASE("Texture: aa_phase=filter with every weight 1 is the SPEC's series",
+          "[texture]")
+{
+    TestRng rng(5);
+    for (int k = 0; k < 500; ++k) {
+        TextureParams p;
+        p.seed  = k;
+        p.aa    = AAMode::Fade;
+        p.terms = 10;
+        TextureParams q = p;
+        q.aa_phase      = AAPhase::Filter;
+        GardnerTexture a = make(p), b = make(q);
+        double X = rng.uniform(-20, 20), Y = rng.uniform(-20, 20);
+        double Z = rng.uniform(-20, 20);
+        CHECK(b.eval2d(X, Y, Footprint {})
+              == Approx(a.eval2d(X, Y, Footprint {})).margin(1e-12));
+        CHECK(b.eval3d({ X, Y, Z }, Footprint {})
+              == Approx(a.eval3d({ X, Y, Z }, Footprint {})).margin(1e-12));
+    }
 }

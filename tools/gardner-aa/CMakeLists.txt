@@ -9,7 +9,6 @@ add_executable(gardner-aa
     main.cpp
     measure.cpp
     options.cpp
-    pmdamp.cpp
     report.cpp
     sampling.cpp
     scenes.cpp

@@ -15,7 +15,6 @@
 #include "cleanup.h"
 #include "measure.h"
 #include "options.h"
-#include "pmdamp.h"
 #include "report.h"
 #include "sampling.h"
 #include "scenes.h"
@@ -319,6 +318,7 @@ main(int argc, char** argv)
     setup.light.fx      = o.model.texture.fx;
     setup.light.fy      = o.model.texture.fy;
     std::vector<std::unique_ptr<Shader>> shaders;
+    std::vector<std::unique_ptr<GardnerTexture>> filtered; // +pf rows
     // The model's own aa_widen, if given, applies to the SPEC's rows as it
     // does in the plug-in and the compositor; --widen-k adds the +wD rows.
     const double k = o.model.translucency.aa_widen;
@@ -339,19 +339,29 @@ main(int argc, char** argv)
                  shaders.back().get()});
         }
     if (o.phase_filter) {
-        // The experiment of pmdamp.h: filter the phase modulation, not the
-        // whole term.
-        for (int m : {2, 3}) {
-            shaders.push_back(
-                std::make_unique<PhaseFilteredShader>(textures[m], tr));
+        // The library's aa_phase=filter (texture.h): the phase modulation
+        // filtered apart from the carrier, not the whole term.
+        for (AAMode m : {AAMode::Fade, AAMode::Box}) {
+            TextureParams tp = o.model.texture;
+            tp.aa            = m;
+            tp.aa_phase      = AAPhase::Filter;
+            std::optional<GardnerTexture> t = GardnerTexture::Create(tp, &err);
+            if (!t)
+                usage_error(err);
+            filtered.push_back(std::make_unique<GardnerTexture>(*t));
+        }
+        for (int f = 0; f < 2; ++f) {
+            shaders.push_back(std::make_unique<GardnerShader>(
+                *filtered[f], tr, Widen {k > 0, k}));
             setup.variants.push_back(
-                {std::string(aa_mode_name(modes[m])) + "+pf",
+                {std::string(aa_mode_name(f ? AAMode::Box : AAMode::Fade))
+                     + "+pf",
                  shaders.back().get()});
         }
         if (o.widen_k > 0) {
             Widen w {true, o.widen_k};
             shaders.push_back(
-                std::make_unique<PhaseFilteredShader>(textures[3], tr, w));
+                std::make_unique<GardnerShader>(*filtered[1], tr, w));
             setup.variants.push_back({"box+pf+wD", shaders.back().get()});
         }
     }

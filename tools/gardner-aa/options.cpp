@@ -34,9 +34,9 @@ Options:
   --frame-ref N       their reference's N x N, 1..64 (default 8)
   --widen-k K         k of the widened-D rows fade+wD and box+wD, >= 0
                       (default 12; 0: no such rows)
-  --no-phase-filter   no rows fade+pf, box+pf, box+pf+wD (the experiment of
-                      pmdamp.h: eq. 6-7's phase modulation filtered on its
-                      own instead of removing the whole term)
+  --no-phase-filter   no rows fade+pf, box+pf, box+pf+wD (aa_phase=filter:
+                      eq. 6-7's phase modulation filtered on its own
+                      instead of removing the whole term)
   --no-texture-system no bake, maketx or TextureSystem rows
   --bake-max N        largest side of the baked texture, 16..16384
                       (default 4096)

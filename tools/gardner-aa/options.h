@@ -26,7 +26,7 @@ struct Options {
     int frames = 8, frame_width = 0, frame_height = 0, frame_ref = 8;
     double widen_k      = 12;   ///< 0: no +wD rows
     bool texture_system = true; ///< the ts rows
-    bool phase_filter   = true; ///< the +pf rows (pmdamp.h)
+    bool phase_filter   = true; ///< the +pf rows (aa_phase=filter)
     int bake_max        = 4096; ///< largest side of the baked texture
     double time         = 0.1;  ///< seconds per timing run
     int threads         = 0;    ///< 0: every core
