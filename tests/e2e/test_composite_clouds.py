@@ -52,7 +52,7 @@ def layer_keys(img, name):
 
 def json_value(key, text):
     """A model value's text as the JSON a scene gives it."""
-    if text in ("auto", "unset") or key == "aa":
+    if text in ("auto", "unset") or key in ("aa", "aa_phase"):
         return text
     if "," in text:
         return [float(v) for v in text.split(",")]
