@@ -67,10 +67,13 @@ TEST_CASE("frame ranges read as oiiotool's --frames", "[animation]")
 
 TEST_CASE("frame-number wildcards as oiiotool substitutes them", "[animation]")
 {
-    // oiiotool: each # is four digits, each @ one, %0Nd N.
+    // oiiotool (OpenImageIO's parse_pattern): each # is four digits, each
+    // @ one, %0Nd N; --framepadding sets a #/@ run's digits.
     CHECK(frame_file_name("c.#.exr", 7) == "c.0007.exr");
     CHECK(frame_file_name("c.##.exr", 7) == "c.00000007.exr");
     CHECK(frame_file_name("c.#.exr", 7, 2) == "c.07.exr");
+    CHECK(frame_file_name("c.####.exr", 7) == "c.0000000000000007.exr");
+    CHECK(frame_file_name("c.####.exr", 7, 3) == "c.007.exr");
     CHECK(frame_file_name("c.@@@.exr", 7) == "c.007.exr");
     CHECK(frame_file_name("c.%04d.exr", 42) == "c.0042.exr");
     CHECK(frame_file_name("c.%d.exr", 42) == "c.42.exr");

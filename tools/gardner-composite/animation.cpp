@@ -7,8 +7,9 @@
 #include "gardner/util/math.h"
 #include "gardner/util/text.h"
 
+#include <OpenImageIO/filesystem.h>
+
 #include <cmath>
-#include <cstdio>
 
 namespace gardner::composite {
 
@@ -191,53 +192,24 @@ parse_frames(const std::string& text, std::vector<int>& frames)
 bool
 has_frame_pattern(const std::string& name)
 {
-    if (name.find_first_of("#@") != std::string::npos)
-        return true;
-    for (size_t k = name.find('%'); k != std::string::npos;
-         k = name.find('%', k + 1)) {
-        size_t e = k + 1;
-        while (e < name.size() && name[e] >= '0' && name[e] <= '9')
-            ++e;
-        if (e < name.size() && name[e] == 'd')
-            return true;
-    }
-    return false;
+    std::string normalized, framespec;
+    return OIIO::Filesystem::parse_pattern(name.c_str(), 0, normalized,
+                                           framespec);
 }
 
 std::string
 frame_file_name(const std::string& name, int frame, int padding)
 {
-    auto digits = [frame](int width) {
-        char buf[72];
-        std::snprintf(buf, sizeof(buf), "%0*d", width, frame);
-        return std::string(buf);
-    };
-    std::string out;
-    for (size_t k = 0; k < name.size(); ++k) {
-        char c = name[k];
-        if (c == '#' || c == '@') {
-            // A run of N `#` is one number of N·padding digits, N `@` of N.
-            size_t e = k;
-            while (e < name.size() && name[e] == c)
-                ++e;
-            out += digits(std::min(int(e - k) * (c == '#' ? padding : 1), 60));
-            k = e - 1;
-        } else if (c == '%') {
-            size_t e = k + 1;
-            while (e < name.size() && name[e] >= '0' && name[e] <= '9')
-                ++e;
-            if (e < name.size() && name[e] == 'd') {
-                int width = e > k + 1 ? std::atoi(name.c_str() + k + 1) : 0;
-                out += digits(std::min(width, 20));
-                k = e;
-            } else {
-                out += c;
-            }
-        } else {
-            out += c;
-        }
-    }
-    return out;
+    // OpenImageIO's own pattern functions, the ones oiiotool uses.
+    std::string normalized, framespec;
+    std::vector<std::string> names;
+    if (!OIIO::Filesystem::parse_pattern(name.c_str(), padding, normalized,
+                                         framespec)
+        || !OIIO::Filesystem::enumerate_file_sequence(normalized, {frame},
+                                                      names)
+        || names.size() != 1)
+        return name;
+    return names[0];
 }
 
 } // namespace gardner::composite

@@ -35,15 +35,18 @@ void resolve_keyframes(Json& root, double time);
 /// empty string or the reason.
 std::string parse_frames(const std::string& text, std::vector<int>& frames);
 
-/// Whether `name` holds a frame-number wildcard: `#` (four digits each),
-/// `@` (one digit each) or printf's `%d` / `%0Nd`.
+/// Whether `name` holds a frame-number wildcard: `#`, `@` or printf's
+/// `%d` / `%0Nd` (OpenImageIO's Filesystem::parse_pattern, as oiiotool).
 bool has_frame_pattern(const std::string& name);
 
-/// `name` with its wildcards replaced by `frame`, as oiiotool does it: a
-/// run of N `#` is the frame number with N × `padding` digits (4 unless
-/// --framepadding: `#` is 0007, `####` sixteen digits), a run of N `@` N
-/// digits, `%0Nd` N digits and `%d` as many as it takes.
+/// `name` with its wildcard replaced by `frame`, by OpenImageIO's own
+/// Filesystem::parse_pattern and enumerate_file_sequence, exactly as
+/// oiiotool does it: a run of N `#` is the frame number with 4·N digits
+/// (`#` is 0007, `####` sixteen digits), N `@` N digits, `%0Nd` N digits
+/// and `%d` as many as it takes; `padding` > 0 (--framepadding) sets the
+/// digits of a `#` or `@` run.  A name without a wildcard is returned as
+/// it is.
 std::string frame_file_name(const std::string& name, int frame,
-                            int padding = 4);
+                            int padding = 0);
 
 } // namespace gardner::composite

@@ -72,7 +72,8 @@ Sequences and render farms:
                        digit each) or %04d
   --fps N              frames per second: frame F is at time F/N seconds
                        (default 24)
-  --framepadding N     digits of each # (default 4)
+  --framepadding N     digits of a # or @ wildcard, as oiiotool's option
+                       (default: 4 per #, 1 per @)
   --time SECONDS       the time of a single frame (default 0)
   --region X0,Y0,X1,Y1 render only pixels X0 <= x < X1, Y0 <= y < Y1 (an
                        OpenEXR whose data window is the region)
@@ -120,7 +121,7 @@ struct Options {
     std::vector<int> frames;  ///< empty: one frame at `time`
     double fps = 24, time = 0;
     bool time_given = false;
-    int frame_padding = 4;
+    int frame_padding = 0;  ///< 0: oiiotool's (4 per #)
     std::string region_text;  ///< --region, as given
     int tile = 0, tiles = 0;  ///< --tile I/N
     ColorSettings color;
