@@ -308,6 +308,13 @@ validate(const FieldShape& field)
         return "min/max: expected finite numbers with min < max on x and y, "
                "got min "
                + pair(lo) + " max " + pair(hi);
+    // Far out, a cluster's ellipsoids lose their shape to double precision.
+    if (!(std::fabs(lo.x) <= kMaxFieldCoordinate
+          && std::fabs(lo.y) <= kMaxFieldCoordinate
+          && std::fabs(hi.x) <= kMaxFieldCoordinate
+          && std::fabs(hi.y) <= kMaxFieldCoordinate))
+        return "min/max: expected coordinates within +-1e9, got min "
+               + pair(lo) + " max " + pair(hi);
     if (!std::isfinite(field.base))
         return "base: expected a finite number, got "
                + format_number(field.base);
@@ -342,13 +349,16 @@ scatter_field(const FieldShape& field)
     const glm::dvec2 size = field.max - field.min;
     const double target   = field.cover * size.x * size.y;
 
-    // Footprint circles (radius D/2) in square cells of side size_max, so
-    // two that can touch are in neighbouring cells.  Keys may collide;
-    // that only adds candidates to the exact test.
+    // Footprint circles (radius D/2) in square cells of side at least
+    // size_max, so two that can touch are in neighbouring cells, and at
+    // most 2^20 cells along a side, so tiny clusters over a wide region do
+    // not pile into one clamped cell (a quadratic search).  Keys may
+    // collide; that only adds candidates to the exact test.
+    const double side = std::max(
+        { field.size_max, size.x / 1048576, size.y / 1048576 });
     std::unordered_map<uint64_t, std::vector<size_t>> grid;
     auto index = [&](double x) {  // clamped, to convert to int64
-        return uint64_t(
-            int64_t(std::min(std::floor(x / field.size_max), 0x1p62)));
+        return uint64_t(int64_t(std::min(std::floor(x / side), 0x1p62)));
     };
     auto cell = [&](glm::dvec2 p, int di, int dj) {
         return (index(p.x - field.min.x) + uint64_t(di)) * kGamma

@@ -82,6 +82,10 @@ struct FieldShape {
 /// cover in (0, 1), 0 < size_min <= size_max finite, size_exponent in
 /// -10..10, aspect and density finite and > 0.  Returns an empty string or
 /// the reason, naming the field.
+/// The largest |coordinate| of a field's region: beyond it a cluster's
+/// ellipsoids lose their shape to double precision.
+constexpr double kMaxFieldCoordinate = 1e9;
+
 std::string
 validate(const FieldShape& field);
 

@@ -452,6 +452,12 @@ TEST_CASE("field: validate names the field and what it expects", "[cluster]")
           == "min/max: expected finite numbers with min < max on x and y, "
              "got min 0,0 max 10000,0");
     CHECK(scatter_field(f).empty());
+    f       = {};
+    f.max.x = 3e53;  // found by fuzzing: once a quadratic search
+    CHECK(validate(f)
+          == "min/max: expected coordinates within +-1e9, got min 0,0 max "
+             "3e+53,10000");
+    CHECK(scatter_field(f).empty());
     f      = {};
     f.base = NAN;
     CHECK(validate(f) == "base: expected a finite number, got nan");

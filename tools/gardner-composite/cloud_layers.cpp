@@ -148,13 +148,14 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     std::string rpath = obj.path_of("region");
     bool ok           = r.is_array() && r.size() == 4;
     for (size_t k = 0; ok && k < 4; ++k)
-        ok = r[k].is_number() && std::isfinite(r[k].get<double>());
+        ok = r[k].is_number() && std::isfinite(r[k].get<double>())
+             && std::fabs(r[k].get<double>()) <= kMaxFieldCoordinate;
     if (ok)
         ok = r[0].get<double>() < r[2].get<double>()
              && r[1].get<double>() < r[3].get<double>();
     if (!ok)
-        throw SceneError(rpath, "expected [x0, y0, x1, y1] with x0 < x1 and "
-                                "y0 < y1, got "
+        throw SceneError(rpath, "expected [x0, y0, x1, y1] with x0 < x1, "
+                                "y0 < y1 and coordinates within +-1e9, got "
                                     + describe(r));
     field.min = {r[0].get<double>(), r[1].get<double>()};
     field.max = {r[2].get<double>(), r[3].get<double>()};
