@@ -1,4 +1,4 @@
-# The model (SPEC.md): no knowledge of plug-ins, files or command lines.
+# The model (docs/model.md): no knowledge of plug-ins, files or command lines.
 add_library(gardner STATIC
     gardner/camera.cpp
     gardner/cluster.cpp

@@ -4,7 +4,7 @@
 #pragma once
 
 /// \file
-/// Cameras and analytic ray differentials (SPEC §5.1, §8): every ray
+/// Cameras and analytic ray differentials (model.md §5.1, §8): every ray
 /// carries the derivatives of its origin and direction with respect to one
 /// pixel step in each image direction, and hit_differentials() carries them
 /// to the surface point the ray meets.
@@ -17,7 +17,7 @@
 namespace gardner {
 
 /// A ray o + s·d with its differentials.  For a pinhole camera d is the
-/// point of the focal plane at distance 1 (not normalised: SPEC §7.1), so
+/// point of the focal plane at distance 1 (not normalised: model.md §7.1), so
 /// it is linear in the image coordinates and dd/du, dd/dv are constant.
 struct Ray {
     glm::dvec3 o { 0.0 };

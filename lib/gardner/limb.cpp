@@ -191,7 +191,7 @@ LimbFunction::f(const glm::dvec3& o, const glm::dvec3& d) const
 {
     if (m_orthographic)
         return quarter_discriminant(o, m_dir);
-    // The SPEC's d(p): the ray's point on the image plane d·n = 1.
+    // The the model's d(p): the ray's point on the image plane d·n = 1.
     return quarter_discriminant(m_origin, d / glm::dot(d, m_n));
 }
 

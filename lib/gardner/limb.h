@@ -4,7 +4,7 @@
 #pragma once
 
 /// \file
-/// The limb curve of an ellipsoid (SPEC §7.1, eq. 10) and its normalised
+/// The limb curve of an ellipsoid (model.md §7.1, eq. 10) and its normalised
 /// limb function g, which drives the translucency of eq. 11.
 
 #include "gardner/camera.h"
@@ -26,7 +26,7 @@ namespace gardner {
 class LimbFunction {
 public:
     /// A pinhole camera at `eye` whose image plane has unit normal `n` (its
-    /// forward vector).  The SPEC's construction: d(p) is the point of the
+    /// forward vector).  The the model's construction: d(p) is the point of the
     /// plane d·n = 1, linear in image coordinates.  Returns nothing when the
     /// eye is inside the ellipsoid (it is then absent) or when the
     /// silhouette on that plane is not an ellipse (the ellipsoid reaches
@@ -40,12 +40,12 @@ public:
     /// eigenvalue is positive), where the silhouette is always an ellipse.
     /// Used where the camera's own image plane cuts the cone in a
     /// hyperbola or parabola (an ellipsoid partly behind the camera), a case
-    /// SPEC §7.1 leaves open.
+    /// model.md §7.1 leaves open.
     static std::optional<LimbFunction>
     perspective_cone_axis(const Ellipsoid& e, const glm::dvec3& eye);
 
     /// Orthographic projection along `dir`: the ray origin varies over a
-    /// plane perpendicular to `dir` and d is fixed (SPEC §7.1).
+    /// plane perpendicular to `dir` and d is fixed (model.md §7.1).
     static std::optional<LimbFunction>
     orthographic(const Ellipsoid& e, const glm::dvec3& dir);
 

@@ -124,7 +124,7 @@ vec3_param(const char* name, const Range& range, Field field)
 const std::vector<ParamDesc>&
 param_table()
 {
-    // The SPEC's order: texture (§3-5), shading (§6), translucency (§7).
+    // The the model's order: texture (§3-5), shading (§6), translucency (§7).
     static const std::vector<ParamDesc> table = {
         { "terms",
           [](ModelParams& p, std::string_view k, std::string_view v) {
@@ -243,7 +243,7 @@ param_table()
                   p.texture.aa_phase = AAPhase::Filter;
               else
                   return bad_value_message(k, v, "is not a mode",
-                                           "carson (SPEC 5.2) or filter");
+                                           "carson (model.md §5.2) or filter");
               return std::string();
           },
           [](const ModelParams& p) {

@@ -4,7 +4,7 @@
 #pragma once
 
 /// \file
-/// The model's parameters (SPEC §3-7), each with the SPEC's name, default
+/// The model's parameters (model.md §3-7), each with the model's name, default
 /// and range, and the one place where they are parsed from text and
 /// validated.  The plug-in's names, preset files and scene files all set
 /// parameters through set_param(), so a value means the same thing and is
@@ -21,23 +21,23 @@
 
 namespace gardner {
 
-/// SPEC §5.3: how each term's weight follows from its phase rate.
+/// model.md §5.3: how each term's weight follows from its phase rate.
 enum class AAMode { None, Truncate, Fade, Box };
 
 /// How a term's phase modulation (eq. 6, 7) is antialiased.  `Carson` is
-/// SPEC §5.2: the modulation counts in the term's rate, so the whole term
-/// goes when it wobbles faster than Nyquist.  `Filter` (beyond the SPEC,
+/// model.md §5.2: the modulation counts in the term's rate, so the whole term
+/// goes when it wobbles faster than Nyquist.  `Filter` (beyond the paper,
 /// texture.h) weights the carrier by its own rate and filters only the
 /// modulation's sidebands, keeping the carrier J₀(β)·sin a.
 enum class AAPhase { Carson, Filter };
 
 constexpr int kMaxTerms     = 16;  ///< largest explicit `terms`
-constexpr int kAutoMaxTerms = 24;  ///< SPEC §5.4: `terms=auto` stops by then
-constexpr int kAutoKTerms   = 16;  ///< SPEC §5.4: K uses the first 16 terms
+constexpr int kAutoMaxTerms = 24;  ///< model.md §5.4: `terms=auto` stops by then
+constexpr int kAutoKTerms   = 16;  ///< model.md §5.4: K uses the first 16 terms
 
-/// SPEC §3-4: the texture function.
+/// model.md §3-4: the texture function.
 struct TextureParams {
-    int terms         = 6;  ///< n; 0 stands for `auto` (SPEC §5.4)
+    int terms         = 6;  ///< n; 0 stands for `auto` (model.md §5.4)
     double fx         = 1;  ///< base frequency, cycles per unit
     double fy         = 1;
     double lacunarity = 2;      ///< eq. 4
@@ -48,15 +48,15 @@ struct TextureParams {
     double zphase = 3.14159265358979323846;  ///< eq. 7, π
     uint64_t seed = 0;  ///< 0: the paper's texture (all phases 0)
     glm::dvec3 offset { 0.0 };
-    double time = 0;  ///< SPEC §4, seconds
+    double time = 0;  ///< model.md §4, seconds
     glm::dvec3 wind { 0.0 };  ///< units per second
     double evolve    = 0;  ///< radians per second
     AAMode aa        = AAMode::Fade;
-    double aa_cutoff = 1;  ///< q of SPEC §5.3
-    AAPhase aa_phase = AAPhase::Carson;  ///< beyond the SPEC: see AAPhase
+    double aa_cutoff = 1;  ///< q of model.md §5.3
+    AAPhase aa_phase = AAPhase::Carson;  ///< beyond the paper: see AAPhase
 };
 
-/// SPEC §6: shading, eq. 8.
+/// model.md §6: shading, eq. 8.
 struct ShadingParams {
     double ambient   = 0.5;
     double texmix    = 0.4;
@@ -65,26 +65,26 @@ struct ShadingParams {
     glm::dvec3 color { 1.0 };
 };
 
-/// SPEC §7: translucency, eq. 9 and 11.
+/// model.md §7: translucency, eq. 9 and 11.
 struct TranslucencyParams {
     double t1 = 0.25;
     double t2 = 0.45;
     double d  = 0.25;
     std::optional<double> coverage;  ///< when set, T1 is solved from it
-    /// Beyond the SPEC: k of eq. 9 and 11 with D widened by the variance
+    /// Beyond the model: k of eq. 9 and 11 with D widened by the variance
     /// the antialiasing weights removed (shading.h, widen_ramp()); 0 is
-    /// the SPEC's eq. 9 and 11 exactly.
+    /// the model's eq. 9 and 11 exactly.
     double aa_widen = 0;
 };
 
-/// Every model parameter, grouped as the SPEC groups them.
+/// Every model parameter, grouped as the model groups them.
 struct ModelParams {
     TextureParams texture;
     ShadingParams shading;
     TranslucencyParams translucency;
 };
 
-/// True when `key` names a model parameter (a SPEC name).
+/// True when `key` names a model parameter (a model name).
 bool
 is_model_key(std::string_view key);
 
@@ -95,13 +95,13 @@ is_model_key(std::string_view key);
 std::string
 set_param(ModelParams& params, std::string_view key, std::string_view value);
 
-/// Every model parameter as (SPEC name, value as text), in the SPEC's order;
+/// Every model parameter as (model name, value as text), in the model's order;
 /// `auto` values print as `auto`.  set_param() reads each one back to the
 /// same value.
 std::vector<std::pair<std::string, std::string>>
 param_strings(const ModelParams& params);
 
-/// The names of the model parameters, in the SPEC's order.
+/// The names of the model parameters, in the model's order.
 std::vector<std::string>
 model_keys();
 

@@ -4,7 +4,7 @@
 #pragma once
 
 /// \file
-/// The plane view (SPEC §8): an image looking straight at the sky plane,
+/// The plane view (model.md §8): an image looking straight at the sky plane,
 /// and its bulk evaluator.
 ///
 /// The planar texture is separable.  PX_i depends only on y and PY_i only
@@ -32,14 +32,14 @@ class PlaneView {
 public:
     /// A `width` × `height` image of `window`.  `T1` is the resolved
     /// threshold (resolve_t1()) and `D` the range of eq. 9, widened by
-    /// `aa_widen` (shading.h, widen_ramp(); 0: eq. 9 as the SPEC has it).
+    /// `aa_widen` (shading.h, widen_ramp(); 0: eq. 9 as the model has it).
     PlaneView(const GardnerTexture& texture, double T1, double D, int width,
               int height, const Window& window, double aa_widen = 0);
 
-    /// SPEC §8: x = x0 + (i + 0.5)·(x1 - x0)/W, y = y0 + (j + 0.5)·(y1 - y0)/H.
+    /// model.md §8: x = x0 + (i + 0.5)·(x1 - x0)/W, y = y0 + (j + 0.5)·(y1 - y0)/H.
     double x_center(int i) const;
     double y_center(int j) const;
-    /// SPEC §8: Δx = |x1 - x0|/W, Δy = |y1 - y0|/H, Δz = 0.
+    /// model.md §8: Δx = |x1 - x0|/W, Δy = |y1 - y0|/H, Δz = 0.
     Footprint footprint() const { return m_footprint; }
 
     /// T (It, eq. 3) and TR (eq. 9) for pixels [xbegin, xend) × [ybegin,

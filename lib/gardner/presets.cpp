@@ -9,7 +9,7 @@ namespace gardner {
 
 namespace {
 
-// What each type's keys do, in the terms of SPEC §3-7:
+// What each type's keys do, in the terms of model.md §3-7:
 //  - fx, fy set the size of the cells (one cycle is 1/fx metres); their
 //    ratio sets the streaking: fy >> fx draws bands along x (cirrus);
 //  - t0 above ΣCi lowers the contrast of T (eq. 3): the sheets;

@@ -4,7 +4,7 @@
 #pragma once
 
 /// \file
-/// Ellipsoids as quadric surfaces (SPEC §2, eq. 2), with validation, ray
+/// Ellipsoids as quadric surfaces (model.md §2, eq. 2), with validation, ray
 /// intersection and normals.
 
 #include <glm/mat3x3.hpp>
@@ -72,7 +72,7 @@ public:
     /// The ray o + s·d (d need not be unit).  Returns the entry and exit
     /// parameters when the ray's line crosses the surface at two points
     /// and the entry lies ahead (s_entry > 0).  A ray that starts inside
-    /// returns nothing: SPEC §7.1, a camera inside an ellipsoid sees that
+    /// returns nothing: model.md §7.1, a camera inside an ellipsoid sees that
     /// ellipsoid as absent.
     std::optional<QuadricHit> intersect(const glm::dvec3& o,
                                         const glm::dvec3& d) const;

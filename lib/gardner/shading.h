@@ -4,7 +4,7 @@
 #pragma once
 
 /// \file
-/// Shading (SPEC §6, eq. 8) and translucency (SPEC §7, eq. 9 and 11).
+/// Shading (model.md §6, eq. 8) and translucency (model.md §7, eq. 9 and 11).
 
 #include "gardner/params.h"
 #include "gardner/texture.h"
@@ -74,7 +74,7 @@ struct Ramp {
     double T1, T2, D;
 };
 
-/// `aa_widen` (beyond the SPEC, off at k = 0): where the weights have
+/// `aa_widen` (beyond the paper, off at k = 0): where the weights have
 /// replaced part of T by its mean, the ramp of the mean is not the mean
 /// of the ramp, and eq. 9's threshold re-sharpens what the weights
 /// smoothed.  A ramp of width D smoothed by a spread of variance σ² has
@@ -94,7 +94,7 @@ widen_ramp(const Ramp& r, double k, double sigma2)
     return Ramp { r.T1 + shift, r.T2 + shift, Dw };
 }
 
-/// SPEC §7 `coverage`: the T1 at which that fraction of the plane is not
+/// model.md §7 `coverage`: the T1 at which that fraction of the plane is not
 /// fully transparent, i.e. P(T > T1) = coverage.  Implementation-defined
 /// estimator: T is sampled without antialiasing (`aa=none`: the texture's
 /// own distribution, not a band-limited view of it) at 256 × 256 points of a

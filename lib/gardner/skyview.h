@@ -6,7 +6,7 @@
 /// \file
 /// The sky view: the sky plane Z = A (eq. 1) seen through a camera, each
 /// pixel's footprint carried to the plane by the ray's analytic
-/// differentials (SPEC §5.1, §8), so the series is truncated per pixel all
+/// differentials (model.md §5.1, §8), so the series is truncated per pixel all
 /// the way to the horizon.
 
 #include "gardner/camera.h"
@@ -22,7 +22,7 @@ namespace gardner {
 struct PlaneHit {
     glm::dvec3 P { 0.0 };   ///< the hit point (world)
     glm::dvec3 V { 0.0 };   ///< unit vector from P towards the eye
-    Footprint footprint;    ///< SPEC §5.1 at P
+    Footprint footprint;    ///< model.md §5.1 at P
     double distance = 0;    ///< |P - eye|
 };
 
@@ -37,7 +37,7 @@ class SkyView {
 public:
     /// `T1` is the resolved threshold (resolve_t1()), `D` the range of
     /// eq. 9, widened at each pixel's footprint by `aa_widen` (shading.h,
-    /// widen_ramp(); 0: eq. 9 as the SPEC has it); `shading` and `sun`
+    /// widen_ramp(); 0: eq. 9 as the model has it); `shading` and `sun`
     /// (unit, towards the sun) give I.
     SkyView(const GardnerTexture& texture, double T1, double D,
             const Camera& camera, double altitude,
@@ -48,7 +48,7 @@ public:
     /// T, TR and I (eq. 3, 9, 8) for pixels [xbegin, xend) × [ybegin,
     /// yend), strided as PlaneView::render(); any output may be null.
     /// Pixels whose ray meets no plane are fully transparent: T = 0,
-    /// TR = 1, I = 0.  On the plane seen from below N = (0, 0, -1) (SPEC §6),
+    /// TR = 1, I = 0.  On the plane seen from below N = (0, 0, -1) (model.md §6),
     /// from above (0, 0, 1).
     void render(int xbegin, int xend, int ybegin, int yend, float* T,
                 float* TR, float* I, std::ptrdiff_t xstride,

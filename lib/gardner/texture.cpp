@@ -75,13 +75,13 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
         t.C          = params.c1 * std::pow(params.gain, i - 1);  // eq. 5
         if (i <= n_K)
             sumC += t.C;
-        // SPEC §3: seed 0 is the paper's texture, every phase 0.
+        // model.md §3: seed 0 is the paper's texture, every phase 0.
         bool seeded = params.seed != 0;
         t.phix = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PhiX)) : 0;
         t.phiy = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PhiY)) : 0;
         t.psix = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PsiX)) : 0;
         t.psiy = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PsiY)) : 0;
-        // SPEC §4, implementation-defined rate: term i's ψ advance
+        // model.md §4, implementation-defined rate: term i's ψ advance
         // evolve·time·lac^((i-1)/2) radians.  It grows more slowly than the
         // frequency (lac^(i-1)), so evolution is not a translation: small
         // detail changes faster than the large forms, as in real clouds.
@@ -142,7 +142,7 @@ GardnerTexture::weights(const Footprint& fp, bool three_d, double* wx, int* nx,
     for (int i = 0; i < n; ++i) {
         const Term& t = m_terms[i];
         double FX = kTwoPi * t.fx, FY = kTwoPi * t.fy;
-        // SPEC §5.2: the most each term's phase moves over one pixel step.
+        // model.md §5.2: the most each term's phase moves over one pixel step.
         double rho_x = FX * fp.dx + phase * (FY / 2) * fp.dy;
         double rho_y = FY * fp.dy + phase * (FX / 2) * fp.dx;
         if (three_d) {
@@ -380,7 +380,7 @@ GardnerTexture::to_string() const
     std::string s = "GardnerTexture[";
     for (auto& kv : param_strings(mp)) {
         if (kv.first == "ambient")
-            break;  // texture keys come first in the SPEC's order
+            break;  // texture keys come first in the model's order
         s += " " + kv.first + "=" + kv.second;
     }
     char buf[160];

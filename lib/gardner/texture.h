@@ -4,9 +4,9 @@
 #pragma once
 
 /// \file
-/// Gardner's texture function, the "poor man's Fourier series" (SPEC §3,
+/// Gardner's texture function, the "poor man's Fourier series" (model.md §3,
 /// eq. 3-7), with its antialiasing by series truncation against the sample
-/// footprint (SPEC §5).
+/// footprint (model.md §5).
 
 #include "gardner/params.h"
 
@@ -18,7 +18,7 @@
 
 namespace gardner {
 
-/// SPEC §5.1: the extent of one pixel step in texture space,
+/// model.md §5.1: the extent of one pixel step in texture space,
 /// Δx = max(|∂x/∂u|, |∂x/∂v|) and likewise Δy, Δz.
 struct Footprint {
     double dx = 0;
@@ -26,16 +26,16 @@ struct Footprint {
     double dz = 0;
 };
 
-/// SPEC §5.1 from the world-space derivatives of a surface point.
+/// model.md §5.1 from the world-space derivatives of a surface point.
 Footprint
 footprint_from_derivatives(const glm::dvec3& dPdu, const glm::dvec3& dPdv);
 
-/// SPEC §5.3: the weight of a term whose phase rate is `rho` (radians per
+/// model.md §5.3: the weight of a term whose phase rate is `rho` (radians per
 /// pixel step) under `mode` with cutoff q = `aa_cutoff`.
 double
 aa_weight(AAMode mode, double aa_cutoff, double rho);
 
-/// `aa_phase=filter` (beyond the SPEC): the weights of a term's carrier
+/// `aa_phase=filter` (beyond the paper): the weights of a term's carrier
 /// and of its phase modulations, per series.  A phase-modulated sinusoid
 /// is a carrier plus sidebands (Jacobi-Anger,
 /// sin(a + β sin θ) = Σ_n J_n(β) sin(a + nθ)), and a filter longer than
@@ -44,11 +44,11 @@ aa_weight(AAMode mode, double aa_cutoff, double rho);
 ///     wcx_i · C_i · [gx_i·sin(A + PX_i) + (1 - gx_i)·J₀(phase)·sin A],
 /// A = FX_i·x + ψx_i, with wcx_i = w(FX_i·Δx), the carrier's own rate, and
 /// gx_i = w(FY_i/2·Δy), the modulation's (PX_i varies along y), w the
-/// mode's weight of SPEC §5.3; the y series likewise with FY_i·Δy and
+/// mode's weight of model.md §5.3; the y series likewise with FY_i·Δy and
 /// FX_i/2·Δx.  In 3-D eq. 7's zphase modulation, shared by both series, is
 /// filtered the same way and independently (gz_i = w(FX_i/2·Δz), J₀(zphase)):
 /// the four products of (g, 1 - g) and (gz, 1 - gz).  With every weight 1
-/// this is the SPEC's series exactly.  A series stops at its first zero
+/// this is the model's series exactly.  A series stops at its first zero
 /// carrier weight.
 struct FilterWeights {
     double wcx[kAutoMaxTerms], gx[kAutoMaxTerms];
@@ -62,7 +62,7 @@ struct FilterWeights {
 class GardnerTexture {
 public:
     /// One term of the two series.  Frequencies and phases are kept in
-    /// cycles (the SPEC's radians divided by 2π) so that arguments can be
+    /// cycles (the model's radians divided by 2π) so that arguments can be
     /// reduced exactly in double before the sine is taken.
     struct Term {
         double fx;    ///< FX_i / 2π, cycles per unit (eq. 4)
@@ -70,7 +70,7 @@ public:
         double C;     ///< C_i (eq. 5)
         double phix;  ///< φx_i / 2π, in PY_i (eq. 6)
         double phiy;  ///< φy_i / 2π, in PX_i
-        double psix;  ///< ψx_i / 2π, in Sx, including evolve·time (SPEC §4),
+        double psix;  ///< ψx_i / 2π, in Sx, including evolve·time (model.md §4),
                       ///< reduced to [-1/2, 1/2] (the same angle mod 2π)
         double psiy;  ///< ψy_i / 2π, in Sy, likewise
     };
@@ -89,7 +89,7 @@ public:
     /// World space to texture space: (X,Y,Z) - offset - wind·time.
     glm::dvec3 to_texture_space(const glm::dvec3& P) const;
 
-    /// SPEC §5.2-5.3: the weights of the x and y series at footprint `fp`.
+    /// model.md §5.2-5.3: the weights of the x and y series at footprint `fp`.
     /// Writes w^x_i for i < *nx and w^y_i for i < *ny, where *nx and *ny
     /// count the terms up to the first whose weight is 0 (the evaluator
     /// stops there).  `three_d` adds the zphase term of the rate.

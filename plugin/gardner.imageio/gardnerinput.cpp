@@ -8,7 +8,7 @@
 ///
 /// The image is generated, never stored: each read renders the requested
 /// region straight into the caller's buffer, at the footprint of its MIP
-/// level (SPEC §8), so a virtual texture of any size opens at once and
+/// level (model.md §8), so a virtual texture of any size opens at once and
 /// serves any tile.  Every pixel depends only on its level, column and row,
 /// so tiles, scanlines and thread counts all give the same bits.
 ///
@@ -175,7 +175,7 @@ private:
         m_miplevel = -1;
     }
 
-    /// SPEC §8: level m is max(1, W>>m) × max(1, H>>m).
+    /// model.md §8: level m is max(1, W>>m) × max(1, H>>m).
     int level_width(int m) const { return std::max(1, m_request.width >> m); }
     int level_height(int m) const
     {

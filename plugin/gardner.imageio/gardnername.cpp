@@ -291,7 +291,7 @@ ImageRequest::resolved_window() const
 {
     if (window)
         return *window;
-    // A cloud type's window is `extent` high, with SPEC §8's square pixels.
+    // A cloud type's window is `extent` high, with model.md §8's square pixels.
     double side = preset ? preset->extent : 1.0;
     return { 0, 0, side * double(width) / double(height), side };
 }

@@ -11,7 +11,7 @@
 ///     reached through the `.gardner` extension;
 ///   - a preset file on disk, `cumulus.gardner` (`key = value` lines, `#`
 ///     comments), which the REST form extends: `cumulus.gardner?seed=4`.
-/// Model keys go to gardner::set_param(), the one parser of the SPEC's
+/// Model keys go to gardner::set_param(), the one parser of the model's
 /// parameters; the keys that belong to the image (resolution, view,
 /// channels, layout) are parsed and validated here, once, for every form.
 /// `preset=NAME` names a cloud type (presets.h): its keys are applied
@@ -61,7 +61,7 @@ struct ImageRequest {
     ModelParams model;
     int width  = 1024;  ///< `res=WxH`
     int height = 1024;
-    /// Unset: 0,0,W/H,1 (SPEC §8), or with a cloud type
+    /// Unset: 0,0,W/H,1 (model.md §8), or with a cloud type
     /// 0,0,extent·W/H,extent.
     std::optional<Window> window;
     View view = View::Plane;

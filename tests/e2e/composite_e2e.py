@@ -3,8 +3,8 @@
 
 """Helpers for the compositor's end-to-end tests (test_composite_*.py):
 where gardner-composite and the shipped OCIO config are, writing a scene
-dict to a JSON file, running the program, and the SPEC's camera rays and
-limb function written out in numpy from SPEC.md (sections 7.1 and 9), never
+dict to a JSON file, running the program, and the model's camera rays and
+limb function written out in numpy from docs/model.md (§7.1 and §9), never
 from the C++.
 
 Built on gardner_e2e (import it first: it finds the plug-in and sets the
@@ -81,7 +81,7 @@ def rgba(img, prefix=""):
 
 
 # --------------------------------------------------------------------------
-# The camera of SPEC 7.1 / the project's conventions (README "Camera
+# The camera of model.md §7.1 / the project's conventions (README "Camera
 # orientation"), for a pinhole at `eye` looking at `target` with up +Z.
 # --------------------------------------------------------------------------
 
@@ -125,7 +125,7 @@ def quarter_discriminant(A, bvec, c, o, d):
 
 
 def limb_g(A, bvec, c, eye, F, R, U, d):
-    """SPEC 7.1: g = f / max f, f on the image plane d = F + aR + bU; the
+    """model.md §7.1: g = f / max f, f on the image plane d = F + aR + bU; the
     maximum of the quadratic f(a, b) is found by solving ∇f = 0."""
     eye = np.asarray(eye, float)
 
@@ -147,11 +147,11 @@ def limb_g(A, bvec, c, eye, F, R, U, d):
     H = np.array([[h11, h12], [h12, h22]])
     x = np.linalg.solve(2 * H, -np.array([g1, g2]))
     fmax = f0 + g1 * x[0] + g2 * x[1] + x @ H @ x
-    # Normalise the rays to the plane d·F = 1 (the SPEC's d(p)).
+    # Normalise the rays to the plane d·F = 1 (the model's d(p)).
     dn = d / np.einsum("...i,i->...", d, F)[..., np.newaxis]
     return quarter_discriminant(A, bvec, c, eye, dn) / fmax
 
 
 def over(front, back):
-    """Premultiplied *over* (SPEC 9) of (..., 4) arrays."""
+    """Premultiplied *over* (model.md §9) of (..., 4) arrays."""
     return front + (1 - front[..., 3:4]) * back

@@ -1,18 +1,18 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""An independent float64 (numpy) implementation of the SPEC's plane texture.
+"""An independent float64 (numpy) implementation of the model's plane texture.
 
-Written from /work/shared/SPEC.md (sections 3, 4, 5, 7 and 8), not from the
+Written from docs/model.md (sections 3, 4, 5, 7 and 8), not from the
 C++: the end-to-end tests compare the plug-in's pixels against it.  Only the
-conventions the SPEC leaves implementation-defined follow the project's
+conventions the model leaves implementation-defined follow the project's
 documented choices:
 
-* the phase hash (SPEC section 3) is lib/gardner/util/hash.h's
+* the phase hash (model.md §3) is lib/gardner/util/hash.h's
   SplitMix64-based hash, re-implemented here with explicit 64-bit masking;
-* the evolve rate (SPEC section 4): term i's psi phases advance by
+* the evolve rate (model.md §4): term i's psi phases advance by
   evolve * time * lacunarity**((i - 1) / 2) radians;
-* terms=auto (SPEC section 5.4): T0 = auto is the sum of the same first 16
+* terms=auto (model.md §5.4): T0 = auto is the sum of the same first 16
   amplitudes that K uses.
 
 Everything is evaluated directly from the formulas (no separable tables,
@@ -26,14 +26,14 @@ import numpy as np
 MASK64 = (1 << 64) - 1
 GOLDEN = 0x9E3779B97F4A7C15
 
-MAX_TERMS = 16       # SPEC section 3: terms in 1..16
-AUTO_MAX_TERMS = 24  # SPEC section 5.4
-AUTO_K_TERMS = 16    # SPEC section 5.4
+MAX_TERMS = 16       # model.md §3: terms in 1..16
+AUTO_MAX_TERMS = 24  # model.md §5.4
+AUTO_K_TERMS = 16    # model.md §5.4
 
 # Phase slots (lib/gardner/util/hash.h).
 PHI_X, PHI_Y, PSI_X, PSI_Y = 0, 1, 2, 3
 
-# SPEC section 3 and 5.3 defaults.
+# model.md §3 and 5.3 defaults.
 DEFAULTS = {
     "terms": 6,
     "fx": 1.0,
@@ -52,7 +52,7 @@ DEFAULTS = {
     "aa_cutoff": 1.0,
     "aa_widen": 0.0,
     "aa_phase": "carson",
-    # SPEC section 7
+    # model.md §7
     "t1": 0.25,
     "d": 0.25,
 }
@@ -83,7 +83,7 @@ def phase_cycles(seed, term, slot):
 
 
 def phase_radians(seed, term, slot):
-    """SPEC section 3: 0 for seed 0, otherwise the hash's phase in [0, 2pi)."""
+    """model.md §3: 0 for seed 0, otherwise the hash's phase in [0, 2pi)."""
     if seed & MASK64 == 0:
         return 0.0
     return 2.0 * math.pi * phase_cycles(seed, term, slot)
@@ -94,7 +94,7 @@ def phase_radians(seed, term, slot):
 # --------------------------------------------------------------------------
 
 def resolve(params):
-    """The defaults overridden by `params` (a dict of SPEC names)."""
+    """The defaults overridden by `params` (a dict of model names)."""
     p = dict(DEFAULTS)
     for k, v in params.items():
         if k not in DEFAULTS and k != "coverage":
@@ -118,14 +118,14 @@ class Term:
         seed = p["seed"]
         self.phix = phase_radians(seed, i, PHI_X)  # in PY_i
         self.phiy = phase_radians(seed, i, PHI_Y)  # in PX_i
-        # SPEC section 4, the project's rate: evolve*time*lac^((i-1)/2).
+        # model.md §4, the project's rate: evolve*time*lac^((i-1)/2).
         adv = p["evolve"] * p["time"] * lac ** ((i - 1) / 2.0)
         self.psix = phase_radians(seed, i, PSI_X) + adv  # in Sx
         self.psiy = phase_radians(seed, i, PSI_Y) + adv  # in Sy
 
 
 class Model:
-    """The texture of one parameter set (SPEC section 3)."""
+    """The texture of one parameter set (model.md §3)."""
 
     def __init__(self, params=None):
         p = resolve(params or {})
@@ -143,10 +143,10 @@ class Model:
         self.T0 = sum_c if p["t0"] == "auto" else float(p["t0"])
         self.K = 1.0 / (sum_c + self.T0) ** 2  # eq. 3
 
-    # ---- SPEC section 5 ---------------------------------------------------
+    # ---- model.md §5 ---------------------------------------------------
 
     def weight(self, rho):
-        """SPEC section 5.3: the weight of a term of phase rate rho."""
+        """model.md §5.3: the weight of a term of phase rate rho."""
         mode, q = self.p["aa"], self.p["aa_cutoff"]
         if mode == "none":
             return 1.0
@@ -166,7 +166,7 @@ class Model:
     def weights(self, dx, dy):
         """Per-series weights (wx, wy), each cut at the first zero weight.
 
-        SPEC 5.2: rho_x = FX dx + phase FY/2 dy, rho_y = FY dy + phase FX/2 dx.
+        model.md §5.2: rho_x = FX dx + phase FY/2 dy, rho_y = FY dy + phase FX/2 dx.
         """
         phase = self.p["phase"]
         wx, wy = [], []
@@ -186,7 +186,7 @@ class Model:
                     wy.append(w)
         return wx, wy
 
-    # ---- SPEC section 3, eq. 3 and 6 ----------------------------------------
+    # ---- model.md §3, eq. 3 and 6 ----------------------------------------
 
     def to_texture(self, X, Y):
         """(x, y) = (X, Y) - offset - wind * time."""
@@ -300,7 +300,7 @@ def translucency(T, T1, D):
 
 
 # --------------------------------------------------------------------------
-# SPEC section 8: the plane view
+# model.md §8: the plane view
 # --------------------------------------------------------------------------
 
 def default_window(width, height):
@@ -321,7 +321,7 @@ def pixel_grid(width, height, window=None):
 
 
 def plane_image(width, height, params=None, window=None, T1=None):
-    """The plug-in's image per the SPEC: (T, TR), float64 arrays (H, W).
+    """The plug-in's image per the model: (T, TR), float64 arrays (H, W).
 
     Row 0 is the first scanline.  `T1` overrides the model's t1 (for
     `coverage`, whose T1 is solved by an implementation-defined estimator).

@@ -16,10 +16,10 @@ asserts on its table.csv, channel by channel:
   the footprint (the rows +wD) neither is fade;
 * widening D helps TR and S by a recorded margin;
 * the phase-filter experiment (rows +pf) beats truncate, as the issue asks
-  of fade, and box+pf+wD beats every SPEC mode on every channel;
+  of fade, and box+pf+wD beats every model mode on every channel;
 * the TextureSystem rows are there and beat none.
 
-Two of the issue's invariants do not hold for the SPEC's modes as they are:
+Two of the issue's invariants do not hold for the model's modes as they are:
 "fade beats truncate" and "fade is not worse than none on TR and S".  They
 are printed as KNOWN lines with the measured figures (docs/aa.md explains
 why) and are not counted; each says so when it starts to hold.
@@ -72,7 +72,7 @@ def at_most(what, lhs, rhs, factor):
 
 
 def known(what, lhs, rhs):
-    """An invariant of the issue that the SPEC's modes do not meet."""
+    """An invariant of the issue that the model's modes do not meet."""
     holds = lhs is not None and rhs is not None and lhs < rhs
     print("KNOWN: %s: %.4g vs %.4g (ratio %.2f) %s" % (
         what, lhs, rhs, lhs / rhs,
@@ -80,7 +80,7 @@ def known(what, lhs, rhs):
         "does not hold (docs/aa.md)"))
 
 
-# The issue's invariants that the SPEC's fade does not meet here (scene,
+# The issue's invariants that the model's fade does not meet here (scene,
 # channel; "*" for every scene): reported, not counted.
 KNOWN_FADE_VS_TRUNCATE = {("*", "T")}
 KNOWN_FADE_VS_NONE = {("ellipsoids", "TR"), ("ellipsoids", "S")}
@@ -99,7 +99,7 @@ def expect(known_set, what, scene, ch, lhs, rhs, factor):
 # mode / none's 0.46; RMSE of T box/none 0.63, box/truncate 0.74, fade/none
 # 0.99 (ellipsoids; 0.34-0.54 elsewhere); TR and S box/none 0.94;
 # box+wD/box 0.65, fade+wD/fade 0.75; fade+pf/truncate 0.84, box+pf/truncate
-# 0.47; box+pf+wD / the best SPEC mode 0.64.  Results are deterministic:
+# 0.47; box+pf+wD / the best model mode 0.64.  Results are deterministic:
 # only a change of the code moves them.
 # --------------------------------------------------------------------------
 MARGINS = {
@@ -110,7 +110,7 @@ MARGINS = {
     "box_none_TR": 1.0,      # box RMSE / none RMSE on TR, S
     "widen": 0.85,           # +wD RMSE / its unwidened row, TR and S
     "pf_truncate": 0.9,      # +pf RMSE / truncate RMSE on T
-    "pf_best": 0.9,          # box+pf+wD / the best SPEC mode, every channel
+    "pf_best": 0.9,          # box+pf+wD / the best model mode, every channel
 }
 
 for scene in SCENES:
@@ -153,7 +153,7 @@ for scene in SCENES:
                    ch, value(scene, ch, "fade"), none, 1.0)
         best = min(value(scene, ch, m) for m in
                    ("truncate", "fade", "box") if value(scene, ch, m))
-        at_most("%s %s: box+pf+wD beats every SPEC mode" % (scene, ch),
+        at_most("%s %s: box+pf+wD beats every model mode" % (scene, ch),
                 value(scene, ch, "box+pf+wD"), best, MARGINS["pf_best"])
         if scene != "ellipsoids":
             for mode in ("ts trilinear", "ts aniso"):

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: hits are composited with *over* in distance order per pixel
-(SPEC 9), whatever the order of the scene file.
+(model.md §9), whatever the order of the scene file.
 
 Each ellipsoid is also rendered alone; the render of both must then equal
 nearer-over-farther of the two lone renders, pixel by pixel, with "nearer"

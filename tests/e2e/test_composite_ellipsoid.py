@@ -3,11 +3,11 @@
 
 """End-to-end: one ellipsoid seen head-on by gardner-composite.  Its opacity
 at the silhouette centre, near the limb and everywhere else equals eq. 11
-with the limb function g of SPEC 7.1 computed here, independently, in numpy.
+with the limb function g of model.md §7.1 computed here, independently, in numpy.
 
 The texture is held at a known constant so that eq. 11 is the only thing
 under test: with one term of frequency 1e6 cycles per unit every footprint
-truncates the series (SPEC 5.3, weight 0), so Sx = Sy = 0 and
+truncates the series (model.md §5.3, weight 0), so Sx = Sy = 0 and
 T = K·T0² = (T0/(C1 + T0))² = 1/4 exactly (t0 = auto = C1).  With
 ambient = 1, eq. 8 gives I = 1 and the premultiplied colour is color·α.
 """

@@ -58,7 +58,7 @@ if full is not None:
     t.check("channels are R,G,B,A, <layer>.R,G,B,A for each layer, Z",
             sorted(full.channels) == sorted(expected_channels), full.channels)
 
-# The background gradient of SPEC 9, from the scene's numbers.
+# The background gradient of model.md §9, from the scene's numbers.
 cam = default["camera"]
 h, p = math.radians(cam["heading"]), math.radians(cam["pitch"])
 F = np.array([math.sin(h) * math.cos(p), math.cos(h) * math.cos(p),

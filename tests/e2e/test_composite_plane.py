@@ -2,12 +2,12 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: a sky-plane layer rendered by gardner-composite equals the
-SPEC, computed independently in numpy: the texture of eq. 3-6 with the
-footprint of SPEC 5 (gardner_spec.py), eq. 8 shading with Lambert and Phong
+model (docs/model.md), computed independently in numpy: the texture of eq. 3-6 with the
+footprint of model.md §5 (gardner_spec.py), eq. 8 shading with Lambert and Phong
 from the sun, eq. 9 translucency, premultiplied.
 
 An orthographic camera looking straight at the plane samples it on a
-regular grid whose pixel footprint is exactly the plane view's (SPEC 8):
+regular grid whose pixel footprint is exactly the plane view's (model.md §8):
 the ray differentials carried to the plane give dP/du = one pixel along x,
 dP/dv one pixel along y.  Seen from below (N = (0,0,-1)) and from above
 (N = (0,0,1), the image then runs the other way in y).
@@ -59,7 +59,7 @@ def scene(camera, el, extra=None):
 
 
 def expected(N, V, L, extra=None):
-    """Premultiplied RGBA (H, W, 4) per SPEC 3-9, rows as the plane view."""
+    """Premultiplied RGBA (H, W, 4) per model.md §3-9, rows as the plane view."""
     window = (CX - W / H / 2, CY - 0.5, CX + W / H / 2, CY + 0.5)
     params = dict(TEX, t1=T1, d=D, **(extra or {}))
     T, TR = spec.plane_image(W, H, params, window)
@@ -91,7 +91,7 @@ for label, z, look, up, N, flip in (
         if flip:
             exp = exp[::-1]
         got = ce.rgba(img)
-        t.check_close("%s: opacity is 1 - TR of eq. 9 on the SPEC's texture"
+        t.check_close("%s: opacity is 1 - TR of eq. 9 on the model's texture"
                       % tag, got[..., 3], exp[..., 3], 1e-4)
         t.check_close("%s: colour is eq. 8 (Id=%.3f, Is=%.3f) x color x sun, "
                       "premultiplied" % (tag, Id, Is), got[..., :3],
@@ -104,7 +104,7 @@ for label, z, look, up, N, flip in (
                       % tag, Z[solid], np.full(int(solid.sum()),
                                                abs(ALT - z)), 1e-3)
 
-# aa_widen (beyond the SPEC): eq. 9 widened by the variance the weights
+# aa_widen (beyond the paper): eq. 9 widened by the variance the weights
 # removed, as gardner_spec computes it.
 cam = {"position": [CX, CY, 0.0], "look_at": [CX, CY, 1.0], "up": [0, -1, 0],
        "orthographic": True, "view_height": 1.0, "resolution": [W, H]}

@@ -18,7 +18,7 @@ import gardner_e2e as e2e  # noqa: E402
 t = e2e.Test("oiiotool_errors")
 
 # (pair appended to a valid name, key, value, texts the message must hold)
-# The expected ranges are the SPEC's (section 3, 5.3, 7, 8).  These go
+# The expected ranges are the model's (section 3, 5.3, 7, 8).  These go
 # through oiiotool, one run each.
 CASES = [
     ("foo=1", "foo", "foo=1",
@@ -33,7 +33,7 @@ CASES = [
     ("seed=", "seed", "", ["not an integer", "64-bit integer"]),
 ]
 
-# More of the SPEC's ranges, checked through the Python bindings in one
+# More of the model's ranges, checked through the Python bindings in one
 # child process (oiiotool starts slowly); the plug-in prints the same
 # "gardner: " line there.
 BINDING_CASES = [

@@ -4,9 +4,9 @@
 """End-to-end: the forms of a `gardner:` name and determinism.
 
 * ':' and ',' (before key=) separate pairs alike; the default window is
-  0,0,W/H,1 (SPEC 8);
+  0,0,W/H,1 (model.md §8);
 * the same name gives bit-identical pixels on every run, with any thread
-  count (SPEC 3: "bit-identical images on every run, thread count and tile
+  count (model.md §3: "bit-identical images on every run, thread count and tile
   layout"), and for any scanline range or channel subset read;
 * iinfo -v describes the image: channels T, TR and the gardner:* metadata.
 """
@@ -88,14 +88,14 @@ for a, b in (("colon", "comma"), ("colon", "order"), ("colon", "window"),
     same("%s and %s give identical pixels" % (names[a], names[b]),
          imgs.get(a), imgs.get(b))
 
-# Not identical by accident: the forms agree with the SPEC, and differ
+# Not identical by accident: the forms agree with the model, and differ
 # where the parameters differ.
 for tag in ("colon", "default_window", "seed_neg", "vec_colon"):
     if tag in imgs:
         T, TR = spec.image_for_name(names[tag])
-        t.check_close("%s: T equals the SPEC" % names[tag],
+        t.check_close("%s: T equals the model" % names[tag],
                       imgs[tag].channel("T"), T, 1e-4)
-        t.check_close("%s: TR equals the SPEC" % names[tag],
+        t.check_close("%s: TR equals the model" % names[tag],
                       imgs[tag].channel("TR"), TR, 1e-4)
 if "colon" in imgs and "default_window" in imgs:
     t.check("control: seed=3 and seed=0 images differ",
@@ -143,9 +143,9 @@ t.check("control: idiff of two different images exits non-zero",
 
 if "big_a" in runs["a"]:
     T, TR = spec.image_for_name(BIG)
-    t.check_close("%s: T equals the SPEC" % BIG,
+    t.check_close("%s: T equals the model" % BIG,
                   runs["a"]["big_a"].channel("T"), T, 1e-4)
-    t.check_close("%s: TR equals the SPEC" % BIG,
+    t.check_close("%s: TR equals the model" % BIG,
                   runs["a"]["big_a"].channel("TR"), TR, 1e-4)
 
 # Through the bindings: whole image with 1 and with 2 threads, scanline

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: oiiotool renders `gardner:` pseudo-files whose T and TR
-channels equal the SPEC's formulas (SPEC sections 3, 5, 7, 8), computed
+channels equal the model's formulas (model.md §3, 5, 7, 8), computed
 independently in float64 by gardner_spec.py.
 
 Each image goes through the real oiiotool (`-d float -o x.exr`) and is read
@@ -75,7 +75,7 @@ def check_names(names_tags, direct=()):
 
 
 def check_image(label, img, name, T1=None):
-    """Channels, size and pixels of `img` against the SPEC for `name`."""
+    """Channels, size and pixels of `img` against the model for `name`."""
     width, height, _, _ = spec.parse_name(name)
     t.check("%s: channels are T, TR" % label, img.channels == ["T", "TR"],
             "got %s" % img.channels)
@@ -112,7 +112,7 @@ check_name("gardner:res=256x128", "default")
 for mode in ("none", "truncate", "fade", "box"):
     check_name("gardner:res=256x128:aa=%s" % mode, "aa_" + mode)
 
-# The default mode is fade (SPEC 5.3): the default image is the fade image.
+# The default mode is fade (model.md §5.3): the default image is the fade image.
 a = t.guard("read default", e2e.read_image, t.path("default.exr"))
 b = t.guard("read fade", e2e.read_image, t.path("aa_fade.exr"))
 if a is not None and b is not None:
@@ -129,7 +129,7 @@ for res, extra in (("256x128", ""), ("64x32", ""), ("256x128", ":terms=auto")):
         pairs += [("none", "truncate"), ("truncate", "fade")]
     for m1, m2 in pairs:
         d = e2e.max_abs(refs[m1], refs[m2])
-        t.check("control: SPEC aa=%s and aa=%s differ by > 10*tol at %s%s "
+        t.check("control: model aa=%s and aa=%s differ by > 10*tol at %s%s "
                 "(%.3g)" % (m1, m2, res, extra, d), d > 10 * TOL)
 
 # At 64x32 the truncation point moves (term 5 passes pi), and terms=auto is
@@ -167,22 +167,22 @@ more = [
     "gardner:res=256x128:aa=truncate:aa_cutoff=2",
     "gardner:res=256x128:t1=0.4:d=0.1",
     "gardner:res=256x128:t1=-0.2:d=2.5:seed=9",
-    # aa_widen (beyond the SPEC): eq. 9 widened by the removed variance.
+    # aa_widen (beyond the paper): eq. 9 widened by the removed variance.
     "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=12:seed=3",
     "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_widen=4:t1=0.3",
-    # aa_phase=filter (beyond the SPEC): the modulation's sidebands filtered
+    # aa_phase=filter (beyond the paper): the modulation's sidebands filtered
     # apart from the carrier.
     "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=filter:seed=3",
     "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=filter:phase=2.5"
     ":terms=auto",
     "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=filter:aa_widen=12",
-    # SPEC 4: time with wind translates, evolve changes the psi phases.
+    # model.md §4: time with wind translates, evolve changes the psi phases.
     "gardner:res=256x128:time=2:wind=0.3,-0.1,0",
     "gardner:res=256x128:seed=7:time=2:evolve=0.7",
     "gardner:res=256x128:seed=7:time=2.5:wind=0.3,-0.1,0.2:evolve=-1.3"
     ":offset=0.5,0.25,0:lacunarity=2.1",
     "gardner:res=256x128:time=4",                     # time alone: no change
-    # SPEC 5.4: terms=auto past 16 terms (K from the first 16): a gain near
+    # model.md §5.4: terms=auto past 16 terms (K from the first 16): a gain near
     # 1 makes terms 17-24 matter; a tiny window puts the fade cut there.
     "gardner:res=128x64:terms=auto:gain=0.9:aa=none",
     "gardner:res=256x128:terms=auto:gain=0.9:seed=2"
@@ -199,15 +199,15 @@ check_names([(name, "more%02d" % k) for k, name in enumerate(more)],
 ref3 = spec.image_for_name("gardner:res=256x128:seed=3")[0]
 ref4 = spec.image_for_name("gardner:res=256x128:seed=4")[0]
 ref0 = spec.image_for_name("gardner:res=256x128")[0]
-t.check("control: seed 3 and seed 4 differ in the SPEC model",
+t.check("control: seed 3 and seed 4 differ in the model model",
         e2e.max_abs(ref3, ref4) > 10 * TOL)
-t.check("control: seed 3 and seed 0 differ in the SPEC model",
+t.check("control: seed 3 and seed 0 differ in the model model",
         e2e.max_abs(ref3, ref0) > 10 * TOL)
 ev = spec.image_for_name("gardner:res=256x128:seed=7:time=2:evolve=0.7")[0]
 ev0 = spec.image_for_name("gardner:res=256x128:seed=7")[0]
-t.check("control: evolve changes the SPEC model",
+t.check("control: evolve changes the model model",
         e2e.max_abs(ev, ev0) > 10 * TOL)
-t.check("control: time alone changes nothing in the SPEC model",
+t.check("control: time alone changes nothing in the model model",
         e2e.max_abs(spec.image_for_name("gardner:res=256x128:time=4")[0],
                     ref0) == 0)
 
@@ -221,7 +221,7 @@ t.check("hash: seed -1 and seed 2^64-1 agree",
         spec.phase_hash(-1, 2, 3) == spec.phase_hash((1 << 64) - 1, 2, 3))
 
 # --------------------------------------------------------------------------
-# 3. coverage (SPEC 7): T1 solved from the texture's distribution.
+# 3. coverage (model.md §7): T1 solved from the texture's distribution.
 # --------------------------------------------------------------------------
 
 for cov in (0.5, 0.2):
@@ -263,7 +263,7 @@ for cov in (0.5, 0.2):
                 v is not None and abs(float(v) - T1) <= 1e-6)
 
 # --------------------------------------------------------------------------
-# 4. The same window at two resolutions samples the same texture (SPEC 8).
+# 4. The same window at two resolutions samples the same texture (model.md §8).
 # --------------------------------------------------------------------------
 
 win = "window=-1.25,0.5,2.75,2.5"
@@ -279,7 +279,7 @@ if lo is not None and hi is not None:
     t.check_close("aa=none: 288x144 pixels (3i+1, 3j+1) equal the 96x48 "
                   "pixels (i, j)", hi.pixels[1::3, 1::3, :], lo.pixels, 1e-5)
 # With the default fade (the fade_* images above) both are the same
-# continuous texture at their own band limit: each equals the SPEC at its
+# continuous texture at their own band limit: each equals the model at its
 # own centres and footprint.
 
 t.finish()

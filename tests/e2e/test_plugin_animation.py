@@ -1,7 +1,7 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: animating the plug-in's texture from oiiotool (SPEC 4).
+"""End-to-end: animating the plug-in's texture from oiiotool (model.md §4).
 
 oiiotool renders a sequence from one `gardner:` name: `--frames 1-12` with
 `time={FRAME_NUMBER/24}` in the name (oiiotool's expression substitution)
@@ -9,7 +9,7 @@ and `-o t.#.exr`.  Checked:
 
 * each frame's `time` is FRAME_NUMBER/24 (the ImageDescription's keys; to
   oiiotool's six significant digits), and
-  its T equals the independent numpy SPEC (gardner_spec) at that time, with
+  its T equals the independent numpy model (gardner_spec) at that time, with
   wind and evolve: (x, y) = (X, Y) - offset - wind*time;
 * no popping: the mean absolute change of T between consecutive frames
   stays within 1.5x of its average and above 0.5x, for a texture that
@@ -51,11 +51,11 @@ for k in range(1, 13):
     frames.append(img.channel("T"))
     if k in (1, 7, 12):
         name = BASE + ":time=%r" % when
-        expected = t.guard("numpy SPEC for frame %d" % k, spec.image_for_name,
+        expected = t.guard("numpy model for frame %d" % k, spec.image_for_name,
                            name)
         if expected is not None:
             T = expected[0] if isinstance(expected, tuple) else expected
-            t.check_close("frame %d: T equals the numpy SPEC at t=%g"
+            t.check_close("frame %d: T equals the numpy model at t=%g"
                           % (k, k / 24.0), img.channel("T"), T, 1e-4)
 
 if len(frames) == 12:

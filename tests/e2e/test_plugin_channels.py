@@ -2,13 +2,13 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: channels, pixel types, metadata and image-key errors of the
-plug-in (gardnername.h, gardnerinput.cpp; SPEC 6, 7).
+plug-in (gardnername.h, gardnerinput.cpp; model.md §6, 7).
 
-* channels=T,TR,A,I,R,G,B: A = 1 - TR (SPEC 7: opacity), I = eq. 8 for the
+* channels=T,TR,A,I,R,G,B: A = 1 - TR (model.md §7: opacity), I = eq. 8 for the
   plane view seen from below (N = V = (0,0,-1), Lambert Id, Phong Is,
   computed here in numpy) with a sun that lights the underside (Id > 0) and
   one above the plane (Id = 0), R,G,B = I * color * sun_color * A
-  (premultiplied, SPEC 9); `rgba` is R,G,B,A;
+  (premultiplied, model.md §9); `rgba` is R,G,B,A;
 * type=half|uint16|uint8 hold the float image converted;
 * metadata: every resolved key as gardner:KEY (and in ImageDescription),
   gardner:resolved_t1 (the threshold in force), Software, oiio:SHA-1 (same for one texture, different when any key changes),
@@ -114,7 +114,7 @@ for sun, lit in (((0.3, 0.2, -1.0), True), ((0.3, 0.2, 1.0), False)):
     c = {n: img[:, :, k] for k, n in enumerate(ch)}
     ph.check_bits(t, "sun=%s: T and TR are those of the default channels"
                   % sun_text, img[:, :, :2], plain)
-    t.check_close("sun=%s: T and TR match the SPEC (gardner_spec)" % sun_text,
+    t.check_close("sun=%s: T and TR match the model (gardner_spec)" % sun_text,
                   np.stack([c["T"], c["TR"]], axis=-1),
                   np.stack([ref_T, ref_TR], axis=-1), 1e-4)
     ph.check_bits(t, "sun=%s: A == 1 - TR exactly" % sun_text, c["A"],

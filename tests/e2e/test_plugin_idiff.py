@@ -3,7 +3,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """Reference images against idiff, with OpenImageIO's testsuite thresholds.
 
-For a few small textures, the reference is the SPEC evaluated by the
+For a few small textures, the reference is the model evaluated by the
 independent numpy implementation (gardner_spec.py) and written as an
 OpenEXR; the plug-in's image is written by oiiotool; idiff compares them
 with `-fail 0.004 -failpercent 0.02` (OpenImageIO's testsuite thresholds).
@@ -52,7 +52,7 @@ for k, name in enumerate(names):
     T, TR = spec.image_for_name(name)
     t.check("reference for %s written" % name, write_exr(ref, T, TR))
     r = e2e.idiff(*THRESHOLDS, got, ref)
-    t.check("idiff %s %s: the plug-in matches the SPEC reference"
+    t.check("idiff %s %s: the plug-in matches the model reference"
             % (" ".join(THRESHOLDS), name), r.rc == 0, r.out + r.err)
     # The same comparison against another seed's reference must fail.
     other = name + ":seed=99"

@@ -1,13 +1,13 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: image layout of the plug-in (gardnerinput.cpp, SPEC 3, 8).
+"""End-to-end: image layout of the plug-in (gardnerinput.cpp, model.md §3, 8).
 
 * tiles and scanlines give the same bits, for tile sizes that do not
   divide the image (100x70 in 32x32 and 48x20 tiles), through oiiotool
   and through the bindings (read_image and one read_tile per tile);
 * `mip=1`: level m is generated at max(1, W>>m) x max(1, H>>m) with the
-  top level's window (SPEC 8: "each level is generated, not filtered"),
+  top level's window (model.md §8: "each level is generated, not filtered"),
   i.e. equal bit for bit to a direct render of that size and window;
   log2(max side) + 1 levels; iinfo -a -v lists them; oiiotool -a writes
   them all; maketx makes a .tx of a preset file;

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: `view=sky`, the sky plane Z = altitude seen from the ground
-through a pinhole camera (SPEC 1, 2, 5.1, 8; camera.h, skyview.h).
+through a pinhole camera (model.md §1, 2, 5.1, 8; camera.h, skyview.h).
 
 An independent numpy model of the camera, written from camera.h's
 documentation:
@@ -12,7 +12,7 @@ documentation:
 * pinhole rays d = forward + right*sx*tan(fov/2)*aspect + up*sy*tan(fov/2)
   with sx = 2(i+0.5)/W - 1, sy = 1 - 2(j+0.5)/H, from (0, 0, camera_height);
 * the hit of the plane Z = A: s = (A - camera_height)/d_z, s > 0;
-* footprints (SPEC 5.1, 8: analytic, at the hit point): with
+* footprints (model.md §5.1, 8: analytic, at the hit point): with
   P(u, v) = O + s(u, v) d(u, v), s = (A - h)/d_z,
   dP/du = s (dd/du - (dd/du)_z / d_z * d), likewise for v, where
   dd/du = right * 2 tan(fov/2) aspect / W, dd/dv = -up * 2 tan(fov/2) / H;
@@ -107,7 +107,7 @@ def footprints(cam, W, H):
 
 def reference(cam, W, H, params):
     """(T, TR, hit mask): gardner_spec's texture at each hit point with that
-    pixel's footprint (SPEC 5.1), eq. 9; T = 0, TR = 1 off the plane."""
+    pixel's footprint (model.md §5.1), eq. 9; T = 0, TR = 1 off the plane."""
     model = spec.Model(params)
     P, _, mask = hits(cam, W, H)
     dPdu, dPdv, _ = footprints(cam, W, H)
@@ -235,7 +235,7 @@ if imgs["none"] is not None and imgs["fade"] is not None:
             "(%.4g vs %.4g, ratio %.3f)" % (v_fade, v_none,
                                              v_fade / v_none),
             v_fade < 0.5 * v_none)
-    # The mean brightness stays (SPEC 3: K is fixed by the undamped
+    # The mean brightness stays (model.md §3: K is fixed by the undamped
     # amplitudes, a removed term is replaced by its average): far rows of
     # aa=fade tend to K*T0^2 = 0.25.
     far = imgs["fade"][H2 // 2 - 1, :, 0]

@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// Antialiasing by series truncation (SPEC §5): the weight curves, the
+// Antialiasing by series truncation (model.md §5): the weight curves, the
 // per-term phase rates, where the series stops, and that K does not move.
 
 #include "gardner/texture.h"
@@ -22,7 +22,7 @@ namespace {
 const double kTestPi = 3.14159265358979323846;
 
 
-/// SPEC §5.3, written out independently.
+/// model.md §5.3, written out independently.
 double
 spec_weight(AAMode mode, double q, double rho)
 {
@@ -204,7 +204,7 @@ weight_cases()
 
 
 
-TEST_CASE("AA: weights follow the per-term phase rates of SPEC 5.2", "[aa]")
+TEST_CASE("AA: weights follow the per-term phase rates of model.md §5.2", "[aa]")
 {
     for (const WeightCase& c : weight_cases()) {
         const TextureParams& p = c.params;
@@ -215,7 +215,7 @@ TEST_CASE("AA: weights follow the per-term phase rates of SPEC 5.2", "[aa]")
         int nx = -1, ny = -1;
         tex.weights(c.fp, c.three_d, wx, &nx, wy, &ny);
 
-        // The rates, straight from SPEC §5.2.
+        // The rates, straight from model.md §5.2.
         std::vector<double> ex(n), ey(n);
         int want_nx = n, want_ny = n;
         for (int i = 1; i <= n; ++i) {

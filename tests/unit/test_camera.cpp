@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// Cameras and ray differentials (SPEC §5.1, §8).  Expected angles come from
+// Cameras and ray differentials (model.md §5.1, §8).  Expected angles come from
 // the field of view by trigonometry, derivatives from finite differences of
 // real rays and real ray/surface intersections computed here.
 
@@ -135,7 +135,7 @@ TEST_CASE("Pinhole: the centre pixel's ray is along forward", "[camera]")
     Ray ray    = cam.generate_ray(32, 24);
     CHECK(angle_deg(ray.d, fwd) < 1e-10);
     CHECK(ray.o == pos);
-    // SPEC §7.1: d is the point of the focal plane at distance 1.
+    // model.md §7.1: d is the point of the focal plane at distance 1.
     CHECK(glm::dot(ray.d, glm::normalize(fwd)) == Approx(1).epsilon(1e-14));
 }
 

@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// The limb function g (SPEC §7.1, eq. 10).  The test computes f = β² - αγ
+// The limb function g (model.md §7.1, eq. 10).  The test computes f = β² - αγ
 // itself from its own description of each ellipsoid, finds silhouette rays
 // by bisection on that discriminant and the maximum of f by a dense grid
 // search with refinement, and checks LimbFunction against them.
@@ -59,7 +59,7 @@ struct Rng {
     }
 };
 
-/// Rz(c)·Ry(b)·Rx(a), angles in degrees (SPEC §2: X applied first).
+/// Rz(c)·Ry(b)·Rx(a), angles in degrees (model.md §2: X applied first).
 M3
 rotation_zyx(const dvec3& deg)
 {
@@ -99,7 +99,7 @@ struct TestEllipsoid {
         beta    = glm::dot(a, b);
         gamma   = glm::dot(a, a) - 1;
     }
-    /// The quarter-discriminant f = β² - αγ (SPEC §7.1).
+    /// The quarter-discriminant f = β² - αγ (model.md §7.1).
     double f(const dvec3& o, const dvec3& d) const
     {
         double al, be, ga;
@@ -407,7 +407,7 @@ TEST_CASE("Limb, perspective: g <= 1, > 0 on rays that hit, < 0 on rays that "
 TEST_CASE("Limb, perspective: g depends on the ray's direction only",
           "[limb]")
 {
-    // SPEC §7.1 puts d on the plane d·n = 1; any positive multiple of a
+    // model.md §7.1 puts d on the plane d·n = 1; any positive multiple of a
     // direction is the same ray, and a non-unit n the same plane.
     const auto pc = perspective_cases()[1];
     Ellipsoid e   = pc.t.ellipsoid();

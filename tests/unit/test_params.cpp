@@ -85,7 +85,7 @@ first_difference(const ModelParams& a, const ModelParams& b)
     return "";
 }
 
-/// The SPEC's names, in the SPEC's order (§3, §4, §5, §6, §7), with the two
+/// The the model's names, in the model's order (§3, §4, §5, §6, §7), with the two
 /// keys beyond it, aa_phase (by the other §5 keys) and aa_widen (last).
 const std::vector<std::string> kSpecNames
     = { "terms",   "fx",     "fy",        "lacunarity", "c1",
@@ -159,7 +159,7 @@ numbers(const std::string& text)
 
 
 
-TEST_CASE("Params: the model keys are the SPEC's names in its order",
+TEST_CASE("Params: the model keys are the model's names in its order",
           "[params]")
 {
     CHECK(model_keys() == kSpecNames);
@@ -179,7 +179,7 @@ TEST_CASE("Params: the model keys are the SPEC's names in its order",
 
 
 
-TEST_CASE("Params: param_strings of the defaults lists the SPEC defaults",
+TEST_CASE("Params: param_strings of the defaults lists the model defaults",
           "[params]")
 {
     ModelParams p;
@@ -213,7 +213,7 @@ TEST_CASE("Params: param_strings of the defaults lists the SPEC defaults",
 
 
 
-TEST_CASE("Params: every SPEC name accepts its default", "[params]")
+TEST_CASE("Params: every model name accepts its default", "[params]")
 {
     const std::pair<const char*, const char*> defaults[]
         = { { "terms", "6" },          { "fx", "1" },
@@ -439,8 +439,8 @@ TEST_CASE("Params: aa_phase accepts carson and filter", "[params]")
     CHECK(set_param(p, "aa_phase", " carson ") == "");
     CHECK(p.texture.aa_phase == AAPhase::Carson);
     CHECK(set_param(p, "aa_phase", "Filter")
-          == "key 'aa_phase': 'Filter' is not a mode; expected carson (SPEC "
-             "5.2) or filter");
+          == "key 'aa_phase': 'Filter' is not a mode; expected carson (model.md "
+             "§5.2) or filter");
     CHECK(p.texture.aa_phase == AAPhase::Carson);
 }
 

@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// The plane view (SPEC §8) and its bulk evaluator: equal to the plain path,
+// The plane view (model.md §8) and its bulk evaluator: equal to the plain path,
 // and the same bits for every region, stride and thread count.
 
 #include "gardner/planeview.h"
@@ -158,7 +158,7 @@ same_bits(const std::vector<float>& a, const std::vector<float>& b)
 
 
 
-TEST_CASE("PlaneView: pixel centres and footprint per SPEC 8",
+TEST_CASE("PlaneView: pixel centres and footprint per model.md §8",
           "[planeview]")
 {
     const Window windows[] = { { 0, 0, 2, 1 },
@@ -285,7 +285,7 @@ TEST_CASE("PlaneView: the same window at 3x the resolution samples the same "
           "texture",
           "[planeview]")
 {
-    // SPEC §8: pixel (i, j) at W × H and pixel (3i+1, 3j+1) at 3W × 3H share
+    // model.md §8: pixel (i, j) at W × H and pixel (3i+1, 3j+1) at 3W × 3H share
     // a centre; with aa none only the band limit could differ, and it does
     // not apply.
     ViewCase c;

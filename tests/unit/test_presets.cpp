@@ -242,7 +242,7 @@ TEST_CASE("GardnerName: a preset sets the altitude and the window unless "
     CHECK(low.sky.altitude == 500);
     CHECK(request("gardner:view=sky").sky.altitude == 10);
 
-    // The window: extent high, square pixels (SPEC §8's 0,0,W/H,1 scaled).
+    // The window: extent high, square pixels (model.md §8's 0,0,W/H,1 scaled).
     ImageRequest plane = request("gardner:res=64x32:preset=cirrus");
     Window w           = plane.resolved_window();
     CHECK(w.x0 == 0);

@@ -1,8 +1,8 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// Ellipsoids as quadrics (SPEC §2, eq. 2).  Every expectation is computed
-// here from the SPEC's formulas (the polynomial written out, rotation
+// Ellipsoids as quadrics (model.md §2, eq. 2).  Every expectation is computed
+// here from the model's formulas (the polynomial written out, rotation
 // matrices built by hand, the sphere/ray intersection in closed form), never
 // by asking the code under test.
 
@@ -81,7 +81,7 @@ rot_z(double deg)
     return { { { c, -s, 0 }, { s, c, 0 }, { 0, 0, 1 } } };
 }
 
-/// SPEC §2: Z·Y·X Euler angles, X applied first.
+/// model.md §2: Z·Y·X Euler angles, X applied first.
 M3
 rotation_zyx(const dvec3& deg)
 {
@@ -521,7 +521,7 @@ TEST_CASE("from_coefficients refuses a single point whatever the rounding of "
           "Q(c)",
           "[quadric]")
 {
-    // (x-cx)² + (y-cy)² + (z-cz)² is a single point (SPEC §2: not a real,
+    // (x-cx)² + (y-cy)² + (z-cz)² is a single point (model.md §2: not a real,
     // non-degenerate ellipsoid).  Off the origin Q(c) is zero only up to
     // rounding, and the refusal must not depend on the sign of the last bit
     // of Q0 (the pivot tests are relative; this one must be too).
@@ -615,7 +615,7 @@ TEST_CASE("A small ellipsoid far from the origin is accepted", "[quadric]")
     // Q(c) = -1 here, while the terms it is computed from are about
     // |c|²/r²: rounding costs ~1e-16 of those, so these are real,
     // non-degenerate ellipsoids resolved to better than 1e-3 and must not be
-    // mistaken for a single point (SPEC §2 refuses only degenerate ones).
+    // mistaken for a single point (model.md §2 refuses only degenerate ones).
     struct Case {
         dvec3 c;
         double r;
@@ -731,7 +731,7 @@ TEST_CASE("intersect() returns nothing for rays pointing away", "[quadric]")
 TEST_CASE("intersect() returns nothing for a ray that starts inside",
           "[quadric]")
 {
-    // SPEC §7.1: a camera inside an ellipsoid sees it as absent.
+    // model.md §7.1: a camera inside an ellipsoid sees it as absent.
     const TestEllipsoid t { { 1, 2, 3 }, { 3, 1, 2 }, { 10, 50, -30 } };
     Ellipsoid e = make(t);
     Rng rng(8);

@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// Shading (SPEC §6, eq. 8) and translucency (SPEC §7, eq. 9 and 11),
+// Shading (model.md §6, eq. 8) and translucency (model.md §7, eq. 9 and 11),
 // and the coverage solver.
 
 #include "gardner/shading.h"
@@ -53,7 +53,7 @@ TEST_CASE("Shading: eq. 8 at hand-expanded values", "[shading]")
 
 
 
-TEST_CASE("Shading: eq. 8 weights each term as the SPEC does", "[shading]")
+TEST_CASE("Shading: eq. 8 weights each term as the model does", "[shading]")
 {
     TestRng rng(1);
     for (int k = 0; k < 200; ++k) {

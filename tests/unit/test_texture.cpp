@@ -1,8 +1,8 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// The texture function (SPEC §3-4, eq. 3-7) against a reference evaluator
-// written here straight from the SPEC, in long double with std::sin.
+// The texture function (model.md §3-4, eq. 3-7) against a reference evaluator
+// written here straight from the model, in long double with std::sin.
 
 #include "gardner/texture.h"
 
@@ -51,7 +51,7 @@ ref_phase_cycles(uint64_t seed, int term, int slot)
     return double(h >> 11) / 9007199254740992.0;
 }
 
-/// SPEC §5.3, in long double.
+/// model.md §5.3, in long double.
 LD
 ref_weight(AAMode mode, LD q, LD rho)
 {
@@ -72,7 +72,7 @@ ref_weight(AAMode mode, LD q, LD rho)
     return 1;
 }
 
-/// Term i (1-based) of eq. 4-5 and its seeded phases (SPEC §3), radians.
+/// Term i (1-based) of eq. 4-5 and its seeded phases (model.md §3), radians.
 struct RefTerm {
     LD FX, FY, C, phx, phy, psx, psy;
 };
@@ -95,7 +95,7 @@ ref_term(const TextureParams& p, int i)
     return t;
 }
 
-/// The number of terms (n, and nK for K) and texture space (SPEC §3-4).
+/// The number of terms (n, and nK for K) and texture space (model.md §3-4).
 struct RefSpace {
     int n, nK;
     LD x, y, z;
@@ -118,7 +118,7 @@ struct RefResult {
     int nx, ny;    ///< terms up to the first zero weight
 };
 
-/// SPEC eq. 3-7 with the weights of §5, for world point (X, Y, Z).
+/// model.md eq. 3-7 with the weights of §5, for world point (X, Y, Z).
 RefResult
 ref_eval(const TextureParams& p, double X, double Y, double Z, bool three_d,
          const Footprint& fp)
@@ -142,7 +142,7 @@ ref_eval(const TextureParams& p, double X, double Y, double Z, bool three_d,
         const RefTerm rt = ref_term(p, i);
         const LD FX = rt.FX, FY = rt.FY, C = rt.C;
         const LD phx = rt.phx, phy = rt.phy, psx = rt.psx, psy = rt.psy;
-        // SPEC §5.2
+        // model.md §5.2
         LD rho_x = FX * fp.dx + phase * (FY / 2) * fp.dy;
         LD rho_y = FY * fp.dy + phase * (FX / 2) * fp.dx;
         if (three_d) {
@@ -304,7 +304,7 @@ reference_sets()
 
 
 
-TEST_CASE("Texture: eval2d matches the SPEC formulas, seed 0", "[texture]")
+TEST_CASE("Texture: eval2d matches the model formulas, seed 0", "[texture]")
 {
     int index = 0;
     for (const TextureParams& p : reference_sets()) {
@@ -315,7 +315,7 @@ TEST_CASE("Texture: eval2d matches the SPEC formulas, seed 0", "[texture]")
 
 
 
-TEST_CASE("Texture: eval3d matches the SPEC formulas incl. eq. 7", "[texture]")
+TEST_CASE("Texture: eval3d matches the model formulas incl. eq. 7", "[texture]")
 {
     int index = 0;
     for (TextureParams p : reference_sets()) {
@@ -404,7 +404,7 @@ TEST_CASE("Texture: seed 0 has every phase 0", "[texture]")
 
 
 
-TEST_CASE("Texture: seeded eval matches the SPEC formulas", "[texture]")
+TEST_CASE("Texture: seeded eval matches the model formulas", "[texture]")
 {
     for (uint64_t seed : { uint64_t(1), uint64_t(987654321), ~uint64_t(0) }) {
         CAPTURE(seed);
@@ -705,7 +705,7 @@ TEST_CASE("Texture: terms=auto stops where the footprint truncates it",
         if (d > 1e-6) {
             CHECK(nx < 24);
         } else {
-            CHECK(nx == 24);  // the SPEC's cap
+            CHECK(nx == 24);  // the model's cap
         }
         CHECK(max_error(p, false, fp, 3, 100) <= 1e-6);
     }
@@ -757,7 +757,7 @@ TEST_CASE("Texture: Create refuses invalid parameters and names them",
 
 
 
-TEST_CASE("Texture: eval with a footprint is the SPEC-weighted series",
+TEST_CASE("Texture: eval with a footprint is the model-weighted series",
           "[texture]")
 {
     const Footprint fps[] = { { 0.004, 0.004, 0.0 },
@@ -826,7 +826,7 @@ TEST_CASE("Texture: aa_phase=filter matches the filtered series",
             }
 }
 
-TEST_CASE("Texture: aa_phase=filter with every weight 1 is the SPEC's series",
+TEST_CASE("Texture: aa_phase=filter with every weight 1 is the model's series",
           "[texture]")
 {
     TestRng rng(5);

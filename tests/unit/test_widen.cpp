@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// aa_widen (beyond the SPEC): the variance the antialiasing weights remove
+// aa_widen (beyond the paper): the variance the antialiasing weights remove
 // (GardnerTexture::removed_variance) against a brute-force average over the
 // footprints of a whole period of the texture, and widen_ramp() against
 // eq. 9 widened about its midpoint, written out here.
@@ -87,7 +87,7 @@ TEST_CASE("Widen: widen_ramp widens eq. 9 about its midpoint", "[widen]")
         CHECK(translucency_ellipsoid(It, g, r.T1, r.T2, r.D)
               == Approx(want11).margin(1e-12));
     }
-    // Off: the SPEC's ramp, bit for bit.
+    // Off: the model's ramp, bit for bit.
     Ramp same = widen_ramp(Ramp { 0.1, 0.3, 0.25 }, 0, 0.02);
     CHECK((same.T1 == 0.1 && same.T2 == 0.3 && same.D == 0.25));
     same = widen_ramp(Ramp { 0.1, 0.3, 0.25 }, 12, 0);

@@ -2,7 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 
 /// \file
-/// gardner-aa: is series truncation against the footprint (SPEC §5) an
+/// gardner-aa: is series truncation against the footprint (model.md §5) an
 /// antialiasing filter?  Renders three scenes in every `aa` mode at one
 /// sample per pixel and measures them against a brute-force supersampled
 /// aa=none reference, next to a 4×4-supersampled aa=none render and to
@@ -295,7 +295,7 @@ main(int argc, char** argv)
     Progress progress(o.quiet);
 
     std::string err;
-    // The four modes of SPEC §5.3, the same parameters otherwise.
+    // The four modes of model.md §5.3, the same parameters otherwise.
     const AAMode modes[4]
         = {AAMode::None, AAMode::Truncate, AAMode::Fade, AAMode::Box};
     std::vector<GardnerTexture> textures;
@@ -319,7 +319,7 @@ main(int argc, char** argv)
     setup.light.fy      = o.model.texture.fy;
     std::vector<std::unique_ptr<Shader>> shaders;
     std::vector<std::unique_ptr<GardnerTexture>> filtered; // +pf rows
-    // The model's own aa_widen, if given, applies to the SPEC's rows as it
+    // The model's own aa_widen, if given, applies to the model's rows as it
     // does in the plug-in and the compositor; --widen-k adds the +wD rows.
     const double k = o.model.translucency.aa_widen;
     for (int m = 0; m < 4; ++m) {

@@ -16,7 +16,7 @@ namespace {
 const char* kUsage = R"(usage: gardner-aa [options] [key=value ...]
 
 Measure the Gardner texture's antialiasing (series truncation against the
-footprint, SPEC 5) in the scenes sky, zoom and ellipsoids: each aa mode at
+footprint, model.md §5) in the scenes sky, zoom and ellipsoids: each aa mode at
 one sample per pixel against a reference of N x N stratified aa=none samples
 per pixel (box filter), next to a 4x4 stratified aa=none render and to
 OpenImageIO's TextureSystem (trilinear, anisotropic) on a maketx texture.
@@ -49,7 +49,7 @@ Options:
   -q, --quiet         no progress on stderr
   -h, --help          this text
 
-key=value           a model key (SPEC names, as in the plug-in: seed=3,
+key=value           a model key (model names, as in the plug-in: seed=3,
                     terms=8, t1=0.3, ...; not aa, which every row sets) or a
                     scene key: altitude, camera_height, heading, pitch,
                     roll, fov, step, zoom=NU0,NU1, zoom_center=X,Y,
@@ -207,7 +207,7 @@ parse_args(int argc, char** argv)
             if (!known) {
                 if (!is_model_key(key))
                     usage_error("unknown key '" + key + "' (in '" + a
-                                + "'); expected a model key (SPEC names) or "
+                                + "'); expected a model key (model names) or "
                                   "a scene key: altitude, camera_height, "
                                   "heading, pitch, roll, fov, step, zoom, "
                                   "zoom_center, field_pitch, field_fov");

@@ -38,7 +38,7 @@ except ImportError as e:
     sys.exit("plot.py: %s; run with Debian's /usr/bin/python3 "
              "(python3-numpy, python3-matplotlib, python3-openimageio)" % e)
 
-# Renders in the table's order, with a style per family: the SPEC's modes
+# Renders in the table's order, with a style per family: the model's modes
 # solid, widened D dashed, the phase-filter experiment dotted, the
 # alternatives in grey and black.
 STYLE = {

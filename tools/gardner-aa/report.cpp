@@ -146,7 +146,7 @@ format_table(const std::vector<Row>& rows, const std::string& header)
          "the 4x4\naa=none render, in at most 1/8 of its time; fade's "
          "flicker at most 1/3 of\ntruncate's.  Per channel, the best of fade "
          "and box; of fade+wD and "
-         "box+wD;\nand of the phase-filter experiment's rows (not the SPEC's "
+         "box+wD;\nand of the phase-filter experiment's rows (not the model's "
          "modes).\n\n";
     std::string scenes_seen;
     for (const Row& r : rows) {
@@ -154,7 +154,7 @@ format_table(const std::vector<Row>& rows, const std::string& header)
             continue;
         scenes_seen += "|" + r.scene + "|";
         for (int c = 0; c < kChannels; ++c) {
-            // The SPEC's modes; with D widened (TR and S only: T is the
+            // The the model's modes; with D widened (TR and S only: T is the
             // same); the phase-filter experiment.
             std::vector<std::vector<std::string>> groups = {
                 {"fade", "box"},

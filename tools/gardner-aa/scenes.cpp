@@ -73,7 +73,7 @@ private:
     glm::dvec3 m_N; ///< the plane's normal, facing the camera
 };
 
-/// SPEC §8's plane view over a window: the plane straight on from below.
+/// model.md §8's plane view over a window: the plane straight on from below.
 class ZoomView final : public View {
 public:
     ZoomView(int W, int H, double x0, double y0, double x1, double y1,
@@ -93,7 +93,7 @@ public:
     Sample sample(double px, double py, const Shader& shader) const override
     {
         Sample out;
-        // SPEC §8: x = x0 + (i + 1/2)·(x1 - x0)/W at pixel centres.
+        // model.md §8: x = x0 + (i + 1/2)·(x1 - x0)/W at pixel centres.
         glm::dvec3 P(m_x0 + px * m_dx, m_y0 + py * m_dy, 0.0);
         glm::dvec3 dPdu(m_dx, 0.0, 0.0), dPdv(0.0, m_dy, 0.0);
         shader.plane(P, dPdu, dPdv, out.T, out.TR);
@@ -113,8 +113,8 @@ private:
     Lighting m_light;
 };
 
-/// Ellipsoids composited nearest first (SPEC §9), eq. 11 with the limb
-/// function of each (SPEC §7.1).
+/// Ellipsoids composited nearest first (model.md §9), eq. 11 with the limb
+/// function of each (model.md §7.1).
 class EllipsoidFieldView final : public View {
 public:
     struct Object {
@@ -356,7 +356,7 @@ make_ellipsoid_view(const SceneParams& p, const Lighting& light, int W, int H,
             std::optional<LimbFunction> limb
                 = LimbFunction::for_camera(*e, *camera);
             if (!limb)
-                continue; // SPEC §7.1: a camera inside sees it absent
+                continue; // model.md §7.1: a camera inside sees it absent
             objects.push_back({*e, *limb, radii.x * 1.000001});
         }
     return std::make_unique<EllipsoidFieldView>(*camera, std::move(objects),

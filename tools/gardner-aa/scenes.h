@@ -10,11 +10,11 @@
 ///   sky         the sky plane Z = altitude receding to the horizon, seen
 ///               through a pinhole camera on the ground (the plug-in's
 ///               view=sky); its frames move the camera forward.
-///   zoom        the plane view (SPEC §8) in a geometric zoom sweep, from
+///   zoom        the plane view (model.md §8) in a geometric zoom sweep, from
 ///               many pixels per base period to many periods per pixel.
 ///   ellipsoids  a field of flattened ellipsoids at the cloud deck, seen
 ///               at a grazing angle, composited with *over* in distance
-///               order (SPEC §9) over black, eq. 11 and the limb function.
+///               order (model.md §9) over black, eq. 11 and the limb function.
 ///
 /// Every sample carries its footprint for one pixel step from the analytic
 /// ray differentials, so the same View serves the 1-spp renders (where

@@ -6,7 +6,7 @@
 /// \file
 /// How a surface sample gets its texture T and translucency TR, the one
 /// thing that differs between the renders gardner-aa compares:
-///   GardnerShader        the series itself in one `aa` mode (SPEC §5.3),
+///   GardnerShader        the series itself in one `aa` mode (model.md §5.3),
 ///                        optionally with D widened by the footprint;
 ///   TextureSystemShader  what a user would do instead: the texture baked
 ///                        over one period, made a MIP-mapped tiled texture
@@ -94,7 +94,7 @@ std::optional<double> texture_period(const TextureParams& p);
 /// the two series' frequencies), as a power of two, at most `max_side`.
 int bake_resolution(const GardnerTexture& texture, double period, int max_side);
 
-/// The sky plane over [0, P]² baked into `path`: the plane view (SPEC §8)
+/// The sky plane over [0, P]² baked into `path`: the plane view (model.md §8)
 /// at N × N, channels T and TR, through ImageBufAlgo::make_texture with
 /// maketx's defaults (box filter for the MIP levels, tiles 64 × 64) and
 /// periodic wrap, float texels.  `texture` should be the default aa=fade:

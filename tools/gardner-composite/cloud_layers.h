@@ -20,7 +20,7 @@
 
 namespace gardner::composite {
 
-/// Move an ellipsoid by its texture's wind·time (SPEC §4 moves texture
+/// Move an ellipsoid by its texture's wind·time (model.md §4 moves texture
 /// space by the same amount, so the texture rides on the cloud).
 void drift_with_wind(const std::string& path, EllipsoidDesc& e);
 

@@ -3,7 +3,7 @@
 
 /// \file
 /// gardner-composite: render a cloud scene (sky-plane layers and ellipsoid
-/// layers over a background, SPEC §5-9) into a multi-layer scene-linear
+/// layers over a background, model.md §5-9) into a multi-layer scene-linear
 /// OpenEXR and display-referred images, colour through OpenColorIO.
 ///
 ///   gardner-composite [options] scene.json -o out.exr [-o out.png ...]

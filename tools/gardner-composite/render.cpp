@@ -205,7 +205,7 @@ Renderer::Create(const Scene& scene, Background background, std::string* error)
                 std::optional<LimbFunction> limb
                     = LimbFunction::for_camera(ed.ellipsoid, r->m_camera);
                 if (!limb)
-                    continue; // SPEC §7.1: a camera inside sees it absent
+                    continue; // model.md §7.1: a camera inside sees it absent
                 PixelRect rect = screen_bounds(ed.ellipsoid, r->m_camera);
                 if (rect.empty())
                     continue;
@@ -280,7 +280,7 @@ Renderer::color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
     double I            = shade(m.shading, Id, Is, T); // eq. 8, It = T
     glm::dvec3 c        = I * m.shading.color * m_sun_rgb;
     for (int k = 0; k < 3; ++k)
-        rgba[k] = c[k] * alpha; // premultiplied (SPEC §9)
+        rgba[k] = c[k] * alpha; // premultiplied (model.md §9)
     rgba[3] = alpha;
 }
 
@@ -290,7 +290,7 @@ Renderer::shade_plane(const Ray& ray, double s, const Layer& layer,
 {
     const Material& m = m_materials[layer.material];
     glm::dvec3 P      = ray.o + s * ray.d;
-    // SPEC §6: seen from below N = (0,0,-1); from above, (0,0,1).
+    // model.md §6: seen from below N = (0,0,-1); from above, (0,0,1).
     glm::dvec3 N(0.0, 0.0, ray.d.z > 0 ? -1.0 : 1.0);
     glm::dvec3 dPdu, dPdv;
     hit_differentials(ray, s, N, dPdu, dPdv);
@@ -312,7 +312,7 @@ Renderer::shade_ellipsoid(const Ray& ray, double s, const Object& o,
     hit_differentials(ray, s, N, dPdu, dPdv);
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
     double T     = m.texture->eval3d(P, fp);
-    double g     = o.limb.g(ray.o, ray.d); // SPEC §7.1
+    double g     = o.limb.g(ray.o, ray.d); // model.md §7.1
     Ramp ramp    = m.ramp(fp, true);
     double alpha = 1 - translucency_ellipsoid(T, g, ramp.T1, ramp.T2, ramp.D);
     color_of(m, N, ray.d, T, alpha, rgba); // eq. 11 above, eq. 8 here
@@ -360,7 +360,7 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
         return a.s < b.s || (a.s == b.s && a.order < b.order);
     });
 
-    // 2. *over*, nearest first (SPEC §9), into the composite (acc[0..3])
+    // 2. *over*, nearest first (model.md §9), into the composite (acc[0..3])
     //    and each layer alone (acc[4 + 4l ..]).  A hit behind an opaque
     //    composite and an opaque layer adds exactly zero to both, so it is
     //    not shaded at all.

@@ -4,7 +4,7 @@
 #pragma once
 
 /// \file
-/// The compositor's renderer (SPEC §5-9): one ray per pixel (or N×N with
+/// The compositor's renderer (model.md §5-9): one ray per pixel (or N×N with
 /// supersampling), every surface it meets in front of the camera shaded by
 /// eq. 8 and made translucent by eq. 9 (sky planes) or eq. 11 (ellipsoids),
 /// antialiased by series truncation against the footprint of the analytic

@@ -101,7 +101,7 @@ struct Scene {
 
 /// Parse and validate a scene from JSON text at frame time `time` (seconds):
 /// keyframed values are resolved at that time (animation.h), every layer's
-/// `time` key is an offset added to it (SPEC §4), and every ellipsoid
+/// `time` key is an offset added to it (model.md §4), and every ellipsoid
 /// drifts by its `wind`·`time`, so the texture stays on the cloud as both
 /// move.  `base_dir` resolves relative image file names.  Returns an empty
 /// string, or the first error as

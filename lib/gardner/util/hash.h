@@ -5,7 +5,7 @@
 
 /// \file
 /// The platform-independent integer hash that turns a seed into phases
-/// (SPEC §3).  Only 64-bit unsigned integer arithmetic is used, whose
+/// (model.md §3).  Only 64-bit unsigned integer arithmetic is used, whose
 /// results C++ defines exactly, so every platform draws the same phases.
 
 #include <cstdint>
@@ -22,7 +22,7 @@ mix64(uint64_t z)
     return z ^ (z >> 31);
 }
 
-/// Which of a term's four phases is drawn (SPEC §3: φx, φy, ψx, ψy).
+/// Which of a term's four phases is drawn (model.md §3: φx, φy, ψx, ψy).
 enum class PhaseSlot : uint64_t { PhiX = 0, PhiY = 1, PsiX = 2, PsiY = 3 };
 
 /// hash(seed, term, slot): h = mix64(seed + γ); h ^= 4·term + slot (term

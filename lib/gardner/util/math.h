@@ -16,7 +16,7 @@ constexpr double kPi    = 3.14159265358979323846;
 constexpr double kTwoPi = 6.28318530717958647692;
 
 /// Fractional part of `t` in cycles, in [-0.5, 0.5]: the argument reduction
-/// that keeps sin accurate when t is large (SPEC §3, coordinates to 1e5).
+/// that keeps sin accurate when t is large (model.md §3, coordinates to 1e5).
 /// Rounds to the nearest integer by adding and subtracting 1.5·2⁵², exact
 /// for |t| < 2⁵¹ (beyond that a double has no fraction left to keep) and
 /// inline on baseline x86-64, where std::nearbyint is a library call.  The
@@ -64,7 +64,7 @@ cos2pi(double t)
     return sin2pi_reduced(reduce_cycles(t + 0.25));
 }
 
-/// SPEC §5.3: smoothstep(e0,e1,v) = t²(3-2t), t = clamp((v-e0)/(e1-e0),0,1).
+/// model.md §5.3: smoothstep(e0,e1,v) = t²(3-2t), t = clamp((v-e0)/(e1-e0),0,1).
 inline double
 smoothstep(double e0, double e1, double v)
 {
