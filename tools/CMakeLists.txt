@@ -1,19 +1,4 @@
-# Programs: the benchmark (later issues add the compositor and the
-# antialiasing tool), and the quick-start script.
-
-add_executable(gardner-bench gardner-bench/main.cpp)
-target_link_libraries(gardner-bench PRIVATE gardner)
-# libnoise (Debian's libnoise-dev) is the peer the benchmark measures
-# against; without it the benchmark still runs its own cases.
-find_path(LIBNOISE_INCLUDE_DIR libnoise/noise.h)
-find_library(LIBNOISE_LIBRARY noise)
-if(LIBNOISE_INCLUDE_DIR AND LIBNOISE_LIBRARY)
-    target_compile_definitions(gardner-bench PRIVATE GARDNER_HAVE_LIBNOISE)
-    target_include_directories(gardner-bench PRIVATE ${LIBNOISE_INCLUDE_DIR})
-    target_link_libraries(gardner-bench PRIVATE ${LIBNOISE_LIBRARY})
-endif()
-install(TARGETS gardner-bench RUNTIME DESTINATION bin)
-
-# The compositor (issue 4).
+# The programs: one folder each.
+add_subdirectory(gardner-bench)
 add_subdirectory(gardner-composite)
 add_subdirectory(gardner-aa)

@@ -15,15 +15,18 @@ build="${GARDNER_BUILD:-$here/build}"
 jobs="${GARDNER_JOBS:-2}"
 
 # Debian 12 packages: the toolchain, OpenImageIO (library and oiiotool,
-# iinfo, idiff, maketx), OpenColorIO, OpenEXR/Imath, GLM, Catch2, JSON, and
-# Debian's Python with numpy and OpenImageIO bindings for the end-to-end
-# tests.
+# iinfo, idiff, maketx, testtex), OpenColorIO, OpenEXR/Imath, GLM, Catch2,
+# JSON, libnoise (the benchmark's peer), and Debian's Python with numpy,
+# OpenImageIO bindings and matplotlib (gardner-aa's plots) for the tools and
+# the end-to-end tests.  tests/e2e/test_install_steps.py fails naming any
+# package that a test, tool or build step uses and this list (or .ci/run's)
+# does not bring.
 packages=(
-    cmake g++ make pkg-config
+    cmake g++ make pkg-config git
     libopenimageio-dev openimageio-tools
     libopencolorio-dev opencolorio-tools libopenexr-dev libimath-dev
     libglm-dev catch2 nlohmann-json3-dev libnoise-dev
-    python3 python3-numpy python3-openimageio
+    python3 python3-numpy python3-openimageio python3-matplotlib time
 )
 
 usage() {
@@ -52,10 +55,16 @@ install_packages() {
         --no-install-recommends "${missing[@]}"
 }
 
+# Configure and build in $build: every target, or only those named.
 build_project() {
-    echo "quickstart: building in $build"
-    cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
-    cmake --build "$build" -j "$jobs"
+    echo "quickstart: building in $build${*:+ (targets: $*)}"
+    # Configured once; later runs build incrementally (CMake reconfigures by
+    # itself when a CMakeLists.txt changes).
+    [ -f "$build/CMakeCache.txt" ] \
+        || cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
+    local targets=()
+    for t in "$@"; do targets+=(--target "$t"); done
+    cmake --build "$build" -j "$jobs" "${targets[@]}"
 }
 
 demo() {
@@ -84,7 +93,7 @@ demo() {
 case "$1" in
 demo)
     install_packages
-    build_project
+    build_project gardner-composite gardner.imageio  # what demo runs
     demo
     ;;
 test)

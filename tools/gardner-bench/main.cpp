@@ -24,6 +24,9 @@
 #    include <libnoise/noise.h>
 #endif
 
+#include <OpenImageIO/argparse.h>
+#include <OpenImageIO/strutil.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -48,13 +51,20 @@ best_seconds(int repeat, const std::function<void()>& run)
 }
 
 [[noreturn]] void
-usage(const char* why)
+usage_error(const std::string& why)
 {
-    std::fprintf(stderr,
-                 "gardner-bench: %s\n"
-                 "usage: gardner-bench [--res WxH] [--terms N] [--repeat N]\n",
-                 why);
+    std::fprintf(stderr, "gardner-bench: %s\n(see gardner-bench --help)\n",
+                 why.c_str());
     std::exit(2);
+}
+
+/// `WxH` with W, H >= 1, as oiiotool writes a resolution.
+bool
+parse_resolution(const std::string& text, int& width, int& height)
+{
+    char tail = 0;
+    return std::sscanf(text.c_str(), "%dx%d%c", &width, &height, &tail) == 2
+           && width >= 1 && height >= 1;
 }
 
 }  // namespace
@@ -64,33 +74,45 @@ usage(const char* why)
 int
 main(int argc, char** argv)
 {
-    int width = 2048, height = 1024, repeat = 3;
+    OIIO::ArgParse ap;
+    ap.intro("gardner-bench -- the plane view's speed against the paths a "
+             "user would otherwise take, measured in the same run")
+        .usage("gardner-bench [--res WxH] [--terms N] [--repeat N]")
+        .add_version(GARDNER_VERSION)
+        .exit_on_error(false);
+    ap.arg("--res %s:WxH").help("the pixel grid (default 2048x1024)");
+    ap.arg("--terms %s:N").help("terms of each series: 1..16 or auto "
+                                "(default: the model's, 6)");
+    ap.arg("--repeat %s:N").help("runs of each case; the fastest is reported "
+                                 "(default 3)");
+    ap["res"]    = "2048x1024";
+    ap["repeat"] = "3";
+    if (ap.parse_args(argc, (const char**)argv) < 0)
+        usage_error(ap.geterror());
+    if (ap.aborted())  // --help or --version, already answered
+        return 0;
+
+    const std::string res   = ap["res"].get();
+    const std::string terms = ap["terms"].get();
+    int width = 0, height = 0;
+    if (!parse_resolution(res, width, height))
+        usage_error("--res: '" + res + "'; expected WxH with W, H >= 1");
+    const std::string repeat_text = ap["repeat"].get();
+    int repeat = OIIO::Strutil::stoi(repeat_text);
+    if (!OIIO::Strutil::string_is_int(repeat_text) || repeat < 1)
+        usage_error("--repeat: '" + repeat_text
+                    + "'; expected an integer >= 1");
     gardner::ModelParams params;
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        if (i + 1 >= argc)
-            usage(("missing value after " + a).c_str());
-        std::string v = argv[++i];
-        if (a == "--res") {
-            if (std::sscanf(v.c_str(), "%dx%d", &width, &height) != 2
-                || width < 1 || height < 1)
-                usage("--res expects WxH with W, H >= 1");
-        } else if (a == "--repeat") {
-            repeat = std::atoi(v.c_str());
-            if (repeat < 1)
-                usage("--repeat expects an integer >= 1");
-        } else if (a == "--terms") {
-            std::string err = gardner::set_param(params, "terms", v);
-            if (!err.empty())
-                usage(err.c_str());
-        } else
-            usage(("unknown option " + a).c_str());
+    if (!terms.empty()) {
+        std::string err = gardner::set_param(params, "terms", terms);
+        if (!err.empty())
+            usage_error("--terms: " + err);
     }
 
     std::string err;
     auto tex = gardner::GardnerTexture::Create(params.texture, &err);
     if (!tex)
-        usage(err.c_str());
+        usage_error(err);
     gardner::Window window { 0, 0, double(width) / height, 1 };
     gardner::PlaneView view(*tex, params.translucency.t1, params.translucency.d,
                             width, height, window);

@@ -1,0 +1,97 @@
+# Copyright Contributors to the gardner project.
+# SPDX-License-Identifier: Apache-2.0
+
+"""`cmake --install` makes the plug-in usable with no environment variable
+set by hand.
+
+Debian's OpenImageIO 2.4 has no plug-in folder of its own: it searches only
+OIIO_LIBRARY_PATH and LD_LIBRARY_PATH.  The install therefore puts the
+plug-in in PREFIX/lib/OpenImageIO-plugins and writes the one line that
+points OIIO_LIBRARY_PATH there as a profile script, which login shells read:
+/etc/profile.d/gardner.sh for the default prefix /usr/local (and /usr),
+PREFIX/etc/profile.d/gardner.sh otherwise.
+
+* an install into a scratch prefix: in a clean environment (`env -i`),
+  sourcing the installed script is all `iinfo -v gardner:res=64x64` needs;
+  sourcing it twice adds the folder once; without it the name is not found;
+* with the default prefix, staged with DESTDIR: the plug-in lands in
+  usr/local/lib/OpenImageIO-plugins and the script in etc/profile.d, naming
+  /usr/local/lib/OpenImageIO-plugins.
+"""
+
+import os
+import subprocess
+
+import gardner_e2e
+
+t = gardner_e2e.Test("test_install")
+BUILD = os.path.dirname(gardner_e2e.PLUGIN_DIR)
+prefix = t.path("prefix")
+
+
+def cmake_install(*args, env=None):
+    r = subprocess.run(["cmake", "--install", BUILD] + list(args),
+                       capture_output=True, text=True, env=env)
+    t.check("cmake --install %s" % " ".join(args), r.returncode == 0,
+            r.stdout[-1500:] + r.stderr[-1500:])
+
+
+cmake_install("--prefix", prefix)
+plugin = os.path.join(prefix, "lib", "OpenImageIO-plugins",
+                      "gardner.imageio.so")
+script = os.path.join(prefix, "etc", "profile.d", "gardner.sh")
+t.check("the plug-in is installed in PREFIX/lib/OpenImageIO-plugins",
+        os.path.isfile(plugin))
+t.check("the profile script is installed in PREFIX/etc/profile.d",
+        os.path.isfile(script))
+for prog in ("gardner-composite", "gardner-aa", "gardner-bench"):
+    t.check("%s is installed in PREFIX/bin" % prog,
+            os.access(os.path.join(prefix, "bin", prog), os.X_OK))
+
+clean = ["env", "-i", "PATH=/usr/bin:/bin", "HOME=" + t.path()]
+# LD_PRELOAD etc. of a sanitizer build must survive env -i.
+for k in ("LD_PRELOAD", "ASAN_OPTIONS", "LSAN_OPTIONS", "UBSAN_OPTIONS",
+          "TSAN_OPTIONS"):
+    if k in os.environ:
+        clean.append("%s=%s" % (k, os.environ[k]))
+
+
+def sh(text):
+    r = subprocess.run(clean + ["sh", "-c", text], capture_output=True,
+                       text=True)
+    return r.returncode, r.stdout, r.stderr
+
+
+rc, out, err = sh(". '%s' && iinfo -v gardner:res=64x64" % script)
+t.check("after the profile script, iinfo -v gardner:res=64x64 reads a 64x64 "
+        "gardner image", rc == 0 and "64 x   64, 2 channel" in out
+        and "channel list: T, TR" in out, out + err)
+rc, out, err = sh(". '%s'; . '%s'; printf %%s \"$OIIO_LIBRARY_PATH\""
+                  % (script, script))
+t.check("sourced twice, the script adds the plug-in folder once",
+        out == os.path.dirname(plugin), repr(out))
+rc, out, err = sh("OIIO_LIBRARY_PATH=/somewhere; . '%s'; "
+                  "printf %%s \"$OIIO_LIBRARY_PATH\"" % script)
+t.check("the script keeps a folder already in OIIO_LIBRARY_PATH",
+        out == os.path.dirname(plugin) + ":/somewhere", repr(out))
+rc, out, err = sh("iinfo -v gardner:res=64x64")
+t.check("control: without the script the name is not found", rc != 0,
+        out + err)
+
+# The default prefix, staged.
+stage = t.path("stage")
+cmake_install(env=dict(os.environ, DESTDIR=stage))
+staged_plugin = os.path.join(stage, "usr", "local", "lib",
+                             "OpenImageIO-plugins", "gardner.imageio.so")
+staged_script = os.path.join(stage, "etc", "profile.d", "gardner.sh")
+t.check("default prefix: the plug-in goes to "
+        "/usr/local/lib/OpenImageIO-plugins", os.path.isfile(staged_plugin))
+t.check("default prefix: the script goes to /etc/profile.d",
+        os.path.isfile(staged_script))
+if os.path.isfile(staged_script):
+    text = open(staged_script).read()
+    t.check("default prefix: the script points OIIO_LIBRARY_PATH at "
+            "/usr/local/lib/OpenImageIO-plugins",
+            'OIIO_LIBRARY_PATH="/usr/local/lib/OpenImageIO-plugins' in text,
+            text)
+t.finish()
