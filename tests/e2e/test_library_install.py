@@ -1,0 +1,113 @@
+# Copyright Contributors to the gardner project.
+# SPDX-License-Identifier: Apache-2.0
+
+"""The library as a library: a program outside the project builds against
+the installed tree and gets the same texture as the plug-in.
+
+`cmake --install` into a scratch prefix, then tests/library-client/ (a
+one-file program that evaluates T at a world point) is built three ways:
+with CMake's find_package(gardner) against gardner::gardner (the shared
+libgardner.so.0) and gardner::gardner_static, and with g++ and
+`pkg-config --cflags --libs gardner`.  Each build's T at a few plane-view
+pixel centres equals the plug-in's T of `gardner:res=8x8:seed=3:aa=none`
+there (float, so to 1e-6), and the shared build really loads the installed
+libgardner.so.0.
+"""
+
+import os
+import subprocess
+
+import gardner_e2e
+
+t = gardner_e2e.Test("test_library_install")
+BUILD = os.path.dirname(gardner_e2e.PLUGIN_DIR)
+CLIENT = os.path.join(gardner_e2e.SOURCE_DIR, "tests", "library-client")
+prefix = t.path("prefix")
+libdir = os.path.join(prefix, "lib")
+
+
+def run(args, what, env=None, cwd=None):
+    r = subprocess.run(args, capture_output=True, text=True, env=env,
+                       cwd=cwd)
+    t.check(what, r.returncode == 0, (r.stdout + r.stderr)[-2000:])
+    return r
+
+
+run(["cmake", "--install", BUILD, "--prefix", prefix],
+    "cmake --install into a scratch prefix")
+for f in ("include/gardner/texture.h", "include/gardner/util/math.h",
+          "lib/libgardner.a", "lib/libgardner.so.0",
+          "lib/cmake/gardner/gardnerConfig.cmake",
+          "lib/cmake/gardner/gardnerConfigVersion.cmake",
+          "lib/pkgconfig/gardner.pc"):
+    t.check("installed %s" % f, os.path.exists(os.path.join(prefix, f)))
+t.check("libgardner.so is a link to the versioned library",
+        os.path.realpath(os.path.join(libdir, "libgardner.so")).endswith(
+            "libgardner.so.0.1.0"))
+r = subprocess.run(["objdump", "-p", os.path.join(libdir, "libgardner.so")],
+                   capture_output=True, text=True)
+t.check("the shared library's SONAME is libgardner.so.0",
+        "SONAME               libgardner.so.0" in r.stdout, r.stdout[-500:])
+
+# Sanitizer builds pass their runtime on to the client.
+sanitize = []
+cache = open(os.path.join(BUILD, "CMakeCache.txt")).read()
+for line in cache.splitlines():
+    if line.startswith("GARDNER_SANITIZE:") and line.split("=", 1)[1]:
+        sanitize = ["-fsanitize=" + line.split("=", 1)[1]]
+compiler = [l.split("=", 1)[1] for l in cache.splitlines()
+            if l.startswith("CMAKE_CXX_COMPILER:")][0]
+
+clients = {}
+for kind, static in (("shared", "OFF"), ("static", "ON")):
+    build = t.path("client-" + kind)
+    run(["cmake", "-S", CLIENT, "-B", build, "-DCMAKE_PREFIX_PATH=" + prefix,
+         "-DCMAKE_CXX_COMPILER=" + compiler,
+         "-DCMAKE_CXX_FLAGS=" + " ".join(sanitize),
+         "-DCMAKE_EXE_LINKER_FLAGS=" + " ".join(sanitize),
+         "-DGARDNER_CLIENT_STATIC=" + static],
+        "find_package(gardner) configures the client (%s)" % kind)
+    run(["cmake", "--build", build], "the client builds against "
+        "gardner::%s" % ("gardner_static" if static == "ON" else "gardner"))
+    clients["cmake, " + kind] = os.path.join(build, "client")
+
+env = dict(os.environ, PKG_CONFIG_PATH=os.path.join(libdir, "pkgconfig"))
+flags = run(["pkg-config", "--cflags", "--libs", "gardner"],
+            "pkg-config --cflags --libs gardner", env=env).stdout.split()
+t.check("pkg-config names the installed include and lib folders",
+        "-I" + os.path.join(prefix, "include") in flags
+        and "-L" + libdir in flags and "-lgardner" in flags, flags)
+exe = t.path("client-pkgconfig")
+run([compiler, os.path.join(CLIENT, "client.cpp"), "-o", exe] + flags
+    + sanitize + ["-Wl,-rpath," + libdir],
+    "the client builds with pkg-config's flags")
+clients["pkg-config"] = exe
+
+r = subprocess.run(["ldd", clients["cmake, shared"]], capture_output=True,
+                   text=True)
+t.check("the shared client loads the installed libgardner.so.0",
+        os.path.join(libdir, "libgardner.so.0") in r.stdout, r.stdout)
+r = subprocess.run(["ldd", clients["cmake, static"]], capture_output=True,
+                   text=True)
+t.check("the static client needs no libgardner.so",
+        "libgardner" not in r.stdout, r.stdout)
+
+# The reference: the plug-in's T (world = texture space with the defaults;
+# pixel (i, j) of 8x8 samples x = (i + 0.5)/8, y = (j + 0.5)/8).
+img = gardner_e2e.read_image("gardner:res=8x8:seed=3:aa=none")
+T = img.channel("T")
+for name, exe in sorted(clients.items()):
+    for (i, j) in ((0, 0), (3, 5), (7, 2)):
+        x, y = (i + 0.5) / 8, (j + 0.5) / 8
+        r = subprocess.run([exe, "seed=3", repr(x), repr(y)],
+                           capture_output=True, text=True)
+        ok = r.returncode == 0
+        got = float(r.stdout) if ok else float("nan")
+        t.check_close("%s client: T(%g, %g) equals the plug-in's pixel "
+                      "(%d, %d)" % (name, x, y, i, j), got, float(T[j, i]),
+                      1e-6)
+r = subprocess.run([clients["pkg-config"], "gain=2", "0", "0"],
+                   capture_output=True, text=True)
+t.check("the client reports the library's own error for a bad key",
+        r.returncode == 1 and "key 'gain'" in r.stderr, r.stderr)
+t.finish()
