@@ -80,8 +80,10 @@ foreach(_script ${GARDNER_E2E_TESTS})
              "GARDNER_BUILD_DIR=${PROJECT_BINARY_DIR}"
              "GARDNER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
              ${GARDNER_E2E_SANITIZER_ENV})
+    # Exit 77: the test cannot run here (test_slurm_farm needs root to
+    # start its private cluster), reported as skipped, not passed.
     set_tests_properties("e2e: ${_name}" PROPERTIES ENVIRONMENT "${_env}"
-                         TIMEOUT 900)
+                         TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()
 
 # A C++ client of the plug-in through ImageCache and TextureSystem, from

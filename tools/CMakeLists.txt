@@ -2,3 +2,6 @@
 add_subdirectory(gardner-bench)
 add_subdirectory(gardner-composite)
 add_subdirectory(gardner-aa)
+
+# The Slurm front end: a script, installed beside the compositor it runs.
+install(PROGRAMS gardner-slurm DESTINATION bin)

@@ -156,10 +156,26 @@ def package_of(path):
 # ---- what the project uses ---------------------------------------------------
 
 files = repo_files()
-py_files = [f for f in files if f.endswith(".py")
-            and f.split("/")[0] in ("tests", "tools")]
+def shebang(f):
+    with open(os.path.join(SRC, f), "rb") as fh:
+        return fh.readline(80)
+
+
+# Python: *.py, and scripts whose first line names a Python.
+py_files = [f for f in files if f.split("/")[0] in ("tests", "tools")
+            and (f.endswith(".py") or (b"python" in shebang(f)
+                                       and shebang(f).startswith(b"#!")))]
 own_modules = {os.path.splitext(os.path.basename(f))[0] for f in files
                if f.endswith(".py")}
+
+# The project's own programs: what CMake builds, and the tools' scripts.
+own_programs = set()
+for f in files:
+    if os.path.basename(f) == "CMakeLists.txt":
+        own_programs.update(re.findall(r"add_executable\(\s*([\w.+-]+)",
+                                       open(os.path.join(SRC, f)).read()))
+    elif f.startswith("tools/") and os.access(os.path.join(SRC, f), os.X_OK):
+        own_programs.add(os.path.basename(f))
 
 modules = {}   # module -> first file importing it
 programs = {}  # program -> first file running it (a list: strict or not)
@@ -238,13 +254,9 @@ def shell_commands(text):
 shell_files = [f for f in files
                if f == ".ci/run" or (f.startswith("tools/")
                                      and (f.endswith(".sh")
-                                          or open(os.path.join(SRC, f), "rb")
-                                          .read(64).startswith(b"#!/bin/sh")
-                                          or open(os.path.join(SRC, f), "rb")
-                                          .read(64).startswith(
-                                              b"#!/usr/bin/env bash")
-                                          or open(os.path.join(SRC, f), "rb")
-                                          .read(64).startswith(b"#!/bin/bash")))]
+                                          or re.match(rb"#!\S*(ba|/)sh\b|"
+                                                      rb"#!/usr/bin/env bash",
+                                                      shebang(f))))]
 for f in shell_files:
     for w in shell_commands(open(os.path.join(SRC, f)).read()):
         note_program(w, f)
@@ -284,7 +296,7 @@ for mod, where in sorted(modules.items()):
         uses.setdefault(pkg, []).append("module %s (%s)" % (mod, where))
 
 for prog, where in sorted(programs.items()):
-    if prog in NOT_REQUIRED or where is None:
+    if prog in NOT_REQUIRED or prog in own_programs or where is None:
         continue
     path = prog if prog.startswith("/") else shutil.which(prog,
                                                            path=SYSTEM_PATH)
