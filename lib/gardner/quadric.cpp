@@ -73,7 +73,6 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
             return std::nullopt;
         }
     Quadric Q { q_in };
-    // Scale-free tests: normalise by the largest quadratic coefficient.
     double scale = 0;
     for (int i = 0; i < 6; ++i)
         scale = std::max(scale, std::fabs(Q.q[i]));
@@ -81,9 +80,25 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
         fail(error, "the quadratic part is zero: a plane, not an ellipsoid");
         return std::nullopt;
     }
+    // eq. 2 is homogeneous: s·q is the same ellipsoid for any s != 0.  So q
+    // is scaled by the power of two (exact) that brings the largest
+    // quadratic coefficient into [1, 2), and every test below and every use
+    // after (intersection, normals, the limb function's products of
+    // coefficients, which under- or overflowed for s = 1e±100) sees the
+    // same numbers whatever s was.
+    const int exponent = std::ilogb(scale);
+    for (double& v : Q.q)
+        v = std::scalbn(v, -exponent);
+    for (double v : Q.q)
+        if (!std::isfinite(v)) {
+            fail(error, "the linear and constant coefficients are too large "
+                        "for the quadratic ones (beyond 1.8e308 times the "
+                        "largest of Q1..Q6): no finite ellipsoid");
+            return std::nullopt;
+        }
     // Sign normalisation: inside is where Q < 0, so a negative definite
     // quadratic part (the whole equation negated) is flipped.
-    glm::dmat3 A = Q.A() / scale;
+    glm::dmat3 A = Q.A();
     if (A[0][0] + A[1][1] + A[2][2] < 0) {
         for (double& v : Q.q)
             v = -v;

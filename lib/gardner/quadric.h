@@ -62,6 +62,10 @@ public:
     std::optional<Ellipsoid> translated(const glm::dvec3& t,
                                         std::string* error = nullptr) const;
 
+    /// The coefficients as used: those given, times the positive or
+    /// negative power of two that makes the quadratic part positive
+    /// definite with its largest coefficient in [1, 2) (eq. 2 is
+    /// homogeneous, so this is the same ellipsoid at any scale).
     const Quadric& quadric() const { return m_quadric; }
     glm::dvec3 center() const { return m_center; }
     /// Half-extents of the axis-aligned bounding box.

@@ -30,6 +30,7 @@
 #include <OpenImageIO/parallel.h>
 #include <OpenImageIO/strutil.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -42,24 +43,49 @@ OIIO_PLUGIN_NAMESPACE_BEGIN
 
 namespace {
 
+/// The most distinct messages report_dropped_error() remembers, and the
+/// most characters of one it writes: a host lives on, and names are the
+/// host's input, so neither may grow with what it is given.
+constexpr size_t kMaxReportedMessages = 1024;
+constexpr size_t kMaxReportedChars    = 1024;
+
+/// `message` cut to kMaxReportedChars, keeping its start (the key) and its
+/// end (what is expected) and saying how much was left out.
+std::string
+shortened(const std::string& message)
+{
+    if (message.size() <= kMaxReportedChars)
+        return message;
+    const size_t half = kMaxReportedChars / 2;
+    return message.substr(0, half) + " [... "
+           + std::to_string(message.size() - 2 * half) + " characters ...] "
+           + message.substr(message.size() - half);
+}
+
 /// OpenImageIO 2.4's hosts drop a reader's message for a name that is not
 /// a file on disk: the try-all-readers path that `gardner:` names take
 /// discards it, and oiiotool reports any unreadable name that does not
 /// exist as "File does not exist".  So when valid_file() or open() refuses
 /// a Gardner name that is not a file, the message is also written to
-/// stderr, once per process and message, so that a user sees which key was
-/// wrong.  (A preset file named alone, `cumulus.gardner`, is a file: its
-/// errors reach the host through errorfmt() alone.)
+/// stderr, once per message while at most kMaxReportedMessages are
+/// remembered (by 64-bit hash, so a long name costs 8 bytes; when the set
+/// is full it starts again, and a message may then be written again), so
+/// that a user sees which key was wrong.  (A preset file named alone,
+/// `cumulus.gardner`, is a file: its errors reach the host through
+/// errorfmt() alone.)
 void
 report_dropped_error(const std::string& name, const std::string& message)
 {
     if (Filesystem::exists(name))
         return;
     static std::mutex mutex;
-    static std::set<std::string> reported;
+    static std::set<uint64_t> reported;
+    const uint64_t key = uint64_t(Strutil::strhash(message));
     std::lock_guard<std::mutex> lock(mutex);
-    if (reported.insert(message).second)
-        std::fprintf(stderr, "%s\n", message.c_str());
+    if (reported.size() >= kMaxReportedMessages)
+        reported.clear();
+    if (reported.insert(key).second)
+        std::fprintf(stderr, "%s\n", shortened(message).c_str());
 }
 
 /// resolve_t1() solves `coverage` from 65536 texture samples; ImageCache
@@ -117,11 +143,35 @@ public:
     bool close() override
     {
         lock_guard lock(*this);
+        m_unopened = false;
         init();
         return true;
     }
-    int current_subimage() const override { return m_subimage; }
-    int current_miplevel() const override { return m_miplevel; }
+    const ImageSpec& spec() const override
+    {
+        serve_unopened();
+        return m_spec;
+    }
+    ImageSpec spec(int subimage, int miplevel) override
+    {
+        serve_unopened();
+        return ImageInput::spec(subimage, miplevel);
+    }
+    ImageSpec spec_dimensions(int subimage, int miplevel) override
+    {
+        serve_unopened();
+        return ImageInput::spec_dimensions(subimage, miplevel);
+    }
+    int current_subimage() const override
+    {
+        serve_unopened();
+        return m_subimage;
+    }
+    int current_miplevel() const override
+    {
+        serve_unopened();
+        return m_miplevel;
+    }
     bool seek_subimage(int subimage, int miplevel) override;
 
     bool read_native_scanline(int subimage, int miplevel, int y, int z,
@@ -154,6 +204,8 @@ public:
                            int chbegin, int chend, void* data) override;
 
 private:
+    /// No open() or close() has reached this reader yet.
+    std::atomic<bool> m_unopened { true };
     gardner::ImageRequest m_request;                   ///< what the name asks
     std::optional<gardner::GardnerTexture> m_texture;  ///< built from it
     double m_T1 = 0;          ///< resolved threshold (eq. 9)
@@ -173,6 +225,24 @@ private:
         m_spec     = ImageSpec();
         m_subimage = -1;
         m_miplevel = -1;
+    }
+
+    /// ImageInput::open("gardner"), and oiiotool's reading of that name,
+    /// return the reader OpenImageIO makes for the format name without
+    /// calling open() (a name without an extension is taken for a format
+    /// name), so the host would see a 0×0 image or read one.  A reader
+    /// used before any open() or close() therefore serves that bare name,
+    /// the default texture (gardnername.h, kFormatName).
+    void serve_unopened() const
+    {
+        if (!m_unopened.load())
+            return;
+        auto* self = const_cast<GardnerInput*>(this);
+        lock_guard lock(*self);
+        if (!m_unopened.load())
+            return;
+        ImageSpec spec;
+        self->open(std::string(gardner::kFormatName), spec);
     }
 
     /// model.md §8: level m is max(1, W>>m) × max(1, H>>m).
@@ -252,6 +322,7 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
                    const ImageSpec& /*config*/)
 {
     lock_guard lock(*this);
+    m_unopened = false;
     init();
     std::string err = gardner::parse_gardner_name(name, m_request);
     if (err.empty()) {
@@ -334,6 +405,7 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
 bool
 GardnerInput::seek_subimage(int subimage, int miplevel)
 {
+    serve_unopened();
     lock_guard lock(*this);
     if (subimage == m_subimage && miplevel == m_miplevel)
         return true;
@@ -356,6 +428,7 @@ GardnerInput::check_read(int subimage, int miplevel, int xbegin, int xend,
                          int ybegin, int yend, int zbegin, int zend,
                          int chbegin, int chend)
 {
+    serve_unopened();
     if (!m_texture) {
         errorfmt("gardner: no image is open");
         return false;

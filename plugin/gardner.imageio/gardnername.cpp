@@ -190,6 +190,7 @@ ends_with(std::string_view s, std::string_view suffix)
 struct SourcedKey {
     KeyValue pair;
     std::string at;
+    std::string file;  ///< the preset file's path; "" for the name's keys
 };
 
 std::vector<SourcedKey>
@@ -197,9 +198,12 @@ from_name(const std::vector<KeyValue>& pairs)
 {
     std::vector<SourcedKey> keys;
     for (const KeyValue& kv : pairs)
-        keys.push_back({ kv, std::string() });
+        keys.push_back({ kv, std::string(), std::string() });
     return keys;
 }
+
+/// The UTF-8 byte-order mark, U+FEFF.
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 
 /// The `key = value` lines of a preset file, appended to `out`.
 std::string
@@ -215,6 +219,10 @@ read_preset_lines(const std::string& path, std::vector<SourcedKey>& out)
     while (std::getline(in, line)) {
         ++number;
         std::string_view l = line;
+        // A UTF-8 byte-order mark, as some editors write, is not part of
+        // the first key.
+        if (number == 1 && l.substr(0, kUtf8Bom.size()) == kUtf8Bom)
+            l.remove_prefix(kUtf8Bom.size());
         l                  = trim(l.substr(0, l.find('#')));
         if (l.empty())
             continue;
@@ -225,7 +233,7 @@ read_preset_lines(const std::string& path, std::vector<SourcedKey>& out)
                    + "' is not of the form key = value";
         out.push_back({ { std::string(trim(l.substr(0, eq))),
                           std::string(trim(l.substr(eq + 1))) },
-                        at });
+                        at, path });
     }
     if (in.bad())
         return "cannot read preset file '" + path + "'";
@@ -237,6 +245,20 @@ read_preset_lines(const std::string& path, std::vector<SourcedKey>& out)
 std::string
 apply_keys(ImageRequest& r, const std::vector<SourcedKey>& keys)
 {
+    // One rule for names, preset files and scenes: a key given twice in
+    // one place is refused, as it would silently keep one of two values.
+    // A name's key over a preset file's (`p.gardner?seed=4`) overrides it:
+    // the two come from different places.
+    for (size_t i = 0; i < keys.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (keys[j].pair.key == keys[i].pair.key
+                && keys[j].file == keys[i].file && keys[i].pair.key != "preset")
+                return keys[i].at + "key '" + keys[i].pair.key
+                       + "' is given twice ('" + keys[j].pair.value
+                       + "' and '" + keys[i].pair.value
+                       + "'); each key may appear once in "
+                       + (keys[i].file.empty() ? "a name"
+                                               : "a preset file");
     const SourcedKey* preset = nullptr;
     for (const SourcedKey& k : keys) {
         if (k.pair.key != "preset")
@@ -355,7 +377,8 @@ ImageRequest::resolved() const
 bool
 is_gardner_name(std::string_view name)
 {
-    if (name.substr(0, kNamePrefix.size()) == kNamePrefix)
+    if (name.substr(0, kNamePrefix.size()) == kNamePrefix
+        || name == kFormatName)
         return true;
     return ends_with(name.substr(0, name.find('?')), kExtension);
 }
@@ -528,6 +551,29 @@ finish_request(ImageRequest& r)
         return "key 'camera_height': the distance to the sky plane "
                "(altitude - camera_height) is not finite; expected heights "
                "closer than 1.7e308";
+    // An accepted value never yields a non-finite pixel: the plane view's
+    // texture coordinates (the window's corners, offset and wind·time
+    // added) times the highest frequency fx·lacunarity^(n-1) must stay
+    // finite, or eq. 4's sines are of inf.
+    if (r.view == View::Plane) {
+        const TextureParams& tp = r.model.texture;
+        const int n   = tp.terms == 0 ? kAutoMaxTerms : tp.terms;
+        double f_max  = std::max(tp.fx, tp.fy)
+                       * std::pow(tp.lacunarity, double(n - 1));
+        Window w      = r.resolved_window();
+        double reach  = std::max(std::max(std::fabs(w.x0), std::fabs(w.x1)),
+                                 std::max(std::fabs(w.y0), std::fabs(w.y1)));
+        glm::dvec3 s  = tp.offset + tp.wind * tp.time;
+        reach += std::max(std::fabs(s.x), std::fabs(s.y));
+        if (std::isfinite(f_max) && std::isfinite(reach)
+            && !std::isfinite(reach * f_max))
+            return "key 'window': the texture coordinates (window, offset "
+                   "and wind·time, up to "
+                   + format_number(reach)
+                   + ") times the highest frequency fx·lacunarity^(n-1) ("
+                   + format_number(f_max)
+                   + ") are not finite; expected a product below 1.8e308";
+    }
     if (r.tileable) {
         if (r.view != View::Plane)
             return "key 'tileable': a tileable texture needs view=plane";
@@ -561,7 +607,9 @@ std::string
 parse_gardner_name(std::string_view name, ImageRequest& request)
 {
     std::string err;
-    if (name.substr(0, kNamePrefix.size()) == kNamePrefix) {
+    if (name == kFormatName) {
+        // The default texture, as `gardner:` (gardnername.h, kFormatName).
+    } else if (name.substr(0, kNamePrefix.size()) == kNamePrefix) {
         std::vector<KeyValue> pairs;
         err = split_key_values(name.substr(kNamePrefix.size()), pairs);
         if (err.empty())
@@ -571,11 +619,18 @@ parse_gardner_name(std::string_view name, ImageRequest& request)
         std::vector<KeyValue> pairs;
         err = split_rest(name, base, pairs);
         // A base that names a file is a preset file, whose lines the REST
-        // pairs follow; any other base is only a label (the REST form of a
-        // texture that no file holds).
+        // pairs follow; any other base of a REST name is only a label (the
+        // REST form of a texture that no file holds).  Without a `?` the
+        // name can only be a preset file: one that does not exist is an
+        // error, not the default texture.
         std::vector<SourcedKey> keys;
-        bool file = err.empty() && path_exists(base);
-        if (file) {
+        bool rest = name.find('?') != std::string_view::npos;
+        bool file = err.empty() && (!rest || path_exists(base));
+        if (file && !path_exists(base))
+            err = "cannot read preset file '" + base
+                  + "': no such file (a name without '?' names a preset "
+                    "file; the REST form is NAME.gardner?key=value)";
+        else if (file) {
             if (!is_regular_file(base))
                 err = "cannot read preset file '" + base
                       + "': not a regular file";
@@ -591,7 +646,8 @@ parse_gardner_name(std::string_view name, ImageRequest& request)
             request.preset_file = base;
     } else {
         return "'" + std::string(name)
-               + "' is not a Gardner name (gardner:... or *.gardner)";
+               + "' is not a Gardner name (gardner, gardner:... or "
+                 "*.gardner)";
     }
     if (err.empty())
         err = finish_request(request);

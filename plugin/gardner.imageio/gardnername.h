@@ -16,7 +16,10 @@
 /// channels, layout) are parsed and validated here, once, for every form.
 /// `preset=NAME` names a cloud type (presets.h): its keys are applied
 /// first, wherever the key stands, so every other key of the name
-/// overrides them.
+/// overrides them.  A key given twice in a name, or twice in a preset
+/// file, is refused (as in scene files); a REST key overrides the same key
+/// of the preset file it extends.  A preset file may start with a UTF-8
+/// byte-order mark.
 
 #include "gardner/keyvalues.h"
 #include "gardner/params.h"
@@ -36,6 +39,12 @@ namespace gardner {
 constexpr std::string_view kNamePrefix = "gardner:";
 /// The extension of the REST form and of preset files.
 constexpr std::string_view kExtension = ".gardner";
+/// OpenImageIO's name of the format.  A host given this bare name gets the
+/// plug-in's reader from ImageInput::create() without any valid_file() or
+/// open() check (a name without an extension is taken for a format name),
+/// and oiiotool then reads it as a procedural image; so it is a name too,
+/// of the default texture, as `gardner:` is.
+constexpr std::string_view kFormatName = "gardner";
 
 /// The largest `res` side.  With at most 7 channels of 4 bytes this keeps
 /// every byte count of an image, a level or a scanline far inside 64 bits.
@@ -88,8 +97,9 @@ struct ImageRequest {
     bool has_channel(Channel c) const;
 };
 
-/// True for names of the plug-in's forms: `gardner:...`, or a name whose
-/// part before any `?` ends with `.gardner`.  Says nothing of their keys.
+/// True for names of the plug-in's forms: `gardner:...`, the bare
+/// `gardner` (kFormatName), or a name whose part before any `?` ends with
+/// `.gardner`.  Says nothing of their keys.
 bool
 is_gardner_name(std::string_view name);
 

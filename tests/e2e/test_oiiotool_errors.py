@@ -62,6 +62,15 @@ BINDING_CASES = [
 GOOD = "gardner:res=64x32:seed=3"
 
 
+def bad_name(pair):
+    """GOOD with `pair` in place of GOOD's pair of the same key: a key may
+    appear once in a name."""
+    key = pair.split("=", 1)[0]
+    kept = [p for p in GOOD[len("gardner:"):].split(":")
+            if p.split("=", 1)[0] != key]
+    return "gardner:" + ":".join(kept + [pair])
+
+
 def message_lines(err):
     return [l for l in err.splitlines() if l.startswith("gardner: ")]
 
@@ -81,7 +90,7 @@ def check_message(label, r, key, value, texts):
 
 
 # Every bad name through oiiotool, a few at a time.
-runs = [[e2e.OIIOTOOL, GOOD + ":" + pair, "-o", t.path("bad%02d.exr" % k)]
+runs = [[e2e.OIIOTOOL, bad_name(pair), "-o", t.path("bad%02d.exr" % k)]
         for k, (pair, _, _, _) in enumerate(CASES)]
 # In the "," separator form, a bad pair in the middle or at the end.
 MORE = [("gardner:res=64x32,gain=1.5,seed=3", "gain", "1.5"),
@@ -92,7 +101,7 @@ results = e2e.run_many(runs, cwd=t.dir)
 
 for k, (pair, key, value, texts) in enumerate(CASES):
     r = results[k]
-    t.check("oiiotool %s:%s exits non-zero" % (GOOD, pair), r.rc != 0, r)
+    t.check("oiiotool %s exits non-zero" % bad_name(pair), r.rc != 0, r)
     check_message("oiiotool %s" % pair, r, key, value, texts)
     t.check("oiiotool %s writes no output file" % pair,
             not os.path.exists(t.path("bad%02d.exr" % k)))
@@ -115,7 +124,7 @@ if t.check("oiiotool %s -o existing.exr exits 0" % GOOD,
     before = e2e.file_bytes(existing)
     mtime = os.stat(existing).st_mtime_ns
     for pair in ("gain=1.5", "res=0x5"):
-        r = e2e.oiiotool(GOOD + ":" + pair, "-d", "float", "-o", existing)
+        r = e2e.oiiotool(bad_name(pair), "-d", "float", "-o", existing)
         t.check("failing oiiotool (%s) onto existing.exr exits non-zero"
                 % pair, r.rc != 0, r)
         t.check("existing.exr is byte-identical after the failing run (%s)"
@@ -133,10 +142,10 @@ if t.check("oiiotool %s -o existing.exr exits 0" % GOOD,
 by_pair = {c[0]: c for c in CASES}
 iinfo_cases = [(by_pair["foo=1"], ("-v",)), (by_pair["gain=1.5"], ("-v",)),
                (by_pair["window=0,0,0,1"], ()), (by_pair["seed="], ())]
-results = e2e.run_many([[e2e.IINFO] + list(args) + [GOOD + ":" + c[0]]
+results = e2e.run_many([[e2e.IINFO] + list(args) + [bad_name(c[0])]
                         for c, args in iinfo_cases])
 for ((pair, key, value, texts), args), r in zip(iinfo_cases, results):
-    label = "iinfo %s" % " ".join(list(args) + [GOOD + ":" + pair])
+    label = "iinfo %s" % " ".join(list(args) + [bad_name(pair)])
     t.check("%s exits non-zero" % label, r.rc != 0, r)
     check_message(label, r, key, value, texts)
     t.check("%s prints no channel list" % label,
@@ -153,7 +162,7 @@ for name in sys.argv[1:]:
     if inp is not None:
         inp.close()
 """ % os.path.dirname(os.path.abspath(__file__))
-names = [GOOD + ":" + c[0] for c in BINDING_CASES]
+names = [bad_name(c[0]) for c in BINDING_CASES]
 names.append("gardner:res=64x32:seed3")  # a pair that is not key=value
 r = e2e.run([sys.executable, "-B", "-c", CHILD] + names)
 t.check("bindings child process ran", r.rc == 0, r)
@@ -172,5 +181,54 @@ t.check("bindings: ImageInput.open(%s) fails" % names[-1],
         verdicts.get(names[-1]) == "REFUSED")
 t.check("seed3: a 'gardner: ' line quotes 'seed3' and asks for key=value",
         any("'seed3'" in l and "key=value" in l for l in lines), r.err)
+
+# The plug-in lives as long as its host: the messages it writes to stderr
+# for refused names (report_dropped_error) must not keep every distinct
+# one.  Before the bound, 380 distinct 512 KB bad names grew the host by
+# 199 MB and wrote 210 MB to stderr; now by under 1 MB, one line of at
+# most 1024 characters (and the cut's note) per name.
+MEMORY_CHILD = """
+import sys
+sys.path.insert(0, %r)
+import gardner_e2e as e2e
+def rss():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * 4096
+N, WARM = 200, 20
+for i in range(N):
+    name = "gardner:seed=" + "9" * (512 * 1024) + str(i)
+    assert e2e.oiio.ImageInput.open(name) is None
+    e2e.oiio.geterror()
+    if i == WARM - 1:
+        base = rss()
+print("GROWTH", rss() - base, N - WARM, flush=True)
+""" % os.path.dirname(os.path.abspath(__file__))
+# Under AddressSanitizer freed blocks wait in its quarantine (256 MB), which
+# would count as growth: the child runs without it.
+asan_options = os.environ.get("ASAN_OPTIONS")
+if asan_options is not None:
+    os.environ["ASAN_OPTIONS"] = asan_options + ":quarantine_size_mb=0"
+r = e2e.run([sys.executable, "-B", "-c", MEMORY_CHILD], timeout=600)
+if asan_options is not None:
+    os.environ["ASAN_OPTIONS"] = asan_options
+growth = [l.split() for l in r.out.splitlines() if l.startswith("GROWTH ")]
+t.check("memory child process ran", r.rc == 0 and growth, r.rc)
+if growth:
+    mb = int(growth[0][1]) / 1e6
+    print("NOTE: %s distinct 512 KB bad names grew the process by %.1f MB"
+          % (growth[0][2], mb))
+    t.check("180 distinct 512 KB bad names grow the host by < 8 MB (they "
+            "took 94 MB when every message was kept)", mb < 8, "%.1f MB" % mb)
+lines = message_lines(r.err)
+t.check("each of the 200 names is reported once", len(lines) == 200,
+        "%d lines" % len(lines))
+t.check("each reported line has at most 1100 characters",
+        lines and max(len(l) for l in lines) <= 1100,
+        lines and max(len(l) for l in lines))
+t.check("a cut line keeps the key, says how much was cut, and keeps "
+        "what is expected",
+        lines and all("key 'seed'" in l and "characters ...]" in l
+                      and l.endswith("expected a 64-bit integer")
+                      for l in lines), lines[:1])
 
 t.finish()

@@ -14,7 +14,12 @@
   whatever its form;
 * preset errors: a malformed line and a bad value name the file and the
   line (and the key), a directory or an unreadable file is refused; each
-  time oiiotool exits non-zero and writes nothing.
+  time oiiotool exits non-zero and writes nothing;
+* the edges of the forms: the bare `gardner` (OpenImageIO's format name),
+  `gardner:` and `label.gardner?` open the default texture; a `.gardner` name
+  without `?` that is no file, and a key given twice in a name or in a
+  preset file, are refused; a REST key overrides the file's; a preset file
+  may start with a UTF-8 byte-order mark.
 """
 
 import os
@@ -206,6 +211,104 @@ verdicts, r = ph.open_in_child([PRESET, OVERRIDE], cwd=t.dir)
 for name in (PRESET, OVERRIDE):
     t.check("control: bindings open %s" % name,
             verdicts.get(name, (False, ""))[0], r)
+
+# --------------------------------------------------------------------------
+# 4. Names at the edges of the forms: every name the plug-in accepts opens
+#    to a valid image, every other one is refused with a message
+# --------------------------------------------------------------------------
+
+# The bare `gardner` is OpenImageIO's format name: ImageInput::create()
+# hands the reader over without asking it, and oiiotool then read it as a
+# procedural image and crashed (SIGSEGV, rc 134); iinfo showed a 0x0 image
+# and exited 0.  It is the default texture, as `gardner:` is, and so are
+# the REST names with nothing after the `?` (label.gardner is no file).
+DEFAULT_NAMES = ["gardner", "gardner:", "gardner::", "label.gardner?",
+                 ".gardner?"]
+args = []
+for k, name in enumerate(DEFAULT_NAMES):
+    args += [name, "-o", t.path("default%d.exr" % k)]
+r = e2e.oiiotool(*args, cwd=t.dir)
+t.check("oiiotool reads %s and exits 0" % DEFAULT_NAMES, r.rc == 0, r)
+default = None
+for k, name in enumerate(DEFAULT_NAMES):
+    img = None
+    if os.path.isfile(t.path("default%d.exr" % k)):
+        img = t.guard("read default%d.exr" % k, e2e.read_image,
+                      t.path("default%d.exr" % k))
+    t.check("oiiotool %s -o: a 1024x1024 T, TR image" % name,
+            img is not None and img.pixels.shape == (1024, 1024, 2)
+            and img.channels == ["T", "TR"],
+            None if img is None else (img.pixels.shape, img.channels))
+    if img is None:
+        continue
+    if default is None:
+        default = img.pixels
+    else:
+        ph.check_bits(t, "oiiotool %s equals %s" % (name, DEFAULT_NAMES[0]),
+                      img.pixels, default)
+t.check("control: the default texture is not uniform",
+        default is not None and float(default[..., 0].std()) > 0.05)
+for name in ("gardner", "gardner:"):
+    r = e2e.oiiotool(name, "--printinfo", cwd=t.dir)
+    t.check("oiiotool %s --printinfo exits 0 with '1024 x 1024, 2 channel'"
+            % name, r.rc == 0 and "1024 x 1024, 2 channel" in r.out, r)
+    r = e2e.iinfo("-v", name, cwd=t.dir)
+    t.check("iinfo -v %s exits 0 with '1024 x 1024, 2 channel' and "
+            "gardner:res \"1024x1024\"" % name,
+            r.rc == 0 and "1024 x 1024, 2 channel" in r.out
+            and e2e.iinfo_attributes(r.out).get("gardner:res") == "1024x1024",
+            r)
+bare = t.guard("bindings read gardner", ph.read_level, "gardner")
+ph.check_bits(t, "bindings: gardner equals oiiotool's gardner", bare, default)
+
+# A `.gardner` name without `?` names a preset file: when there is none,
+# that is an error naming the path, not the default texture (it was).
+write("dup_file.gardner", "res = 32x16\nseed = 3\nseed = 4\n")
+with open(t.path("bom.gardner"), "wb") as f:
+    f.write(b"\xef\xbb\xbfres = 48x16\nseed = 3\n")  # UTF-8 BOM first
+MISSING = [
+    ("cumulus.gardner", ["cannot read preset file", "'cumulus.gardner'",
+                         "no such file"]),
+    (".gardner", ["cannot read preset file", "'.gardner'", "no such file"]),
+    (t.path("nodir", "a.gardner"), ["cannot read preset file",
+                                    "nodir/a.gardner'", "no such file"]),
+    # The same key twice in one place is refused, as scene files refuse
+    # it, naming the key and both values (the last one used to win).
+    ("gardner:res=32x16:seed=3:seed=4",
+     ["key 'seed' is given twice", "'3' and '4'", "once in a name"]),
+    ("whatever.gardner?seed=3&res=32x16&seed=4",
+     ["key 'seed' is given twice", "'3' and '4'", "once in a name"]),
+    ("dup_file.gardner", ["dup_file.gardner:3: key 'seed' is given twice",
+                          "once in a preset file"]),
+    ("dup_file.gardner?fx=2", ["dup_file.gardner:3: key 'seed'"]),
+]
+runs = [[e2e.OIIOTOOL, name, "-o", t.path("missing%d.exr" % k)]
+        for k, (name, _) in enumerate(MISSING)]
+for (name, texts), r, k in zip(MISSING, e2e.run_many(runs, cwd=t.dir),
+                               range(len(MISSING))):
+    ph.check_failure(t, "oiiotool %s" % name, r, texts,
+                     t.path("missing%d.exr" % k))
+verdicts, r = ph.open_in_child([name for name, _ in MISSING], cwd=t.dir)
+for name, texts in MISSING:
+    ph.check_binding_failure(t, name, verdicts.get(name), texts, r.err)
+r = e2e.iinfo("cumulus.gardner", cwd=t.dir)
+t.check("iinfo cumulus.gardner (no such file) exits non-zero and names it",
+        r.rc != 0 and "'cumulus.gardner'" in r.out + r.err, r)
+
+# A REST key over the preset file's same key overrides it: not a duplicate.
+over = t.guard("bindings read p.gardner?seed=5",
+               ph.read_level, "p.gardner?seed=5")
+want = t.guard("bindings read gardner:res=96x64:seed=5",
+               ph.read_level, "gardner:res=96x64:seed=5")
+ph.check_bits(t, "p.gardner?seed=5 (seed = 3 in the file) equals "
+              "gardner:res=96x64:seed=5", over, want)
+# A preset file may start with a UTF-8 byte-order mark (it read as the key
+# '\ufeffres').
+bom = t.guard("bindings read bom.gardner", ph.read_level, "bom.gardner")
+plain = t.guard("bindings read gardner:res=48x16:seed=3", ph.read_level,
+                "gardner:res=48x16:seed=3")
+ph.check_bits(t, "bom.gardner (BOM, res = 48x16, seed = 3) equals "
+              "gardner:res=48x16:seed=3", bom, plain)
 
 os.chmod(t.path("ro.gardner"), 0o644)
 os.chdir(START_DIR)

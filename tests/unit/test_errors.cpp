@@ -87,3 +87,88 @@ TEST_CASE("Errors: the scene's numbers beyond a double and its resolution",
     CHECK_THAT(scene_error(", \"resolution\": [1.5, 10]"),
                Contains("in 1..65536"));
 }
+
+TEST_CASE("Errors: a key given twice in a name or a preset file",
+          "[errors][gardnername]")
+{
+    // One rule with scene files: the second value is refused, not kept.
+    CHECK(name_error("gardner:seed=3:res=8x8:seed=4")
+          == "key 'seed' is given twice ('3' and '4'); each key may appear "
+             "once in a name");
+    CHECK(name_error("x.gardner?fx=2&fx=2")
+          == "key 'fx' is given twice ('2' and '2'); each key may appear "
+             "once in a name");
+    std::string path = "gardner_errors_dup.gardner";
+    std::ofstream(path) << "res = 8x8\nseed = 3\n# again\nseed = 3\n";
+    std::string twice = name_error(path);
+    // A REST key over the file's overrides it: not a duplicate.
+    ImageRequest over;
+    std::string over_error = parse_gardner_name(path + "?res=16x4", over);
+    std::ofstream(path) << "res = 8x8\nseed = 3\n";
+    ImageRequest rest;
+    std::string rest_error = parse_gardner_name(path + "?seed=9", rest);
+    std::remove(path.c_str());
+    CHECK(twice
+          == path + ":4: key 'seed' is given twice ('3' and '3'); each key "
+                    "may appear once in a preset file");
+    CHECK_THAT(over_error, Contains(path + ":4: key 'seed' is given twice"));
+    CHECK(rest_error.empty());
+    CHECK(rest.model.texture.seed == 9);
+    CHECK(rest.width == 8);
+}
+
+TEST_CASE("Errors: a .gardner name without '?' must be a preset file",
+          "[errors][gardnername]")
+{
+    CHECK(name_error("no_such_preset.gardner")
+          == "cannot read preset file 'no_such_preset.gardner': no such "
+             "file (a name without '?' names a preset file; the REST form "
+             "is NAME.gardner?key=value)");
+    CHECK_THAT(name_error(".gardner"), Contains("'.gardner': no such file"));
+    // With a '?' a base that is no file is only a label.
+    CHECK(name_error("no_such_preset.gardner?seed=2").empty());
+    CHECK(name_error("no_such_preset.gardner?").empty());
+}
+
+TEST_CASE("Names: the bare format name is the default texture",
+          "[errors][gardnername]")
+{
+    // OpenImageIO hands the reader over for `gardner` without asking it;
+    // the name must then open, to the texture `gardner:` names.
+    CHECK(is_gardner_name("gardner"));
+    ImageRequest bare, prefix;
+    CHECK(parse_gardner_name("gardner", bare).empty());
+    CHECK(parse_gardner_name("gardner:", prefix).empty());
+    auto text = [](const ImageRequest& r) {
+        std::string s;
+        for (const KeyValue& kv : r.resolved())
+            s += kv.key + "=" + kv.value + " ";
+        return s;
+    };
+    CHECK(text(bare) == text(prefix));
+    CHECK(bare.width == 1024);
+    // Only that exact name: other spellings are no Gardner name.
+    for (const char* n : { "Gardner", "GARDNER", "gardner?", "gardners" }) {
+        INFO(n);
+        CHECK_FALSE(is_gardner_name(n));
+        CHECK_THAT(name_error(n), Contains("is not a Gardner name"));
+    }
+}
+
+TEST_CASE("Names: a preset file may start with a UTF-8 byte-order mark",
+          "[errors][gardnername]")
+{
+    std::string path = "gardner_errors_bom.gardner";
+    std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBFres = 48x16\n";
+    ImageRequest r;
+    std::string error = parse_gardner_name(path, r);
+    // Only at the very start: a BOM inside a later line is part of a key.
+    std::ofstream(path, std::ios::binary)
+        << "seed = 1\n\xEF\xBB\xBFres = 48x16\n";
+    std::string later = name_error(path);
+    std::remove(path.c_str());
+    CHECK(error.empty());
+    CHECK(r.width == 48);
+    CHECK(r.height == 16);
+    CHECK_THAT(later, Contains(path + ":2: unknown key '\xEF\xBB\xBFres'"));
+}

@@ -104,7 +104,19 @@ struct TestEllipsoid {
     {
         double al, be, ga;
         abg(o, d, al, be, ga);
-        return be * be - al * ga;
+        return (be * be - al * ga) * library_scale2();
+    }
+    /// The library keeps eq. 2's coefficients times the power of two 2^-e
+    /// that puts the largest of Q1..Q6 in [1, 2) (quadric.h; eq. 2 is
+    /// homogeneous), so its f, quadratic in Q, is this f times 2^-2e.
+    double library_scale2() const
+    {
+        auto q   = coefficients();
+        double m = 0;
+        for (int i = 0; i < 6; ++i)
+            m = std::max(m, std::fabs(q[i]));
+        double s = std::ldexp(1.0, -std::ilogb(m));
+        return s * s;
     }
     /// The ray meets the surface at s > 0 (the origin being outside).
     bool hits(const dvec3& o, const dvec3& d) const

@@ -6,6 +6,7 @@
 // matrices built by hand, the sphere/ray intersection in closed form), never
 // by asking the code under test.
 
+#include "gardner/limb.h"
 #include "gardner/quadric.h"
 
 #include "test_matrix.h"
@@ -415,7 +416,11 @@ TEST_CASE("from_coefficients accepts the test's own coefficients", "[quadric]")
         for (int k = 0; k < 3; ++k)
             CHECK(e->center()[k]
                   == Approx(t.c[k]).margin(1e-9 * glm::length(t.r)));
-        CHECK(e->quadric().eval(t.c) == Approx(-1).epsilon(1e-9));
+        // The coefficients are kept up to a positive power of two
+        // (quadric.h), so Q(c) is -1 times that factor.
+        double k = e->quadric().q[0] / t.coefficients()[0];
+        CHECK(k == std::exp2(std::round(std::log2(k))));
+        CHECK(e->quadric().eval(t.c) / k == Approx(-1).epsilon(1e-9));
     }
 }
 
@@ -773,4 +778,116 @@ TEST_CASE("normal() is the unit outward ∇Q/|∇Q|", "[quadric]")
             CHECK(t.Q(p - h * n) < 0);
         }
     }
+}
+
+TEST_CASE("from_coefficients is scale-invariant from 1e-300 to 1e300",
+          "[quadric]")
+{
+    // eq. 2 is homogeneous: s·q is the same ellipsoid for every s != 0.
+    // At s = 1e±100 the limb function's products of coefficients under-
+    // or overflowed (an ellipsoid silently missing from a composite), and
+    // at 1e±290 a valid ellipsoid was refused as "a single point".  Every
+    // test ellipsoid's coefficients lie in [1e-6, 1e4], so q·s stays a
+    // normal, finite double over the whole range.
+    const double scales[] = { 1e-300, -1e-300, 1e-290, 1e-200, 1e-100,
+                              1e-10,  0.37,    1e10,   1e100,  -1e100,
+                              1e200,  1e290,   1e300,  -1e300 };
+    Rng rng(77);
+    for (const auto& t : test_ellipsoids()) {
+        const auto q1 = t.coefficients();
+        Ellipsoid e1  = *Ellipsoid::from_coefficients(q1);
+        // Rays from outside towards points near the ellipsoid: hits and
+        // misses both.
+        std::vector<std::pair<dvec3, dvec3>> rays;
+        const double R = std::max(t.r.x, std::max(t.r.y, t.r.z));
+        for (int i = 0; i < 40; ++i) {
+            dvec3 o   = t.c + 3 * R * rng.unit();
+            dvec3 aim = i % 2 ? t.surface(0.5 * rng.unit())  // a hit
+                              : t.c + 1.2 * R * rng.unit();
+            rays.push_back({ o, aim - o });
+        }
+        // The limb function g (eq. 10) multiplies coefficients together: it
+        // is what under- or overflowed, the ellipsoid then drawn nowhere.
+        const dvec3 eye = t.c + dvec3(0.5, -4, 0.25) * R;
+        auto L1 = gardner::LimbFunction::perspective_cone_axis(e1, eye);
+        REQUIRE(L1);
+        for (double s : scales) {
+            std::array<double, 10> q;
+            for (int i = 0; i < 10; ++i)
+                q[i] = q1[i] * s;
+            std::string err;
+            auto e = Ellipsoid::from_coefficients(q, &err);
+            INFO("centre " << t.c.x << "," << t.c.y << "," << t.c.z
+                           << " scale " << s << ": " << err);
+            REQUIRE(e);
+            // q·s differs from q by a rounding of each coefficient, which
+            // the 1000:1 ellipsoid's conditioning (Q(c) = -1 from terms of
+            // about 1e3) turns into 1e-11 of the half-extent.
+            for (int k = 0; k < 3; ++k) {
+                CHECK(e->center()[k]
+                      == Approx(e1.center()[k]).margin(1e-10 * R));
+                CHECK(e->half_extent()[k]
+                      == Approx(e1.half_extent()[k]).epsilon(1e-9));
+            }
+            auto L = gardner::LimbFunction::perspective_cone_axis(*e, eye);
+            REQUIRE(L);
+            for (const auto& [o, d] : rays) {
+                (void)o;
+                double g = L->g(eye, d), g1 = L1->g(eye, d);
+                CHECK(std::isfinite(g));
+                CHECK(g == Approx(g1).margin(1e-6));
+            }
+            int hits = 0;
+            for (const auto& [o, d] : rays) {
+                auto h = e->intersect(o, d), h1 = e1.intersect(o, d);
+                REQUIRE(bool(h) == bool(h1));
+                if (!h)
+                    continue;
+                ++hits;
+                CHECK(h->s_entry == Approx(h1->s_entry).epsilon(1e-9));
+                CHECK(h->s_exit == Approx(h1->s_exit).epsilon(1e-9));
+                dvec3 p = o + h1->s_entry * d;
+                CHECK(glm::length(e->normal(p) - e1.normal(p)) < 1e-12);
+            }
+            CHECK(e->contains(t.c));
+            CHECK(hits >= 20);  // the rays test something
+            CHECK(hits < 40);   // and some miss
+        }
+        // By a power of two the scaling is exact: the very same bits.
+        for (int k : { -1000, -300, -1, 1, 300, 1000 }) {
+            std::array<double, 10> q;
+            for (int i = 0; i < 10; ++i)
+                q[i] = std::ldexp(q1[i], k);
+            auto e = Ellipsoid::from_coefficients(q);
+            REQUIRE(e);
+            CHECK(e->quadric().q == e1.quadric().q);
+            CHECK(e->center() == e1.center());
+        }
+    }
+}
+
+TEST_CASE("from_coefficients refuses the same quadrics at every scale",
+          "[quadric]")
+{
+    // Hyperboloid, cone, cylinder, empty, single point: the verdict and its
+    // reason do not depend on the scale of q.
+    const std::pair<std::array<double, 10>, const char*> cases[] = {
+        { { 1, 1, -1, 0, 0, 0, 0, 0, 0, -1 }, "not positive definite" },
+        { { 1, 1, -1, 0, 0, 0, 0, 0, 0, 0 }, "not positive definite" },
+        { { 1, 1, 0, 0, 0, 0, 0, 0, 0, -1 }, "singular" },
+        { { 1, 1, 1, 0, 0, 0, 0, 0, 0, 1 }, "no real points" },
+        { { 1, 1, 1, 0, 0, 0, -2, 0, 0, 1 }, "single point" },
+    };
+    for (const auto& [q1, reason] : cases)
+        for (double s : { 1e-300, 1e-150, 1e-100, 1.0, 1e100, 1e150, 1e300,
+                          -1e300 }) {
+            std::array<double, 10> q;
+            for (int i = 0; i < 10; ++i)
+                q[i] = q1[i] * s;
+            INFO("scale " << s << ", expected " << reason);
+            check_rejected(q, reason);
+        }
+    // Linear and constant parts beyond what the quadratic part can carry.
+    check_rejected({ 1e-300, 1e-300, 1e-300, 0, 0, 0, 0, 0, 0, -1e300 },
+                   "too large");
 }
