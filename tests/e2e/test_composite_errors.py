@@ -114,7 +114,13 @@ expect_error("a model key as a string that spells a number",
              "layers[0].gain: expected a JSON number, not the string")
 expect_error("a model key with an array",
              mutate(set_(["layers", 0, "fx"], [1, 2])),
-             "layers[0].fx: [1,2] is not a number")
+             "layers[0].fx: expected a single value, not an array, got [1,2]")
+expect_error("a model key with a one-number array",
+             mutate(set_(["layers", 0, "fx"], [1])),
+             "layers[0].fx: expected a single value, not an array, got [1]")
+expect_error("a vector model key as a string",
+             mutate(set_(["layers", 1, "color"], "1,1,1")),
+             'layers[1].color: expected an array of 3 numbers, got "1,1,1"')
 expect_error("a vector model key with two numbers",
              mutate(set_(["layers", 1, "color"], [1, 1])),
              "layers[1].color:", "has 2 components",

@@ -134,3 +134,83 @@ TEST_CASE("malformed keyframes are refused with their path", "[animation]")
               "v.ease: unknown key")
           == 0);
 }
+
+TEST_CASE("nesting is bounded: a deep document is refused by its path",
+          "[animation]")
+{
+    // 30000 `[` inside a comment crashed the recursive walk (issue 15).
+    std::string deep = "{\"comment\": " + std::string(30000, '[')
+                       + std::string(30000, ']') + "}";
+    std::string err;
+    try {
+        parse_json(deep);
+    } catch (const SceneError& e) {
+        err = e.what();
+    }
+    std::string path = "comment";
+    for (size_t k = 1; k < kMaxJsonDepth; ++k)
+        path += "[0]";
+    CHECK(err
+          == path
+                 + ": nested deeper than 64 arrays and objects; a scene "
+                   "needs a few");
+    // kMaxJsonDepth levels are read, and walked.
+    std::string ok = std::string(kMaxJsonDepth, '[')
+                     + "{\"keyframes\": [[0, 1], [2, 3]]}"
+                     + std::string(kMaxJsonDepth, ']');
+    CHECK_THROWS_AS(parse_json(ok), SceneError); // the object is one more
+    ok = std::string(kMaxJsonDepth - 1, '[') + "{\"v\": 1}"
+         + std::string(kMaxJsonDepth - 1, ']');
+    CHECK_NOTHROW(parse_json(ok));
+    // A document built in code, deeper than the bound, is refused by the
+    // walk instead of recursing without end.
+    Json built = 1;
+    for (int k = 0; k < 1000; ++k)
+        built = Json::array({built});
+    CHECK_THROWS_WITH(resolve_keyframes(built, 0),
+                      Catch::Contains("nested deeper than 64"));
+}
+
+TEST_CASE("comments are not walked, keyframes-like or not", "[animation]")
+{
+    Json j = parse_json("{\"comment\": {\"keyframes\": \"x\"}, \"a\": {"
+                        "\"comment\": {\"keyframes\": 1}, \"keyframes\": "
+                        "[[0, 2]]}}");
+    resolve_keyframes(j, 0);
+    CHECK(j.dump() == "{\"a\":2.0,\"comment\":{\"keyframes\":\"x\"}}");
+}
+
+TEST_CASE("interpolating keys near the largest double does not overflow",
+          "[animation]")
+{
+    // b - a = -inf: reported as "null is not a number" before.
+    CHECK(at("{\"keyframes\": [[0, 1e308], [1, -1e308]]}", 0.5) == "0.0");
+    CHECK(at("{\"keyframes\": [[0, 1.7e308], [1, -1.7e308]]}", 0.25)
+          == Json(1.7e308 * 0.75 + -1.7e308 * 0.25).dump());
+    // Where b - a is finite the value is a + (b - a) u, as before.
+    CHECK(at("{\"keyframes\": [[0, 1], [4, 2]]}", 1) == "1.25");
+}
+
+TEST_CASE("a sequence checks every frame within the keys and the ends",
+          "[animation]")
+{
+    std::vector<int> frames;
+    REQUIRE(parse_frames("0-999999", frames).empty());
+    Json still = parse_json("{\"a\": 1}");
+    CHECK(frames_to_check(still, frames, 24) == std::vector<int> {0, 999999});
+    // Keys from 1 s to 2 s at 24 fps: frames 24..48, and the ends.
+    Json keyed
+        = parse_json("{\"a\": {\"keyframes\": [[1, 0], [2, 1]]}, \"comment\": "
+                     "{\"keyframes\": [[100, 0]]}}");
+    std::vector<int> expected {0, 23};
+    for (int f = 24; f <= 48; ++f)
+        expected.push_back(f);
+    expected.push_back(49);
+    expected.push_back(999999);
+    CHECK(frames_to_check(keyed, frames, 24) == expected);
+    double first, last;
+    CHECK(keyframe_time_span(keyed, first, last));
+    CHECK(first == 1);
+    CHECK(last == 2);
+    CHECK_FALSE(keyframe_time_span(still, first, last));
+}

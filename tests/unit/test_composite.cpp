@@ -6,11 +6,13 @@
 // (culled) render equals the plain one that tests every ellipsoid for every
 // ray, and the render does not depend on the thread count.
 
+#include "json_reader.h"
 #include "render.h"
 #include "scene.h"
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -282,4 +284,138 @@ TEST_CASE("ellipsoids inherit the layer's keys and override them",
     // q: x² + y² + z² - 14y + 48 = 0 is the unit... radius-1 sphere at y=7.
     CHECK(l.ellipsoids[2].ellipsoid.center().y == Approx(7));
     CHECK(l.ellipsoids[2].ellipsoid.half_extent().x == Approx(1));
+}
+
+namespace {
+
+/// parse_scene() of a minimal scene with `extra` top-level keys.
+std::string
+scene_error(const std::string& extra, Scene* out = nullptr)
+{
+    std::string text = R"({"camera": {"position": [0,0,0], "look_at": [0,1,0]},
+        "layers": [{"name": "a", "type": "plane", "altitude": 5}])"
+                       + extra + "}";
+    Scene s;
+    std::string err = parse_scene(text, "", s);
+    if (out)
+        *out = s;
+    return err;
+}
+
+} // namespace
+
+TEST_CASE("reading a scene is linear in its size", "[composite][scene]")
+{
+    // nlohmann-json's callback parser scanned the whole array after each
+    // object: 200000 ellipsoids took some 20 s to read (issue 15); now
+    // well under a second, bounded here at 5 s for slow machines.
+    const int n      = 200000;
+    std::string text = "{\"e\": [";
+    for (int k = 0; k < n; ++k)
+        text += std::string(k ? "," : "") + "{\"center\": [" + std::to_string(k)
+                + ", 1, 2], \"radii\": [1, 1, 1]}";
+    text += "]}";
+    auto t0 = std::chrono::steady_clock::now();
+    Json j  = parse_json(text);
+    double s
+        = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+              .count();
+    REQUIRE(j["e"].size() == size_t(n));
+    CHECK(j["e"][n - 1]["center"][0].get<int>() == n - 1);
+    CHECK(s < 5.0);
+    // The paths the parser names are still exact, deep in a large document.
+    text.insert(text.size() - 3, ", \"radii\": 2");
+    CHECK_THROWS_WITH(parse_json(text),
+                      "e[" + std::to_string(n - 1)
+                          + "].radii: key given twice; each key may appear "
+                            "once");
+}
+
+TEST_CASE("the sun's direction is normalised whatever its scale",
+          "[composite][scene]")
+{
+    const double h = std::sqrt(0.5);
+    for (const char* d : {"[1e200, 0, 1e200]", "[1e-200, 0, 1e-200]",
+                          "[1.7e308, 0, 1.7e308]", "[5e-324, 0, 5e-324]"}) {
+        Scene s;
+        INFO(d);
+        REQUIRE(scene_error(
+                    std::string(", \"sun\": {\"direction\": ") + d + "}", &s)
+                    .empty());
+        CHECK(s.sun.direction.x == Approx(h).epsilon(1e-15));
+        CHECK(s.sun.direction.y == 0);
+        CHECK(s.sun.direction.z == Approx(h).epsilon(1e-15));
+    }
+    CHECK(scene_error(R"(, "sun": {"direction": [0, 0, 0]})")
+          == "sun.direction: expected a non-zero vector [x, y, z] towards "
+             "the sun");
+    // azimuth and elevation each default (0 and 45).
+    Scene s;
+    REQUIRE(scene_error(R"(, "sun": {"elevation": -90})", &s).empty());
+    CHECK(s.sun.direction.x == 0);
+    CHECK(s.sun.direction.y == Approx(0).margin(1e-15));
+    CHECK(s.sun.direction.z == -1);
+    REQUIRE(scene_error(R"(, "sun": {"azimuth": 90})", &s).empty());
+    CHECK(s.sun.direction.x == Approx(h).epsilon(1e-15));
+    CHECK(s.sun.direction.y == Approx(0).margin(1e-15));
+    CHECK(s.sun.direction.z == Approx(h).epsilon(1e-15));
+}
+
+TEST_CASE("colours that would make the image infinite are refused",
+          "[composite][scene]")
+{
+    CHECK(scene_error(R"(, "background": {"color": [1e308, 1e308, 1e308]})")
+          == "background.color: expected [r, g, b] or [r, g, b, a] with r, "
+             "g, b in [0, 65504] and a in [0, 1], got [1e+308,1e+308,1e+308]");
+    CHECK(scene_error(R"(, "background": {"color": [65504, 0, 0]})").empty());
+    CHECK(scene_error(
+              R"(, "background": {"gradient": {"zenith": [1e300, 0, 0]}})")
+          == "background.gradient.zenith: expected three numbers [r, g, b] "
+             "in [0, 65504], got [1e+300,0,0]");
+    CHECK(
+        scene_error(R"(, "sun": {"color": [1e200, 1, 1], "intensity": 1e200})")
+        == "sun.intensity: the sun's color × intensity is more than "
+           "65504 (the largest half float); lower one of them");
+    CHECK(scene_error(R"(, "sun": {"color": [65504, 1, 1]})").empty());
+}
+
+TEST_CASE("model keys take their JSON type", "[composite][scene]")
+{
+    CHECK(scene_error(R"(, "comment": {"keyframes": "x"})").empty());
+    auto layer_error = [](const std::string& keys) {
+        std::string text = R"({"camera": {"position": [0,0,0],
+            "look_at": [0,1,0]}, "layers": [{"name": "a", "type": "plane",
+            "altitude": 5)" + keys
+                           + "}]}";
+        Scene s;
+        return parse_scene(text, "", s);
+    };
+    CHECK(layer_error(R"(, "fx": [1])")
+          == "layers[0].fx: expected a single value, not an array, got [1]");
+    CHECK(layer_error(R"(, "color": "1,1,1")")
+          == "layers[0].color: expected an array of 3 numbers, got "
+             "\"1,1,1\"");
+    CHECK(layer_error(R"(, "wind": 2)")
+          == "layers[0].wind: expected an array of 3 numbers, got 2");
+    CHECK(layer_error(R"(, "color": [1, 0.5, 1], "wind": [1, 2, 3])").empty());
+}
+
+TEST_CASE("names with a NUL are refused, not cut short", "[composite][scene]")
+{
+    CHECK(scene_error(R"(, "background": {"image": "a.exr\u0000b"})")
+          == "background.image: expected a string without \\u0000, got "
+             "\"a.exr\\u0000b\"");
+}
+
+TEST_CASE("a scene file is read only when it can be, with the reason",
+          "[composite][scene]")
+{
+    std::string text, base;
+    CHECK(read_scene_file("/nonexistent/scene.json", text, base)
+          == "cannot read the scene file: No such file or directory");
+    CHECK(read_scene_file("/", text, base)
+          == "is a folder; expected a JSON scene file");
+    CHECK(read_scene_file("/dev/zero", text, base)
+          == "is not a regular file (a device or socket); expected a JSON "
+             "scene file, a FIFO or - for standard input");
 }

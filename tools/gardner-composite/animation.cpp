@@ -9,6 +9,8 @@
 
 #include <OpenImageIO/filesystem.h>
 
+#include <algorithm>
+#include <climits>
 #include <cmath>
 
 namespace gardner::composite {
@@ -99,8 +101,14 @@ evaluate_keyframes(const Json& object, const std::string& path, double time)
         else if (interp == "smooth")
             u = smoothstep(0.0, 1.0, u);
         v.resize(values[k].size());
-        for (size_t c = 0; c < v.size(); ++c)
-            v[c] = values[k][c] + (values[k + 1][c] - values[k][c]) * u;
+        for (size_t c = 0; c < v.size(); ++c) {
+            double a = values[k][c], b = values[k + 1][c];
+            v[c] = a + (b - a) * u;
+            // b - a overflows for keys of opposite sign near the largest
+            // double; the weighted mean cannot (|v| <= max(|a|, |b|)).
+            if (!std::isfinite(v[c]))
+                v[c] = a * (1 - u) + b * u;
+        }
     }
     if (!array)
         return Json(v[0]);
@@ -110,19 +118,75 @@ evaluate_keyframes(const Json& object, const std::string& path, double time)
     return out;
 }
 
+/// Where a value sits in the document: its parent's place and its key (or
+/// index), so that the path is spelled only for a keyframed value, not for
+/// each of the millions of numbers of a large scene.
+struct Place {
+    const Place* parent    = nullptr;
+    const std::string* key = nullptr; ///< else `index` in an array
+    size_t index           = 0;
+    size_t depth           = 0;
+
+    std::string path() const
+    {
+        if (!parent)
+            return {};
+        std::string p = parent->path();
+        return key ? child_path(p, *key) : child_path(p, index);
+    }
+};
+
 void
-resolve(Json& value, const std::string& path, double time)
+resolve(Json& value, const Place& at, double time)
 {
+    // parse_json() bounds the nesting; a document built otherwise is
+    // refused here rather than recursed into without end.
+    if (at.depth > kMaxJsonDepth)
+        throw SceneError(at.path(), "nested deeper than "
+                                        + std::to_string(kMaxJsonDepth)
+                                        + " arrays and objects");
     if (value.is_object()) {
         if (value.contains("keyframes")) {
-            value = evaluate_keyframes(value, path, time);
+            value = evaluate_keyframes(value, at.path(), time);
             return;
         }
-        for (auto& [key, child] : value.items())
-            resolve(child, child_path(path, key), time);
+        for (auto it = value.begin(); it != value.end(); ++it) {
+            // A comment is ignored wherever it is (ObjectReader::finish),
+            // keyframes-like or not.
+            if (it.key() == "comment")
+                continue;
+            Place child {&at, &it.key(), 0, at.depth + 1};
+            resolve(*it, child, time);
+        }
     } else if (value.is_array()) {
         for (size_t k = 0; k < value.size(); ++k)
-            resolve(value[k], child_path(path, k), time);
+            resolve(value[k], Place {&at, nullptr, k, at.depth + 1}, time);
+    }
+}
+
+void
+key_time_span(const Json& value, size_t depth, double& first, double& last)
+{
+    if (depth > kMaxJsonDepth)
+        return; // resolve() refuses it
+    if (value.is_object()) {
+        auto keys = value.find("keyframes");
+        if (keys != value.end()) {
+            if (keys->is_array())
+                for (const Json& key : *keys)
+                    if (key.is_array() && !key.empty() && key[0].is_number()) {
+                        double t = key[0].get<double>();
+                        first    = std::min(first, t);
+                        last     = std::max(last, t);
+                    }
+            return;
+        }
+        for (auto it = value.begin(); it != value.end(); ++it)
+            if (it.key() != "comment")
+                key_time_span(*it, depth + 1, first, last);
+    } else if (value.is_array()) {
+        for (const Json& v : value)
+            key_time_span(v, depth + 1, first, last);
     }
 }
 
@@ -142,7 +206,45 @@ parse_frame(const std::string& text, int& frame)
 void
 resolve_keyframes(Json& root, double time)
 {
-    resolve(root, "", time);
+    resolve(root, Place(), time);
+}
+
+bool
+keyframe_time_span(const Json& root, double& first, double& last)
+{
+    first = HUGE_VAL;
+    last  = -HUGE_VAL;
+    key_time_span(root, 0, first, last);
+    return first <= last;
+}
+
+std::vector<int>
+frames_to_check(const Json& root, const std::vector<int>& frames, double fps)
+{
+    double first, last;
+    const bool keyed = keyframe_time_span(root, first, last);
+    // Every frame inside the keys' span; below and above it the keyframed
+    // values are held, so the earliest and latest frame of each side.
+    int lo_min = INT_MAX, lo_max = INT_MIN, hi_min = INT_MAX, hi_max = INT_MIN;
+    std::vector<int> out;
+    for (int f : frames) {
+        double t = f / fps;
+        if (keyed && t >= first && t <= last) {
+            out.push_back(f);
+        } else if (!keyed || t < first) {
+            lo_min = std::min(lo_min, f);
+            lo_max = std::max(lo_max, f);
+        } else {
+            hi_min = std::min(hi_min, f);
+            hi_max = std::max(hi_max, f);
+        }
+    }
+    for (int f : {lo_min, lo_max, hi_min, hi_max})
+        if (f != INT_MAX && f != INT_MIN)
+            out.push_back(f);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
 }
 
 std::string

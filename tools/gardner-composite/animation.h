@@ -30,6 +30,18 @@ namespace gardner::composite {
 /// SceneError naming the JSON path of a malformed one.
 void resolve_keyframes(Json& root, double time);
 
+/// The earliest and latest key time of all keyframed values of `root`
+/// (comments aside); false when it has none.
+bool keyframe_time_span(const Json& root, double& first, double& last);
+
+/// The frames whose scenes a sequence checks before it renders any: every
+/// frame within the keys' time span (where keyframed values change), and
+/// the first and last frame before and after it, where the scene differs
+/// only in its time (texture time, wind drift: largest at the ends).  The
+/// other frames are checked as they are rendered.  Sorted, each once.
+std::vector<int> frames_to_check(const Json& root,
+                                 const std::vector<int>& frames, double fps);
+
 /// The frames of oiiotool's `--frames` syntax: comma-separated `N`, `A-B`
 /// and `A-BxS` (every S-th frame from A to B), frames >= 0.  Returns an
 /// empty string or the reason.

@@ -5,12 +5,20 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <new>
 
 namespace gardner::composite {
 
 std::string
 prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
-                   int width, int height, Background& out)
+                   int width, int height, uint64_t max_source_bytes,
+                   Background& out)
 {
     out          = Background();
     out.kind     = desc.kind;
@@ -22,11 +30,41 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
     if (desc.kind != BackgroundDesc::Kind::Image)
         return {};
 
-    OIIO::ImageBuf src(desc.image);
-    if (!src.read(0, 0, true, OIIO::TypeFloat))
+    // Read through ImageInput into a buffer allocated here, after the
+    // size in the header has been checked against the memory limit:
+    // ImageBuf::read() crashes when its own allocation fails.
+    auto in = OIIO::ImageInput::open(desc.image);
+    if (!in)
         return "background.image: cannot read '" + desc.image
-               + "': " + src.geterror();
-    const OIIO::ImageSpec& spec = src.spec();
+               + "': " + OIIO::geterror();
+    OIIO::ImageSpec spec  = in->spec();
+    const uint64_t values = uint64_t(std::max(spec.width, 0))
+                            * uint64_t(std::max(spec.height, 0))
+                            * uint64_t(std::max(spec.depth, 1))
+                            * uint64_t(std::max(spec.nchannels, 0));
+    if (values == 0 || spec.deep)
+        return "background.image: '" + desc.image
+               + "' has no pixels to read (expected a flat 2D image)";
+    if (values > max_source_bytes / sizeof(float))
+        return "background.image: '" + desc.image + "' is "
+               + std::to_string(spec.width) + "x" + std::to_string(spec.height)
+               + " with " + std::to_string(spec.nchannels) + " channel(s), "
+               + std::to_string(values * sizeof(float) >> 20)
+               + " MiB as float, more than the "
+               + std::to_string(max_source_bytes >> 20)
+               + " MiB the memory limit leaves for it; use a smaller "
+                 "plate or raise the limit with --max-memory";
+    std::unique_ptr<float[]> pixels(new (std::nothrow) float[values]);
+    if (!pixels)
+        return "background.image: '" + desc.image + "': cannot allocate "
+               + std::to_string(values * sizeof(float) >> 20)
+               + " MiB for its pixels";
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.get()))
+        return "background.image: cannot read '" + desc.image
+               + "': " + in->geterror();
+    in->close();
+    spec.set_format(OIIO::TypeFloat);
+    OIIO::ImageBuf src(spec, pixels.get()); // wraps, does not copy
 
     // The colour space: declared, else the file's metadata.
     std::string from;
@@ -55,15 +93,16 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
         a = spec.channelindex("A");
     if (r < 0 || g < 0 || b < 0)
         r = g = b = 0;
-    OIIO::ImageBuf plate = src;
+    OIIO::ImageBuf resized;
     if (spec.width != width || spec.height != height) {
         OIIO::ROI roi(0, width, 0, height, 0, 1, 0, spec.nchannels);
-        plate = OIIO::ImageBufAlgo::resize(src, "", 0, roi);
-        if (plate.has_error())
+        resized = OIIO::ImageBufAlgo::resize(src, "", 0, roi);
+        if (resized.has_error())
             return "background.image: cannot resize '" + desc.image
-                   + "': " + plate.geterror();
+                   + "': " + resized.geterror();
     }
-    const size_t n = size_t(width) * height;
+    const OIIO::ImageBuf& plate = resized.initialized() ? resized : src;
+    const size_t n              = size_t(width) * height;
     out.plate.assign(n * 4, 0.0f);
     out.plate_width  = width;
     out.plate_height = height;
@@ -85,6 +124,16 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
     std::string err = color.to_working(from, out.plate.data(), n, 4);
     if (!err.empty())
         return "background.colorspace: " + err;
+    // An inf or NaN in the plate (or made by its conversion) would spread
+    // into every cloud pixel over it: refused, naming the first.
+    for (size_t k = 0; k < n; ++k)
+        for (int c = 0; c < 4; ++c)
+            if (!std::isfinite(out.plate[4 * k + c]))
+                return "background.image: '" + desc.image + "' at pixel ("
+                       + std::to_string(k % size_t(width)) + ", "
+                       + std::to_string(k / size_t(width))
+                       + ") of the frame is not finite in the working space "
+                         "(inf or NaN); expected finite colours";
     for (size_t k = 0; k < n; ++k)
         for (int c = 0; c < 3; ++c)
             out.plate[4 * k + c] *= out.plate[4 * k + 3];

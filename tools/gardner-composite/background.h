@@ -13,15 +13,19 @@
 #include "render.h"
 #include "scene.h"
 
+#include <cstdint>
 #include <string>
 
 namespace gardner::composite {
 
 /// Build the background for a `width` × `height` render.  A plate of
 /// another size is resized (OpenImageIO's default filter) to the frame.
-/// Returns an empty string or the error, naming its JSON path.
+/// A plate whose pixels, as float, would take more than `max_source_bytes`
+/// is refused from its header, before any pixel is read.  Returns an empty
+/// string or the error, naming its JSON path.
 std::string prepare_background(const BackgroundDesc& desc,
                                const ColorPipeline& color, int width,
-                               int height, Background& out);
+                               int height, uint64_t max_source_bytes,
+                               Background& out);
 
 } // namespace gardner::composite

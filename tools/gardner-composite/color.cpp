@@ -44,6 +44,36 @@ colorspace_names(const OCIO::ConstConfigRcPtr& config)
     return names;
 }
 
+/// Whether colour space `cs` can be the working space: scene-referred,
+/// not data, and linear: its encoding is `scene-linear`, or, in a config
+/// that gives no encodings, it is the config's scene_linear role.
+bool
+is_scene_linear(const OCIO::ConstConfigRcPtr& config,
+                const OCIO::ConstColorSpaceRcPtr& cs)
+{
+    if (!cs || cs->isData()
+        || cs->getReferenceSpaceType() != OCIO::REFERENCE_SPACE_SCENE)
+        return false;
+    std::string encoding = cs->getEncoding();
+    if (!encoding.empty())
+        return encoding == "scene-linear";
+    OCIO::ConstColorSpaceRcPtr role
+        = config->getColorSpace(OCIO::ROLE_SCENE_LINEAR);
+    return role && std::string(role->getName()) == cs->getName();
+}
+
+std::vector<std::string>
+scene_linear_names(const OCIO::ConstConfigRcPtr& config)
+{
+    std::vector<std::string> names;
+    for (int i = 0; i < config->getNumColorSpaces(); ++i) {
+        const char* name = config->getColorSpaceNameByIndex(i);
+        if (is_scene_linear(config, config->getColorSpace(name)))
+            names.emplace_back(name);
+    }
+    return names;
+}
+
 std::string
 where(const std::string& from, const char* fallback)
 {
@@ -96,6 +126,23 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
         return fail(ws_from + ": '" + ws
                     + "' is a data space; the working "
                       "space must hold colours");
+    // Light adds and scales only in a scene-linear space (model.md §9's
+    // composite); a display space would also label the EXR wrongly.
+    if (!is_scene_linear(config, wcs)) {
+        std::string kind
+            = wcs->getReferenceSpaceType() == OCIO::REFERENCE_SPACE_DISPLAY
+                  ? "a display-referred space"
+                  : "scene-referred but not linear";
+        std::string encoding = wcs->getEncoding();
+        if (!encoding.empty())
+            kind += ", encoding " + encoding;
+        std::vector<std::string> valid = scene_linear_names(config);
+        return fail(ws_from + ": '" + ws + "' is " + kind
+                    + "; the working space must be scene-linear: "
+                    + (valid.empty()
+                           ? std::string("the config") + cfg + " has none"
+                           : "one of " + quoted_list(valid)));
+    }
     p->m_working = wcs->getName();
 
     // Display and view: the config's defaults unless named.

@@ -12,34 +12,136 @@ namespace gardner::composite {
 
 namespace {
 
-/// Tracks where the parser is, to name a repeated key by its path
-/// (nlohmann's parser keeps the last of two equal keys without a word).
-struct PathTracker {
-    struct Frame {
-        bool object = false;
-        std::set<std::string> keys;
-        std::string key;
-        long index = -1;
-    };
-    std::vector<Frame> stack;
-    std::string duplicate; ///< path of the first repeated key
+/// Builds the document as nlohmann-json's own DOM parser does, through its
+/// SAX interface, and on the way knows the path of every value: to name a
+/// repeated key (nlohmann-json keeps the last of two equal keys without a
+/// word), a number beyond a double, and a value nested deeper than
+/// kMaxJsonDepth.  Linear in the size of the text: nlohmann-json's parser
+/// with a callback scans the enclosing array for discarded values after
+/// every object, which made a scene of n ellipsoids O(n²) to read.
+class SceneSax : public nlohmann::json_sax<Json> {
+public:
+    explicit SceneSax(Json& root)
+        : m_root(root)
+    {
+    }
 
+    /// The first refusal: its path and message (empty: none).
+    std::string error_path, error_message;
+    /// Path of the first repeated key; the parse goes on (a syntax error
+    /// later in the text is reported first).
+    std::string duplicate;
+
+    bool null() override { return value(nullptr); }
+    bool boolean(bool v) override { return value(v); }
+    bool number_integer(number_integer_t v) override { return value(v); }
+    bool number_unsigned(number_unsigned_t v) override { return value(v); }
+    bool number_float(number_float_t v, const string_t&) override
+    {
+        return value(v);
+    }
+    bool string(string_t& v) override { return value(std::move(v)); }
+    bool binary(binary_t& v) override { return value(Json::binary(v)); }
+
+    bool start_object(std::size_t) override { return open(Json::object()); }
+    bool start_array(std::size_t) override { return open(Json::array()); }
+    bool end_object() override { return close(); }
+    bool end_array() override { return close(); }
+
+    bool key(string_t& k) override
+    {
+        Json& object = *m_stack.back();
+        if (duplicate.empty() && object.contains(k))
+            duplicate = child_path(path(), k);
+        m_keys.back() = k;
+        m_element     = &object[k];
+        return true;
+    }
+
+    bool parse_error(std::size_t, const std::string&,
+                     const nlohmann::detail::exception& e) override
+    {
+        // "[json.exception.parse_error.101] parse error at line 3, ..."
+        std::string what = e.what();
+        size_t pos       = what.find("] ");
+        what = pos == std::string::npos ? what : what.substr(pos + 2);
+        if (dynamic_cast<const Json::out_of_range*>(&e)) {
+            // A number beyond a double (1e999), refused before it is
+            // stored: name the place it would have taken.
+            error_path    = next_path();
+            error_message = what
+                            + "; expected a finite number (within "
+                              "1.8e308)";
+        } else {
+            error_message = "invalid JSON: " + what;
+        }
+        return false;
+    }
+
+private:
+    /// The path of the innermost open container.
     std::string path() const
     {
         std::string p;
-        for (const Frame& f : stack) {
-            if (f.object && !f.key.empty())
-                p = child_path(p, f.key);
-            else if (!f.object && f.index >= 0)
-                p = child_path(p, size_t(f.index));
-        }
+        for (size_t k = 0; k + 1 < m_stack.size(); ++k)
+            p = m_stack[k]->is_object() ? child_path(p, m_keys[k])
+                                        : child_path(p, m_stack[k]->size() - 1);
         return p;
     }
-    void element() ///< a value starts inside the current frame
+    /// The path the next value takes.
+    std::string next_path() const
     {
-        if (!stack.empty() && !stack.back().object)
-            ++stack.back().index;
+        if (m_stack.empty())
+            return {};
+        const Json& top = *m_stack.back();
+        return top.is_object() ? child_path(path(), m_keys.back())
+                               : child_path(path(), top.size());
     }
+
+    /// Store `v` where the next value goes; returns where it went.
+    Json* place(Json&& v)
+    {
+        if (m_stack.empty()) {
+            m_root = std::move(v);
+            return &m_root;
+        }
+        Json& top = *m_stack.back();
+        if (top.is_array()) {
+            top.push_back(std::move(v));
+            return &top.back();
+        }
+        *m_element = std::move(v);
+        return m_element;
+    }
+    template<class T> bool value(T&& v)
+    {
+        place(Json(std::forward<T>(v)));
+        return true;
+    }
+    bool open(Json&& empty)
+    {
+        if (m_stack.size() >= kMaxJsonDepth) {
+            error_path    = next_path();
+            error_message = "nested deeper than "
+                            + std::to_string(kMaxJsonDepth)
+                            + " arrays and objects; a scene needs a few";
+            return false;
+        }
+        m_stack.push_back(place(std::move(empty)));
+        m_keys.emplace_back();
+        return true;
+    }
+    bool close()
+    {
+        m_stack.pop_back();
+        m_keys.pop_back();
+        return true;
+    }
+
+    Json& m_root;
+    std::vector<Json*> m_stack;      ///< the open arrays and objects
+    std::vector<std::string> m_keys; ///< each open object's current key
+    Json* m_element = nullptr;       ///< where an object's next value goes
 };
 
 } // namespace
@@ -59,62 +161,20 @@ child_path(const std::string& path, size_t index)
 Json
 parse_json(const std::string& text)
 {
-    PathTracker tracker;
-    auto callback = [&tracker](int /*depth*/, Json::parse_event_t event,
-                               Json& parsed) {
-        using E = Json::parse_event_t;
-        switch (event) {
-        case E::object_start:
-            tracker.element();
-            tracker.stack.push_back({true, {}, {}, -1});
-            break;
-        case E::array_start:
-            tracker.element();
-            tracker.stack.push_back({false, {}, {}, -1});
-            break;
-        case E::object_end:
-        case E::array_end:
-            if (!tracker.stack.empty())
-                tracker.stack.pop_back();
-            break;
-        case E::key:
-            if (!tracker.stack.empty()) {
-                PathTracker::Frame& f = tracker.stack.back();
-                f.key                 = parsed.get<std::string>();
-                if (!f.keys.insert(f.key).second && tracker.duplicate.empty())
-                    tracker.duplicate = tracker.path();
-            }
-            break;
-        case E::value:
-            tracker.element();
-            break;
-        }
-        return true;
-    };
+    if (text.size() > kMaxSceneBytes)
+        throw SceneError("", "the scene is " + std::to_string(text.size())
+                                 + " bytes, more than the limit of "
+                                 + std::to_string(kMaxSceneBytes >> 20)
+                                 + " MiB");
     Json j;
-    try {
-        j = Json::parse(text, callback);
-    } catch (const Json::parse_error& e) {
-        // "[json.exception.parse_error.101] parse error at line 3, ..."
-        std::string what = e.what();
-        size_t pos       = what.find("] ");
-        throw SceneError(
-            "", "invalid JSON: "
-                    + (pos == std::string::npos ? what : what.substr(pos + 2)));
-    } catch (const Json::out_of_range& e) {
-        // A number beyond a double (1e999): nlohmann-json refuses it while
-        // reading the value, before the callback has counted it in its
-        // array, so count it here to name it.
-        PathTracker at = tracker;
-        at.element();
-        std::string what = e.what();
-        size_t pos       = what.find("] ");
-        throw SceneError(
-            at.path(), (pos == std::string::npos ? what : what.substr(pos + 2))
-                           + "; expected a finite number (within 1.8e308)");
+    SceneSax sax(j);
+    if (!Json::sax_parse(text, &sax)) {
+        if (sax.error_message.empty()) // cannot happen: every refusal says why
+            throw SceneError("", "invalid JSON");
+        throw SceneError(sax.error_path, sax.error_message);
     }
-    if (!tracker.duplicate.empty())
-        throw SceneError(tracker.duplicate,
+    if (!sax.duplicate.empty())
+        throw SceneError(sax.duplicate,
                          "key given twice; each key may appear once");
     return j;
 }
@@ -214,6 +274,11 @@ read_string(const Json& v, const std::string& path)
     if (!v.is_string() || v.get<std::string>().empty())
         throw SceneError(path,
                          "expected a non-empty string, got " + describe(v));
+    // Names go on as C strings (file names, OpenColorIO's), which would
+    // end silently at a \u0000.
+    if (v.get<std::string>().find('\0') != std::string::npos)
+        throw SceneError(path, "expected a string without \\u0000, got "
+                                   + describe(v));
     return v.get<std::string>();
 }
 

@@ -30,8 +30,19 @@ public:
     }
 };
 
-/// Parse JSON text; syntax errors and duplicate keys become SceneError
-/// naming the line and column, or the path of the repeated key.
+/// The deepest nesting of arrays and objects a scene may have.  A scene
+/// needs six (a keyframed colour of an ellipsoid); the bound keeps every
+/// walk over the document (animation.h) short and its paths small.
+constexpr size_t kMaxJsonDepth = 64;
+
+/// The largest scene text: 256 MiB, some 2.5 million ellipsoids written
+/// out one by one, beyond what a render can hold.  A larger file (or an
+/// endless one, /dev/zero) is refused before it is read.
+constexpr size_t kMaxSceneBytes = size_t(256) << 20;
+
+/// Parse JSON text in time linear in its size; syntax errors, duplicate
+/// keys, numbers beyond a double and nesting deeper than kMaxJsonDepth
+/// become SceneError naming the line and column, or the path of the value.
 Json parse_json(const std::string& text);
 
 /// Short description of a value for messages: `"wide"`, `[1,2]`, `true`.

@@ -47,7 +47,8 @@ const char* kUsage
     = R"(usage: gardner-composite [options] SCENE.json -o FILE [-o FILE ...]
        gardner-composite [options] --default-scene -o FILE [-o FILE ...]
 
-Render a Gardner cloud scene.  Outputs by extension:
+Render a Gardner cloud scene (a JSON file of at most 256 MiB, or - for
+standard input).  Outputs by extension:
   .exr               scene-linear, working space: R,G,B,A, <layer>.R,G,B,A, Z
   .png .jpg .tif     display-referred through the OCIO display and view
 
@@ -93,6 +94,10 @@ Sequences and render farms:
   -h, --help           this text
   --version            the version
 )";
+
+/// The time the scene text took to parse (once for all frames), counted
+/// in the first frame's setup time, then 0.
+double g_parse_seconds = 0;
 
 [[noreturn]] void
 usage_error(const std::string& why)
@@ -259,7 +264,7 @@ parse_args(int argc, char** argv)
         } else if (a == "--version") {
             std::printf("gardner-composite %s\n", GARDNER_VERSION);
             std::exit(0);
-        } else if (!a.empty() && a[0] == '-')
+        } else if (a.size() > 1 && a[0] == '-')
             usage_error("unknown option '" + a + "'");
         else if (o.scene_file.empty())
             o.scene_file = a;
@@ -343,10 +348,31 @@ size_text(uint64_t bytes)
 }
 
 /// Let OpenImageIO find the gardner plug-in (for `gardner:` backgrounds)
-/// next to this program: in the build tree and where it is installed.
+/// next to this program, in the build tree or where it is installed, when
+/// the search path ($OIIO_LIBRARY_PATH, as the README sets it) does not
+/// already hold it: OpenImageIO compares plug-ins by path, and the same
+/// file under two spellings is reported as "gardner had multiple plugins".
 void
 add_plugin_paths()
 {
+    auto has_plugin = [](const std::string& dir) {
+        return !dir.empty()
+               && access((dir + "/gardner.imageio.so").c_str(), R_OK) == 0;
+    };
+    std::string path;
+    OIIO::getattribute("plugin_searchpath", path);
+    const char* env = std::getenv("OIIO_LIBRARY_PATH");
+    for (const std::string& list : {path, std::string(env ? env : "")}) {
+        size_t start = 0;
+        while (start <= list.size()) {
+            size_t end = list.find_first_of(":;", start);
+            if (end == std::string::npos)
+                end = list.size();
+            if (has_plugin(list.substr(start, end - start)))
+                return;
+            start = end + 1;
+        }
+    }
     char exe[4096];
     ssize_t n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
     if (n <= 0)
@@ -354,11 +380,14 @@ add_plugin_paths()
     exe[n]          = 0;
     std::string dir = exe;
     dir             = dir.substr(0, dir.find_last_of('/'));
-    std::string path;
-    OIIO::getattribute("plugin_searchpath", path);
-    for (const char* rel : {"/../../plugins", "/../lib/OpenImageIO-plugins"})
-        path += (path.empty() ? "" : ":") + dir + rel;
-    OIIO::attribute("plugin_searchpath", path);
+    for (const char* rel : {"/../../plugins", "/../lib/OpenImageIO-plugins"}) {
+        char real[4096];
+        if (realpath((dir + rel).c_str(), real) && has_plugin(real)) {
+            OIIO::attribute("plugin_searchpath",
+                            path + (path.empty() ? "" : ":") + real);
+            return;
+        }
+    }
 }
 
 std::string
@@ -447,17 +476,21 @@ frame_region(const Options& o, int W, int H)
 /// Parse the scene at `time`, with --res applied; exits naming the scene
 /// on an error.
 Scene
-load_frame_scene(const Options& o, const std::string& text,
-                 const std::string& base_dir, double time, int frame)
+load_frame_scene(const Options& o, const Json& document,
+                 const std::string& base_dir, double time, int frame,
+                 ProgressBar* bar = nullptr)
 {
     Scene scene;
     scene.source    = o.default_scene ? "built-in default scene" : o.scene_file;
-    std::string err = parse_scene(text, base_dir, scene, time);
+    std::string err = parse_scene(document, base_dir, scene, time);
     std::string where = o.default_scene ? "default scene" : o.scene_file;
     if (frame >= 0)
         where += " at frame " + std::to_string(frame);
-    if (!err.empty())
+    if (!err.empty()) {
+        if (bar)
+            bar->finish();
         fatal(where + ": " + err);
+    }
     if (o.res_w > 0) {
         scene.camera.width  = o.res_w;
         scene.camera.height = o.res_h;
@@ -468,14 +501,14 @@ load_frame_scene(const Options& o, const std::string& text,
 /// Render one frame of the scene to `paths` (the -o names with the frame
 /// number in).  `frame` is -1 outside a sequence.
 void
-render_frame(const Options& o, const std::string& text,
+render_frame(const Options& o, const Json& document,
              const std::string& base_dir, double time, int frame,
              const std::vector<std::string>& paths)
 {
     auto t0 = std::chrono::steady_clock::now();
     // 1. The scene, then everything that can still be wrong, before any
     //    pixel is rendered or any file touched.
-    Scene scene = load_frame_scene(o, text, base_dir, time, frame);
+    Scene scene = load_frame_scene(o, document, base_dir, time, frame);
     std::string where = o.default_scene ? "default scene" : o.scene_file;
     std::string err;
     const PixelRect region
@@ -534,9 +567,16 @@ render_frame(const Options& o, const std::string& text,
     if (!color)
         fatal(where + ": " + err);
 
+    // The estimate counted a plate's source as one frame of float RGBA;
+    // its real size is known only from its header: what the limit leaves.
     Background bg;
+    const uint64_t plate_source
+        = scene.background.image.empty()
+              ? 0
+              : uint64_t(scene.camera.width) * scene.camera.height * 4 * 4;
     err = prepare_background(scene.background, *color, scene.camera.width,
-                             scene.camera.height, bg);
+                             scene.camera.height, limit - need + plate_source,
+                             bg);
     if (!err.empty())
         fatal(where + ": " + err);
     std::unique_ptr<Renderer> renderer
@@ -620,9 +660,11 @@ render_frame(const Options& o, const std::string& text,
                      frame >= 0 ? ("frame " + std::to_string(frame) + ": ").c_str()
                                 : "",
                      W, H, scene.layers.size(), renderer->visible_ellipsoids(),
-                     std::chrono::duration<double>(t_setup - t0).count(),
+                     std::chrono::duration<double>(t_setup - t0).count()
+                         + g_parse_seconds,
                      std::chrono::duration<double>(t1 - t_setup).count(),
                      std::chrono::duration<double>(t2 - t1).count());
+    g_parse_seconds = 0;
 }
 
 } // namespace
@@ -641,20 +683,73 @@ main(int argc, char** argv)
         if (!err.empty())
             fatal(o.scene_file + ": " + err);
     }
+    // The text is parsed once; each frame reads its scene from the
+    // document.
+    Json document;
+    auto t_parse = std::chrono::steady_clock::now();
+    try {
+        document        = parse_json(text);
+        g_parse_seconds = std::chrono::duration<double>(
+                              std::chrono::steady_clock::now() - t_parse)
+                              .count();
+    } catch (const SceneError& e) {
+        fatal((o.default_scene ? "default scene" : o.scene_file) + ": "
+              + e.what());
+    }
+    text = std::string();
     if (o.frames.empty()) {
-        render_frame(o, text, base_dir, o.time, -1, o.outputs);
+        render_frame(o, document, base_dir, o.time, -1, o.outputs);
         return 0;
     }
-    // A sequence: every frame's scene is checked before the first is
-    // rendered, so a keyframed value that goes wrong late in the range
-    // stops the run before any file is written.
-    for (int f : o.frames)
-        load_frame_scene(o, text, base_dir, f / o.fps, f);
-    for (int f : o.frames) {
+    // A sequence: before the first frame is rendered, every output's folder
+    // and name (at the first and the last frame, whose number is the
+    // longest; at every frame where the folder holds the number) ...
+    auto frame_paths = [&o](int f) {
         std::vector<std::string> paths;
         for (const std::string& p : o.outputs)
             paths.push_back(frame_file_name(p, f, o.frame_padding));
-        render_frame(o, text, base_dir, f / o.fps, f, paths);
+        return paths;
+    };
+    auto folder = [](const std::string& p) {
+        return p.substr(0, p.find_last_of('/') + 1);
+    };
+    const int first = *std::min_element(o.frames.begin(), o.frames.end());
+    const int last  = *std::max_element(o.frames.begin(), o.frames.end());
+    for (size_t k = 0; k < o.outputs.size(); ++k) {
+        bool per_frame
+            = folder(frame_paths(first)[k]) != folder(frame_paths(last)[k]);
+        std::set<std::string> folders;
+        for (int f : per_frame ? o.frames : std::vector<int> {first, last}) {
+            std::string path = frame_paths(f)[k];
+            if (per_frame && !folders.insert(folder(path)).second)
+                continue;
+            OutputFile plan;
+            std::string why = plan_output(path, plan);
+            if (!why.empty())
+                fatal("-o " + path + ": " + why);
+        }
     }
+    // ... and the scene at every frame where a keyframed value changes,
+    // and at the first and last of the rest (animation.h), so that a value
+    // that goes wrong late in the range stops the run before any file is
+    // written.  A long check shows its progress.
+    std::vector<int> check = frames_to_check(document, o.frames, o.fps);
+    {
+        ProgressBar bar(stderr, !o.quiet && check.size() >= 2000);
+        if (bar.active())
+            std::fprintf(stderr,
+                         "gardner-composite: checking the scene at %zu "
+                         "frame(s)\n",
+                         check.size());
+        for (size_t k = 0; k < check.size(); ++k) {
+            load_frame_scene(o, document, base_dir, check[k] / o.fps, check[k],
+                             &bar);
+            if (k % 500 == 0)
+                bar.update(int(k), int(check.size()));
+        }
+        bar.finish();
+    }
+    for (int f : o.frames)
+        render_frame(o, document, base_dir, f / o.fps, f, frame_paths(f));
     return 0;
 }

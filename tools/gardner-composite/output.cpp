@@ -5,13 +5,21 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <map>
+#include <vector>
+
+#include <dirent.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
-#include <vector>
 
 namespace gardner::composite {
 
@@ -69,10 +77,70 @@ lower(std::string s)
     return s;
 }
 
+/// The process of a temporary `.<stem>.tmp-<pid>-<n>` of output `base`
+/// (0 when `name` is not one): the stem is `base`, or its start when the
+/// name was cut to the folder's limit of `name_max` bytes.
+long
+temporary_pid(const std::string& name, const std::string& base, size_t name_max)
+{
+    if (name.size() < 2 || name[0] != '.')
+        return 0;
+    size_t tmp = name.rfind(".tmp-");
+    if (tmp == std::string::npos || tmp < 1)
+        return 0;
+    std::string stem = name.substr(1, tmp - 1);
+    bool ours        = stem == base
+                || (name.size() == name_max && stem.size() < base.size()
+                    && base.compare(0, stem.size(), stem) == 0);
+    if (!ours)
+        return 0;
+    // <pid>-<n>, digits only.
+    const char* p = name.c_str() + tmp + 5;
+    char* end;
+    long pid = std::strtol(p, &end, 10);
+    if (end == p || *end != '-' || !std::isdigit((unsigned char)end[1]))
+        return 0;
+    for (const char* q = end + 1; *q; ++q)
+        if (!std::isdigit((unsigned char)*q))
+            return 0;
+    return pid > 0 ? pid : 0;
+}
+
+/// Remove what a killed run (SIGKILL, a crash, a power cut: nothing could
+/// clean up) left of output `base` in `dir`: its temporaries whose process
+/// no longer runs on this machine.  Each folder is listed once a run.
+void
+remove_stale_temporaries(const std::string& dir, const std::string& base,
+                         size_t name_max)
+{
+    static std::map<std::string, std::vector<std::string>> listed;
+    auto it = listed.find(dir);
+    if (it == listed.end()) {
+        std::vector<std::string> names;
+        if (DIR* d = opendir(dir.c_str())) {
+            while (struct dirent* e = readdir(d))
+                if (e->d_name[0] == '.' && std::strstr(e->d_name, ".tmp-"))
+                    names.emplace_back(e->d_name);
+            closedir(d);
+        }
+        it = listed.emplace(dir, std::move(names)).first;
+    }
+    for (std::string& name : it->second) {
+        long pid = name.empty() ? 0 : temporary_pid(name, base, name_max);
+        if (pid <= 0 || pid == long(getpid()))
+            continue;
+        if (kill(pid_t(pid), 0) == 0 || errno != ESRCH)
+            continue; // alive (or not ours to ask about): leave it
+        std::string full = (dir == "/" ? "/" : dir + "/") + name;
+        unlink(full.c_str());
+        name.clear();
+    }
+}
+
 } // namespace
 
 std::string
-plan_output(const std::string& path, OutputFile& out)
+plan_output(const std::string& path, OutputFile& out, bool probe)
 {
     out             = OutputFile();
     out.path        = path;
@@ -107,12 +175,40 @@ plan_output(const std::string& path, OutputFile& out)
         return "the folder '" + dir + "' is not writable";
     if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
         return "is a folder";
-    static std::atomic<int> counter {0};
+    long name_max = pathconf(dir.c_str(), _PC_NAME_MAX);
+    if (name_max <= 0)
+        name_max = 255;
+    if (base.size() > size_t(name_max))
+        return "the file name is " + std::to_string(base.size())
+               + " bytes, more than the folder's limit of "
+               + std::to_string(name_max);
     // Hidden, in the same folder (so that rename() is atomic), and unique
-    // to this process and output.
+    // to this process and output; the name is cut to fit the folder's
+    // limit (remove_stale_temporaries() knows it).
+    static std::atomic<int> counter {0};
+    std::string suffix = ".tmp-" + std::to_string(getpid()) + "-"
+                         + std::to_string(counter.fetch_add(1));
+    std::string stem = base.substr(
+        0, std::min(base.size(), size_t(name_max) - 1 - suffix.size()));
     out.temp = (slash == std::string::npos ? "" : path.substr(0, slash + 1))
-               + "." + base + ".tmp-" + std::to_string(getpid()) + "-"
-               + std::to_string(counter.fetch_add(1));
+               + "." + stem + suffix;
+    if (out.temp.size() >= sizeof(g_temps[0]))
+        return "the path is " + std::to_string(path.size())
+               + " bytes, too long to write (the limit is about "
+               + std::to_string(sizeof(g_temps[0]) - 32) + ")";
+    if (!probe)
+        return {};
+    // Create the temporary and remove it: the folder takes a new file of
+    // this name (a read-only file system, /proc, a quota say no here,
+    // before anything is rendered).
+    int fd
+        = open(out.temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0)
+        return "cannot create a file in the folder '" + dir
+               + "': " + std::strerror(errno);
+    close(fd);
+    unlink(out.temp.c_str());
+    remove_stale_temporaries(dir, base, size_t(name_max));
     return {};
 }
 

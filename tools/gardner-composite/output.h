@@ -7,7 +7,10 @@
 /// The compositor's outputs, written so that no output file is ever partial
 /// or clobbered by a failed run: each file is written to a temporary file in
 /// its own folder and renamed into place only when every output of the run
-/// has been written.  SIGINT and SIGTERM remove the temporary files.
+/// has been written.  SIGINT, SIGTERM and SIGHUP remove the temporary
+/// files; a run killed outright (SIGKILL, a crash) leaves its temporary,
+/// `.NAME.tmp-PID-N`, which the next run of the same output removes once
+/// process PID is gone.
 
 #include "exr.h"
 
@@ -29,9 +32,14 @@ struct OutputFile {
 };
 
 /// Check `path` before anything is rendered: a known extension (.exr, .png,
-/// .jpg/.jpeg, .tif/.tiff) and an existing, writable folder.  Returns an
-/// empty string or the reason.
-std::string plan_output(const std::string& path, OutputFile& out);
+/// .jpg/.jpeg, .tif/.tiff), an existing, writable folder, a name within
+/// the folder's length limit (the temporary's name is cut to fit it).
+/// With `probe`, the temporary is created and removed again (the folder
+/// really takes a new file), and the temporaries of this output that a
+/// killed run left (`.NAME.tmp-PID-N` whose process is gone) are removed.
+/// Returns an empty string or the reason.
+std::string plan_output(const std::string& path, OutputFile& out,
+                        bool probe = true);
 
 /// The outputs of one run.  Files are written to temporaries; commit()
 /// renames them all into place; the destructor removes whatever was not

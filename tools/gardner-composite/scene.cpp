@@ -8,19 +8,47 @@
 #include "json_reader.h"
 
 #include "gardner/presets.h"
+#include "gardner/util/text.h"
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
+#include <cstring>
+#include <map>
 #include <set>
-#include <sstream>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace gardner::composite {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+/// The largest colour a scene may give (background, sun light): the
+/// largest half float, so that the composite stays finite in a half EXR
+/// and through the display transform.
+constexpr double kMaxSceneColor = 65504;
+
+/// How many numbers model key `key` takes: 3 for a vector (`color`,
+/// `wind`, `offset`: the defaults print as `x,y,z`), else 1.
+size_t
+model_key_arity(const std::string& key)
+{
+    static const std::map<std::string, size_t> arity = [] {
+        std::map<std::string, size_t> m;
+        for (const auto& [k, text] : param_strings(ModelParams()))
+            m[k] = size_t(std::count(text.begin(), text.end(), ',')) + 1;
+        return m;
+    }();
+    auto it = arity.find(key);
+    return it == arity.end() ? 1 : it->second;
+}
 
 /// The model keys as one comma-separated list, for "expected one of".
 std::string
@@ -45,6 +73,16 @@ read_model_keys(ObjectReader& obj, const Json& value, ModelParams& params)
         obj.accept(key);
         std::string path = obj.path_of(key);
         const Json& v    = value.at(key);
+        // The JSON type first: set_param() reads text, where [1] and "1"
+        // and "1,1,1" would pass for what they spell.
+        size_t n = model_key_arity(key);
+        if (n > 1 && !v.is_array())
+            throw SceneError(path, "expected an array of " + std::to_string(n)
+                                       + " numbers, got " + describe(v));
+        if (n == 1 && v.is_array())
+            throw SceneError(path, "expected a single value, not an array, "
+                                   "got "
+                                       + describe(v));
         std::string text = model_value_text(v, path);
         std::string err  = set_param(params, key, text);
         if (!err.empty()) {
@@ -142,18 +180,28 @@ read_sun(const Json& value, SunDesc& sun)
             throw SceneError("sun", "give direction or azimuth/elevation, "
                                     "not both");
         glm::dvec3 d = read_vec3(*v, obj.path_of("direction"));
-        double len   = glm::length(d);
-        if (!(len > 0))
+        double m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+        if (!(m > 0))
             throw SceneError(obj.path_of("direction"),
                              "expected a non-zero vector [x, y, z] towards "
                              "the sun");
+        // Where the squares would overflow (1e200) or underflow (1e-200),
+        // scaled by the largest component first.
+        double len = glm::length(d);
+        if (!(std::isfinite(len) && len >= 1e-150)) {
+            d /= m;
+            len = glm::length(d);
+        }
         sun.direction = d / len;
     } else if (has_angles) {
-        // Azimuth as the camera's heading: 0 is +Y (north), 90 is +X (east).
-        double az = read_number(obj.require("azimuth"), obj.path_of("azimuth"));
-        double el = read_number_in(obj.require("elevation"),
-                                   obj.path_of("elevation"), -90, 90, false,
-                                   false, "a number of degrees in [-90, 90]");
+        // Azimuth as the camera's heading: 0 is +Y (north), 90 is +X (east);
+        // each defaults to the default direction's (azimuth 0, elevation 45).
+        double az = 0, el = 45;
+        if (const Json* a = obj.get("azimuth"))
+            az = read_number(*a, obj.path_of("azimuth"));
+        if (const Json* e = obj.get("elevation"))
+            el = read_number_in(*e, obj.path_of("elevation"), -90, 90, false,
+                                false, "a number of degrees in [-90, 90]");
         az *= kPi / 180;
         el *= kPi / 180;
         sun.direction = {std::sin(az) * std::cos(el),
@@ -170,16 +218,30 @@ read_sun(const Json& value, SunDesc& sun)
     if (const Json* v = obj.get("intensity"))
         sun.intensity = read_number_in(*v, obj.path_of("intensity"), 0,
                                        HUGE_VAL, false, false, "a number >= 0");
+    // The light the clouds receive is color × intensity: bounded so that
+    // it stays finite through shading and an EXR can hold it.
+    double light
+        = std::max({sun.color.r, sun.color.g, sun.color.b}) * sun.intensity;
+    if (!(light <= kMaxSceneColor))
+        throw SceneError(obj.has("intensity") ? obj.path_of("intensity")
+                                              : obj.path_of("color"),
+                         "the sun's color × intensity is more than "
+                             + format_number(kMaxSceneColor)
+                             + " (the largest half float); lower one of "
+                               "them");
     obj.finish("direction, azimuth, elevation, color, intensity");
 }
 
 glm::dvec3
 read_rgb(const Json& v, const std::string& path)
 {
-    glm::dvec3 c = read_vec3(v, path, "three numbers [r, g, b] >= 0");
-    if (c.r < 0 || c.g < 0 || c.b < 0)
-        throw SceneError(path, "expected three numbers [r, g, b] >= 0, got "
-                                   + describe(v));
+    const std::string expected = "three numbers [r, g, b] in [0, "
+                                 + format_number(kMaxSceneColor) + "]";
+    glm::dvec3 c = read_vec3(v, path, expected);
+    for (int k = 0; k < 3; ++k)
+        if (!(c[k] >= 0 && c[k] <= kMaxSceneColor))
+            throw SceneError(path,
+                             "expected " + expected + ", got " + describe(v));
     return c;
 }
 
@@ -198,11 +260,12 @@ read_background(const Json& value, const std::string& base_dir,
         bool ok          = v->is_array() && (v->size() == 3 || v->size() == 4);
         for (size_t i = 0; ok && i < v->size(); ++i)
             ok = (*v)[i].is_number() && (*v)[i].get<double>() >= 0
-                 && std::isfinite((*v)[i].get<double>())
-                 && (i < 3 || (*v)[i].get<double>() <= 1);
+                 && (*v)[i].get<double>() <= (i < 3 ? kMaxSceneColor : 1.0);
         if (!ok)
-            throw SceneError(path, "expected [r, g, b] >= 0 or [r, g, b, a] "
-                                   "with a in [0, 1], got "
+            throw SceneError(path, "expected [r, g, b] or [r, g, b, a] with "
+                                   "r, g, b in [0, "
+                                       + format_number(kMaxSceneColor)
+                                       + "] and a in [0, 1], got "
                                        + describe(*v));
         bg.kind  = BackgroundDesc::Kind::Color;
         bg.color = {(*v)[0].get<double>(), (*v)[1].get<double>(),
@@ -441,10 +504,32 @@ std::string
 parse_scene(const std::string& text, const std::string& base_dir, Scene& scene,
             double time)
 {
+    Json document;
+    try {
+        document = parse_json(text);
+    } catch (const SceneError& e) {
+        scene.time = time;
+        return e.what();
+    }
+    return parse_scene(document, base_dir, scene, time);
+}
+
+std::string
+parse_scene(const Json& document, const std::string& base_dir, Scene& scene,
+            double time)
+{
     scene.time = time;
     try {
-        Json root = parse_json(text);
-        resolve_keyframes(root, time);
+        // A copy with the keyframed values resolved, only when there are
+        // any: a large scene is read in place.
+        double first, last;
+        Json resolved;
+        const bool keyed = keyframe_time_span(document, first, last);
+        if (keyed) {
+            resolved = document;
+            resolve_keyframes(resolved, time);
+        }
+        const Json& root = keyed ? resolved : document;
         ObjectReader obj(root, "");
         read_camera(obj.require("camera"), scene.camera);
         if (const Json* v = obj.get("sun"))
@@ -481,15 +566,65 @@ std::string
 read_scene_file(const std::string& path, std::string& text,
                 std::string& base_dir)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        return "cannot read the scene file";
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad())
-        return "cannot read the scene file";
-    text         = ss.str();
-    size_t slash = path.find_last_of('/');
+    // A regular file, a FIFO or `-` (standard input): never a folder or a
+    // device, which would read as "invalid JSON" or forever (/dev/zero).
+    auto kind_error = [](const struct stat& st) -> std::string {
+        if (S_ISDIR(st.st_mode))
+            return "is a folder; expected a JSON scene file";
+        if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
+            return "is not a regular file (a device or socket); expected a "
+                   "JSON scene file, a FIFO or - for standard input";
+        if (S_ISREG(st.st_mode) && uint64_t(st.st_size) > kMaxSceneBytes)
+            return "the scene file is " + std::to_string(st.st_size)
+                   + " bytes, more than the limit of "
+                   + std::to_string(kMaxSceneBytes >> 20) + " MiB";
+        return {};
+    };
+    const bool stdin_scene = path == "-";
+    struct stat st;
+    if (!stdin_scene) {
+        if (stat(path.c_str(), &st) != 0)
+            return std::string("cannot read the scene file: ")
+                   + std::strerror(errno);
+        std::string why = kind_error(st);
+        if (!why.empty())
+            return why;
+    }
+    int fd = stdin_scene ? 0 : open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return std::string("cannot read the scene file: ")
+               + std::strerror(errno);
+    std::string why;
+    if (fstat(fd, &st) != 0)
+        why = std::string("cannot read the scene file: ")
+              + std::strerror(errno);
+    else
+        why = kind_error(st);
+    // Read at most one byte past the limit, whatever the file claims
+    // (a FIFO, standard input, a file that grows while it is read).
+    std::string data;
+    char buf[65536];
+    while (why.empty()) {
+        ssize_t n = read(fd, buf, sizeof(buf));
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n < 0)
+            why = std::string("cannot read the scene file: ")
+                  + std::strerror(errno);
+        else if (n == 0)
+            break;
+        else if (data.size() + size_t(n) > kMaxSceneBytes)
+            why = "the scene is more than the limit of "
+                  + std::to_string(kMaxSceneBytes >> 20) + " MiB";
+        else
+            data.append(buf, size_t(n));
+    }
+    if (!stdin_scene)
+        close(fd);
+    if (!why.empty())
+        return why;
+    text         = std::move(data);
+    size_t slash = stdin_scene ? std::string::npos : path.find_last_of('/');
     base_dir     = slash == std::string::npos ? "" : path.substr(0, slash);
     return {};
 }

@@ -18,6 +18,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -109,8 +111,18 @@ struct Scene {
 std::string parse_scene(const std::string& text, const std::string& base_dir,
                         Scene& scene, double time = 0);
 
-/// Read the scene file `path` into `text` (and its folder into `base_dir`);
-/// returns an empty string or the reason.
+/// The same from a document parse_json() has read: a sequence parses its
+/// text once and reads the scene of each frame from the document.
+std::string parse_scene(const nlohmann::json& document,
+                        const std::string& base_dir, Scene& scene,
+                        double time = 0);
+
+/// Read the scene file `path` into `text` (and its folder into `base_dir`):
+/// a regular file, a FIFO, or `-` for standard input (then `base_dir` is
+/// empty: image names are relative to the working folder), of at most
+/// kMaxSceneBytes (json_reader.h).  Returns an empty string or the reason,
+/// with the system's for a file that cannot be opened ("cannot read the
+/// scene file: No such file or directory").
 std::string read_scene_file(const std::string& path, std::string& text,
                             std::string& base_dir);
 
