@@ -7,11 +7,8 @@ include(Catch)
 
 file(GLOB GARDNER_UNIT_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-add_executable(gardner_tests ${GARDNER_UNIT_SOURCES}
-               ${PROJECT_SOURCE_DIR}/plugin/gardner.imageio/gardnername.cpp)
-target_include_directories(gardner_tests PRIVATE
-                           ${PROJECT_SOURCE_DIR}/plugin/gardner.imageio)
-target_link_libraries(gardner_tests PRIVATE gardner Catch2::Catch2
+add_executable(gardner_tests ${GARDNER_UNIT_SOURCES})
+target_link_libraries(gardner_tests PRIVATE gardner_name gardner Catch2::Catch2
                       OpenImageIO::OpenImageIO)
 catch_discover_tests(gardner_tests TEST_PREFIX "unit: "
                      PROPERTIES ENVIRONMENT "${GARDNER_OWN_SANITIZER_ENV}")

@@ -1,5 +1,17 @@
+# The names' parser (gardnername.h), one static library for the plug-in,
+# the unit tests and the fuzz target.  Position-independent, as the module
+# links it; hidden, as the module exports only OpenImageIO's entry points.
+add_library(gardner_name STATIC gardnername.cpp)
+target_include_directories(gardner_name PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gardner_name PUBLIC gardner
+                      PRIVATE OpenImageIO::OpenImageIO_Util)
+set_target_properties(gardner_name PROPERTIES
+    POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+
 # gardner.imageio.so: found by OpenImageIO through OIIO_LIBRARY_PATH.
-add_library(gardner.imageio MODULE gardnerinput.cpp gardnername.cpp)
+add_library(gardner.imageio MODULE gardnerinput.cpp)
 set_target_properties(gardner.imageio PROPERTIES
     PREFIX ""
     OUTPUT_NAME "gardner.imageio"
@@ -8,7 +20,11 @@ set_target_properties(gardner.imageio PROPERTIES
     VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(gardner.imageio PRIVATE
     GARDNER_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gardner.imageio PRIVATE gardner OpenImageIO::OpenImageIO)
+target_link_libraries(gardner.imageio PRIVATE gardner_name gardner
+                      OpenImageIO::OpenImageIO)
+# The static libraries' symbols stay inside the module too, so a host that
+# links another libgardner (or another plug-in's copy) binds to its own.
+target_link_options(gardner.imageio PRIVATE "LINKER:--exclude-libs,ALL")
 
 # Installed plug-ins: Debian's OpenImageIO 2.4 has no default plug-in folder
 # (its plugin_searchpath is empty); it looks only in OIIO_LIBRARY_PATH and

@@ -30,7 +30,10 @@
 #include <OpenImageIO/parallel.h>
 #include <OpenImageIO/strutil.h>
 
+#include <algorithm>
 #include <atomic>
+#include <charconv>
+#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -106,6 +109,54 @@ cached_t1(const std::string& fingerprint, const gardner::ModelParams& model)
     std::lock_guard<std::mutex> lock(mutex);
     cache.emplace(fingerprint, T1);
     return T1;
+}
+
+/// One resolved key as a typed attribute `gardner:KEY`, so that hosts read
+/// numbers as numbers: an integer key's value (terms, mip, tileable) an
+/// int, and `seed` a uint64, as seeds are 64-bit and every one must read
+/// back exactly; one number a double, three a double vector (a colour for
+/// `color` and `sun_color`), four (the window) a double[4].  Doubles, not
+/// floats: each is the value the texture was built with, so an attribute
+/// reads back as exactly the number the key's text gives.  A word
+/// (preset, view, channels, type, aa, aa_phase, and `auto`, `unset`,
+/// `none`) and a `WxH` size (res, tile: the spec's width and tile sizes
+/// carry the numbers) stay text.
+void
+add_key_attribute(ImageSpec& spec, const gardner::KeyValue& kv)
+{
+    const std::string name = "gardner:" + kv.key;
+    const std::string& v   = kv.value;
+    if (kv.key == "seed") {
+        uint64_t seed = 0;
+        auto r        = std::from_chars(v.data(), v.data() + v.size(), seed);
+        if (r.ec == std::errc() && r.ptr == v.data() + v.size()) {
+            spec.attribute(name, TypeDesc::UINT64, &seed);
+            return;
+        }
+    } else if (kv.key == "terms" || kv.key == "mip" || kv.key == "tileable") {
+        int64_t n = 0;
+        if (gardner::parse_integer(v, n).empty() && n >= INT_MIN
+            && n <= INT_MAX) {
+            spec.attribute(name, int(n));
+            return;
+        }
+    } else {
+        const int count = 1 + int(std::count(v.begin(), v.end(), ','));
+        double d[4];
+        if ((count == 1 || count == 3 || count == 4)
+            && gardner::parse_numbers(v, count, d).empty()) {
+            const bool colour = kv.key == "color" || kv.key == "sun_color";
+            TypeDesc type = count == 1 ? TypeDesc(TypeDesc::DOUBLE)
+                            : count == 4
+                                ? TypeDesc(TypeDesc::DOUBLE, 4)
+                                : TypeDesc(TypeDesc::DOUBLE, TypeDesc::VEC3,
+                                           colour ? TypeDesc::COLOR
+                                                  : TypeDesc::VECTOR);
+            spec.attribute(name, type, d);
+            return;
+        }
+    }
+    spec.attribute(name, v);
 }
 
 TypeDesc
@@ -370,7 +421,13 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
         s.tile_height = r.tile_height;
         s.tile_depth  = 1;
     }
-    s.attribute("Software", "gardner " GARDNER_VERSION);
+    // "OpenImageIO ...", as maketx and oiiotool -otex write it: ImageCache
+    // trusts a texture's oiio:SHA-1 only from a Software of that form (with
+    // tiles and a textureformat), and erases it otherwise (OpenImageIO
+    // 2.4's check_texture_metadata_sanity()).  With it, two names of one
+    // tiled, MIP-mapped texture share one set of tiles (deduplicate).
+    s.attribute("Software", "OpenImageIO " OIIO_VERSION_STRING
+                            " : gardner " GARDNER_VERSION);
     // Writers keep ImageDescription but drop "gardner:" attributes (a
     // format's own prefix), so the description also carries every key.
     std::string description = r.view == gardner::View::Sky
@@ -381,9 +438,9 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     s.attribute("ImageDescription", description);
     s.attribute("oiio:SHA-1", sha1);
     for (const auto& kv : resolved)
-        s.attribute("gardner:" + kv.key, kv.value);
+        add_key_attribute(s, kv);
     // (Attribute names ignore case: "gardner:T1" would replace "gardner:t1".)
-    s.attribute("gardner:resolved_t1", float(m_T1));
+    s.attribute("gardner:resolved_t1", TypeDesc::DOUBLE, &m_T1);
     // (gardner:preset, the cloud type, is a resolved key.)
     if (!r.preset_file.empty())
         s.attribute("gardner:preset_file", r.preset_file);

@@ -5,13 +5,15 @@
 
 #include "gardner/util/text.h"
 
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/strutil.h>
+
 #include <glm/geometric.hpp>
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <sys/stat.h>
 #include <utility>
 
 namespace gardner {
@@ -137,21 +139,13 @@ unknown_key_message(std::string_view key, std::string_view value)
     return m;
 }
 
-bool
-is_regular_file(const std::string& path)
-{
-    struct stat st;
-    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
-}
-
-bool
-path_exists(const std::string& path)
-{
-    struct stat st;
-    return ::stat(path.c_str(), &st) == 0;
-}
-
 /// Split the REST form: base, then `&`-separated pairs after the first `?`.
+/// Not OpenImageIO's Strutil::get_rest_arguments(), whose std::map keeps
+/// the last of a key given twice and sorts the pairs, and which refuses
+/// an empty pair without saying which: here pairs stay in order (so
+/// apply_keys() refuses a repeated key and reports the first bad pair as
+/// written), empty pairs are skipped as `::` is in the colon form, and
+/// keys and values are trimmed.  Neither decodes %-escapes.
 std::string
 split_rest(std::string_view name, std::string& base,
            std::vector<KeyValue>& pairs)
@@ -160,29 +154,17 @@ split_rest(std::string_view name, std::string& base,
     base     = std::string(name.substr(0, q));
     if (q == std::string_view::npos)
         return {};
-    std::string_view rest = name.substr(q + 1);
-    while (!rest.empty()) {
-        size_t amp         = rest.find('&');
-        std::string_view p = trim(rest.substr(0, amp));
-        if (!p.empty()) {
-            size_t eq = p.find('=');
-            if (eq == std::string_view::npos || eq == 0)
-                return "'" + std::string(p) + "' is not of the form key=value";
-            pairs.push_back({ std::string(trim(p.substr(0, eq))),
-                              std::string(trim(p.substr(eq + 1))) });
-        }
-        if (amp == std::string_view::npos)
-            break;
-        rest.remove_prefix(amp + 1);
+    for (std::string_view p : OIIO::Strutil::splitsv(name.substr(q + 1), "&")) {
+        p = trim(p);
+        if (p.empty())
+            continue;
+        size_t eq = p.find('=');
+        if (eq == std::string_view::npos || eq == 0)
+            return "'" + std::string(p) + "' is not of the form key=value";
+        pairs.push_back({ std::string(trim(p.substr(0, eq))),
+                          std::string(trim(p.substr(eq + 1))) });
     }
     return {};
-}
-
-bool
-ends_with(std::string_view s, std::string_view suffix)
-{
-    return s.size() >= suffix.size()
-           && s.substr(s.size() - suffix.size()) == suffix;
 }
 
 /// A pair of a name and where it was read: "FILE:LINE: " for a preset
@@ -380,7 +362,7 @@ is_gardner_name(std::string_view name)
     if (name.substr(0, kNamePrefix.size()) == kNamePrefix
         || name == kFormatName)
         return true;
-    return ends_with(name.substr(0, name.find('?')), kExtension);
+    return OIIO::Strutil::ends_with(name.substr(0, name.find('?')), kExtension);
 }
 
 
@@ -625,13 +607,13 @@ parse_gardner_name(std::string_view name, ImageRequest& request)
         // error, not the default texture.
         std::vector<SourcedKey> keys;
         bool rest = name.find('?') != std::string_view::npos;
-        bool file = err.empty() && (!rest || path_exists(base));
-        if (file && !path_exists(base))
+        bool file = err.empty() && (!rest || OIIO::Filesystem::exists(base));
+        if (file && !OIIO::Filesystem::exists(base))
             err = "cannot read preset file '" + base
                   + "': no such file (a name without '?' names a preset "
                     "file; the REST form is NAME.gardner?key=value)";
         else if (file) {
-            if (!is_regular_file(base))
+            if (!OIIO::Filesystem::is_regular(base))
                 err = "cannot read preset file '" + base
                       + "': not a regular file";
             else

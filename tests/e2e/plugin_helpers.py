@@ -6,7 +6,8 @@ gardner_e2e (which finds the tools and the plug-in and must be imported
 first: it sets OIIO_LIBRARY_PATH before OpenImageIO is imported).
 
 * reading one MIP level, every level, or one tile through the bindings;
-* the spec of a name (size, tiles, levels, metadata) without its pixels;
+* the spec of a name (size, tiles, levels, metadata) without its pixels,
+  and a typed attribute compared with its key's text;
 * bit-for-bit comparison with a useful failure detail;
 * the plug-in's "gardner: ..." messages in a tool's stderr;
 * a child process of the bindings (for per-process settings, memory use
@@ -52,6 +53,27 @@ def spec_info(inp):
         "alpha_channel": s.alpha_channel,
         "attribs": {a.name: a.value for a in s.extra_attribs},
     }
+
+
+def same_value(text, value):
+    """True when `value`, a typed `gardner:KEY` attribute as the bindings
+    give it, is what the key's text (as ImageDescription writes it) reads
+    as: an int, a float, a tuple of floats for comma-separated numbers, or
+    else the text itself.  Numbers compare exactly: both sides are the
+    same double (the text is its shortest round-trip form)."""
+    if text is None or value is None:
+        return text is None and value is None
+    try:
+        if isinstance(value, str):
+            return value == text
+        if isinstance(value, tuple):
+            return (tuple(float(c) for c in text.split(","))
+                    == tuple(float(v) for v in value))
+        if isinstance(value, int):
+            return int(text) == value
+        return float(text) == value
+    except ValueError:
+        return False
 
 
 def level_count(inp):

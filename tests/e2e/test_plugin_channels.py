@@ -183,12 +183,14 @@ attrs = e2e.iinfo_attributes(r.out)
 t.check("iinfo -v exits 0", r.rc == 0, r)
 WANT = {
     "gardner:res": "64x48", "gardner:seed": "3",
-    "gardner:window": "0,0,1.3333333333333333,1",
+    # iinfo prints a number attribute with 6 significant digits, a vector
+    # as "x, y, z"; the bindings' exact values are checked below.
+    "gardner:window": "0, 0, 1.33333, 1",
     "gardner:channels": "T,TR,I", "gardner:type": "float",
     "gardner:tile": "32x16", "gardner:mip": "0", "gardner:view": "plane",
-    "gardner:sun": "0,0,1", "gardner:t1": "0.3",
+    "gardner:sun": "0, 0, 1", "gardner:t1": "0.3",
     "gardner:resolved_t1": "0.3",
-    "gardner:fx": "1", "gardner:aa": "fade", "gardner:terms": "6",
+    "gardner:fx": "1", "gardner:aa": "box", "gardner:terms": "6",
 }
 for k, v in WANT.items():
     t.check("iinfo -v shows %s: %s" % (k, v), attrs.get(k) == v,
@@ -220,8 +222,10 @@ for view in ("plane", "sky"):
     desc = a.get("ImageDescription", "")
     pairs = dict(p.split("=", 1) for p in desc.split(": ", 1)[-1].split()
                  if "=" in p)
+    # The attributes are typed (numbers, vectors, words): each is the value
+    # its text in the description reads as.
     differ = {k: (pairs.get(k), a.get("gardner:" + k)) for k in want
-              if pairs.get(k) != a.get("gardner:" + k)}
+              if not ph.same_value(pairs.get(k), a.get("gardner:" + k))}
     t.check("view=%s: ImageDescription lists every key=value of the "
             "gardner:KEY attributes" % view, desc and not differ,
             "differ (description, attribute): %s\n%s" % (differ, desc))
@@ -234,7 +238,7 @@ for view in ("plane", "sky"):
                 "(%r), not t1" % T1,
                 isinstance(T1, float) and 0 < T1 < 1 and T1 != 0.3)
         t.check("coverage=0.5: gardner:t1 still records the key t1 = 0.3",
-                a.get("gardner:t1") == "0.3",
+                a.get("gardner:t1") == 0.3,
                 "gardner:t1 = %r, gardner:resolved_t1 = %r"
                 % (a.get("gardner:t1"), T1))
 
@@ -254,7 +258,7 @@ for same in ("gardner:seed=3:res=64x48", "gardner:res=64x48,seed=3",
             sha(same) == base_sha)
 CHANGES = ["seed=4", "fx=1.5", "fy=0.5", "gain=0.6", "t1=0.3", "d=0.3",
            "res=64x49", "window=0,0,1,1", "channels=T", "type=half",
-           "tile=32x32", "mip=1", "aa=box", "view=sky", "sun=0,1,1",
+           "tile=32x32", "mip=1", "aa=fade", "view=sky", "sun=0,1,1",
            "offset=1,0,0", "terms=7", "lacunarity=2.5", "phase=1",
            "zphase=1", "t0=3", "c1=2", "time=1", "wind=1,0,0", "evolve=1",
            "aa_cutoff=0.5", "ambient=0.4", "texmix=0.3", "specmix=0.2",
@@ -262,7 +266,10 @@ CHANGES = ["seed=4", "fx=1.5", "fy=0.5", "gain=0.6", "t1=0.3", "d=0.3",
            "tileable=1", "sun_color=1,1,0.5"]
 seen = {base_sha: "(base)"}
 for change in CHANGES:
-    s = sha(BASE + ":" + change)
+    # A key of BASE is replaced, not given twice (which is refused).
+    key = change.split("=")[0]
+    s = sha(":".join(p for p in BASE.split(":") if not p.startswith(key + "="))
+            + ":" + change)
     t.check("%s changes oiio:SHA-1" % change, s and s != base_sha
             and s not in seen, "%s (also %s)" % (s, seen.get(s)))
     seen[s] = change

@@ -135,7 +135,7 @@ for tag, name in FORMS:
     info = infos.get(tag)
     a = info["attribs"] if info else {}
     t.check("%s: gardner:seed is 3 and gardner:fx is 1.5" % name,
-            a.get("gardner:seed") == "3" and a.get("gardner:fx") == "1.5",
+            a.get("gardner:seed") == 3 and a.get("gardner:fx") == 1.5,
             "seed %r fx %r" % (a.get("gardner:seed"), a.get("gardner:fx")))
     want = {"preset": "p.gardner", "override": "q.gardner"}.get(tag)
     t.check("%s: gardner:preset_file is %r" % (name, want),

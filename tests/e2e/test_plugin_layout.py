@@ -137,7 +137,7 @@ if info:
     window = info["attribs"].get("gardner:window")
     t.check("%s: gardner:window is the default 0,0,W/H,1" % MIP,
             window is not None
-            and [float(v) for v in window.split(",")] == [0, 0, W / H, 1],
+            and list(window) == [0, 0, W / H, 1],  # a double[4]
             window)
 levels = t.guard("read every level of %s" % MIP, ph.read_levels, MIP) or []
 for m, (w, h) in enumerate(sizes):

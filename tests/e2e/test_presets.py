@@ -123,11 +123,11 @@ t.check("control: idiff -fail 0 tells preset=cirrus from a plain name",
 
 a = attribs("gardner:seed=5:preset=cumulus:res=16x8")
 t.check("seed=5:preset=cumulus keeps gardner:seed 5",
-        a.get("gardner:seed") == "5", a.get("gardner:seed"))
+        a.get("gardner:seed") == 5, a.get("gardner:seed"))
 t.check("seed=5:preset=cumulus has gardner:preset cumulus",
         a.get("gardner:preset") == "cumulus", a.get("gardner:preset"))
 t.check("cumulus as a plane draws its fallback (gardner:fx 3e-04)",
-        a.get("gardner:fx") == "3e-04", a.get("gardner:fx"))
+        a.get("gardner:fx") == 3e-04, a.get("gardner:fx"))
 t.check("cumulus: no gardner:preset_file for a name that is no file",
         "gardner:preset_file" not in a, a.get("gardner:preset_file"))
 t.check("cumulus: ImageDescription starts with preset=cumulus",
@@ -135,15 +135,15 @@ t.check("cumulus: ImageDescription starts with preset=cumulus",
         in a.get("ImageDescription", ""), a.get("ImageDescription"))
 a = attribs("gardner:preset=cumulus:res=16x8")
 t.check("control: preset=cumulus alone has the preset's seed (not 5)",
-        a.get("gardner:seed") not in (None, "5"), a.get("gardner:seed"))
+        a.get("gardner:seed") not in (None, 5), a.get("gardner:seed"))
 
 a = attribs("gardner:altitude=2500:view=sky:preset=cirrus:res=16x8")
 t.check("altitude given before the preset wins (gardner:altitude 2500)",
-        a.get("gardner:altitude") == "2500", a.get("gardner:altitude"))
+        a.get("gardner:altitude") == 2500, a.get("gardner:altitude"))
 a = attribs("gardner:view=sky:preset=cirrus:res=16x8")
 t.check("the preset gives the sky view's altitude (gardner:altitude %s)"
         % CIRRUS_ALTITUDE,
-        a.get("gardner:altitude") == CIRRUS_ALTITUDE,
+        a.get("gardner:altitude") == float(CIRRUS_ALTITUDE),
         a.get("gardner:altitude"))
 
 a = attribs("gardner:res=16x8")
@@ -190,7 +190,7 @@ t.check("st.gardner?seed=77: gardner:preset stratus, gardner:preset_file "
         "st.gardner, gardner:seed 77",
         a.get("gardner:preset") == "stratus"
         and a.get("gardner:preset_file") == "st.gardner"
-        and a.get("gardner:seed") == "77",
+        and a.get("gardner:seed") == 77,
         "%r %r %r" % (a.get("gardner:preset"), a.get("gardner:preset_file"),
                       a.get("gardner:seed")))
 

@@ -14,9 +14,5 @@ foreach(_target gardner_name scene)
         ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
         TIMEOUT 300)
 endforeach()
-target_include_directories(fuzz_gardner_name PRIVATE
-                           ${PROJECT_SOURCE_DIR}/plugin/gardner.imageio)
-target_sources(fuzz_gardner_name PRIVATE
-               ${PROJECT_SOURCE_DIR}/plugin/gardner.imageio/gardnername.cpp)
-target_link_libraries(fuzz_gardner_name PRIVATE gardner)
+target_link_libraries(fuzz_gardner_name PRIVATE gardner_name)
 target_link_libraries(fuzz_scene PRIVATE gardner_composite)

@@ -45,8 +45,18 @@ TEST_CASE("Limits: a window whose side overflows is refused",
         CHECK_THAT(error, Contains("is too large"));
         CHECK_THAT(error, Contains("finite sides"));
     }
+    // Sides of 2e306 are finite, and so is every texture coordinate times
+    // the highest frequency fx·lacunarity^(n-1) = 32: accepted.
     ImageRequest r;
-    CHECK(parse_gardner_name("gardner:window=-1e307,0,1e307,1", r) == "");
+    CHECK(parse_gardner_name("gardner:window=-1e306,0,1e306,1", r) == "");
+    // Sides of 2e307 are finite too, but 1e307 · 32 is not: eq. 4's sines
+    // would be of inf, so the window is refused (finish_request()).
+    ImageRequest far;
+    CHECK(parse_gardner_name("gardner:window=-1e307,0,1e307,1", far)
+          == "key 'window': the texture coordinates (window, offset and "
+             "wind·time, up to 1e+307) times the highest frequency "
+             "fx·lacunarity^(n-1) (32) are not finite; expected a product "
+             "below 1.8e308");
 }
 
 TEST_CASE("Limits: a sky plane at an infinite distance is refused",

@@ -390,14 +390,6 @@ add_plugin_paths()
     }
 }
 
-std::string
-vec_text(const glm::dvec3& v)
-{
-    char buf[128];
-    std::snprintf(buf, sizeof(buf), "%.9g,%.9g,%.9g", v.x, v.y, v.z);
-    return buf;
-}
-
 /// What the outputs' headers say about the render.  The prefix is not
 /// `gardner:`: OpenImageIO's writers drop attributes named after another
 /// format, and `gardner` is the plug-in's.
@@ -412,30 +404,30 @@ metadata(const Scene& scene, const ColorPipeline& color, const Options& o)
     m.attribute("composite:working_space", color.working_space());
     const CameraDesc& c = scene.camera;
     std::string cam     = (c.orthographic ? "orthographic" : "pinhole")
-                      + std::string(" position=") + vec_text(c.position);
+                      + std::string(" position=") + gardner::format_vec3(c.position);
     if (c.look_at)
-        cam += " look_at=" + vec_text(*c.look_at) + " up=" + vec_text(c.up);
+        cam += " look_at=" + gardner::format_vec3(*c.look_at) + " up=" + gardner::format_vec3(c.up);
     else
-        cam += " heading/pitch/roll=" + vec_text({c.heading, c.pitch, c.roll});
-    cam += c.orthographic ? " view_height=" + std::to_string(c.view_height)
-                          : " vfov=" + std::to_string(c.vfov);
+        cam += " heading/pitch/roll=" + gardner::format_vec3({c.heading, c.pitch, c.roll});
+    cam += c.orthographic
+               ? " view_height=" + gardner::format_number(c.view_height)
+               : " vfov=" + gardner::format_number(c.vfov);
     cam += " resolution=" + std::to_string(c.width) + "x"
            + std::to_string(c.height);
     m.attribute("composite:camera", cam);
     m.attribute("composite:sun",
-                "direction=" + vec_text(scene.sun.direction)
-                    + " color=" + vec_text(scene.sun.color)
-                    + " intensity=" + std::to_string(scene.sun.intensity));
+                "direction=" + gardner::format_vec3(scene.sun.direction)
+                    + " color=" + gardner::format_vec3(scene.sun.color)
+                    + " intensity="
+                    + gardner::format_number(scene.sun.intensity));
     m.attribute("composite:samples", o.samples);
     std::string names;
     for (const LayerDesc& l : scene.layers) {
         names += (names.empty() ? "" : ",") + l.name;
         std::string text;
         if (l.kind == LayerDesc::Kind::Plane) {
-            char buf[64];
-            std::snprintf(buf, sizeof(buf), "type=plane altitude=%.9g ",
-                          l.altitude);
-            text = buf;
+            text = "type=plane altitude=" + gardner::format_number(l.altitude)
+                   + " ";
         } else {
             size_t overrides = 0;
             for (const EllipsoidDesc& e : l.ellipsoids)
