@@ -7,7 +7,6 @@
 #include <glm/matrix.hpp>
 
 #include <cmath>
-#include <utility>
 
 namespace gardner {
 
@@ -23,12 +22,11 @@ plane_frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
     e2 = glm::cross(n, e1);
 }
 
-/// Eigen-decomposition of a symmetric 3×3 matrix by cyclic Jacobi
-/// rotations; columns of `V` are the eigenvectors of `w`.
-void
-symmetric_eigen(glm::dmat3 M, glm::dvec3& w, glm::dmat3& V)
+/// Eigenvalues of a symmetric 3×3 matrix by cyclic Jacobi rotations: a
+/// fixed sequence of operations, so the same on every run.
+glm::dvec3
+symmetric_eigenvalues(glm::dmat3 M)
 {
-    V = glm::dmat3(1.0);
     for (int sweep = 0; sweep < 50; ++sweep) {
         double off = M[0][1] * M[0][1] + M[0][2] * M[0][2] + M[1][2] * M[1][2];
         if (off < 1e-30 * (M[0][0] * M[0][0] + M[1][1] * M[1][1]
@@ -48,10 +46,9 @@ symmetric_eigen(glm::dmat3 M, glm::dvec3& w, glm::dmat3& V)
                 J[q][p] = s;   // column q, row p
                 J[p][q] = -s;  // column p, row q
                 M       = glm::transpose(J) * M * J;
-                V       = V * J;
             }
     }
-    w = { M[0][0], M[1][1], M[2][2] };
+    return { M[0][0], M[1][1], M[2][2] };
 }
 
 }  // namespace
@@ -85,56 +82,26 @@ LimbFunction::finish()
 
 
 std::optional<LimbFunction>
-LimbFunction::perspective(const Ellipsoid& e, const glm::dvec3& eye,
-                          const glm::dvec3& n_in)
+LimbFunction::perspective(const Ellipsoid& e, const glm::dvec3& eye)
 {
     const Quadric& Q = e.quadric();
     double gamma     = Q.eval(eye);
     if (!(gamma > 0))
         return std::nullopt;  // eye inside: the ellipsoid is absent
+    // f(d) = (d·w)² - γ·dᵀAd = dᵀMd (eq. 10 along O + s·d); its maximum
+    // over unit d is M's largest eigenvalue, which is positive, and the
+    // only positive one, for an eye outside (model.md §7.1, revision 2).
+    glm::dvec3 w      = Q.A() * eye + 0.5 * Q.b();
+    glm::dmat3 M      = glm::outerProduct(w, w) - gamma * Q.A();
+    glm::dvec3 lambda = symmetric_eigenvalues(M);
+    double lmax       = std::fmax(lambda[0], std::fmax(lambda[1], lambda[2]));
+    if (!(lmax > 0))
+        return std::nullopt;
     LimbFunction L;
-    L.m_q      = Q;
-    L.m_origin = eye;
-    L.m_n      = glm::normalize(n_in);
-    plane_frame(L.m_n, L.m_e1, L.m_e2);
-    // f(d) = (d·w)² - γ·dᵀAd = dᵀMd with w = A·eye + b/2, M = wwᵀ - γA;
-    // on the plane d = n + x1·e1 + x2·e2 it is f0 + 2gᵀx + xᵀHx.
-    glm::dvec3 w = Q.A() * eye + 0.5 * Q.b();
-    glm::dmat3 M = glm::outerProduct(w, w) - gamma * Q.A();
-    glm::dvec3 Mn = M * L.m_n;
-    L.m_f0        = glm::dot(L.m_n, Mn);
-    L.m_g         = { glm::dot(L.m_e1, Mn), glm::dot(L.m_e2, Mn) };
-    glm::dvec3 Me1 = M * L.m_e1, Me2 = M * L.m_e2;
-    double h12     = glm::dot(L.m_e1, Me2);
-    L.m_H = glm::dmat2(glm::dot(L.m_e1, Me1), h12, h12, glm::dot(L.m_e2, Me2));
-    if (!L.finish())
-        return std::nullopt;
+    L.m_q    = Q;
+    L.m_eye  = eye;
+    L.m_fmax = lmax;
     return L;
-}
-
-
-
-std::optional<LimbFunction>
-LimbFunction::perspective_cone_axis(const Ellipsoid& e, const glm::dvec3& eye)
-{
-    const Quadric& Q = e.quadric();
-    double gamma     = Q.eval(eye);
-    if (!(gamma > 0))
-        return std::nullopt;
-    glm::dvec3 w = Q.A() * eye + 0.5 * Q.b();
-    glm::dmat3 M = glm::outerProduct(w, w) - gamma * Q.A();
-    glm::dvec3 lambda;
-    glm::dmat3 V;
-    symmetric_eigen(M, lambda, V);
-    // Seen from outside, M has one positive eigenvalue: the cone's axis.
-    int k = 0;
-    for (int i = 1; i < 3; ++i)
-        if (lambda[i] > lambda[k])
-            k = i;
-    glm::dvec3 axis = V[k];
-    if (glm::dot(axis, e.center() - eye) < 0)
-        axis = -axis;
-    return perspective(e, eye, axis);
 }
 
 
@@ -143,29 +110,28 @@ std::optional<LimbFunction>
 LimbFunction::orthographic(const Ellipsoid& e, const glm::dvec3& dir)
 {
     LimbFunction L;
-    const Quadric& Q = e.quadric();
-    L.m_q            = Q;
-    L.m_orthographic = true;
-    L.m_dir          = glm::normalize(dir);
-    L.m_n            = L.m_dir;
-    L.m_origin       = e.center();
-    plane_frame(L.m_n, L.m_e1, L.m_e2);
+    const Quadric& Q   = e.quadric();
+    L.m_q              = Q;
+    L.m_orthographic   = true;
+    L.m_dir            = glm::normalize(dir);
+    const glm::dvec3 c = e.center();
+    glm::dvec3 e1, e2;
+    plane_frame(L.m_dir, e1, e2);
     // o = c + x1·e1 + x2·e2, d fixed: β = β0 + uᵀx, γ = Q(c) + (∇Q(c)=0)
     // + xᵀ(EᵀAE)x, α constant; f = β² - αγ.
     glm::dmat3 A = Q.A();
     glm::dvec3 d = L.m_dir;
     double alpha = glm::dot(d, A * d);
-    double beta0 = glm::dot(d, A * L.m_origin) + 0.5 * glm::dot(Q.b(), d);
+    double beta0 = glm::dot(d, A * c) + 0.5 * glm::dot(Q.b(), d);
     glm::dvec3 Ad = A * d;
-    glm::dvec2 u  = { glm::dot(L.m_e1, Ad), glm::dot(L.m_e2, Ad) };
-    glm::dvec3 gQ = Q.gradient(L.m_origin);
-    L.m_f0        = beta0 * beta0 - alpha * Q.eval(L.m_origin);
+    glm::dvec2 u  = { glm::dot(e1, Ad), glm::dot(e2, Ad) };
+    glm::dvec3 gQ = Q.gradient(c);
+    L.m_f0        = beta0 * beta0 - alpha * Q.eval(c);
     L.m_g         = beta0 * u
-            - 0.5 * alpha
-                  * glm::dvec2(glm::dot(L.m_e1, gQ), glm::dot(L.m_e2, gQ));
-    glm::dvec3 Ae1 = A * L.m_e1, Ae2 = A * L.m_e2;
-    double a12     = glm::dot(L.m_e1, Ae2);
-    glm::dmat2 EAE(glm::dot(L.m_e1, Ae1), a12, a12, glm::dot(L.m_e2, Ae2));
+            - 0.5 * alpha * glm::dvec2(glm::dot(e1, gQ), glm::dot(e2, gQ));
+    glm::dvec3 Ae1 = A * e1, Ae2 = A * e2;
+    double a12     = glm::dot(e1, Ae2);
+    glm::dmat2 EAE(glm::dot(e1, Ae1), a12, a12, glm::dot(e2, Ae2));
     L.m_H = glm::outerProduct(u, u) - alpha * EAE;
     if (!L.finish())
         return std::nullopt;
@@ -179,9 +145,7 @@ LimbFunction::for_camera(const Ellipsoid& e, const Camera& camera)
 {
     if (camera.is_orthographic())
         return orthographic(e, camera.forward());
-    if (auto L = perspective(e, camera.position(), camera.forward()))
-        return L;
-    return perspective_cone_axis(e, camera.position());
+    return perspective(e, camera.position());
 }
 
 
@@ -191,8 +155,9 @@ LimbFunction::f(const glm::dvec3& o, const glm::dvec3& d) const
 {
     if (m_orthographic)
         return quarter_discriminant(o, m_dir);
-    // The the model's d(p): the ray's point on the image plane d·n = 1.
-    return quarter_discriminant(m_origin, d / glm::dot(d, m_n));
+    // f is homogeneous of degree 2 in d: divided by |d|², it is f for the
+    // unit direction (model.md §7.1, revision 2).
+    return quarter_discriminant(m_eye, d) / glm::dot(d, d);
 }
 
 }  // namespace gardner

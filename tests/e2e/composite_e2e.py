@@ -125,31 +125,16 @@ def quarter_discriminant(A, bvec, c, o, d):
 
 
 def limb_g(A, bvec, c, eye, F, R, U, d):
-    """model.md §7.1: g = f / max f, f on the image plane d = F + aR + bU; the
-    maximum of the quadratic f(a, b) is found by solving ∇f = 0."""
+    """model.md §7.1, revision 2: g = (f(d)/|d|²) / λ_max(M), f(d) = dᵀMd
+    with M = w·wᵀ - γ·A, w = A·eye + b/2, γ = Q(eye); λ_max(M) is the
+    maximum of f over unit directions.  The camera frame F, R, U does not
+    enter: g is the same however the camera turns about its eye."""
     eye = np.asarray(eye, float)
-
-    def f_ab(a, b):
-        dd = F + a * R + b * U
-        return float(quarter_discriminant(A, bvec, c, eye, dd[np.newaxis])[0])
-
-    # f(a,b) = f0 + g1 a + g2 b + h11 a² + 2 h12 ab + h22 b²: fit exactly
-    # from six evaluations (it is a quadratic), then maximise.
-    f0 = f_ab(0, 0)
-    fa, fma = f_ab(1, 0), f_ab(-1, 0)
-    fb, fmb = f_ab(0, 1), f_ab(0, -1)
-    fab = f_ab(1, 1)
-    h11 = (fa + fma - 2 * f0) / 2
-    h22 = (fb + fmb - 2 * f0) / 2
-    g1 = (fa - fma) / 2
-    g2 = (fb - fmb) / 2
-    h12 = (fab - f0 - g1 - g2 - h11 - h22) / 2
-    H = np.array([[h11, h12], [h12, h22]])
-    x = np.linalg.solve(2 * H, -np.array([g1, g2]))
-    fmax = f0 + g1 * x[0] + g2 * x[1] + x @ H @ x
-    # Normalise the rays to the plane d·F = 1 (the model's d(p)).
-    dn = d / np.einsum("...i,i->...", d, F)[..., np.newaxis]
-    return quarter_discriminant(A, bvec, c, eye, dn) / fmax
+    w = A @ eye + 0.5 * bvec
+    gamma = eye @ A @ eye + bvec @ eye + c
+    lam = np.linalg.eigvalsh(np.outer(w, w) - gamma * A)[-1]
+    dd = np.einsum("...i,...i->...", d, d)
+    return quarter_discriminant(A, bvec, c, eye, d) / dd / lam
 
 
 def over(front, back):

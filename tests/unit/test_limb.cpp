@@ -1,10 +1,12 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// The limb function g (model.md §7.1, eq. 10).  The test computes f = β² - αγ
-// itself from its own description of each ellipsoid, finds silhouette rays
-// by bisection on that discriminant and the maximum of f by a dense grid
-// search with refinement, and checks LimbFunction against them.
+// The limb function g (model.md §7.1, eq. 10, revision 2).  The test
+// computes f = β² - αγ itself from its own description of each ellipsoid,
+// finds silhouette rays by bisection on that discriminant and the maximum of
+// f (over unit directions for a pinhole camera, over the image plane for an
+// orthographic one) by a dense grid search with refinement, and checks
+// LimbFunction against them.
 
 #include "gardner/camera.h"
 #include "gardner/limb.h"
@@ -293,7 +295,8 @@ check_signs(const LimbFunction& L, const TestEllipsoid& t, const RayFn& ray,
 }
 
 /// A pinhole setting: an eye, a view direction n, the ellipsoid in front of
-/// the eye's plane.
+/// the eye's plane.  ray() is the family d = n + x·e1 + y·e2 (the focal
+/// plane of a camera looking along n).
 struct PerspectiveCase {
     TestEllipsoid t;
     dvec3 eye, n;
@@ -347,6 +350,83 @@ perspective_cases()
     return cases;
 }
 
+/// A big ellipsoid beside the camera: it reaches behind the plane through
+/// the eye perpendicular to `forward`, where revision 1's image-plane f had
+/// no maximum.
+struct StraddleCase {
+    TestEllipsoid t;
+    dvec3 eye, forward;
+};
+
+std::vector<StraddleCase>
+straddle_cases()
+{
+    std::vector<StraddleCase> cases = {
+        { TestEllipsoid({ 6, 2, 0.5 }, { 4, 7, 3 }, { 10, 20, 30 }),
+          { 0, 0, 0 }, { 0, 1, 0 } },
+        { TestEllipsoid({ -3, 1, 12 }, { 6, 5, 9 }, { -40, 15, 75 }),
+          { 1, -2, 2 }, glm::normalize(dvec3(0.2, 1, 0.3)) },
+    };
+    for (const auto& sc : cases) {
+        // Preconditions: the eye outside, the ellipsoid on both sides of the
+        // plane through the eye perpendicular to forward.
+        double along = glm::dot(sc.t.c - sc.eye, sc.forward);
+        REQUIRE(sc.t.Q(sc.eye) > 0);
+        REQUIRE(std::fabs(along) < sc.t.half_width(sc.forward));
+    }
+    return cases;
+}
+
+/// Every pinhole setting above as (ellipsoid, eye).
+std::vector<std::pair<TestEllipsoid, dvec3>>
+eye_settings()
+{
+    std::vector<std::pair<TestEllipsoid, dvec3>> s;
+    for (const auto& pc : perspective_cases())
+        s.push_back({ pc.t, pc.eye });
+    for (const auto& sc : straddle_cases())
+        s.push_back({ sc.t, sc.eye });
+    return s;
+}
+
+/// f for the unit ray direction, f(d)/|d|² (model.md §7.1, revision 2: f is
+/// homogeneous of degree 2 in d).
+double
+unit_f(const TestEllipsoid& t, const dvec3& eye, const dvec3& d)
+{
+    return t.f(eye, d) / glm::dot(d, d);
+}
+
+/// The cone axis found by search: the unit direction a maximising
+/// f(a)/|a|² over a window of ±63° about the direction to the centre
+/// (which lies inside the silhouette cone, as the axis does); `lambda` is
+/// that maximum.
+dvec3
+cone_axis_by_search(const TestEllipsoid& t, const dvec3& eye, double& lambda)
+{
+    dvec3 m = glm::normalize(t.c - eye), e1, e2;
+    frame(m, e1, e2);
+    auto rq = [&](double x, double y) {
+        return unit_f(t, eye, m + x * e1 + y * e2);
+    };
+    const Window w { 0, 0, 2.0 };
+    Best b = argmax2d(rq, w);
+    // The maximum lies inside the window, not on its edge.
+    CHECK(std::hypot(b.x, b.y) < 0.9 * w.hw);
+    lambda = b.f;
+    return glm::normalize(m + b.x * e1 + b.y * e2);
+}
+
+/// The camera's own rays, by pixel position.
+RayFn
+camera_rays(const Camera& cam)
+{
+    return [cam](double px, double py) {
+        Ray r = cam.generate_ray(px, py);
+        return std::make_pair(r.o, r.d);
+    };
+}
+
 /// An orthographic setting: parallel rays along n from a plane behind the
 /// ellipsoid's centre.
 struct OrthoCase {
@@ -388,20 +468,54 @@ ortho_cases()
 TEST_CASE("Limb, perspective: g = 0 on silhouette rays", "[limb]")
 {
     for (const auto& pc : perspective_cases()) {
-        auto L = LimbFunction::perspective(pc.t.ellipsoid(), pc.eye, pc.n);
+        auto L = LimbFunction::perspective(pc.t.ellipsoid(), pc.eye);
         REQUIRE(L);
         CHECK(check_silhouette(*L, pc.t, pc.ray(), pc.window()) >= 20);
     }
 }
 
-TEST_CASE("Limb, perspective: fmax is the maximum of f on the image plane and "
-          "g is 1 there",
+TEST_CASE("Limb, perspective: fmax is the maximum of f/|d|² over directions "
+          "and g is 1 on the cone axis",
           "[limb]")
 {
-    for (const auto& pc : perspective_cases()) {
-        auto L = LimbFunction::perspective(pc.t.ellipsoid(), pc.eye, pc.n);
+    // model.md §7.1, revision 2: the maximum over unit directions, found
+    // here by search, for ellipsoids in front of the eye and for ellipsoids
+    // reaching behind it.
+    for (const auto& s : eye_settings()) {
+        const TestEllipsoid& t = s.first;
+        const dvec3 eye        = s.second;
+        auto L = LimbFunction::perspective(t.ellipsoid(), eye);
         REQUIRE(L);
-        check_maximum(*L, pc.t, pc.ray(), pc.window());
+        double lambda;
+        dvec3 a = cone_axis_by_search(t, eye, lambda);
+        REQUIRE(lambda > 0);
+        CHECK(L->fmax() == Approx(lambda).epsilon(1e-9));
+        CHECK(L->g(eye, a) == Approx(1).margin(1e-9));
+        CHECK(L->g(eye, 4.5 * a) == Approx(1).margin(1e-9));
+        // The axis is inside the silhouette: its ray hits.
+        CHECK(t.hits(eye, a));
+    }
+}
+
+TEST_CASE("Limb, perspective: g is f/|d|² over that maximum for every "
+          "direction",
+          "[limb]")
+{
+    Rng rng(14);
+    for (const auto& s : eye_settings()) {
+        const TestEllipsoid& t = s.first;
+        const dvec3 eye        = s.second;
+        auto L = LimbFunction::perspective(t.ellipsoid(), eye);
+        REQUIRE(L);
+        double lambda;
+        cone_axis_by_search(t, eye, lambda);
+        for (int i = 0; i < 200; ++i) {
+            // All of the sphere of directions, at assorted lengths.
+            dvec3 d = rng.uniform(0.01, 100) * rng.unit();
+            CHECK(L->g(eye, d)
+                  == Approx(unit_f(t, eye, d) / lambda).epsilon(1e-9).margin(
+                      1e-9));
+        }
     }
 }
 
@@ -410,73 +524,74 @@ TEST_CASE("Limb, perspective: g <= 1, > 0 on rays that hit, < 0 on rays that "
           "[limb]")
 {
     for (const auto& pc : perspective_cases()) {
-        auto L = LimbFunction::perspective(pc.t.ellipsoid(), pc.eye, pc.n);
+        auto L = LimbFunction::perspective(pc.t.ellipsoid(), pc.eye);
         REQUIRE(L);
         check_signs(*L, pc.t, pc.ray(), pc.window(), L->fmax());
+    }
+    // Over all directions, behind the eye too.  f is even in d, so a ray whose
+    // line meets the ellipsoid behind the eye has the g of the opposite
+    // ray, which hits (no such ray reaches the ellipsoid, so no caller
+    // uses its g).
+    Rng rng(15);
+    for (const auto& s : eye_settings()) {
+        const TestEllipsoid& t = s.first;
+        const dvec3 eye        = s.second;
+        auto L = LimbFunction::perspective(t.ellipsoid(), eye);
+        REQUIRE(L);
+        const dvec3 to_c = glm::normalize(t.c - eye);
+        int hit = 0, behind = 0, miss = 0;
+        for (int i = 0; i < 4000; ++i) {
+            // About the directions to the centre and away from it.
+            dvec3 d = glm::normalize(to_c + 0.8 * rng.unit());
+            if (i % 2)
+                d = -d;
+            double g = L->g(eye, d);
+            CHECK(g <= 1 + 1e-12);
+            if (std::fabs(t.f(eye, d)) < 1e-9 * L->fmax())
+                continue;  // on the limb to rounding
+            if (t.hits(eye, d)) {
+                CHECK(g > 0);
+                ++hit;
+            } else if (t.hits(eye, -d)) {
+                CHECK(g == Approx(L->g(eye, -d)).epsilon(1e-12));
+                ++behind;
+            } else {
+                CHECK(g < 0);
+                ++miss;
+            }
+        }
+        CHECK(hit > 20);
+        CHECK(behind > 20);
+        CHECK(miss > 20);
     }
 }
 
 TEST_CASE("Limb, perspective: g depends on the ray's direction only",
           "[limb]")
 {
-    // model.md §7.1 puts d on the plane d·n = 1; any positive multiple of a
-    // direction is the same ray, and a non-unit n the same plane.
+    // Any positive multiple of a direction is the same ray.
     const auto pc = perspective_cases()[1];
-    Ellipsoid e   = pc.t.ellipsoid();
-    auto L        = LimbFunction::perspective(e, pc.eye, pc.n);
-    auto L3       = LimbFunction::perspective(e, pc.eye, 3.0 * pc.n);
+    auto L        = LimbFunction::perspective(pc.t.ellipsoid(), pc.eye);
     REQUIRE(L);
-    REQUIRE(L3);
-    CHECK(L3->fmax() == Approx(L->fmax()).epsilon(1e-12));
     Rng rng(11);
     for (int i = 0; i < 50; ++i) {
-        dvec3 d = glm::normalize(pc.t.c - pc.eye) + 0.2 * rng.unit();
+        dvec3 d  = glm::normalize(pc.t.c - pc.eye) + 0.2 * rng.unit();
         double g = L->g(pc.eye, d);
         CHECK(L->g(pc.eye, 3.7 * d) == Approx(g).margin(1e-12));
         CHECK(L->g(pc.eye, 0.01 * d) == Approx(g).margin(1e-12));
-        CHECK(L3->g(pc.eye, d) == Approx(g).margin(1e-12));
-    }
-}
-
-TEST_CASE("Limb, perspective: f0, g and H are the plane polynomial of f",
-          "[limb]")
-{
-    // f(x) = f0 + 2gᵀx + xᵀHx on d = n + x1 e1 + x2 e2: f0 = f(n), and |g|,
-    // tr H and det H do not depend on which orthonormal (e1, e2) is used.
-    for (const auto& pc : perspective_cases()) {
-        auto L = LimbFunction::perspective(pc.t.ellipsoid(), pc.eye, pc.n);
-        REQUIRE(L);
-        dvec3 e1, e2;
-        frame(pc.n, e1, e2);
-        auto f = [&](double x, double y) {
-            return pc.t.f(pc.eye, pc.n + x * e1 + y * e2);
-        };
-        const double h = 1;  // exact for a quadratic
-        double f0  = f(0, 0);
-        double gx  = (f(h, 0) - f(-h, 0)) / (4 * h);
-        double gy  = (f(0, h) - f(0, -h)) / (4 * h);
-        double hxx = (f(h, 0) - 2 * f0 + f(-h, 0)) / (2 * h * h);
-        double hyy = (f(0, h) - 2 * f0 + f(0, -h)) / (2 * h * h);
-        double hxy = (f(h, h) - f(h, -h) - f(-h, h) + f(-h, -h)) / (8 * h * h);
-        double scale = std::fabs(hxx) + std::fabs(hyy);
-        glm::dmat2 H = L->H();
-        CHECK(L->f0() == Approx(f0).epsilon(1e-9));
-        CHECK(glm::length(L->g_vec())
-              == Approx(std::hypot(gx, gy)).epsilon(1e-9).margin(1e-12 * scale));
-        CHECK(H[0][0] + H[1][1] == Approx(hxx + hyy).epsilon(1e-9));
-        CHECK(H[0][0] * H[1][1] - H[0][1] * H[1][0]
-              == Approx(hxx * hyy - hxy * hxy).epsilon(1e-8));
-        CHECK(H[0][1] == Approx(H[1][0]).margin(1e-14 * scale));
     }
 }
 
 TEST_CASE("Limb, perspective: a sphere seen head-on has "
-          "g = 1 - rho²(D² - r²)/r²",
+          "g = 1 - (D²/r²)·sin²θ",
           "[limb]")
 {
-    // Eye at distance D from the centre, looking at it; on the plane d·n = 1
-    // with A = I: α = 1 + ρ², β = -D, γ = D² - r², so
-    // f = D² - (1 + ρ²)(D² - r²), fmax = f(0) = r².
+    // Eye at distance D from the centre, θ the angle of the unit ray u from
+    // the direction to the centre; A = I: α = 1, β = -D·cos θ,
+    // γ = D² - r², so f(u) = r² - D²·sin²θ and fmax = f(θ = 0) = r².
+    // Through for_camera with the camera looking at the centre, and with
+    // it turned 90° so that the sphere straddles the camera's plane: the
+    // same g (model.md §7.1, revision 2).
     const dvec3 c(3, 8, 5), eye(-1, -2, 0.5);
     const double r = 1.5, D = glm::length(c - eye);
     std::array<double, 10> q = { 1,        1,        1,
@@ -486,25 +601,125 @@ TEST_CASE("Limb, perspective: a sphere seen head-on has "
     auto e = Ellipsoid::from_coefficients(q);
     REQUIRE(e);
     const dvec3 n = glm::normalize(c - eye);
-    auto L        = LimbFunction::perspective(*e, eye, n);
-    REQUIRE(L);
-    CHECK(L->fmax() == Approx(r * r).epsilon(1e-9));
-    // The maximum is the ray through the centre.
-    CHECK(L->g(eye, c - eye) == Approx(1).margin(1e-12));
     dvec3 e1, e2;
     frame(n, e1, e2);
-    for (double rho : { 0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3 })
-        for (double phi : { 0.0, 1.0, 2.5, 4.0 }) {
-            dvec3 d    = n + rho * (std::cos(phi) * e1 + std::sin(phi) * e2);
-            double want = 1 - rho * rho * (D * D - r * r) / (r * r);
-            INFO("rho " << rho);
-            CHECK(L->g(eye, d) == Approx(want).margin(1e-9));
-            if (rho > 0)
-                CHECK(L->g(eye, d) < 1);
+    auto at   = Camera::pinhole(eye, n, { 0, 0, 1 }, 40, 64, 64);
+    auto side = Camera::pinhole(eye, e1, n, 40, 64, 64);
+    REQUIRE(at);
+    REQUIRE(side);
+    for (const Camera& cam : { *at, *side }) {
+        auto L = LimbFunction::for_camera(*e, cam);
+        REQUIRE(L);
+        CHECK(L->fmax() == Approx(r * r).epsilon(1e-12));
+        // The maximum is the ray through the centre.
+        CHECK(L->g(eye, c - eye) == Approx(1).margin(1e-12));
+        for (double theta : { 0.0, 0.01, 0.03, 0.06, 0.1, 0.12, 0.13 })
+            for (double phi : { 0.0, 1.0, 2.5, 4.0 }) {
+                dvec3 u = std::cos(theta) * n
+                          + std::sin(theta)
+                                * (std::cos(phi) * e1 + std::sin(phi) * e2);
+                double s    = std::sin(theta);
+                double want = 1 - (D * D) / (r * r) * s * s;
+                INFO("theta " << theta << " phi " << phi);
+                CHECK(L->g(eye, u) == Approx(want).margin(1e-12));
+                CHECK(L->g(eye, 2.5 * u) == Approx(want).margin(1e-12));
+            }
+        // The limb, at sin θ = r/D; outside it g < 0.
+        double theta_limb = std::asin(r / D);
+        dvec3 u_limb = std::cos(theta_limb) * n + std::sin(theta_limb) * e2;
+        CHECK(std::fabs(L->g(eye, u_limb)) < 1e-12);
+        dvec3 u_out = std::cos(0.2) * n + std::sin(0.2) * e1;
+        CHECK(L->g(eye, u_out)
+              == Approx(1 - (D * D) / (r * r) * std::pow(std::sin(0.2), 2))
+                     .margin(1e-12));
+        CHECK(L->g(eye, u_out) < 0);
+    }
+}
+
+TEST_CASE("Limb, for_camera: g of a ray does not change when the camera "
+          "turns about its eye",
+          "[limb]")
+{
+    // model.md §7.1, revision 2.  Three cameras at the same eye: one
+    // looking at the ellipsoid, one turned so that the ellipsoid straddles
+    // its plane (revision 1 had no maximum there), one looking away and
+    // rolled.  Each gives a world direction as its own d, the focal-plane
+    // point at distance 1; g must be the same for all three.
+    for (const auto& s : eye_settings()) {
+        const TestEllipsoid& t = s.first;
+        const dvec3 eye        = s.second;
+        const dvec3 to_c       = glm::normalize(t.c - eye);
+        const dvec3 side       = glm::normalize(glm::cross(to_c, { 0, 0, 1 }));
+        auto at     = Camera::pinhole(eye, to_c, { 0, 0, 1 }, 70, 48, 36);
+        auto beside = Camera::pinhole(eye, side, { 0.3, -0.2, 1 }, 100, 48, 36);
+        auto away   = Camera::pinhole(eye, -to_c + 0.3 * side, { 1, 0.2, 0.1 },
+                                      60, 48, 36);
+        REQUIRE(at);
+        REQUIRE(beside);
+        REQUIRE(away);
+        // Precondition: the ellipsoid straddles the second camera's plane.
+        REQUIRE(std::fabs(glm::dot(t.c - eye, beside->forward()))
+                < t.half_width(beside->forward()));
+        Ellipsoid e = t.ellipsoid();
+        auto La = LimbFunction::for_camera(e, *at);
+        auto Lb = LimbFunction::for_camera(e, *beside);
+        auto Lw = LimbFunction::for_camera(e, *away);
+        REQUIRE(La);
+        REQUIRE(Lb);
+        REQUIRE(Lw);
+        CHECK(Lb->fmax() == Approx(La->fmax()).epsilon(1e-12));
+        CHECK(Lw->fmax() == Approx(La->fmax()).epsilon(1e-12));
+        // The rays of the first two cameras, as each camera states them.
+        int compared = 0;
+        for (const Camera* cam : { &*at, &*beside })
+            for (int j = 0; j < 36; j += 2)
+                for (int i = 0; i < 48; i += 2) {
+                    Ray ray  = cam->generate_ray(i + 0.5, j + 0.5);
+                    double g = La->g(ray.o, ray.d);
+                    for (const Camera* other : { &*beside, &*away }) {
+                        double along = glm::dot(ray.d, other->forward());
+                        if (!(along > 0.05))
+                            continue;  // behind that camera: not its ray
+                        dvec3 d_other = ray.d / along;
+                        const auto& Lo = other == &*beside ? Lb : Lw;
+                        INFO("pixel " << i << "," << j << " g " << g);
+                        CHECK(Lo->g(eye, d_other)
+                              == Approx(g).epsilon(1e-12).margin(1e-13));
+                        ++compared;
+                    }
+                }
+        CHECK(compared > 300);
+    }
+}
+
+TEST_CASE("Limb, for_camera: a pinhole camera's rays", "[limb]")
+{
+    // The camera's own rays d = forward + ...: silhouette, maximum, signs.
+    const TestEllipsoid t({ 2, 15, 4 }, { 3, 1.5, 2 }, { 20, -35, 50 });
+    const dvec3 eye(-3, 0, 1);
+    auto cam = Camera::pinhole(eye, t.c - eye + dvec3(-1, 0, 1.5), { 0, 0, 1 },
+                               40, 160, 120);
+    REQUIRE(cam);
+    auto L = LimbFunction::for_camera(t.ellipsoid(), *cam);
+    REQUIRE(L);
+    RayFn ray = camera_rays(*cam);
+    const Window w { 80, 60, 80 };
+    CHECK(check_silhouette(*L, t, ray, w) >= 20);
+    double lambda;
+    dvec3 a = cone_axis_by_search(t, eye, lambda);
+    CHECK(L->fmax() == Approx(lambda).epsilon(1e-9));
+    CHECK(L->g(eye, a) == Approx(1).margin(1e-9));
+    // The brightest pixel is where the axis crosses the image: g is at
+    // most 1 on the pixel grid and within the curvature of 1 beside it.
+    double best = -1e300;
+    for (int j = 0; j < 120; ++j)
+        for (int i = 0; i < 160; ++i) {
+            Ray r = cam->generate_ray(i + 0.5, j + 0.5);
+            best  = std::max(best, L->g(r.o, r.d));
         }
-    // The limb, at tan θ = r/sqrt(D² - r²).
-    double rho_limb = r / std::sqrt(D * D - r * r);
-    CHECK(std::fabs(L->g(eye, n + rho_limb * e1)) < 1e-9);
+    CHECK(best <= 1 + 1e-12);
+    CHECK(best > 0.99);
+    check_signs(*L, t, ray, w, L->fmax());
 }
 
 TEST_CASE("Limb, orthographic: a sphere seen head-on has g = 1 - rho²/r²",
@@ -592,26 +807,6 @@ TEST_CASE("Limb, orthographic: H is the plane polynomial of f", "[limb]")
     }
 }
 
-TEST_CASE("Limb, for_camera: a pinhole camera's rays", "[limb]")
-{
-    // The camera's own rays d = forward + ...: silhouette, maximum, signs.
-    const TestEllipsoid t({ 2, 15, 4 }, { 3, 1.5, 2 }, { 20, -35, 50 });
-    const dvec3 eye(-3, 0, 1);
-    auto cam = Camera::pinhole(eye, t.c - eye + dvec3(-1, 0, 1.5), { 0, 0, 1 },
-                               40, 160, 120);
-    REQUIRE(cam);
-    auto L = LimbFunction::for_camera(t.ellipsoid(), *cam);
-    REQUIRE(L);
-    RayFn ray = [&](double px, double py) {
-        Ray r = cam->generate_ray(px, py);
-        return std::make_pair(r.o, r.d);
-    };
-    const Window w { 80, 60, 80 };
-    CHECK(check_silhouette(*L, t, ray, w) >= 20);
-    check_maximum(*L, t, ray, w);
-    check_signs(*L, t, ray, w, L->fmax());
-}
-
 TEST_CASE("Limb, for_camera: an orthographic camera's rays", "[limb]")
 {
     const TestEllipsoid t({ 5, -2, 7 }, { 2, 4, 1 }, { 30, 60, -20 });
@@ -639,79 +834,16 @@ TEST_CASE("Limb: a camera inside the ellipsoid sees it as absent", "[limb]")
     for (int i = 0; i < 20; ++i) {
         dvec3 eye = t.c + t.R * (t.r * (rng.unit() * rng.uniform(0, 0.95)));
         REQUIRE(t.Q(eye) < 0);
-        dvec3 n = rng.unit();
-        CHECK_FALSE(LimbFunction::perspective(e, eye, n));
-        CHECK_FALSE(LimbFunction::perspective_cone_axis(e, eye));
+        CHECK_FALSE(LimbFunction::perspective(e, eye));
+        dvec3 n  = rng.unit();
         auto cam = Camera::pinhole(eye, n, glm::cross(n, rng.unit()), 60, 8, 8);
         REQUIRE(cam);
         CHECK_FALSE(LimbFunction::for_camera(e, *cam));
     }
 }
 
-namespace {
-
-/// The big ellipsoid beside the camera: it reaches behind the eye's plane.
-struct StraddleCase {
-    TestEllipsoid t;
-    dvec3 eye, forward;
-};
-
-std::vector<StraddleCase>
-straddle_cases()
-{
-    std::vector<StraddleCase> cases = {
-        { TestEllipsoid({ 6, 2, 0.5 }, { 4, 7, 3 }, { 10, 20, 30 }),
-          { 0, 0, 0 }, { 0, 1, 0 } },
-        { TestEllipsoid({ -3, 1, 12 }, { 6, 5, 9 }, { -40, 15, 75 }),
-          { 1, -2, 2 }, glm::normalize(dvec3(0.2, 1, 0.3)) },
-    };
-    for (const auto& sc : cases) {
-        // Preconditions: the eye outside, the ellipsoid on both sides of the
-        // plane through the eye perpendicular to forward.
-        double along = glm::dot(sc.t.c - sc.eye, sc.forward);
-        REQUIRE(sc.t.Q(sc.eye) > 0);
-        REQUIRE(std::fabs(along) < sc.t.half_width(sc.forward));
-    }
-    return cases;
-}
-
-/// The cone axis found by search: the unit direction a maximising the
-/// Rayleigh quotient f(a)/|a|² (f is homogeneous of degree 2 in d), i.e. the
-/// eigenvector of the cone's matrix with the positive eigenvalue.
-dvec3
-cone_axis_by_search(const TestEllipsoid& t, const dvec3& eye, double& lambda)
-{
-    dvec3 m = glm::normalize(t.c - eye), e1, e2;
-    frame(m, e1, e2);
-    auto rq = [&](double x, double y) {
-        dvec3 d = m + x * e1 + y * e2;
-        return t.f(eye, d) / glm::dot(d, d);
-    };
-    Best b = argmax2d(rq, { 0, 0, 2.0 });
-    lambda = b.f;
-    return glm::normalize(m + b.x * e1 + b.y * e2);
-}
-
-}  // namespace
-
-TEST_CASE("Limb, for_camera: an ellipsoid straddling the camera's plane falls "
-          "back to the cone axis",
-          "[limb]")
-{
-    for (const auto& sc : straddle_cases()) {
-        Ellipsoid e = sc.t.ellipsoid();
-        // On the camera's own image plane the silhouette is no ellipse.
-        CHECK_FALSE(LimbFunction::perspective(e, sc.eye, sc.forward));
-        auto cam = Camera::pinhole(sc.eye, sc.forward, { 0, 0, 1 }, 90, 200,
-                                   150);
-        REQUIRE(cam);
-        auto L = LimbFunction::for_camera(e, *cam);
-        REQUIRE(L);
-        CHECK(L->fmax() > 0);
-    }
-}
-
-TEST_CASE("Limb, cone-axis fallback: g = 0 on the camera's silhouette rays",
+TEST_CASE("Limb, for_camera: an ellipsoid straddling the camera's plane: g = 0 "
+          "on the camera's silhouette rays",
           "[limb]")
 {
     for (const auto& sc : straddle_cases()) {
@@ -720,62 +852,22 @@ TEST_CASE("Limb, cone-axis fallback: g = 0 on the camera's silhouette rays",
         REQUIRE(cam);
         auto L = LimbFunction::for_camera(sc.t.ellipsoid(), *cam);
         REQUIRE(L);
-        RayFn ray = [&](double px, double py) {
-            Ray r = cam->generate_ray(px, py);
-            return std::make_pair(r.o, r.d);
-        };
         // Rows across (and beyond) the image.
-        CHECK(check_silhouette(*L, sc.t, ray, { 100, 75, 200 }) >= 10);
+        CHECK(check_silhouette(*L, sc.t, camera_rays(*cam), { 100, 75, 200 })
+              >= 10);
     }
 }
 
-TEST_CASE("Limb, cone-axis fallback: g is 1 on the cone axis and fmax is its "
-          "eigenvalue",
+TEST_CASE("Limb, for_camera: an ellipsoid straddling the camera's plane: g "
+          "<= 1, > 0 on the camera's rays that hit, < 0 on those that miss",
           "[limb]")
 {
-    // Both the straddling cases (through for_camera) and ordinary ones
-    // (perspective_cone_axis directly): the axis plane's construction.
-    std::vector<std::pair<TestEllipsoid, dvec3>> settings;
-    for (const auto& sc : straddle_cases())
-        settings.push_back({ sc.t, sc.eye });
-    for (const auto& pc : perspective_cases())
-        settings.push_back({ pc.t, pc.eye });
-    Rng rng(13);
-    for (const auto& s : settings) {
-        const TestEllipsoid& t = s.first;
-        const dvec3 eye        = s.second;
-        auto L = LimbFunction::perspective_cone_axis(t.ellipsoid(), eye);
+    for (const auto& sc : straddle_cases()) {
+        auto cam = Camera::pinhole(sc.eye, sc.forward, { 0, 0, 1 }, 90, 200,
+                                   150);
+        REQUIRE(cam);
+        auto L = LimbFunction::for_camera(sc.t.ellipsoid(), *cam);
         REQUIRE(L);
-        double lambda;
-        dvec3 a = cone_axis_by_search(t, eye, lambda);
-        REQUIRE(lambda > 0);
-        CHECK(L->fmax() == Approx(lambda).epsilon(1e-9));
-        CHECK(L->g(eye, a) == Approx(1).margin(1e-9));
-        // Elsewhere: g ≤ 1, and g is f on the plane d·a = 1 over λ.
-        int tested = 0;
-        for (int i = 0; i < 200; ++i) {
-            dvec3 d = rng.unit();
-            double g = L->g(eye, d);
-            CHECK(g <= 1 + 1e-12);
-            if (glm::dot(d, a) > 0.2) {
-                double want = t.f(eye, d / glm::dot(d, a)) / lambda;
-                CHECK(g == Approx(want).epsilon(1e-6).margin(1e-6));
-                ++tested;
-            }
-        }
-        CHECK(tested > 20);
-    }
-}
-
-TEST_CASE("Limb, cone-axis fallback agrees with perspective() on the axis "
-          "plane's silhouette",
-          "[limb]")
-{
-    // Where both exist, the two normalisations differ but share the limb:
-    // g = 0 on the same silhouette rays.
-    for (const auto& pc : perspective_cases()) {
-        auto L = LimbFunction::perspective_cone_axis(pc.t.ellipsoid(), pc.eye);
-        REQUIRE(L);
-        CHECK(check_silhouette(*L, pc.t, pc.ray(), pc.window()) >= 20);
+        check_signs(*L, sc.t, camera_rays(*cam), { 100, 75, 100 }, L->fmax());
     }
 }

@@ -809,7 +809,7 @@ TEST_CASE("from_coefficients is scale-invariant from 1e-300 to 1e300",
         // The limb function g (eq. 10) multiplies coefficients together: it
         // is what under- or overflowed, the ellipsoid then drawn nowhere.
         const dvec3 eye = t.c + dvec3(0.5, -4, 0.25) * R;
-        auto L1 = gardner::LimbFunction::perspective_cone_axis(e1, eye);
+        auto L1 = gardner::LimbFunction::perspective(e1, eye);
         REQUIRE(L1);
         for (double s : scales) {
             std::array<double, 10> q;
@@ -829,7 +829,7 @@ TEST_CASE("from_coefficients is scale-invariant from 1e-300 to 1e300",
                 CHECK(e->half_extent()[k]
                       == Approx(e1.half_extent()[k]).epsilon(1e-9));
             }
-            auto L = gardner::LimbFunction::perspective_cone_axis(*e, eye);
+            auto L = gardner::LimbFunction::perspective(*e, eye);
             REQUIRE(L);
             for (const auto& [o, d] : rays) {
                 (void)o;
