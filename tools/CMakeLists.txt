@@ -2,6 +2,7 @@
 add_subdirectory(gardner-bench)
 add_subdirectory(gardner-composite)
 add_subdirectory(gardner-aa)
+add_subdirectory(gardner-povray)
 
 # The Slurm front end: a script, installed beside the compositor it runs.
 install(PROGRAMS gardner-slurm DESTINATION bin)

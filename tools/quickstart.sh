@@ -19,7 +19,8 @@ jobs="${GARDNER_JOBS:-2}"
 # JSON, libnoise (the benchmark's peer), Debian's Python with numpy,
 # OpenImageIO bindings and matplotlib (gardner-aa's plots) for the tools and
 # the end-to-end tests, time (the setup benchmark), and Slurm with munge
-# (tools/gardner-slurm, whose test starts a private single-node cluster).  tests/e2e/test_install_steps.py fails naming any
+# (tools/gardner-slurm, whose test starts a private single-node cluster),
+# and POV-Ray (the physically based reference of tools/gardner-povray).  tests/e2e/test_install_steps.py fails naming any
 # package that a test, tool or build step uses and this list (or .ci/run's)
 # does not bring.
 packages=(
@@ -28,7 +29,7 @@ packages=(
     libopencolorio-dev opencolorio-tools libopenexr-dev libimath-dev
     libglm-dev catch2 nlohmann-json3-dev libnoise-dev
     python3 python3-numpy python3-openimageio python3-matplotlib time
-    munge slurmctld slurmd slurm-client
+    munge slurmctld slurmd slurm-client povray
 )
 
 usage() {

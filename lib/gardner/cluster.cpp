@@ -18,6 +18,7 @@ namespace {
 constexpr uint64_t kGamma       = 0x9e3779b97f4a7c15ull;
 constexpr uint64_t kClusterSalt = 0x636c7573746572ull;  // "cluster"
 constexpr uint64_t kFieldSalt   = 0x6669656c64ull;      // "field"
+constexpr uint64_t kTextureSalt = 0x74657874757265ull;  // "texture"
 constexpr double kAnvilSpread   = 1.8;  // cluster.h: the anvil's ellipse
 
 /// Value k of a stream is hash_to_unit(mix64(key + k·γ)): SplitMix64's own
@@ -290,12 +291,20 @@ build_cluster(const ClusterShape& shape)
     // To the world: turn the footprint's frame by the heading about Z,
     // which keeps every lowest point where it was.
     double ch = cos2pi(shape.heading / 360), sh = sin2pi(shape.heading / 360);
+    // Texture rotations from a stream of their own: the shape's draws, and
+    // so the ellipsoids, are what they were without them.
+    Draws turn(shape.seed, kTextureSalt);
     std::vector<ClusterEllipsoid> out;
-    for (const Blob& o : blobs)
+    for (const Blob& o : blobs) {
+        glm::dvec3 tr;
+        for (int k = 0; k < 3; ++k)
+            tr[k] = turn.uniform(0, 360);
         out.push_back({{shape.base.x + ch * o.c.x - sh * o.c.y,
                         shape.base.y + sh * o.c.x + ch * o.c.y, o.c.z},
                        o.r,
-                       {0, 0, shape.heading}});
+                       {0, 0, shape.heading},
+                       tr});
+    }
     return out;
 }
 

@@ -29,6 +29,11 @@ struct ClusterEllipsoid {
     glm::dvec3 center;
     glm::dvec3 radii;
     glm::dvec3 rotation {0.0};  ///< degrees about x, y, z
+    /// A texture-space rotation of its own (degrees about x, y, z, each
+    /// uniform in [0, 360)), drawn from the seed in a stream apart from
+    /// the shape's, for `texture_rotation: "random"` (docs/look.md): no
+    /// two neighbouring ellipsoids' lattices align.
+    glm::dvec3 texture_rotation {0.0};
 };
 
 /// A cumulus (or, with `anvil`, cumulonimbus) cluster.

@@ -36,9 +36,15 @@ void
 add_cluster(const ClusterShape& shape, const LayerDesc& layer,
             const std::string& path, std::vector<EllipsoidDesc>& out)
 {
+    // Each cluster a shadow group of its own (scene.h EllipsoidDesc::group).
+    const int group = out.empty() ? 0 : out.back().group + 1;
     for (const ClusterEllipsoid& c : build_cluster(shape)) {
         EllipsoidDesc e;
-        e.params = layer.params;
+        e.params           = layer.params;
+        e.group            = group;
+        e.texture_rotation = layer.random_texture_rotation
+                                 ? c.texture_rotation
+                                 : layer.texture_rotation;
         e.path   = child_path(path, "ellipsoids") + "["
                  + std::to_string(out.size()) + "] (generated)";
         std::string why;

@@ -6,6 +6,7 @@
 #include "gardner/shading.h"
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
 #include <sys/mman.h>
@@ -111,6 +112,132 @@ screen_bounds(const Ellipsoid& e, const Camera& camera)
     return r.empty() ? PixelRect {} : r;
 }
 
+double
+sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
+                const glm::dvec3& P, const glm::dvec3& L)
+{
+    // The chords [max(0, entry), exit], sorted and merged: the length of
+    // their union.  A handful per cluster, so a small sort.
+    thread_local std::vector<std::pair<double, double>> chords;
+    chords.clear();
+    for (size_t k = 0; k < n; ++k) {
+        // The line's two crossings, Q(P + t·L) = α t² + 2β t + γ = 0,
+        // wherever P is (Ellipsoid::intersect() wants P outside, and a
+        // point of a cluster is often inside a neighbour, or on its own
+        // surface).
+        const Quadric& Q = ellipsoids[k]->quadric();
+        glm::dvec3 AL    = Q.A() * L;
+        double alpha     = glm::dot(L, AL);
+        double beta      = glm::dot(P, AL) + 0.5 * glm::dot(Q.b(), L);
+        double gamma     = Q.eval(P);
+        double disc      = beta * beta - alpha * gamma;
+        if (!(disc > 0 && alpha > 0))
+            continue;
+        double root = std::sqrt(disc);
+        double lo = std::max(0.0, (-beta - root) / alpha),
+               hi = (-beta + root) / alpha;
+        if (hi > lo)
+            chords.emplace_back(lo, hi);
+    }
+    std::sort(chords.begin(), chords.end());
+    double length = 0, end = -HUGE_VAL;
+    for (const auto& [lo, hi] : chords) {
+        if (hi <= end)
+            continue;
+        length += hi - std::max(lo, end);
+        end = hi;
+    }
+    return length;
+}
+
+glm::dmat3
+texture_rotation_matrix(const glm::dvec3& degrees)
+{
+    glm::dvec3 r = glm::radians(degrees);
+    glm::dmat4 I(1.0);
+    return glm::dmat3(glm::rotate(I, r.z, glm::dvec3(0, 0, 1))
+                      * glm::rotate(I, r.y, glm::dvec3(0, 1, 0))
+                      * glm::rotate(I, r.x, glm::dvec3(1, 0, 0)));
+}
+
+void
+apply_haze(double distance, double visibility, const glm::dvec3& color,
+           double* rgba)
+{
+    double tau = std::exp(-distance / visibility); // Koschmieder
+    for (int k = 0; k < 3; ++k)
+        rgba[k] = rgba[k] * tau + color[k] * rgba[3] * (1 - tau);
+}
+
+namespace {
+
+/// The texture point and footprint for a hit at P with differentials
+/// dPdu, dPdv under a texture rotation R about `pivot`: P' = Rᵀ(P - pivot)
+/// + pivot, the differentials turned alike.
+void
+turn_texture(const glm::dmat3& R, const glm::dvec3& pivot, glm::dvec3& P,
+             glm::dvec3& dPdu, glm::dvec3& dPdv)
+{
+    glm::dmat3 Rt = glm::transpose(R);
+    P             = Rt * (P - pivot) + pivot;
+    dPdu          = Rt * dPdu;
+    dPdv          = Rt * dPdv;
+}
+
+/// For each ellipsoid i of one shadow group (centres c, matrices S of
+/// (p-c)ᵀS⁻¹(p-c) <= 1), the group's ellipsoids that can meet a sun ray
+/// from a point of i: their shadows on the plane across L overlap i's
+/// (discs of radius sqrt(trace S) about the projected centres, binned in
+/// a grid of cells as wide as the largest disc, so only neighbouring
+/// cells are searched), and they reach further towards the sun than i's
+/// lowest point along L.  i itself is always one.
+std::vector<std::vector<int>>
+sun_candidates(const std::vector<const Ellipsoid*>& group, const glm::dvec3& L)
+{
+    const size_t n = group.size();
+    glm::dvec3 e1  = glm::normalize(
+        glm::cross(L, std::fabs(L.z) < 0.9 ? glm::dvec3(0, 0, 1)
+                                           : glm::dvec3(1, 0, 0)));
+    glm::dvec3 e2 = glm::cross(L, e1);
+    std::vector<double> u(n), v(n), a(n), r(n), h(n);
+    double cell = 0;
+    for (size_t k = 0; k < n; ++k) {
+        const Quadric& Q = group[k]->quadric();
+        glm::dvec3 c     = group[k]->center();
+        glm::dmat3 S     = -Q.eval(c) * glm::inverse(Q.A());
+        u[k]             = glm::dot(c, e1);
+        v[k]             = glm::dot(c, e2);
+        a[k]             = glm::dot(c, L);
+        r[k]             = std::sqrt(std::max(0.0, S[0][0] + S[1][1] + S[2][2]));
+        h[k]             = std::sqrt(std::max(0.0, glm::dot(L, S * L)));
+        cell             = std::max(cell, 2 * r[k]);
+    }
+    std::map<std::pair<int64_t, int64_t>, std::vector<int>> grid;
+    auto at = [&](double x) { return int64_t(std::floor(x / cell)); };
+    for (size_t k = 0; k < n; ++k)
+        grid[{at(u[k]), at(v[k])}].push_back(int(k));
+    std::vector<std::vector<int>> out(n);
+    for (size_t i = 0; i < n; ++i) {
+        int64_t cu = at(u[i]), cv = at(v[i]);
+        for (int64_t du = -1; du <= 1; ++du)
+            for (int64_t dv = -1; dv <= 1; ++dv) {
+                auto found = grid.find({cu + du, cv + dv});
+                if (found == grid.end())
+                    continue;
+                for (int j : found->second) {
+                    double dx = u[j] - u[i], dy = v[j] - v[i], rr = r[i] + r[j];
+                    if (dx * dx + dy * dy <= rr * rr
+                        && a[j] + h[j] >= a[i] - h[i])
+                        out[i].push_back(j);
+                }
+            }
+        std::sort(out[i].begin(), out[i].end());
+    }
+    return out;
+}
+
+} // namespace
+
 /// One surface a ray meets, before shading: where along the ray and what.
 struct Renderer::Hit {
     double s;  ///< ray parameter
@@ -158,6 +285,9 @@ Renderer::Create(const Scene& scene, Background background, std::string* error)
     r->m_sun_dir    = glm::normalize(scene.sun.direction);
     r->m_sun_rgb    = scene.sun.color * scene.sun.intensity;
     r->m_background = std::move(background);
+    r->m_haze       = scene.haze.enabled;
+    r->m_haze_visibility = scene.haze.visibility;
+    r->m_haze_color      = scene.haze.color;
 
     // One material per distinct parameter set: ellipsoids whose overrides
     // agree share one (and solve `coverage` once).
@@ -188,9 +318,14 @@ Renderer::Create(const Scene& scene, Background background, std::string* error)
             Layer layer;
             layer.name     = desc.name;
             layer.plane    = desc.kind == LayerDesc::Kind::Plane;
-            layer.altitude = desc.altitude;
+            layer.ground   = desc.kind == LayerDesc::Kind::Ground;
+            layer.altitude = layer.ground ? 0.0 : desc.altitude;
             layer.material = add_material(desc.params, desc.path);
-            if (layer.plane) {
+            if (desc.texture_rotation != glm::dvec3(0.0)) {
+                layer.rotated = true;
+                layer.tex_rot = texture_rotation_matrix(desc.texture_rotation);
+            }
+            if (layer.plane || layer.ground) {
                 // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a
                 // corner pixel: both factors are linear over the image.
                 const int W = r->width(), H = r->height();
@@ -201,7 +336,10 @@ Renderer::Create(const Scene& scene, Background background, std::string* error)
                             sees_something = true;
                     }
             }
-            for (const EllipsoidDesc& ed : desc.ellipsoids) {
+            const size_t first_object = r->m_objects.size();
+            std::vector<int> object_of(desc.ellipsoids.size(), -1);
+            for (size_t e = 0; e < desc.ellipsoids.size(); ++e) {
+                const EllipsoidDesc& ed = desc.ellipsoids[e];
                 std::optional<LimbFunction> limb
                     = LimbFunction::for_camera(ed.ellipsoid, r->m_camera);
                 if (!limb)
@@ -212,8 +350,44 @@ Renderer::Create(const Scene& scene, Background background, std::string* error)
                 Object o {ed.ellipsoid, *limb, int(l), layer.material, rect};
                 if (ed.has_overrides)
                     o.material = add_material(ed.params, ed.path);
+                if (ed.texture_rotation != glm::dvec3(0.0)) {
+                    o.rotated = true;
+                    o.tex_rot = texture_rotation_matrix(ed.texture_rotation);
+                }
+                object_of[e] = int(r->m_objects.size());
                 r->m_objects.push_back(std::move(o));
                 sees_something = true;
+            }
+            // shadow_density: each group's ellipsoids (seen or not) are
+            // occluders; each seen one keeps the list of those that can
+            // lie on its sun rays.
+            if (desc.shadow_density > 0 && r->m_objects.size() > first_object) {
+                for (size_t g0 = 0; g0 < desc.ellipsoids.size();) {
+                    size_t g1 = g0;
+                    while (g1 < desc.ellipsoids.size()
+                           && desc.ellipsoids[g1].group
+                                  == desc.ellipsoids[g0].group)
+                        ++g1;
+                    std::vector<const Ellipsoid*> group;
+                    for (size_t e = g0; e < g1; ++e)
+                        group.push_back(&desc.ellipsoids[e].ellipsoid);
+                    std::vector<std::vector<int>> cand
+                        = sun_candidates(group, r->m_sun_dir);
+                    const int base = int(r->m_occluders.size());
+                    for (size_t e = g0; e < g1; ++e)
+                        r->m_occluders.push_back(desc.ellipsoids[e].ellipsoid);
+                    for (size_t e = g0; e < g1; ++e) {
+                        if (object_of[e] < 0)
+                            continue;
+                        Object& o        = r->m_objects[size_t(object_of[e])];
+                        o.shadow_density = desc.shadow_density;
+                        o.shadow_begin   = int(r->m_occluder_lists.size());
+                        for (int j : cand[e - g0])
+                            r->m_occluder_lists.push_back(base + j);
+                        o.shadow_end = int(r->m_occluder_lists.size());
+                    }
+                    g0 = g1;
+                }
             }
             r->m_layers.push_back(std::move(layer));
         }
@@ -271,12 +445,14 @@ Renderer::background(int i, int j, const glm::dvec3& d) const
 
 void
 Renderer::color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
-                   double T, double alpha, double* rgba) const
+                   double T, double alpha, double* rgba, double sun) const
 {
     const glm::dvec3& L = m_sun_dir;
     glm::dvec3 V        = -glm::normalize(d); // towards the eye
-    double Id           = lambert(N, L);
-    double Is           = phong(N, L, V, m.shading.shininess);
+    // shadow_density: the light reaching the point is sun × the sun's; the
+    // ambient and texture terms stay (docs/look.md).
+    double Id = lambert(N, L) * sun;
+    double Is = phong(N, L, V, m.shading.shininess) * sun;
     double I            = shade(m.shading, Id, Is, T); // eq. 8, It = T
     glm::dvec3 c        = I * m.shading.color * m_sun_rgb;
     for (int k = 0; k < 3; ++k)
@@ -294,10 +470,18 @@ Renderer::shade_plane(const Ray& ray, double s, const Layer& layer,
     glm::dvec3 N(0.0, 0.0, ray.d.z > 0 ? -1.0 : 1.0);
     glm::dvec3 dPdu, dPdv;
     hit_differentials(ray, s, N, dPdu, dPdv);
+    if (layer.rotated) {
+        // About the texture's drift, wind·time: the turned texture drifts
+        // with the wind as the unturned one does.
+        const TextureParams& tp = m.texture->params();
+        turn_texture(layer.tex_rot, tp.wind * tp.time, P, dPdu, dPdv);
+    }
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
-    double T     = m.texture->eval2d(P.x, P.y, fp);
-    Ramp ramp    = m.ramp(fp, false);
-    double alpha = 1 - translucency_plane(T, ramp.T1, ramp.D); // eq. 9
+    double s2    = 0; // σ² from the same weights as T (model.md §5.5)
+    double T     = m.texture->eval2d(P.x, P.y, fp, m.widen > 0 ? &s2 : nullptr);
+    Ramp ramp    = widen_ramp({m.T1, m.T2, m.D}, m.widen, s2);
+    // eq. 9; the ground is opaque (Gardner 1984's textured plane).
+    double alpha = layer.ground ? 1.0 : 1 - translucency_plane(T, ramp.T1, ramp.D);
     color_of(m, N, ray.d, T, alpha, rgba);
 }
 
@@ -310,12 +494,27 @@ Renderer::shade_ellipsoid(const Ray& ray, double s, const Object& o,
     glm::dvec3 N      = o.ellipsoid.normal(P);
     glm::dvec3 dPdu, dPdv;
     hit_differentials(ray, s, N, dPdu, dPdv);
+    // shadow_density: exp(-density × the sun ray's length inside the
+    // cluster), from the surface point before any texture rotation.
+    double sun = 1;
+    if (o.shadow_density > 0) {
+        thread_local std::vector<const Ellipsoid*> occ;
+        occ.clear();
+        for (int k = o.shadow_begin; k < o.shadow_end; ++k)
+            occ.push_back(&m_occluders[size_t(m_occluder_lists[size_t(k)])]);
+        sun = std::exp(-o.shadow_density
+                       * sun_path_length(occ.data(), occ.size(), P, m_sun_dir));
+    }
+    glm::dvec3 Pt = P;
+    if (o.rotated)
+        turn_texture(o.tex_rot, o.ellipsoid.center(), Pt, dPdu, dPdv);
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
-    double T     = m.texture->eval3d(P, fp);
+    double s2    = 0;
+    double T     = m.texture->eval3d(Pt, fp, m.widen > 0 ? &s2 : nullptr);
     double g     = o.limb.g(ray.o, ray.d); // model.md §7.1
-    Ramp ramp    = m.ramp(fp, true);
+    Ramp ramp    = widen_ramp({m.T1, m.T2, m.D}, m.widen, s2);
     double alpha = 1 - translucency_ellipsoid(T, g, ramp.T1, ramp.T2, ramp.D);
-    color_of(m, N, ray.d, T, alpha, rgba); // eq. 11 above, eq. 8 here
+    color_of(m, N, ray.d, T, alpha, rgba, sun); // eq. 11 above, eq. 8 here
 }
 
 void
@@ -334,8 +533,10 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
     hits.clear();
     const int nl = int(m_layers.size());
     for (int l = 0; l < nl; ++l) {
-        if (!m_layers[l].plane || ray.d.z == 0)
+        if (!(m_layers[l].plane || m_layers[l].ground) || ray.d.z == 0)
             continue;
+        if (m_layers[l].ground && !(ray.o.z > 0 && ray.d.z < 0))
+            continue; // the ground is seen from above only
         double s = (m_layers[l].altitude - ray.o.z) / ray.d.z;
         if (s > 0 && std::isfinite(s))
             hits.push_back({s, l, l, -1});
@@ -376,6 +577,8 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
             shade_plane(ray, h.s, m_layers[h.layer], c);
         else
             shade_ellipsoid(ray, h.s, m_objects[h.object], c);
+        if (m_haze)
+            apply_haze(h.s * dlen, m_haze_visibility, m_haze_color, c);
         double w = 1 - C[3], wl = 1 - L[3];
         for (int k = 0; k < 4; ++k) {
             C[k] += w * c[k];

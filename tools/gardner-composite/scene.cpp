@@ -317,13 +317,64 @@ read_color(const Json& value, ColorDesc& color)
 }
 
 void
-read_ellipsoid(const Json& value, const std::string& path,
-               const ModelParams& layer_params, double time,
-               EllipsoidDesc& out)
+read_haze(const Json& value, const BackgroundDesc& bg, HazeDesc& haze)
 {
+    ObjectReader obj(value, "haze");
+    haze.enabled    = true;
+    haze.visibility = read_number_in(
+        obj.require("visibility"), obj.path_of("visibility"), 0, HUGE_VAL,
+        true, false, "a distance > 0 (world units; transmittance "
+                     "exp(-distance / visibility))");
+    if (const Json* v = obj.get("color"))
+        haze.color = read_rgb(*v, obj.path_of("color"));
+    else if (bg.kind == BackgroundDesc::Kind::Gradient)
+        haze.color = bg.horizon;
+    else if (bg.kind == BackgroundDesc::Kind::Color)
+        haze.color = glm::dvec3(bg.color);
+    else
+        throw SceneError(obj.path(), "missing key 'color': a background "
+                                     "image has no horizon colour to "
+                                     "default to");
+    obj.finish("visibility, color");
+}
+
+/// `texture_rotation`: a number of degrees about Z, or (when `three`) three
+/// angles [x, y, z]; "random" where `random` is allowed.
+glm::dvec3
+read_texture_rotation(const Json& v, const std::string& path, bool three,
+                      bool random_ok, bool* random)
+{
+    if (random_ok && v.is_string() && v.get<std::string>() == "random") {
+        *random = true;
+        return glm::dvec3(0.0);
+    }
+    if (v.is_number()) {
+        double z = read_number(v, path);
+        return {0.0, 0.0, z};
+    }
+    std::string expected = three ? "a number of degrees about Z or three "
+                                   "angles [x, y, z]"
+                                 : "a number of degrees about Z";
+    if (random_ok)
+        expected += " or \"random\"";
+    if (!three || !v.is_array())
+        throw SceneError(path, "expected " + expected + ", got "
+                                   + describe(v));
+    return read_vec3(v, path, expected);
+}
+
+void
+read_ellipsoid(const Json& value, const std::string& path,
+               const LayerDesc& layer, double time, EllipsoidDesc& out)
+{
+    const ModelParams& layer_params = layer.params;
     ObjectReader obj(value, path);
-    out.path          = path;
-    out.params        = layer_params;
+    out.path             = path;
+    out.params           = layer_params;
+    out.texture_rotation = layer.texture_rotation;
+    if (const Json* v = obj.get("texture_rotation"))
+        out.texture_rotation = read_texture_rotation(
+            *v, obj.path_of("texture_rotation"), true, false, nullptr);
     out.has_overrides = read_model_keys(obj, value, out.params);
     out.params.texture.time += time;
     std::string why;
@@ -368,7 +419,8 @@ read_ellipsoid(const Json& value, const std::string& path,
             throw SceneError(path, "not an ellipsoid: " + why);
     }
     out.ellipsoid = *e;
-    obj.finish("q, center, radii, rotation, or a model key (" + model_key_list()
+    obj.finish("q, center, radii, rotation, texture_rotation, or a model "
+               "key (" + model_key_list()
                + ")");
     drift_with_wind(path, out);
 }
@@ -406,10 +458,10 @@ read_layer(const Json& value, const std::string& path, double time,
                                "cluster or field; a preset implies one)");
     const std::string& type = layer.type;
     if (type != "plane" && type != "ellipsoids" && type != "cluster"
-        && type != "field")
+        && type != "field" && type != "ground")
         throw SceneError(obj.path_of("type"),
-                         "expected \"plane\", \"ellipsoids\", \"cluster\" or "
-                         "\"field\", got "
+                         "expected \"plane\", \"ellipsoids\", \"cluster\", "
+                         "\"field\" or \"ground\", got "
                              + describe(value["type"]));
     if (preset) {
         std::string err = apply_cloud_preset(*preset, type == "plane",
@@ -418,8 +470,33 @@ read_layer(const Json& value, const std::string& path, double time,
             throw SceneError(obj.path_of("preset"), err);
     }
     read_model_keys(obj, value, layer.params);
-    const std::string keys = "or a model key (" + model_key_list() + ")";
-    if (type == "plane") {
+    const std::string keys = "texture_rotation, or a model key ("
+                             + model_key_list() + ")";
+    const bool sheet = type == "plane" || type == "ground";
+    if (const Json* v = obj.get("texture_rotation"))
+        layer.texture_rotation = read_texture_rotation(
+            *v, obj.path_of("texture_rotation"), !sheet,
+            type == "cluster" || type == "field",
+            &layer.random_texture_rotation);
+    if (const Json* v = obj.get("shadow_density")) {
+        if (sheet)
+            throw SceneError(obj.path_of("shadow_density"),
+                             "only ellipsoids shadow each other; a " + type
+                                 + " layer has no shadow_density");
+        layer.shadow_density = read_number_in(
+            *v, obj.path_of("shadow_density"), 0, HUGE_VAL, false, false,
+            "an optical depth per world unit >= 0");
+    }
+    if (type == "ground") {
+        // model.md §10: the plane Z = 0, opaque, seen from above.
+        layer.kind = LayerDesc::Kind::Ground;
+        if (obj.has("altitude"))
+            throw SceneError(obj.path_of("altitude"),
+                             "the ground is the plane Z = 0; it has no "
+                             "altitude");
+        obj.finish("name, type, preset, " + keys);
+        layer.params.texture.time += time;
+    } else if (type == "plane") {
         layer.kind = LayerDesc::Kind::Plane;
         if (const Json* v = obj.get("altitude"))
             layer.altitude = read_number(*v, obj.path_of("altitude"));
@@ -439,9 +516,10 @@ read_layer(const Json& value, const std::string& path, double time,
                                         + describe(e));
         layer.ellipsoids.resize(e.size());
         for (size_t i = 0; i < e.size(); ++i)
-            read_ellipsoid(e[i], child_path(epath, i), layer.params, time,
+            read_ellipsoid(e[i], child_path(epath, i), layer, time,
                            layer.ellipsoids[i]);
-        obj.finish("name, type, preset, ellipsoids, " + keys);
+        obj.finish("name, type, preset, ellipsoids, shadow_density, "
+                   + keys);
         layer.params.texture.time += time;
     } else {
         // Generated ellipsoids share the layer's keys, time included.
@@ -451,11 +529,13 @@ read_layer(const Json& value, const std::string& path, double time,
             read_cluster(obj, preset, layer);
             obj.finish("name, type, preset, position, altitude, footprint, "
                        "height, count, heading, anvil, shape_seed, "
+                       "shadow_density, "
                        + keys);
         } else {
             read_field(obj, preset, layer);
             obj.finish("name, type, preset, region, altitude, cover, sizes, "
                        "size_exponent, aspect, density, anvil, shape_seed, "
+                       "shadow_density, "
                        + keys);
         }
     }
@@ -536,6 +616,8 @@ parse_scene(const Json& document, const std::string& base_dir, Scene& scene,
             read_sun(*v, scene.sun);
         if (const Json* v = obj.get("background"))
             read_background(*v, base_dir, scene.background);
+        if (const Json* v = obj.get("haze"))
+            read_haze(*v, scene.background, scene.haze);
         if (const Json* v = obj.get("color"))
             read_color(*v, scene.color);
         const Json& layers = obj.require("layers");
@@ -555,7 +637,7 @@ parse_scene(const Json& document, const std::string& base_dir, Scene& scene,
                                        "unique (they prefix the EXR "
                                        "channels)");
         }
-        obj.finish("camera, sun, background, color, layers");
+        obj.finish("camera, sun, background, haze, color, layers");
     } catch (const SceneError& e) {
         return e.what();
     }

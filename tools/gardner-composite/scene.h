@@ -67,26 +67,57 @@ struct ColorDesc {
     std::string look;
 };
 
+/// `haze` (docs/look.md, beyond the paper): aerial perspective.  Each
+/// surface's colour at distance d along its ray becomes
+/// C·τ + color·α·(1 - τ), τ = exp(-d / visibility) (Koschmieder), its
+/// opacity unchanged; the background is not hazed.  Off without the
+/// section.
+struct HazeDesc {
+    bool enabled      = false;
+    double visibility = 0; ///< world units: the e-folding distance, > 0
+    glm::dvec3 color {0.0}; ///< working space; default the horizon's
+};
+
 /// One ellipsoid of an `ellipsoids` layer.
 struct EllipsoidDesc {
     Ellipsoid ellipsoid;
+    /// `texture_rotation` (degrees about x, y, z, as `rotation`): texture
+    /// space turned about the ellipsoid's centre (docs/look.md); the
+    /// layer's, or the ellipsoid's own, or drawn per ellipsoid.
+    glm::dvec3 texture_rotation {0.0};
+    /// Which of its layer's clusters it belongs to (0 for a listed layer):
+    /// only ellipsoids of the same group shadow each other.
+    int group = 0;
     bool has_overrides = false; ///< keys of its own on top of the layer's
     ModelParams params;         ///< the layer's, with its overrides
     std::string path;           ///< `layers[1].ellipsoids[4]`
 };
 
-/// A named layer: a sky plane or a group of ellipsoids.  The scene's
+/// A named layer: a sky plane, a group of ellipsoids, or the ground (the
+/// opaque textured plane Z = 0 seen from above, Gardner 1984).  The scene's
 /// `type`s `cluster` and `field` are groups of ellipsoids built by
 /// cluster.h; `preset` names a cloud type (presets.h) whose keys come
 /// before the layer's own.
 struct LayerDesc {
-    enum class Kind { Plane, Ellipsoids };
+    enum class Kind { Plane, Ellipsoids, Ground };
     std::string name;
     Kind kind = Kind::Plane;
-    std::string type;    ///< as given: plane, ellipsoids, cluster, field
+    std::string type;    ///< as given: plane, ellipsoids, cluster, field, ground
     std::string preset;  ///< cloud type, or empty
     double altitude = 0; ///< plane: A of eq. 1; cluster, field: cloud base
     ModelParams params;  ///< the layer's model keys
+    /// `shadow_density` (docs/look.md, beyond the paper): the optical depth
+    /// per world unit of the sun ray's path through the layer's ellipsoids
+    /// (of the same cluster), which darkens eq. 8's diffuse and specular
+    /// terms by exp(-density·length).  0: off.
+    double shadow_density = 0;
+    /// `texture_rotation` (docs/look.md, beyond the paper): a number (degrees
+    /// about Z) or, for ellipsoid layers, three angles [x, y, z]; for
+    /// cluster and field layers also "random": each ellipsoid its own,
+    /// drawn from the shape seed.  Texture space turns about each
+    /// ellipsoid's centre (planes, the ground: about the origin).
+    glm::dvec3 texture_rotation {0.0};
+    bool random_texture_rotation = false;
     std::vector<EllipsoidDesc> ellipsoids;
     std::string path; ///< `layers[1]`
 };
@@ -97,6 +128,7 @@ struct Scene {
     CameraDesc camera;
     SunDesc sun;
     BackgroundDesc background;
+    HazeDesc haze;
     ColorDesc color;
     std::vector<LayerDesc> layers;
 };
