@@ -127,4 +127,69 @@ t.check("interpenetrating: each sphere is nearer somewhere both are hit "
         (both & (ea < eb)).sum() > 20 and (both & (eb < ea)).sum() > 20)
 check_pair("interpenetrating", SA, SB, ea <= eb)
 
+# The depth a compositor reads: Z finite where nothing is hit (the far
+# depth, 1e10 by default, --far-depth D), so that filters make no NaN; and
+# the camera as OpenEXR's worldToCamera and worldToNDC.
+EYE2, AT2 = [3.0, -2.0, 1.0], [0.5, 10.0, 2.0]
+far_scene = scene([SA])
+far_scene["camera"].update({"position": EYE2, "look_at": AT2, "vfov": 40})
+r, img = ce.render(t, far_scene, "far.exr", "--type", "float")
+if t.check("far: render exits 0", r.rc == 0, r) and img is not None:
+    z = img.channel("Z")
+    miss = ce.rgba(img, "pair")[..., 3] == 0
+    t.check("Z is finite everywhere (%d of %d pixels miss the sphere)"
+            % (int(miss.sum()), W * H),
+            np.all(np.isfinite(z)) and 0 < miss.sum() < W * H)
+    t.check("Z is 1e10 exactly where nothing is hit",
+            np.all(z[miss] == np.float32(1e10))
+            and np.all(z[ce.rgba(img, "pair")[..., 3] > 0.5] < 100))
+    resized = t.path("far_z.exr")
+    rr = e2e.oiiotool(t.path("far.exr"), "--ch", "Z", "--resize", "40x27",
+                      "-o", resized)
+    if t.check("oiiotool --ch Z --resize exits 0", rr.rc == 0, rr):
+        zr = e2e.read_image(resized).pixels
+        t.check("... and gives no NaN and no inf (%d NaN)"
+                % int(np.isnan(zr).sum()), np.all(np.isfinite(zr)))
+    attribs = img.spec["attribs"]
+    w2c = attribs.get("worldToCamera")
+    w2n = attribs.get("worldToNDC")
+    if t.check("worldToCamera and worldToNDC are written",
+               w2c is not None and w2n is not None, sorted(attribs)):
+        M = np.array(w2c, float).reshape(4, 4)  # p' = p·M (Imath)
+        N = np.array(w2n, float).reshape(4, 4)
+
+        def apply(m, p):
+            q = np.append(np.asarray(p, float), 1.0) @ m
+            return q[:3] / q[3]
+
+        t.check_close("worldToCamera maps the camera position to the origin",
+                      apply(M, EYE2), np.zeros(3), 1e-4)
+        dist = np.linalg.norm(np.subtract(AT2, EYE2))
+        t.check_close("... and the look_at point to +Z at its distance "
+                      "(OpenEXR: +z is the viewing direction)",
+                      apply(M, AT2), [0, 0, dist], 1e-4)
+        t.check("... and a point above the camera to +Y, one to its right "
+                "to +X", apply(M, np.add(EYE2, [0, 0, 1]))[1] > 0.9
+                and apply(M, np.add(EYE2, [1, 0, 0]))[0] > 0.9)
+        t.check_close("worldToNDC maps the look_at point to the image "
+                      "centre (0.5, 0.5)", apply(N, AT2)[:2], [0.5, 0.5],
+                      1e-6)
+        # Each pixel centre's ray (from docs/model.md §7.1 in numpy) lands
+        # on that pixel's centre in NDC, (0, 0) top left, (1, 1) bottom
+        # right.
+        d, _ = ce.pinhole_rays(EYE2, AT2, 40, W, H)
+        pts = np.asarray(EYE2) + 7.0 * d
+        ndc = np.array([[apply(N, pts[j, i])[:2] for i in range(W)]
+                        for j in range(H)])
+        want = np.stack(np.meshgrid((np.arange(W) + 0.5) / W,
+                                    (np.arange(H) + 0.5) / H), axis=-1)
+        t.check_close("worldToNDC takes every pixel's ray to its centre",
+                      ndc, want, 1e-5)
+r, img = ce.render(t, far_scene, "far2.exr", "--type", "float",
+                   "--far-depth", "5000")
+if t.check("--far-depth 5000: exits 0", r.rc == 0, r) and img is not None:
+    miss = ce.rgba(img, "pair")[..., 3] == 0
+    t.check("... and Z is 5000 where nothing is hit",
+            np.all(img.channel("Z")[miss] == 5000))
+
 t.finish()

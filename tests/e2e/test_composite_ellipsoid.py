@@ -40,6 +40,8 @@ def scene(camera):
         "layers": [{
             "name": "cloud", "type": "ellipsoids",
             "terms": 1, "fx": 1e6, "fy": 1e6,
+            # eq. 11 itself: D not widened by the removed term (model.md §5.5)
+            "aa_widen": 0,
             "t1": T1, "t2": T2, "d": D, "ambient": 1, "color": list(COLOR),
             "ellipsoids": [{"center": list(CENTER), "radii": list(RADII)}],
         }],
@@ -82,8 +84,8 @@ def check_render(label, img, g, hit, dist):
     # Z: distance of the nearest hit whose opacity passes 0.5.
     Z = img.channel("Z")
     solid = expected > 0.5
-    t.check("%s: Z is infinite where no hit passes 0.5" % label,
-            np.all(np.isinf(Z[~solid])))
+    t.check("%s: Z is the far depth (1e10, --far-depth) where no hit "
+            "passes 0.5" % label, np.all(Z[~solid] == np.float32(1e10)))
     t.check_close("%s: Z is the distance to the entry point where alpha > 0.5"
                   % label, Z[solid], dist[solid], 1e-4 * 12)
 

@@ -103,4 +103,39 @@ for args, what, message in (
             not os.path.exists(t.path("bad.exr"))
             and not os.path.exists(t.path("bad.png")))
 
+# Progress in a farm's log: stderr is not a terminal here, so -v gives plain
+# lines (a line each 10 %, with the time left, no carriage return) and the
+# summary; --progress none keeps the summary only; -q neither.
+
+line_form = re.compile(r"gardner-composite: ( [1-9]0%, \d+\.\d s, about "
+                       r"\d+\.\d s left|100%, \d+\.\d s)$")
+r = ce.composite("--default-scene", "-v", "--res", "320x180", "-o",
+                 t.path("log.exr"))
+progress = [ln for ln in r.err.splitlines() if "%" in ln]
+t.check("-v off a terminal: progress lines, each 'gardner-composite: "
+        "NN%, T s, about L s left', the last '100%, T s'",
+        r.rc == 0 and "\r" not in r.err and progress
+        and all(line_form.match(ln) for ln in progress)
+        and progress[-1].startswith("gardner-composite: 100%, "), r)
+pct = [int(ln.split()[1].rstrip("%,")) for ln in progress]
+t.check("... in increasing tenths, at most ten (%s)" % pct,
+        pct == sorted(set(pct)) and len(pct) <= 10
+        and all(p % 10 == 0 for p in pct))
+t.check("... and the summary line after them",
+        r.err.splitlines()[-1].startswith("gardner-composite: 320x180, "), r)
+r = ce.composite("--default-scene", "-v", "--progress", "none", "--res",
+                 "64x36", "-o", t.path("log.exr"))
+t.check("--progress none -v: the summary only",
+        r.rc == 0 and len(r.err.splitlines()) == 1
+        and "%" not in r.err, r)
+r = ce.composite("--default-scene", "-q", "--progress", "lines", "--frames",
+                 "2", "--res", "64x36", "-o", t.path("log.#.exr"))
+t.check("--progress lines (even with -q): lines labelled with the frame",
+        r.rc == 0 and r.err.splitlines()
+        and r.err.splitlines()[-1].startswith(
+            "gardner-composite: frame 2: 100%, "), r)
+r = ce.composite("--default-scene", "-q", "--res", "64x36", "-o",
+                 t.path("log.exr"))
+t.check("-q: nothing on stderr", r.rc == 0 and r.err == "", r)
+
 t.finish()

@@ -149,10 +149,55 @@ r = ce.composite(scene_path, "-q", "--frames", "1-3", "-o", t.path("x.exr"))
 t.check("several frames and -o without a wildcard: exit 2, says so",
         r.rc == 2 and "-o %s: with several --frames every output needs a "
         "frame-number wildcard" % t.path("x.exr") in r.err, r)
-r = ce.composite(scene_path, "-q", "--frames", "9-2", "-o", t.path("x.#.exr"))
-t.check("--frames 9-2: exit 2, the range ends before it starts",
-        r.rc == 2 and "--frames: '9-2' in '9-2': the range ends before it "
-        "starts" in r.err, r)
+r = ce.composite(scene_path, "-q", "--frames", "1-5x0", "-o",
+                 t.path("x.#.exr"))
+t.check("--frames 1-5x0: exit 2, names the syntax",
+        r.rc == 2 and "--frames: '1-5x0' in '1-5x0': expected frames as "
+        "oiiotool's --frames gives them" in r.err, r)
+
+# 6. oiiotool's whole --frames syntax: reversed ranges, y steps, negative
+# frames; each frame is the same image as that frame rendered alone.
+r = ce.composite(scene_path, "-q", "--frames", "4-1y3,-2", "--res", "16x9",
+                 "--type", "float", "-o", t.path("r.#.exr"))
+names = sorted(os.path.basename(p) for p in glob.glob(t.path("r.*.exr")))
+t.check("--frames 4-1y3,-2 (frames 3, 2, -2) writes r.0002, r.0003 and "
+        "r.-002 (OpenImageIO's %04d of -2)",
+        r.rc == 0 and names == ["r.-002.exr", "r.0002.exr", "r.0003.exr"],
+        (r, names))
+r = ce.composite(scene_path, "-q", "--time", str(-2 / 24), "--res", "16x9",
+                 "--type", "float", "-o", t.path("m2.exr"))
+a, b = pixels(t.path("r.-002.exr")), pixels(t.path("m2.exr"))
+t.check("frame -2 is time -2/24 s, bit for bit",
+        a is not None and b is not None and np.array_equal(a, b))
+img = t.guard("read r.0002.exr", e2e.read_image, t.path("r.0002.exr"))
+if img is not None:
+    fps = img.spec["attribs"].get("framesPerSecond")
+    t.check("a sequence's EXR has framesPerSecond 24/1", fps is not None
+            and list(fps) == [24, 1], fps)
+r = ce.composite(scene_path, "-q", "--frames", "1-2", "--fps", "23.976",
+                 "--res", "16x9", "-o", t.path("n.#.exr"))
+img = t.guard("read n.0001.exr", e2e.read_image, t.path("n.0001.exr"))
+if img is not None:
+    fps = img.spec["attribs"].get("framesPerSecond")
+    t.check("--fps 23.976: framesPerSecond 2997/125", fps is not None
+            and list(fps) == [2997, 125], fps)
+
+# A #### name: a one-line warning (oiiotool's 16 digits, not Nuke's 4),
+# and the file named as oiiotool names it.
+r = ce.composite(scene_path, "-q", "--frames", "1-2", "--res", "16x9",
+                 "-o", t.path("w.####.exr"))
+warn = [line for line in r.err.splitlines() if "warning" in line]
+t.check("-o w.####.exr: exit 0, one warning line naming 16 digits",
+        r.rc == 0 and len(warn) == 1 and warn[0] == "gardner-composite: "
+        "warning: -o %s: '####' is 16 digits in oiiotool's convention (4 per "
+        "#), which this follows, not 4 as in Nuke's; for 4 digits write "
+        "'@@@@' or give --framepadding 4" % t.path("w.####.exr")
+        and os.path.isfile(t.path("w.%016d.exr" % 2)), r)
+r = ce.composite(scene_path, "-q", "--frames", "1-2", "--res", "16x9",
+                 "--framepadding", "4", "-o", t.path("w.####.exr"))
+t.check("... and none with --framepadding 4 (w.0002.exr)",
+        r.rc == 0 and "warning" not in r.err
+        and os.path.isfile(t.path("w.0002.exr")), r)
 late = copy.deepcopy(SCENE)
 late["camera"]["vfov"] = {"keyframes": [[0, 60], [1, 200]]}
 lpath = ce.write_scene(t, "late.json", late)

@@ -47,22 +47,71 @@ keyframe_error(const std::string& value)
 
 TEST_CASE("frame ranges read as oiiotool's --frames", "[animation]")
 {
+    // oiiotool's documented semantics (OpenImageIO's
+    // Filesystem::enumerate_sequence): A-B inclusive, either way round;
+    // xS every S-th from A; yS the complement of xS within A-B; a negative
+    // step starts from B; negative frames; comma-separated, in order.
+    using V = std::vector<int>;
     std::vector<int> f;
     REQUIRE(parse_frames("1-5", f).empty());
-    CHECK(f == std::vector<int> {1, 2, 3, 4, 5});
+    CHECK(f == V {1, 2, 3, 4, 5});
     REQUIRE(parse_frames("1-9x4,20,30-31", f).empty());
-    CHECK(f == std::vector<int> {1, 5, 9, 20, 30, 31});
+    CHECK(f == V {1, 5, 9, 20, 30, 31});
     REQUIRE(parse_frames("7", f).empty());
-    CHECK(f == std::vector<int> {7});
-    CHECK(frames_error("5-1")
-          == "'5-1' in '5-1': the range ends before it starts");
+    CHECK(f == V {7});
+    REQUIRE(parse_frames("10-1", f).empty());
+    CHECK(f == V {10, 9, 8, 7, 6, 5, 4, 3, 2, 1});
+    REQUIRE(parse_frames("1-10x3", f).empty());
+    CHECK(f == V {1, 4, 7, 10});
+    REQUIRE(parse_frames("1-10y3", f).empty());
+    CHECK(f == V {2, 3, 5, 6, 8, 9});
+    REQUIRE(parse_frames("10-1x3", f).empty());
+    CHECK(f == V {10, 7, 4, 1});
+    REQUIRE(parse_frames("1-10x-3", f).empty());
+    CHECK(f == V {10, 7, 4, 1});
+    REQUIRE(parse_frames("-3--1", f).empty());
+    CHECK(f == V {-3, -2, -1});
+    REQUIRE(parse_frames("-2-2x2,-7", f).empty());
+    CHECK(f == V {-2, 0, 2, -7});
+    REQUIRE(parse_frames("1-3,2", f).empty()); // as given, repeats kept
+    CHECK(f == V {1, 2, 3, 2});
     const std::string expected
-        = "expected frames as oiiotool's --frames gives them: N, A-B or A-BxS "
-          "(step S >= 1), comma-separated, frames in 0..99999999";
+        = "expected frames as oiiotool's --frames gives them: N, A-B, A-BxS "
+          "or A-ByS (S a whole number, not 0), comma-separated, frames in "
+          "-99999999..99999999";
+    // What enumerate_sequence would read as something else.
     CHECK(frames_error("1-10x0") == "'1-10x0' in '1-10x0': " + expected);
+    CHECK(frames_error("1.5") == "'1.5' in '1.5': " + expected);
     CHECK(frames_error("a-3") == "'a-3' in 'a-3': " + expected);
     CHECK(frames_error("1,,2") == "'' in '1,,2': " + expected);
-    CHECK(frames_error("-3") == "'-3' in '-3': " + expected);
+    CHECK(frames_error("3-") == "'3-' in '3-': " + expected);
+    CHECK(frames_error("--5") == "'--5' in '--5': " + expected);
+    CHECK(frames_error(" 1") == "' 1' in ' 1': " + expected);
+    CHECK(frames_error("1-5x") == "'1-5x' in '1-5x': " + expected);
+    CHECK(frames_error("5x2") == "'5x2' in '5x2': " + expected);
+    CHECK(frames_error("100000000")
+          == "'100000000' in '100000000': " + expected);
+    CHECK(frames_error("1-10y1") == "'1-10y1': no frames (a y step of 1 "
+                                    "leaves none)");
+    // Counted before any list is built.
+    CHECK(frames_error("0-99999999")
+          == "'0-99999999': more than a million frames");
+    CHECK(frames_error("0-999999,0-1")
+          == "'0-999999,0-1': more than a million frames");
+}
+
+TEST_CASE("a #### output name is warned about, oiiotool's 16 digits",
+          "[animation]")
+{
+    CHECK(frame_pattern_warning("f.#.exr", 0).empty());
+    CHECK(frame_pattern_warning("f.@@@@.exr", 0).empty());
+    CHECK(frame_pattern_warning("f.####.exr", 4).empty());
+    CHECK(frame_pattern_warning("out/f.####.exr", 0)
+          == "-o out/f.####.exr: '####' is 16 digits in oiiotool's "
+             "convention (4 per #), which this follows, not 4 as in Nuke's; "
+             "for 4 digits write '@@@@' or give --framepadding 4");
+    CHECK(frame_file_name("f.####.exr", 7).size()
+          == std::string("f..exr").size() + 16);
 }
 
 TEST_CASE("frame-number wildcards as oiiotool substitutes them", "[animation]")

@@ -30,6 +30,7 @@ add_library(gardner_composite STATIC
     background.cpp
     cloud_layers.cpp
     color.cpp
+    command_line.cpp
     exr.cpp
     json_reader.cpp
     output.cpp
@@ -40,6 +41,8 @@ add_library(gardner_composite STATIC
     ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp
 )
 target_include_directories(gardner_composite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(gardner_composite PRIVATE
+    GARDNER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gardner_composite PUBLIC gardner OpenImageIO::OpenImageIO
                       OpenColorIO::OpenColorIO OpenEXR::OpenEXR
                       nlohmann_json::nlohmann_json)

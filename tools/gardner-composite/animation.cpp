@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdint>
+#include <cstdlib>
 #include <cmath>
 
 namespace gardner::composite {
@@ -190,15 +192,21 @@ key_time_span(const Json& value, size_t depth, double& first, double& last)
     }
 }
 
+/// One integer of a frame list at `text[k]`, with an optional leading
+/// minus, |value| <= 99999999; advances `k`.
 bool
-parse_frame(const std::string& text, int& frame)
+scan_int(const std::string& text, size_t& k, int64_t& value)
 {
-    int64_t v;
-    if (text.empty() || text[0] == '+' || text[0] == '-'
-        || !parse_integer(text, v).empty() || v < 0 || v > 99999999)
+    size_t start = k;
+    if (k < text.size() && text[k] == '-')
+        ++k;
+    size_t digits = k;
+    while (k < text.size() && text[k] >= '0' && text[k] <= '9' && k - digits < 9)
+        ++k;
+    if (k == digits || (k < text.size() && text[k] >= '0' && text[k] <= '9'))
         return false;
-    frame = int(v);
-    return true;
+    value = std::stoll(text.substr(start, k - start));
+    return std::llabs(value) <= 99999999;
 }
 
 } // namespace
@@ -252,43 +260,69 @@ parse_frames(const std::string& text, std::vector<int>& frames)
 {
     frames.clear();
     const std::string expected
-        = "expected frames as oiiotool's --frames gives them: N, A-B or "
-          "A-BxS (step S >= 1), comma-separated, frames in 0..99999999";
-    size_t start = 0;
-    while (start <= text.size()) {
+        = "expected frames as oiiotool's --frames gives them: N, A-B, A-BxS "
+          "or A-ByS (S a whole number, not 0), comma-separated, frames "
+          "in -99999999..99999999";
+    // OpenImageIO's enumerate_sequence() is oiiotool's own reading of the
+    // list, but it accepts what it cannot read ("1.5" is 1, "abc" yields
+    // a frame) and would build a list of any length: the syntax is checked
+    // and the frames counted here first, then the list is its.
+    int64_t count = 0;
+    size_t start  = 0;
+    while (true) {
         size_t comma     = text.find(',', start);
         std::string part = text.substr(start, comma == std::string::npos
                                                   ? std::string::npos
                                                   : comma - start);
-        std::string range = part, step_text;
-        size_t x          = part.find('x');
-        if (x != std::string::npos) {
-            range     = part.substr(0, x);
-            step_text = part.substr(x + 1);
+        size_t k = 0;
+        int64_t a = 0, b = 0, step = 1;
+        char kind = 'x';
+        bool ok   = scan_int(part, k, a);
+        b         = a;
+        if (ok && k < part.size()) {
+            ok = part[k] == '-' && scan_int(part, ++k, b);
+            if (ok && k < part.size()) {
+                kind = part[k];
+                ok   = (kind == 'x' || kind == 'y') && scan_int(part, ++k, step)
+                     && k == part.size() && step != 0;
+            }
         }
-        size_t dash = range.find('-');
-        int a, b, step = 1;
-        bool ok = dash == std::string::npos
-                      ? parse_frame(range, a) && (b = a, step_text.empty())
-                      : parse_frame(range.substr(0, dash), a)
-                            && parse_frame(range.substr(dash + 1), b);
-        if (ok && !step_text.empty())
-            ok = parse_frame(step_text, step) && step >= 1;
         if (!ok)
             return "'" + part + "' in '" + text + "': " + expected;
-        if (b < a)
-            return "'" + part + "' in '" + text
-                   + "': the range ends before it starts";
-        for (int64_t f = a; f <= b; f += step) {
-            if (frames.size() >= 1000000)
-                return "'" + text + "': more than a million frames";
-            frames.push_back(int(f));
-        }
+        const int64_t span = std::llabs(b - a), s = std::llabs(step);
+        const int64_t stepped = span / s + 1;
+        count += kind == 'x' ? stepped : span + 1 - stepped;
+        if (count > 1000000)
+            return "'" + text + "': more than a million frames";
         if (comma == std::string::npos)
             break;
         start = comma + 1;
     }
+    if (count == 0)
+        return "'" + text + "': no frames (a y step of 1 leaves none)";
+    if (!OIIO::Filesystem::enumerate_sequence(text, frames)
+        || int64_t(frames.size()) != count) {
+        frames.clear();
+        return "'" + text + "': " + expected;
+    }
     return {};
+}
+
+std::string
+frame_pattern_warning(const std::string& name, int padding)
+{
+    if (padding > 0 || name.find("##") == std::string::npos)
+        return {};
+    size_t k = name.find("##"), n = 0;
+    while (k + n < name.size() && name[k + n] == '#')
+        ++n;
+    return "-o " + name + ": '" + std::string(n, '#') + "' is "
+           + std::to_string(4 * n)
+           + " digits in oiiotool's convention (4 per #), which this "
+             "follows, not " + std::to_string(n)
+           + " as in Nuke's; for " + std::to_string(n)
+           + " digits write '" + std::string(n, '@')
+           + "' or give --framepadding " + std::to_string(n);
 }
 
 bool

@@ -42,10 +42,19 @@ bool keyframe_time_span(const Json& root, double& first, double& last);
 std::vector<int> frames_to_check(const Json& root,
                                  const std::vector<int>& frames, double fps);
 
-/// The frames of oiiotool's `--frames` syntax: comma-separated `N`, `A-B`
-/// and `A-BxS` (every S-th frame from A to B), frames >= 0.  Returns an
-/// empty string or the reason.
+/// The frames of oiiotool's `--frames` syntax, in its order, by OpenImageIO's
+/// own Filesystem::enumerate_sequence: comma-separated `N`, `A-B` (A to B,
+/// descending when B < A), `A-BxS` (every S-th frame from A towards B; a
+/// negative S counts from B towards A) and `A-ByS` (the frames of A-B that
+/// A-BxS leaves out); frames may be negative (`-5--1`), |frame| <=
+/// 99999999, at most a million in all.  Returns an empty string or the
+/// reason.
 std::string parse_frames(const std::string& text, std::vector<int>& frames);
+
+/// A warning for an output name whose `#` run is longer than one when no
+/// --framepadding is given (`####` is 16 digits in oiiotool's convention,
+/// which frame_file_name() follows, but 4 in Nuke's), else empty.
+std::string frame_pattern_warning(const std::string& name, int padding);
 
 /// Whether `name` holds a frame-number wildcard: `#`, `@` or printf's
 /// `%d` / `%0Nd` (OpenImageIO's Filesystem::parse_pattern, as oiiotool).

@@ -211,6 +211,121 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
     return p;
 }
 
+namespace {
+
+/// Whether `t` (a colour space's transform, groups searched) names a
+/// chromatic adaptation: OpenColorIO's built-in styles end in `_BFD`
+/// (Bradford) or name `CAT02`.
+bool
+adapts_white(const OCIO::ConstTransformRcPtr& t)
+{
+    if (!t)
+        return false;
+    if (auto g = OCIO::DynamicPtrCast<const OCIO::GroupTransform>(t)) {
+        for (int k = 0; k < g->getNumTransforms(); ++k)
+            if (adapts_white(g->getTransform(k)))
+                return true;
+        return false;
+    }
+    if (auto b = OCIO::DynamicPtrCast<const OCIO::BuiltinTransform>(t)) {
+        std::string style = b->getStyle();
+        return style.find("_BFD") != std::string::npos
+               || style.find("CAT") != std::string::npos;
+    }
+    return false;
+}
+
+/// CIE xy of XYZ.
+void
+xy_of(const double xyz[3], float* out)
+{
+    double sum = xyz[0] + xyz[1] + xyz[2];
+    out[0]     = float(xyz[0] / sum);
+    out[1]     = float(xyz[1] / sum);
+}
+
+/// The matrix from linear RGB with primaries and white `xy` (8 numbers)
+/// to XYZ (the white at Y = 1): the columns are the primaries' XYZ scaled
+/// so that they sum to the white's.
+void
+rgb_to_xyz(const double xy[8], double m[3][3])
+{
+    double p[3][3], w[3];
+    for (int c = 0; c < 3; ++c) {
+        double x = xy[2 * c], y = xy[2 * c + 1];
+        p[0][c] = x / y, p[1][c] = 1, p[2][c] = (1 - x - y) / y;
+    }
+    w[0] = xy[6] / xy[7], w[1] = 1, w[2] = (1 - xy[6] - xy[7]) / xy[7];
+    // Solve p·s = w (Cramer's rule).
+    auto det = [](const double a[3][3]) {
+        return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+               - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+               + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    };
+    const double d = det(p);
+    double s[3];
+    for (int c = 0; c < 3; ++c) {
+        double q[3][3];
+        for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 3; ++k)
+                q[r][k] = k == c ? w[r] : p[r][k];
+        s[c] = det(q) / d;
+    }
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            m[r][c] = p[r][c] * s[c];
+}
+
+} // namespace
+
+bool
+ColorPipeline::chromaticities(float xy[8]) const
+{
+    const OCIO::ConstConfigRcPtr& config = m_impl->config;
+    OCIO::ConstColorSpaceRcPtr cs = config->getColorSpace(m_working.c_str());
+    if (!cs)
+        return false;
+    // A role's name is also the name of its colour space.
+    const char* aces = config->hasRole("aces_interchange") ? "aces_interchange"
+                                                           : nullptr;
+    const char* xyz  = config->hasRole("cie_xyz_d65_interchange")
+                           ? "cie_xyz_d65_interchange"
+                           : nullptr;
+    const bool adapted
+        = adapts_white(cs->getTransform(OCIO::COLORSPACE_DIR_TO_REFERENCE))
+          || adapts_white(cs->getTransform(OCIO::COLORSPACE_DIR_FROM_REFERENCE));
+    const bool via_xyz = xyz && (adapted || !aces);
+    if (!via_xyz && !aces)
+        return false;
+    // SMPTE ST 2065-1: the AP0 primaries and the ACES white.
+    const double ap0[8] = {0.7347, 0.2653, 0.0, 1.0, 0.0001, -0.077,
+                           0.32168, 0.33767};
+    double ap0_to_xyz[3][3];
+    rgb_to_xyz(ap0, ap0_to_xyz);
+    try {
+        OCIO::ConstCPUProcessorRcPtr p
+            = config->getProcessor(m_working.c_str(), via_xyz ? xyz : aces)
+                  ->getOptimizedCPUProcessor(OCIO::BIT_DEPTH_F32,
+                                             OCIO::BIT_DEPTH_F32,
+                                             OCIO::OPTIMIZATION_NONE);
+        const double rgb[4][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+        for (int k = 0; k < 4; ++k) {
+            float v[3] = {float(rgb[k][0]), float(rgb[k][1]), float(rgb[k][2])};
+            p->applyRGB(v);
+            double out[3];
+            for (int r = 0; r < 3; ++r)
+                out[r] = via_xyz ? v[r]
+                                 : ap0_to_xyz[r][0] * v[0]
+                                       + ap0_to_xyz[r][1] * v[1]
+                                       + ap0_to_xyz[r][2] * v[2];
+            xy_of(out, xy + 2 * k);
+        }
+    } catch (const OCIO::Exception&) {
+        return false;
+    }
+    return true;
+}
+
 std::string
 ColorPipeline::resolve_colorspace(const std::string& name) const
 {

@@ -52,6 +52,17 @@ public:
     const std::string& view() const { return m_view; }
     const std::string& look() const { return m_look; }
 
+    /// The working space's primaries and white point as CIE 1931 xy
+    /// (red, green, blue, white: 8 numbers, OpenEXR's `chromaticities`),
+    /// measured through the config: the images of the unit RGB vectors and
+    /// of (1, 1, 1) in CIE XYZ.  A space whose transform to the scene
+    /// reference adapts its white (a built-in transform named `_BFD` or
+    /// `CAT`) is measured through the `cie_xyz_d65_interchange` role (its
+    /// white is then D65); any other through the `aces_interchange` role,
+    /// ACES2065-1, with the AP0 primaries and ACES white of SMPTE ST 2065-1.
+    /// False when the config lacks the role it needs.
+    bool chromaticities(float xy[8]) const;
+
     /// The canonical name of colour space `name` (aliases resolved), or an
     /// empty string when the config has none of that name.
     std::string resolve_colorspace(const std::string& name) const;

@@ -14,6 +14,7 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <thread>
@@ -67,17 +68,21 @@ is_exr_compression(const std::string& name)
 }
 
 ExrImage::ExrImage(const PixelRect& data, int full_width, int full_height,
-                   std::vector<std::string> names, bool half)
+                   std::vector<std::string> names, bool half,
+                   float far_depth)
     : m_data(data)
     , m_width(data.x1 - data.x0)
     , m_height(data.y1 - data.y0)
     , m_full_width(full_width)
     , m_full_height(full_height)
     , m_names(std::move(names))
+    , m_far_depth(far_depth)
 {
     const int width = m_width, height = m_height;
     for (const std::string& n : m_names) {
         bool h = half && n != "Z"; // distances need float's digits
+        if (n == "Z")
+            m_z = int(m_half.size());
         m_half.push_back(h);
         m_offset.push_back(m_pixel_bytes);
         m_pixel_bytes += h ? sizeof(Imath::half) : sizeof(float);
@@ -99,7 +104,10 @@ ExrImage::store_row(int j, const float* row)
                 Imath::half h(src[c]); // round to nearest
                 std::memcpy(dst + m_offset[c], &h, sizeof(h));
             } else {
-                std::memcpy(dst + m_offset[c], &src[c], sizeof(float));
+                float v = src[c];
+                if (int(c) == m_z && v == HUGE_VALF)
+                    v = m_far_depth;
+                std::memcpy(dst + m_offset[c], &v, sizeof(float));
             }
         }
     }
@@ -108,7 +116,7 @@ ExrImage::store_row(int j, const float* row)
 std::string
 ExrImage::write(const std::string& path, const std::string& compression,
                 const OIIO::ParamValueList& metadata,
-                const std::string& working_space) const
+                const ExrHeaderExtras& extras) const
 {
     Imf::Compression comp;
     int level;
@@ -137,19 +145,23 @@ ExrImage::write(const std::string& path, const std::string& compression,
             else if (p.type() == OIIO::TypeFloat)
                 header.insert(name, Imf::FloatAttribute(p.get_float()));
         }
-        // The primaries of the working space, where we know them: Rec.709
-        // (D65), ACES AP1 and AP0 (ACES white).
-        const Imath::V2f aces_white(0.32168f, 0.33767f);
-        if (working_space == "Linear Rec.709 (sRGB)")
-            Imf::addChromaticities(header, Imf::Chromaticities());
-        else if (working_space == "ACEScg")
+        if (extras.has_chromaticities) {
+            const float* c = extras.chromaticities;
             Imf::addChromaticities(
-                header, Imf::Chromaticities({0.713f, 0.293f}, {0.165f, 0.830f},
-                                            {0.128f, 0.044f}, aces_white));
-        else if (working_space == "ACES2065-1")
-            Imf::addChromaticities(
-                header, Imf::Chromaticities({0.7347f, 0.2653f}, {0.0f, 1.0f},
-                                            {0.0001f, -0.077f}, aces_white));
+                header, Imf::Chromaticities({c[0], c[1]}, {c[2], c[3]},
+                                            {c[4], c[5]}, {c[6], c[7]}));
+        }
+        if (extras.camera) {
+            auto m44 = [](const float* m) {
+                return Imath::M44f(m[0], m[1], m[2], m[3], m[4], m[5], m[6],
+                                   m[7], m[8], m[9], m[10], m[11], m[12],
+                                   m[13], m[14], m[15]);
+            };
+            Imf::addWorldToCamera(header, m44(extras.world_to_camera));
+            Imf::addWorldToNDC(header, m44(extras.world_to_ndc));
+        }
+        if (extras.fps > 0)
+            Imf::addFramesPerSecond(header, Imf::Rational(extras.fps));
 
         Imf::FrameBuffer fb;
         // OpenEXR addresses pixel (x, y) of the data window at base +

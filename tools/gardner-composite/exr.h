@@ -24,6 +24,28 @@ namespace gardner::composite {
 /// level (`zip:4`); returns whether `name` is one.
 bool is_exr_compression(const std::string& name);
 
+/// The far depth written for `Z` where a ray meets nothing (the model's
+/// +inf, model.md §9), unless --far-depth says otherwise: finite, so that
+/// a filter (`oiiotool --resize`, a blur) mixing it with real depths gives
+/// a large depth and not inf - inf = NaN, and 1e10 world units, beyond any
+/// scene distance (coordinates are meaningful to 1e5, model.md §3) with room
+/// for a filter's sums and squares in float (3.4e38).
+constexpr float kDefaultFarDepth = 1e10f;
+
+/// Standard OpenEXR header attributes besides the metadata list.
+struct ExrHeaderExtras {
+    /// worldToCamera and worldToNDC (Imath row-vector 4x4, p' = p·M), when
+    /// `camera` is set.
+    bool camera = false;
+    float world_to_camera[16] = {};
+    float world_to_ndc[16]    = {};
+    /// framesPerSecond (a rational) when > 0: sequences only.
+    double fps = 0;
+    /// chromaticities (red, green, blue, white xy) when set.
+    bool has_chromaticities  = false;
+    float chromaticities[8] = {};
+};
+
 class ExrImage {
 public:
     /// `names` in pixel order; "Z" is always float, the others half when
@@ -31,19 +53,20 @@ public:
     /// `full_width` × `full_height` frame (the display window): a part of a
     /// frame keeps its place, and `oiiotool --paste` puts parts together.
     ExrImage(const PixelRect& data, int full_width, int full_height,
-             std::vector<std::string> names, bool half);
+             std::vector<std::string> names, bool half,
+             float far_depth = kDefaultFarDepth);
 
     /// Store row `j` of the frame (data width × names floats).  Distinct
-    /// rows may be stored from different threads at once.
+    /// rows may be stored from different threads at once.  A `Z` of +inf
+    /// (nothing hit) is stored as the far depth.
     void store_row(int j, const float* row);
 
     /// Write the image to `path`.  `metadata` becomes header attributes
-    /// (strings, integers and floats); `working_space` names the
-    /// chromaticities written for the spaces whose primaries are known.
+    /// (strings, integers and floats), `extras` the standard attributes.
     /// Returns an empty string or the reason.
     std::string write(const std::string& path, const std::string& compression,
                       const OIIO::ParamValueList& metadata,
-                      const std::string& working_space) const;
+                      const ExrHeaderExtras& extras) const;
 
 private:
     PixelRect m_data;
@@ -53,6 +76,8 @@ private:
     std::vector<bool> m_half;     ///< per channel
     std::vector<size_t> m_offset; ///< per channel, bytes into a pixel
     size_t m_pixel_bytes = 0;
+    int m_z = -1; ///< the channel index of Z, or -1
+    float m_far_depth;
     PixelBuffer m_storage; ///< the file's layout, in float units
 };
 

@@ -12,6 +12,7 @@
 #include "animation.h"
 #include "background.h"
 #include "color.h"
+#include "command_line.h"
 #include "exr.h"
 #include "output.h"
 #include "parts.h"
@@ -43,253 +44,28 @@ using namespace gardner::composite;
 
 namespace {
 
-const char* kUsage
-    = R"(usage: gardner-composite [options] SCENE.json -o FILE [-o FILE ...]
-       gardner-composite [options] --default-scene -o FILE [-o FILE ...]
-
-Render a Gardner cloud scene (a JSON file of at most 256 MiB, or - for
-standard input).  Outputs by extension:
-  .exr               scene-linear, working space: R,G,B,A, <layer>.R,G,B,A, Z
-  .png .jpg .tif     display-referred through the OCIO display and view
-
-Options:
-  -o FILE              an output (several allowed)
-  --default-scene      render the built-in default scene
-  --print-default-scene
-                       print the built-in default scene (JSON) and exit
-  --type half|float    EXR channel type (default half; Z is always float)
-  --compression NAME   EXR compression: none, rle, zips, zip, piz, pxr24,
-                       b44, b44a, dwaa, dwab; zip and zips may add
-                       :LEVEL (1..9) (default zip)
-  --samples N          N x N samples per pixel (default 1: antialiasing is
-                       the texture's own series truncation)
-  --res WxH            override camera.resolution
-  --threads N          render threads (default: every core)
-
-Sequences and render farms:
-  --frames LIST        render these frames (oiiotool's syntax: 1-240,
-                       1-240x2, 1,5,9); every -o then needs a frame-number
-                       wildcard: # (4 digits each, as in oiiotool), @ (one
-                       digit each) or %04d
-  --fps N              frames per second: frame F is at time F/N seconds
-                       (default 24)
-  --framepadding N     digits of a # or @ wildcard, as oiiotool's option
-                       (default: 4 per #, 1 per @)
-  --time SECONDS       the time of a single frame (default 0)
-  --region X0,Y0,X1,Y1 render only pixels X0 <= x < X1, Y0 <= y < Y1 (an
-                       OpenEXR whose data window is the region)
-  --tile I/N           render only tile I (1..N) of an N-tile grid
-                       (rows x columns, as square as N allows)
-  --max-memory SIZE    refuse to render when the estimated memory exceeds
-                       SIZE (bytes, or with K, M, G, T; default half of
-                       the physical memory)
-  --colorconfig FILE   OpenColorIO config (default: $OCIO, else the one
-                       shipped with gardner)
-  --working-space NAME, --display NAME, --view NAME, --look NAME
-                       override the scene's color settings
-  -q, --quiet          no progress bar, no summary (both are drawn only on
-                       a terminal anyway)
-  -v, --verbose        the summary line (sizes and times) even when stderr
-                       is not a terminal
-  -h, --help           this text
-  --version            the version
-)";
-
 /// The time the scene text took to parse (once for all frames), counted
 /// in the first frame's setup time, then 0.
 double g_parse_seconds = 0;
 
-[[noreturn]] void
-usage_error(const std::string& why)
-{
-    std::fprintf(stderr, "gardner-composite: %s\n%s", why.c_str(), kUsage);
-    std::exit(2);
-}
-
-[[noreturn]] void
-fatal(const std::string& why)
-{
-    std::fprintf(stderr, "gardner-composite: %s\n", why.c_str());
-    std::exit(1);
-}
-
-struct Options {
-    std::string scene_file;
-    bool default_scene = false;
-    std::vector<std::string> outputs;
-    OIIO::TypeDesc type     = OIIO::TypeDesc::HALF;
-    std::string compression = "zip";
-    int samples = 1, threads = 0;
-    int res_w = 0, res_h = 0;
-    uint64_t max_memory = 0; ///< 0: half of physical memory
-    bool quiet = false, verbose = false;
-    std::vector<int> frames;  ///< empty: one frame at `time`
-    double fps = 24, time = 0;
-    bool time_given = false;
-    int frame_padding = 0;  ///< 0: oiiotool's (4 per #)
-    std::string region_text;  ///< --region, as given
-    int tile = 0, tiles = 0;  ///< --tile I/N
-    ColorSettings color;
+/// What went wrong and the exit status it calls for: 2 for a bad command
+/// line, 1 for anything else; 0 when nothing did.  Only main() exits.
+struct Error {
+    std::string why;
+    int status = 0;
+    explicit operator bool() const { return status != 0; }
 };
 
-int
-parse_int(const std::string& opt, const std::string& text, int lo, int hi)
+Error
+usage_error(const std::string& why)
 {
-    int64_t v;
-    if (!gardner::parse_integer(text, v).empty() || v < lo || v > hi)
-        usage_error(opt + ": '" + text + "' is not an integer in "
-                    + std::to_string(lo) + ".." + std::to_string(hi));
-    return int(v);
+    return {why, 2};
 }
 
-/// `SIZE` of --max-memory: a whole number of bytes, or with a K, M, G or T
-/// suffix (powers of 1024).
-uint64_t
-parse_size(const std::string& opt, const std::string& text)
+Error
+failure(const std::string& why)
 {
-    std::string digits = text;
-    uint64_t unit      = 1;
-    if (!digits.empty()) {
-        const char* units = "KMGT";
-        const char* u
-            = std::strchr(units, std::toupper((unsigned char)digits.back()));
-        if (u && *u) {
-            unit = uint64_t(1) << (10 * (u - units + 1));
-            digits.pop_back();
-        }
-    }
-    int64_t v;
-    if (!gardner::parse_integer(digits, v).empty() || v < 1
-        || uint64_t(v) > UINT64_MAX / unit)
-        usage_error(opt + ": '" + text
-                    + "' is not a size; expected a whole "
-                      "number of bytes >= 1, optionally with K, M, G or T");
-    return uint64_t(v) * unit;
-}
-
-Options
-parse_args(int argc, char** argv)
-{
-    Options o;
-    auto value = [&](int& k) -> std::string {
-        if (k + 1 >= argc)
-            usage_error(std::string(argv[k]) + " needs a value");
-        return argv[++k];
-    };
-    for (int k = 1; k < argc; ++k) {
-        std::string a = argv[k];
-        if (a == "-o")
-            o.outputs.push_back(value(k));
-        else if (a == "--default-scene")
-            o.default_scene = true;
-        else if (a == "--print-default-scene") {
-            std::fputs(default_scene_text().c_str(), stdout);
-            std::exit(0);
-        } else if (a == "--type") {
-            std::string t = value(k);
-            if (t == "half")
-                o.type = OIIO::TypeDesc::HALF;
-            else if (t == "float")
-                o.type = OIIO::TypeDesc::FLOAT;
-            else
-                usage_error("--type: '" + t + "'; expected half or float");
-        } else if (a == "--compression") {
-            o.compression = value(k);
-            bool ok       = is_exr_compression(o.compression);
-            if (!ok)
-                usage_error("--compression: '" + o.compression
-                            + "'; expected none, rle, zips, zip, piz, pxr24, "
-                              "b44, b44a, dwaa or dwab (zip and zips may "
-                              "add :LEVEL, 1..9)");
-        } else if (a == "--samples")
-            o.samples = parse_int(a, value(k), 1, 64);
-        else if (a == "--threads")
-            o.threads = parse_int(a, value(k), 1, 1024);
-        else if (a == "--res") {
-            std::string r = value(k);
-            size_t x      = r.find('x');
-            if (x == std::string::npos)
-                usage_error("--res: '" + r + "'; expected WxH");
-            o.res_w = parse_int(a, r.substr(0, x), 1, 65536);
-            o.res_h = parse_int(a, r.substr(x + 1), 1, 65536);
-        } else if (a == "--frames") {
-            std::string f   = value(k);
-            std::string why = parse_frames(f, o.frames);
-            if (!why.empty())
-                usage_error("--frames: " + why);
-        } else if (a == "--fps") {
-            std::string f = value(k);
-            if (!gardner::parse_number(f, o.fps).empty() || !(o.fps > 0))
-                usage_error("--fps: '" + f + "' is not a number > 0");
-        } else if (a == "--framepadding")
-            o.frame_padding = parse_int(a, value(k), 1, 20);
-        else if (a == "--time") {
-            std::string t = value(k);
-            if (!gardner::parse_number(t, o.time).empty())
-                usage_error("--time: '" + t + "' is not a number of seconds");
-            o.time_given = true;
-        } else if (a == "--region")
-            o.region_text = value(k);
-        else if (a == "--tile") {
-            std::string t = value(k);
-            size_t slash  = t.find('/');
-            int64_t i, n;
-            if (slash == std::string::npos
-                || !gardner::parse_integer(t.substr(0, slash), i).empty()
-                || !gardner::parse_integer(t.substr(slash + 1), n).empty()
-                || n < 1 || n > 65536 || i < 1 || i > n)
-                usage_error("--tile: '" + t
-                            + "'; expected I/N with N in 1..65536 and I in "
-                              "1..N (tile I of N)");
-            o.tile = int(i), o.tiles = int(n);
-        } else if (a == "--max-memory")
-            o.max_memory = parse_size(a, value(k));
-        else if (a == "--colorconfig")
-            o.color.config_file = value(k);
-        else if (a == "--working-space")
-            o.color.working_space = value(k), o.color.working_space_from = a;
-        else if (a == "--display")
-            o.color.display = value(k), o.color.display_from = a;
-        else if (a == "--view")
-            o.color.view = value(k), o.color.view_from = a;
-        else if (a == "--look")
-            o.color.look = value(k), o.color.look_from = a;
-        else if (a == "-q" || a == "--quiet")
-            o.quiet = true;
-        else if (a == "-v" || a == "--verbose")
-            o.verbose = true;
-        else if (a == "-h" || a == "--help") {
-            std::fputs(kUsage, stdout);
-            std::exit(0);
-        } else if (a == "--version") {
-            std::printf("gardner-composite %s\n", GARDNER_VERSION);
-            std::exit(0);
-        } else if (a.size() > 1 && a[0] == '-')
-            usage_error("unknown option '" + a + "'");
-        else if (o.scene_file.empty())
-            o.scene_file = a;
-        else
-            usage_error("one scene file only (got '" + o.scene_file + "' and '"
-                        + a + "')");
-    }
-    if (o.default_scene && !o.scene_file.empty())
-        usage_error("give a scene file or --default-scene, not both");
-    if (!o.default_scene && o.scene_file.empty())
-        usage_error("no scene: give a scene file or --default-scene");
-    if (o.outputs.empty())
-        usage_error("no output: give -o FILE");
-    if (!o.frames.empty() && o.time_given)
-        usage_error("give --frames or --time, not both");
-    if (!o.region_text.empty() && o.tiles)
-        usage_error("give --region or --tile, not both");
-    if (o.frames.size() > 1)
-        for (const std::string& out : o.outputs)
-            if (!has_frame_pattern(out))
-                usage_error("-o " + out
-                            + ": with several --frames every output needs a "
-                              "frame-number wildcard (# for 4 digits, @ for "
-                              "one, or %04d)");
-    return o;
+    return {why, 1};
 }
 
 /// The memory a render of `scene` needs, in bytes: the large buffers only
@@ -447,98 +223,113 @@ metadata(const Scene& scene, const ColorPipeline& color, const Options& o)
 
 /// The pixels to render: --region, tile I of --tile's grid (parts.h), or
 /// the whole frame.
-PixelRect
-frame_region(const Options& o, int W, int H)
+Error
+frame_region(const Options& o, int W, int H, PixelRect& part)
 {
-    PixelRect part {0, W, 0, H};
+    part = {0, W, 0, H};
     std::string why;
     if (o.tiles) {
         why = tile_rect(o.tile, o.tiles, W, H, part);
         if (!why.empty())
-            usage_error("--tile " + std::to_string(o.tile) + "/"
-                        + std::to_string(o.tiles) + ": " + why);
+            return usage_error("--tile " + std::to_string(o.tile) + "/"
+                               + std::to_string(o.tiles) + ": " + why);
     } else if (!o.region_text.empty()) {
         why = parse_region(o.region_text, W, H, part);
         if (!why.empty())
-            usage_error("--region: '" + o.region_text + "'; " + why);
+            return usage_error("--region: '" + o.region_text + "'; " + why);
     }
-    return part;
+    return {};
 }
 
-/// Parse the scene at `time`, with --res applied; exits naming the scene
-/// on an error.
-Scene
+/// The scene as messages name it.
+std::string
+scene_name(const Options& o)
+{
+    return o.default_scene ? "default scene" : o.scene_file;
+}
+
+/// Parse the scene at `time`, with --res applied; the error names the
+/// scene (and the frame, `frame` >= 0).
+Error
 load_frame_scene(const Options& o, const Json& document,
                  const std::string& base_dir, double time, int frame,
-                 ProgressBar* bar = nullptr)
+                 Scene& scene)
 {
-    Scene scene;
     scene.source    = o.default_scene ? "built-in default scene" : o.scene_file;
     std::string err = parse_scene(document, base_dir, scene, time);
-    std::string where = o.default_scene ? "default scene" : o.scene_file;
-    if (frame >= 0)
-        where += " at frame " + std::to_string(frame);
-    if (!err.empty()) {
-        if (bar)
-            bar->finish();
-        fatal(where + ": " + err);
-    }
+    if (!err.empty())
+        return failure(scene_name(o)
+                       + (frame >= 0 ? " at frame " + std::to_string(frame)
+                                     : std::string())
+                       + ": " + err);
     if (o.res_w > 0) {
         scene.camera.width  = o.res_w;
         scene.camera.height = o.res_h;
     }
-    return scene;
+    return {};
 }
 
-/// Render one frame of the scene to `paths` (the -o names with the frame
-/// number in).  `frame` is -1 outside a sequence.
-void
-render_frame(const Options& o, const Json& document,
-             const std::string& base_dir, double time, int frame,
-             const std::vector<std::string>& paths)
-{
-    auto t0 = std::chrono::steady_clock::now();
-    // 1. The scene, then everything that can still be wrong, before any
-    //    pixel is rendered or any file touched.
-    Scene scene = load_frame_scene(o, document, base_dir, time, frame);
-    std::string where = o.default_scene ? "default scene" : o.scene_file;
-    std::string err;
-    const PixelRect region
-        = frame_region(o, scene.camera.width, scene.camera.height);
-    const bool partial = region.x0 != 0 || region.y0 != 0
-                         || region.x1 != scene.camera.width
-                         || region.y1 != scene.camera.height;
-
+/// One frame, planned: everything that can still be wrong is checked
+/// before any pixel is rendered or any file touched.
+struct FramePlan {
+    Scene scene;
+    PixelRect region;
     std::vector<OutputFile> files;
+    bool want_exr = false, want_display = false;
+    uint64_t need = 0, limit = 0; ///< bytes: estimated, allowed
+};
+
+Error
+plan_frame(const Options& o, const Json& document, const std::string& base_dir,
+           double time, int frame, const std::vector<std::string>& paths,
+           FramePlan& plan)
+{
+    if (Error e = load_frame_scene(o, document, base_dir, time, frame,
+                                   plan.scene))
+        return e;
+    const CameraDesc& cam = plan.scene.camera;
+    if (Error e = frame_region(o, cam.width, cam.height, plan.region))
+        return e;
+    const PixelRect& r = plan.region;
+    const bool partial = r.x0 != 0 || r.y0 != 0 || r.x1 != cam.width
+                         || r.y1 != cam.height;
     std::set<std::string> seen;
     for (const std::string& path : paths) {
         OutputFile f;
         std::string why = plan_output(path, f);
         if (!why.empty())
-            fatal("-o " + path + ": " + why);
+            return failure("-o " + path + ": " + why);
         if (!seen.insert(path).second)
-            fatal("-o " + path + ": given twice");
+            return failure("-o " + path + ": given twice");
         if (partial && !f.exr)
-            fatal("-o " + path
-                  + ": a part of a frame (--region, --tile) is written only "
-                    "as OpenEXR, whose data window keeps its place in the "
-                    "frame; make the display image from the assembled "
-                    "frame");
-        files.push_back(f);
+            return failure("-o " + path
+                           + ": a part of a frame (--region, --tile) is "
+                             "written only as OpenEXR, whose data window "
+                             "keeps its place in the frame; make the display "
+                             "image from the assembled frame");
+        (f.exr ? plan.want_exr : plan.want_display) = true;
+        plan.files.push_back(f);
     }
+    plan.need  = estimate_memory(plan.scene, r, plan.files,
+                                 o.type == OIIO::TypeDesc::HALF);
+    plan.limit = o.max_memory ? o.max_memory : default_memory_limit();
+    if (plan.need > plan.limit)
+        return failure(
+            scene_name(o) + ": the render needs about " + size_text(plan.need)
+            + " (" + std::to_string(r.x1 - r.x0) + "x"
+            + std::to_string(r.y1 - r.y0) + ", "
+            + std::to_string(plan.scene.layers.size())
+            + " layer(s)), more than the limit of " + size_text(plan.limit)
+            + (o.max_memory ? "" : " (half of the physical memory)")
+            + "; lower the resolution or raise the limit with --max-memory");
+    return {};
+}
 
-    uint64_t need = estimate_memory(scene, region, files,
-                                    o.type == OIIO::TypeDesc::HALF);
-    uint64_t limit = o.max_memory ? o.max_memory : default_memory_limit();
-    if (need > limit)
-        fatal(where + ": the render needs about " + size_text(need) + " ("
-              + std::to_string(region.x1 - region.x0) + "x"
-              + std::to_string(region.y1 - region.y0) + ", "
-              + std::to_string(scene.layers.size()) + " layer(s)), more than "
-              + "the limit of " + size_text(limit)
-              + (o.max_memory ? "" : " (half of the physical memory)")
-              + "; lower the resolution or raise the limit with --max-memory");
-
+/// The colour settings: the command line's, else the scene's.
+Error
+make_color(const Options& o, const FramePlan& plan,
+           std::unique_ptr<ColorPipeline>& color)
+{
     ColorSettings cs = o.color;
     auto pick        = [](std::string& value, std::string& from,
                    const std::string& scene_value, const char* path) {
@@ -547,68 +338,154 @@ render_frame(const Options& o, const Json& document,
             from  = path;
         }
     };
-    pick(cs.working_space, cs.working_space_from, scene.color.working_space,
+    const ColorDesc& sc = plan.scene.color;
+    pick(cs.working_space, cs.working_space_from, sc.working_space,
          "color.working_space");
-    pick(cs.display, cs.display_from, scene.color.display, "color.display");
-    pick(cs.view, cs.view_from, scene.color.view, "color.view");
-    pick(cs.look, cs.look_from, scene.color.look, "color.look");
-    cs.display_outputs = false;
-    for (const OutputFile& f : files)
-        cs.display_outputs |= !f.exr;
-    std::unique_ptr<ColorPipeline> color = ColorPipeline::Create(cs, &err);
+    pick(cs.display, cs.display_from, sc.display, "color.display");
+    pick(cs.view, cs.view_from, sc.view, "color.view");
+    pick(cs.look, cs.look_from, sc.look, "color.look");
+    cs.display_outputs = plan.want_display;
+    std::string err;
+    color = ColorPipeline::Create(cs, &err);
     if (!color)
-        fatal(where + ": " + err);
+        return failure(scene_name(o) + ": " + err);
+    return {};
+}
 
+/// The background plate and the renderer.
+Error
+make_renderer(const Options& o, const FramePlan& plan,
+              const ColorPipeline& color, std::unique_ptr<Renderer>& renderer)
+{
     // The estimate counted a plate's source as one frame of float RGBA;
     // its real size is known only from its header: what the limit leaves.
+    const Scene& scene = plan.scene;
     Background bg;
     const uint64_t plate_source
         = scene.background.image.empty()
               ? 0
               : uint64_t(scene.camera.width) * scene.camera.height * 4 * 4;
-    err = prepare_background(scene.background, *color, scene.camera.width,
-                             scene.camera.height, limit - need + plate_source,
-                             bg);
+    std::string err = prepare_background(
+        scene.background, color, scene.camera.width, scene.camera.height,
+        plan.limit - plan.need + plate_source, bg);
     if (!err.empty())
-        fatal(where + ": " + err);
-    std::unique_ptr<Renderer> renderer
-        = Renderer::Create(scene, std::move(bg), &err);
+        return failure(scene_name(o) + ": " + err);
+    renderer = Renderer::Create(scene, std::move(bg), &err);
     if (!renderer)
-        fatal(where + ": " + err);
+        return failure(scene_name(o) + ": " + err);
+    return {};
+}
+
+/// OpenEXR's worldToCamera and worldToNDC of `camera` (Imath's row-vector
+/// convention, p' = p·M).  Camera space is OpenEXR's: left-handed, origin
+/// at the camera, +x right, +y up, +z the viewing direction.  NDC is the
+/// display window's: (0, 0) its top left corner, (1, 1) its bottom right;
+/// the third coordinate is 1/z for a pinhole and z for an orthographic
+/// camera, so that the matrix is invertible.
+void
+camera_matrices(const gardner::Camera& camera, float world_to_camera[16],
+                float world_to_ndc[16])
+{
+    const glm::dvec3 p = camera.position(), r = camera.right(),
+                     u = camera.up(), f = camera.forward();
+    double m[4][4] = {{r.x, u.x, f.x, 0},
+                      {r.y, u.y, f.y, 0},
+                      {r.z, u.z, f.z, 0},
+                      {-glm::dot(p, r), -glm::dot(p, u), -glm::dot(p, f), 1}};
+    // The half width and height of the image at distance 1 (pinhole) or
+    // in world units (orthographic), from the ray through the top right
+    // corner of the image.
+    const gardner::Ray corner = camera.generate_ray(camera.width(), 0);
+    const glm::dvec3 off = camera.is_orthographic() ? corner.o - p
+                                                    : corner.d - f;
+    const double hw = glm::dot(off, r), hh = glm::dot(off, u);
+    double proj[4][4];
+    if (camera.is_orthographic()) {
+        // ndc = (x/(2hw) + 1/2, -y/(2hh) + 1/2, z), w = 1
+        double q[4][4] = {{0.5 / hw, 0, 0, 0},
+                          {0, -0.5 / hh, 0, 0},
+                          {0, 0, 1, 0},
+                          {0.5, 0.5, 0, 1}};
+        std::memcpy(proj, q, sizeof(q));
+    } else {
+        // ndc·w = (x/(2hw) + z/2, -y/(2hh) + z/2, 1), w = z
+        double q[4][4] = {{0.5 / hw, 0, 0, 0},
+                          {0, -0.5 / hh, 0, 0},
+                          {0.5, 0.5, 0, 1},
+                          {0, 0, 1, 0}};
+        std::memcpy(proj, q, sizeof(q));
+    }
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+            double ndc = 0;
+            for (int k = 0; k < 4; ++k)
+                ndc += m[i][k] * proj[k][j];
+            world_to_camera[4 * i + j] = float(m[i][j]);
+            world_to_ndc[4 * i + j]    = float(ndc);
+        }
+}
+
+/// Render one frame of the scene to `paths` (the -o names with the frame
+/// number in).  `frame` is -1 outside a sequence.
+Error
+render_frame(const Options& o, const Json& document,
+             const std::string& base_dir, double time, int frame,
+             const std::vector<std::string>& paths)
+{
+    auto t0 = std::chrono::steady_clock::now();
+    // 1. The scene, then everything that can still be wrong.
+    FramePlan plan;
+    std::unique_ptr<ColorPipeline> color;
+    std::unique_ptr<Renderer> renderer;
+    if (Error e = plan_frame(o, document, base_dir, time, frame, paths, plan))
+        return e;
+    if (Error e = make_color(o, plan, color))
+        return e;
+    if (Error e = make_renderer(o, plan, *color, renderer))
+        return e;
+    const Scene& scene     = plan.scene;
+    const PixelRect region = plan.region;
 
     // 2. Render.
     auto t_setup = std::chrono::steady_clock::now();
-    ProgressBar bar(stderr, !o.quiet);
+    Progress progress(stderr,
+                      resolve_progress_mode(o.progress, o.quiet, o.verbose,
+                                            isatty(fileno(stderr))),
+                      "gardner-composite: "
+                          + (frame >= 0 ? "frame " + std::to_string(frame)
+                                              + ": "
+                                        : std::string()));
     RenderOptions ro;
     ro.threads = o.threads;
     ro.samples = o.samples;
     ro.region  = region;
-    if (bar.active())
-        ro.progress = [&bar](int done, int total) { bar.update(done, total); };
+    if (progress.active())
+        ro.progress = [&progress](int done, int total) {
+            progress.update(done, total);
+        };
     // Each finished row goes straight into the EXR's own layout and into
     // the composite's RGBA for display outputs: no full float image.
     const int W = region.x1 - region.x0, H = region.y1 - region.y0;
     const int nch = renderer->nchannels();
-    bool want_exr = false, want_display = false;
-    for (const OutputFile& f : files)
-        (f.exr ? want_exr : want_display) = true;
     std::unique_ptr<ExrImage> exr;
-    if (want_exr)
-        exr = std::make_unique<ExrImage>(
-            region, renderer->width(), renderer->height(),
-            renderer->channel_names(), o.type == OIIO::TypeDesc::HALF);
+    if (plan.want_exr)
+        exr = std::make_unique<ExrImage>(region, renderer->width(),
+                                         renderer->height(),
+                                         renderer->channel_names(),
+                                         o.type == OIIO::TypeDesc::HALF,
+                                         o.far_depth);
     PixelBuffer display; // premultiplied RGBA, working space, then display
-    if (want_display)
+    if (plan.want_display)
         display.allocate(size_t(W) * H * 4);
     renderer->render(ro, [&](int j, const float* row) {
         if (exr)
             exr->store_row(j, row);
-        if (want_display)
+        if (plan.want_display)
             for (int i = 0; i < W; ++i)
                 std::copy(row + size_t(i) * nch, row + size_t(i) * nch + 4,
                           display.data() + (size_t(j - region.y0) * W + i) * 4);
     });
-    bar.finish();
+    progress.finish();
     auto t1 = std::chrono::steady_clock::now();
 
     // 3. Write every output to its temporary, then rename them all.
@@ -616,15 +493,22 @@ render_frame(const Options& o, const Json& document,
     if (frame >= 0)
         meta.attribute("composite:frame", frame);
     meta.attribute("composite:time", gardner::format_number(time));
+    ExrHeaderExtras extras;
+    extras.camera = true;
+    camera_matrices(renderer->camera(), extras.world_to_camera,
+                    extras.world_to_ndc);
+    if (frame >= 0)
+        extras.fps = o.fps;
+    extras.has_chromaticities = color->chromaticities(extras.chromaticities);
+    std::string err;
     {
-        OutputSet outputs(std::move(files)); // removes temporaries on error
-        if (want_display)
+        OutputSet outputs(std::move(plan.files)); // removes temporaries
+        if (plan.want_display)
             color->to_display(display.data(), size_t(W) * H);
         for (OutputFile& f : outputs.files()) {
             std::string why;
             if (f.exr) {
-                why = outputs.write_exr(f, *exr, o.compression, meta,
-                                        color->working_space());
+                why = outputs.write_exr(f, *exr, o.compression, meta, extras);
             } else {
                 OIIO::ParamValueList m = meta;
                 m.attribute("composite:display", color->display());
@@ -642,7 +526,7 @@ render_frame(const Options& o, const Json& document,
             err = outputs.commit();
     }
     if (!err.empty())
-        fatal(err);
+        return failure(err);
     auto t2 = std::chrono::steady_clock::now();
     if (o.verbose || (!o.quiet && isatty(fileno(stderr))))
         std::fprintf(stderr,
@@ -657,23 +541,20 @@ render_frame(const Options& o, const Json& document,
                      std::chrono::duration<double>(t1 - t_setup).count(),
                      std::chrono::duration<double>(t2 - t1).count());
     g_parse_seconds = 0;
+    return {};
 }
 
-} // namespace
-
-int
-main(int argc, char** argv)
+/// The whole run: one frame or a sequence.
+Error
+run(const Options& o)
 {
-    Options o = parse_args(argc, argv);
-    add_plugin_paths();
-
     std::string text, base_dir;
     if (o.default_scene) {
         text = default_scene_text();
     } else {
         std::string err = read_scene_file(o.scene_file, text, base_dir);
         if (!err.empty())
-            fatal(o.scene_file + ": " + err);
+            return failure(o.scene_file + ": " + err);
     }
     // The text is parsed once; each frame reads its scene from the
     // document.
@@ -685,14 +566,12 @@ main(int argc, char** argv)
                               std::chrono::steady_clock::now() - t_parse)
                               .count();
     } catch (const SceneError& e) {
-        fatal((o.default_scene ? "default scene" : o.scene_file) + ": "
-              + e.what());
+        return failure(scene_name(o) + ": " + e.what());
     }
     text = std::string();
-    if (o.frames.empty()) {
-        render_frame(o, document, base_dir, o.time, -1, o.outputs);
-        return 0;
-    }
+    if (o.frames.empty())
+        return render_frame(o, document, base_dir, o.time, -1, o.outputs);
+
     // A sequence: before the first frame is rendered, every output's folder
     // and name (at the first and the last frame, whose number is the
     // longest; at every frame where the folder holds the number) ...
@@ -718,7 +597,7 @@ main(int argc, char** argv)
             OutputFile plan;
             std::string why = plan_output(path, plan);
             if (!why.empty())
-                fatal("-o " + path + ": " + why);
+                return failure("-o " + path + ": " + why);
         }
     }
     // ... and the scene at every frame where a keyframed value changes,
@@ -727,21 +606,62 @@ main(int argc, char** argv)
     // written.  A long check shows its progress.
     std::vector<int> check = frames_to_check(document, o.frames, o.fps);
     {
-        ProgressBar bar(stderr, !o.quiet && check.size() >= 2000);
-        if (bar.active())
+        ProgressMode mode = resolve_progress_mode(o.progress, o.quiet,
+                                                  o.verbose,
+                                                  isatty(fileno(stderr)));
+        Progress progress(stderr,
+                          check.size() >= 2000 ? mode : ProgressMode::None,
+                          "gardner-composite: checking: ");
+        if (progress.active())
             std::fprintf(stderr,
                          "gardner-composite: checking the scene at %zu "
                          "frame(s)\n",
                          check.size());
         for (size_t k = 0; k < check.size(); ++k) {
-            load_frame_scene(o, document, base_dir, check[k] / o.fps, check[k],
-                             &bar);
+            Scene scene;
+            if (Error e = load_frame_scene(o, document, base_dir,
+                                           check[k] / o.fps, check[k], scene)) {
+                progress.finish();
+                return e;
+            }
             if (k % 500 == 0)
-                bar.update(int(k), int(check.size()));
+                progress.update(int(k), int(check.size()));
         }
-        bar.finish();
+        progress.update(int(check.size()), int(check.size()));
+        progress.finish();
     }
     for (int f : o.frames)
-        render_frame(o, document, base_dir, f / o.fps, f, frame_paths(f));
-    return 0;
+        if (Error e = render_frame(o, document, base_dir, f / o.fps, f,
+                                   frame_paths(f)))
+            return e;
+    return {};
+}
+
+} // namespace
+
+int
+main(int argc, char** argv)
+{
+    Options o;
+    std::string why;
+    switch (parse_command_line(argc, (const char**)argv, o, why)) {
+    case ParseStatus::Done: return 0;
+    case ParseStatus::Error:
+        std::fprintf(stderr,
+                     "gardner-composite: %s\n(see gardner-composite --help)\n",
+                     why.c_str());
+        return 2;
+    case ParseStatus::Run: break;
+    }
+    if (o.print_default_scene) {
+        std::fputs(default_scene_text().c_str(), stdout);
+        return 0;
+    }
+    for (const std::string& w : o.warnings)
+        std::fprintf(stderr, "gardner-composite: warning: %s\n", w.c_str());
+    add_plugin_paths();
+    Error e = run(o);
+    if (e)
+        std::fprintf(stderr, "gardner-composite: %s\n", e.why.c_str());
+    return e.status;
 }

@@ -246,10 +246,10 @@ std::string
 OutputSet::write_exr(OutputFile& f, const ExrImage& image,
                      const std::string& compression,
                      const OIIO::ParamValueList& metadata,
-                     const std::string& working_space)
+                     const ExrHeaderExtras& extras)
 {
     register_temp(f.temp);
-    return image.write(f.temp, compression, metadata, working_space);
+    return image.write(f.temp, compression, metadata, extras);
 }
 
 std::string

@@ -57,7 +57,7 @@ public:
     std::string write_exr(OutputFile& f, const ExrImage& image,
                           const std::string& compression,
                           const OIIO::ParamValueList& metadata,
-                          const std::string& working_space);
+                          const ExrHeaderExtras& extras);
 
     /// Write a display-referred image from premultiplied RGBA in [0, 1]:
     /// 8 bits for PNG and JPEG (JPEG without alpha), 16 for TIFF.

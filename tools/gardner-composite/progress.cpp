@@ -3,27 +3,66 @@
 
 #include "progress.h"
 
-#include <unistd.h>
+#include <cstdint>
 
 namespace gardner::composite {
 
-ProgressBar::ProgressBar(std::FILE* stream, bool enabled)
+ProgressMode
+resolve_progress_mode(ProgressMode requested, bool quiet, bool verbose,
+                      bool terminal)
+{
+    if (requested != ProgressMode::Auto)
+        return requested;
+    if (quiet)
+        return ProgressMode::None;
+    if (terminal)
+        return ProgressMode::Bar;
+    return verbose ? ProgressMode::Lines : ProgressMode::None;
+}
+
+Progress::Progress(std::FILE* stream, ProgressMode mode, std::string label)
     : m_stream(stream)
-    , m_active(enabled && isatty(fileno(stream)))
+    , m_mode(mode == ProgressMode::Auto ? ProgressMode::None : mode)
+    , m_label(std::move(label))
     , m_start(std::chrono::steady_clock::now())
 {
 }
 
 void
-ProgressBar::update(int done, int total)
+Progress::update(int done, int total)
 {
-    if (!m_active || total <= 0)
+    if (!active())
         return;
+    update(done, total,
+           std::chrono::duration<double>(std::chrono::steady_clock::now()
+                                         - m_start)
+               .count());
+}
+
+void
+Progress::update(int done, int total, double elapsed)
+{
+    if (!active() || total <= 0)
+        return;
+    const double f = double(done) / total;
+    if (m_mode == ProgressMode::Lines) {
+        // A line each time a whole tenth is passed: ten lines per run at
+        // most, whatever the update rate.
+        const int tenths = int(int64_t(done) * 10 / total);
+        if (tenths <= m_reported)
+            return;
+        m_reported = tenths;
+        if (done < total)
+            std::fprintf(m_stream, "%s%3d%%, %.1f s, about %.1f s left\n",
+                         m_label.c_str(), tenths * 10, elapsed,
+                         elapsed * (1 - f) / f);
+        else
+            std::fprintf(m_stream, "%s100%%, %.1f s\n", m_label.c_str(),
+                         elapsed);
+        std::fflush(m_stream);
+        return;
+    }
     constexpr int kWidth = 40;
-    double f             = double(done) / total;
-    double elapsed       = std::chrono::duration<double>(
-                         std::chrono::steady_clock::now() - m_start)
-                         .count();
     char bar[kWidth + 1];
     int filled = int(f * kWidth);
     for (int k = 0; k < kWidth; ++k)
@@ -39,9 +78,9 @@ ProgressBar::update(int done, int total)
 }
 
 void
-ProgressBar::finish()
+Progress::finish()
 {
-    if (m_active && m_drawn) {
+    if (m_mode == ProgressMode::Bar && m_drawn) {
         std::fprintf(m_stream, "\r%70s\r", "");
         std::fflush(m_stream);
     }

@@ -1,0 +1,307 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "command_line.h"
+
+#include "animation.h"
+
+#include "gardner/params.h"
+
+#include <OpenImageIO/argparse.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstring>
+
+namespace gardner::composite {
+
+namespace {
+
+/// Thrown by the checks below; parse_command_line() returns its text.
+struct UsageError {
+    std::string why;
+};
+
+int
+parse_int(const std::string& opt, const std::string& text, int lo, int hi)
+{
+    int64_t v;
+    if (!gardner::parse_integer(text, v).empty() || v < lo || v > hi)
+        throw UsageError {opt + ": '" + text + "' is not an integer in "
+                          + std::to_string(lo) + ".." + std::to_string(hi)};
+    return int(v);
+}
+
+/// `SIZE` of --max-memory: a whole number of bytes, or with a K, M, G or T
+/// suffix (powers of 1024).
+uint64_t
+parse_size(const std::string& opt, const std::string& text)
+{
+    std::string digits = text;
+    uint64_t unit      = 1;
+    if (!digits.empty()) {
+        const char* units = "KMGT";
+        const char* u
+            = std::strchr(units, std::toupper((unsigned char)digits.back()));
+        if (u && *u) {
+            unit = uint64_t(1) << (10 * (u - units + 1));
+            digits.pop_back();
+        }
+    }
+    int64_t v;
+    if (!gardner::parse_integer(digits, v).empty() || v < 1
+        || uint64_t(v) > UINT64_MAX / unit)
+        throw UsageError {opt + ": '" + text
+                          + "' is not a size; expected a whole number of "
+                            "bytes >= 1, optionally with K, M, G or T"};
+    return uint64_t(v) * unit;
+}
+
+/// ArgParse's own messages in this program's words.
+std::string
+argparse_error(const std::string& e)
+{
+    const std::string invalid = "Invalid option \"", missing = "from option \"";
+    if (e.compare(0, invalid.size(), invalid) == 0 && e.back() == '"')
+        return "unknown option '" + e.substr(invalid.size(),
+                                             e.size() - invalid.size() - 1)
+               + "'";
+    size_t m = e.find(missing);
+    if (e.compare(0, 7, "Missing") == 0 && m != std::string::npos
+        && e.back() == '"')
+        return e.substr(m + missing.size(), e.size() - m - missing.size() - 1)
+               + " needs a value";
+    return e;
+}
+
+} // namespace
+
+ParseStatus
+parse_command_line(int argc, const char** argv, Options& o, std::string& error)
+{
+    // Each option's text as given (the last one wins, as in oiiotool); the
+    // values are checked after the whole line is read.
+    std::vector<std::pair<std::string, std::string>> given;
+    std::vector<std::string> positional;
+    OIIO::ArgParse ap;
+    ap.intro("gardner-composite -- render a Gardner cloud scene (a JSON file "
+             "of at most 256 MiB, or - for standard input) into a "
+             "scene-linear multi-layer OpenEXR (R,G,B,A, <layer>.R,G,B,A, Z) "
+             "and display-referred .png, .jpg or .tif images through the "
+             "OpenColorIO display and view")
+        .usage("gardner-composite [options] SCENE.json -o FILE [-o FILE ...]\n"
+               "       gardner-composite [options] --default-scene -o FILE "
+               "[-o FILE ...]")
+        .add_version(GARDNER_VERSION)
+        .exit_on_error(false);
+    ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) {
+        positional.emplace_back(a[0]);
+    });
+    auto value = [&](const char* spec, const char* help) {
+        std::string name = spec;
+        name             = name.substr(0, name.find(' '));
+        ap.arg(spec).help(help).action(
+            [&given, name](OIIO::cspan<const char*> a) {
+                given.emplace_back(name, a[1]);
+            });
+    };
+    auto flag = [&](const char* spec, const char* help, bool& dest) {
+        ap.arg(spec).help(help).action(
+            [&dest](OIIO::cspan<const char*>) { dest = true; });
+    };
+    ap.arg("-o %s:FILE")
+        .help("an output (several allowed)")
+        .action([&](OIIO::cspan<const char*> a) { o.outputs.emplace_back(a[1]); });
+    flag("--default-scene", "render the built-in default scene",
+         o.default_scene);
+    flag("--print-default-scene",
+         "print the built-in default scene (JSON) and exit",
+         o.print_default_scene);
+    value("--type %s:half|float",
+          "EXR channel type (default half; Z is always float)");
+    value("--compression %s:NAME",
+          "EXR compression: none, rle, zips, zip, piz, pxr24, b44, b44a, "
+          "dwaa, dwab; zip and zips may add :LEVEL (1..9) (default zip)");
+    value("--samples %s:N", "N x N samples per pixel (default 1: "
+                            "antialiasing is the texture's own series "
+                            "truncation)");
+    value("--res %s:WxH", "override camera.resolution");
+    value("--threads %s:N", "render threads (default: every core)");
+    value("--far-depth %s:D",
+          "the Z written where nothing is hit: a number > 0 (default 1e10, "
+          "finite so that filters give no NaN)");
+    value("--progress %s:MODE",
+          "bar (redrawn on a terminal), lines (a line each 10%, for logs) or "
+          "none (default: bar on a terminal, lines with -v elsewhere)");
+    ap.separator("Sequences and render farms:");
+    value("--frames %s:LIST",
+          "render these frames (oiiotool's syntax: 1-240, 240-1, 1-240x2, "
+          "1-240y2, -5-5, 1,5,9); every -o then needs a frame-number "
+          "wildcard: # (4 digits each, as in oiiotool), @ (one digit each) "
+          "or %04d");
+    value("--fps %s:N", "frames per second: frame F is at time F/N seconds "
+                        "(default 24)");
+    value("--framepadding %s:N", "digits of a # or @ wildcard, as "
+                                 "oiiotool's option (default: 4 per #, 1 "
+                                 "per @)");
+    value("--time %s:SECONDS", "the time of a single frame (default 0)");
+    value("--region %s:X0,Y0,X1,Y1",
+          "render only pixels X0 <= x < X1, Y0 <= y < Y1 (an OpenEXR whose "
+          "data window is the region)");
+    value("--tile %s:I/N", "render only tile I (1..N) of an N-tile grid "
+                           "(rows x columns, as square as N allows)");
+    value("--max-memory %s:SIZE",
+          "refuse to render when the estimated memory exceeds SIZE (bytes, "
+          "or with K, M, G, T; default half of the physical memory)");
+    ap.separator("Colour:");
+    value("--colorconfig %s:FILE", "OpenColorIO config (default: $OCIO, "
+                                   "else the one shipped with gardner)");
+    value("--working-space %s:NAME", "override color.working_space");
+    value("--display %s:NAME", "override color.display");
+    value("--view %s:NAME", "override color.view");
+    value("--look %s:NAME", "override color.look");
+    ap.separator("Reports:");
+    flag("-q", "quiet: no progress, no summary", o.quiet);
+    flag("--quiet", "the same as -q", o.quiet);
+    flag("-v", "verbose: the summary line (sizes and times) even when "
+               "stderr is not a terminal, and progress lines there",
+         o.verbose);
+    flag("--verbose", "the same as -v", o.verbose);
+    ap.arg("-h").help("the same as --help").action(
+        [&ap](OIIO::cspan<const char*>) {
+            ap.print_help();
+            ap.abort();
+        });
+
+    if (ap.parse_args(argc, argv) < 0) {
+        error = argparse_error(ap.geterror());
+        return ParseStatus::Error;
+    }
+    if (ap.aborted())
+        return ParseStatus::Done;
+    if (o.print_default_scene)
+        return ParseStatus::Run;
+    try {
+        for (const auto& [a, v] : given) {
+            if (a == "--type") {
+                if (v == "half")
+                    o.type = OIIO::TypeDesc::HALF;
+                else if (v == "float")
+                    o.type = OIIO::TypeDesc::FLOAT;
+                else
+                    throw UsageError {"--type: '" + v
+                                      + "'; expected half or float"};
+            } else if (a == "--compression") {
+                if (!is_exr_compression(v))
+                    throw UsageError {
+                        "--compression: '" + v
+                        + "'; expected none, rle, zips, zip, piz, pxr24, "
+                          "b44, b44a, dwaa or dwab (zip and zips may add "
+                          ":LEVEL, 1..9)"};
+                o.compression = v;
+            } else if (a == "--samples") {
+                o.samples = parse_int(a, v, 1, 64);
+            } else if (a == "--threads") {
+                o.threads = parse_int(a, v, 1, 1024);
+            } else if (a == "--res") {
+                size_t x = v.find('x');
+                if (x == std::string::npos)
+                    throw UsageError {"--res: '" + v + "'; expected WxH"};
+                o.res_w = parse_int(a, v.substr(0, x), 1, 65536);
+                o.res_h = parse_int(a, v.substr(x + 1), 1, 65536);
+            } else if (a == "--far-depth") {
+                double d;
+                if (!gardner::parse_number(v, d).empty() || !(d > 0)
+                    || !(d <= 3.4e38))
+                    throw UsageError {"--far-depth: '" + v
+                                      + "' is not a number in (0, 3.4e38]"};
+                o.far_depth = float(d);
+            } else if (a == "--progress") {
+                if (v == "bar")
+                    o.progress = ProgressMode::Bar;
+                else if (v == "lines")
+                    o.progress = ProgressMode::Lines;
+                else if (v == "none")
+                    o.progress = ProgressMode::None;
+                else
+                    throw UsageError {"--progress: '" + v
+                                      + "'; expected bar, lines or none"};
+            } else if (a == "--frames") {
+                std::string why = parse_frames(v, o.frames);
+                if (!why.empty())
+                    throw UsageError {"--frames: " + why};
+            } else if (a == "--fps") {
+                if (!gardner::parse_number(v, o.fps).empty() || !(o.fps > 0))
+                    throw UsageError {"--fps: '" + v + "' is not a number > 0"};
+            } else if (a == "--framepadding") {
+                o.frame_padding = parse_int(a, v, 1, 20);
+            } else if (a == "--time") {
+                if (!gardner::parse_number(v, o.time).empty())
+                    throw UsageError {"--time: '" + v
+                                      + "' is not a number of seconds"};
+                o.time_given = true;
+            } else if (a == "--region") {
+                o.region_text = v;
+            } else if (a == "--tile") {
+                size_t slash = v.find('/');
+                int64_t i, n;
+                if (slash == std::string::npos
+                    || !gardner::parse_integer(v.substr(0, slash), i).empty()
+                    || !gardner::parse_integer(v.substr(slash + 1), n).empty()
+                    || n < 1 || n > 65536 || i < 1 || i > n)
+                    throw UsageError {"--tile: '" + v
+                                      + "'; expected I/N with N in 1..65536 "
+                                        "and I in 1..N (tile I of N)"};
+                o.tile = int(i), o.tiles = int(n);
+            } else if (a == "--max-memory") {
+                o.max_memory = parse_size(a, v);
+            } else if (a == "--colorconfig") {
+                o.color.config_file = v;
+            } else if (a == "--working-space") {
+                o.color.working_space = v, o.color.working_space_from = a;
+            } else if (a == "--display") {
+                o.color.display = v, o.color.display_from = a;
+            } else if (a == "--view") {
+                o.color.view = v, o.color.view_from = a;
+            } else if (a == "--look") {
+                o.color.look = v, o.color.look_from = a;
+            }
+        }
+        if (positional.size() > 1)
+            throw UsageError {"one scene file only (got '" + positional[0]
+                              + "' and '" + positional[1] + "')"};
+        if (!positional.empty())
+            o.scene_file = positional[0];
+        if (o.default_scene && !o.scene_file.empty())
+            throw UsageError {"give a scene file or --default-scene, not both"};
+        if (!o.default_scene && o.scene_file.empty())
+            throw UsageError {
+                "no scene: give a scene file or --default-scene"};
+        if (o.outputs.empty())
+            throw UsageError {"no output: give -o FILE"};
+        if (!o.frames.empty() && o.time_given)
+            throw UsageError {"give --frames or --time, not both"};
+        if (!o.region_text.empty() && o.tiles)
+            throw UsageError {"give --region or --tile, not both"};
+        if (o.frames.size() > 1)
+            for (const std::string& out : o.outputs)
+                if (!has_frame_pattern(out))
+                    throw UsageError {
+                        "-o " + out
+                        + ": with several --frames every output needs a "
+                          "frame-number wildcard (# for 4 digits, @ for "
+                          "one, or %04d)"};
+        if (!o.frames.empty())
+            for (const std::string& out : o.outputs) {
+                std::string w = frame_pattern_warning(out, o.frame_padding);
+                if (!w.empty())
+                    o.warnings.push_back(w);
+            }
+    } catch (const UsageError& e) {
+        error = e.why;
+        return ParseStatus::Error;
+    }
+    return ParseStatus::Run;
+}
+
+} // namespace gardner::composite
