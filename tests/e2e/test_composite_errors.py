@@ -179,7 +179,7 @@ expect_error("a plane without altitude",
              "layers[0]: missing key 'altitude'")
 expect_error("an unknown layer type",
              mutate(set_(["layers", 0, "type"], "torus")),
-             "layers[0].type: expected \"plane\", \"ellipsoids\", \"cluster\" or \"field\", got \"torus\"")
+             "layers[0].type: expected \"plane\", \"ellipsoids\", \"cluster\", \"field\" or \"ground\", got \"torus\"")
 expect_error("two layers of one name",
              mutate(set_(["layers", 1, "name"], "sky")),
              "layers[1].name: layer name \"sky\" is used twice")

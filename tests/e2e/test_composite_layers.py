@@ -37,9 +37,9 @@ r = ce.composite("--print-default-scene")
 t.check("--print-default-scene exits 0", r.rc == 0, r)
 default = json.loads(r.out)
 names = [l["name"] for l in default["layers"]]
-t.check("the default scene has a plane layer and an ellipsoid layer",
+t.check("the default scene has a ground, a plane and an ellipsoid layer",
         sorted(l["type"] for l in default["layers"]) == ["ellipsoids",
-                                                          "plane"],
+                                                          "ground", "plane"],
         names)
 
 
@@ -90,11 +90,21 @@ for layer in default["layers"]:
                   "background gradient" % n, ce.rgba(img), ce.over(L, bg),
                   2e-6)
 
-if full is not None and len(alone) == 2:
+if full is not None and len(alone) == 3:
+    # The camera is between the ground and the cloud layers, so no ray meets
+    # both the ground and the cirrus, and the cumulus is nearer than either.
+    ground = ce.rgba(full, "ground")
     cirrus = ce.rgba(full, "cirrus")
     cumulus = ce.rgba(full, "cumulus")
-    t.check_close("the composite is cumulus over cirrus over the background",
-                  ce.rgba(full), ce.over(cumulus, ce.over(cirrus, bg)), 2e-6)
+    t.check("the ground and the cirrus never share a pixel",
+            not np.any((ground[..., 3] > 0) & (cirrus[..., 3] > 0)))
+    t.check_close("the composite is cumulus over cirrus over the ground over "
+                  "the background", ce.rgba(full),
+                  ce.over(cumulus, ce.over(cirrus, ce.over(ground, bg))),
+                  2e-6)
+else:
+    t.check("every layer of the default scene rendered alone", False,
+            sorted(alone))
 
 # Determinism: any thread count, the same pixels.
 one = render("threads1.exr", default, "--threads", "1")
