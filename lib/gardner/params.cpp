@@ -243,7 +243,7 @@ param_table()
                   p.texture.aa_phase = AAPhase::Filter;
               else
                   return bad_value_message(k, v, "is not a mode",
-                                           "carson (model.md §5.2) or filter");
+                                           "filter or carson (model.md §5.2)");
               return std::string();
           },
           [](const ModelParams& p) {

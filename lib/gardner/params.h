@@ -24,11 +24,12 @@ namespace gardner {
 /// model.md §5.3: how each term's weight follows from its phase rate.
 enum class AAMode { None, Truncate, Fade, Box };
 
-/// How a term's phase modulation (eq. 6, 7) is antialiased.  `Carson` is
-/// model.md §5.2: the modulation counts in the term's rate, so the whole term
-/// goes when it wobbles faster than Nyquist.  `Filter` (beyond the paper,
-/// texture.h) weights the carrier by its own rate and filters only the
-/// modulation's sidebands, keeping the carrier J₀(β)·sin a.
+/// How a term's phase modulation (eq. 6, 7) is antialiased (model.md §5.2).
+/// `Filter`, the default (texture.h), weights the carrier by its own
+/// frequency and filters only the modulation's sidebands, keeping the
+/// carrier J₀(β)·sin a.  `Carson` is the first revision: the modulation
+/// counts in the term's rate, so the whole term goes when it wobbles faster
+/// than Nyquist.
 enum class AAPhase { Carson, Filter };
 
 constexpr int kMaxTerms     = 16;  ///< largest explicit `terms`
@@ -51,9 +52,9 @@ struct TextureParams {
     double time = 0;  ///< model.md §4, seconds
     glm::dvec3 wind { 0.0 };  ///< units per second
     double evolve    = 0;  ///< radians per second
-    AAMode aa        = AAMode::Fade;
+    AAMode aa        = AAMode::Box;
     double aa_cutoff = 1;  ///< q of model.md §5.3
-    AAPhase aa_phase = AAPhase::Carson;  ///< beyond the paper: see AAPhase
+    AAPhase aa_phase = AAPhase::Filter;  ///< model.md §5.2: see AAPhase
 };
 
 /// model.md §6: shading, eq. 8.
@@ -71,10 +72,10 @@ struct TranslucencyParams {
     double t2 = 0.45;
     double d  = 0.25;
     std::optional<double> coverage;  ///< when set, T1 is solved from it
-    /// Beyond the model: k of eq. 9 and 11 with D widened by the variance
+    /// model.md §5.5: k of eq. 9 and 11 with D widened by the variance
     /// the antialiasing weights removed (shading.h, widen_ramp()); 0 is
-    /// the model's eq. 9 and 11 exactly.
-    double aa_widen = 0;
+    /// eq. 9 and 11 exactly.
+    double aa_widen = 12;
 };
 
 /// Every model parameter, grouped as the model groups them.

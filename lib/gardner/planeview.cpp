@@ -22,9 +22,9 @@ PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
     , m_height(height)
     , m_window(window)
 {
-    m_footprint.dx = std::fabs(window.x1 - window.x0) / width;
-    m_footprint.dy = std::fabs(window.y1 - window.y0) / height;
-    m_footprint.dz = 0;
+    // model.md §5.6: a = (Δx, 0, 0), b = (0, Δy, 0).
+    m_footprint = Footprint(std::fabs(window.x1 - window.x0) / width,
+                            std::fabs(window.y1 - window.y0) / height, 0.0);
     // The footprint is the same at every pixel, and so are the weights.
     m_filter = texture.params().aa_phase == AAPhase::Filter;
     if (m_filter) {

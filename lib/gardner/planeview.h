@@ -39,7 +39,8 @@ public:
     /// model.md §8: x = x0 + (i + 0.5)·(x1 - x0)/W, y = y0 + (j + 0.5)·(y1 - y0)/H.
     double x_center(int i) const;
     double y_center(int j) const;
-    /// model.md §8: Δx = |x1 - x0|/W, Δy = |y1 - y0|/H, Δz = 0.
+    /// model.md §8: Δx = |x1 - x0|/W, Δy = |y1 - y0|/H, Δz = 0, and
+    /// (model.md §5.6) a = (Δx, 0, 0), b = (0, Δy, 0).
     Footprint footprint() const { return m_footprint; }
 
     /// T (It, eq. 3) and TR (eq. 9) for pixels [xbegin, xend) × [ybegin,

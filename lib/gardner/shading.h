@@ -74,7 +74,7 @@ struct Ramp {
     double T1, T2, D;
 };
 
-/// `aa_widen` (beyond the paper, off at k = 0): where the weights have
+/// `aa_widen` (model.md §5.5, default 12; k = 0 is eq. 9/11): where the weights have
 /// replaced part of T by its mean, the ramp of the mean is not the mean
 /// of the ramp, and eq. 9's threshold re-sharpens what the weights
 /// smoothed.  A ramp of width D smoothed by a spread of variance σ² has
@@ -89,7 +89,9 @@ widen_ramp(const Ramp& r, double k, double sigma2)
 {
     if (!(k > 0) || !(sigma2 > 0))
         return r;
-    double Dw    = std::sqrt(r.D * r.D + k * sigma2);
+    // hypot and the product of square roots: D² or k·σ² may overflow for
+    // accepted D and k (d = 1e200), and inf - inf would make TR NaN.
+    double Dw    = std::hypot(r.D, std::sqrt(k) * std::sqrt(sigma2));
     double shift = (r.D - Dw) / 2;
     return Ramp { r.T1 + shift, r.T2 + shift, Dw };
 }

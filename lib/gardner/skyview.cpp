@@ -65,12 +65,14 @@ SkyView::render(int xbegin, int xend, int ybegin, int yend, float* T,
             double t = 0, tr = 1, in = 0;
             if (auto hit = intersect_sky_plane(m_camera, m_altitude, i + 0.5,
                                                j + 0.5)) {
-                t  = m_texture.eval2d(hit->P.x, hit->P.y, hit->footprint);
+                // One evaluation of the weights for T and σ² (model.md §5.5).
+                double s2 = 0;
+                t = m_texture.eval2d(hit->P.x, hit->P.y, hit->footprint,
+                                     m_aa_widen > 0 ? &s2 : nullptr);
                 if (m_aa_widen > 0) {
-                    Ramp r = widen_ramp(
-                        Ramp { m_T1, m_T1, m_D }, m_aa_widen,
-                        m_texture.removed_variance(hit->footprint, false));
-                    tr = translucency_plane(t, r.T1, r.D);
+                    Ramp r = widen_ramp(Ramp { m_T1, m_T1, m_D }, m_aa_widen,
+                                        s2);
+                    tr     = translucency_plane(t, r.T1, r.D);
                 } else {
                     tr = translucency_plane(t, m_T1, m_D);
                 }

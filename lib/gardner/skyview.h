@@ -22,7 +22,7 @@ namespace gardner {
 struct PlaneHit {
     glm::dvec3 P { 0.0 };   ///< the hit point (world)
     glm::dvec3 V { 0.0 };   ///< unit vector from P towards the eye
-    Footprint footprint;    ///< model.md §5.1 at P
+    Footprint footprint;    ///< model.md §5.1 at P: a = dP/du, b = dP/dv
     double distance = 0;    ///< |P - eye|
 };
 

@@ -6,6 +6,8 @@
 #include "gardner/util/hash.h"
 #include "gardner/util/math.h"
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,9 +17,13 @@ namespace gardner {
 Footprint
 footprint_from_derivatives(const glm::dvec3& dPdu, const glm::dvec3& dPdv)
 {
-    return { std::max(std::fabs(dPdu.x), std::fabs(dPdv.x)),
-             std::max(std::fabs(dPdu.y), std::fabs(dPdv.y)),
-             std::max(std::fabs(dPdu.z), std::fabs(dPdv.z)) };
+    Footprint fp;
+    fp.a  = dPdu;
+    fp.b  = dPdv;
+    fp.dx = std::max(std::fabs(dPdu.x), std::fabs(dPdv.x));
+    fp.dy = std::max(std::fabs(dPdu.y), std::fabs(dPdv.y));
+    fp.dz = std::max(std::fabs(dPdu.z), std::fabs(dPdv.z));
+    return fp;
 }
 
 
@@ -30,10 +36,25 @@ weight(AAMode mode, double q, double rho)
     switch (mode) {
     case AAMode::None: return 1.0;
     case AAMode::Truncate: return rho <= q * kPi ? 1.0 : 0.0;
-    case AAMode::Fade: return 1.0 - smoothstep(q * kPi / 2, q * kPi, rho);
+    case AAMode::Fade: return 1.0 - smoothstep(q * kPi, 2 * q * kPi, rho);
     case AAMode::Box: return rho < kTwoPi * q ? sinc(rho / 2) : 0.0;
     }
     return 1.0;
+}
+
+/// model.md §5.1, §5.3: the weight of the sinusoid of angular frequency k
+/// over the parallelogram spanned by a and b.
+inline double
+weight(AAMode mode, double q, const glm::dvec3& k, const Footprint& fp)
+{
+    double wu  = glm::dot(k, fp.a), wv = glm::dot(k, fp.b);
+    double rho = std::max(std::fabs(wu), std::fabs(wv));
+    if (mode != AAMode::Box)
+        return weight(mode, q, rho);
+    // The box filter of sin(k·p + c) over p + s·a + t·b, s, t in
+    // [-1/2, 1/2]: sinc(ω_u/2)·sinc(ω_v/2).  Past 2π·q it stops, as the
+    // one-dimensional box does.
+    return rho < kTwoPi * q ? sinc(wu / 2) * sinc(wv / 2) : 0.0;
 }
 
 }  // namespace
@@ -44,6 +65,14 @@ double
 aa_weight(AAMode mode, double q, double rho)
 {
     return weight(mode, q, rho);
+}
+
+
+
+double
+aa_weight(AAMode mode, double q, const glm::dvec3& k, const Footprint& fp)
+{
+    return weight(mode, q, k, fp);
 }
 
 
@@ -110,6 +139,38 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
                            "below 1.8e308";
             return std::nullopt;
         }
+    }
+    // The rule: an accepted value never yields a non-finite pixel.  The
+    // phase advance of model.md §4, the translation wind·time and the
+    // texture coordinates of the origin times the highest frequency are
+    // products of accepted values: each must stay finite (a sine of an
+    // infinite argument is NaN).
+    const Term& top = tex.m_terms.back();
+    const double f_max = std::max(top.fx, top.fy);
+    const double advance_max = params.evolve * params.time
+                               * std::pow(params.lacunarity, 0.5 * (n - 1));
+    const glm::dvec3 shift = params.offset + params.wind * params.time;
+    std::string derived;
+    if (!std::isfinite(advance_max))
+        derived = "key 'evolve': the phase advance evolve·time·"
+                  "lacunarity^((n-1)/2) (model.md §4) is not a finite "
+                  "number; expected evolve and time whose product stays "
+                  "below 1.8e308";
+    for (int k = 0; k < 3 && derived.empty(); ++k) {
+        if (!std::isfinite(params.wind[k] * params.time))
+            derived = "key 'time': wind·time is not a finite number; "
+                      "expected wind and time whose product stays below "
+                      "1.8e308";
+        else if (!std::isfinite(shift[k] * f_max))
+            derived = "key 'offset': the texture coordinates offset + "
+                      "wind·time times the highest frequency "
+                      "fx·lacunarity^(n-1) are not finite; expected a "
+                      "product below 1.8e308";
+    }
+    if (!derived.empty()) {
+        if (error)
+            *error = derived;
+        return std::nullopt;
     }
     if (!(tex.m_K > 0) || !std::isfinite(tex.m_K)) {
         if (error)
@@ -208,8 +269,11 @@ void
 GardnerTexture::filter_weights(const Footprint& fp, bool three_d,
                                FilterWeights& w) const
 {
-    auto weight_of = [this](double rho) {
-        return weight(m_params.aa, m_params.aa_cutoff, rho);
+    // model.md §5.2: every weight is that of one sinusoid's frequency
+    // vector over the footprint (§5.3).
+    auto weight_of = [this, &fp](double kx, double ky, double kz) {
+        return weight(m_params.aa, m_params.aa_cutoff,
+                      glm::dvec3(kx, ky, kz), fp);
     };
     const int n = int(m_terms.size());
     w.nx = w.ny = n;
@@ -217,18 +281,18 @@ GardnerTexture::filter_weights(const Footprint& fp, bool three_d,
     for (int i = 0; i < n; ++i) {
         const Term& t = m_terms[i];
         double FX = kTwoPi * t.fx, FY = kTwoPi * t.fy;
-        w.gz[i]   = three_d ? weight_of(FX / 2 * fp.dz) : 1.0;  // eq. 7
+        w.gz[i]   = three_d ? weight_of(0, 0, FX / 2) : 1.0;  // eq. 7, along z
         if (!x_done) {
-            w.wcx[i] = weight_of(FX * fp.dx);      // the carrier along x
-            w.gx[i]  = weight_of(FY / 2 * fp.dy);  // PX_i varies along y
+            w.wcx[i] = weight_of(FX, 0, 0);      // the carrier along x
+            w.gx[i]  = weight_of(0, FY / 2, 0);  // PX_i varies along y
             if (w.wcx[i] == 0) {
                 w.nx   = i;
                 x_done = true;
             }
         }
         if (!y_done) {
-            w.wcy[i] = weight_of(FY * fp.dy);
-            w.gy[i]  = weight_of(FX / 2 * fp.dx);  // PY_i varies along x
+            w.wcy[i] = weight_of(0, FY, 0);
+            w.gy[i]  = weight_of(FX / 2, 0, 0);  // PY_i varies along x
             if (w.wcy[i] == 0) {
                 w.ny   = i;
                 y_done = true;
@@ -297,35 +361,45 @@ GardnerTexture::eval_filtered(const glm::dvec3& p, bool three_d,
 
 
 double
-GardnerTexture::removed_variance(const Footprint& fp, bool three_d) const
+GardnerTexture::removed_variance_of(const FilterWeights& w, bool three_d) const
 {
     // kx_i, ky_i: the fraction of term i's variance C_i²/2 that is kept.
+    // The carrier keeps J₀² of a modulated term's power and the sidebands
+    // 1 - J₀², each at its own weight (model.md §5.5): J₀² + g²(1 - J₀²),
+    // written 1 - (1 - g²)(1 - J₀²) so that it is 1 exactly where g is.
     double kx[kAutoMaxTerms] = {}, ky[kAutoMaxTerms] = {};
-    if (m_params.aa_phase == AAPhase::Filter) {
-        // The carrier keeps J₀² of a modulated term's power and the
-        // sidebands 1 - J₀², each at its own weight.
-        FilterWeights w;
-        filter_weights(fp, three_d, w);
-        for (int i = 0; i < int(m_terms.size()); ++i) {
-            double ez = three_d ? m_J0z * m_J0z
-                                      + w.gz[i] * w.gz[i] * (1 - m_J0z * m_J0z)
-                                : 1.0;
-            if (i < w.nx)
-                kx[i] = w.wcx[i] * w.wcx[i] * ez
-                        * (m_J0 * m_J0 + w.gx[i] * w.gx[i] * (1 - m_J0 * m_J0));
-            if (i < w.ny)
-                ky[i] = w.wcy[i] * w.wcy[i] * ez
-                        * (m_J0 * m_J0 + w.gy[i] * w.gy[i] * (1 - m_J0 * m_J0));
-        }
-    } else {
-        double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
-        int nx = 0, ny = 0;
-        weights(fp, three_d, wx, &nx, wy, &ny);
-        for (int i = 0; i < nx; ++i)
-            kx[i] = wx[i] * wx[i];
-        for (int i = 0; i < ny; ++i)
-            ky[i] = wy[i] * wy[i];
+    const double sj = 1 - m_J0 * m_J0, sjz = 1 - m_J0z * m_J0z;
+    for (int i = 0; i < std::max(w.nx, w.ny); ++i) {
+        double ez = three_d ? 1 - (1 - w.gz[i] * w.gz[i]) * sjz : 1.0;
+        if (i < w.nx)
+            kx[i] = w.wcx[i] * w.wcx[i] * ez
+                    * (1 - (1 - w.gx[i] * w.gx[i]) * sj);
+        if (i < w.ny)
+            ky[i] = w.wcy[i] * w.wcy[i] * ez
+                    * (1 - (1 - w.gy[i] * w.gy[i]) * sj);
     }
+    return removed_variance_of(kx, ky);
+}
+
+
+
+double
+GardnerTexture::removed_variance_of(const double* wx, int nx, const double* wy,
+                                    int ny) const
+{
+    double kx[kAutoMaxTerms] = {}, ky[kAutoMaxTerms] = {};
+    for (int i = 0; i < nx; ++i)
+        kx[i] = wx[i] * wx[i];
+    for (int i = 0; i < ny; ++i)
+        ky[i] = wy[i] * wy[i];
+    return removed_variance_of(kx, ky);
+}
+
+
+
+double
+GardnerTexture::removed_variance_of(const double* kx, const double* ky) const
+{
     double Rx = 0, Ry = 0, Vx = 0, Vy = 0;
     for (int i = 0; i < int(m_terms.size()); ++i) {
         double c2 = m_terms[i].C * m_terms[i].C / 2;  // a sinusoid's variance
@@ -341,33 +415,56 @@ GardnerTexture::removed_variance(const Footprint& fp, bool three_d) const
 
 
 double
-GardnerTexture::eval2d(double X, double Y, const Footprint& fp) const
+GardnerTexture::removed_variance(const Footprint& fp, bool three_d) const
 {
     if (m_params.aa_phase == AAPhase::Filter) {
         FilterWeights w;
-        filter_weights(fp, false, w);
-        return eval_filtered(to_texture_space({ X, Y, 0.0 }), false, w);
+        filter_weights(fp, three_d, w);
+        return removed_variance_of(w, three_d);
     }
     double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
-    int nx, ny;
-    weights(fp, false, wx, &nx, wy, &ny);
-    return eval(to_texture_space({ X, Y, 0.0 }), false, wx, nx, wy, ny);
+    int nx = 0, ny = 0;
+    weights(fp, three_d, wx, &nx, wy, &ny);
+    return removed_variance_of(wx, nx, wy, ny);
 }
 
 
 
 double
-GardnerTexture::eval3d(const glm::dvec3& P, const Footprint& fp) const
+GardnerTexture::eval_at(const glm::dvec3& p, bool three_d, const Footprint& fp,
+                        double* removed) const
 {
     if (m_params.aa_phase == AAPhase::Filter) {
         FilterWeights w;
-        filter_weights(fp, true, w);
-        return eval_filtered(to_texture_space(P), true, w);
+        filter_weights(fp, three_d, w);
+        if (removed)
+            *removed = removed_variance_of(w, three_d);
+        return eval_filtered(p, three_d, w);
     }
     double wx[kAutoMaxTerms], wy[kAutoMaxTerms];
     int nx, ny;
-    weights(fp, true, wx, &nx, wy, &ny);
-    return eval(to_texture_space(P), true, wx, nx, wy, ny);
+    weights(fp, three_d, wx, &nx, wy, &ny);
+    if (removed)
+        *removed = removed_variance_of(wx, nx, wy, ny);
+    return eval(p, three_d, wx, nx, wy, ny);
+}
+
+
+
+double
+GardnerTexture::eval2d(double X, double Y, const Footprint& fp,
+                       double* removed) const
+{
+    return eval_at(to_texture_space({ X, Y, 0.0 }), false, fp, removed);
+}
+
+
+
+double
+GardnerTexture::eval3d(const glm::dvec3& P, const Footprint& fp,
+                       double* removed) const
+{
+    return eval_at(to_texture_space(P), true, fp, removed);
 }
 
 

@@ -18,35 +18,61 @@
 
 namespace gardner {
 
-/// model.md §5.1: the extent of one pixel step in texture space,
-/// Δx = max(|∂x/∂u|, |∂x/∂v|) and likewise Δy, Δz.
+/// model.md §5.1: one pixel step in texture space.  `a` = ∂p/∂u and
+/// `b` = ∂p/∂v span the pixel's parallelogram footprint (the box filter of
+/// model.md §5.3 and `aa_phase=filter`); Δx = max(|a_x|, |b_x|) and
+/// likewise Δy, Δz are the first revision's extents (`aa_phase=carson`).
+/// Texture space is world space translated (model.md §3), so world-space
+/// derivatives serve as they are.
 struct Footprint {
-    double dx = 0;
-    double dy = 0;
-    double dz = 0;
+    glm::dvec3 a { 0.0 }, b { 0.0 };
+    double dx = 0, dy = 0, dz = 0;
+
+    Footprint() = default;
+    /// The footprint of extents Δx, Δy, Δz whose steps lie along the axes:
+    /// a = (Δx, 0, Δz), b = (0, Δy, 0), so every axis-aligned frequency has
+    /// the same (ω_u, ω_v) up to sign as under one axis-aligned box (the
+    /// plane view's a = (Δx, 0, 0), b = (0, Δy, 0), model.md §5.6).
+    Footprint(double dx_, double dy_, double dz_)
+        : a(dx_, 0.0, dz_), b(0.0, dy_, 0.0), dx(dx_), dy(dy_), dz(dz_)
+    {
+    }
 };
 
-/// model.md §5.1 from the world-space derivatives of a surface point.
+/// model.md §5.1 from the world-space derivatives of a surface point:
+/// a = dP/du, b = dP/dv and their extents.
 Footprint
 footprint_from_derivatives(const glm::dvec3& dPdu, const glm::dvec3& dPdv);
 
 /// model.md §5.3: the weight of a term whose phase rate is `rho` (radians per
-/// pixel step) under `mode` with cutoff q = `aa_cutoff`.
+/// pixel step) under `mode` with cutoff q = `aa_cutoff`; for `box` the
+/// one-dimensional sinc(ρ/2) (`aa_phase=carson`).
 double
 aa_weight(AAMode mode, double aa_cutoff, double rho);
 
-/// `aa_phase=filter` (beyond the paper): the weights of a term's carrier
-/// and of its phase modulations, per series.  A phase-modulated sinusoid
+/// model.md §5.3: the weight of a sinusoid of texture-space angular
+/// frequency `k` (radians per unit) over footprint `fp`, from its
+/// pixel-space frequency (ω_u, ω_v) = (k·a, k·b) and ρ = max(|ω_u|, |ω_v|);
+/// `box` is sinc(ω_u/2)·sinc(ω_v/2), the parallelogram's box filter
+/// exactly.  Under `aa_phase=filter` every weight is this one.
+double
+aa_weight(AAMode mode, double aa_cutoff, const glm::dvec3& k,
+          const Footprint& fp);
+
+/// `aa_phase=filter` (model.md §5.2, the default): the weights of a term's
+/// carrier and of its phase modulations, per series.  A phase-modulated sinusoid
 /// is a carrier plus sidebands (Jacobi-Anger,
 /// sin(a + β sin θ) = Σ_n J_n(β) sin(a + nθ)), and a filter longer than
 /// the modulation's period keeps the carrier J₀(β)·sin a and removes only
 /// the sidebands.  So each x-series term is
 ///     wcx_i · C_i · [gx_i·sin(A + PX_i) + (1 - gx_i)·J₀(phase)·sin A],
-/// A = FX_i·x + ψx_i, with wcx_i = w(FX_i·Δx), the carrier's own rate, and
-/// gx_i = w(FY_i/2·Δy), the modulation's (PX_i varies along y), w the
-/// mode's weight of model.md §5.3; the y series likewise with FY_i·Δy and
-/// FX_i/2·Δx.  In 3-D eq. 7's zphase modulation, shared by both series, is
-/// filtered the same way and independently (gz_i = w(FX_i/2·Δz), J₀(zphase)):
+/// A = FX_i·x + ψx_i, with wcx_i = w((FX_i, 0, 0)), the carrier's own
+/// frequency, and gx_i = w((0, FY_i/2, 0)), the modulation's (PX_i varies
+/// along y), w the mode's weight of model.md §5.3 of that frequency over the
+/// footprint (aa_weight() with a vector); the y series likewise with
+/// (0, FY_i, 0) and (FX_i/2, 0, 0).  In 3-D eq. 7's zphase modulation,
+/// shared by both series, is filtered the same way and independently
+/// (gz_i = w((0, 0, FX_i/2)), J₀(zphase)):
 /// the four products of (g, 1 - g) and (gz, 1 - gz).  With every weight 1
 /// this is the model's series exactly.  A series stops at its first zero
 /// carrier weight.
@@ -89,7 +115,8 @@ public:
     /// World space to texture space: (X,Y,Z) - offset - wind·time.
     glm::dvec3 to_texture_space(const glm::dvec3& P) const;
 
-    /// model.md §5.2-5.3: the weights of the x and y series at footprint `fp`.
+    /// model.md §5.2-5.3, `aa_phase=carson`: the weights of the x and y
+    /// series at footprint `fp`, from the extents Δx, Δy, Δz.
     /// Writes w^x_i for i < *nx and w^y_i for i < *ny, where *nx and *ny
     /// count the terms up to the first whose weight is 0 (the evaluator
     /// stops there).  `three_d` adds the zphase term of the rate.
@@ -110,11 +137,16 @@ public:
     /// removed.  For `aa_widen` (shading.h).
     double removed_variance(const Footprint& fp, bool three_d) const;
 
-    /// T on the sky plane at world (X, Y) (eq. 3-6).
-    double eval2d(double X, double Y, const Footprint& fp) const;
+    /// T on the sky plane at world (X, Y) (eq. 3-6).  With `removed`, also
+    /// removed_variance(fp, false) from the same weights (bit for bit the
+    /// same value, at the cost of one evaluation of the weights).
+    double eval2d(double X, double Y, const Footprint& fp,
+                  double* removed = nullptr) const;
 
-    /// T on an ellipsoid surface at world point P (eq. 3-7).
-    double eval3d(const glm::dvec3& P, const Footprint& fp) const;
+    /// T on an ellipsoid surface at world point P (eq. 3-7); `removed` as
+    /// for eval2d().
+    double eval3d(const glm::dvec3& P, const Footprint& fp,
+                  double* removed = nullptr) const;
 
     /// What was built: the resolved parameters and per-term constants.
     std::string to_string() const;
@@ -126,6 +158,15 @@ private:
     /// The same with `aa_phase=filter`'s weights.
     double eval_filtered(const glm::dvec3& p, bool three_d,
                          const FilterWeights& w) const;
+    /// removed_variance() from weights already computed.
+    double removed_variance_of(const FilterWeights& w, bool three_d) const;
+    double removed_variance_of(const double* wx, int nx, const double* wy,
+                               int ny) const;
+    /// Rx, Ry, Vx, Vy of removed_variance() from the kept fractions.
+    double removed_variance_of(const double* kx, const double* ky) const;
+    /// eval2d() and eval3d().
+    double eval_at(const glm::dvec3& p, bool three_d, const Footprint& fp,
+                   double* removed) const;
 
     TextureParams m_params;
     std::vector<Term> m_terms;

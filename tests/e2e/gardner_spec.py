@@ -48,10 +48,10 @@ DEFAULTS = {
     "time": 0.0,
     "wind": (0.0, 0.0, 0.0),
     "evolve": 0.0,
-    "aa": "fade",
+    "aa": "box",
     "aa_cutoff": 1.0,
-    "aa_widen": 0.0,
-    "aa_phase": "carson",
+    "aa_widen": 12.0,
+    "aa_phase": "filter",
     # model.md §7
     "t1": 0.25,
     "d": 0.25,
@@ -153,7 +153,7 @@ class Model:
         if mode == "truncate":
             return 1.0 if rho <= q * math.pi else 0.0
         if mode == "fade":
-            e0, e1 = q * math.pi / 2, q * math.pi
+            e0, e1 = q * math.pi, 2 * q * math.pi   # revision 2
             t = min(max((rho - e0) / (e1 - e0), 0.0), 1.0)
             return 1.0 - t * t * (3.0 - 2.0 * t)
         if mode == "box":
@@ -162,6 +162,23 @@ class Model:
             h = rho / 2.0
             return 1.0 if h == 0 else math.sin(h) / h
         raise ValueError("unknown aa mode %r" % mode)
+
+    def weight_of(self, k, a, b):
+        """model.md §5.1, §5.3: the weight of a sinusoid of angular
+        frequency k = (kx, ky) over the footprint spanned by a and b, from
+        (w_u, w_v) = (k.a, k.b) and rho = max |w|; box is
+        sinc(w_u/2) sinc(w_v/2), the parallelogram's box filter."""
+        wu = k[0] * a[0] + k[1] * a[1]
+        wv = k[0] * b[0] + k[1] * b[1]
+        rho = max(abs(wu), abs(wv))
+        if self.p["aa"] != "box":
+            return self.weight(rho)
+        if rho >= 2.0 * math.pi * self.p["aa_cutoff"]:
+            return 0.0
+
+        def sinc(v):
+            return 1.0 if v == 0 else math.sin(v) / v
+        return sinc(wu / 2.0) * sinc(wv / 2.0)
 
     def weights(self, dx, dy):
         """Per-series weights (wx, wy), each cut at the first zero weight.
@@ -195,8 +212,12 @@ class Model:
         y = Y - p["offset"][1] - p["wind"][1] * p["time"]
         return x, y
 
-    def series(self, X, Y, dx, dy):
-        """(Sx, Sy) at world points X, Y (broadcastable float64 arrays)."""
+    def series(self, X, Y, dx, dy, a=None, b=None):
+        """(Sx, Sy) at world points X, Y (broadcastable float64 arrays).
+
+        The footprint: a = dp/du and b = dp/dv (their x, y parts, model.md
+        §5.1); when not given, the plane view's a = (dx, 0), b = (0, dy)
+        (model.md §5.6).  aa_phase=carson uses only dx, dy."""
         X = np.asarray(X, dtype=np.float64)
         Y = np.asarray(Y, dtype=np.float64)
         x, y = self.to_texture(X, Y)
@@ -209,7 +230,7 @@ class Model:
             # where the modulation is filtered: wc C [g sin(a + P) +
             # (1 - g) J0 sin a].
             J = bessel_j0(phase)
-            fx, fy = self.filter_weights(dx, dy)
+            fx, fy = self.filter_weights(dx, dy, a, b)
             for t, (wc, g) in zip(self.terms, fx):
                 a = t.FX * x + t.psix
                 PX = phase * np.sin(t.FY * y / 2 + t.phiy)      # eq. 6
@@ -230,28 +251,32 @@ class Model:
             Sy = Sy + w * t.C * np.sin(t.FY * y + PY + t.psiy)
         return Sx, Sy
 
-    def filter_weights(self, dx, dy):
-        """aa_phase=filter (2-D): per term (carrier weight, modulation
-        weight) for each series, each list cut at the first zero carrier
-        weight.  x: carrier FX dx, modulation FY/2 dy; y: FY dy, FX/2 dx."""
+    def filter_weights(self, dx, dy, a=None, b=None):
+        """aa_phase=filter (2-D, model.md §5.2): per term (carrier weight,
+        modulation weight) for each series, each list cut at the first zero
+        carrier weight.  x: carrier (FX, 0), modulation (0, FY/2); y:
+        (0, FY), (FX/2, 0); the plane view's footprint a = (dx, 0),
+        b = (0, dy) (model.md §5.6)."""
+        if a is None:
+            a, b = (dx, 0.0), (0.0, dy)
         fx, fy = [], []
         x_done = y_done = False
         for t in self.terms:
             if not x_done:
-                wc = self.weight(t.FX * dx)
+                wc = self.weight_of((t.FX, 0.0), a, b)
                 if wc == 0:
                     x_done = True
                 else:
-                    fx.append((wc, self.weight(t.FY / 2 * dy)))
+                    fx.append((wc, self.weight_of((0.0, t.FY / 2), a, b)))
             if not y_done:
-                wc = self.weight(t.FY * dy)
+                wc = self.weight_of((0.0, t.FY), a, b)
                 if wc == 0:
                     y_done = True
                 else:
-                    fy.append((wc, self.weight(t.FX / 2 * dx)))
+                    fy.append((wc, self.weight_of((t.FX / 2, 0.0), a, b)))
         return fx, fy
 
-    def removed_variance(self, dx, dy):
+    def removed_variance(self, dx, dy, a=None, b=None):
         """aa_widen's sigma^2: the variance of T over the terms the weights
         remove, averaged over the kept ones.  A term is a sinusoid of
         variance C^2/2; with removed variances Rx = sum C^2 (1 - wx^2)/2,
@@ -261,7 +286,7 @@ class Model:
         if self.p["aa_phase"] == "filter":
             # The carrier keeps J0^2 of the power, the sidebands 1 - J0^2.
             J2 = bessel_j0(self.p["phase"]) ** 2
-            fx, fy = self.filter_weights(dx, dy)
+            fx, fy = self.filter_weights(dx, dy, a, b)
             kx = [wc * wc * (J2 + g * g * (1 - J2)) for wc, g in fx]
             ky = [wc * wc * (J2 + g * g * (1 - J2)) for wc, g in fy]
         else:
@@ -278,10 +303,20 @@ class Model:
         T02 = self.T0 * self.T0
         return self.K ** 2 * ((T02 + Vy) * Rx + (T02 + Vx) * Ry + Rx * Ry)
 
-    def T(self, X, Y, dx=0.0, dy=0.0):
+    def T(self, X, Y, dx=0.0, dy=0.0, a=None, b=None):
         """eq. 3: T = clamp(K (Sx + T0)(Sy + T0), 0, 1)."""
-        Sx, Sy = self.series(X, Y, dx, dy)
+        Sx, Sy = self.series(X, Y, dx, dy, a, b)
         return np.clip(self.K * (Sx + self.T0) * (Sy + self.T0), 0.0, 1.0)
+
+    def TR(self, T, T1, dx=0.0, dy=0.0, a=None, b=None):
+        """eq. 9 with D widened by aa_widen (model.md §5.5) at the
+        footprint: D' = sqrt(D^2 + k sigma^2) about the midpoint T1 + D/2."""
+        D, k = self.p["d"], self.p["aa_widen"]
+        if k > 0:
+            Dw = math.sqrt(D * D + k * self.removed_variance(dx, dy, a, b))
+            return np.clip(0.5 - (np.asarray(T, dtype=np.float64) - T1
+                                  - D / 2) / Dw, 0.0, 1.0)
+        return translucency(T, T1, D)
 
 
 def bessel_j0(x):
@@ -331,15 +366,8 @@ def plane_image(width, height, params=None, window=None, T1=None):
     T = m.T(X, Y, dx, dy)
     if T1 is None:
         T1 = m.p["t1"]
-    D, k = m.p["d"], m.p["aa_widen"]
-    if k > 0:
-        # aa_widen: eq. 9 widened about its midpoint (T1 + D/2) to
-        # D' = sqrt(D^2 + k sigma^2).
-        Dw = math.sqrt(D * D + k * m.removed_variance(dx, dy))
-        TR = np.clip(0.5 - (np.asarray(T) - T1 - D / 2) / Dw, 0.0, 1.0)
-    else:
-        TR = translucency(T, T1, D)
-    return T, TR
+    # aa_widen: eq. 9 widened about its midpoint (T1 + D/2).
+    return T, m.TR(T, T1, dx, dy)
 
 
 def parse_name(name):

@@ -1,28 +1,30 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: the antialiasing suite's invariants (issue 6), at small sizes.
+"""End-to-end: the antialiasing suite's invariants (issues 6 and 12), at
+small sizes.
 
-Runs the built gardner-aa once on its three scenes (the sky plane to the
-horizon, the zoom sweep of the plane view, the ellipsoid field at a grazing
-angle), 1 sample per pixel against an 8x8 stratified aa=none reference, and
-asserts on its table.csv, channel by channel:
+Runs the built gardner-aa once on its four scenes (the sky plane to the
+horizon, the same sky seen with heading 35 and roll 20 so that footprints
+are turned against the texture axes, the zoom sweep of the plane view, the
+ellipsoid field at a grazing angle), 1 sample per pixel against an 8x8
+stratified aa=none reference, and asserts on its table.csv, channel by
+channel, for the model's modes with the defaults (model.md §5, revision 2:
+aa_phase=filter, aa_widen=12):
 
-* the claim itself: series truncation (truncate, fade, box) removes most of
-  the aliased energy of aa=none, and box beats none and truncate on RMSE,
-  fade beats none on T, by the margins recorded in MARGINS below;
-* no mode is worse than none on T; on TR and S (where eq. 9's threshold
-  re-sharpens what truncation smoothed) box is not, and with D widened by
-  the footprint (the rows +wD) neither is fade;
-* widening D helps TR and S by a recorded margin;
-* the phase-filter experiment (rows +pf) beats truncate, as the issue asks
-  of fade, and box+pf+wD beats every model mode on every channel;
+* the claim itself: every mode removes most of the aliased energy of
+  aa=none, and each beats none on T, TR and S;
+* box (the default) beats truncate on every channel;
+* revision 2 beats revision 1 (rows `r1`: aa_phase=carson, aa_widen=0,
+  revision 1's fade) mode for mode, on every channel;
+* the experiment box+erf (TR as the expectation of the ramp over a normal
+  T of the removed variance) beats box on TR and S;
 * the TextureSystem rows are there and beat none.
 
-Two of the issue's invariants do not hold for the model's modes as they are:
-"fade beats truncate" and "fade is not worse than none on TR and S".  They
-are printed as KNOWN lines with the measured figures (docs/aa.md explains
-why) and are not counted; each says so when it starts to hold.
+"fade beats truncate on T" (issue 12's order of the modes) holds on the
+sky and the zoom and is asserted there; elsewhere it does not hold and is printed as a
+KNOWN line with the measured figures (docs/aa.md explains why), not
+counted; each says so when it starts to hold.
 
 Margins: each check is `lhs <= factor * rhs`, factor chosen with headroom
 above what this configuration measures (the measured ratio is printed).
@@ -46,7 +48,7 @@ t = e2e.Test("aa_invariants")
 
 ARGS = ["-q", "--res", "96x64", "--ref", "8", "--zoom-res", "48x48",
         "--zoom-frames", "6", "--frames", "0", "--time", "0.002"]
-SCENES = ("sky", "zoom", "ellipsoids")
+SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids")
 CHANNELS = ("T", "TR", "S")
 
 
@@ -80,10 +82,9 @@ def known(what, lhs, rhs):
         "does not hold (docs/aa.md)"))
 
 
-# The issue's invariants that the model's fade does not meet here (scene,
-# channel; "*" for every scene): reported, not counted.
-KNOWN_FADE_VS_TRUNCATE = {("*", "T")}
-KNOWN_FADE_VS_NONE = {("ellipsoids", "TR"), ("ellipsoids", "S")}
+# Issue 12's "fade beats truncate on T", where it does not hold (scene,
+# channel): reported, not counted.
+KNOWN_FADE_VS_TRUNCATE = {("sky_rotated", "T"), ("ellipsoids", "T")}
 
 
 def expect(known_set, what, scene, ch, lhs, rhs, factor):
@@ -96,21 +97,22 @@ def expect(known_set, what, scene, ch, lhs, rhs, factor):
 # --------------------------------------------------------------------------
 # Margins (lhs <= factor * rhs).  The worst ratio over scenes and channels
 # measured at this configuration when the test was written: alias of a
-# mode / none's 0.46; RMSE of T box/none 0.63, box/truncate 0.74, fade/none
-# 0.99 (ellipsoids; 0.34-0.54 elsewhere); TR and S box/none 0.94;
-# box+wD/box 0.65, fade+wD/fade 0.75; fade+pf/truncate 0.84, box+pf/truncate
-# 0.47; box+pf+wD / the best model mode 0.64.  Results are deterministic:
-# only a change of the code moves them.
+# mode / none's 0.64 (fade, ellipsoids TR; revision 2's fade keeps terms
+# up to 2*pi); truncate and fade / none 0.65, box / none 0.42; a mode / its
+# revision-1 row 0.78; box / truncate 0.82; box+erf / box on TR and S
+# 0.92; TextureSystem / none 0.47; fade / truncate on T 0.99 (sky), 1.00
+# (zoom, 0.998).
+# Results are deterministic: only a change of the code moves them.
 # --------------------------------------------------------------------------
 MARGINS = {
-    "alias": 0.6,            # filtered alias energy / none's
-    "box_none_T": 0.8,       # box RMSE / none RMSE on T
-    "box_truncate_T": 0.9,   # box RMSE / truncate RMSE on T
-    "fade_none_T": 1.0,      # fade RMSE / none RMSE on T
-    "box_none_TR": 1.0,      # box RMSE / none RMSE on TR, S
-    "widen": 0.85,           # +wD RMSE / its unwidened row, TR and S
-    "pf_truncate": 0.9,      # +pf RMSE / truncate RMSE on T
-    "pf_best": 0.9,          # box+pf+wD / the best model mode, every channel
+    "alias": 0.7,            # filtered alias energy / none's
+    "mode_none": 0.8,        # truncate, fade RMSE / none's
+    "box_none": 0.6,         # box RMSE / none's
+    "revision": 0.85,        # a mode's RMSE / its revision-1 row's
+    "box_truncate": 0.9,     # box RMSE / truncate's
+    "erf_box": 0.97,         # box+erf / box on TR and S
+    "ts_none": 0.6,          # TextureSystem / none
+    "fade_truncate": 1.0,    # fade / truncate on T (issue 12)
 }
 
 for scene in SCENES:
@@ -120,45 +122,51 @@ for scene in SCENES:
             at_most("%s %s: %s removes aliased energy" % (scene, ch, mode),
                     value(scene, ch, mode, "alias_rms"),
                     value(scene, ch, "none", "alias_rms"), MARGINS["alias"])
+            at_most("%s %s: %s beats none" % (scene, ch, mode),
+                    value(scene, ch, mode), none,
+                    MARGINS["box_none" if mode == "box" else "mode_none"])
+            at_most("%s %s: %s beats revision 1's %s" % (scene, ch, mode,
+                                                        mode),
+                    value(scene, ch, mode), value(scene, ch, mode + " r1"),
+                    MARGINS["revision"])
+        at_most("%s %s: box beats truncate" % (scene, ch),
+                value(scene, ch, "box"), value(scene, ch, "truncate"),
+                MARGINS["box_truncate"])
         if ch == "T":
-            at_most("%s T: box beats none" % scene, value(scene, ch, "box"),
-                    none, MARGINS["box_none_T"])
-            at_most("%s T: box beats truncate" % scene,
-                    value(scene, ch, "box"), value(scene, ch, "truncate"),
-                    MARGINS["box_truncate_T"])
-            at_most("%s T: fade beats none" % scene, value(scene, ch, "fade"),
-                    none, MARGINS["fade_none_T"])
-            for mode in ("truncate", "fade", "box"):
-                at_most("%s T: %s is no worse than none" % (scene, mode),
-                        value(scene, ch, mode), none, 1.0)
             expect(KNOWN_FADE_VS_TRUNCATE, "%s T: fade beats truncate" % scene,
                    scene, ch, value(scene, ch, "fade"),
-                   value(scene, ch, "truncate"), 1.0)
-            for mode in ("fade+pf", "box+pf"):
-                at_most("%s T: %s beats truncate" % (scene, mode),
-                        value(scene, ch, mode), value(scene, ch, "truncate"),
-                        MARGINS["pf_truncate"])
+                   value(scene, ch, "truncate"), MARGINS["fade_truncate"])
         else:
-            at_most("%s %s: box is no worse than none" % (scene, ch),
-                    value(scene, ch, "box"), none, MARGINS["box_none_TR"])
-            for mode in ("fade", "box"):
-                at_most("%s %s: widening D helps %s" % (scene, ch, mode),
-                        value(scene, ch, mode + "+wD"), value(scene, ch, mode),
-                        MARGINS["widen"])
-                at_most("%s %s: %s+wD is no worse than none"
-                        % (scene, ch, mode), value(scene, ch, mode + "+wD"),
-                        none, 1.0)
-            expect(KNOWN_FADE_VS_NONE,
-                   "%s %s: fade is no worse than none" % (scene, ch), scene,
-                   ch, value(scene, ch, "fade"), none, 1.0)
-        best = min(value(scene, ch, m) for m in
-                   ("truncate", "fade", "box") if value(scene, ch, m))
-        at_most("%s %s: box+pf+wD beats every model mode" % (scene, ch),
-                value(scene, ch, "box+pf+wD"), best, MARGINS["pf_best"])
+            at_most("%s %s: box+erf beats box" % (scene, ch),
+                    value(scene, ch, "box+erf"), value(scene, ch, "box"),
+                    MARGINS["erf_box"])
         if scene != "ellipsoids":
             for mode in ("ts trilinear", "ts aniso"):
                 at_most("%s %s: %s beats none" % (scene, ch, mode),
-                        value(scene, ch, mode), none, 1.0)
+                        value(scene, ch, mode), none, MARGINS["ts_none"])
+
+# Issue 12's targets for the default (box) at this size: RMSE of T within
+# 1.5x the 4x4 render's, TR and S within 2x; on the planar scenes no worse
+# than ts aniso.  Where the default misses one it is a KNOWN line (docs/aa.md
+# gives the full-size figures and why).
+KNOWN_TARGETS = {("ellipsoids", "T", "4x4"), ("ellipsoids", "TR", "4x4"),
+                 ("sky_rotated", "T", "ts"), ("zoom", "TR", "ts")}
+for scene in ("sky", "sky_rotated"):
+    for ch in ("TR", "S"):
+        KNOWN_TARGETS.add((scene, ch, "ts"))
+for scene in SCENES:
+    for ch in CHANNELS:
+        checks = [("4x4", "none 4x4", 1.5 if ch == "T" else 2.0)]
+        if scene != "ellipsoids":
+            checks.append(("ts", "ts aniso", 1.0))
+        for tag, other, factor in checks:
+            what = "%s %s: target: box within %gx %s" % (scene, ch, factor,
+                                                         other)
+            lhs, rhs = value(scene, ch, "box"), value(scene, ch, other)
+            if (scene, ch, tag) in KNOWN_TARGETS:
+                known(what, lhs, factor * rhs)
+            else:
+                at_most(what, lhs, rhs, factor)
 
 # Every band with pixels has its figures; the bands split the image.
 for scene in SCENES:

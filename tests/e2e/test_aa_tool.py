@@ -1,16 +1,17 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: gardner-aa as a tool (issue 6).
+"""End-to-end: gardner-aa as a tool (issues 6 and 12).
 
 * Outputs: table.txt (with the targets), table.csv, profile.csv and, per
   scene, the reference, every render and its difference image, with the
   documented channels; each difference image is render - reference.
 * It measures what users get: its sky renders equal the plug-in's
-  `view=sky` T and TR bit for bit in every aa mode, and its shaded result
-  equals the plug-in's R (color 1, premultiplied).
+  `view=sky` T and TR bit for bit in every aa mode, with the defaults and
+  as revision 1 (aa_phase=carson:aa_widen=0, fade at half the cutoff), and
+  its shaded result equals the plug-in's R (color 1, premultiplied).
 * Its own evaluators agree with the library's: with aa_cutoff so large
-  that fade keeps every term, fade, fade+wD and fade+pf all equal none.
+  that fade keeps every term, fade and fade r1 equal none.
 * Determinism: two runs on 1 and 2 threads write the same pixels and the
   same table (all but the timing column).
 * Errors: bad options and keys exit 2 with a message naming the option
@@ -41,8 +42,9 @@ PLOT = os.path.join(e2e.SOURCE_DIR, "tools", "gardner-aa", "plot.py")
 SMALL = ["-q", "--res", "48x32", "--ref", "4", "--zoom-res", "24x24",
          "--zoom-frames", "3", "--frames", "3", "--frame-res", "24x16",
          "--frame-ref", "2", "--time", "0"]
-MODES = ["none", "truncate", "fade", "box", "fade+wD", "box+wD", "fade+pf",
-         "box+pf", "box+pf+wD", "none 4x4"]
+MODES = ["none", "truncate", "fade", "box", "truncate r1", "fade r1",
+         "box r1", "box+erf", "none 4x4"]
+SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids")
 TS_MODES = ["ts trilinear", "ts aniso"]
 
 
@@ -75,7 +77,7 @@ if not t.check("a small run succeeds", r.rc == 0, r):
     t.finish()
 files = listing(out1)
 expected = {"table.txt", "table.csv", "profile.csv"}
-for scene in ("sky", "zoom", "ellipsoids"):
+for scene in SCENES:
     expected.add("%s_reference.exr" % scene)
     for m in MODES + (TS_MODES if scene != "ellipsoids" else []):
         expected.add("%s_%s.exr" % (scene, stem(m)))
@@ -86,7 +88,7 @@ t.check("every output is written, nothing else (%d files)" % len(files),
                                   sorted(set(files) - expected)))
 table_txt = open(os.path.join(out1, "table.txt")).read()
 t.check("table.txt has the table and the targets",
-        "Targets (issue 6)" in table_txt and "rmse/4x4" in table_txt
+        "Targets (issue 12)" in table_txt and "rmse/4x4" in table_txt
         and "ns/px" in table_txt, table_txt[:2000])
 t.check("the table goes to stdout too", r.out == table_txt,
         "stdout and table.txt differ")
@@ -98,7 +100,7 @@ t.check("table.csv has the documented columns",
         and "alias_rms" in header and "flicker" in header
         and "pop" in header and "ns_per_pixel" in header, header)
 t.check("table.csv: one row per scene, channel and render, and one per "
-        "reference", len(csv_rows) == 3 + 3 * (2 * (len(MODES) + 2)
+        "reference", len(csv_rows) == 4 + 3 * (3 * (len(MODES) + 2)
                                                 + len(MODES)), len(csv_rows))
 prof = open(os.path.join(out1, "profile.csv")).read().splitlines()
 t.check("profile.csv has rows for the plot",
@@ -124,10 +126,17 @@ t.check("the zoom frames are stacked top to bottom (24 x 3*24)",
 # --------------------------------------------------------------------------
 # What the plug-in serves
 # --------------------------------------------------------------------------
-for mode in ("none", "truncate", "fade", "box"):
-    mine = channels(os.path.join(out1, "sky_%s.exr" % mode))
+# The model's rows take the defaults (revision 2); the r1 rows are revision
+# 1's keys (model.md §5.6).
+PLUGIN_KEYS = {"none": "aa=none", "truncate": "aa=truncate", "fade": "aa=fade",
+               "box": "aa=box",
+               "truncate r1": "aa=truncate:aa_phase=carson:aa_widen=0",
+               "fade r1": "aa=fade:aa_cutoff=0.5:aa_phase=carson:aa_widen=0",
+               "box r1": "aa=box:aa_phase=carson:aa_widen=0"}
+for mode, keys in PLUGIN_KEYS.items():
+    mine = channels(os.path.join(out1, "sky_%s.exr" % stem(mode)))
     name = ("gardner:res=48x32:view=sky:altitude=2:pitch=10:fov=40:seed=3:"
-            "aa=%s:channels=T,TR,R,A" % mode)
+            "%s:channels=T,TR,R,A" % keys)
     img = t.guard("read %s" % name, e2e.read_image, name)
     if img is None:
         continue
@@ -177,12 +186,37 @@ r3 = run_tool(SMALL + ["--scenes", "sky,ellipsoids", "--no-texture-system",
 t.check("a run with aa_cutoff=1e9 succeeds", r3.rc == 0, r3)
 for scene in ("sky", "ellipsoids"):
     base = channels(os.path.join(out3, "%s_none.exr" % scene))
-    for m in ("fade", "fade+wD", "fade+pf"):
+    for m in ("fade", "fade r1"):
         other = channels(os.path.join(out3, "%s_%s.exr" % (scene, stem(m))))
         t.check("%s, every term kept: %s equals none" % (scene, m),
                 all(e2e.max_abs(other[c], base[c]) <= 1e-6
                     for c in ("T", "TR", "S")),
                 {c: e2e.max_abs(other[c], base[c]) for c in base})
+
+# The --sidebands experiment is the series itself where the footprint
+# filters nothing: with low base frequencies, at the pixels whose footprint
+# is under 1e-5 base periods, its Jacobi-Anger sum equals eq. 6/7 (none),
+# up to the sidebands it leaves out past |n| = 8 (J_9(pi/2) = 2e-7 for the
+# sky's phase; J_9(pi) = 1.3e-4 for eq. 7's zphase, whence 2e-5 there).
+out4 = t.path("run4")
+r4 = run_tool(SMALL + ["--scenes", "sky,ellipsoids", "--no-texture-system",
+                       "--no-revision-1", "--no-erf", "--sidebands",
+                       "--frames", "0", "--out", out4, "fx=1e-5", "fy=1e-5",
+                       "seed=5"])
+t.check("a run with --sidebands succeeds", r4.rc == 0, r4)
+for scene, tol in (("sky", 1e-6), ("ellipsoids", 2e-5)):
+    ref = channels(os.path.join(out4, "%s_reference.exr" % scene))
+    base = channels(os.path.join(out4, "%s_none.exr" % scene))
+    other = channels(os.path.join(out4, "%s_box_sb.exr" % scene))
+    near = (ref["measured"] > 0.5) & (ref["nu"] < 1e-5)
+    t.check("%s, nothing filtered: box+sb equals none to %g (%d pixels, T "
+            "spans %.3g)" % (scene, tol, near.sum(),
+                             float(np.ptp(base["T"][near]))
+                             if near.any() else 0),
+            near.sum() > 50 and float(np.ptp(base["T"][near])) > 3e-4
+            and e2e.max_abs(other["T"][near], base["T"][near]) <= tol,
+            e2e.max_abs(other["T"][near], base["T"][near])
+            if near.any() else "no pixel")
 
 # --------------------------------------------------------------------------
 # Errors: message, exit code, no partial outputs
@@ -191,7 +225,8 @@ before = snapshot(out1)
 BAD = [
     (["--res", "0x5"], "option '--res'", "expected WxH"),
     (["--ref", "6"], "option '--ref'", "a multiple of 4"),
-    (["--scenes", "sky,moon"], "option '--scenes'", "sky, zoom, ellipsoids"),
+    (["--scenes", "sky,moon"], "option '--scenes'",
+     "sky, sky_rotated, zoom, ellipsoids"),
     (["--bogus"], "unknown option '--bogus'", ""),
     (["--out"], "option '--out' needs a value", ""),
     (["gain=1.5"], "key 'gain'", "expected a number in (0, 1)"),

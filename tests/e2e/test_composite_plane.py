@@ -104,11 +104,12 @@ for label, z, look, up, N, flip in (
                       % tag, Z[solid], np.full(int(solid.sum()),
                                                abs(ALT - z)), 1e-3)
 
-# aa_widen (beyond the paper): eq. 9 widened by the variance the weights
-# removed, as gardner_spec computes it.
+# aa_widen (model.md §5.5): eq. 9 widened by the variance the weights
+# removed, as gardner_spec computes it; the default 12 against 0.
 cam = {"position": [CX, CY, 0.0], "look_at": [CX, CY, 1.0], "up": [0, -1, 0],
        "orthographic": True, "view_height": 1.0, "resolution": [W, H]}
-for extra in ({"aa_widen": 12.0}, {"aa_widen": 3.0, "aa": "box"}):
+for extra in ({"aa_widen": 12.0},
+              {"aa_widen": 3.0, "aa": "box", "aa_phase": "carson"}):
     tag = ", ".join("%s=%s" % kv for kv in extra.items())
     r, img = ce.render(t, scene(cam, 40, extra), "widen.exr", "--type",
                        "float")
@@ -116,7 +117,7 @@ for extra in ({"aa_widen": 12.0}, {"aa_widen": 3.0, "aa": "box"}):
         exp, _, _ = expected(np.array([0.0, 0, -1]), np.array([0.0, 0, -1]),
                              sun_dir(70, 40), extra)
         plain, _, _ = expected(np.array([0.0, 0, -1]), np.array([0.0, 0, -1]),
-                               sun_dir(70, 40))
+                               sun_dir(70, 40), dict(extra, aa_widen=0.0))
         t.check_close("%s: opacity is 1 - TR of eq. 9 widened" % tag,
                       ce.rgba(img)[..., 3], exp[..., 3], 1e-4)
         t.check("%s: widening changes the opacity (max change %.3f)"

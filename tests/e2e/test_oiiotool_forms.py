@@ -202,12 +202,13 @@ if full is not None:
 for name, expect in (
         ("gardner:res=64x32:seed=3",
          {"gardner:seed": "3", "gardner:window": "0, 0, 2, 1",
-          "gardner:terms": "6", "gardner:aa": "fade", "gardner:gain": "0.707",
+          "gardner:terms": "6", "gardner:aa": "box", "gardner:gain": "0.707",
+          "gardner:aa_phase": "filter", "gardner:aa_widen": "12",
           "gardner:t0": "auto", "gardner:coverage": "unset",
           "gardner:resolved_t1": "0.25"}),
-        ("gardner:res=64x32,seed=3,terms=auto,aa=box,window=-1,2,3,4.5",
+        ("gardner:res=64x32,seed=3,terms=auto,aa=fade,window=-1,2,3,4.5",
          {"gardner:seed": "3", "gardner:window": "-1, 2, 3, 4.5",
-          "gardner:terms": "auto", "gardner:aa": "box"}),
+          "gardner:terms": "auto", "gardner:aa": "fade"}),
         ("gardner:res=40x30:seed=-1:t1=0.375:fx=2.5",
          {"gardner:seed": "18446744073709551615", "gardner:fx": "2.5",
           # The key as given and the threshold in force, side by side.

@@ -112,21 +112,27 @@ check_name("gardner:res=256x128", "default")
 for mode in ("none", "truncate", "fade", "box"):
     check_name("gardner:res=256x128:aa=%s" % mode, "aa_" + mode)
 
-# The default mode is fade (model.md §5.3): the default image is the fade image.
+# The default mode is box (model.md §5.6): the default image is the box image.
 a = t.guard("read default", e2e.read_image, t.path("default.exr"))
-b = t.guard("read fade", e2e.read_image, t.path("aa_fade.exr"))
+b = t.guard("read box", e2e.read_image, t.path("aa_box.exr"))
 if a is not None and b is not None:
-    t.check("default aa is fade: identical pixels",
+    t.check("default aa is box: identical pixels",
             np.array_equal(a.pixels, b.pixels))
 
 # Controls: the modes really differ where the footprint truncates, so the
 # per-mode checks above and below can tell a wrong weight from a right one.
-for res, extra in (("256x128", ""), ("64x32", ""), ("256x128", ":terms=auto")):
+# At 256x128 every term is below pi (none, truncate and fade agree); at
+# powers of two a term's rate is pi or 2pi exactly, where truncate and
+# revision 2's fade agree: 96x48 tells them apart.
+for res, extra in (("256x128", ""), ("64x32", ""), ("256x128", ":terms=auto"),
+                   ("96x48", "")):
     refs = {m: spec.image_for_name("gardner:res=%s%s:aa=%s" % (res, extra, m))
             [0] for m in ("none", "truncate", "fade", "box")}
-    pairs = [("none", "fade"), ("none", "box"), ("fade", "box")]
-    if res == "64x32" or extra:
-        pairs += [("none", "truncate"), ("truncate", "fade")]
+    pairs = [("none", "box"), ("fade", "box"), ("truncate", "box")]
+    if res != "256x128" or extra:
+        pairs += [("none", "truncate"), ("none", "fade")]
+    if res == "96x48":
+        pairs += [("truncate", "fade")]
     for m1, m2 in pairs:
         d = e2e.max_abs(refs[m1], refs[m2])
         t.check("control: model aa=%s and aa=%s differ by > 10*tol at %s%s "
@@ -137,8 +143,10 @@ for res, extra in (("256x128", ""), ("64x32", ""), ("256x128", ":terms=auto")):
 check_names([("gardner:res=64x32:aa=%s" % m, "small_" + m)
              for m in ("none", "truncate", "fade", "box")]
             + [("gardner:res=256x128:terms=auto:aa=%s" % m, "auto_" + m)
-               for m in ("none", "truncate", "fade", "box")],
-            direct=("auto_fade",))
+               for m in ("none", "truncate", "fade", "box")]
+            + [("gardner:res=96x48:aa=%s" % m, "mid_" + m)
+               for m in ("truncate", "fade")],
+            direct=("auto_box", "mid_fade"))
 
 # --------------------------------------------------------------------------
 # 2. More parameter sets.
@@ -167,15 +175,19 @@ more = [
     "gardner:res=256x128:aa=truncate:aa_cutoff=2",
     "gardner:res=256x128:t1=0.4:d=0.1",
     "gardner:res=256x128:t1=-0.2:d=2.5:seed=9",
-    # aa_widen (beyond the paper): eq. 9 widened by the removed variance.
+    # aa_widen (model.md §5.5): eq. 9 widened by the removed variance.
     "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=12:seed=3",
     "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_widen=4:t1=0.3",
-    # aa_phase=filter (beyond the paper): the modulation's sidebands filtered
-    # apart from the carrier.
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=0:seed=3",
+    # aa_phase (model.md §5.2): the modulation's sidebands filtered apart
+    # from the carrier (the default), and revision 1's Carson rate.
     "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=filter:seed=3",
     "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=filter:phase=2.5"
     ":terms=auto",
-    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=filter:aa_widen=12",
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=carson:aa_widen=0",
+    "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=carson:aa_widen=12",
+    "gardner:res=128x64:window=0,0,24,12:aa=truncate:aa_phase=carson"
+    ":aa_widen=0:seed=3",
     # model.md §4: time with wind translates, evolve changes the psi phases.
     "gardner:res=256x128:time=2:wind=0.3,-0.1,0",
     "gardner:res=256x128:seed=7:time=2:evolve=0.7",
@@ -278,7 +290,8 @@ if lo is not None and hi is not None:
     # 3W-wide image share a centre: with aa=none they are the same sample.
     t.check_close("aa=none: 288x144 pixels (3i+1, 3j+1) equal the 96x48 "
                   "pixels (i, j)", hi.pixels[1::3, 1::3, :], lo.pixels, 1e-5)
-# With the default fade (the fade_* images above) both are the same
+# With the default box (the fade_* images above, named before the default
+# changed) both are the same
 # continuous texture at their own band limit: each equals the model at its
 # own centres and footprint.
 

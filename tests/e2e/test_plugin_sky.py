@@ -16,11 +16,13 @@ documentation:
   P(u, v) = O + s(u, v) d(u, v), s = (A - h)/d_z,
   dP/du = s (dd/du - (dd/du)_z / d_z * d), likewise for v, where
   dd/du = right * 2 tan(fov/2) aspect / W, dd/dv = -up * 2 tan(fov/2) / H;
-  Dx = max(|dPx/du|, |dPx/dv|), Dy likewise.  (Checked here against tiny
-  central differences of the exact intersection.)
+  a = dP/du, b = dP/dv span the footprint's parallelogram (the box weight
+  and aa_phase=filter), Dx = max(|dPx/du|, |dPx/dv|), Dy likewise
+  (aa_phase=carson).  (Checked here against tiny central differences of
+  the exact intersection.)
 
 then gardner_spec's texture with each pixel's own antialiasing weights, and
-eq. 9.  The plug-in's T and TR must match to 2e-4 for two cameras and every
+eq. 9 with D widened by aa_widen (model.md §5.5).  The plug-in's T and TR must match to 2e-4 for two cameras and every
 `aa` mode; pixels whose ray misses the plane are T = 0, TR = 1 exactly; near
 the horizon `aa=fade` truncates the series, so those rows vary less than
 with `aa=none`.
@@ -107,17 +109,20 @@ def footprints(cam, W, H):
 
 def reference(cam, W, H, params):
     """(T, TR, hit mask): gardner_spec's texture at each hit point with that
-    pixel's footprint (model.md §5.1), eq. 9; T = 0, TR = 1 off the plane."""
+    pixel's footprint (model.md §5.1), eq. 9 widened by aa_widen (§5.5);
+    T = 0, TR = 1 off the plane."""
     model = spec.Model(params)
     P, _, mask = hits(cam, W, H)
     dPdu, dPdv, _ = footprints(cam, W, H)
     Dx = np.maximum(np.abs(dPdu[:, :, 0]), np.abs(dPdv[:, :, 0]))
     Dy = np.maximum(np.abs(dPdu[:, :, 1]), np.abs(dPdv[:, :, 1]))
     T = np.zeros((H, W))
+    TR = np.ones((H, W))
     for j, i in zip(*np.nonzero(mask)):
-        T[j, i] = model.T(P[j, i, 0], P[j, i, 1], Dx[j, i], Dy[j, i])
-    TR = spec.translucency(T, model.p["t1"], model.p["d"])
-    TR[~mask] = 1.0
+        # model.md §5.1: the parallelogram a = dP/du, b = dP/dv.
+        fp = (Dx[j, i], Dy[j, i], tuple(dPdu[j, i, :2]), tuple(dPdv[j, i, :2]))
+        T[j, i] = model.T(P[j, i, 0], P[j, i, 1], *fp)
+        TR[j, i] = model.TR(T[j, i], model.p["t1"], *fp)  # eq. 9, §5.5
     return T, TR, mask
 
 

@@ -10,12 +10,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <glm/geometric.hpp>
+
 #include <cmath>
 #include <limits>
 #include <vector>
 
 using namespace gardner;
 using gardner_test::make;
+using gardner_test::TestRng;
 
 namespace {
 
@@ -30,7 +33,7 @@ spec_weight(AAMode mode, double q, double rho)
     case AAMode::None: return 1;
     case AAMode::Truncate: return rho <= q * kTestPi ? 1 : 0;
     case AAMode::Fade: {
-        double e0 = q * kTestPi / 2, e1 = q * kTestPi;
+        double e0 = q * kTestPi, e1 = 2 * q * kTestPi;  // revision 2
         double t  = std::min(std::max((rho - e0) / (e1 - e0), 0.0), 1.0);
         return 1 - t * t * (3 - 2 * t);
     }
@@ -82,23 +85,23 @@ TEST_CASE("AA: truncate is 1 up to q*pi and 0 past it", "[aa]")
 
 
 
-TEST_CASE("AA: fade is 1 below q*pi/2, 0 from q*pi, 1/2 at 3q*pi/4", "[aa]")
+TEST_CASE("AA: fade is 1 below q*pi, 0 from 2q*pi, 1/2 at 3q*pi/2", "[aa]")
 {
     for (double q : { 1.0, 0.5 }) {
         CAPTURE(q);
         CHECK(aa_weight(AAMode::Fade, q, 0.0) == 1.0);
-        CHECK(aa_weight(AAMode::Fade, q, 0.25 * q * kTestPi) == 1.0);
         CHECK(aa_weight(AAMode::Fade, q, 0.5 * q * kTestPi) == 1.0);
-        CHECK(aa_weight(AAMode::Fade, q, 0.5 * q * kTestPi * (1 + 1e-6)) < 1.0);
-        CHECK(aa_weight(AAMode::Fade, q, 0.75 * q * kTestPi)
+        CHECK(aa_weight(AAMode::Fade, q, q * kTestPi) == 1.0);
+        CHECK(aa_weight(AAMode::Fade, q, q * kTestPi * (1 + 1e-6)) < 1.0);
+        CHECK(aa_weight(AAMode::Fade, q, 1.5 * q * kTestPi)
               == Approx(0.5).margin(1e-14));
-        CHECK(aa_weight(AAMode::Fade, q, q * kTestPi * (1 - 1e-6)) > 0.0);
-        CHECK(aa_weight(AAMode::Fade, q, q * kTestPi) == 0.0);
-        CHECK(aa_weight(AAMode::Fade, q, 3 * q * kTestPi) == 0.0);
+        CHECK(aa_weight(AAMode::Fade, q, 2 * q * kTestPi * (1 - 1e-6)) > 0.0);
+        CHECK(aa_weight(AAMode::Fade, q, 2 * q * kTestPi) == 0.0);
+        CHECK(aa_weight(AAMode::Fade, q, 6 * q * kTestPi) == 0.0);
         // smoothstep in between, and never increasing
         double prev = 1;
         for (int k = 0; k <= 100; ++k) {
-            double rho = 1.2 * q * kTestPi * k / 100;
+            double rho = 2.4 * q * kTestPi * k / 100;
             double w   = aa_weight(AAMode::Fade, q, rho);
             CAPTURE(rho);
             CHECK(w == Approx(spec_weight(AAMode::Fade, q, rho)).margin(1e-14));
@@ -106,9 +109,27 @@ TEST_CASE("AA: fade is 1 below q*pi/2, 0 from q*pi, 1/2 at 3q*pi/4", "[aa]")
             prev = w;
         }
     }
-    // a hand value: rho = 0.9 q pi, t = 0.8, smoothstep = 0.896
-    CHECK(aa_weight(AAMode::Fade, 1.0, 0.9 * kTestPi)
+    // a hand value: rho = 1.8 q pi, t = 0.8, smoothstep = 0.896
+    CHECK(aa_weight(AAMode::Fade, 1.0, 1.8 * kTestPi)
           == Approx(1 - 0.896).margin(1e-12));
+}
+
+
+
+TEST_CASE("AA: revision 1's fade is fade with aa_cutoff halved", "[aa]")
+{
+    // model.md §5.6: revision 1 faded over q*pi/2 .. q*pi.
+    for (double q : { 1.0, 0.5, 1.7 })
+        for (int k = 0; k <= 200; ++k) {
+            double rho = 1.2 * q * kTestPi * k / 200;
+            double t   = std::min(std::max((rho - q * kTestPi / 2)
+                                               / (q * kTestPi / 2),
+                                           0.0),
+                                  1.0);
+            CAPTURE(q, rho);
+            CHECK(aa_weight(AAMode::Fade, q / 2, rho)
+                  == Approx(1 - t * t * (3 - 2 * t)).margin(1e-14));
+        }
 }
 
 
@@ -142,11 +163,60 @@ TEST_CASE("AA: box is sinc(rho/2) below 2*pi*q and 0 from there", "[aa]")
 
 
 
-TEST_CASE("AA: footprint_from_derivatives is the component-wise max |.|",
+TEST_CASE("AA: box over a turned parallelogram is its box filter", "[aa]")
+{
+    // model.md §5.1: the mean of sin(k·p + c) over p0 + s·a + t·b,
+    // s, t in [-1/2, 1/2], by a 256 × 256 midpoint rule, is
+    // w·sin(k·p0 + c); c is chosen so that sin(k·p0 + c) = 1.
+    TestRng rng(31);
+    for (int n = 0; n < 60; ++n) {
+        glm::dvec3 a(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        glm::dvec3 b(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        glm::dvec3 k(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+        const double q = n % 3 == 0 ? 0.5 : 1.0;
+        Footprint fp   = footprint_from_derivatives(a, b);
+        const int M    = 256;
+        double mean    = 0;
+        for (int i = 0; i < M; ++i)
+            for (int j = 0; j < M; ++j) {
+                double s = (i + 0.5) / M - 0.5, t = (j + 0.5) / M - 0.5;
+                mean += std::cos(s * glm::dot(k, a) + t * glm::dot(k, b));
+            }
+        mean /= double(M) * M;
+        double wu = glm::dot(k, a), wv = glm::dot(k, b);
+        double rho = std::max(std::fabs(wu), std::fabs(wv));
+        CAPTURE(n, wu, wv, rho);
+        double w = aa_weight(AAMode::Box, q, k, fp);
+        if (rho < 2 * kTestPi * q)
+            CHECK(w == Approx(mean).margin(2e-5));
+        else
+            CHECK(w == 0.0);
+        // The other modes take rho = max(|w_u|, |w_v|) (model.md §5.3).
+        for (AAMode m : { AAMode::None, AAMode::Truncate, AAMode::Fade })
+            CHECK(aa_weight(m, q, k, fp) == spec_weight(m, q, rho));
+    }
+    // Axis-aligned steps: the one-dimensional sinc of revision 1.
+    Footprint fp { 0.01, 0.02, 0.03 };
+    for (double F : { 1.0, 30.0, 200.0, 400.0 }) {
+        CAPTURE(F);
+        CHECK(aa_weight(AAMode::Box, 1.0, { F, 0, 0 }, fp)
+              == aa_weight(AAMode::Box, 1.0, F * 0.01));
+        CHECK(aa_weight(AAMode::Box, 1.0, { 0, F, 0 }, fp)
+              == aa_weight(AAMode::Box, 1.0, F * 0.02));
+        CHECK(aa_weight(AAMode::Box, 1.0, { 0, 0, F }, fp)
+              == aa_weight(AAMode::Box, 1.0, F * 0.03));
+    }
+}
+
+
+
+TEST_CASE("AA: footprint_from_derivatives keeps a, b and their max |.|",
           "[aa]")
 {
     Footprint fp = footprint_from_derivatives({ -0.5, 0.25, 0.0 },
                                               { 0.125, -2.0, -3.0 });
+    CHECK(fp.a == glm::dvec3(-0.5, 0.25, 0.0));
+    CHECK(fp.b == glm::dvec3(0.125, -2.0, -3.0));
     CHECK(fp.dx == 0.5);
     CHECK(fp.dy == 2.0);
     CHECK(fp.dz == 3.0);
@@ -324,6 +394,7 @@ TEST_CASE("AA: a truncated series keeps the K of all n terms", "[aa]")
     // <= π for i <= 2 only.  T = K·(Sx₂+T0)·(Sy₂+T0) with K of all 6 terms.
     TextureParams p;
     p.aa               = AAMode::Truncate;
+    p.aa_phase         = AAPhase::Carson;  // model.md §5.2's first revision
     GardnerTexture tex = make(p);
     double sumC = 0;
     for (int i = 0; i < 6; ++i)

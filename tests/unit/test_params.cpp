@@ -115,9 +115,9 @@ unusual_params()
     t.time           = -2.5;
     t.wind           = { 3, -4, 1e10 };
     t.evolve         = 0.3;
-    t.aa             = AAMode::Box;
+    t.aa             = AAMode::Truncate;  // not the default box
     t.aa_cutoff      = 0.8;
-    t.aa_phase       = AAPhase::Filter;
+    t.aa_phase       = AAPhase::Carson;  // not the default filter
     p.shading.ambient   = 0.125;
     p.shading.texmix    = 1;
     p.shading.specmix   = 0;
@@ -195,7 +195,7 @@ TEST_CASE("Params: param_strings of the defaults lists the model defaults",
                             { "ambient", 0.5 },  { "texmix", 0.4 },
                             { "specmix", 0.25 }, { "shininess", 8 },
                             { "t1", 0.25 },      { "t2", 0.45 },
-                            { "d", 0.25 },       { "aa_widen", 0 } };
+                            { "d", 0.25 },       { "aa_widen", 12 } };
     for (const Num& n : scalars) {
         CAPTURE(n.key, value_of(p, n.key));
         CHECK(std::stod(value_of(p, n.key)) == n.value);
@@ -203,8 +203,8 @@ TEST_CASE("Params: param_strings of the defaults lists the model defaults",
     CHECK(value_of(p, "terms") == "6");
     CHECK(value_of(p, "t0") == "auto");
     CHECK(value_of(p, "seed") == "0");
-    CHECK(value_of(p, "aa") == "fade");
-    CHECK(value_of(p, "aa_phase") == "carson");
+    CHECK(value_of(p, "aa") == "box");  // model.md §5.6, revision 2
+    CHECK(value_of(p, "aa_phase") == "filter");
     CHECK(numbers(value_of(p, "offset")) == std::vector<double> { 0, 0, 0 });
     CHECK(numbers(value_of(p, "wind")) == std::vector<double> { 0, 0, 0 });
     CHECK(numbers(value_of(p, "color")) == std::vector<double> { 1, 1, 1 });
@@ -223,13 +223,13 @@ TEST_CASE("Params: every model name accepts its default", "[params]")
             { "zphase", "3.141592653589793" }, { "seed", "0" },
             { "offset", "0,0,0" },     { "time", "0" },
             { "wind", "0,0,0" },       { "evolve", "0" },
-            { "aa", "fade" },          { "aa_cutoff", "1" },
-            { "aa_phase", "carson" },
+            { "aa", "box" },           { "aa_cutoff", "1" },
+            { "aa_phase", "filter" },
             { "ambient", "0.5" },      { "texmix", "0.4" },
             { "specmix", "0.25" },     { "shininess", "8" },
             { "color", "1,1,1" },      { "t1", "0.25" },
             { "t2", "0.45" },          { "d", "0.25" },
-            { "aa_widen", "0" } };
+            { "aa_widen", "12" } };
     ModelParams p = unusual_params();
     for (auto& kv : defaults) {
         CAPTURE(kv.first, kv.second);
@@ -439,8 +439,8 @@ TEST_CASE("Params: aa_phase accepts carson and filter", "[params]")
     CHECK(set_param(p, "aa_phase", " carson ") == "");
     CHECK(p.texture.aa_phase == AAPhase::Carson);
     CHECK(set_param(p, "aa_phase", "Filter")
-          == "key 'aa_phase': 'Filter' is not a mode; expected carson (model.md "
-             "§5.2) or filter");
+          == "key 'aa_phase': 'Filter' is not a mode; expected filter or "
+             "carson (model.md §5.2)");
     CHECK(p.texture.aa_phase == AAPhase::Carson);
 }
 

@@ -187,6 +187,9 @@ TEST_CASE("PlaneView: pixel centres and footprint per model.md §8",
         CHECK(v.footprint().dx == std::fabs(w.x1 - w.x0) / W);
         CHECK(v.footprint().dy == std::fabs(w.y1 - w.y0) / H);
         CHECK(v.footprint().dz == 0.0);
+        // model.md §5.6: a = (Δx, 0, 0), b = (0, Δy, 0).
+        CHECK(v.footprint().a == glm::dvec3(v.footprint().dx, 0.0, 0.0));
+        CHECK(v.footprint().b == glm::dvec3(0.0, v.footprint().dy, 0.0));
         // the first and last centres sit half a pixel inside the window
         CHECK(v.x_center(0) - w.x0
               == Approx((w.x1 - w.x0) / (2 * W)).margin(1e-9));

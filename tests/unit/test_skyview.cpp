@@ -80,6 +80,13 @@ TEST_CASE("Sky view: footprints equal finite differences of real hits",
             CHECK(hit->footprint.dx == Approx(dx).epsilon(1e-6));
             CHECK(hit->footprint.dy == Approx(dy).epsilon(1e-6));
             CHECK(std::fabs(hit->footprint.dz) < 1e-9);  // on the plane
+            // model.md §5.1: a = ∂p/∂u and b = ∂p/∂v themselves.
+            for (int c = 0; c < 3; ++c) {
+                CHECK(hit->footprint.a[c]
+                      == Approx(du[c]).epsilon(1e-6).margin(1e-9 * dx));
+                CHECK(hit->footprint.b[c]
+                      == Approx(dv[c]).epsilon(1e-6).margin(1e-9 * dy));
+            }
         }
 }
 

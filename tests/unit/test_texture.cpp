@@ -59,7 +59,7 @@ ref_weight(AAMode mode, LD q, LD rho)
     case AAMode::None: return 1;
     case AAMode::Truncate: return rho <= q * kRefPi ? 1 : 0;
     case AAMode::Fade: {
-        LD e0 = q * kRefPi / 2, e1 = q * kRefPi;
+        LD e0 = q * kRefPi, e1 = 2 * q * kRefPi;  // revision 2
         LD t = (rho - e0) / (e1 - e0);
         t    = t < 0 ? 0 : (t > 1 ? 1 : t);
         return 1 - t * t * (3 - 2 * t);
@@ -70,6 +70,23 @@ ref_weight(AAMode mode, LD q, LD rho)
         return rho == 0 ? 1 : std::sin(rho / 2) / (rho / 2);
     }
     return 1;
+}
+
+/// model.md §5.1 and §5.3: the weight of sin(k·p + c) over the footprint
+/// spanned by fp.a and fp.b, from (ω_u, ω_v) = (k·a, k·b); box is
+/// sinc(ω_u/2)·sinc(ω_v/2) while ρ = max|ω| < 2πq.
+LD
+ref_weight(AAMode mode, LD q, LD kx, LD ky, LD kz, const Footprint& fp)
+{
+    LD wu  = kx * LD(fp.a.x) + ky * LD(fp.a.y) + kz * LD(fp.a.z);
+    LD wv  = kx * LD(fp.b.x) + ky * LD(fp.b.y) + kz * LD(fp.b.z);
+    LD rho = std::max(std::fabs(wu), std::fabs(wv));
+    if (mode != AAMode::Box)
+        return ref_weight(mode, q, rho);
+    if (rho >= 2 * kRefPi * q)
+        return 0;
+    auto sinc = [](LD v) { return v == 0 ? LD(1) : std::sin(v) / v; };
+    return sinc(wu / 2) * sinc(wv / 2);
 }
 
 /// Term i (1-based) of eq. 4-5 and its seeded phases (model.md §3), radians.
@@ -187,9 +204,9 @@ ref_J0(LD x)
     return sum;
 }
 
-/// aa_phase=filter (texture.h, FilterWeights), written out from its
-/// documentation: each term's carrier weighted by its own rate, each
-/// modulation's sidebands by the modulation's rate, the carrier J₀(β)·sin a
+/// aa_phase=filter (model.md §5.2, texture.h, FilterWeights), written out
+/// from its documentation: each term's carrier weighted by its own
+/// frequency, each modulation's sidebands by the modulation's, the carrier J₀(β)·sin a
 /// kept for the rest; a series stops at its first zero carrier weight.
 LD
 ref_eval_filtered(const TextureParams& p, double X, double Y, double Z,
@@ -218,11 +235,14 @@ ref_eval_filtered(const TextureParams& p, double X, double Y, double Z,
         const RefTerm rt = ref_term(p, i);
         const LD FX = rt.FX, FY = rt.FY, C = rt.C;
         const LD phx = rt.phx, phy = rt.phy, psx = rt.psx, psy = rt.psy;
-        LD wcx = ref_weight(p.aa, p.aa_cutoff, FX * fp.dx);
-        LD wcy = ref_weight(p.aa, p.aa_cutoff, FY * fp.dy);
-        LD gx  = ref_weight(p.aa, p.aa_cutoff, FY / 2 * fp.dy);
-        LD gy  = ref_weight(p.aa, p.aa_cutoff, FX / 2 * fp.dx);
-        LD gz  = three_d ? ref_weight(p.aa, p.aa_cutoff, FX / 2 * fp.dz) : 1;
+        // model.md §5.2: each frequency's own weight over the footprint.
+        const AAMode m = p.aa;
+        const LD q     = p.aa_cutoff;
+        LD wcx = ref_weight(m, q, FX, 0, 0, fp);      // carrier along x
+        LD wcy = ref_weight(m, q, 0, FY, 0, fp);      // carrier along y
+        LD gx  = ref_weight(m, q, 0, FY / 2, 0, fp);  // PX_i along y
+        LD gy  = ref_weight(m, q, FX / 2, 0, 0, fp);  // PY_i along x
+        LD gz  = three_d ? ref_weight(m, q, 0, 0, FX / 2, fp) : 1;  // eq. 7
         x_on   = x_on && wcx != 0;
         y_on   = y_on && wcy != 0;
         LD mz  = zphase * std::sin(FX * z / 2);  // eq. 7
@@ -261,8 +281,11 @@ max_error(const TextureParams& p, bool three_d, const Footprint& fp,
         double Z = rng.uniform(-extent, extent);
         double got = three_d ? tex.eval3d({ X, Y, Z }, fp)
                              : tex.eval2d(X, Y, fp);
-        double want = double(ref_eval(p, X, Y, Z, three_d, fp).T);
-        worst       = std::max(worst, std::fabs(got - want));
+        // model.md §5.2: the filtered series (the default) or Carson's.
+        double want = p.aa_phase == AAPhase::Filter
+                          ? double(ref_eval_filtered(p, X, Y, Z, three_d, fp))
+                          : double(ref_eval(p, X, Y, Z, three_d, fp).T);
+        worst = std::max(worst, std::fabs(got - want));
     }
     return worst;
 }
@@ -465,17 +488,20 @@ TEST_CASE("Texture: 1e-4 accuracy at coordinates to 1e5, no footprint",
 TEST_CASE("Texture: 1e-4 accuracy at coordinates to 1e5, with a footprint",
           "[texture]")
 {
-    TextureParams p;  // aa fade
-    Footprint fp { 1e-3, 2e-3, 0 };
-    CHECK(max_error(p, false, fp, 1e5, 300) <= 1e-4);
-    p.terms = 16;
-    CHECK(max_error(p, false, fp, 1e5, 300) <= 1e-4);
-    p.terms = 0;
-    CHECK(max_error(p, false, fp, 1e5, 300) <= 1e-4);
-    fp.dz = 1e-3;
-    CHECK(max_error(p, true, fp, 1e5, 200) <= 1e-4);
-    p.aa = AAMode::Box;
-    CHECK(max_error(p, false, fp, 1e5, 300) <= 1e-4);
+    for (AAPhase ph : { AAPhase::Filter, AAPhase::Carson }) {
+        TextureParams p;  // aa box
+        p.aa_phase = ph;
+        Footprint fp { 1e-3, 2e-3, 0 };
+        CHECK(max_error(p, false, fp, 1e5, 300) <= 1e-4);
+        p.terms = 16;
+        CHECK(max_error(p, false, fp, 1e5, 300) <= 1e-4);
+        p.terms = 0;
+        CHECK(max_error(p, false, fp, 1e5, 300) <= 1e-4);
+        fp = Footprint { 1e-3, 2e-3, 1e-3 };
+        CHECK(max_error(p, true, fp, 1e5, 200) <= 1e-4);
+        p.aa = AAMode::Fade;
+        CHECK(max_error(p, false, fp, 1e5, 300) <= 1e-4);
+    }
 }
 
 
@@ -690,8 +716,9 @@ TEST_CASE("Texture: terms=auto with aa none uses 24 terms, K 16", "[texture]")
 TEST_CASE("Texture: terms=auto stops where the footprint truncates it",
           "[texture]")
 {
-    TextureParams p;  // aa fade
-    p.terms = 0;
+    TextureParams p;  // aa box
+    p.terms    = 0;
+    p.aa_phase = AAPhase::Carson;  // weights() is Carson's
     for (double d : { 1.0 / 64, 1.0 / 512, 1.0 / 4096, 1e-9 }) {
         CAPTURE(d);
         Footprint fp { d, 0.5 * d, 0 };
@@ -763,6 +790,7 @@ TEST_CASE("Texture: eval with a footprint is the model-weighted series",
     const Footprint fps[] = { { 0.004, 0.004, 0.0 },
                               { 0.02, 0.003, 0.01 },
                               { 0.001, 0.03, 0.002 } };
+    for (AAPhase ph : { AAPhase::Filter, AAPhase::Carson })
     for (AAMode mode :
          { AAMode::Truncate, AAMode::Fade, AAMode::Box, AAMode::None })
         for (double q : { 1.0, 0.5 })
@@ -770,9 +798,11 @@ TEST_CASE("Texture: eval with a footprint is the model-weighted series",
                 TextureParams p;
                 p.aa        = mode;
                 p.aa_cutoff = q;
+                p.aa_phase  = ph;
                 p.terms     = 16;
                 p.seed      = 8;
-                CAPTURE(aa_mode_name(mode), q, fp.dx, fp.dy, fp.dz);
+                CAPTURE(aa_mode_name(mode), aa_phase_name(ph), q, fp.dx,
+                        fp.dy, fp.dz);
                 CHECK(max_error(p, false, fp, 10, 60) <= 1e-6);
                 CHECK(max_error(p, true, fp, 10, 60) <= 1e-6);
             }
@@ -814,6 +844,18 @@ TEST_CASE("Texture: aa_phase=filter matches the filtered series",
                 Footprint fp { std::exp(rng.uniform(-7, 0)),
                                std::exp(rng.uniform(-7, 0)),
                                three_d ? std::exp(rng.uniform(-7, 0)) : 0 };
+                if (k % 2) {
+                    // A parallelogram footprint turned against the axes
+                    // (model.md §5.1): a and b of random directions.
+                    auto step = [&] {
+                        double len = std::exp(rng.uniform(-7, 0));
+                        glm::dvec3 v(rng.uniform(-1, 1), rng.uniform(-1, 1),
+                                     three_d ? rng.uniform(-1, 1) : 0.0);
+                        return len * v;
+                    };
+                    glm::dvec3 a = step(), b = step();
+                    fp = footprint_from_derivatives(a, b);
+                }
                 double X = rng.uniform(-50, 50), Y = rng.uniform(-50, 50);
                 double Z = rng.uniform(-50, 50);
                 GardnerTexture tex = make(p);
@@ -832,9 +874,10 @@ TEST_CASE("Texture: aa_phase=filter with every weight 1 is the model's series",
     TestRng rng(5);
     for (int k = 0; k < 500; ++k) {
         TextureParams p;
-        p.seed  = k;
-        p.aa    = AAMode::Fade;
-        p.terms = 10;
+        p.seed     = k;
+        p.aa       = AAMode::Fade;
+        p.aa_phase = AAPhase::Carson;
+        p.terms    = 10;
         TextureParams q = p;
         q.aa_phase      = AAPhase::Filter;
         GardnerTexture a = make(p), b = make(q);

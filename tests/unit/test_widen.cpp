@@ -60,10 +60,47 @@ TEST_CASE("Widen: removed_variance is the spread of T inside the footprint",
         // The midpoint rule's error is about (FΔ)²/(24 M²) of a term.
         CHECK(tex.removed_variance(fp, false) == Approx(direct).epsilon(2e-3));
     }
-    TextureParams p;
-    GardnerTexture tex = make(p);
-    CHECK(tex.removed_variance(Footprint {}, false) == 0);
-    CHECK(tex.removed_variance(Footprint { 1e-9, 1e-9, 1e-9 }, true) == 0);
+    for (AAPhase ph : { AAPhase::Filter, AAPhase::Carson }) {
+        CAPTURE(aa_phase_name(ph));
+        TextureParams p;  // box: a tiny footprint removes a tiny variance
+        p.aa_phase         = ph;
+        GardnerTexture tex = make(p);
+        CHECK(tex.removed_variance(Footprint {}, false) == 0);
+        CHECK(tex.removed_variance(Footprint {}, true) == 0);
+        double tiny = tex.removed_variance(Footprint { 1e-9, 1e-9, 1e-9 }, true);
+        CHECK(tiny >= 0);
+        CHECK(tiny < 1e-14);
+        p.aa = AAMode::Fade;  // every weight exactly 1 below q·π
+        GardnerTexture fade = make(p);
+        CHECK(fade.removed_variance(Footprint { 1e-9, 1e-9, 1e-9 }, true) == 0);
+    }
+}
+
+TEST_CASE("Widen: eval2d/eval3d give removed_variance from the same weights",
+          "[widen]")
+{
+    // The views take T and σ² from one evaluation of the weights: the same
+    // bits as eval2d()/eval3d() and removed_variance() called apart.
+    TestRng rng(17);
+    for (int n = 0; n < 400; ++n) {
+        TextureParams p;
+        p.aa       = AAMode(n % 4);
+        p.aa_phase = n % 8 < 4 ? AAPhase::Filter : AAPhase::Carson;
+        p.seed     = uint64_t(n);
+        p.terms    = n % 3 == 0 ? 0 : 6;
+        GardnerTexture tex = make(p);
+        glm::dvec3 a(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        glm::dvec3 b(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        Footprint fp = footprint_from_derivatives(std::exp(rng.uniform(-7, 0)) * a,
+                                                  std::exp(rng.uniform(-7, 0)) * b);
+        glm::dvec3 P(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
+        double s2 = -1, s3 = -1;
+        CAPTURE(n, aa_mode_name(p.aa), aa_phase_name(p.aa_phase));
+        CHECK(tex.eval2d(P.x, P.y, fp, &s2) == tex.eval2d(P.x, P.y, fp));
+        CHECK(s2 == tex.removed_variance(fp, false));
+        CHECK(tex.eval3d(P, fp, &s3) == tex.eval3d(P, fp));
+        CHECK(s3 == tex.removed_variance(fp, true));
+    }
 }
 
 TEST_CASE("Widen: widen_ramp widens eq. 9 about its midpoint", "[widen]")

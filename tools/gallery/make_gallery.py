@@ -10,12 +10,22 @@ cumulus field from the ground and a contact sheet of an animation.
 BUILD_DIR defaults to build/, OUT_DIR to docs/images/.  The scenes are
 written next to the pictures' folder in OUT_DIR/gallery-scenes/ so that
 each picture can be remade by hand with gardner-composite.
+
+Each picture is rendered into a scratch folder and replaces the one in
+OUT_DIR only when its decoded pixels differ (PNG bytes change with the
+encoder's metadata even when the pixels do not): remaking an unchanged
+gallery leaves a clean tree.
 """
 
 import json
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
+
+import numpy as np
+import OpenImageIO as oiio
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
@@ -26,6 +36,7 @@ OUT = os.path.abspath(sys.argv[2] if len(sys.argv) > 2
 COMPOSITE = os.path.join(BUILD, "tools", "gardner-composite",
                          "gardner-composite")
 SCENES = os.path.join(OUT, "gallery-scenes")
+SCRATCH = None  # set by main(): a folder in OUT, removed at the end
 
 SUN = {"azimuth": 215, "elevation": 35, "color": [1.0, 0.97, 0.92],
        "intensity": 1.15}
@@ -43,21 +54,68 @@ def ground(pitch, vfov=60, res=(480, 270), heading=0):
             "vfov": vfov, "resolution": list(res)}
 
 
+def pixels(path):
+    """(spec's width, height, channels, format, float pixels) of an image,
+    or None when it does not exist or cannot be read."""
+    if not os.path.isfile(path):
+        return None
+    buf = oiio.ImageBuf(path)
+    if buf.has_error:
+        return None
+    spec = buf.spec()
+    return ((spec.width, spec.height, spec.nchannels, str(spec.format)),
+            buf.get_pixels(oiio.FLOAT))
+
+
+def install(made, dest):
+    """Move `made` to `dest` unless `dest` already has the same pixels."""
+    old, new = pixels(dest), pixels(made)
+    if new is None:
+        sys.exit("make_gallery.py: cannot read the picture just made, %s"
+                 % made)
+    if old is not None and old[0] == new[0] and np.array_equal(old[1],
+                                                               new[1]):
+        os.remove(made)
+        print("unchanged", dest)
+        return
+    os.replace(made, dest)
+    print("wrote", dest)
+
+
+def write_if_changed(path, text):
+    if os.path.isfile(path):
+        with open(path) as f:
+            if f.read() == text:
+                return
+    with open(path, "w") as f:
+        f.write(text)
+
+
 def render(name, sc, *extra):
     path = os.path.join(SCENES, name + ".json")
-    with open(path, "w") as f:
-        json.dump(sc, f, indent=1)
-    out = os.path.join(OUT, name + ".png")
+    write_if_changed(path, json.dumps(sc, indent=1))
+    out = os.path.join(SCRATCH, name + ".png")
     cmd = [COMPOSITE, path, "-q"] + list(extra)
     if "--frames" not in extra:
         cmd += ["-o", out]
     print(" ".join(cmd))
     subprocess.run(cmd, check=True)
-    return out
+    if "--frames" not in extra:
+        install(out, os.path.join(OUT, name + ".png"))
 
 
 def main():
+    global SCRATCH
     os.makedirs(SCENES, exist_ok=True)
+    SCRATCH = tempfile.mkdtemp(prefix=".gallery-", dir=OUT)
+    try:
+        make()
+    finally:
+        shutil.rmtree(SCRATCH, ignore_errors=True)
+    print("gallery in", OUT)
+
+
+def make():
     # Every cloud type as the scene layer it makes by default.
     render("preset_cirrus", scene(ground(30), {"name": "c", "preset": "cirrus"}))
     render("preset_cirrostratus",
@@ -92,18 +150,15 @@ def main():
                   "evolve": 0.05},
                  {"name": "cu", "preset": "cumulus", "position": [-1800, 4500],
                   "seed": 7, "wind": [150, 0, 0], "evolve": 0.05})
-    frames = os.path.join(OUT, "gallery-frames")
+    frames = os.path.join(SCRATCH, "gallery-frames")
     os.makedirs(frames, exist_ok=True)
     render("animation", anim, "--frames", "0-66x6", "--fps", "3", "-o",
            os.path.join(frames, "anim.#.png"))
     names = [os.path.join(frames, "anim.%04d.png" % f) for f in range(0, 67, 6)]
-    sheet = os.path.join(OUT, "animation_sheet.png")
+    sheet = os.path.join(SCRATCH, "animation_sheet.png")
     subprocess.run(["oiiotool"] + names
                    + ["--mosaic:pad=4", "4x3", "-o", sheet], check=True)
-    for n in names:
-        os.remove(n)
-    os.rmdir(frames)
-    print("wrote", OUT)
+    install(sheet, os.path.join(OUT, "animation_sheet.png"))
 
 
 if __name__ == "__main__":

@@ -2,11 +2,13 @@
 // SPDX-License-Identifier: Apache-2.0
 
 /// \file
-/// gardner-aa: is series truncation against the footprint (model.md §5) an
-/// antialiasing filter?  Renders three scenes in every `aa` mode at one
-/// sample per pixel and measures them against a brute-force supersampled
-/// aa=none reference, next to a 4×4-supersampled aa=none render and to
-/// what a user would do instead (bake, maketx, TextureSystem).
+/// gardner-aa: is the series filtered against the footprint (model.md §5) an
+/// antialiasing filter?  Renders four scenes in every `aa` mode at one
+/// sample per pixel, with the model's keys (revision 2 by default) and as
+/// revision 1 had them, and measures them against a brute-force
+/// supersampled aa=none reference, next to a 4×4-supersampled aa=none
+/// render and to what a user would do instead (bake, maketx,
+/// TextureSystem).
 ///
 ///   gardner-aa [options] [key=value ...]
 ///   gardner-aa --out out/aa      # table.txt, table.csv, profile.csv, EXRs
@@ -156,6 +158,12 @@ make_view(const Setup& setup, const std::string& scene, int frame, int W, int H,
     std::unique_ptr<View> v;
     if (scene == "sky")
         v = make_sky_view(setup.o->scene, setup.light, W, H, frame, &err);
+    else if (scene == "sky_rotated") {
+        SceneParams p = setup.o->scene;
+        p.heading += kRotatedHeading;
+        p.roll += kRotatedRoll;
+        v = make_sky_view(p, setup.light, W, H, frame, &err);
+    }
     else if (scene == "zoom")
         v = make_zoom_view(setup.o->scene, setup.light, W, H, frame, nframes);
     else
@@ -318,9 +326,9 @@ main(int argc, char** argv)
     setup.light.fx      = o.model.texture.fx;
     setup.light.fy      = o.model.texture.fy;
     std::vector<std::unique_ptr<Shader>> shaders;
-    std::vector<std::unique_ptr<GardnerTexture>> filtered; // +pf rows
-    // The model's own aa_widen, if given, applies to the model's rows as it
-    // does in the plug-in and the compositor; --widen-k adds the +wD rows.
+    std::vector<std::unique_ptr<GardnerTexture>> revision1; // r1 rows
+    // The model's rows take the model's keys, aa_widen (model.md §5.5)
+    // included, as the plug-in and the compositor do.
     const double k = o.model.translucency.aa_widen;
     for (int m = 0; m < 4; ++m) {
         shaders.push_back(std::make_unique<GardnerShader>(
@@ -329,41 +337,36 @@ main(int argc, char** argv)
             {aa_mode_name(modes[m]), shaders.back().get()});
     }
     setup.none = shaders[0].get();
-    if (o.widen_k > 0)
-        for (int m : {2, 3}) {
-            Widen w {true, o.widen_k};
-            shaders.push_back(
-                std::make_unique<GardnerShader>(textures[m], tr, w));
-            setup.variants.push_back(
-                {std::string(aa_mode_name(modes[m])) + "+wD",
-                 shaders.back().get()});
-        }
-    if (o.phase_filter) {
-        // The library's aa_phase=filter (texture.h): the phase modulation
-        // filtered apart from the carrier, not the whole term.
-        for (AAMode m : {AAMode::Fade, AAMode::Box}) {
+    if (o.revision1) {
+        // model.md §5.6: revision 1 is aa_phase=carson with aa_widen=0, and
+        // its fade is today's with the cutoff halved.
+        for (AAMode m : {AAMode::Truncate, AAMode::Fade, AAMode::Box}) {
             TextureParams tp = o.model.texture;
             tp.aa            = m;
-            tp.aa_phase      = AAPhase::Filter;
+            tp.aa_phase      = AAPhase::Carson;
+            if (m == AAMode::Fade)
+                tp.aa_cutoff /= 2;
             std::optional<GardnerTexture> t = GardnerTexture::Create(tp, &err);
             if (!t)
                 usage_error(err);
-            filtered.push_back(std::make_unique<GardnerTexture>(*t));
-        }
-        for (int f = 0; f < 2; ++f) {
+            revision1.push_back(std::make_unique<GardnerTexture>(*t));
             shaders.push_back(std::make_unique<GardnerShader>(
-                *filtered[f], tr, Widen {k > 0, k}));
+                *revision1.back(), tr, Widen {false, 0}));
             setup.variants.push_back(
-                {std::string(aa_mode_name(f ? AAMode::Box : AAMode::Fade))
-                     + "+pf",
-                 shaders.back().get()});
+                {std::string(aa_mode_name(m)) + " r1", shaders.back().get()});
         }
-        if (o.widen_k > 0) {
-            Widen w {true, o.widen_k};
-            shaders.push_back(
-                std::make_unique<GardnerShader>(*filtered[1], tr, w));
-            setup.variants.push_back({"box+pf+wD", shaders.back().get()});
-        }
+    }
+    if (o.expect_row) {
+        // The experiment of docs/aa.md: box with TR the expectation of
+        // eq. 9/11's ramp over a normal T of the removed variance
+        // (ramp_expectation()) in place of the widened D.
+        shaders.push_back(std::make_unique<GardnerShader>(
+            textures[3], tr, Widen {true, 1.0, true}));
+        setup.variants.push_back({"box+erf", shaders.back().get()});
+    }
+    if (o.sideband_row) {
+        shaders.push_back(std::make_unique<SidebandShader>(textures[3], tr, k));
+        setup.variants.push_back({"box+sb", shaders.back().get()});
     }
     setup.variants.push_back({"none 4x4", setup.none, 4});
 
@@ -440,16 +443,18 @@ main(int argc, char** argv)
     }
 
     std::string header = o.command + "\nmodel: " + to_string(o.model) + "\n";
-    char buf[512];
+    char buf[768];
     std::snprintf(
         buf, sizeof(buf),
         "T1 = %.6g.  sky: %dx%d, altitude %g, camera height %g, "
-        "heading %g, pitch %g, fov %g.  zoom: %d frames of %dx%d, "
+        "heading %g, pitch %g, roll %g, fov %g (sky_rotated: heading and "
+        "roll %+g, %+g).  zoom: %d frames of %dx%d, "
         "footprint %g to %g base periods.  ellipsoids: %dx%d, pitch %g, "
         "fov %g.  reference %dx%d stratified aa=none; temporal: "
         "%d frames of %dx%d, step %g heights, reference %dx%d.\n",
         tr.T1, o.width, o.height, o.scene.altitude, o.scene.camera_height,
-        o.scene.heading, o.scene.pitch, o.scene.fov, o.zoom_frames,
+        o.scene.heading, o.scene.pitch, o.scene.roll, o.scene.fov,
+        kRotatedHeading, kRotatedRoll, o.zoom_frames,
         o.zoom_width, o.zoom_height, o.scene.zoom_from, o.scene.zoom_to,
         o.width, o.height, o.scene.field_pitch, o.scene.field_fov, o.ref, o.ref,
         o.frames, o.frame_width, o.frame_height, o.scene.step, o.frame_ref,

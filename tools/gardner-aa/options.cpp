@@ -15,14 +15,17 @@ namespace {
 
 const char* kUsage = R"(usage: gardner-aa [options] [key=value ...]
 
-Measure the Gardner texture's antialiasing (series truncation against the
-footprint, model.md §5) in the scenes sky, zoom and ellipsoids: each aa mode at
-one sample per pixel against a reference of N x N stratified aa=none samples
-per pixel (box filter), next to a 4x4 stratified aa=none render and to
-OpenImageIO's TextureSystem (trilinear, anisotropic) on a maketx texture.
+Measure the Gardner texture's antialiasing (the series filtered against the
+footprint, model.md §5) in the scenes sky, sky_rotated, zoom and ellipsoids:
+each aa mode at one sample per pixel (with the model's keys: revision 2's
+aa_phase=filter and aa_widen=12 unless given), and revision 1's modes, against
+a reference of N x N stratified aa=none samples per pixel (box filter), next
+to a 4x4 stratified aa=none render and to OpenImageIO's TextureSystem
+(trilinear, anisotropic) on a maketx texture.
 
 Options:
-  --scenes LIST       comma-separated: sky, zoom, ellipsoids (default all)
+  --scenes LIST       comma-separated: sky, sky_rotated, zoom, ellipsoids
+                      (default all)
   --res WxH           sky and ellipsoid images (default 512x256)
   --zoom-res WxH      each zoom frame (default 128x128)
   --zoom-frames N     frames of the zoom sweep, 2..64 (default 12)
@@ -32,11 +35,15 @@ Options:
                       for flicker, 0..256 (default 8; 0 or 1: none)
   --frame-res WxH     their size (default half of --res)
   --frame-ref N       their reference's N x N, 1..64 (default 8)
-  --widen-k K         k of the widened-D rows fade+wD and box+wD, >= 0
-                      (default 12; 0: no such rows)
-  --no-phase-filter   no rows fade+pf, box+pf, box+pf+wD (aa_phase=filter:
-                      eq. 6-7's phase modulation filtered on its own
-                      instead of removing the whole term)
+  --no-revision-1     no rows truncate r1, fade r1, box r1 (model.md §5's
+                      first revision: aa_phase=carson, aa_widen=0, fade
+                      over q*pi/2..q*pi)
+  --no-erf            no row box+erf (box with TR the expectation of eq.
+                      9/11's ramp over a normal T of the removed variance,
+                      instead of aa_widen's wider D)
+  --sidebands         add the row box+sb: every term's Jacobi-Anger sidebands
+                      each weighted by the box filter of its own wave vector
+                      (an experiment of docs/aa.md; some 50x slower)
   --no-texture-system no bake, maketx or TextureSystem rows
   --bake-max N        largest side of the baked texture, 16..16384
                       (default 4096)
@@ -143,10 +150,12 @@ parse_args(int argc, char** argv)
             while (true) {
                 size_t comma  = v.find(',', start);
                 std::string s = v.substr(start, comma - start);
-                if (s != "sky" && s != "zoom" && s != "ellipsoids")
+                if (s != "sky" && s != "sky_rotated" && s != "zoom"
+                    && s != "ellipsoids")
                     usage_error(option_message(
                         "--scenes", v,
-                        "a comma-separated list of sky, zoom, ellipsoids"));
+                        "a comma-separated list of sky, sky_rotated, zoom, "
+                        "ellipsoids"));
                 for (auto& seen : o.scenes)
                     if (seen == s)
                         usage_error(
@@ -176,10 +185,12 @@ parse_args(int argc, char** argv)
             o.frames = parse_int(a, value(k), 0, 256);
         } else if (a == "--frame-ref") {
             o.frame_ref = parse_int(a, value(k), 1, 64);
-        } else if (a == "--widen-k") {
-            o.widen_k = parse_real(a, value(k), 0, 1e6);
-        } else if (a == "--no-phase-filter") {
-            o.phase_filter = false;
+        } else if (a == "--no-revision-1") {
+            o.revision1 = false;
+        } else if (a == "--no-erf") {
+            o.expect_row = false;
+        } else if (a == "--sidebands") {
+            o.sideband_row = true;
         } else if (a == "--no-texture-system") {
             o.texture_system = false;
         } else if (a == "--bake-max") {

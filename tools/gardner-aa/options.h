@@ -18,15 +18,17 @@ namespace gardner::aa {
 
 /// What the command line asks for, with the defaults of --help.
 struct Options {
-    std::vector<std::string> scenes {"sky", "zoom", "ellipsoids"};
+    std::vector<std::string> scenes {"sky", "sky_rotated", "zoom",
+                                     "ellipsoids"};
     int width = 512, height = 256; ///< --res: sky and ellipsoids
     int zoom_width = 128, zoom_height = 128, zoom_frames = 12;
     int ref = 16; ///< the reference's n × n; a multiple of 4
     /// Temporal frames; their size (0: half of --res) and reference.
     int frames = 8, frame_width = 0, frame_height = 0, frame_ref = 8;
-    double widen_k      = 12;   ///< 0: no +wD rows
     bool texture_system = true; ///< the ts rows
-    bool phase_filter   = true; ///< the +pf rows (aa_phase=filter)
+    bool revision1      = true; ///< the r1 rows (model.md §5, revision 1)
+    bool expect_row     = true; ///< the box+erf row (docs/aa.md)
+    bool sideband_row   = false; ///< the box+sb row (docs/aa.md), slow
     int bake_max        = 4096; ///< largest side of the baked texture
     double time         = 0.1;  ///< seconds per timing run
     int threads         = 0;    ///< 0: every core

@@ -39,18 +39,18 @@ except ImportError as e:
              "(python3-numpy, python3-matplotlib, python3-openimageio)" % e)
 
 # Renders in the table's order, with a style per family: the model's modes
-# solid, widened D dashed, the phase-filter experiment dotted, the
-# alternatives in grey and black.
+# (revision 2) solid, revision 1's dashed, the experiments (ramp
+# expectation, sidebands) dotted, the alternatives in grey and black.
 STYLE = {
     "none": dict(color="#d62728", ls="-"),
     "truncate": dict(color="#ff7f0e", ls="-"),
     "fade": dict(color="#2ca02c", ls="-"),
     "box": dict(color="#1f77b4", ls="-"),
-    "fade+wD": dict(color="#2ca02c", ls="--"),
-    "box+wD": dict(color="#1f77b4", ls="--"),
-    "fade+pf": dict(color="#2ca02c", ls=":"),
-    "box+pf": dict(color="#1f77b4", ls=":"),
-    "box+pf+wD": dict(color="#9467bd", ls=":"),
+    "truncate r1": dict(color="#ff7f0e", ls="--"),
+    "fade r1": dict(color="#2ca02c", ls="--"),
+    "box r1": dict(color="#1f77b4", ls="--"),
+    "box+erf": dict(color="#9467bd", ls=":"),
+    "box+sb": dict(color="#8c564b", ls=":"),
     "none 4x4": dict(color="black", ls="-"),
     "ts trilinear": dict(color="#7f7f7f", ls="-."),
     "ts aniso": dict(color="#7f7f7f", ls="-"),
@@ -105,8 +105,9 @@ def save(fig, path):
 
 def plot_profiles(profile, quantity, path):
     panels = [(s, c) for s, c in [("sky", "T"), ("sky", "TR"), ("sky", "S"),
-                                  ("ellipsoids", "T"), ("ellipsoids", "TR"),
-                                  ("zoom", "T")]
+                                  ("sky_rotated", "T"), ("sky_rotated", "TR"),
+                                  ("zoom", "T"), ("ellipsoids", "T"),
+                                  ("ellipsoids", "TR"), ("ellipsoids", "S")]
               if (s, c) in profile]
     if not panels:
         fail("profile.csv holds no rows")
@@ -121,8 +122,8 @@ def plot_profiles(profile, quantity, path):
         for mode in STYLE:
             if mode not in modes:
                 continue
-            if ch == "T" and mode.endswith("+wD"):
-                continue  # D changes TR and S only: same as without
+            if ch == "T" and mode == "box+erf":  # T is box's
+                continue  # the ramp changes TR and S only
             xs, ys = modes[mode]
             ax.plot(xs, ys, label=mode, lw=1.4, **STYLE[mode])
         ax.set_xscale("log")
@@ -218,7 +219,7 @@ def write_markdown(table_csv, path):
         rows = list(csv.DictReader(f, restval=""))
     refs = {r["scene"]: r for r in rows if r["channel"] == "all"}
     lines = []
-    for scene in ("sky", "zoom", "ellipsoids"):
+    for scene in ("sky", "sky_rotated", "zoom", "ellipsoids"):
         for ch in ("T", "TR", "S"):
             sel = [r for r in rows if r["scene"] == scene
                    and r["channel"] == ch]
@@ -265,8 +266,8 @@ def main():
     written = [a.prefix + "error_vs_distance.png"]
     if os.path.isfile(os.path.join(a.out, "sky_reference.exr")):
         plot_horizon(a.out, os.path.join(dest, a.prefix + "horizon.png"),
-                     ["none", "truncate", "fade", "box", "box+wD", "box+pf+wD",
-                      "none 4x4", "ts trilinear", "ts aniso"])
+                     ["none", "box r1", "truncate", "fade", "box", "box+erf",
+                      "box+sb", "none 4x4", "ts trilinear", "ts aniso"])
         written.append(a.prefix + "horizon.png")
     table_csv = os.path.join(a.out, "table.csv")
     if os.path.isfile(table_csv):

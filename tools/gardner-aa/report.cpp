@@ -78,26 +78,16 @@ remove_tree(const std::string& dir)
 
 } // namespace
 
-bool
-targets_of(const std::vector<Row>& rows, const std::string& scene, int c,
-           const std::vector<std::string>& candidates, Targets& out)
+double
+ratio_of(const std::vector<Row>& rows, const std::string& scene, int c,
+         const std::string& mode, const std::string& against,
+         double (ChannelStats::*figure)() const)
 {
-    const Row* ss   = find(rows, scene, "none 4x4");
-    const Row* tr   = find(rows, scene, "truncate");
-    const Row* best = nullptr;
-    for (const std::string& m : candidates)
-        if (const Row* r = find(rows, scene, m))
-            if (!best || r->stats[c].rmse() < best->stats[c].rmse())
-                best = r;
-    if (!ss || !best)
-        return false;
-    out.best       = best->mode;
-    out.rmse_ratio = best->stats[c].rmse() / ss->stats[c].rmse();
-    out.time_ratio = best->ns_per_pixel / ss->ns_per_pixel;
-    out.flicker_ratio
-        = tr ? best->stats[c].mean_flicker() / tr->stats[c].mean_flicker()
-             : std::numeric_limits<double>::quiet_NaN();
-    return true;
+    const Row* a = find(rows, scene, mode);
+    const Row* b = find(rows, scene, against);
+    if (!a || !b)
+        return std::numeric_limits<double>::quiet_NaN();
+    return (a->stats[c].*figure)() / (b->stats[c].*figure)();
 }
 
 std::string
@@ -142,45 +132,76 @@ format_table(const std::vector<Row>& rows, const std::string& header)
                  + "\n";
         }
     }
-    t += "\nTargets (issue 6): at 1 spp, fade or box within 1.5x the RMSE of "
-         "the 4x4\naa=none render, in at most 1/8 of its time; fade's "
-         "flicker at most 1/3 of\ntruncate's.  Per channel, the best of fade "
-         "and box; of fade+wD and "
-         "box+wD;\nand of the phase-filter experiment's rows (not the model's "
-         "modes).\n\n";
+    t += "\nTargets (issue 12): at 1 spp the default (" + std::string(kDefaultRow)
+         + ") within 1.5x the RMSE of the 4x4\naa=none render on T and 2x on "
+           "TR and S, in at most 1/8 of its time; on sky,\nsky_rotated and zoom "
+           "no worse than ts aniso; its flicker at most the 4x4\nrender's and "
+           "its pop at most truncate's (animated scenes); fade at most\n"
+           "truncate on T.\n\n";
+    auto verdict = [](double v, double limit) {
+        return std::isnan(v) ? "n/a" : (v <= limit ? "met" : "MISSED");
+    };
+    auto figure = [&](const char* what, double v, double limit) {
+        return std::string(what) + " " + num(v, "%.2f") + " ("
+               + verdict(v, limit) + ")";
+    };
     std::string scenes_seen;
     for (const Row& r : rows) {
         if (scenes_seen.find("|" + r.scene + "|") != std::string::npos)
             continue;
         scenes_seen += "|" + r.scene + "|";
+        const std::string& sc = r.scene;
+        if (!find(rows, sc, kDefaultRow) || !find(rows, sc, "none 4x4"))
+            continue;
+        const Row* def = find(rows, sc, kDefaultRow);
+        const Row* ss  = find(rows, sc, "none 4x4");
+        t += pad(sc, 12, false)
+             + figure("time/4x4", def->ns_per_pixel / ss->ns_per_pixel, 0.125)
+             + "  "
+             + figure("T fade/truncate",
+                      ratio_of(rows, sc, 0, "fade", "truncate",
+                               &ChannelStats::rmse),
+                      1.0)
+             + "\n";
         for (int c = 0; c < kChannels; ++c) {
-            // The the model's modes; with D widened (TR and S only: T is the
-            // same); the phase-filter experiment.
-            std::vector<std::vector<std::string>> groups = {
-                {"fade", "box"},
-                {"fade+wD", "box+wD"},
-                {"fade+pf", "box+pf", "box+pf+wD"},
-            };
-            for (size_t gi = 0; gi < groups.size(); ++gi) {
-                Targets g;
-                if ((gi == 1 && c == 0)
-                    || !targets_of(rows, r.scene, c, groups[gi], g))
-                    continue;
-                auto verdict = [](bool ok) { return ok ? "met" : "MISSED"; };
-                t += pad(r.scene, 11, false) + pad(kChannelNames[c], 3, false)
-                     + pad(g.best, 10, false) + "rmse/4x4 "
-                     + num(g.rmse_ratio, "%.2f") + " ("
-                     + verdict(g.rmse_ratio <= 1.5) + ")  time/4x4 "
-                     + num(g.time_ratio, "%.3f") + " ("
-                     + verdict(g.time_ratio <= 0.125) + ")";
-                Targets f;
-                if (gi == 0 && targets_of(rows, r.scene, c, {"fade"}, f)
-                    && !std::isnan(f.flicker_ratio))
-                    t += "  flicker fade/truncate "
-                         + num(f.flicker_ratio, "%.2f") + " ("
-                         + verdict(f.flicker_ratio <= 1.0 / 3) + ")";
-                t += "\n";
+            t += pad(sc, 12, false) + pad(kChannelNames[c], 3, false)
+                 + figure("rmse/4x4",
+                          ratio_of(rows, sc, c, kDefaultRow, "none 4x4",
+                                   &ChannelStats::rmse),
+                          c == 0 ? 1.5 : 2.0);
+            if (find(rows, sc, "ts aniso"))
+                t += "  "
+                     + figure("rmse/ts aniso",
+                              ratio_of(rows, sc, c, kDefaultRow, "ts aniso",
+                                       &ChannelStats::rmse),
+                              1.0);
+            // The experiment's row, where it differs (TR and S).
+            if (c > 0 && find(rows, sc, kExpectRow)) {
+                t += "  " + std::string(kExpectRow) + ": "
+                     + figure("rmse/4x4",
+                              ratio_of(rows, sc, c, kExpectRow, "none 4x4",
+                                       &ChannelStats::rmse),
+                              2.0);
+                if (find(rows, sc, "ts aniso"))
+                    t += " "
+                         + figure("/ts aniso",
+                                  ratio_of(rows, sc, c, kExpectRow, "ts aniso",
+                                           &ChannelStats::rmse),
+                                  1.0);
             }
+            double fl = def->stats[c].mean_flicker();
+            if (!std::isnan(fl))
+                t += "  "
+                     + figure("flicker/4x4",
+                              ratio_of(rows, sc, c, kDefaultRow, "none 4x4",
+                                       &ChannelStats::mean_flicker),
+                              1.0)
+                     + "  "
+                     + figure("pop/truncate",
+                              ratio_of(rows, sc, c, kDefaultRow, "truncate",
+                                       &ChannelStats::mean_pop),
+                              1.0);
+            t += "\n";
         }
     }
     return t;

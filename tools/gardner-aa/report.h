@@ -20,7 +20,7 @@ namespace gardner::aa {
 /// One line of the table: one render of one scene.
 struct Row {
     std::string scene;
-    std::string mode;   ///< none, truncate, fade, box, fade+wD, ..., reference
+    std::string mode;   ///< none, truncate, fade, box, box r1, ..., reference
     int spp        = 1; ///< samples per pixel
     bool reference = false;
     Stats stats;
@@ -40,18 +40,17 @@ std::string
 format_profile(const std::vector<Row>& rows,
                const std::vector<std::pair<std::string, Bins>>& bins);
 
-/// The targets for one scene and channel, from the table's rows.
-struct Targets {
-    double rmse_ratio = 0;    ///< the best candidate's RMSE / 4×4 none's
-    std::string best;         ///< that candidate
-    double time_ratio    = 0; ///< its time / 4×4 none's
-    double flicker_ratio = 0; ///< its flicker / truncate's (NaN: none)
-};
-/// The best (lowest RMSE) of the `candidates` rows present, against the
-/// 4×4 render; false when none of them, or no 4×4 row, is there.
-bool targets_of(const std::vector<Row>& rows, const std::string& scene,
-                int channel, const std::vector<std::string>& candidates,
-                Targets& out);
+/// The row the targets judge: the model's default mode.
+constexpr const char* kDefaultRow = "box";
+/// The experiment docs/aa.md measures against the targets too.
+constexpr const char* kExpectRow = "box+erf";
+
+/// `mode`'s figure over `against`'s, of one scene and channel (NaN when a
+/// row is missing).
+double ratio_of(const std::vector<Row>& rows, const std::string& scene,
+                int channel, const std::string& mode,
+                const std::string& against,
+                double (ChannelStats::*figure)() const);
 
 /// A staging folder inside `dir`; files are written there and moved into
 /// `dir` by commit().  Destruction removes the staging folder and anything

@@ -4,12 +4,15 @@
 #pragma once
 
 /// \file
-/// The three scenes of issue 6, each as a sequence of frames (Views): what
+/// The four scenes of issues 6 and 12, each as a sequence of frames (Views): what
 /// one sample at a continuous pixel position sees, textured by any Shader.
 ///
 ///   sky         the sky plane Z = altitude receding to the horizon, seen
 ///               through a pinhole camera on the ground (the plug-in's
 ///               view=sky); its frames move the camera forward.
+///   sky_rotated the same camera turned by kRotatedHeading of heading and
+///               kRotatedRoll of roll, so that footprints are rotated
+///               against the texture axes (model.md §5.1's box filter).
 ///   zoom        the plane view (model.md §8) in a geometric zoom sweep, from
 ///               many pixels per base period to many periods per pixel.
 ///   ellipsoids  a field of flattened ellipsoids at the cloud deck, seen
@@ -90,6 +93,9 @@ struct SceneParams {
 /// whether `key` is a scene key at all.
 std::string set_scene_param(SceneParams& p, const std::string& key,
                             const std::string& value, bool& known);
+
+/// sky_rotated: the sky scene's heading and roll plus these (degrees).
+constexpr double kRotatedHeading = 35, kRotatedRoll = 20;
 
 /// The sky frame `frame` (0: the table's), W × H; nothing and `error` for
 /// a camera that sees no plane.

@@ -9,6 +9,8 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -17,15 +19,31 @@
 namespace gardner::aa {
 
 double
-GardnerShader::translucency(double T, double thr, const Footprint& fp,
-                            bool three_d) const
+ramp_expectation(double mu, double thr, double D, double s2)
+{
+    if (!(s2 > 0))
+        return std::clamp(1 - (mu - thr) / D, 0.0, 1.0); // eq. 9 / 11
+    const double s = std::sqrt(s2);
+    auto G         = [](double z) {
+        constexpr double kInvSqrt2   = 0.70710678118654752440;
+        constexpr double kInvSqrt2Pi = 0.39894228040143267794;
+        return z * 0.5 * std::erfc(-z * kInvSqrt2)
+               + kInvSqrt2Pi * std::exp(-0.5 * z * z);
+    };
+    double e = s / D * (G((thr + D - mu) / s) - G((thr - mu) / s));
+    return std::clamp(e, 0.0, 1.0);
+}
+
+double
+GardnerShader::translucency(double T, double thr, double sigma2) const
 {
     const double D = m_tr.D;
     if (!m_widen.on)
         return std::clamp(1 - (T - thr) / D, 0.0, 1.0); // eq. 9 / 11
+    if (m_widen.expect)
+        return ramp_expectation(T, thr, D, m_widen.k * sigma2);
     // The library's aa_widen: the same ramp with moved thresholds.
-    Ramp r = widen_ramp({thr, thr, D}, m_widen.k,
-                        m_texture.removed_variance(fp, three_d));
+    Ramp r = widen_ramp({thr, thr, D}, m_widen.k, sigma2);
     return translucency_plane(T, r.T1, r.D);
 }
 
@@ -34,8 +52,9 @@ GardnerShader::plane(const glm::dvec3& P, const glm::dvec3& dPdu,
                      const glm::dvec3& dPdv, double& T, double& TR) const
 {
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
-    T            = m_texture.eval2d(P.x, P.y, fp);
-    TR           = translucency(T, m_tr.T1, fp, false);
+    double s2    = 0; // σ² from the same weights, as the library's views
+    T            = m_texture.eval2d(P.x, P.y, fp, m_widen.on ? &s2 : nullptr);
+    TR           = translucency(T, m_tr.T1, s2);
 }
 
 void
@@ -44,9 +63,93 @@ GardnerShader::ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
                          double& TR) const
 {
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
-    T            = m_texture.eval3d(P, fp);
+    double s2    = 0;
+    T            = m_texture.eval3d(P, fp, m_widen.on ? &s2 : nullptr);
     // eq. 11: the threshold rises from T1 at the centre to T2 at the limb.
-    TR = translucency(T, m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g), fp, true);
+    TR = translucency(T, m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g), s2);
+}
+
+SidebandShader::SidebandShader(const GardnerTexture& texture,
+                               const Translucency& tr, double widen_k)
+    : m_texture(texture)
+    , m_tr(tr)
+    , m_k(widen_k)
+{
+    for (int n = -kN; n <= kN; ++n) {
+        double sign = (n < 0 && (-n) % 2) ? -1.0 : 1.0; // J_-n = (-1)^n J_n
+        m_J[n + kN] = sign * std::cyl_bessel_j(double(std::abs(n)),
+                                               texture.params().phase);
+        m_Jz[n + kN] = sign * std::cyl_bessel_j(double(std::abs(n)),
+                                                texture.params().zphase);
+    }
+}
+
+double
+SidebandShader::eval(const glm::dvec3& P, const Footprint& fp,
+                     bool three_d) const
+{
+    constexpr double kTwoPi = 6.283185307179586476925;
+    auto sinc = [](double v) {
+        return std::fabs(v) < 1e-8 ? 1.0 : std::sin(v) / v;
+    };
+    auto box = [&](const glm::dvec3& k) {
+        return sinc(glm::dot(k, fp.a) / 2) * sinc(glm::dot(k, fp.b) / 2);
+    };
+    const glm::dvec3 p = m_texture.to_texture_space(P);
+    const int nz       = three_d ? kN : 0;
+    double Sx = 0, Sy = 0;
+    for (const auto& t : m_texture.terms()) {
+        const double FX = kTwoPi * t.fx, FY = kTwoPi * t.fy;
+        const double thz = FX * p.z / 2; // eq. 7's modulation, along z
+        for (int axis = 0; axis < 2; ++axis) {
+            // x series: carrier along x, eq. 6's modulation along y.
+            glm::dvec3 kc = axis == 0 ? glm::dvec3(FX, 0, 0)
+                                      : glm::dvec3(0, FY, 0);
+            glm::dvec3 km = axis == 0 ? glm::dvec3(0, FY / 2, 0)
+                                      : glm::dvec3(FX / 2, 0, 0);
+            glm::dvec3 kz(0, 0, FX / 2);
+            double c  = axis == 0 ? FX * p.x + kTwoPi * t.psix
+                                  : FY * p.y + kTwoPi * t.psiy;
+            double th = axis == 0 ? FY * p.y / 2 + kTwoPi * t.phiy
+                                  : FX * p.x / 2 + kTwoPi * t.phix;
+            double sum = 0;
+            for (int n = -kN; n <= kN; ++n)
+                for (int m = -nz; m <= nz; ++m) {
+                    double j = m_J[n + kN] * (three_d ? m_Jz[m + kN] : 1.0);
+                    if (std::fabs(j) < 1e-12)
+                        continue;
+                    sum += j * box(kc + double(n) * km + double(m) * kz)
+                           * std::sin(c + n * th + m * thz);
+                }
+            (axis == 0 ? Sx : Sy) += t.C * sum;
+        }
+    }
+    double T = m_texture.K() * (Sx + m_texture.T0()) * (Sy + m_texture.T0());
+    return std::clamp(T, 0.0, 1.0); // eq. 3
+}
+
+void
+SidebandShader::plane(const glm::dvec3& P, const glm::dvec3& dPdu,
+                      const glm::dvec3& dPdv, double& T, double& TR) const
+{
+    Footprint fp = footprint_from_derivatives(dPdu, dPdv);
+    T            = eval(P, fp, false);
+    Ramp r = widen_ramp({m_tr.T1, m_tr.T1, m_tr.D}, m_k,
+                        m_texture.removed_variance(fp, false));
+    TR     = translucency_plane(T, r.T1, r.D);
+}
+
+void
+SidebandShader::ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
+                          const glm::dvec3& dPdv, double g, double& T,
+                          double& TR) const
+{
+    Footprint fp = footprint_from_derivatives(dPdu, dPdv);
+    T            = eval(P, fp, true);
+    double thr   = m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g); // eq. 11
+    Ramp r       = widen_ramp({thr, thr, m_tr.D}, m_k,
+                              m_texture.removed_variance(fp, true));
+    TR           = translucency_plane(T, r.T1, r.D);
 }
 
 std::optional<double>

@@ -21,6 +21,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gardner::aa {
 
@@ -54,7 +55,18 @@ public:
 struct Widen {
     bool on  = false;
     double k = 12;
+    /// Instead of a wider D: TR is the expectation of eq. 9/11's ramp over
+    /// a normal distribution of T about the sample's value with the
+    /// removed variance times `k` (ramp_expectation()).
+    bool expect = false;
 };
+
+/// E[clamp(1 - (t - thr)/D, 0, 1)] for t ~ N(mu, s2): the ramp is the mean
+/// over s in [thr, thr + D] of the step 1[t < s], so with Φ the normal
+/// distribution and G(z) = z·Φ(z) + φ(z) its integral,
+///     E = (σ/D)·(G((thr + D - mu)/σ) - G((thr - mu)/σ));
+/// s2 = 0 is the ramp itself.
+double ramp_expectation(double mu, double thr, double D, double s2);
 
 class GardnerShader final : public Shader {
 public:
@@ -73,12 +85,38 @@ public:
 
 private:
     /// eq. 9/11 with threshold `thr` (T1, or eq. 11's T1 + (T2-T1)(1-g)).
-    double translucency(double T, double thr, const Footprint& fp,
-                        bool three_d) const;
+    /// σ² is removed_variance() at the sample's footprint.
+    double translucency(double T, double thr, double sigma2) const;
 
     const GardnerTexture& m_texture;
     Translucency m_tr;
     Widen m_widen;
+};
+
+/// An experiment (`--sidebands`): each term of eq. 6/7 expanded by
+/// Jacobi-Anger into its sidebands J_n(phase)·J_m(zphase)·sin(c + n·θ +
+/// m·θz), each weighted by the box filter of its own wave vector (carrier
+/// + n·modulation + m·zphase modulation) over the footprint,
+/// sinc(ω_u/2)·sinc(ω_v/2) with no cut-off, |n|, |m| up to 8: the exact box
+/// filter of every term, at some 300 sines a term.  T only; TR is eq. 9/11
+/// widened by the library's removed variance (`aa_widen`).
+class SidebandShader final : public Shader {
+public:
+    SidebandShader(const GardnerTexture& texture, const Translucency& tr,
+                   double widen_k);
+    void plane(const glm::dvec3& P, const glm::dvec3& dPdu,
+               const glm::dvec3& dPdv, double& T, double& TR) const override;
+    void ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
+                   const glm::dvec3& dPdv, double g, double& T,
+                   double& TR) const override;
+
+private:
+    double eval(const glm::dvec3& P, const Footprint& fp, bool three_d) const;
+    const GardnerTexture& m_texture;
+    Translucency m_tr;
+    double m_k;
+    static constexpr int kN = 8;
+    double m_J[2 * kN + 1], m_Jz[2 * kN + 1]; ///< J_n, n = -kN..kN
 };
 
 /// The smallest P > 0 over which the planar texture repeats exactly, or
