@@ -53,7 +53,7 @@ t.check("with haze it renders", r.rc == 0, r)
 if clear is not None and hazy is not None:
     A = clear.channel("ground.A")
     Z = clear.channel("Z")
-    below = np.isfinite(Z)
+    below = Z < 1e10  # the far depth where nothing is hit
     t.check("the ground covers the rows below the horizon and no row above "
             "(%d of %d pixels)" % (below.sum(), W * H),
             below[-1].all() and not below[0].any() and
@@ -77,7 +77,7 @@ r, col = ce.render(t, scene({"visibility": V, "color": [1, 0, 0]}),
                    "red.exr", "--type", "float")
 if col is not None and clear is not None:
     Z = clear.channel("Z")
-    below = np.isfinite(Z)
+    below = Z < 1e10  # the far depth where nothing is hit
     tau = np.exp(-Z[below] / V)
     t.check_close("haze.color is used as given",
                   col.channel("G")[below], clear.channel("G")[below] * tau,

@@ -163,14 +163,6 @@ private:
         ShadingParams shading;
         double T1 = 0, T2 = 0, D = 1;
         double widen = 0; ///< aa_widen: k of widen_ramp()
-        /// eq. 9/11's thresholds at footprint `fp`, widened by `widen`.
-        Ramp ramp(const Footprint& fp, bool three_d) const
-        {
-            if (!(widen > 0))
-                return {T1, T2, D};
-            return widen_ramp({T1, T2, D}, widen,
-                              texture->removed_variance(fp, three_d));
-        }
     };
     struct Object { ///< a visible ellipsoid
         Ellipsoid ellipsoid;
