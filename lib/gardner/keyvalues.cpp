@@ -47,15 +47,26 @@ split_key_values(std::string_view text, std::vector<KeyValue>& out)
         }
     }
     for (std::string_view p : pairs) {
-        p = trim(p);
-        if (p.empty())
-            continue;
-        size_t eq = p.find('=');
-        if (eq == std::string_view::npos || eq == 0)
-            return "'" + std::string(p) + "' is not of the form key=value";
-        out.push_back({ std::string(trim(p.substr(0, eq))),
-                        std::string(trim(p.substr(eq + 1))) });
+        std::string err = append_key_value(p, out);
+        if (!err.empty())
+            return err;
     }
+    return {};
+}
+
+
+
+std::string
+append_key_value(std::string_view piece, std::vector<KeyValue>& out)
+{
+    piece = trim(piece);
+    if (piece.empty())
+        return {};
+    size_t eq = piece.find('=');
+    if (eq == std::string_view::npos || eq == 0)
+        return "'" + std::string(piece) + "' is not of the form key=value";
+    out.push_back({ std::string(trim(piece.substr(0, eq))),
+                    std::string(trim(piece.substr(eq + 1))) });
     return {};
 }
 

@@ -28,4 +28,11 @@ struct KeyValue {
 std::string
 split_key_values(std::string_view text, std::vector<KeyValue>& out);
 
+/// One pair's text, `key=value` (blanks around either trimmed), appended to
+/// `out`; an empty or blank `piece` is skipped.  Returns an empty string on
+/// success, otherwise what is wrong.  For readers with other separators
+/// (the REST form's `&`).
+std::string
+append_key_value(std::string_view piece, std::vector<KeyValue>& out);
+
 }  // namespace gardner

@@ -155,14 +155,9 @@ split_rest(std::string_view name, std::string& base,
     if (q == std::string_view::npos)
         return {};
     for (std::string_view p : OIIO::Strutil::splitsv(name.substr(q + 1), "&")) {
-        p = trim(p);
-        if (p.empty())
-            continue;
-        size_t eq = p.find('=');
-        if (eq == std::string_view::npos || eq == 0)
-            return "'" + std::string(p) + "' is not of the form key=value";
-        pairs.push_back({ std::string(trim(p.substr(0, eq))),
-                          std::string(trim(p.substr(eq + 1))) });
+        std::string err = append_key_value(p, pairs);
+        if (!err.empty())
+            return err;
     }
     return {};
 }

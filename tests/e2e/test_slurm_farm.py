@@ -423,12 +423,30 @@ def check_frames(folder, frames, what):
                 got is not None and got == want, "%s vs %s" % (got, want))
 
 
-cluster = Cluster(t.path("cluster"))
+def start_cluster():
+    """Start a private cluster; a start that fails (a free port taken by
+    another test between choosing and binding it, a daemon that exits) is
+    stopped, reported with its logs, and tried again in a new folder with
+    new ports, three times at most."""
+    global cluster
+    for attempt in range(1, 4):
+        cluster = Cluster(t.path("cluster-%d" % attempt))
+        try:
+            cluster.start()
+            return
+        except Exception as e:  # noqa: BLE001 (reported, then retried)
+            print("cluster start, attempt %d: %s" % (attempt, e))
+            cluster.stop()
+            if attempt == 3:
+                raise
+
+
+cluster = Cluster(t.path("cluster-0"))
 started = time.time()
 # CTest's timeout sends SIGTERM: stop the cluster in `finally` then too.
 signal.signal(signal.SIGTERM, lambda sig, frame: sys.exit(1))
 try:
-    t.guard("the private cluster starts", cluster.start)
+    t.guard("the private cluster starts", start_cluster)
     where = listening(cluster.ports)
     t.check("slurmctld and slurmd listen on their ports %s at 127.0.0.1 "
             "only" % (cluster.ports,), sorted(where) == sorted(
