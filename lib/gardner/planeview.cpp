@@ -47,6 +47,12 @@ PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
                                : 0.0);
     m_T1 = ramp.T1;
     m_D  = ramp.D;
+    const double K = texture.K();
+    if (!(K >= 1e-30 && K <= 1e30) && K > 0 && std::isfinite(K))
+        m_scale = std::sqrt(K);
+    const double aT1 = std::fabs(m_T1), aD = std::fabs(m_D);
+    m_double_ramp = !(aT1 <= 1e30) || (aT1 != 0 && aT1 < 1e-30)
+                    || !(aD >= 1e-30 && aD <= 1e30);
 }
 
 
@@ -88,43 +94,69 @@ PlaneView::render(int xbegin, int xend, int ybegin, int yend, float* T,
                   float* TR, std::ptrdiff_t xstride,
                   std::ptrdiff_t ystride) const
 {
-    const int w = xend - xbegin;
-    if (w <= 0 || yend <= ybegin)
+    if (xend <= xbegin || yend <= ybegin)
         return;
-    const auto& terms  = m_texture.terms();
-    const double phase = m_texture.params().phase;
-    const glm::dvec3 shift = m_texture.to_texture_space(glm::dvec3(0.0));
-    const int nx = m_nx, ny = m_ny;
+    PlaneColumns cols;
+    PlaneRows rows;
+    columns(xbegin, xend, cols);
+    this->rows(ybegin, yend, rows);
+    render(cols, rows, xbegin, xend, ybegin, yend, T, TR, xstride, ystride);
+}
 
-    // Column tables, term-major: sin/cos of A_i(x) (for Sx) and of PY_i(x)
-    // (for Sy).  Angles in cycles, reduced in double.
-    std::vector<float> sinA(size_t(nx) * w), cosA(size_t(nx) * w);
-    std::vector<float> sinPY(size_t(ny) * w), cosPY(size_t(ny) * w);
+
+
+void
+PlaneView::columns(int begin, int end, PlaneColumns& out) const
+{
+    const int w = std::max(0, end - begin);
+    const auto& terms = m_texture.terms();
+    const double phase = m_texture.params().phase;
+    const double shift = m_texture.to_texture_space(glm::dvec3(0.0)).x;
+    const int nx = m_nx, ny = m_ny;
+    out.begin = begin;
+    out.end   = begin + w;
+    out.sinA.resize(size_t(nx) * w);
+    out.cosA.resize(size_t(nx) * w);
+    out.sinPY.resize(size_t(ny) * w);
+    out.cosPY.resize(size_t(ny) * w);
+    // Term-major: sin/cos of A_i(x) (for Sx) and of PY_i(x) (for Sy).
+    // Angles in cycles, reduced in double.
     for (int k = 0; k < w; ++k) {
-        double x = x_center(xbegin + k) + shift.x;
+        double x = x_center(begin + k) + shift;
         for (int i = 0; i < std::max(nx, ny); ++i) {
             const auto& t = terms[i];
             if (i < nx) {
-                double a               = reduce_cycles(t.fx * x + t.psix);
-                sinA[size_t(i) * w + k] = float(sin2pi_reduced(a));
-                cosA[size_t(i) * w + k] = float(cos2pi(a));
+                double a = reduce_cycles(t.fx * x + t.psix);
+                out.sinA[size_t(i) * w + k] = float(sin2pi_reduced(a));
+                out.cosA[size_t(i) * w + k] = float(cos2pi(a));
             }
             if (i < ny) {
                 double PY = phase * sin2pi(t.fx * x / 2 + t.phix);  // eq. 6
-                sinPY[size_t(i) * w + k] = float(std::sin(PY));
-                cosPY[size_t(i) * w + k] = float(std::cos(PY));
+                out.sinPY[size_t(i) * w + k] = float(std::sin(PY));
+                out.cosPY[size_t(i) * w + k] = float(std::cos(PY));
             }
         }
     }
+}
 
-    const float K = float(m_texture.K()), T0 = float(m_texture.T0());
-    const float T1 = float(m_T1), invD = float(1.0 / m_D);
-    const double J0 = m_texture.J0();
-    std::vector<float> sx(w), sy(w), coef(4 * size_t(kAutoMaxTerms));
-    for (int j = ybegin; j < yend; ++j) {
-        double y = y_center(j) + shift.y;
+
+
+void
+PlaneView::rows(int begin, int end, PlaneRows& out) const
+{
+    const int h = std::max(0, end - begin);
+    const auto& terms = m_texture.terms();
+    const double phase = m_texture.params().phase;
+    const double shift = m_texture.to_texture_space(glm::dvec3(0.0)).y;
+    const double J0    = m_texture.J0();
+    const int nx = m_nx, ny = m_ny;
+    out.begin = begin;
+    out.end   = begin + h;
+    out.coef.assign(size_t(h) * PlaneRows::kStride, 0.0f);
+    for (int j = 0; j < h; ++j) {
+        double y = y_center(begin + j) + shift;
         // Row coefficients: w·C·cos PX, w·C·sin PX, w·C·sin C, w·C·cos C.
-        float* a = coef.data();
+        float* a = &out.coef[size_t(j) * PlaneRows::kStride];
         float* b = a + kAutoMaxTerms;
         float* c = b + kAutoMaxTerms;
         float* d = c + kAutoMaxTerms;
@@ -138,57 +170,100 @@ PlaneView::render(int xbegin, int xend, int ybegin, int yend, float* T,
                 if (m_filter) {
                     // wc·C·[g·sin(A + PX) + (1 - g)·J₀·sin A] (texture.h).
                     double g = m_gx[i];
-                    a[i] = float(m_wx[i] * t.C * (g * std::cos(PX) + (1 - g) * J0));
-                    b[i] = float(m_wx[i] * t.C * g * std::sin(PX));
+                    a[i] = float(m_scale * m_wx[i] * t.C
+                                 * (g * std::cos(PX) + (1 - g) * J0));
+                    b[i] = float(m_scale * m_wx[i] * t.C * g * std::sin(PX));
                 } else {
-                    a[i] = float(m_wx[i] * t.C * std::cos(PX));
-                    b[i] = float(m_wx[i] * t.C * std::sin(PX));
+                    a[i] = float(m_scale * m_wx[i] * t.C * std::cos(PX));
+                    b[i] = float(m_scale * m_wx[i] * t.C * std::sin(PX));
                 }
             }
             if (i < ny) {
                 double cy = reduce_cycles(t.fy * y + t.psiy);
                 if (m_filter) {
                     double g = m_gy[i], wc = m_wy[i] * t.C;
-                    c[i] = float(wc * g * sin2pi_reduced(cy));
-                    d[i] = float(wc * g * cos2pi(cy));
+                    c[i] = float(m_scale * wc * g * sin2pi_reduced(cy));
+                    d[i] = float(m_scale * wc * g * cos2pi(cy));
                     sy0 += wc * (1 - g) * J0 * sin2pi_reduced(cy);
                 } else {
-                    c[i] = float(m_wy[i] * t.C * sin2pi_reduced(cy));
-                    d[i] = float(m_wy[i] * t.C * cos2pi(cy));
+                    c[i] = float(m_scale * m_wy[i] * t.C * sin2pi_reduced(cy));
+                    d[i] = float(m_scale * m_wy[i] * t.C * cos2pi(cy));
                 }
             }
         }
-        float* __restrict px = sx.data();
-        float* __restrict py = sy.data();
-        std::fill(px, px + w, 0.0f);
-        std::fill(py, py + w, float(sy0));
-        for (int i = 0; i < nx; ++i) {
-            const float* __restrict sa = &sinA[size_t(i) * w];
-            const float* __restrict ca = &cosA[size_t(i) * w];
-            const float ai = a[i], bi = b[i];
-            for (int k = 0; k < w; ++k)
-                px[k] += ai * sa[k] + bi * ca[k];
+        a[4 * kAutoMaxTerms] = float(m_scale * sy0);
+    }
+}
+
+
+
+void
+PlaneView::render(const PlaneColumns& cols, const PlaneRows& rows, int xbegin,
+                  int xend, int ybegin, int yend, float* T, float* TR,
+                  std::ptrdiff_t xstride, std::ptrdiff_t ystride) const
+{
+    if (xend <= xbegin || yend <= ybegin)
+        return;
+    const int nx = m_nx, ny = m_ny;
+    const size_t cw = size_t(cols.end - cols.begin);
+    // m_scale is 1 for ordinary values: K and T0 are then those of eq. 3.
+    const float K  = float(m_texture.K() / (m_scale * m_scale));
+    const float T0 = float(m_scale * m_texture.T0());
+    const float T1 = float(m_T1), invD = float(1.0 / m_D);
+    // Blocks of kBlock columns keep a block's tables (4·n·kBlock floats) in
+    // cache across the rows; each pixel's sums run over the terms in the
+    // same order whatever the block, so the bits do not depend on it.
+    alignas(64) float sx[kBlock], sy[kBlock];
+    for (int x0 = xbegin; x0 < xend; x0 += kBlock) {
+        const int w      = std::min(kBlock, xend - x0);
+        const size_t off = size_t(x0 - cols.begin);
+        for (int j = ybegin; j < yend; ++j) {
+            const float* a
+                = &rows.coef[size_t(j - rows.begin) * PlaneRows::kStride];
+            const float* b = a + kAutoMaxTerms;
+            const float* c = b + kAutoMaxTerms;
+            const float* d = c + kAutoMaxTerms;
+            float* __restrict px = sx;
+            float* __restrict py = sy;
+            std::fill(px, px + w, 0.0f);
+            std::fill(py, py + w, a[4 * kAutoMaxTerms]);
+            for (int i = 0; i < nx; ++i) {
+                const float* __restrict sa = &cols.sinA[size_t(i) * cw + off];
+                const float* __restrict ca = &cols.cosA[size_t(i) * cw + off];
+                const float ai = a[i], bi = b[i];
+                for (int k = 0; k < w; ++k)
+                    px[k] += ai * sa[k] + bi * ca[k];
+            }
+            for (int i = 0; i < ny; ++i) {
+                const float* __restrict sp = &cols.sinPY[size_t(i) * cw + off];
+                const float* __restrict cp = &cols.cosPY[size_t(i) * cw + off];
+                const float ci = c[i], di = d[i];
+                for (int k = 0; k < w; ++k)
+                    py[k] += ci * cp[k] + di * sp[k];
+            }
+            // eq. 3 and eq. 9, in place: sx becomes T and sy becomes TR.
+            if (!m_double_ramp) {
+                for (int k = 0; k < w; ++k) {
+                    float t = clamp01(K * (px[k] + T0) * (py[k] + T0));
+                    px[k]   = t;
+                    py[k]   = clamp01(1.0f - (t - T1) * invD);
+                }
+            } else {
+                for (int k = 0; k < w; ++k) {
+                    float t = clamp01(K * (px[k] + T0) * (py[k] + T0));
+                    px[k]   = t;
+                    py[k]   = float(clamp01(1.0 - (double(t) - m_T1) / m_D));
+                }
+            }
+            std::ptrdiff_t at = std::ptrdiff_t(j - ybegin) * ystride
+                                + std::ptrdiff_t(x0 - xbegin) * xstride;
+            if (T)
+                for (int k = 0; k < w; ++k)
+                    T[at + k * xstride] = px[k];
+            if (TR)
+                for (int k = 0; k < w; ++k)
+                    TR[at + k * xstride] = py[k];
         }
-        for (int i = 0; i < ny; ++i) {
-            const float* __restrict sp = &sinPY[size_t(i) * w];
-            const float* __restrict cp = &cosPY[size_t(i) * w];
-            const float ci = c[i], di = d[i];
-            for (int k = 0; k < w; ++k)
-                py[k] += ci * cp[k] + di * sp[k];
-        }
-        // eq. 3 and eq. 9, in place: sx becomes T and sy becomes TR.
-        for (int k = 0; k < w; ++k) {
-            float t = clamp01(K * (px[k] + T0) * (py[k] + T0));
-            px[k]   = t;
-            py[k]   = clamp01(1.0f - (t - T1) * invD);
-        }
-        std::ptrdiff_t row = std::ptrdiff_t(j - ybegin) * ystride;
-        if (T)
-            for (int k = 0; k < w; ++k)
-                T[row + k * xstride] = px[k];
-        if (TR)
-            for (int k = 0; k < w; ++k)
-                TR[row + k * xstride] = py[k];
     }
 }
 

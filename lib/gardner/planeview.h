@@ -20,8 +20,34 @@
 #include "gardner/texture.h"
 
 #include <cstddef>
+#include <vector>
 
 namespace gardner {
+
+/// The column tables of a plane view for columns [begin, end): sin and cos
+/// of A_i(x) and of PY_i(x), term-major with a stride of end - begin.  They
+/// depend only on the view and the columns, so a host computes them once
+/// and renders any rows and any sub-range of the columns from them.
+struct PlaneColumns {
+    int begin = 0, end = 0;
+    std::vector<float> sinA, cosA, sinPY, cosPY;
+    size_t bytes() const
+    {
+        return sizeof(float)
+               * (sinA.size() + cosA.size() + sinPY.size() + cosPY.size());
+    }
+};
+
+/// The row coefficients of a plane view for rows [begin, end): per row,
+/// w·C·cos PX, w·C·sin PX, w·C·sin C, w·C·cos C (kAutoMaxTerms each) and
+/// the row constant of Sy (aa_phase=filter's J₀ part; 0 otherwise).
+struct PlaneRows {
+    /// Floats per row.
+    static constexpr int kStride = 4 * kAutoMaxTerms + 1;
+    int begin = 0, end = 0;
+    std::vector<float> coef;
+    size_t bytes() const { return sizeof(float) * coef.size(); }
+};
 
 /// The part of the plane an image covers, in world units on the plane.
 struct Window {
@@ -51,6 +77,19 @@ public:
                 float* TR, std::ptrdiff_t xstride,
                 std::ptrdiff_t ystride) const;
 
+    /// The column tables for columns [begin, end) and the row coefficients
+    /// for rows [begin, end), as render() computes them.
+    void columns(int begin, int end, PlaneColumns& out) const;
+    void rows(int begin, int end, PlaneRows& out) const;
+    /// render() from tables computed before: `cols` must cover [xbegin,
+    /// xend) and `rows` [ybegin, yend).  The same bits as render(), with no
+    /// transcendental function and no allocation: the work is the 4·n-term
+    /// dot product per pixel, in blocks of kBlock columns on the stack.
+    void render(const PlaneColumns& cols, const PlaneRows& rows, int xbegin,
+                int xend, int ybegin, int yend, float* T, float* TR,
+                std::ptrdiff_t xstride, std::ptrdiff_t ystride) const;
+    static constexpr int kBlock = 256;
+
     /// The plain path: one pixel through GardnerTexture::eval2d().
     double plain_T(int i, int j) const;
     double plain_TR(int i, int j) const;
@@ -69,6 +108,15 @@ private:
     double m_gx[kAutoMaxTerms] = {}, m_gy[kAutoMaxTerms] = {};
     double m_wx[kAutoMaxTerms], m_wy[kAutoMaxTerms];
     int m_nx = 0, m_ny = 0;
+    /// The bulk path's float range (model.md §3 eq. 3 is homogeneous: T =
+    /// K·(Sx + T0)·(Sy + T0) with K = 1/(ΣC_i + T0)²).  For ordinary
+    /// amplitudes m_scale is 1 and the float path is exactly the one it has
+    /// always been; when 1/√K leaves [1e-15, 1e15] the amplitudes and T0 are
+    /// scaled by m_scale = √K (so K becomes 1) and stay finite in float.
+    double m_scale = 1;
+    /// T1 or D outside [1e-30, 1e30] in magnitude: eq. 9 in double per pixel,
+    /// as float would give inf·0.
+    bool m_double_ramp = false;
 };
 
 }  // namespace gardner

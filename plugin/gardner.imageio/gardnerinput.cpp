@@ -15,11 +15,16 @@
 /// Thread safety: open(), close() and seek_subimage() change state and
 /// take the ImageInput's lock; reads take it too, and render from the
 /// immutable state built by open(), splitting large regions over
-/// OpenImageIO's thread pool.
+/// OpenImageIO's thread pool.  The plane view's tables (PlaneTables) are
+/// the one state reads share; they have their own lock.
+///
+/// Levels above 4096×4096 pixels are tiled (64×64) unless the name gives
+/// `tile`, so that ImageCache and TextureSystem stream a large texture.
 
 #include "gardnername.h"
 
 #include "gardner/camera.h"
+#include "gardner/planeview.h"
 #include "gardner/shading.h"
 #include "gardner/skyview.h"
 #include "gardner/texture.h"
@@ -36,10 +41,12 @@
 #include <climits>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
+#include <type_traits>
 #include <vector>
 
 OIIO_PLUGIN_NAMESPACE_BEGIN
@@ -171,6 +178,115 @@ native_type(gardner::PixelType t)
     return TypeFloat;
 }
 
+/// Levels of at most this many pixels are scanline images unless the name
+/// gives `tile`; larger ones are served as kDefaultTile × kDefaultTile
+/// tiles, so that ImageCache and TextureSystem stream them a tile at a
+/// time (and in parallel) rather than holding a level as one tile.
+constexpr int64_t kMaxUntiledPixels = int64_t(4096) * 4096;
+constexpr int kDefaultTile          = 64;
+
+/// The plane view of each MIP level and its column and row tables, in
+/// aligned blocks of PlaneView::kBlock columns or rows, made on first use
+/// and shared by every read, tile and thread of one opened image.  A
+/// table depends only on its level and block, so reads from it give the
+/// same bits as a table made for the read alone.  At most kMaxBytes of
+/// tables are kept (the oldest made are dropped first); a table in use
+/// outlives its dropping through its shared_ptr.
+class PlaneTables {
+public:
+    static constexpr size_t kMaxBytes = size_t(64) << 20;
+
+    /// The view of level `m` of `levels`, made by `make` on first use.
+    template<class Make>
+    const gardner::PlaneView& view(int m, int levels, Make&& make)
+    {
+        std::lock_guard<std::mutex> lock(m_mutex);
+        if (m_views.size() < size_t(levels))
+            m_views.resize(size_t(levels));
+        if (!m_views[m])
+            m_views[m] = make();
+        return *m_views[m];
+    }
+
+    std::shared_ptr<const gardner::PlaneColumns>
+    columns(const gardner::PlaneView& view, int m, int block)
+    {
+        return get<gardner::PlaneColumns>(m_columns, view, m, block,
+                                          view.width());
+    }
+    std::shared_ptr<const gardner::PlaneRows>
+    rows(const gardner::PlaneView& view, int m, int block)
+    {
+        return get<gardner::PlaneRows>(m_rows, view, m, block, view.height());
+    }
+
+    void clear()
+    {
+        std::lock_guard<std::mutex> lock(m_mutex);
+        m_columns.clear();
+        m_rows.clear();
+        m_order.clear();
+        m_bytes = 0;
+        m_views.clear();
+    }
+
+private:
+    using Key = std::pair<int, int>;  ///< level, block
+    template<class Table>
+    using Map = std::map<Key, std::shared_ptr<const Table>>;
+
+    template<class Table>
+    std::shared_ptr<const Table> get(Map<Table>& map,
+                                     const gardner::PlaneView& view, int m,
+                                     int block, int size)
+    {
+        const Key key(m, block);
+        {
+            std::lock_guard<std::mutex> lock(m_mutex);
+            auto found = map.find(key);
+            if (found != map.end())
+                return found->second;
+        }
+        // Made outside the lock, so threads needing different blocks make
+        // them at once; two making the same block make the same bits.
+        auto table     = std::make_shared<Table>();
+        const int b    = block * gardner::PlaneView::kBlock;
+        const int e    = std::min(size, b + gardner::PlaneView::kBlock);
+        if constexpr (std::is_same_v<Table, gardner::PlaneColumns>)
+            view.columns(b, e, *table);
+        else
+            view.rows(b, e, *table);
+        std::lock_guard<std::mutex> lock(m_mutex);
+        auto inserted = map.emplace(key, table);
+        if (!inserted.second)
+            return inserted.first->second;
+        m_bytes += table->bytes();
+        m_order.emplace_back(std::is_same_v<Table, gardner::PlaneColumns>,
+                             key);
+        while (m_bytes > kMaxBytes && m_order.size() > 1) {
+            auto [is_column, old] = m_order.front();
+            m_order.pop_front();
+            if (is_column) {
+                auto it = m_columns.find(old);
+                m_bytes -= it->second->bytes();
+                m_columns.erase(it);
+            } else {
+                auto it = m_rows.find(old);
+                m_bytes -= it->second->bytes();
+                m_rows.erase(it);
+            }
+        }
+        return table;
+    }
+
+    std::mutex m_mutex;
+    std::vector<std::unique_ptr<gardner::PlaneView>> m_views;
+    Map<gardner::PlaneColumns> m_columns;
+    Map<gardner::PlaneRows> m_rows;
+    std::deque<std::pair<bool, Key>> m_order;  ///< oldest first
+    size_t m_bytes = 0;
+};
+
 }  // namespace
 
 
@@ -242,6 +358,14 @@ public:
                                void* data) override;
     bool read_native_tile(int subimage, int miplevel, int x, int y, int z,
                           void* data) override;
+    using ImageInput::read_scanlines;
+    /// Pixels in the native type, contiguous (read_image()'s and
+    /// ImageBuf's usual request) render straight into the host's buffer;
+    /// ImageInput's version would render into a scratch buffer and copy.
+    bool read_scanlines(int subimage, int miplevel, int ybegin, int yend,
+                        int z, int chbegin, int chend, TypeDesc format,
+                        void* data, stride_t xstride = AutoStride,
+                        stride_t ystride = AutoStride) override;
     bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend,
                            int ybegin, int yend, int zbegin, int zend,
                            void* data) override
@@ -259,6 +383,8 @@ private:
     std::atomic<bool> m_unopened { true };
     gardner::ImageRequest m_request;                   ///< what the name asks
     std::optional<gardner::GardnerTexture> m_texture;  ///< built from it
+    /// The plane view's tables (they refer to *m_texture).
+    mutable PlaneTables m_tables;
     double m_T1 = 0;          ///< resolved threshold (eq. 9)
     int m_nlevels = 0;        ///< MIP levels served
     ImageSpec m_topspec;      ///< level 0
@@ -269,6 +395,7 @@ private:
     void init()
     {
         m_request = gardner::ImageRequest();
+        m_tables.clear();
         m_texture.reset();
         m_T1       = 0;
         m_nlevels  = 0;
@@ -375,7 +502,15 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     lock_guard lock(*this);
     m_unopened = false;
     init();
+    // -1: no `tile` key; parse_gardner_name() keeps what it is not given.
+    m_request.tile_width = m_request.tile_height = -1;
     std::string err = gardner::parse_gardner_name(name, m_request);
+    if (err.empty() && m_request.tile_width < 0) {
+        // Tiled by default above kMaxUntiledPixels (docs/plugin.md).
+        const bool big = int64_t(m_request.width) * m_request.height
+                         > kMaxUntiledPixels;
+        m_request.tile_width = m_request.tile_height = big ? kDefaultTile : 0;
+    }
     if (err.empty()) {
         std::string texture_err;
         m_texture = gardner::GardnerTexture::Create(m_request.model.texture,
@@ -531,6 +666,33 @@ GardnerInput::read_native_scanlines(int subimage, int miplevel, int ybegin,
 
 
 bool
+GardnerInput::read_scanlines(int subimage, int miplevel, int ybegin, int yend,
+                             int z, int chbegin, int chend, TypeDesc format,
+                             void* data, stride_t xstride, stride_t ystride)
+{
+    serve_unopened();
+    lock_guard lock(*this);
+    const TypeDesc native = m_topspec.format;
+    const stride_t pixel  = stride_t(chend - chbegin) * native.size();
+    if ((format != TypeUnknown && format != native)
+        || (xstride != AutoStride && xstride != pixel) || !data) {
+        return ImageInput::read_scanlines(subimage, miplevel, ybegin, yend, z,
+                                          chbegin, chend, format, data,
+                                          xstride, ystride);
+    }
+    if (!check_read(subimage, miplevel, 0, level_width(miplevel), ybegin,
+                    yend, z, z + 1, chbegin, chend))
+        return false;
+    if (ystride == AutoStride)
+        ystride = pixel * level_width(miplevel);
+    render_region(miplevel, 0, level_width(miplevel), ybegin, yend, chbegin,
+                  chend, static_cast<char*>(data), ystride);
+    return true;
+}
+
+
+
+bool
 GardnerInput::read_native_tile(int subimage, int miplevel, int x, int y, int z,
                                void* data)
 {
@@ -638,21 +800,45 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
                         || r.has_channel(Channel::G)
                         || r.has_channel(Channel::B);
     const double D = r.model.translucency.d;
-    // Scratch for the band: T, TR and I, row-major.
-    std::vector<float> T(size_t(w) * h), TR(size_t(w) * h);
-    std::vector<float> I(need_I ? size_t(w) * h : 0);
+    // Scratch for the band: T, TR and I, row-major, kept per thread so that
+    // reads do not allocate once a thread has served its largest band.
+    thread_local std::vector<float> T, TR, I, row;
+    const size_t n = size_t(w) * h;
+    if (T.size() < n) {
+        T.resize(n);
+        TR.resize(n);
+    }
+    if (need_I && I.size() < n)
+        I.resize(n);
     if (r.view == gardner::View::Plane) {
-        gardner::PlaneView view(*m_texture, m_T1, D, level_width(m),
-                                level_height(m), r.resolved_window(),
-                                r.model.translucency.aa_widen);
-        view.render(xbegin, xend, ybegin, yend, T.data(), TR.data(), 1, w);
+        // The level's view and tables are made once and shared by every
+        // band, tile and thread (PlaneTables).
+        const gardner::PlaneView& view = m_tables.view(m, m_nlevels, [&] {
+            return std::make_unique<gardner::PlaneView>(
+                *m_texture, m_T1, D, level_width(m), level_height(m),
+                r.resolved_window(), r.model.translucency.aa_widen);
+        });
+        constexpr int B = gardner::PlaneView::kBlock;
+        for (int y0 = ybegin; y0 < yend;) {
+            auto rows    = m_tables.rows(view, m, y0 / B);
+            const int y1 = std::min(yend, rows->end);
+            for (int x0 = xbegin; x0 < xend;) {
+                auto cols    = m_tables.columns(view, m, x0 / B);
+                const int x1 = std::min(xend, cols->end);
+                const size_t at = size_t(y0 - ybegin) * w + (x0 - xbegin);
+                view.render(*cols, *rows, x0, x1, y0, y1, T.data() + at,
+                            TR.data() + at, 1, w);
+                x0 = x1;
+            }
+            y0 = y1;
+        }
         if (need_I) {
             // Looking straight at the plane from below: N = V = (0,0,-1)
             // at every pixel, so I is affine in T (eq. 8).
             const glm::dvec3 N(0.0, 0.0, -1.0);
             double I0 = gardner::shade_surface(r.model.shading, N, N, r.sun, 0);
             double I1 = gardner::shade_surface(r.model.shading, N, N, r.sun, 1);
-            for (size_t k = 0; k < I.size(); ++k)
+            for (size_t k = 0; k < n; ++k)
                 I[k] = float(I0 + (I1 - I0) * T[k]);
         }
     } else {
@@ -669,32 +855,56 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
                     need_I ? I.data() : nullptr, 1, w);
     }
 
-    // Assemble the requested channels, then convert each row to the native
-    // type straight into the caller's buffer.
+    // Assemble the requested channels, one channel at a time along the row
+    // (float goes straight into the caller's buffer), then convert each row
+    // to the native type.
     const int nch       = chend - chbegin;
     const glm::dvec3 rgb = r.model.shading.color * r.sun_color;
-    std::vector<float> row(size_t(w) * nch);
     const TypeDesc format = m_topspec.format;
+    const bool direct     = format == TypeFloat;
+    if (!direct && row.size() < size_t(w) * nch)
+        row.resize(size_t(w) * nch);
     for (int j = 0; j < h; ++j) {
-        for (int i = 0; i < w; ++i) {
-            size_t k = size_t(j) * w + i;
-            float A  = 1.0f - TR[k];
-            for (int c = 0; c < nch; ++c) {
-                float v = 0;
-                switch (r.channels[chbegin + c]) {
-                case Channel::T: v = T[k]; break;
-                case Channel::TR: v = TR[k]; break;
-                case Channel::A: v = A; break;
-                case Channel::I: v = I[k]; break;
-                case Channel::R: v = float(I[k] * rgb.r) * A; break;
-                case Channel::G: v = float(I[k] * rgb.g) * A; break;
-                case Channel::B: v = float(I[k] * rgb.b) * A; break;
-                }
-                row[size_t(i) * nch + c] = v;
+        float* out = direct ? reinterpret_cast<float*>(data + j * ystride)
+                            : row.data();
+        const float* t  = T.data() + size_t(j) * w;
+        const float* tr = TR.data() + size_t(j) * w;
+        const float* in = need_I ? I.data() + size_t(j) * w : nullptr;
+        for (int c = 0; c < nch; ++c) {
+            float* o = out + c;
+            switch (r.channels[chbegin + c]) {
+            case Channel::T:
+                for (int i = 0; i < w; ++i)
+                    o[size_t(i) * nch] = t[i];
+                break;
+            case Channel::TR:
+                for (int i = 0; i < w; ++i)
+                    o[size_t(i) * nch] = tr[i];
+                break;
+            case Channel::A:
+                for (int i = 0; i < w; ++i)
+                    o[size_t(i) * nch] = 1.0f - tr[i];
+                break;
+            case Channel::I:
+                for (int i = 0; i < w; ++i)
+                    o[size_t(i) * nch] = in[i];
+                break;
+            case Channel::R:
+            case Channel::G:
+            case Channel::B: {
+                const Channel ch = r.channels[chbegin + c];
+                const double k   = ch == Channel::R   ? rgb.r
+                                   : ch == Channel::G ? rgb.g
+                                                      : rgb.b;
+                for (int i = 0; i < w; ++i)
+                    o[size_t(i) * nch] = float(in[i] * k) * (1.0f - tr[i]);
+                break;
+            }
             }
         }
-        convert_pixel_values(TypeFloat, row.data(), format, data + j * ystride,
-                             w * nch);
+        if (!direct)
+            convert_pixel_values(TypeFloat, row.data(), format,
+                                 data + j * ystride, w * nch);
     }
 }
 

@@ -157,15 +157,13 @@ TEST_CASE("Finite: accepted random values give finite T, TR and I, per "
     check_finite(false);
 }
 
-// The bulk evaluator (PlaneView::render) works in float: K, T0, the
-// amplitudes C_i, the threshold T1 and 1/D are converted to float, and an
-// accepted t0 = 1e76 or a ramp widened to D = 1e142 overflows to inf, then
-// NaN.  Until that path normalises its amplitudes (T is homogeneous in the
-// C_i and T0 with K = 1/(ΣC_i + T0)²) and its ramp, this case reports
-// without failing the run.
+// The bulk evaluator (PlaneView::render) works in float: where an accepted
+// t0 = 1e76 or a ramp widened to D = 1e142 would overflow to inf and then
+// NaN, it scales the amplitudes and T0 by √K (eq. 3 is homogeneous in them)
+// and evaluates eq. 9 in double (planeview.h, m_scale and m_double_ramp).
 TEST_CASE("Finite: accepted random values give finite T, TR and I, plane "
           "view bulk",
-          "[finite][!mayfail]")
+          "[finite]")
 {
     check_finite(true);
 }

@@ -2,7 +2,9 @@
 add_executable(gardner-bench main.cpp)
 target_compile_definitions(gardner-bench PRIVATE
     GARDNER_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gardner-bench PRIVATE gardner OpenImageIO::OpenImageIO_Util)
+# OpenImageIO proper: the plug-in rows read through ImageInput.
+target_link_libraries(gardner-bench PRIVATE gardner OpenImageIO::OpenImageIO
+                      OpenImageIO::OpenImageIO_Util)
 # libnoise (Debian's libnoise-dev) is the peer the benchmark measures
 # against; without it the benchmark still runs its own cases.
 find_path(LIBNOISE_INCLUDE_DIR libnoise/noise.h)

@@ -9,12 +9,20 @@
 ///
 /// Cases, each on one thread over the same W×H pixel grid:
 ///   bulk     PlaneView::render, the separable bulk evaluator (T and TR)
+///   plugin1  the same image (`gardner:res=WxH:tile=none`, T and TR as
+///            float) read whole through ImageInput::read_image() from the
+///            gardner.imageio plug-in, in-process, on 1 thread (the
+///            ImageInput's "threads" attribute) ...
+///   plugin2  ... and on 2 threads; both when OIIO_LIBRARY_PATH reaches
+///            the plug-in
 ///   plain    GardnerTexture::eval2d per pixel, the plain path (T and TR)
 ///   libnoise libnoise's Perlin fBm with as many octaves as `terms`
 ///            (persistence 0.707, lacunarity 2: the same spectrum falloff),
 ///            when the build found libnoise
-/// Each case runs `repeat` times; the fastest run is reported, with the
-/// ratio of its time to the bulk path's.
+/// Each case runs `repeat` times; the fastest run is reported in ns per
+/// pixel, with the ratio of its time to the bulk path's.  The plug-in's
+/// threshold is resolved from `coverage`, the bulk case's is t1: the work
+/// per pixel is the same.
 
 #include "gardner/planeview.h"
 #include "gardner/shading.h"
@@ -25,6 +33,7 @@
 #endif
 
 #include <OpenImageIO/argparse.h>
+#include <OpenImageIO/imageio.h>
 #include <OpenImageIO/strutil.h>
 
 #include <chrono>
@@ -122,7 +131,8 @@ main(int argc, char** argv)
     std::printf("gardner-bench: %dx%d pixels, terms=%s, best of %d\n", width,
                 height, params.texture.terms ? std::to_string(params.texture.terms).c_str() : "auto",
                 repeat);
-    std::printf("%-10s %10s %10s %10s\n", "case", "ms", "Mpix/s", "x bulk");
+    std::printf("%-10s %10s %10s %10s %10s\n", "case", "ms", "ns/px",
+                "Mpix/s", "x bulk");
 
     double t_bulk = best_seconds(repeat, [&] {
         view.render(0, width, 0, height, buf.data(), buf.data() + 1, 2,
@@ -130,10 +140,41 @@ main(int argc, char** argv)
     });
     checksum += buf[buf.size() / 3];
     auto report = [&](const char* name, double t) {
-        std::printf("%-10s %10.1f %10.2f %10.2f\n", name, t * 1e3,
+        std::printf("%-10s %10.1f %10.2f %10.2f %10.2f\n", name, t * 1e3,
+                    t * 1e9 / (double(width) * height),
                     double(width) * height / t * 1e-6, t / t_bulk);
     };
     report("bulk", t_bulk);
+
+    // The plug-in, as a host reads it: open, read the whole image, close.
+    std::string name = "gardner:res=" + res + ":tile=none:channels=T,TR";
+    if (!terms.empty())
+        name += ":terms=" + terms;
+    for (int nthreads : { 1, 2 }) {
+        const std::string label = "plugin" + std::to_string(nthreads);
+        auto probe = OIIO::ImageInput::open(name);
+        if (!probe) {
+            OIIO::geterror();  // cleared: the row says why it is missing
+            std::printf("%-10s (not run: OIIO_LIBRARY_PATH does not reach "
+                        "gardner.imageio)\n",
+                        label.c_str());
+            break;
+        }
+        probe.reset();
+        bool ok  = true;
+        double t = best_seconds(repeat, [&] {
+            auto in = OIIO::ImageInput::open(name);
+            in->threads(nthreads);
+            ok = ok && in->read_image(0, 0, 0, 2, OIIO::TypeFloat, buf.data());
+        });
+        if (!ok) {
+            std::printf("%-10s (failed: %s)\n", label.c_str(),
+                        OIIO::geterror().c_str());
+            continue;
+        }
+        checksum += buf[buf.size() / 3];
+        report(label.c_str(), t);
+    }
 
     double t_plain = best_seconds(repeat, [&] {
         for (int j = 0; j < height; ++j)
