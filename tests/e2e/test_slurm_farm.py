@@ -170,7 +170,9 @@ class Cluster:
         self.ports = [ctld_port, d_port]
         conf = """\
 ClusterName=gardnertest
-SlurmctldHost=localhost
+# The address is given, not looked up: a minimal system may have no
+# /etc/hosts, and then "localhost" does not resolve.
+SlurmctldHost=localhost(127.0.0.1)
 SlurmctldPort={ctld_port}
 SlurmdPort={d_port}
 SlurmUser=root
@@ -256,7 +258,10 @@ PartitionName=render Nodes=localhost Default=YES MaxTime=INFINITE State=UP
         """Cancel every job, then stop the daemons by their pid files
         (slurmd, slurmctld, munged), waiting for each."""
         if self.procs and self.conf:
-            run([SCANCEL, "--full", "--user=root"], timeout=20)
+            try:
+                run([SCANCEL, "--full", "--user=root"], timeout=20)
+            except subprocess.TimeoutExpired:
+                pass  # a controller that never came up: stop the daemons
         for pid_file, (name, p) in reversed(list(zip(self.pid_files,
                                                      self.procs))):
             pid = None
