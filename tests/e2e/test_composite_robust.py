@@ -191,8 +191,22 @@ proc = subprocess.Popen(args, stdout=subprocess.DEVNULL,
                         stderr=subprocess.DEVNULL)
 left = []
 deadline = time.time() + 60
+def being_written():
+    """The run's temporaries that hold data: the empty one the pre-render
+    check creates and removes again is not yet the write."""
+    found = []
+    for n in os.listdir(out_dir):
+        try:
+            if n.startswith(".k.exr.tmp-") and os.path.getsize(
+                    os.path.join(out_dir, n)) > 0:
+                found.append(n)
+        except OSError:
+            pass  # removed between the listing and the look
+    return found
+
+
 while time.time() < deadline and proc.poll() is None:
-    left = [n for n in os.listdir(out_dir) if n.startswith(".k.exr.tmp-")]
+    left = being_written()
     if left:
         proc.send_signal(signal.SIGKILL)
         break
