@@ -119,6 +119,26 @@ def die_with_parent():
     libc.prctl(1, signal.SIGTERM, 0, 0, 0)
 
 
+def hostname_resolves():
+    try:
+        socket.getaddrinfo(socket.gethostname(), None)
+        return True
+    except OSError:
+        return False
+
+
+# Slurm binds its daemons to this machine's own address when told not to
+# bind to any (NoCtldInAddrAny, NoInAddrAny), and finds that address by
+# looking up the hostname.  A minimal Debian (mmdebstrap's minbase) has no
+# /etc/hosts, so there the lookup fails and the daemons bind to any address
+# instead (on random ports, munge-authenticated, for the test's length).
+LOOPBACK_ONLY = hostname_resolves()
+BIND_LINE = ("# Bind to this host's own address (127.0.0.1 here), not any.\n"
+             "CommunicationParameters=NoCtldInAddrAny,NoInAddrAny"
+             if LOOPBACK_ONLY else
+             "# The hostname does not resolve (no /etc/hosts): bind to any.")
+
+
 def free_port():
     s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
     s.bind(("127.0.0.1", 0))
@@ -180,8 +200,7 @@ SlurmdUser=root
 AuthType=auth/munge
 CredType=cred/munge
 AuthInfo=socket={socket}
-# Bind to the address localhost resolves to (127.0.0.1), not to any.
-CommunicationParameters=NoCtldInAddrAny,NoInAddrAny
+{bind}
 StateSaveLocation={dir}/state
 SlurmdSpoolDir={dir}/spool
 SlurmctldPidFile={dir}/slurmctld.pid
@@ -202,6 +221,7 @@ MailProg=/bin/true
 {node}
 PartitionName=render Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 """.format(ctld_port=ctld_port, d_port=d_port, socket=self.socket,
+           bind=BIND_LINE,
            dir=self.dir, node=self.node_line())
         with open(self.conf, "w") as f:
             f.write(conf)
@@ -453,10 +473,11 @@ signal.signal(signal.SIGTERM, lambda sig, frame: sys.exit(1))
 try:
     t.guard("the private cluster starts", start_cluster)
     where = listening(cluster.ports)
-    t.check("slurmctld and slurmd listen on their ports %s at 127.0.0.1 "
-            "only" % (cluster.ports,), sorted(where) == sorted(
-                cluster.ports) and all(v == {"127.0.0.1"}
-                                       for v in where.values()), where)
+    bound = {"127.0.0.1"} if LOOPBACK_ONLY else {"0.0.0.0"}
+    t.check("slurmctld and slurmd listen on their ports %s at %s only"
+            % (cluster.ports, ", ".join(bound)), sorted(where) == sorted(
+                cluster.ports) and all(v == bound for v in where.values()),
+            where)
     print("cluster up in %.1f s" % (time.time() - started))
 
     # ---- 4 frames x 4 tiles, 2 frames a task --------------------------------
