@@ -47,6 +47,14 @@ if os.geteuid() != 0:
     print("SKIP: the private Slurm cluster runs its daemons as root "
           "(SlurmUser=root); run this test as root")
     sys.exit(77)
+# slurmd 22.05 initialises its cgroup plugin whatever the ProctrackType and
+# TaskPlugin, and stops without a cgroup file system: every booted Linux has
+# one; a chroot that bind-mounts /sys without its submounts does not.
+if not os.path.ismount("/sys/fs/cgroup"):
+    print("SKIP: no cgroup file system is mounted on /sys/fs/cgroup, and "
+          "slurmd 22.05 cannot start without one (in a chroot, bind-mount "
+          "/sys with its submounts: mount --rbind /sys DIR/sys)")
+    sys.exit(77)
 
 t = e2e.Test("slurm_farm")
 
