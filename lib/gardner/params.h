@@ -4,11 +4,14 @@
 #pragma once
 
 /// \file
-/// The model's parameters (model.md §3-7), each with the model's name, default
-/// and range, and the one place where they are parsed from text and
-/// validated.  The plug-in's names, preset files and scene files all set
-/// parameters through set_param(), so a value means the same thing and is
-/// refused with the same message everywhere.
+/// The model's parameters (model.md §3-7), with the model's names and
+/// defaults, and the one place where they are parsed from text and
+/// validated against their ranges in the key table (keys.h).  The plug-in's
+/// names, preset files and scene files all set parameters through
+/// set_param(), so a value means the same thing and is refused with the
+/// same message everywhere.
+
+#include "gardner/keys.h"
 
 #include <glm/vec3.hpp>
 
@@ -96,6 +99,14 @@ is_model_key(std::string_view key);
 std::string
 set_param(ModelParams& params, std::string_view key, std::string_view value);
 
+/// As set_param(), for a reader that names the key and shows the value in
+/// its own way (a scene: the JSON path and the JSON value): why `value` is
+/// refused and what is accepted, for refusal_text() (keys.h).  Unknown keys
+/// are refused too.
+Refusal
+set_param_checked(ModelParams& params, std::string_view key,
+                  std::string_view value);
+
 /// Every model parameter as (model name, value as text), in the model's order;
 /// `auto` values print as `auto`.  set_param() reads each one back to the
 /// same value.
@@ -115,26 +126,6 @@ aa_mode_name(AAMode mode);
 
 const char*
 aa_phase_name(AAPhase mode);
-
-/// \name Value parsers shared by every key, in the model and outside it
-/// (the plug-in's `res` and `window`, a scene's camera).  Each returns an
-/// empty string or the reason, in the words of set_param()'s messages.
-/// Numbers are read in the C locale, and NaN and infinities are refused.
-/// @{
-std::string
-parse_number(std::string_view text, double& out);
-std::string
-parse_integer(std::string_view text, int64_t& out);
-/// Exactly `n` comma-separated numbers.
-std::string
-parse_numbers(std::string_view text, int n, double* out);
-/// @}
-
-/// The message format of set_param(), for keys validated outside the model:
-/// "key 'res': '0x5' is out of range; expected WxH with W, H >= 1".
-std::string
-bad_value_message(std::string_view key, std::string_view value,
-                  std::string_view reason, std::string_view expected);
 
 }  // namespace gardner
 

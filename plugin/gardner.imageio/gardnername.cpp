@@ -20,62 +20,47 @@ namespace gardner {
 
 namespace {
 
-/// `WxH` with both sides in [1, max].
+/// `WxH` with both sides in the key's range.
 std::string
-parse_size(std::string_view key, std::string_view value, int max, int& w,
-           int& h)
+parse_size(const KeyDesc& key, std::string_view value, int& w, int& h)
 {
-    const std::string expected = "WxH with W and H integers from 1 to "
-                                 + std::to_string(max);
-    size_t x = value.find('x');
+    const std::string expected = key.expected_text();
+    size_t x                   = value.find('x');
     if (x == std::string_view::npos)
-        return bad_value_message(key, value, "is not of the form WxH",
+        return bad_value_message(key.name, value, "is not of the form WxH",
                                  expected);
     int64_t iw = 0, ih = 0;
     std::string why = parse_integer(value.substr(0, x), iw);
     if (why.empty())
         why = parse_integer(value.substr(x + 1), ih);
     if (!why.empty())
-        return bad_value_message(key, value, "has a side that " + why,
+        return bad_value_message(key.name, value, "has a side that " + why,
                                  expected);
-    if (iw < 1 || ih < 1 || iw > max || ih > max)
-        return bad_value_message(key, value, "is out of range", expected);
+    if (!key.range.contains(double(iw)) || !key.range.contains(double(ih)))
+        return bad_value_message(key.name, value, "is out of range",
+                                 expected);
     w = int(iw);
     h = int(ih);
     return {};
 }
 
 std::string
-parse_flag(std::string_view key, std::string_view value, bool& out)
+parse_flag(const KeyDesc& key, std::string_view value, bool& out)
 {
     std::string_view t = trim(value);
     if (t == "0" || t == "1") {
         out = t == "1";
         return {};
     }
-    return bad_value_message(key, value, "is not 0 or 1", "0 or 1");
+    return bad_value_message(key.name, value, "is not 0 or 1",
+                             key.expected_text());
 }
 
 std::string
-parse_real(std::string_view key, std::string_view value, double lo, double hi,
-           bool open, const char* expected, double& out)
+parse_channels(const KeyDesc& key, std::string_view value,
+               std::vector<Channel>& out)
 {
-    double v = 0;
-    std::string why = parse_number(value, v);
-    if (!why.empty())
-        return bad_value_message(key, value, why, expected);
-    bool inside = open ? (v > lo && v < hi) : (v >= lo && v <= hi);
-    if (!inside)
-        return bad_value_message(key, value, "is out of range", expected);
-    out = v;
-    return {};
-}
-
-std::string
-parse_channels(std::string_view value, std::vector<Channel>& out)
-{
-    const char* expected = "a comma-separated list of distinct channels "
-                           "from T, TR, A, I, R, G, B, or 'rgba'";
+    const std::string expected = key.expected_text();
     std::string_view t = trim(value);
     if (t == "rgba") {
         out = { Channel::R, Channel::G, Channel::B, Channel::A };
@@ -91,7 +76,7 @@ parse_channels(std::string_view value, std::vector<Channel>& out)
         size_t comma          = t.find(',', start);
         std::string_view item = trim(t.substr(start, comma - start));
         if (item.empty())
-            return bad_value_message("channels", value,
+            return bad_value_message(key.name, value,
                                      t.empty() ? "is empty"
                                                : "has an empty channel name",
                                      expected);
@@ -100,7 +85,7 @@ parse_channels(std::string_view value, std::vector<Channel>& out)
             if (item == n.first) {
                 for (Channel c : list)
                     if (c == n.second)
-                        return bad_value_message("channels", value,
+                        return bad_value_message(key.name, value,
                                                  "repeats '" + std::string(item)
                                                      + "'",
                                                  expected);
@@ -108,7 +93,7 @@ parse_channels(std::string_view value, std::vector<Channel>& out)
                 found = true;
             }
         if (!found)
-            return bad_value_message("channels", value,
+            return bad_value_message(key.name, value,
                                      "has the unknown channel '"
                                          + std::string(item) + "'",
                                      expected);
@@ -120,20 +105,17 @@ parse_channels(std::string_view value, std::vector<Channel>& out)
     return {};
 }
 
-/// The image keys, in the order the metadata lists them.
-const char* const kImageKeys[]
-    = { "res",   "window",   "view",    "camera_height", "heading", "pitch",
-        "roll",  "fov",      "altitude", "channels",     "type",    "tile",
-        "mip",   "tileable", "sun",     "sun_color" };
-
 std::string
 unknown_key_message(std::string_view key, std::string_view value)
 {
     std::string m = "unknown key '" + std::string(key) + "' (in '"
                     + std::string(key) + "=" + std::string(value)
-                    + "'); expected one of preset";
-    for (const char* k : kImageKeys)
-        m += std::string(", ") + k;
+                    + "'); expected one of ";
+    bool first = true;
+    for (const std::string& k : key_names("view")) {
+        m += (first ? "" : ", ") + k;
+        first = false;
+    }
     for (const std::string& k : model_keys())
         m += ", " + k;
     return m;
@@ -264,6 +246,180 @@ apply_keys(ImageRequest& r, const std::vector<SourcedKey>& keys)
     return {};
 }
 
+/// How each view key (the key table's section "view") is set; its range
+/// and what it accepts are its entry's.
+struct ViewKeyReader {
+    const char* name;
+    std::string (*set)(ImageRequest& r, const KeyDesc& key,
+                       std::string_view value);
+};
+
+std::string
+set_preset(ImageRequest& r, const KeyDesc& key, std::string_view value)
+{
+    std::string_view t = trim(value);
+    if (t == "none") {
+        r.preset = nullptr;
+        return {};
+    }
+    const CloudPreset* p = find_cloud_preset(t);
+    if (!p)
+        return bad_value_message(key.name, value, "is not a cloud type",
+                                 "one of " + cloud_preset_names()
+                                     + ", or 'none'");
+    std::string err = apply_cloud_preset(*p, true, r.model);
+    if (!err.empty())  // a table entry that does not parse: a bug
+        return "key 'preset': cloud type '" + std::string(p->name)
+               + "': " + err;
+    r.preset       = p;
+    r.sky.altitude = p->altitude;
+    return {};
+}
+
+std::string
+set_window(ImageRequest& r, const KeyDesc& key, std::string_view value)
+{
+    const std::string expected = key.expected_text();
+    double v[4];
+    std::string why = parse_numbers(value, 4, v);
+    if (!why.empty())
+        return bad_value_message(key.name, value, why, expected);
+    if (v[0] == v[2] || v[1] == v[3])
+        return bad_value_message(key.name, value, "is empty", expected);
+    // Each corner is finite, but a side like 1e308 - -1e308 is not: the
+    // footprint |x1-x0|/W would be inf and every pixel NaN.
+    if (!std::isfinite(v[2] - v[0]) || !std::isfinite(v[3] - v[1]))
+        return bad_value_message(key.name, value, "is too large", expected);
+    r.window = Window { v[0], v[1], v[2], v[3] };
+    return {};
+}
+
+std::string
+set_view(ImageRequest& r, const KeyDesc& key, std::string_view value)
+{
+    std::string_view t = trim(value);
+    if (t == "plane" || t == "sky") {
+        r.view = t == "sky" ? View::Sky : View::Plane;
+        return {};
+    }
+    return bad_value_message(key.name, value, "is not a view",
+                             key.expected_text());
+}
+
+std::string
+set_type(ImageRequest& r, const KeyDesc& key, std::string_view value)
+{
+    static const std::pair<const char*, PixelType> types[]
+        = { { "float", PixelType::Float },
+            { "half", PixelType::Half },
+            { "uint16", PixelType::UInt16 },
+            { "uint8", PixelType::UInt8 } };
+    for (auto& t : types)
+        if (trim(value) == t.first) {
+            r.type = t.second;
+            return {};
+        }
+    return bad_value_message(key.name, value, "is not a supported type",
+                             key.expected_text());
+}
+
+std::string
+set_tile(ImageRequest& r, const KeyDesc& key, std::string_view value)
+{
+    // `none`, as resolved() writes scanlines, so its keys read back.
+    if (trim(value) == "none") {
+        r.tile_width = r.tile_height = 0;
+        return {};
+    }
+    return parse_size(key, value, r.tile_width, r.tile_height);
+}
+
+std::string
+set_sun(ImageRequest& r, const KeyDesc& key, std::string_view value)
+{
+    const std::string expected = key.expected_text();
+    double v[3];
+    std::string why = parse_numbers(value, 3, v);
+    if (!why.empty())
+        return bad_value_message(key.name, value, why, expected);
+    glm::dvec3 s(v[0], v[1], v[2]);
+    if (!(glm::length(s) > 0))
+        return bad_value_message(key.name, value, "is zero", expected);
+    r.sun = glm::normalize(s);
+    return {};
+}
+
+std::string
+set_sun_color(ImageRequest& r, const KeyDesc& key, std::string_view value)
+{
+    const std::string expected = key.expected_text();
+    double v[3];
+    std::string why = parse_numbers(value, 3, v);
+    if (!why.empty())
+        return bad_value_message(key.name, value, why, expected);
+    for (double c : v)
+        if (!key.range.contains(c))
+            return bad_value_message(key.name, value, "is out of range",
+                                     expected);
+    r.sun_color = glm::dvec3(v[0], v[1], v[2]);
+    return {};
+}
+
+const std::vector<ViewKeyReader>&
+view_key_readers()
+{
+    using K = const KeyDesc&;
+    using V = std::string_view;
+    static const std::vector<ViewKeyReader> readers = {
+        { "preset", set_preset },
+        { "res",
+          [](ImageRequest& r, K k, V v) {
+              return parse_size(k, v, r.width, r.height);
+          } },
+        { "window", set_window },
+        { "view", set_view },
+        { "camera_height",
+          [](ImageRequest& r, K k, V v) {
+              return set_number(k, v, r.sky.camera_height);
+          } },
+        { "heading",
+          [](ImageRequest& r, K k, V v) {
+              return set_number(k, v, r.sky.heading);
+          } },
+        { "pitch",
+          [](ImageRequest& r, K k, V v) {
+              return set_number(k, v, r.sky.pitch);
+          } },
+        { "roll",
+          [](ImageRequest& r, K k, V v) {
+              return set_number(k, v, r.sky.roll);
+          } },
+        { "fov",
+          [](ImageRequest& r, K k, V v) {
+              return set_number(k, v, r.sky.fov);
+          } },
+        { "altitude",
+          [](ImageRequest& r, K k, V v) {
+              return set_number(k, v, r.sky.altitude);
+          } },
+        { "channels",
+          [](ImageRequest& r, K k, V v) {
+              return parse_channels(k, v, r.channels);
+          } },
+        { "type", set_type },
+        { "tile", set_tile },
+        { "mip",
+          [](ImageRequest& r, K k, V v) { return parse_flag(k, v, r.mip); } },
+        { "tileable",
+          [](ImageRequest& r, K k, V v) {
+              return parse_flag(k, v, r.tileable);
+          } },
+        { "sun", set_sun },
+        { "sun_color", set_sun_color },
+    };
+    return readers;
+}
+
 }  // namespace
 
 
@@ -367,124 +523,10 @@ apply_key(ImageRequest& r, std::string_view key, std::string_view value)
 {
     if (is_model_key(key))
         return set_param(r.model, key, value);
-    if (key == "preset") {
-        std::string_view t = trim(value);
-        if (t == "none") {
-            r.preset = nullptr;
-            return {};
-        }
-        const CloudPreset* p = find_cloud_preset(t);
-        if (!p)
-            return bad_value_message(key, value, "is not a cloud type",
-                                     "one of " + cloud_preset_names()
-                                         + ", or 'none'");
-        std::string err = apply_cloud_preset(*p, true, r.model);
-        if (!err.empty())  // a table entry that does not parse: a bug
-            return "key 'preset': cloud type '" + std::string(p->name)
-                   + "': " + err;
-        r.preset       = p;
-        r.sky.altitude = p->altitude;
-        return {};
-    }
-    if (key == "res")
-        return parse_size(key, value, kMaxResolution, r.width, r.height);
-    if (key == "window") {
-        const char* expected = "four numbers x0,y0,x1,y1 with x0 != x1, "
-                               "y0 != y1 and finite sides x1-x0, y1-y0";
-        double v[4];
-        std::string why = parse_numbers(value, 4, v);
-        if (!why.empty())
-            return bad_value_message(key, value, why, expected);
-        if (v[0] == v[2] || v[1] == v[3])
-            return bad_value_message(key, value, "is empty", expected);
-        // Each corner is finite, but a side like 1e308 - -1e308 is not: the
-        // footprint |x1-x0|/W would be inf and every pixel NaN.
-        if (!std::isfinite(v[2] - v[0]) || !std::isfinite(v[3] - v[1]))
-            return bad_value_message(key, value, "is too large", expected);
-        r.window = Window { v[0], v[1], v[2], v[3] };
-        return {};
-    }
-    if (key == "view") {
-        std::string_view t = trim(value);
-        if (t == "plane" || t == "sky") {
-            r.view = t == "sky" ? View::Sky : View::Plane;
-            return {};
-        }
-        return bad_value_message(key, value, "is not a view",
-                                 "one of plane, sky");
-    }
-    const double inf = HUGE_VAL;
-    if (key == "camera_height")
-        return parse_real(key, value, -inf, inf, false, "a number",
-                          r.sky.camera_height);
-    if (key == "heading")
-        return parse_real(key, value, -inf, inf, false, "a number of degrees",
-                          r.sky.heading);
-    if (key == "pitch")
-        return parse_real(key, value, -90, 90, false,
-                          "a number of degrees in [-90, 90]", r.sky.pitch);
-    if (key == "roll")
-        return parse_real(key, value, -inf, inf, false, "a number of degrees",
-                          r.sky.roll);
-    if (key == "fov")
-        return parse_real(key, value, 0, 180, true,
-                          "a number of degrees in (0, 180)", r.sky.fov);
-    if (key == "altitude")
-        return parse_real(key, value, -inf, inf, false, "a number",
-                          r.sky.altitude);
-    if (key == "channels")
-        return parse_channels(value, r.channels);
-    if (key == "type") {
-        static const std::pair<const char*, PixelType> types[]
-            = { { "float", PixelType::Float },
-                { "half", PixelType::Half },
-                { "uint16", PixelType::UInt16 },
-                { "uint8", PixelType::UInt8 } };
-        for (auto& t : types)
-            if (trim(value) == t.first) {
-                r.type = t.second;
-                return {};
-            }
-        return bad_value_message(key, value, "is not a supported type",
-                                 "one of float, half, uint16, uint8");
-    }
-    if (key == "tile") {
-        // `none`, as resolved() writes scanlines, so its keys read back.
-        if (trim(value) == "none") {
-            r.tile_width = r.tile_height = 0;
-            return {};
-        }
-        return parse_size(key, value, kMaxTileSide, r.tile_width,
-                          r.tile_height);
-    }
-    if (key == "mip")
-        return parse_flag(key, value, r.mip);
-    if (key == "tileable")
-        return parse_flag(key, value, r.tileable);
-    if (key == "sun") {
-        const char* expected = "three numbers x,y,z, not all 0: the "
-                               "direction towards the sun";
-        double v[3];
-        std::string why = parse_numbers(value, 3, v);
-        if (!why.empty())
-            return bad_value_message(key, value, why, expected);
-        glm::dvec3 s(v[0], v[1], v[2]);
-        if (!(glm::length(s) > 0))
-            return bad_value_message(key, value, "is zero", expected);
-        r.sun = glm::normalize(s);
-        return {};
-    }
-    if (key == "sun_color") {
-        const char* expected = "three numbers r,g,b, each >= 0";
-        double v[3];
-        std::string why = parse_numbers(value, 3, v);
-        if (!why.empty())
-            return bad_value_message(key, value, why, expected);
-        if (v[0] < 0 || v[1] < 0 || v[2] < 0)
-            return bad_value_message(key, value, "is out of range", expected);
-        r.sun_color = glm::dvec3(v[0], v[1], v[2]);
-        return {};
-    }
+    const KeyDesc* desc = find_key("view", key);
+    for (const ViewKeyReader& reader : view_key_readers())
+        if (desc && key == reader.name)
+            return reader.set(r, *desc, value);
     return unknown_key_message(key, value);
 }
 

@@ -13,7 +13,8 @@
 ///     comments), which the REST form extends: `cumulus.gardner?seed=4`.
 /// Model keys go to gardner::set_param(), the one parser of the model's
 /// parameters; the keys that belong to the image (resolution, view,
-/// channels, layout) are parsed and validated here, once, for every form.
+/// channels, layout) are parsed here, once, for every form, and validated
+/// against their entries in the key table (keys.h, section "view").
 /// `preset=NAME` names a cloud type (presets.h): its keys are applied
 /// first, wherever the key stands, so every other key of the name
 /// overrides them.  A key given twice in a name, or twice in a preset
@@ -46,10 +47,11 @@ constexpr std::string_view kExtension = ".gardner";
 /// of the default texture, as `gardner:` is.
 constexpr std::string_view kFormatName = "gardner";
 
-/// The largest `res` side.  With at most 7 channels of 4 bytes this keeps
-/// every byte count of an image, a level or a scanline far inside 64 bits.
+/// The largest `res` side (the key table's range of `res`).  With at most 7
+/// channels of 4 bytes this keeps every byte count of an image, a level or
+/// a scanline far inside 64 bits.
 constexpr int kMaxResolution = 1 << 20;
-/// The largest `tile` side.
+/// The largest `tile` side (the key table's range of `tile`).
 constexpr int kMaxTileSide = 4096;
 
 enum class View { Plane, Sky };

@@ -141,10 +141,11 @@ for lay, what, message in (
         ({"name": "x", "preset": "cumulus"}, "a cluster without a position",
          "layers[0]: missing key 'position'"),
         (dict(field, cover=1.5), "a field cover of 1.5",
-         "layers[0].cover: expected a fraction of the region in (0, 1), got "
-         "1.5"),
+         "layers[0].cover: 1.5 is out of range; expected a fraction of the "
+         "region in (0, 1)"),
         (dict(cu, count=0), "a cluster count of 0",
-         "layers[0].count: expected an integer in 1..4096, got 0"),
+         "layers[0].count: 0 is out of range; expected an integer in "
+         "[1, 4096]"),
         (dict(field, region=[-4e5, 1000, 4e5, 8e5], cover=0.6,
               sizes=[2900, 3000]), "a field of millions of ellipsoids",
          "layers[0]: the field would hold ")):

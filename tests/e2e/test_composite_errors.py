@@ -107,8 +107,8 @@ expect_error("unknown ellipsoid key",
 # Wrong types.
 expect_error("camera.vfov a string",
              mutate(set_(["camera", "vfov"], "wide")),
-             "camera.vfov: expected a number of degrees in (0, 180)",
-             '"wide"')
+             'camera.vfov: "wide" is not a number; expected a number of '
+             "degrees in (0, 180)")
 expect_error("a model key as a string that spells a number",
              mutate(set_(["layers", 0, "gain"], "0.5")),
              "layers[0].gain: expected a JSON number, not the string")
@@ -146,7 +146,13 @@ expect_error("camera.resolution of zero",
              "camera.resolution: expected two integers")
 expect_error("sun elevation out of range",
              mutate(set_(["sun", "elevation"], 120)),
-             "sun.elevation: expected a number of degrees in [-90, 90]")
+             "sun.elevation: 120 is out of range; expected a number of "
+             "degrees in [-90, 90]")
+expect_error("camera pitch out of range, in the plug-in's words",
+             mutate(lambda s: (s["camera"].pop("look_at"),
+                               s["camera"].update(heading=0, pitch=90.5))),
+             "camera.pitch: 90.5 is out of range; expected a number of "
+             "degrees in [-90, 90]")
 
 # Not an ellipsoid.
 expect_error("radii not positive",

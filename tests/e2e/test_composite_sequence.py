@@ -205,7 +205,7 @@ r = ce.composite(lpath, "-q", "--frames", "1-24", "--res", "16x9",
                  "-o", t.path("late.#.exr"))
 t.check("a keyframed vfov that passes 180 at frame 21: exit 1 naming the "
         "frame and the key", r.rc == 1 and "late.json at frame 21: "
-        "camera.vfov: expected a number of degrees in (0, 180)" in r.err, r)
+        "camera.vfov: 182.5 is out of range; expected a number of degrees in (0, 180)" in r.err, r)
 t.check("... and no frame of the sequence is written",
         glob.glob(t.path("late.*.exr")) == [],
         glob.glob(t.path("late.*")))

@@ -546,8 +546,9 @@ try:
         tlog = os.path.join(logs, "render-%s_8.log" % ids[0])
         text = open(tlog).read() if os.path.isfile(tlog) else ""
         t.check("frame 3's task log has the compositor's error",
-                "at frame 3: camera.vfov: expected a number of degrees in "
-                "(0, 180)" in text, text)
+                "at frame 3: camera.vfov: " in text
+                and "is out of range; expected a number of degrees in (0, 180)"
+                in text, text)
         s = gardner_slurm("status", ids[0])
         t.check("status: 3 of 4 done, frame 3 missing, by name",
                 s.rc == 0 and "frames done: 3 of 4" in s.out

@@ -16,7 +16,8 @@ namespace {
 glm::dvec2
 read_footprint(const Json& v, const std::string& path)
 {
-    const char* expected = "a diameter > 0 or two, [x, y] (world units)";
+    const std::string expected
+        = scene_key("cluster", "footprint").expected_text();
     glm::dvec2 f(0.0);
     if (v.is_number()) {
         f = glm::dvec2(v.get<double>());
@@ -25,9 +26,7 @@ read_footprint(const Json& v, const std::string& path)
         f = {v[0].get<double>(), v[1].get<double>()};
     }
     if (!(f.x > 0 && f.y > 0 && std::isfinite(f.x) && std::isfinite(f.y)))
-        throw SceneError(path,
-                         std::string("expected ") + expected + ", got "
-                             + describe(v));
+        throw SceneError(path, "expected " + expected + ", got " + describe(v));
     return f;
 }
 
@@ -60,17 +59,22 @@ add_cluster(const ClusterShape& shape, const LayerDesc& layer,
     }
 }
 
-/// `shape_seed`, else the texture's `seed`: the layout's seed.
+/// `shape_seed` of `section` (cluster, field), else the texture's `seed`:
+/// the layout's seed, any unsigned 64-bit integer.
 uint64_t
-read_shape_seed(ObjectReader& obj, const LayerDesc& layer)
+read_shape_seed(ObjectReader& obj, const char* section, const LayerDesc& layer)
 {
     const Json* v = obj.get("shape_seed");
     if (!v)
         return layer.params.texture.seed;
-    if (!v->is_number_unsigned())
-        throw SceneError(obj.path_of("shape_seed"),
-                         "expected an integer >= 0, got " + describe(*v));
-    return v->get<uint64_t>();
+    if (v->is_number_unsigned())
+        return v->get<uint64_t>();
+    const KeyDesc& key = scene_key(section, "shape_seed");
+    throw SceneError(obj.path_of("shape_seed"),
+                     refusal_text(describe(*v),
+                                  {v->is_number_integer() ? "is out of range"
+                                                          : "is not an integer",
+                                   key.expected_text()}));
 }
 
 } // namespace
@@ -105,9 +109,10 @@ read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     if (!p.is_array() || p.size() != 2 || !p[0].is_number()
         || !p[1].is_number() || !std::isfinite(p[0].get<double>())
         || !std::isfinite(p[1].get<double>()))
-        throw SceneError(ppath, "expected [x, y], the centre of the cloud's "
-                                "footprint, got "
-                                    + describe(p));
+        throw SceneError(ppath,
+                         "expected "
+                             + scene_key("cluster", "position").expected_text()
+                             + ", got " + describe(p));
     if (const Json* v = obj.get("altitude"))
         layer.altitude = read_number(*v, obj.path_of("altitude"));
     else if (preset && preset->form == CloudForm::Heaped)
@@ -119,21 +124,17 @@ read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     if (const Json* v = obj.get("footprint"))
         shape.footprint = read_footprint(*v, obj.path_of("footprint"));
     if (const Json* v = obj.get("height"))
-        shape.height = read_number_in(*v, obj.path_of("height"), 0, HUGE_VAL,
-                                      true, false, "a number > 0");
-    if (const Json* v = obj.get("count")) {
-        if (!v->is_number_integer() || v->get<int64_t>() < 1
-            || v->get<int64_t>() > 4096)
-            throw SceneError(obj.path_of("count"),
-                             "expected an integer in 1..4096, got "
-                                 + describe(*v));
-        shape.count = v->get<int>();
-    }
+        shape.height = read_key_number(*v, obj.path_of("height"),
+                                       scene_key("cluster", "height"));
+    if (const Json* v = obj.get("count"))
+        shape.count = int(read_key_integer(*v, obj.path_of("count"),
+                                           scene_key("cluster", "count")));
     if (const Json* v = obj.get("heading"))
-        shape.heading = read_number(*v, obj.path_of("heading"));
+        shape.heading = read_key_number(*v, obj.path_of("heading"),
+                                        scene_key("cluster", "heading"));
     if (const Json* v = obj.get("anvil"))
         shape.anvil = read_bool(*v, obj.path_of("anvil"));
-    shape.seed = read_shape_seed(obj, layer);
+    shape.seed = read_shape_seed(obj, "cluster", layer);
     std::string why = validate(shape);
     if (!why.empty())
         throw SceneError(layer.path, why);
@@ -160,9 +161,10 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
         ok = r[0].get<double>() < r[2].get<double>()
              && r[1].get<double>() < r[3].get<double>();
     if (!ok)
-        throw SceneError(rpath, "expected [x0, y0, x1, y1] with x0 < x1, "
-                                "y0 < y1 and coordinates within +-1e9, got "
-                                    + describe(r));
+        throw SceneError(rpath,
+                         "expected "
+                             + scene_key("field", "region").expected_text()
+                             + ", got " + describe(r));
     field.min = {r[0].get<double>(), r[1].get<double>()};
     field.max = {r[2].get<double>(), r[3].get<double>()};
     if (const Json* v = obj.get("altitude"))
@@ -171,30 +173,31 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
         throw SceneError(obj.path(), "missing key 'altitude' (the cloud "
                                      "base; a heaped preset gives one)");
     layer.altitude = field.base;
-    field.cover    = read_number_in(obj.require("cover"), obj.path_of("cover"),
-                                    0, 1, true, true,
-                                    "a fraction of the region in (0, 1)");
+    field.cover    = read_key_number(obj.require("cover"), obj.path_of("cover"),
+                                     scene_key("field", "cover"));
     if (const Json* v = obj.get("sizes")) {
         std::string p = obj.path_of("sizes");
         if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number()
             || !(*v)[1].is_number())
-            throw SceneError(p, "expected [min, max] footprint diameters, "
-                                "got "
-                                    + describe(*v));
+            throw SceneError(p, "expected "
+                                    + scene_key("field", "sizes").expected_text()
+                                    + ", got " + describe(*v));
         field.size_min = (*v)[0].get<double>();
         field.size_max = (*v)[1].get<double>();
     }
     if (const Json* v = obj.get("size_exponent"))
-        field.size_exponent = read_number(*v, obj.path_of("size_exponent"));
+        field.size_exponent = read_key_number(
+            *v, obj.path_of("size_exponent"),
+            scene_key("field", "size_exponent"));
     if (const Json* v = obj.get("aspect"))
-        field.aspect = read_number_in(*v, obj.path_of("aspect"), 0, HUGE_VAL,
-                                      true, false, "a number > 0");
+        field.aspect = read_key_number(*v, obj.path_of("aspect"),
+                                       scene_key("field", "aspect"));
     if (const Json* v = obj.get("density"))
-        field.density = read_number_in(*v, obj.path_of("density"), 0, HUGE_VAL,
-                                       true, false, "a number > 0");
+        field.density = read_key_number(*v, obj.path_of("density"),
+                                        scene_key("field", "density"));
     if (const Json* v = obj.get("anvil"))
         field.anvil = read_bool(*v, obj.path_of("anvil"));
-    field.seed      = read_shape_seed(obj, layer);
+    field.seed      = read_shape_seed(obj, "field", layer);
     std::string why = validate(field);
     if (!why.empty())
         throw SceneError(layer.path, why);

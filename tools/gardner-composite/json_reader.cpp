@@ -6,6 +6,7 @@
 #include "gardner/params.h"
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace gardner::composite {
@@ -247,17 +248,57 @@ read_number(const Json& v, const std::string& path)
 }
 
 double
-read_number_in(const Json& v, const std::string& path, double lo, double hi,
-               bool lo_open, bool hi_open, const std::string& expected)
+read_key_number(const Json& v, const std::string& path, const KeyDesc& key)
 {
     if (!v.is_number())
-        throw SceneError(path, "expected " + expected + ", got " + describe(v));
-    double d = v.get<double>();
-    bool ok  = std::isfinite(d) && (lo_open ? d > lo : d >= lo)
-              && (hi_open ? d < hi : d <= hi);
-    if (!ok)
-        throw SceneError(path, "expected " + expected + ", got " + describe(v));
+        throw SceneError(path, refusal_text(describe(v),
+                                            {"is not a number",
+                                             key.expected_text()}));
+    double d  = v.get<double>();
+    Refusal r = check_number(key, d);
+    if (r.refused())
+        throw SceneError(path, refusal_text(describe(v), r));
     return d;
+}
+
+const KeyDesc&
+scene_key(const char* section, const char* name)
+{
+    const KeyDesc* k = find_key(section, name);
+    if (!k)
+        throw std::logic_error(std::string("no key '") + name
+                               + "' in section '" + section
+                               + "' of the key table");
+    return *k;
+}
+
+std::string
+scene_key_list(const char* section)
+{
+    std::string s;
+    for (const std::string& k : key_names(section))
+        s += (s.empty() ? "" : ", ") + k;
+    return s;
+}
+
+int64_t
+read_key_integer(const Json& v, const std::string& path, const KeyDesc& key)
+{
+    // An integer beyond int64 (a large unsigned) is out of every range of
+    // the table's integers.
+    if (!v.is_number_integer())
+        throw SceneError(path, refusal_text(describe(v),
+                                            {"is not an integer",
+                                             key.expected_text()}));
+    if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX))
+        throw SceneError(path, refusal_text(describe(v),
+                                            {"is out of range",
+                                             key.expected_text()}));
+    int64_t i = v.get<int64_t>();
+    Refusal r = check_number(key, double(i));
+    if (r.refused())
+        throw SceneError(path, refusal_text(describe(v), r));
+    return i;
 }
 
 bool

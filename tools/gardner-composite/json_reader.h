@@ -9,6 +9,8 @@
 /// what is expected.  Errors are thrown as SceneError and caught where the
 /// scene is parsed; nothing here prints.
 
+#include "gardner/keys.h"
+
 #include <nlohmann/json.hpp>
 
 #include <glm/vec3.hpp>
@@ -89,16 +91,28 @@ private:
 /// \name Typed reads; each throws SceneError("<path>: expected ...").
 /// @{
 double read_number(const Json& v, const std::string& path);
-/// A number in [lo, hi] (or the open ends when `lo_open`/`hi_open`).
-double read_number_in(const Json& v, const std::string& path, double lo,
-                      double hi, bool lo_open, bool hi_open,
-                      const std::string& expected);
+/// A number of a key of the key table (keys.h), in the key's range, refused
+/// in the table's words: "camera.pitch: 95 is out of range; expected a
+/// number of degrees in [-90, 90]".
+double read_key_number(const Json& v, const std::string& path,
+                       const KeyDesc& key);
+/// An integer of a key of the key table, in the key's range:
+/// "layers[0].count: 0 is out of range; expected an integer in [1, 4096]".
+int64_t read_key_integer(const Json& v, const std::string& path,
+                         const KeyDesc& key);
 bool read_bool(const Json& v, const std::string& path);
 std::string read_string(const Json& v, const std::string& path);
 /// Three numbers [x, y, z].
 glm::dvec3 read_vec3(const Json& v, const std::string& path,
                      const std::string& expected = "three numbers [x, y, z]");
 /// @}
+
+/// The entry of key `name` in `section` of the key table; a name missing
+/// from the table is a bug, and throws std::logic_error.
+const KeyDesc& scene_key(const char* section, const char* name);
+
+/// The names of `section`'s keys, comma-separated, for finish().
+std::string scene_key_list(const char* section);
 
 /// A model value as the text set_param() reads: a number as its shortest
 /// round-trip text, an array of numbers as `x,y,z`, a string as itself.

@@ -9,6 +9,7 @@
 
 #include "gardner/presets.h"
 #include "gardner/util/text.h"
+#include "gardner/util/math.h"
 
 #include <glm/geometric.hpp>
 
@@ -28,7 +29,6 @@ namespace gardner::composite {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// The largest colour a scene may give (background, sun light): the
 /// largest half float, so that the composite stays finite in a half EXR
@@ -83,20 +83,10 @@ read_model_keys(ObjectReader& obj, const Json& value, ModelParams& params)
             throw SceneError(path, "expected a single value, not an array, "
                                    "got "
                                        + describe(v));
-        std::string text = model_value_text(v, path);
-        std::string err  = set_param(params, key, text);
-        if (!err.empty()) {
-            // set_param() says "key 'gain': '1.5' is out of range; ...": the
-            // path names the key, and the JSON value reads better quoted as
-            // JSON than as the text it was turned into.
-            std::string prefix = "key '" + key + "': ";
-            if (err.compare(0, prefix.size(), prefix) == 0)
-                err.erase(0, prefix.size());
-            std::string quoted = "'" + text + "'";
-            if (err.compare(0, quoted.size(), quoted) == 0)
-                err.replace(0, quoted.size(), describe(v));
-            throw SceneError(path, err);
-        }
+        // The path names the key, and the value is shown as JSON.
+        Refusal r = set_param_checked(params, key, model_value_text(v, path));
+        if (r.refused())
+            throw SceneError(path, refusal_text(describe(v), r));
         any = true;
     }
     return any;
@@ -121,13 +111,14 @@ read_camera(const Json& value, CameraDesc& cam)
                              "'up' goes with look_at; with heading/pitch/roll "
                              "use roll");
         if (const Json* v = obj.get("heading"))
-            cam.heading = read_number(*v, obj.path_of("heading"));
+            cam.heading = read_key_number(*v, obj.path_of("heading"),
+                                          scene_key("camera", "heading"));
         if (const Json* v = obj.get("pitch"))
-            cam.pitch
-                = read_number_in(*v, obj.path_of("pitch"), -90, 90, false,
-                                 false, "a number of degrees in (-90, 90)");
+            cam.pitch = read_key_number(*v, obj.path_of("pitch"),
+                                        scene_key("camera", "pitch"));
         if (const Json* v = obj.get("roll"))
-            cam.roll = read_number(*v, obj.path_of("roll"));
+            cam.roll = read_key_number(*v, obj.path_of("roll"),
+                                       scene_key("camera", "roll"));
     } else {
         throw SceneError("camera", "missing key 'look_at' (or heading, pitch "
                                    "and roll)");
@@ -139,32 +130,32 @@ read_camera(const Json& value, CameraDesc& cam)
             throw SceneError(obj.path_of("vfov"),
                              "an orthographic camera has no field of view; "
                              "give view_height");
-        cam.view_height = read_number_in(
-            obj.require("view_height"), obj.path_of("view_height"), 0, HUGE_VAL,
-            true, false, "a number > 0 (world units)");
+        cam.view_height = read_key_number(obj.require("view_height"),
+                                          obj.path_of("view_height"),
+                                          scene_key("camera", "view_height"));
     } else {
         if (obj.has("view_height"))
             throw SceneError(obj.path_of("view_height"),
                              "only an orthographic camera has a view height");
         if (const Json* v = obj.get("vfov"))
-            cam.vfov = read_number_in(*v, obj.path_of("vfov"), 0, 180, true,
-                                      true, "a number of degrees in (0, 180)");
+            cam.vfov = read_key_number(*v, obj.path_of("vfov"),
+                                       scene_key("camera", "vfov"));
     }
     if (const Json* v = obj.get("resolution")) {
-        bool ok = v->is_array() && v->size() == 2;
+        const KeyDesc& key = scene_key("camera", "resolution");
+        bool ok            = v->is_array() && v->size() == 2;
         for (size_t i = 0; ok && i < 2; ++i)
-            ok = (*v)[i].is_number_integer() && (*v)[i].get<int64_t>() >= 1
-                 && (*v)[i].get<int64_t>() <= 65536;
+            ok = (*v)[i].is_number_integer()
+                 && key.range.contains(double((*v)[i].get<int64_t>()));
         if (!ok)
             throw SceneError(obj.path_of("resolution"),
-                             "expected two integers [width, height] in 1.."
-                             "65536, got "
+                             "expected two integers [width, height] in "
+                                 + key.range_text() + ", got "
                                  + describe(*v));
         cam.width  = (*v)[0].get<int>();
         cam.height = (*v)[1].get<int>();
     }
-    obj.finish("position, look_at, up, heading, pitch, roll, vfov, "
-               "orthographic, view_height, resolution");
+    obj.finish(scene_key_list("camera"));
     std::string why;
     if (!make_camera(cam, &why))
         throw SceneError("camera", why);
@@ -198,10 +189,11 @@ read_sun(const Json& value, SunDesc& sun)
         // each defaults to the default direction's (azimuth 0, elevation 45).
         double az = 0, el = 45;
         if (const Json* a = obj.get("azimuth"))
-            az = read_number(*a, obj.path_of("azimuth"));
+            az = read_key_number(*a, obj.path_of("azimuth"),
+                                 scene_key("sun", "azimuth"));
         if (const Json* e = obj.get("elevation"))
-            el = read_number_in(*e, obj.path_of("elevation"), -90, 90, false,
-                                false, "a number of degrees in [-90, 90]");
+            el = read_key_number(*e, obj.path_of("elevation"),
+                                 scene_key("sun", "elevation"));
         az *= kPi / 180;
         el *= kPi / 180;
         sun.direction = {std::sin(az) * std::cos(el),
@@ -216,8 +208,8 @@ read_sun(const Json& value, SunDesc& sun)
                                  + describe(*v));
     }
     if (const Json* v = obj.get("intensity"))
-        sun.intensity = read_number_in(*v, obj.path_of("intensity"), 0,
-                                       HUGE_VAL, false, false, "a number >= 0");
+        sun.intensity = read_key_number(*v, obj.path_of("intensity"),
+                                        scene_key("sun", "intensity"));
     // The light the clouds receive is color × intensity: bounded so that
     // it stays finite through shading and an EXR can hold it.
     double light
@@ -229,7 +221,7 @@ read_sun(const Json& value, SunDesc& sun)
                              + format_number(kMaxSceneColor)
                              + " (the largest half float); lower one of "
                                "them");
-    obj.finish("direction, azimuth, elevation, color, intensity");
+    obj.finish(scene_key_list("sun"));
 }
 
 glm::dvec3
@@ -279,9 +271,10 @@ read_background(const Json& value, const std::string& base_dir,
         if (const Json* h = g.get("horizon"))
             bg.horizon = read_rgb(*h, g.path_of("horizon"));
         if (const Json* e = g.get("exponent"))
-            bg.exponent = read_number_in(*e, g.path_of("exponent"), 0, HUGE_VAL,
-                                         true, false, "a number > 0");
-        g.finish("zenith, horizon, exponent");
+            bg.exponent
+                = read_key_number(*e, g.path_of("exponent"),
+                                  scene_key("background.gradient", "exponent"));
+        g.finish(scene_key_list("background.gradient"));
     } else {
         bg.kind  = BackgroundDesc::Kind::Image;
         bg.image = read_string(obj.require("image"), obj.path_of("image"));
@@ -298,7 +291,7 @@ read_background(const Json& value, const std::string& base_dir,
                              "(colours are in the working space)");
         bg.colorspace = read_string(*v, obj.path_of("colorspace"));
     }
-    obj.finish("color, gradient, image, colorspace");
+    obj.finish(scene_key_list("background"));
 }
 
 void
@@ -313,7 +306,7 @@ read_color(const Json& value, ColorDesc& color)
         color.view = read_string(*v, obj.path_of("view"));
     if (const Json* v = obj.get("look"))
         color.look = read_string(*v, obj.path_of("look"));
-    obj.finish("working_space, display, view, look");
+    obj.finish(scene_key_list("color"));
 }
 
 void
@@ -321,10 +314,9 @@ read_haze(const Json& value, const BackgroundDesc& bg, HazeDesc& haze)
 {
     ObjectReader obj(value, "haze");
     haze.enabled    = true;
-    haze.visibility = read_number_in(
-        obj.require("visibility"), obj.path_of("visibility"), 0, HUGE_VAL,
-        true, false, "a distance > 0 (world units; transmittance "
-                     "exp(-distance / visibility))");
+    haze.visibility = read_key_number(obj.require("visibility"),
+                                      obj.path_of("visibility"),
+                                      scene_key("haze", "visibility"));
     if (const Json* v = obj.get("color"))
         haze.color = read_rgb(*v, obj.path_of("color"));
     else if (bg.kind == BackgroundDesc::Kind::Gradient)
@@ -335,7 +327,7 @@ read_haze(const Json& value, const BackgroundDesc& bg, HazeDesc& haze)
         throw SceneError(obj.path(), "missing key 'color': a background "
                                      "image has no horizon colour to "
                                      "default to");
-    obj.finish("visibility, color");
+    obj.finish(scene_key_list("haze"));
 }
 
 /// `texture_rotation`: a number of degrees about Z, or (when `three`) three
@@ -483,9 +475,9 @@ read_layer(const Json& value, const std::string& path, double time,
             throw SceneError(obj.path_of("shadow_density"),
                              "only ellipsoids shadow each other; a " + type
                                  + " layer has no shadow_density");
-        layer.shadow_density = read_number_in(
-            *v, obj.path_of("shadow_density"), 0, HUGE_VAL, false, false,
-            "an optical depth per world unit >= 0");
+        layer.shadow_density
+            = read_key_number(*v, obj.path_of("shadow_density"),
+                              scene_key("layer", "shadow_density"));
     }
     if (type == "ground") {
         // model.md §10: the plane Z = 0, opaque, seen from above.
@@ -525,19 +517,14 @@ read_layer(const Json& value, const std::string& path, double time,
         // Generated ellipsoids share the layer's keys, time included.
         layer.kind = LayerDesc::Kind::Ellipsoids;
         layer.params.texture.time += time;
-        if (type == "cluster") {
+        // Every key of the table's layer section, then the type's own.
+        const char* section = type == "cluster" ? "cluster" : "field";
+        if (type == "cluster")
             read_cluster(obj, preset, layer);
-            obj.finish("name, type, preset, position, altitude, footprint, "
-                       "height, count, heading, anvil, shape_seed, "
-                       "shadow_density, "
-                       + keys);
-        } else {
+        else
             read_field(obj, preset, layer);
-            obj.finish("name, type, preset, region, altitude, cover, sizes, "
-                       "size_exponent, aspect, density, anvil, shape_seed, "
-                       "shadow_density, "
-                       + keys);
-        }
+        obj.finish(scene_key_list("layer") + ", " + scene_key_list(section)
+                   + ", or a model key (" + model_key_list() + ")");
     }
 }
 

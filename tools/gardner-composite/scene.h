@@ -8,7 +8,8 @@
 /// background, colour settings and a list of named layers (sky planes and
 /// groups of ellipsoids).  Every model key goes through gardner::set_param(),
 /// the one parser and validator of the model's parameters; everything else
-/// is checked here, and every error names the JSON path of the value
+/// is checked here, each number against its entry in the key table (keys.h),
+/// and every error names the JSON path of the value
 /// (`layers[2].ellipsoids[5].radii: expected three numbers > 0`).
 
 #include "gardner/camera.h"
