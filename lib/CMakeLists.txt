@@ -12,6 +12,7 @@ include(CMakePackageConfigHelpers)
 set(GARDNER_LIB_SOURCES
     gardner/camera.cpp
     gardner/cluster.cpp
+    gardner/keys.cpp
     gardner/keyvalues.cpp
     gardner/limb.cpp
     gardner/params.cpp
@@ -21,8 +22,18 @@ set(GARDNER_LIB_SOURCES
     gardner/shading.cpp
     gardner/skyview.cpp
     gardner/texture.cpp
+    gardner/texture_packet.cpp
 )
 add_library(gardner_objects OBJECT ${GARDNER_LIB_SOURCES})
+# The packet evaluator's and the plane view's AVX2 and AVX-512 builds may
+# have FMA, which g++ would contract a*b + c into in C++ (any -std): they
+# must round as the plain path does, which keeps every product too (with
+# -march=native as well).  RayRows must round as Camera::generate_ray(),
+# whose sums it splits, and the sky view's packets as render_plain().
+set_source_files_properties(gardner/camera.cpp gardner/planeview.cpp
+                            gardner/skyview.cpp gardner/texture.cpp
+                            gardner/texture_packet.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(gardner_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gardner_objects PUBLIC glm::glm)
 

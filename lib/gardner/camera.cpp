@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace gardner {
@@ -138,6 +139,32 @@ Camera::generate_ray(double px, double py) const
         ray.dddv = dv;
     }
     return ray;
+}
+
+
+
+RayRows::RayRows(const Camera& camera, int xbegin, int xend)
+    : m_camera(camera)
+    , m_base(camera.generate_ray(0.5, 0.5))
+    , m_column(size_t(std::max(xend - xbegin, 0)))
+    , m_orthographic(camera.m_orthographic)
+{
+    const Camera& c       = camera;
+    const glm::dvec3 base = c.m_orthographic ? c.m_position : c.m_forward;
+    for (int i = xbegin; i < xend; ++i) {
+        double sx             = 2 * (i + 0.5) / c.m_width - 1;
+        m_column[i - xbegin] = base + c.m_right * (sx * c.m_half_w);
+    }
+}
+
+
+
+void
+RayRows::set_row(int j)
+{
+    const Camera& c = m_camera;
+    double sy       = 1 - 2 * (j + 0.5) / c.m_height;
+    m_row           = c.m_up * (sy * c.m_half_h);
 }
 
 

@@ -13,6 +13,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gardner {
 
@@ -66,6 +67,8 @@ public:
     int height() const { return m_height; }
 
 private:
+    friend class RayRows;
+
     glm::dvec3 m_position { 0.0 };
     glm::dvec3 m_forward { 0.0, 1.0, 0.0 }, m_right { 1.0, 0.0, 0.0 },
         m_up { 0.0, 0.0, 1.0 };
@@ -73,6 +76,35 @@ private:
     double m_half_w = 1;
     int m_width = 1, m_height = 1;
     bool m_orthographic = false;
+};
+
+/// Camera::generate_ray() at the pixel centres (i + 0.5, j + 0.5) of the
+/// columns i in [xbegin, xend), a row at a time, bit for bit: the terms of
+/// the camera, of each column and of the row are computed once (generate_ray()
+/// sums them in this order), so a ray costs one vector addition and no
+/// division.
+class RayRows {
+public:
+    RayRows(const Camera& camera, int xbegin, int xend);
+
+    /// Make row j the current row.
+    void set_row(int j);
+
+    /// The ray of pixel (xbegin + k, j), j the current row.
+    Ray ray(int k) const
+    {
+        Ray r = m_base;
+        (m_orthographic ? r.o : r.d) = m_column[k] + m_row;
+        return r;
+    }
+
+private:
+    const Camera& m_camera;
+    Ray m_base;  ///< o or d (whichever is constant) and the differentials
+    /// Per column: position (orthographic) or forward, plus right·(sx·half_w).
+    std::vector<glm::dvec3> m_column;
+    glm::dvec3 m_row { 0.0 };  ///< up·(sy·half_h) of the current row
+    bool m_orthographic;
 };
 
 /// Carry a ray's differentials to the point P = o + s·d of a surface with

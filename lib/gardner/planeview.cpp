@@ -12,6 +12,88 @@
 
 namespace gardner {
 
+namespace {
+
+/// What the row kernel (planeview_kernel.inc) needs of one row of a block.
+struct PlaneRowArgs {
+    const float *sinA, *cosA, *sinPY, *cosPY;  ///< PlaneColumns' tables
+    size_t cw;                                 ///< their stride
+    size_t off;                                ///< the block's first column
+    const float *a, *b, *c, *d;                ///< PlaneRows' coefficients
+    float sy0;                                 ///< Sy's row constant
+    int nx, ny;
+    float K, T0, T1, invD;
+    bool double_ramp;  ///< eq. 9 in double, with T1d and Dd
+    double T1d, Dd;
+};
+
+using PlaneRowKernel = void (*)(const PlaneRowArgs&, int, float*, float*,
+                                float*, float*, std::ptrdiff_t);
+
+}  // namespace
+
+// The kernel's vector width exceeds the baseline ABI's registers only
+// between always-inlined functions.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace sse2 {
+#include "planeview_kernel.inc"
+}  // namespace sse2
+
+#if defined(__clang__)
+#    pragma clang attribute push(__attribute__((target("avx2"))), \
+                                 apply_to = function)
+#else
+#    pragma GCC push_options
+#    pragma GCC target("avx2")
+#endif
+namespace avx2 {
+#include "planeview_kernel.inc"
+}  // namespace avx2
+#if defined(__clang__)
+#    pragma clang attribute pop
+#else
+#    pragma GCC pop_options
+#endif
+
+#if defined(__clang__)
+#    pragma clang attribute push(__attribute__((target("avx512f"))), \
+                                 apply_to = function)
+#else
+#    pragma GCC push_options
+#    pragma GCC target("avx512f")
+#endif
+namespace avx512 {
+#include "planeview_kernel.inc"
+}  // namespace avx512
+#if defined(__clang__)
+#    pragma clang attribute pop
+#else
+#    pragma GCC pop_options
+#endif
+
+namespace {
+
+/// The row kernel for `isa`, never one this CPU lacks.
+PlaneRowKernel
+row_kernel_of(PacketIsa isa)
+{
+    if (isa == PacketIsa::Best || !packet_isa_supported(isa)) {
+        isa = packet_isa_supported(PacketIsa::AVX512) ? PacketIsa::AVX512
+              : packet_isa_supported(PacketIsa::AVX2) ? PacketIsa::AVX2
+                                                      : PacketIsa::SSE2;
+    }
+    switch (isa) {
+    case PacketIsa::AVX512: return avx512::plane_row;
+    case PacketIsa::AVX2: return avx2::plane_row;
+    default: return sse2::plane_row;
+    }
+}
+
+}  // namespace
+
+
+
 PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
                      int width, int height, const Window& window,
                      double aa_widen)
@@ -204,65 +286,40 @@ PlaneView::render(const PlaneColumns& cols, const PlaneRows& rows, int xbegin,
 {
     if (xend <= xbegin || yend <= ybegin)
         return;
-    const int nx = m_nx, ny = m_ny;
-    const size_t cw = size_t(cols.end - cols.begin);
+    const PlaneRowKernel row_kernel = row_kernel_of(m_isa);
+    PlaneRowArgs r;
+    r.sinA  = cols.sinA.data();
+    r.cosA  = cols.cosA.data();
+    r.sinPY = cols.sinPY.data();
+    r.cosPY = cols.cosPY.data();
+    r.cw    = size_t(cols.end - cols.begin);
+    r.nx    = m_nx;
+    r.ny    = m_ny;
     // m_scale is 1 for ordinary values: K and T0 are then those of eq. 3.
-    const float K  = float(m_texture.K() / (m_scale * m_scale));
-    const float T0 = float(m_scale * m_texture.T0());
-    const float T1 = float(m_T1), invD = float(1.0 / m_D);
+    r.K           = float(m_texture.K() / (m_scale * m_scale));
+    r.T0          = float(m_scale * m_texture.T0());
+    r.T1          = float(m_T1);
+    r.invD        = float(1.0 / m_D);
+    r.double_ramp = m_double_ramp;
+    r.T1d         = m_T1;
+    r.Dd          = m_D;
     // Blocks of kBlock columns keep a block's tables (4·n·kBlock floats) in
     // cache across the rows; each pixel's sums run over the terms in the
     // same order whatever the block, so the bits do not depend on it.
     alignas(64) float sx[kBlock], sy[kBlock];
     for (int x0 = xbegin; x0 < xend; x0 += kBlock) {
-        const int w      = std::min(kBlock, xend - x0);
-        const size_t off = size_t(x0 - cols.begin);
+        const int w = std::min(kBlock, xend - x0);
+        r.off       = size_t(x0 - cols.begin);
         for (int j = ybegin; j < yend; ++j) {
-            const float* a
-                = &rows.coef[size_t(j - rows.begin) * PlaneRows::kStride];
-            const float* b = a + kAutoMaxTerms;
-            const float* c = b + kAutoMaxTerms;
-            const float* d = c + kAutoMaxTerms;
-            float* __restrict px = sx;
-            float* __restrict py = sy;
-            std::fill(px, px + w, 0.0f);
-            std::fill(py, py + w, a[4 * kAutoMaxTerms]);
-            for (int i = 0; i < nx; ++i) {
-                const float* __restrict sa = &cols.sinA[size_t(i) * cw + off];
-                const float* __restrict ca = &cols.cosA[size_t(i) * cw + off];
-                const float ai = a[i], bi = b[i];
-                for (int k = 0; k < w; ++k)
-                    px[k] += ai * sa[k] + bi * ca[k];
-            }
-            for (int i = 0; i < ny; ++i) {
-                const float* __restrict sp = &cols.sinPY[size_t(i) * cw + off];
-                const float* __restrict cp = &cols.cosPY[size_t(i) * cw + off];
-                const float ci = c[i], di = d[i];
-                for (int k = 0; k < w; ++k)
-                    py[k] += ci * cp[k] + di * sp[k];
-            }
-            // eq. 3 and eq. 9, in place: sx becomes T and sy becomes TR.
-            if (!m_double_ramp) {
-                for (int k = 0; k < w; ++k) {
-                    float t = clamp01(K * (px[k] + T0) * (py[k] + T0));
-                    px[k]   = t;
-                    py[k]   = clamp01(1.0f - (t - T1) * invD);
-                }
-            } else {
-                for (int k = 0; k < w; ++k) {
-                    float t = clamp01(K * (px[k] + T0) * (py[k] + T0));
-                    px[k]   = t;
-                    py[k]   = float(clamp01(1.0 - (double(t) - m_T1) / m_D));
-                }
-            }
-            std::ptrdiff_t at = std::ptrdiff_t(j - ybegin) * ystride
-                                + std::ptrdiff_t(x0 - xbegin) * xstride;
-            if (T)
-                for (int k = 0; k < w; ++k)
-                    T[at + k * xstride] = px[k];
-            if (TR)
-                for (int k = 0; k < w; ++k)
-                    TR[at + k * xstride] = py[k];
+            r.a   = &rows.coef[size_t(j - rows.begin) * PlaneRows::kStride];
+            r.b   = r.a + kAutoMaxTerms;
+            r.c   = r.b + kAutoMaxTerms;
+            r.d   = r.c + kAutoMaxTerms;
+            r.sy0 = r.a[4 * kAutoMaxTerms];
+            const std::ptrdiff_t at = std::ptrdiff_t(j - ybegin) * ystride
+                                      + std::ptrdiff_t(x0 - xbegin) * xstride;
+            row_kernel(r, w, sx, sy, T ? T + at : nullptr,
+                       TR ? TR + at : nullptr, xstride);
         }
     }
 }

@@ -13,7 +13,9 @@
 ///     sin(C_i + PY_i) = sin C_i · cos PY_i + cos C_i · sin PY_i.
 /// The sines and cosines of A_i and PY_i are tabulated once per column and
 /// those of C_i and PX_i once per row; each pixel is then a dot product of
-/// 4·n terms, which g++ vectorises at -O3 on any x86-64 (no -march needed).
+/// 4·n terms, which g++ vectorises at -O3: planeview.cpp builds that loop
+/// for SSE2, AVX2 and AVX-512 and takes the best the CPU runs, with the
+/// same bits from each.
 /// A pixel's value depends only on its column and row, never on the region
 /// rendered, so every tile layout gives the same bits.
 
@@ -90,6 +92,11 @@ public:
                 std::ptrdiff_t xstride, std::ptrdiff_t ystride) const;
     static constexpr int kBlock = 256;
 
+    /// The instruction set of render()'s per-pixel sums (PacketIsa::Best,
+    /// the default: the best this CPU runs; one it lacks is Best).  Each
+    /// performs the same IEEE operations on each pixel: no bit changes.
+    void set_isa(PacketIsa isa) { m_isa = isa; }
+
     /// The plain path: one pixel through GardnerTexture::eval2d().
     double plain_T(int i, int j) const;
     double plain_TR(int i, int j) const;
@@ -117,6 +124,7 @@ private:
     /// T1 or D outside [1e-30, 1e30] in magnitude: eq. 9 in double per pixel,
     /// as float would give inf·0.
     bool m_double_ramp = false;
+    PacketIsa m_isa    = PacketIsa::Best;
 };
 
 }  // namespace gardner

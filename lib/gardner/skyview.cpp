@@ -7,30 +7,51 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace gardner {
 
-std::optional<PlaneHit>
-intersect_sky_plane(const Camera& camera, double altitude, double px,
-                    double py)
+namespace {
+
+/// intersect_sky_plane() of `ray` without V and the distance, which
+/// render() needs only for I, or not at all: false where the ray misses the
+/// plane.
+bool
+hit_sky_plane(const Ray& ray, double altitude, glm::dvec3& P,
+              Footprint& footprint)
 {
-    Ray ray  = camera.generate_ray(px, py);
     double s = (altitude - ray.o.z) / ray.d.z;  // eq. 1: Z - A = 0
     // Rays with d.z = 0 give ±inf or NaN and fail here, as do rays that
     // leave the plane behind them.
     if (!(s > 0) || !std::isfinite(s))
-        return std::nullopt;
-    PlaneHit hit;
-    hit.P = ray.o + s * ray.d;
+        return false;
+    P = ray.o + s * ray.d;
     // The plane's normal faces the camera; its sign does not change the
     // differentials.
     glm::dvec3 N(0.0, 0.0, ray.o.z < altitude ? -1.0 : 1.0);
     glm::dvec3 dPdu, dPdv;
     hit_differentials(ray, s, N, dPdu, dPdv);
-    hit.footprint = footprint_from_derivatives(dPdu, dPdv);
-    hit.distance  = s * glm::length(ray.d);
-    hit.V         = -glm::normalize(ray.d);
+    footprint = footprint_from_derivatives(dPdu, dPdv);
+    return true;
+}
+
+}  // namespace
+
+
+
+std::optional<PlaneHit>
+intersect_sky_plane(const Camera& camera, double altitude, double px,
+                    double py)
+{
+    Ray ray = camera.generate_ray(px, py);
+    PlaneHit hit;
+    if (!hit_sky_plane(ray, altitude, hit.P, hit.footprint))
+        return std::nullopt;
+    double s     = (altitude - ray.o.z) / ray.d.z;
+    hit.distance = s * glm::length(ray.d);
+    hit.V        = -glm::normalize(ray.d);
     return hit;
 }
 
@@ -53,10 +74,113 @@ SkyView::SkyView(const GardnerTexture& texture, double T1, double D,
 
 
 
+namespace {
+
+/// One row's hits on the plane, in column order: what the packets take.
+/// The rays are intersect_sky_plane()'s, from RayRows.
+struct RowHits {
+    int n = 0;
+    RayRows rays;
+    std::vector<int> column;
+    std::vector<double> X, Y;
+    std::vector<Footprint> fp;
+    std::vector<glm::dvec3> V;  ///< when I is wanted
+
+    RowHits(const Camera& camera, int xbegin, int xend, bool want_V)
+        : rays(camera, xbegin, xend)
+    {
+        const int width = std::max(xend - xbegin, 0);
+        column.resize(width);
+        X.resize(width);
+        Y.resize(width);
+        fp.resize(width);
+        V.resize(want_V ? width : 0);
+    }
+
+    /// The hits of pixels [xbegin, xend) of row j.
+    void find(double altitude, int xbegin, int xend, int j)
+    {
+        n = 0;
+        rays.set_row(j);
+        for (int i = xbegin; i < xend; ++i) {
+            const Ray ray = rays.ray(i - xbegin);
+            glm::dvec3 P;
+            if (!hit_sky_plane(ray, altitude, P, fp[n]))
+                continue;
+            if (!V.empty())
+                V[n] = -glm::normalize(ray.d);  // as intersect_sky_plane()
+            column[n] = i;
+            X[n]      = P.x;
+            Y[n]      = P.y;
+            ++n;
+        }
+    }
+};
+
+}  // namespace
+
+
+
+double
+SkyView::translucency_at(double t, double s2) const
+{
+    if (m_aa_widen > 0) {
+        Ramp r = widen_ramp(Ramp { m_T1, m_T1, m_D }, m_aa_widen, s2);
+        return translucency_plane(t, r.T1, r.D);
+    }
+    return translucency_plane(t, m_T1, m_D);
+}
+
+
+
 void
 SkyView::render(int xbegin, int xend, int ybegin, int yend, float* T,
                 float* TR, float* I, std::ptrdiff_t xstride,
                 std::ptrdiff_t ystride) const
+{
+    const glm::dvec3 N(0.0, 0.0,
+                       m_camera.position().z < m_altitude ? -1.0 : 1.0);
+    // A row at a time: its hits, then their T (and σ² from the same
+    // weights, model.md §5.5) in packets, then its pixels.
+    const int width = std::max(xend - xbegin, 0);
+    RowHits hits(m_camera, xbegin, xend, I != nullptr);
+    std::vector<double> t(width), s2(width, 0.0);
+    for (int j = ybegin; j < yend; ++j) {
+        hits.find(m_altitude, xbegin, xend, j);
+        m_texture.eval2d_packet(hits.X.data(), hits.Y.data(), hits.fp.data(),
+                                hits.n, t.data(),
+                                m_aa_widen > 0 ? s2.data() : nullptr);
+        const std::ptrdiff_t row = std::ptrdiff_t(j - ybegin) * ystride;
+        // Pixels whose ray meets no plane: T = 0, TR = 1, I = 0.
+        for (int i = 0; i < width; ++i) {
+            std::ptrdiff_t k = row + std::ptrdiff_t(i) * xstride;
+            if (T)
+                T[k] = 0.0f;
+            if (TR)
+                TR[k] = 1.0f;
+            if (I)
+                I[k] = 0.0f;
+        }
+        for (int h = 0; h < hits.n; ++h) {
+            std::ptrdiff_t k
+                = row + std::ptrdiff_t(hits.column[h] - xbegin) * xstride;
+            if (T)
+                T[k] = float(t[h]);
+            if (TR)
+                TR[k] = float(translucency_at(t[h], s2[h]));
+            if (I)
+                I[k] = float(
+                    shade_surface(m_shading, N, hits.V[h], m_sun, t[h]));
+        }
+    }
+}
+
+
+
+void
+SkyView::render_plain(int xbegin, int xend, int ybegin, int yend, float* T,
+                      float* TR, float* I, std::ptrdiff_t xstride,
+                      std::ptrdiff_t ystride) const
 {
     const glm::dvec3 N(0.0, 0.0,
                        m_camera.position().z < m_altitude ? -1.0 : 1.0);
@@ -67,15 +191,9 @@ SkyView::render(int xbegin, int xend, int ybegin, int yend, float* T,
                                                j + 0.5)) {
                 // One evaluation of the weights for T and σ² (model.md §5.5).
                 double s2 = 0;
-                t = m_texture.eval2d(hit->P.x, hit->P.y, hit->footprint,
-                                     m_aa_widen > 0 ? &s2 : nullptr);
-                if (m_aa_widen > 0) {
-                    Ramp r = widen_ramp(Ramp { m_T1, m_T1, m_D }, m_aa_widen,
-                                        s2);
-                    tr     = translucency_plane(t, r.T1, r.D);
-                } else {
-                    tr = translucency_plane(t, m_T1, m_D);
-                }
+                t  = m_texture.eval2d(hit->P.x, hit->P.y, hit->footprint,
+                                      m_aa_widen > 0 ? &s2 : nullptr);
+                tr = translucency_at(t, s2);
                 if (I)
                     in = shade_surface(m_shading, N, hit->V, m_sun, t);
             }

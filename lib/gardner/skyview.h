@@ -49,15 +49,27 @@ public:
     /// yend), strided as PlaneView::render(); any output may be null.
     /// Pixels whose ray meets no plane are fully transparent: T = 0,
     /// TR = 1, I = 0.  On the plane seen from below N = (0, 0, -1) (model.md §6),
-    /// from above (0, 0, 1).
+    /// from above (0, 0, 1).  Each row's hits are evaluated in packets
+    /// (GardnerTexture::eval2d_packet()), so a pixel is render_plain()'s
+    /// but for T within kPacketTolerance under `aa=box`, whatever the
+    /// window or tile it is rendered in.
     void render(int xbegin, int xend, int ybegin, int yend, float* T,
                 float* TR, float* I, std::ptrdiff_t xstride,
                 std::ptrdiff_t ystride) const;
+
+    /// render() with GardnerTexture::eval2d() at each pixel, the plain path
+    /// (for tests and gardner-bench).
+    void render_plain(int xbegin, int xend, int ybegin, int yend, float* T,
+                      float* TR, float* I, std::ptrdiff_t xstride,
+                      std::ptrdiff_t ystride) const;
 
     const Camera& camera() const { return m_camera; }
     double altitude() const { return m_altitude; }
 
 private:
+    /// TR (eq. 9) of T = `t`, with D widened by σ² = `s2` (aa_widen).
+    double translucency_at(double t, double s2) const;
+
     const GardnerTexture& m_texture;
     double m_T1, m_D, m_aa_widen;
     Camera m_camera;

@@ -83,6 +83,28 @@ struct FilterWeights {
     int nx = 0, ny = 0;
 };
 
+/// The instruction sets of the packet evaluator (GardnerTexture::eval2d_packet()),
+/// each a build of the same source: `Best` is the widest this CPU runs.
+enum class PacketIsa { Best, SSE2, AVX2, AVX512 };
+
+/// True when this CPU runs `isa` (SSE2 and Best always).
+bool
+packet_isa_supported(PacketIsa isa);
+
+/// "sse2", "avx2", "avx512f"; for Best, the name of the one it stands for.
+const char*
+packet_isa_name(PacketIsa isa);
+
+/// The packet evaluator's bound on |T_packet - T_plain| and on the same
+/// difference of the removed variance, under `aa=box` with
+/// `aa_phase=filter` (every other combination is equal bit for bit): its
+/// weights take the sinc of model.md §5.3 from a polynomial of its own
+/// (absolute error below 1e-15), the plain path from std::sin, and T is
+/// a sum of at most ΣC_i·(weight error), scaled by K(S + T0) < 1.  Over
+/// 800 000 random samples the differences stayed below 4e-16 and no T
+/// rounded to float differed.
+constexpr double kPacketTolerance = 1e-14;
+
 /// The texture function of one parameter set, with its per-term constants
 /// precomputed.  Thread-safe: every method is const.
 class GardnerTexture {
@@ -147,6 +169,30 @@ public:
     /// for eval2d().
     double eval3d(const glm::dvec3& P, const Footprint& fp,
                   double* removed = nullptr) const;
+
+    /// eval2d() of `n` samples, kPacketLanes at a time: T[k] =
+    /// eval2d(X[k], Y[k], fp[k], &removed[k]) (`removed` may be null).
+    /// Equal to eval2d() bit for bit but under `aa=box` with `aa_phase=filter`,
+    /// where it is within kPacketTolerance (`aa_phase=carson` takes the
+    /// plain path sample by sample).  A sample's value depends on the
+    /// sample alone, not on n, its place in the arrays or the instruction
+    /// set, so that tiles and threads cannot change a pixel.
+    void eval2d_packet(const double* X, const double* Y, const Footprint* fp,
+                       int n, double* T, double* removed = nullptr) const;
+
+    /// eval3d() of `n` samples, as eval2d_packet().
+    void eval3d_packet(const glm::dvec3* P, const Footprint* fp, int n,
+                       double* T, double* removed = nullptr) const;
+
+    /// eval2d_packet() (three_d false: X = P[k].x, Y = P[k].y) or
+    /// eval3d_packet() on the instruction set `isa` (tests and gardner-bench
+    /// compare them; one this CPU does not run stands for Best).
+    void eval_packet(PacketIsa isa, bool three_d, const glm::dvec3* P,
+                     const Footprint* fp, int n, double* T,
+                     double* removed) const;
+
+    /// Samples per packet: eight doubles, one AVX-512 register.
+    static constexpr int kPacketLanes = 8;
 
     /// What was built: the resolved parameters and per-term constants.
     std::string to_string() const;

@@ -12,11 +12,13 @@
 #include <glm/geometric.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
 using gardner::Camera;
 using gardner::Ray;
+using gardner::RayRows;
 using glm::dvec3;
 using Catch::Matchers::Contains;
 
@@ -259,6 +261,35 @@ TEST_CASE("Pinhole ray differentials match finite differences of "
             CHECK(cam.generate_ray(px + h, py).o == r.o);
         }
 }
+
+TEST_CASE("RayRows gives generate_ray()'s rays bit for bit", "[camera]")
+{
+    // Rolled, odd-sized, pinhole and orthographic, whole rows and a window
+    // of columns.
+    const Camera cams[] = {
+        pinhole({ 1, -2, 3 }, { 0.3, 1, -0.2 }, { 0.1, 0, 1 }, 55, 321, 203),
+        pinhole({ -7, 5, 0.25 }, { -1, 0.2, 0.9 }, { 0, 1, 0.3 }, 150, 97, 31),
+        ortho({ 4, 3, 2 }, { 0.2, -0.3, 1 }, { 1, 0.5, 0 }, 17.5, 127, 64),
+    };
+    for (const Camera& cam : cams)
+        for (auto cols : { std::pair<int, int>(0, cam.width()),
+                           std::pair<int, int>(13, 58) }) {
+            RayRows rows(cam, cols.first, cols.second);
+            int differ = 0;
+            for (int j = 0; j < cam.height(); ++j) {
+                rows.set_row(j);
+                for (int i = cols.first; i < cols.second; ++i) {
+                    Ray a = rows.ray(i - cols.first);
+                    Ray b = cam.generate_ray(i + 0.5, j + 0.5);
+                    differ += std::memcmp(&a, &b, sizeof(Ray)) != 0;
+                }
+            }
+            CAPTURE(cam.is_orthographic(), cols.first, cols.second);
+            CHECK(differ == 0);
+        }
+}
+
+
 
 TEST_CASE("Orthographic rays are parallel and the image is view_height high",
           "[camera]")

@@ -524,3 +524,61 @@ TEST_CASE("PlaneView: TR follows eq. 9 from the rendered T", "[planeview]")
     CHECK(opaque > 0);
     CHECK(clear > 0);
 }
+
+
+
+TEST_CASE("PlaneView: every instruction set gives the same bits, in every "
+          "output layout",
+          "[planeview]")
+{
+    // 301 columns: two blocks (256 + 45), chunks of 32 and 8 and single
+    // columns; the last case's D puts eq. 9 in double.
+    std::vector<ViewCase> cases = view_cases();
+    ViewCase wide;
+    wide.name = "fade, D 1e31: eq. 9 in double";
+    wide.D    = 1e31;
+    cases.push_back(wide);
+    // Interleaved T,TR; planes; TR alone every third float.
+    auto render_layouts = [](const PlaneView& v, std::vector<float>& out) {
+        const int W = v.width(), H = v.height();
+        const size_t n = size_t(W) * H;
+        out.assign(7 * n, -1.0f);
+        float* pair = out.data();
+        float* T    = pair + 2 * n;
+        float* TR   = T + n;
+        float* TR3  = TR + n;
+        v.render(0, W, 0, H, pair, pair + 1, 2, 2 * std::ptrdiff_t(W));
+        v.render(0, W, 0, H, T, TR, 1, W);
+        v.render(0, W, 0, H, nullptr, TR3, 3, 3 * std::ptrdiff_t(W));
+    };
+    for (ViewCase c : cases) {
+        c.width  = 301;
+        c.height = 5;
+        Built b  = build(c);
+        b.view->set_isa(PacketIsa::SSE2);
+        std::vector<float> base;
+        render_layouts(*b.view, base);
+        // The layouts hold the same bits.
+        const size_t n = size_t(c.width) * c.height;
+        auto same = [&](size_t i, size_t j) {
+            return std::memcmp(&base[i], &base[j], sizeof(float)) == 0;
+        };
+        bool layouts_agree = true;
+        for (size_t k = 0; k < n; ++k)
+            layouts_agree = layouts_agree && same(2 * k, 2 * n + k)
+                            && same(2 * k + 1, 3 * n + k)
+                            && same(2 * k + 1, 4 * n + 3 * k);
+        CAPTURE(c.name);
+        CHECK(layouts_agree);
+        for (PacketIsa isa :
+             { PacketIsa::AVX2, PacketIsa::AVX512, PacketIsa::Best }) {
+            if (!packet_isa_supported(isa))
+                continue;
+            b.view->set_isa(isa);
+            std::vector<float> other;
+            render_layouts(*b.view, other);
+            CAPTURE(packet_isa_name(isa));
+            CHECK(same_bits(base, other));
+        }
+    }
+}

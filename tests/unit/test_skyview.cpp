@@ -9,7 +9,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 using namespace gardner;
 
@@ -173,4 +176,76 @@ TEST_CASE("Sky view: a far footprint truncates the series to its mean",
         sumC += term.C;
     double mean = tex->K() * sumC * sumC;  // T0 = auto = ΣC
     CHECK(t == Approx(mean).margin(1e-12));
+}
+
+
+
+TEST_CASE("Sky view: render's packets give render_plain's pixels, in any "
+          "window",
+          "[skyview]")
+{
+    // render() evaluates each row's hits in packets: T is eval2d()'s within
+    // kPacketTolerance (aa=box), so as floats within one rounding; and a
+    // pixel's value is the same whichever window or tile renders it.
+    TextureParams tp;
+    tp.seed  = 21;
+    tp.terms = 0;
+    auto tex = GardnerTexture::Create(tp);
+    REQUIRE(tex);
+    Camera cam     = ground_camera(-20, 6, 3, 53, 37);
+    glm::dvec3 sun = glm::normalize(glm::dvec3(0.3, -0.2, -1.0));
+    for (double widen : { 0.0, 12.0 }) {
+        SkyView view(*tex, 0.3, 0.2, cam, 6, ShadingParams(), sun, widen);
+        const size_t npx = 53 * 37;
+        std::vector<float> T(npx), TR(npx), I(npx), pT(npx), pTR(npx),
+            pI(npx);
+        view.render(0, 53, 0, 37, T.data(), TR.data(), I.data(), 1, 53);
+        view.render_plain(0, 53, 0, 37, pT.data(), pTR.data(), pI.data(), 1,
+                          53);
+        int misses = 0;
+        for (size_t k = 0; k < npx; ++k) {
+            CAPTURE(widen, k);
+            misses += pTR[k] == 1.0f && pT[k] == 0.0f;
+            CHECK(std::fabs(T[k] - pT[k]) <= 6e-8f);    // one float ulp
+            CHECK(std::fabs(TR[k] - pTR[k]) <= 1.2e-7f);
+            CHECK(std::fabs(I[k] - pI[k]) <= 1.2e-7f);
+        }
+        CHECK(misses > 100);  // the horizon crosses the image
+        // Tiles of odd sizes, rendered into the full image's layout.
+        std::vector<float> tT(npx, -1.0f), tTR(npx, -1.0f), tI(npx, -1.0f);
+        for (int y0 = 0; y0 < 37; y0 += 10)
+            for (int x0 = 0; x0 < 53; x0 += 7) {
+                size_t k0 = size_t(y0) * 53 + x0;
+                view.render(x0, std::min(x0 + 7, 53), y0,
+                            std::min(y0 + 10, 37), tT.data() + k0,
+                            tTR.data() + k0, tI.data() + k0, 1, 53);
+            }
+        CHECK(std::memcmp(tT.data(), T.data(), npx * sizeof(float)) == 0);
+        CHECK(std::memcmp(tTR.data(), TR.data(), npx * sizeof(float)) == 0);
+        CHECK(std::memcmp(tI.data(), I.data(), npx * sizeof(float)) == 0);
+    }
+}
+
+
+
+TEST_CASE("Sky view: with aa=fade render is render_plain bit for bit",
+          "[skyview]")
+{
+    // Every weight but box's sinc is the plain path's arithmetic, so the
+    // packets change no bit of T, TR or I there.
+    TextureParams tp;
+    tp.seed  = 3;
+    tp.aa    = AAMode::Fade;
+    auto tex = GardnerTexture::Create(tp);
+    REQUIRE(tex);
+    Camera cam     = ground_camera(35, 10, -4, 41, 29);
+    glm::dvec3 sun = glm::normalize(glm::dvec3(-0.4, 0.1, -1.0));
+    SkyView view(*tex, 0.3, 0.2, cam, 6, ShadingParams(), sun, 12);
+    const size_t npx = 41 * 29;
+    std::vector<float> T(npx), TR(npx), I(npx), pT(npx), pTR(npx), pI(npx);
+    view.render(0, 41, 0, 29, T.data(), TR.data(), I.data(), 1, 41);
+    view.render_plain(0, 41, 0, 29, pT.data(), pTR.data(), pI.data(), 1, 41);
+    CHECK(std::memcmp(T.data(), pT.data(), npx * sizeof(float)) == 0);
+    CHECK(std::memcmp(TR.data(), pTR.data(), npx * sizeof(float)) == 0);
+    CHECK(std::memcmp(I.data(), pI.data(), npx * sizeof(float)) == 0);
 }
