@@ -1,3 +1,6 @@
+# What the programs share (common/progress.h, common/program.h).
+add_subdirectory(common)
+
 # The programs: one folder each.
 add_subdirectory(gardner-bench)
 add_subdirectory(gardner-composite)

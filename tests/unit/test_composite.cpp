@@ -12,12 +12,15 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace gardner;
@@ -234,6 +237,26 @@ TEST_CASE("the render does not depend on the thread count", "[composite]")
     }
 }
 
+TEST_CASE("one render thread is the calling thread", "[composite]")
+{
+    Scene scene = busy_scene(40, 24);
+    auto r      = make_renderer(scene);
+    RenderOptions o;
+    o.threads = 1;
+    std::set<std::thread::id> ids;
+    std::vector<int> rows;
+    r->render(o, [&](int j, const float*) {
+        ids.insert(std::this_thread::get_id());
+        rows.push_back(j);
+    });
+    CHECK(ids == std::set<std::thread::id> {std::this_thread::get_id()});
+    // Every row once.
+    std::sort(rows.begin(), rows.end());
+    REQUIRE(rows.size() == 24);
+    for (int j = 0; j < 24; ++j)
+        CHECK(rows[size_t(j)] == j);
+}
+
 TEST_CASE("scene model keys go through set_param, named by JSON path",
           "[composite][scene]")
 {
@@ -307,7 +330,7 @@ scene_error(const std::string& extra, Scene* out = nullptr)
 TEST_CASE("reading a scene is linear in its size", "[composite][scene]")
 {
     // nlohmann-json's callback parser scanned the whole array after each
-    // object: 200000 ellipsoids took some 20 s to read (issue 15); now
+    // object: 200000 ellipsoids took some 20 s to read; now
     // well under a second, bounded here at 5 s for slow machines.
     const int n      = 200000;
     std::string text = "{\"e\": [";
@@ -418,4 +441,116 @@ TEST_CASE("a scene file is read only when it can be, with the reason",
     CHECK(read_scene_file("/dev/zero", text, base)
           == "is not a regular file (a device or socket); expected a JSON "
              "scene file, a FIFO or - for standard input");
+}
+
+namespace {
+
+/// Every look that changes how a hit is shaded, over the busy scene's
+/// kind of sky: a turned plane, the ground, haze, and ellipsoids with
+/// shadows, turned textures, overrides (three materials) and `aa_widen`;
+/// `aa` and `aa_phase` as given for every layer.
+Scene
+look_scene(int W, int H, const std::string& aa)
+{
+    std::string ellipsoids;
+    Rng rng(11);
+    for (int k = 0; k < 40; ++k) {
+        char buf[256];
+        std::snprintf(buf, sizeof(buf),
+                      "%s{\"center\": [%.3f, %.3f, %.3f], \"radii\": [%.3f, "
+                      "%.3f, %.3f], \"texture_rotation\": [%.1f, 20, 35]%s}",
+                      k ? "," : "", rng.uniform(-8, 8), rng.uniform(8, 30),
+                      rng.uniform(1, 6), rng.uniform(0.5, 3),
+                      rng.uniform(0.5, 2), rng.uniform(0.5, 2),
+                      rng.uniform(0, 90),
+                      k % 5 == 0   ? ", \"t1\": 0.2"
+                      : k % 7 == 0 ? ", \"color\": [1, 0.8, 0.6]"
+                                   : "");
+        ellipsoids += buf;
+    }
+    std::string text = R"({
+        "camera": {"position": [0, 0, 2], "heading": 0, "pitch": 4,
+                   "vfov": 60, "resolution": [)"
+                       + std::to_string(W) + "," + std::to_string(H) + R"(]},
+        "sun": {"azimuth": 200, "elevation": 30},
+        "haze": {"visibility": 40, "color": [0.7, 0.75, 0.8]},
+        "layers": [
+            {"name": "sky", "type": "plane", "altitude": 12, "fx": 0.2,
+             "fy": 0.3, "seed": 4, "texture_rotation": 30)"
+                       + aa + R"(},
+            {"name": "floor", "type": "ground", "fx": 0.5, "fy": 0.5,
+             "seed": 2)"
+                       + aa + R"(},
+            {"name": "puffs", "type": "ellipsoids", "fx": 0.7, "fy": 0.7,
+             "seed": 9, "t1": 0.05, "terms": "auto", "aa_widen": 4,
+             "shadow_density": 0.4)"
+                       + aa + R"(, "ellipsoids": [)" + ellipsoids + "]}]}";
+    Scene scene;
+    std::string err = parse_scene(text, "", scene);
+    INFO(err);
+    REQUIRE(err.empty());
+    return scene;
+}
+
+/// Renders `r` with and without packets, the packet one on `threads`.
+void
+render_both(const Renderer& r, int samples, int threads, PixelBuffer& packets,
+            PixelBuffer& plain)
+{
+    RenderOptions o;
+    o.samples = samples;
+    o.threads = threads;
+    r.render(o, packets);
+    o.packets = false;
+    o.threads = 1;
+    r.render(o, plain);
+    REQUIRE(packets.size() == plain.size());
+}
+
+} // namespace
+
+TEST_CASE("the packet render equals the per-sample render bit for bit where "
+          "the packet evaluator does",
+          "[composite]")
+{
+    // aa=fade and aa_phase=carson: the packet evaluator's T is eval2d()'s
+    // and eval3d()'s bit for bit, so every channel of every pixel is.
+    for (const char* aa : {R"(, "aa": "fade")", R"(, "aa_phase": "carson")"}) {
+        auto r = make_renderer(look_scene(64, 40, aa));
+        for (int samples : {1, 2}) {
+            PixelBuffer packets, plain;
+            render_both(*r, samples, 2, packets, plain);
+            size_t differ = 0;
+            for (size_t k = 0; k < plain.size(); ++k)
+                differ
+                    += std::memcmp(&packets[k], &plain[k], sizeof(float)) != 0;
+            INFO(aa << ", samples " << samples);
+            CHECK(differ == 0);
+        }
+    }
+}
+
+TEST_CASE("the packet render equals the per-sample render within "
+          "kPacketTolerance under aa=box, aa_phase=filter",
+          "[composite]")
+{
+    // T within 1e-14 moves a channel (colour, alpha and haze are smooth in
+    // T, with derivatives of order 1) by far less than a float's half
+    // ulp, so each float is the plain one or its neighbour.
+    auto r = make_renderer(look_scene(64, 40, ""));
+    for (int samples : {1, 3}) {
+        PixelBuffer packets, plain;
+        render_both(*r, samples, 3, packets, plain);
+        size_t beyond = 0, shaded = 0;
+        for (size_t k = 0; k < plain.size(); ++k) {
+            float a = packets[k], b = plain[k];
+            bool near = a == b || a == std::nextafter(b, HUGE_VALF)
+                        || a == std::nextafter(b, -HUGE_VALF);
+            beyond += !near;
+            shaded += b != 0;
+        }
+        INFO("samples " << samples);
+        CHECK(beyond == 0);
+        CHECK(shaded > plain.size() / 2); // the scene is not empty
+    }
 }

@@ -2,13 +2,14 @@
 // SPDX-License-Identifier: Apache-2.0
 
 // gardner-composite's command line (command_line.h), its progress lines
-// (progress.h), the EXR's far depth (exr.h) and the working space's
+// (common/progress.h), the EXR's far depth (exr.h) and the working space's
 // chromaticities (color.h).
 
 #include "color.h"
 #include "command_line.h"
 #include "exr.h"
-#include "progress.h"
+
+#include "common/progress.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -22,6 +23,7 @@
 #include <vector>
 
 using namespace gardner::composite;
+using namespace gardner::tools;
 
 namespace {
 
@@ -169,6 +171,36 @@ TEST_CASE("a bad command line names the option and what it expects",
             == ParseStatus::Run);
     REQUIRE(o.warnings.size() == 1);
     CHECK(o.warnings[0].rfind("-o f.####.exr: '####' is 16 digits", 0) == 0);
+}
+
+TEST_CASE("progress: notes carry the label and the seconds, clear a bar",
+          "[cli]")
+{
+    auto written = [](ProgressMode mode, bool bar_first) {
+        char* buf    = nullptr;
+        size_t size  = 0;
+        std::FILE* f = open_memstream(&buf, &size);
+        {
+            Progress p(f, mode, "gardner-aa: ");
+            if (bar_first)
+                p.update(1, 2, 1.0);
+            p.note("baking 512x512", 12.3);
+        }
+        std::fclose(f);
+        std::string out(buf, size);
+        free(buf);
+        return out;
+    };
+    CHECK(written(ProgressMode::Lines, false)
+          == "gardner-aa: [  12.3s] baking 512x512\n");
+    CHECK(written(ProgressMode::None, false).empty());
+    // The bar is cleared (70 blanks between carriage returns) first.
+    const std::string bar = written(ProgressMode::Bar, true);
+    const std::string clear = "\r" + std::string(70, ' ') + "\r";
+    const size_t at         = bar.find(clear);
+    REQUIRE(at != std::string::npos);
+    CHECK(bar.substr(at + clear.size())
+          == "gardner-aa: [  12.3s] baking 512x512\n");
 }
 
 TEST_CASE("progress: a bar on a terminal, lines in a log with -v", "[cli]")

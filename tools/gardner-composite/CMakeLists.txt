@@ -32,24 +32,22 @@ add_library(gardner_composite STATIC
     color.cpp
     command_line.cpp
     exr.cpp
+    frame.cpp
     json_reader.cpp
     output.cpp
     parts.cpp
-    progress.cpp
     render.cpp
+    run.cpp
     scene.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp
 )
 target_include_directories(gardner_composite PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(gardner_composite PRIVATE
-    GARDNER_VERSION="${PROJECT_VERSION}")
-target_link_libraries(gardner_composite PUBLIC gardner OpenImageIO::OpenImageIO
+target_link_libraries(gardner_composite PUBLIC gardner gardner_tools
+                      OpenImageIO::OpenImageIO
                       OpenColorIO::OpenColorIO OpenEXR::OpenEXR
                       nlohmann_json::nlohmann_json)
 
 add_executable(gardner-composite main.cpp)
-target_compile_definitions(gardner-composite PRIVATE
-    GARDNER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gardner-composite PRIVATE gardner_composite)
 
 install(TARGETS gardner-composite RUNTIME DESTINATION bin)

@@ -5,6 +5,7 @@
 
 #include "animation.h"
 
+#include "common/program.h"
 #include "gardner/params.h"
 
 #include <OpenImageIO/argparse.h>
@@ -17,25 +18,23 @@ namespace gardner::composite {
 
 namespace {
 
-/// Thrown by the checks below; parse_command_line() returns its text.
-struct UsageError {
-    std::string why;
-};
-
-int
-parse_int(const std::string& opt, const std::string& text, int lo, int hi)
+/// `text` as an integer in [lo, hi] into `out`; empty, or why not.
+std::string
+parse_int(const std::string& opt, const std::string& text, int lo, int hi,
+          int& out)
 {
     int64_t v;
     if (!gardner::parse_integer(text, v).empty() || v < lo || v > hi)
-        throw UsageError {opt + ": '" + text + "' is not an integer in "
-                          + std::to_string(lo) + ".." + std::to_string(hi)};
-    return int(v);
+        return opt + ": '" + text + "' is not an integer in "
+               + std::to_string(lo) + ".." + std::to_string(hi);
+    out = int(v);
+    return {};
 }
 
 /// `SIZE` of --max-memory: a whole number of bytes, or with a K, M, G or T
 /// suffix (powers of 1024).
-uint64_t
-parse_size(const std::string& opt, const std::string& text)
+std::string
+parse_size(const std::string& opt, const std::string& text, uint64_t& out)
 {
     std::string digits = text;
     uint64_t unit      = 1;
@@ -51,10 +50,11 @@ parse_size(const std::string& opt, const std::string& text)
     int64_t v;
     if (!gardner::parse_integer(digits, v).empty() || v < 1
         || uint64_t(v) > UINT64_MAX / unit)
-        throw UsageError {opt + ": '" + text
-                          + "' is not a size; expected a whole number of "
-                            "bytes >= 1, optionally with K, M, G or T"};
-    return uint64_t(v) * unit;
+        return opt + ": '" + text
+               + "' is not a size; expected a whole number of bytes >= 1, "
+                 "optionally with K, M, G or T";
+    out = uint64_t(v) * unit;
+    return {};
 }
 
 /// ArgParse's own messages in this program's words.
@@ -72,6 +72,129 @@ argparse_error(const std::string& e)
         return e.substr(m + missing.size(), e.size() - m - missing.size() - 1)
                + " needs a value";
     return e;
+}
+
+/// Option `a` with value `v` into `o`; empty, or what is wrong.
+std::string
+apply_option(const std::string& a, const std::string& v, Options& o)
+{
+    if (a == "--type") {
+        if (v == "half")
+            o.type = OIIO::TypeDesc::HALF;
+        else if (v == "float")
+            o.type = OIIO::TypeDesc::FLOAT;
+        else
+            return "--type: '" + v + "'; expected half or float";
+    } else if (a == "--compression") {
+        if (!is_exr_compression(v))
+            return "--compression: '" + v
+                   + "'; expected none, rle, zips, zip, piz, pxr24, "
+                     "b44, b44a, dwaa or dwab (zip and zips may add "
+                     ":LEVEL, 1..9)";
+        o.compression = v;
+    } else if (a == "--samples") {
+        return parse_int(a, v, 1, 64, o.samples);
+    } else if (a == "--threads") {
+        return parse_int(a, v, 1, 1024, o.threads);
+    } else if (a == "--res") {
+        size_t x = v.find('x');
+        if (x == std::string::npos)
+            return "--res: '" + v + "'; expected WxH";
+        std::string why = parse_int(a, v.substr(0, x), 1, 65536, o.res_w);
+        if (why.empty())
+            why = parse_int(a, v.substr(x + 1), 1, 65536, o.res_h);
+        return why;
+    } else if (a == "--far-depth") {
+        double d;
+        if (!gardner::parse_number(v, d).empty() || !(d > 0) || !(d <= 3.4e38))
+            return "--far-depth: '" + v + "' is not a number in (0, 3.4e38]";
+        o.far_depth = float(d);
+    } else if (a == "--progress") {
+        if (v == "bar")
+            o.progress = ProgressMode::Bar;
+        else if (v == "lines")
+            o.progress = ProgressMode::Lines;
+        else if (v == "none")
+            o.progress = ProgressMode::None;
+        else
+            return "--progress: '" + v + "'; expected bar, lines or none";
+    } else if (a == "--frames") {
+        std::string why = parse_frames(v, o.frames);
+        if (!why.empty())
+            return "--frames: " + why;
+    } else if (a == "--fps") {
+        if (!gardner::parse_number(v, o.fps).empty() || !(o.fps > 0))
+            return "--fps: '" + v + "' is not a number > 0";
+    } else if (a == "--framepadding") {
+        return parse_int(a, v, 1, 20, o.frame_padding);
+    } else if (a == "--time") {
+        if (!gardner::parse_number(v, o.time).empty())
+            return "--time: '" + v + "' is not a number of seconds";
+        o.time_given = true;
+    } else if (a == "--region") {
+        o.region_text = v;
+    } else if (a == "--tile") {
+        size_t slash = v.find('/');
+        int64_t i, n;
+        if (slash == std::string::npos
+            || !gardner::parse_integer(v.substr(0, slash), i).empty()
+            || !gardner::parse_integer(v.substr(slash + 1), n).empty() || n < 1
+            || n > 65536 || i < 1 || i > n)
+            return "--tile: '" + v
+                   + "'; expected I/N with N in 1..65536 "
+                     "and I in 1..N (tile I of N)";
+        o.tile = int(i), o.tiles = int(n);
+    } else if (a == "--max-memory") {
+        return parse_size(a, v, o.max_memory);
+    } else if (a == "--colorconfig") {
+        o.color.config_file = v;
+    } else if (a == "--working-space") {
+        o.color.working_space = v, o.color.working_space_from = a;
+    } else if (a == "--display") {
+        o.color.display = v, o.color.display_from = a;
+    } else if (a == "--view") {
+        o.color.view = v, o.color.view_from = a;
+    } else if (a == "--look") {
+        o.color.look = v, o.color.look_from = a;
+    }
+    return {};
+}
+
+/// What no single option shows: the scene, the outputs and options that
+/// exclude each other; warnings go to o.warnings.  Empty, or what is
+/// wrong.
+std::string
+check_options(const std::vector<std::string>& positional, Options& o)
+{
+    if (positional.size() > 1)
+        return "one scene file only (got '" + positional[0] + "' and '"
+               + positional[1] + "')";
+    if (!positional.empty())
+        o.scene_file = positional[0];
+    if (o.default_scene && !o.scene_file.empty())
+        return "give a scene file or --default-scene, not both";
+    if (!o.default_scene && o.scene_file.empty())
+        return "no scene: give a scene file or --default-scene";
+    if (o.outputs.empty())
+        return "no output: give -o FILE";
+    if (!o.frames.empty() && o.time_given)
+        return "give --frames or --time, not both";
+    if (!o.region_text.empty() && o.tiles)
+        return "give --region or --tile, not both";
+    if (o.frames.size() > 1)
+        for (const std::string& out : o.outputs)
+            if (!has_frame_pattern(out))
+                return "-o " + out
+                       + ": with several --frames every output needs a "
+                         "frame-number wildcard (# for 4 digits, @ for "
+                         "one, or %04d)";
+    if (!o.frames.empty())
+        for (const std::string& out : o.outputs) {
+            std::string w = frame_pattern_warning(out, o.frame_padding);
+            if (!w.empty())
+                o.warnings.push_back(w);
+        }
+    return {};
 }
 
 } // namespace
@@ -92,7 +215,7 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
         .usage("gardner-composite [options] SCENE.json -o FILE [-o FILE ...]\n"
                "       gardner-composite [options] --default-scene -o FILE "
                "[-o FILE ...]")
-        .add_version(GARDNER_VERSION)
+        .add_version(tools::version())
         .exit_on_error(false);
     ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) {
         positional.emplace_back(a[0]);
@@ -181,127 +304,13 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
         return ParseStatus::Done;
     if (o.print_default_scene)
         return ParseStatus::Run;
-    try {
-        for (const auto& [a, v] : given) {
-            if (a == "--type") {
-                if (v == "half")
-                    o.type = OIIO::TypeDesc::HALF;
-                else if (v == "float")
-                    o.type = OIIO::TypeDesc::FLOAT;
-                else
-                    throw UsageError {"--type: '" + v
-                                      + "'; expected half or float"};
-            } else if (a == "--compression") {
-                if (!is_exr_compression(v))
-                    throw UsageError {
-                        "--compression: '" + v
-                        + "'; expected none, rle, zips, zip, piz, pxr24, "
-                          "b44, b44a, dwaa or dwab (zip and zips may add "
-                          ":LEVEL, 1..9)"};
-                o.compression = v;
-            } else if (a == "--samples") {
-                o.samples = parse_int(a, v, 1, 64);
-            } else if (a == "--threads") {
-                o.threads = parse_int(a, v, 1, 1024);
-            } else if (a == "--res") {
-                size_t x = v.find('x');
-                if (x == std::string::npos)
-                    throw UsageError {"--res: '" + v + "'; expected WxH"};
-                o.res_w = parse_int(a, v.substr(0, x), 1, 65536);
-                o.res_h = parse_int(a, v.substr(x + 1), 1, 65536);
-            } else if (a == "--far-depth") {
-                double d;
-                if (!gardner::parse_number(v, d).empty() || !(d > 0)
-                    || !(d <= 3.4e38))
-                    throw UsageError {"--far-depth: '" + v
-                                      + "' is not a number in (0, 3.4e38]"};
-                o.far_depth = float(d);
-            } else if (a == "--progress") {
-                if (v == "bar")
-                    o.progress = ProgressMode::Bar;
-                else if (v == "lines")
-                    o.progress = ProgressMode::Lines;
-                else if (v == "none")
-                    o.progress = ProgressMode::None;
-                else
-                    throw UsageError {"--progress: '" + v
-                                      + "'; expected bar, lines or none"};
-            } else if (a == "--frames") {
-                std::string why = parse_frames(v, o.frames);
-                if (!why.empty())
-                    throw UsageError {"--frames: " + why};
-            } else if (a == "--fps") {
-                if (!gardner::parse_number(v, o.fps).empty() || !(o.fps > 0))
-                    throw UsageError {"--fps: '" + v + "' is not a number > 0"};
-            } else if (a == "--framepadding") {
-                o.frame_padding = parse_int(a, v, 1, 20);
-            } else if (a == "--time") {
-                if (!gardner::parse_number(v, o.time).empty())
-                    throw UsageError {"--time: '" + v
-                                      + "' is not a number of seconds"};
-                o.time_given = true;
-            } else if (a == "--region") {
-                o.region_text = v;
-            } else if (a == "--tile") {
-                size_t slash = v.find('/');
-                int64_t i, n;
-                if (slash == std::string::npos
-                    || !gardner::parse_integer(v.substr(0, slash), i).empty()
-                    || !gardner::parse_integer(v.substr(slash + 1), n).empty()
-                    || n < 1 || n > 65536 || i < 1 || i > n)
-                    throw UsageError {"--tile: '" + v
-                                      + "'; expected I/N with N in 1..65536 "
-                                        "and I in 1..N (tile I of N)"};
-                o.tile = int(i), o.tiles = int(n);
-            } else if (a == "--max-memory") {
-                o.max_memory = parse_size(a, v);
-            } else if (a == "--colorconfig") {
-                o.color.config_file = v;
-            } else if (a == "--working-space") {
-                o.color.working_space = v, o.color.working_space_from = a;
-            } else if (a == "--display") {
-                o.color.display = v, o.color.display_from = a;
-            } else if (a == "--view") {
-                o.color.view = v, o.color.view_from = a;
-            } else if (a == "--look") {
-                o.color.look = v, o.color.look_from = a;
-            }
-        }
-        if (positional.size() > 1)
-            throw UsageError {"one scene file only (got '" + positional[0]
-                              + "' and '" + positional[1] + "')"};
-        if (!positional.empty())
-            o.scene_file = positional[0];
-        if (o.default_scene && !o.scene_file.empty())
-            throw UsageError {"give a scene file or --default-scene, not both"};
-        if (!o.default_scene && o.scene_file.empty())
-            throw UsageError {
-                "no scene: give a scene file or --default-scene"};
-        if (o.outputs.empty())
-            throw UsageError {"no output: give -o FILE"};
-        if (!o.frames.empty() && o.time_given)
-            throw UsageError {"give --frames or --time, not both"};
-        if (!o.region_text.empty() && o.tiles)
-            throw UsageError {"give --region or --tile, not both"};
-        if (o.frames.size() > 1)
-            for (const std::string& out : o.outputs)
-                if (!has_frame_pattern(out))
-                    throw UsageError {
-                        "-o " + out
-                        + ": with several --frames every output needs a "
-                          "frame-number wildcard (# for 4 digits, @ for "
-                          "one, or %04d)"};
-        if (!o.frames.empty())
-            for (const std::string& out : o.outputs) {
-                std::string w = frame_pattern_warning(out, o.frame_padding);
-                if (!w.empty())
-                    o.warnings.push_back(w);
-            }
-    } catch (const UsageError& e) {
-        error = e.why;
-        return ParseStatus::Error;
+    for (const auto& [a, v] : given) {
+        error = apply_option(a, v, o);
+        if (!error.empty())
+            return ParseStatus::Error;
     }
-    return ParseStatus::Run;
+    error = check_options(positional, o);
+    return error.empty() ? ParseStatus::Run : ParseStatus::Error;
 }
 
 } // namespace gardner::composite

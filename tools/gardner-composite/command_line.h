@@ -10,7 +10,8 @@
 
 #include "color.h"
 #include "exr.h"
-#include "progress.h"
+
+#include "common/progress.h"
 
 #include <OpenImageIO/typedesc.h>
 
@@ -19,6 +20,8 @@
 #include <vector>
 
 namespace gardner::composite {
+
+using tools::ProgressMode;
 
 struct Options {
     std::string scene_file;

@@ -13,11 +13,12 @@
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/sysutil.h>
 
 #include <cmath>
 #include <cstring>
 #include <exception>
-#include <thread>
 
 namespace gardner::composite {
 
@@ -123,12 +124,14 @@ ExrImage::write(const std::string& path, const std::string& compression,
     if (!parse_compression(compression, comp, level))
         return "unknown EXR compression '" + compression + "'";
     try {
-        static bool threads_set = false;
-        if (!threads_set) {
-            Imf::setGlobalThreadCount(
-                int(std::max(1u, std::thread::hardware_concurrency())));
-            threads_set = true;
-        }
+        // OpenEXR's compression threads follow OpenImageIO's `threads`
+        // attribute, which --threads sets (0: one per core).
+        int threads = 0;
+        OIIO::getattribute("threads", threads);
+        if (threads <= 0)
+            threads = int(OIIO::Sysutil::hardware_concurrency());
+        if (Imf::globalThreadCount() != threads)
+            Imf::setGlobalThreadCount(threads);
         Imath::Box2i display({0, 0}, {m_full_width - 1, m_full_height - 1});
         Imath::Box2i window({m_data.x0, m_data.y0},
                             {m_data.x1 - 1, m_data.y1 - 1});

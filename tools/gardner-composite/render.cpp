@@ -9,19 +9,18 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/matrix.hpp>
 
+#include <OpenImageIO/parallel.h>
+
 #include <sys/mman.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdlib>
 #include <limits>
 #include <map>
 #include <mutex>
-#include <stdexcept>
-#include <thread>
 
 namespace gardner::composite {
 
@@ -269,146 +268,177 @@ PixelBuffer::allocate(size_t count)
 
 Renderer::~Renderer() = default;
 
+int
+Renderer::add_material(const ModelParams& p, const std::string& path,
+                       std::map<std::string, int>& by_key, std::string* error)
+{
+    std::string key = to_string(p);
+    auto found      = by_key.find(key);
+    if (found != by_key.end())
+        return found->second;
+    Material m;
+    std::string why;
+    m.texture = GardnerTexture::Create(p.texture, &why);
+    if (!m.texture) {
+        *error = path + ": " + why;
+        return -1;
+    }
+    m.shading = p.shading;
+    m.T1      = resolve_t1(p.texture, p.translucency);
+    m.T2      = p.translucency.t2;
+    m.D       = p.translucency.d;
+    m.widen   = p.translucency.aa_widen;
+    m_materials.push_back(std::move(m));
+    return by_key[key] = int(m_materials.size()) - 1;
+}
+
+bool
+Renderer::sees_plane(double altitude) const
+{
+    // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a corner
+    // pixel: both factors are linear over the image.
+    const int W = width(), H = height();
+    for (double py : {0.5, H - 0.5})
+        for (double px : {0.5, W - 0.5}) {
+            Ray ray = m_camera.generate_ray(px, py);
+            if ((altitude - ray.o.z) * ray.d.z > 0)
+                return true;
+        }
+    return false;
+}
+
+void
+Renderer::add_shadow_groups(const LayerDesc& desc,
+                            const std::vector<int>& object_of)
+{
+    // Each group's ellipsoids (seen or not) are occluders; each seen one
+    // keeps the list of those that can lie on its sun rays.
+    for (size_t g0 = 0; g0 < desc.ellipsoids.size();) {
+        size_t g1 = g0;
+        while (g1 < desc.ellipsoids.size()
+               && desc.ellipsoids[g1].group == desc.ellipsoids[g0].group)
+            ++g1;
+        std::vector<const Ellipsoid*> group;
+        for (size_t e = g0; e < g1; ++e)
+            group.push_back(&desc.ellipsoids[e].ellipsoid);
+        std::vector<std::vector<int>> cand = sun_candidates(group, m_sun_dir);
+
+        const int base = int(m_occluders.size());
+        for (size_t e = g0; e < g1; ++e)
+            m_occluders.push_back(desc.ellipsoids[e].ellipsoid);
+        for (size_t e = g0; e < g1; ++e) {
+            if (object_of[e] < 0)
+                continue;
+            Object& o        = m_objects[size_t(object_of[e])];
+            o.shadow_density = desc.shadow_density;
+            o.shadow_begin   = int(m_occluder_lists.size());
+            for (int j : cand[e - g0])
+                m_occluder_lists.push_back(base + j);
+            o.shadow_end = int(m_occluder_lists.size());
+        }
+        g0 = g1;
+    }
+}
+
+bool
+Renderer::add_layer(const LayerDesc& desc, int index,
+                    std::map<std::string, int>& materials, bool& sees_something,
+                    std::string* error)
+{
+    Layer layer;
+    layer.name     = desc.name;
+    layer.plane    = desc.kind == LayerDesc::Kind::Plane;
+    layer.ground   = desc.kind == LayerDesc::Kind::Ground;
+    layer.altitude = layer.ground ? 0.0 : desc.altitude;
+    layer.material = add_material(desc.params, desc.path, materials, error);
+    if (layer.material < 0)
+        return false;
+    if (desc.texture_rotation != glm::dvec3(0.0)) {
+        layer.rotated = true;
+        layer.tex_rot = texture_rotation_matrix(desc.texture_rotation);
+    }
+    if ((layer.plane || layer.ground) && sees_plane(layer.altitude))
+        sees_something = true;
+    const size_t first_object = m_objects.size();
+    std::vector<int> object_of(desc.ellipsoids.size(), -1);
+    for (size_t e = 0; e < desc.ellipsoids.size(); ++e) {
+        const EllipsoidDesc& ed = desc.ellipsoids[e];
+        std::optional<LimbFunction> limb
+            = LimbFunction::for_camera(ed.ellipsoid, m_camera);
+        if (!limb)
+            continue; // model.md §7.1: a camera inside sees it absent
+        PixelRect rect = screen_bounds(ed.ellipsoid, m_camera);
+        if (rect.empty())
+            continue;
+        Object o {ed.ellipsoid, *limb, index, layer.material, rect};
+        if (ed.has_overrides) {
+            o.material = add_material(ed.params, ed.path, materials, error);
+            if (o.material < 0)
+                return false;
+        }
+        if (ed.texture_rotation != glm::dvec3(0.0)) {
+            o.rotated = true;
+            o.tex_rot = texture_rotation_matrix(ed.texture_rotation);
+        }
+        object_of[e] = int(m_objects.size());
+        m_objects.push_back(std::move(o));
+        sees_something = true;
+    }
+    if (desc.shadow_density > 0 && m_objects.size() > first_object)
+        add_shadow_groups(desc, object_of);
+    m_layers.push_back(std::move(layer));
+    return true;
+}
+
+void
+Renderer::bin_tiles()
+{
+    m_tiles_x = (width() + kTile - 1) / kTile;
+    m_tiles_y = (height() + kTile - 1) / kTile;
+    m_tile_objects.resize(size_t(m_tiles_x) * m_tiles_y);
+    for (size_t k = 0; k < m_objects.size(); ++k) {
+        const PixelRect& b = m_objects[k].rect;
+        for (int ty = b.y0 / kTile; ty <= (b.y1 - 1) / kTile; ++ty)
+            for (int tx = b.x0 / kTile; tx <= (b.x1 - 1) / kTile; ++tx)
+                m_tile_objects[size_t(ty) * m_tiles_x + tx].push_back(int(k));
+    }
+}
+
 std::unique_ptr<Renderer>
 Renderer::Create(const Scene& scene, Background background, std::string* error)
 {
-    auto fail = [error](const std::string& why) {
+    std::string why;
+    auto fail = [error, &why](const std::string& prefix) {
         if (error)
-            *error = why;
+            *error = prefix + why;
         return nullptr;
     };
-    std::string why;
     std::optional<Camera> camera = make_camera(scene.camera, &why);
     if (!camera)
-        return fail("camera: " + why);
+        return fail("camera: ");
     std::unique_ptr<Renderer> r(new Renderer(*camera));
-    r->m_sun_dir    = glm::normalize(scene.sun.direction);
-    r->m_sun_rgb    = scene.sun.color * scene.sun.intensity;
-    r->m_background = std::move(background);
-    r->m_haze       = scene.haze.enabled;
+    r->m_sun_dir         = glm::normalize(scene.sun.direction);
+    r->m_sun_rgb         = scene.sun.color * scene.sun.intensity;
+    r->m_background      = std::move(background);
+    r->m_haze            = scene.haze.enabled;
     r->m_haze_visibility = scene.haze.visibility;
     r->m_haze_color      = scene.haze.color;
 
     // One material per distinct parameter set: ellipsoids whose overrides
     // agree share one (and solve `coverage` once).
     std::map<std::string, int> materials;
-    auto add_material
-        = [&](const ModelParams& p, const std::string& path) -> int {
-        std::string key = to_string(p);
-        auto found      = materials.find(key);
-        if (found != materials.end())
-            return found->second;
-        Material m;
-        m.texture = GardnerTexture::Create(p.texture, &why);
-        if (!m.texture)
-            throw std::runtime_error(path + ": " + why);
-        m.shading = p.shading;
-        m.T1      = resolve_t1(p.texture, p.translucency);
-        m.T2      = p.translucency.t2;
-        m.D       = p.translucency.d;
-        m.widen   = p.translucency.aa_widen;
-        r->m_materials.push_back(std::move(m));
-        return materials[key] = int(r->m_materials.size()) - 1;
-    };
-
     bool sees_something = false;
-    try {
-        for (size_t l = 0; l < scene.layers.size(); ++l) {
-            const LayerDesc& desc = scene.layers[l];
-            Layer layer;
-            layer.name     = desc.name;
-            layer.plane    = desc.kind == LayerDesc::Kind::Plane;
-            layer.ground   = desc.kind == LayerDesc::Kind::Ground;
-            layer.altitude = layer.ground ? 0.0 : desc.altitude;
-            layer.material = add_material(desc.params, desc.path);
-            if (desc.texture_rotation != glm::dvec3(0.0)) {
-                layer.rotated = true;
-                layer.tex_rot = texture_rotation_matrix(desc.texture_rotation);
-            }
-            if (layer.plane || layer.ground) {
-                // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a
-                // corner pixel: both factors are linear over the image.
-                const int W = r->width(), H = r->height();
-                for (double py : {0.5, H - 0.5})
-                    for (double px : {0.5, W - 0.5}) {
-                        Ray ray = r->m_camera.generate_ray(px, py);
-                        if ((layer.altitude - ray.o.z) * ray.d.z > 0)
-                            sees_something = true;
-                    }
-            }
-            const size_t first_object = r->m_objects.size();
-            std::vector<int> object_of(desc.ellipsoids.size(), -1);
-            for (size_t e = 0; e < desc.ellipsoids.size(); ++e) {
-                const EllipsoidDesc& ed = desc.ellipsoids[e];
-                std::optional<LimbFunction> limb
-                    = LimbFunction::for_camera(ed.ellipsoid, r->m_camera);
-                if (!limb)
-                    continue; // model.md §7.1: a camera inside sees it absent
-                PixelRect rect = screen_bounds(ed.ellipsoid, r->m_camera);
-                if (rect.empty())
-                    continue;
-                Object o {ed.ellipsoid, *limb, int(l), layer.material, rect};
-                if (ed.has_overrides)
-                    o.material = add_material(ed.params, ed.path);
-                if (ed.texture_rotation != glm::dvec3(0.0)) {
-                    o.rotated = true;
-                    o.tex_rot = texture_rotation_matrix(ed.texture_rotation);
-                }
-                object_of[e] = int(r->m_objects.size());
-                r->m_objects.push_back(std::move(o));
-                sees_something = true;
-            }
-            // shadow_density: each group's ellipsoids (seen or not) are
-            // occluders; each seen one keeps the list of those that can
-            // lie on its sun rays.
-            if (desc.shadow_density > 0 && r->m_objects.size() > first_object) {
-                for (size_t g0 = 0; g0 < desc.ellipsoids.size();) {
-                    size_t g1 = g0;
-                    while (g1 < desc.ellipsoids.size()
-                           && desc.ellipsoids[g1].group
-                                  == desc.ellipsoids[g0].group)
-                        ++g1;
-                    std::vector<const Ellipsoid*> group;
-                    for (size_t e = g0; e < g1; ++e)
-                        group.push_back(&desc.ellipsoids[e].ellipsoid);
-                    std::vector<std::vector<int>> cand
-                        = sun_candidates(group, r->m_sun_dir);
-                    const int base = int(r->m_occluders.size());
-                    for (size_t e = g0; e < g1; ++e)
-                        r->m_occluders.push_back(desc.ellipsoids[e].ellipsoid);
-                    for (size_t e = g0; e < g1; ++e) {
-                        if (object_of[e] < 0)
-                            continue;
-                        Object& o        = r->m_objects[size_t(object_of[e])];
-                        o.shadow_density = desc.shadow_density;
-                        o.shadow_begin   = int(r->m_occluder_lists.size());
-                        for (int j : cand[e - g0])
-                            r->m_occluder_lists.push_back(base + j);
-                        o.shadow_end = int(r->m_occluder_lists.size());
-                    }
-                    g0 = g1;
-                }
-            }
-            r->m_layers.push_back(std::move(layer));
-        }
-    } catch (const std::runtime_error& e) {
-        return fail(e.what());
+    for (size_t l = 0; l < scene.layers.size(); ++l)
+        if (!r->add_layer(scene.layers[l], int(l), materials, sees_something,
+                          &why))
+            return fail("");
+    if (!sees_something) {
+        why = "camera: sees nothing: every plane layer is out of view and "
+              "every ellipsoid is outside the frame, behind the camera or "
+              "around it";
+        return fail("");
     }
-    if (!sees_something)
-        return fail("camera: sees nothing: every plane layer is out of view "
-                    "and every ellipsoid is outside the frame, behind the "
-                    "camera or around it");
-
-    r->m_tiles_x = (r->width() + kTile - 1) / kTile;
-    r->m_tiles_y = (r->height() + kTile - 1) / kTile;
-    r->m_tile_objects.resize(size_t(r->m_tiles_x) * r->m_tiles_y);
-    for (size_t k = 0; k < r->m_objects.size(); ++k) {
-        const PixelRect& b = r->m_objects[k].rect;
-        for (int ty = b.y0 / kTile; ty <= (b.y1 - 1) / kTile; ++ty)
-            for (int tx = b.x0 / kTile; tx <= (b.x1 - 1) / kTile; ++tx)
-                r->m_tile_objects[size_t(ty) * r->m_tiles_x + tx].push_back(
-                    int(k));
-    }
+    r->bin_tiles();
     return r;
 }
 
@@ -460,66 +490,19 @@ Renderer::color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
     rgba[3] = alpha;
 }
 
-void
-Renderer::shade_plane(const Ray& ray, double s, const Layer& layer,
-                      double* rgba) const
-{
-    const Material& m = m_materials[layer.material];
-    glm::dvec3 P      = ray.o + s * ray.d;
-    // model.md §6: seen from below N = (0,0,-1); from above, (0,0,1).
-    glm::dvec3 N(0.0, 0.0, ray.d.z > 0 ? -1.0 : 1.0);
-    glm::dvec3 dPdu, dPdv;
-    hit_differentials(ray, s, N, dPdu, dPdv);
-    if (layer.rotated) {
-        // About the texture's drift, wind·time: the turned texture drifts
-        // with the wind as the unturned one does.
-        const TextureParams& tp = m.texture->params();
-        turn_texture(layer.tex_rot, tp.wind * tp.time, P, dPdu, dPdv);
-    }
-    Footprint fp = footprint_from_derivatives(dPdu, dPdv);
-    double s2    = 0; // σ² from the same weights as T (model.md §5.5)
-    double T     = m.texture->eval2d(P.x, P.y, fp, m.widen > 0 ? &s2 : nullptr);
-    Ramp ramp    = widen_ramp({m.T1, m.T2, m.D}, m.widen, s2);
-    // eq. 9; the ground is opaque (Gardner 1984's textured plane).
-    double alpha = layer.ground ? 1.0 : 1 - translucency_plane(T, ramp.T1, ramp.D);
-    color_of(m, N, ray.d, T, alpha, rgba);
-}
+/// A hit between the two halves of its shading: what its texture is
+/// evaluated at, and what finishing it needs besides T.
+struct Renderer::Surface {
+    glm::dvec3 N {0.0};  ///< the surface normal at the hit
+    glm::dvec3 Pt {0.0}; ///< the texture's point (planes: Pt.x, Pt.y)
+    Footprint fp;
+    double sun   = 1; ///< shadow_density's transmittance of the sunlight
+    int material = 0;
+    bool three_d = false; ///< eval3d (ellipsoids) or eval2d (planes)
+};
 
-void
-Renderer::shade_ellipsoid(const Ray& ray, double s, const Object& o,
-                          double* rgba) const
-{
-    const Material& m = m_materials[o.material];
-    glm::dvec3 P      = ray.o + s * ray.d;
-    glm::dvec3 N      = o.ellipsoid.normal(P);
-    glm::dvec3 dPdu, dPdv;
-    hit_differentials(ray, s, N, dPdu, dPdv);
-    // shadow_density: exp(-density × the sun ray's length inside the
-    // cluster), from the surface point before any texture rotation.
-    double sun = 1;
-    if (o.shadow_density > 0) {
-        thread_local std::vector<const Ellipsoid*> occ;
-        occ.clear();
-        for (int k = o.shadow_begin; k < o.shadow_end; ++k)
-            occ.push_back(&m_occluders[size_t(m_occluder_lists[size_t(k)])]);
-        sun = std::exp(-o.shadow_density
-                       * sun_path_length(occ.data(), occ.size(), P, m_sun_dir));
-    }
-    glm::dvec3 Pt = P;
-    if (o.rotated)
-        turn_texture(o.tex_rot, o.ellipsoid.center(), Pt, dPdu, dPdv);
-    Footprint fp = footprint_from_derivatives(dPdu, dPdv);
-    double s2    = 0;
-    double T     = m.texture->eval3d(Pt, fp, m.widen > 0 ? &s2 : nullptr);
-    double g     = o.limb.g(ray.o, ray.d); // model.md §7.1
-    Ramp ramp    = widen_ramp({m.T1, m.T2, m.D}, m.widen, s2);
-    double alpha = 1 - translucency_ellipsoid(T, g, ramp.T1, ramp.T2, ramp.D);
-    color_of(m, N, ray.d, T, alpha, rgba, sun); // eq. 11 above, eq. 8 here
-}
-
-void
-Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
-                       std::vector<Hit>& hits, double* acc, float& z) const
+Ray
+Renderer::sample_ray(double px, double py, double scale) const
 {
     Ray ray = m_camera.generate_ray(px, py);
     // Differentials per sample step: 1/N of a pixel with N×N samples.
@@ -527,11 +510,17 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
     ray.dodv *= scale;
     ray.dddu *= scale;
     ray.dddv *= scale;
+    return ray;
+}
 
-    // 1. Every surface ahead: the planes (eq. 1: Z = A) and the entry
-    //    points of the ellipsoids whose screen bounds hold this pixel.
-    hits.clear();
-    const int nl = int(m_layers.size());
+void
+Renderer::find_hits(const Ray& ray, int i, int j, bool cull, int tile,
+                    std::vector<Hit>& hits) const
+{
+    // The planes (eq. 1: Z = A) and the entry points of the ellipsoids
+    // whose screen bounds hold this pixel.
+    const size_t first = hits.size();
+    const int nl       = int(m_layers.size());
     for (int l = 0; l < nl; ++l) {
         if (!(m_layers[l].plane || m_layers[l].ground) || ray.d.z == 0)
             continue;
@@ -541,7 +530,6 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
         if (s > 0 && std::isfinite(s))
             hits.push_back({s, l, l, -1});
     }
-    const int i = int(px), j = int(py);
     auto test = [&](int k) {
         const Object& o = m_objects[k];
         if (std::optional<QuadricHit> q = o.ellipsoid.intersect(ray.o, ray.d))
@@ -557,41 +545,292 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
         for (size_t k = 0; k < m_objects.size(); ++k)
             test(int(k));
     }
-    std::sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) {
+    std::sort(hits.begin() + first, hits.end(), [](const Hit& a, const Hit& b) {
         return a.s < b.s || (a.s == b.s && a.order < b.order);
     });
+}
 
-    // 2. *over*, nearest first (model.md §9), into the composite (acc[0..3])
-    //    and each layer alone (acc[4 + 4l ..]).  A hit behind an opaque
-    //    composite and an opaque layer adds exactly zero to both, so it is
-    //    not shaded at all.
+void
+Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
+{
+    glm::dvec3 P = ray.o + h.s * ray.d;
+    glm::dvec3 dPdu, dPdv;
+    if (h.object < 0) {
+        const Layer& layer = m_layers[h.layer];
+        s.material         = layer.material;
+        s.three_d          = false;
+        // model.md §6: seen from below N = (0,0,-1); from above, (0,0,1).
+        s.N = glm::dvec3(0.0, 0.0, ray.d.z > 0 ? -1.0 : 1.0);
+        hit_differentials(ray, h.s, s.N, dPdu, dPdv);
+        if (layer.rotated) {
+            // About the texture's drift, wind·time: the turned texture
+            // drifts with the wind as the unturned one does.
+            const TextureParams& tp = m_materials[s.material].texture->params();
+            turn_texture(layer.tex_rot, tp.wind * tp.time, P, dPdu, dPdv);
+        }
+        s.sun = 1;
+    } else {
+        const Object& o = m_objects[h.object];
+        s.material      = o.material;
+        s.three_d       = true;
+        s.N             = o.ellipsoid.normal(P);
+        hit_differentials(ray, h.s, s.N, dPdu, dPdv);
+        // shadow_density: exp(-density × the sun ray's length inside the
+        // cluster), from the surface point before any texture rotation.
+        s.sun = 1;
+        if (o.shadow_density > 0) {
+            thread_local std::vector<const Ellipsoid*> occ;
+            occ.clear();
+            for (int k = o.shadow_begin; k < o.shadow_end; ++k)
+                occ.push_back(
+                    &m_occluders[size_t(m_occluder_lists[size_t(k)])]);
+            s.sun = std::exp(
+                -o.shadow_density
+                * sun_path_length(occ.data(), occ.size(), P, m_sun_dir));
+        }
+        if (o.rotated)
+            turn_texture(o.tex_rot, o.ellipsoid.center(), P, dPdu, dPdv);
+    }
+    s.Pt = P;
+    s.fp = footprint_from_derivatives(dPdu, dPdv);
+}
+
+void
+Renderer::finish_hit(const Ray& ray, const Hit& h, const Surface& s, double T,
+                     double s2, double* rgba) const
+{
+    const Material& m = m_materials[s.material];
+    Ramp ramp         = widen_ramp({m.T1, m.T2, m.D}, m.widen, s2);
+    double alpha;
+    if (h.object < 0) {
+        // eq. 9; the ground is opaque (Gardner 1984's textured plane).
+        alpha = m_layers[h.layer].ground
+                    ? 1.0
+                    : 1 - translucency_plane(T, ramp.T1, ramp.D);
+    } else {
+        double g = m_objects[h.object].limb.g(ray.o, ray.d); // model.md §7.1
+        alpha    = 1 - translucency_ellipsoid(T, g, ramp.T1, ramp.T2, ramp.D);
+    }
+    color_of(m, s.N, ray.d, T, alpha, rgba, s.sun); // eq. 8
+    if (m_haze)
+        apply_haze(h.s * glm::length(ray.d), m_haze_visibility, m_haze_color,
+                   rgba);
+}
+
+namespace {
+
+/// Whether a hit of the layer whose composite so far is L, behind the
+/// composite C, adds nothing: both are opaque and Z is already set.
+inline bool
+hidden(const double* C, const double* L, double dist)
+{
+    return C[3] == 1 && L[3] == 1 && dist != HUGE_VAL;
+}
+
+/// *over* (model.md §9): the premultiplied colour `c` of the next hit
+/// behind the composite C and its layer's L; Z, the distance `s_dist` of
+/// the nearest hit whose opacity passes 0.5, into `dist`.
+inline void
+composite_over(const double* c, double s_dist, double* C, double* L,
+               double& dist)
+{
+    double w = 1 - C[3], wl = 1 - L[3];
+    for (int k = 0; k < 4; ++k) {
+        C[k] += w * c[k];
+        L[k] += wl * c[k];
+    }
+    if (c[3] > 0.5 && dist == HUGE_VAL)
+        dist = s_dist;
+}
+
+} // namespace
+
+void
+Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
+                       std::vector<Hit>& hits, double* acc, float& z) const
+{
+    Ray ray     = sample_ray(px, py, scale);
+    const int i = int(px), j = int(py);
+    hits.clear();
+    find_hits(ray, i, j, cull, tile, hits);
+
+    // *over*, nearest first (model.md §9), into the composite (acc[0..3])
+    // and each layer alone (acc[4 + 4l ..]).  A hidden hit adds exactly
+    // zero to both, so it is not shaded at all.
     double* C         = acc;
     double dist       = std::numeric_limits<double>::infinity();
     const double dlen = glm::length(ray.d);
     for (const Hit& h : hits) {
         double* L = acc + 4 + 4 * h.layer;
-        if (C[3] == 1 && L[3] == 1 && dist != HUGE_VAL)
+        if (hidden(C, L, dist))
             continue;
+        Surface sf;
+        prepare_hit(ray, h, sf);
+        const Material& m = m_materials[sf.material];
+        double s2       = 0; // σ² from the same weights as T (model.md §5.5)
+        double* removed = m.widen > 0 ? &s2 : nullptr;
+        double T        = sf.three_d
+                              ? m.texture->eval3d(sf.Pt, sf.fp, removed)
+                              : m.texture->eval2d(sf.Pt.x, sf.Pt.y, sf.fp, removed);
         double c[4];
-        if (h.object < 0)
-            shade_plane(ray, h.s, m_layers[h.layer], c);
-        else
-            shade_ellipsoid(ray, h.s, m_objects[h.object], c);
-        if (m_haze)
-            apply_haze(h.s * dlen, m_haze_visibility, m_haze_color, c);
-        double w = 1 - C[3], wl = 1 - L[3];
-        for (int k = 0; k < 4; ++k) {
-            C[k] += w * c[k];
-            L[k] += wl * c[k];
-        }
-        if (c[3] > 0.5 && dist == HUGE_VAL)
-            dist = h.s * dlen; // Z: the nearest hit whose opacity passes 0.5
+        finish_hit(ray, h, sf, T, s2, c);
+        composite_over(c, h.s * dlen, C, L, dist);
     }
     glm::dvec4 bg = background(i, j, ray.d);
     double w      = 1 - C[3];
     for (int k = 0; k < 4; ++k)
         C[k] += w * bg[k];
     z = float(dist);
+}
+
+/// The packet render's buffers for one thread, kept from row to row.
+struct Renderer::RowScratch {
+    struct Sample {
+        Ray ray;
+        int begin = 0, end = 0; ///< its hits, hits[begin, end)
+        int next    = 0;        ///< the first not composited yet
+        double dist = 0;        ///< Z so far
+    };
+    /// The hits of one pass that share a material and a dimension, laid
+    /// out as the packet evaluator takes them.
+    struct Queue {
+        std::vector<int> sample;
+        std::vector<Surface> surface;
+        std::vector<double> X, Y;
+        std::vector<glm::dvec3> P;
+        std::vector<Footprint> fp;
+        std::vector<double> T, s2;
+        void clear()
+        {
+            sample.clear();
+            surface.clear();
+            X.clear();
+            Y.clear();
+            P.clear();
+            fp.clear();
+        }
+    };
+    std::vector<Sample> samples;
+    std::vector<Hit> hits;
+    std::vector<double> acc;   ///< per sample, the channels but Z
+    std::vector<Queue> queues; ///< 2 per material: planes, ellipsoids
+    std::vector<double> sum;
+};
+
+void
+Renderer::render_row_packets(int j, int x0, int x1, int samples, bool cull,
+                             RowScratch& scr, float* out) const
+{
+    const int n = std::max(1, samples), nch = nchannels(), nacc = nch - 1;
+    const int ns = (x1 - x0) * n * n;
+
+    // 1. Every sample's ray and hits, pixel by pixel, samples as
+    //    render_pixel() takes them.
+    scr.samples.resize(size_t(ns));
+    scr.hits.clear();
+    scr.acc.assign(size_t(ns) * nacc, 0.0);
+    for (int i = x0, si = 0; i < x1; ++i) {
+        const int tile = (j / kTile) * m_tiles_x + i / kTile;
+        for (int sy = 0; sy < n; ++sy)
+            for (int sx = 0; sx < n; ++sx, ++si) {
+                RowScratch::Sample& sm = scr.samples[size_t(si)];
+                sm.ray   = sample_ray(i + (sx + 0.5) / n, j + (sy + 0.5) / n,
+                                      1.0 / n);
+                sm.begin = int(scr.hits.size());
+                find_hits(sm.ray, i, j, cull, tile, scr.hits);
+                sm.end  = int(scr.hits.size());
+                sm.next = sm.begin;
+                sm.dist = std::numeric_limits<double>::infinity();
+            }
+    }
+
+    // 2. Pass by pass, each sample's next hit that is not hidden: its
+    //    geometry, queued by material; then one packet evaluation per
+    //    queue, and each hit composited.  A sample's hits are composited in
+    //    order, as shade_sample() does, so only T can differ (within
+    //    kPacketTolerance).
+    scr.queues.resize(2 * m_materials.size());
+    for (;;) {
+        for (RowScratch::Queue& q : scr.queues)
+            q.clear();
+        bool queued = false;
+        for (int si = 0; si < ns; ++si) {
+            RowScratch::Sample& sm = scr.samples[size_t(si)];
+            const double* C        = &scr.acc[size_t(si) * nacc];
+            while (sm.next < sm.end
+                   && hidden(C, C + 4 + 4 * scr.hits[size_t(sm.next)].layer,
+                             sm.dist))
+                ++sm.next;
+            if (sm.next == sm.end)
+                continue;
+            Surface sf;
+            prepare_hit(sm.ray, scr.hits[size_t(sm.next)], sf);
+            RowScratch::Queue& q
+                = scr.queues[2 * size_t(sf.material) + sf.three_d];
+            q.sample.push_back(si);
+            q.surface.push_back(sf);
+            if (sf.three_d) {
+                q.P.push_back(sf.Pt);
+            } else {
+                q.X.push_back(sf.Pt.x);
+                q.Y.push_back(sf.Pt.y);
+            }
+            q.fp.push_back(sf.fp);
+            queued = true;
+        }
+        if (!queued)
+            break;
+        for (size_t k = 0; k < scr.queues.size(); ++k) {
+            RowScratch::Queue& q = scr.queues[k];
+            const int count      = int(q.sample.size());
+            if (count == 0)
+                continue;
+            const Material& m = m_materials[k / 2];
+            q.T.resize(size_t(count));
+            q.s2.assign(size_t(count), 0.0);
+            double* removed = m.widen > 0 ? q.s2.data() : nullptr;
+            if (k % 2)
+                m.texture->eval3d_packet(q.P.data(), q.fp.data(), count,
+                                         q.T.data(), removed);
+            else
+                m.texture->eval2d_packet(q.X.data(), q.Y.data(), q.fp.data(),
+                                         count, q.T.data(), removed);
+            for (int e = 0; e < count; ++e) {
+                RowScratch::Sample& sm = scr.samples[size_t(q.sample[e])];
+                const Hit& h           = scr.hits[size_t(sm.next)];
+                double* C              = &scr.acc[size_t(q.sample[e]) * nacc];
+                double c[4];
+                finish_hit(sm.ray, h, q.surface[e], q.T[e], q.s2[e], c);
+                composite_over(c, h.s * glm::length(sm.ray.d), C,
+                               C + 4 + 4 * h.layer, sm.dist);
+                ++sm.next;
+            }
+        }
+    }
+
+    // 3. The background under each sample, and each pixel the mean of its
+    //    samples, summed in render_pixel()'s order.
+    const double inv = 1.0 / (double(n) * n);
+    scr.sum.resize(size_t(nacc));
+    for (int i = x0, si = 0; i < x1; ++i) {
+        float* o   = out + size_t(i - x0) * nch;
+        float zmin = std::numeric_limits<float>::infinity();
+        std::fill(scr.sum.begin(), scr.sum.end(), 0.0);
+        for (int s = 0; s < n * n; ++s, ++si) {
+            const RowScratch::Sample& sm = scr.samples[size_t(si)];
+            double* C                    = &scr.acc[size_t(si) * nacc];
+            glm::dvec4 bg                = background(i, j, sm.ray.d);
+            double w                     = 1 - C[3];
+            for (int k = 0; k < 4; ++k)
+                C[k] += w * bg[k];
+            for (int c = 0; c < nacc; ++c)
+                scr.sum[c] += C[c];
+            zmin = std::min(zmin, float(sm.dist));
+        }
+        for (int c = 0; c < nacc; ++c)
+            o[c] = float(n > 1 ? scr.sum[c] * inv : scr.sum[c]);
+        o[nch - 1] = zmin;
+    }
 }
 
 void
@@ -631,41 +870,48 @@ Renderer::region_of(const RenderOptions& options) const
 void
 Renderer::render(const RenderOptions& options, const RowSink& sink) const
 {
+    using clock       = std::chrono::steady_clock;
     const PixelRect R = region_of(options);
     const int W = R.x1 - R.x0, H = R.y1 - R.y0, nch = nchannels();
-    std::atomic<int> next_row {0}, rows_done {0};
-    std::mutex mutex;
-    std::condition_variable finished;
-    auto work = [&]() {
-        // One row at a time, in a buffer that stays in cache.
-        std::vector<float> row(size_t(W) * nch);
-        for (int k; (k = next_row.fetch_add(1)) < H;) {
-            for (int i = 0; i < W; ++i)
-                render_pixel(R.x0 + i, R.y0 + k, options.samples, options.cull,
-                             row.data() + size_t(i) * nch);
-            sink(R.y0 + k, row.data());
-            if (rows_done.fetch_add(1) + 1 == H) {
-                std::lock_guard<std::mutex> lock(mutex);
-                finished.notify_all();
-            }
-        }
+    std::atomic<int> rows_done {0};
+    // Progress from whichever thread finishes a row, one at a time and at
+    // most ten times a second; a thread that finds it busy moves on.
+    std::mutex progress_mutex;
+    clock::time_point last_report = clock::now();
+
+    auto report = [&]() {
+        std::unique_lock<std::mutex> lock(progress_mutex, std::try_to_lock);
+        if (!lock.owns_lock())
+            return;
+        clock::time_point now = clock::now();
+        if (now - last_report < std::chrono::milliseconds(100))
+            return;
+        last_report = now;
+        options.progress(rows_done.load(), H);
     };
-    int nthreads = options.threads > 0
-                       ? options.threads
-                       : int(std::max(1u, std::thread::hardware_concurrency()));
-    nthreads     = std::min(nthreads, H);
-    std::vector<std::thread> threads;
-    for (int t = 0; t < nthreads; ++t)
-        threads.emplace_back(work);
-    if (options.progress) {
-        std::unique_lock<std::mutex> lock(mutex);
-        while (!finished.wait_for(lock, std::chrono::milliseconds(100),
-                                  [&] { return rows_done.load() == H; }))
-            options.progress(rows_done.load(), H);
+    // One row per task, in a buffer that stays in cache.  A pixel depends
+    // only on its column and row, so the split changes no bit.
+    OIIO::parallel_for(
+        0, H,
+        [&](int k) {
+            thread_local std::vector<float> row;
+            thread_local RowScratch scratch;
+            row.resize(size_t(W) * nch);
+            if (options.packets)
+                render_row_packets(R.y0 + k, R.x0, R.x1, options.samples,
+                                   options.cull, scratch, row.data());
+            else
+                for (int i = 0; i < W; ++i)
+                    render_pixel(R.x0 + i, R.y0 + k, options.samples,
+                                 options.cull, row.data() + size_t(i) * nch);
+            sink(R.y0 + k, row.data());
+            rows_done.fetch_add(1);
+            if (options.progress)
+                report();
+        },
+        OIIO::paropt(options.threads, OIIO::paropt::SplitDir::Y, 1));
+    if (options.progress)
         options.progress(H, H);
-    }
-    for (std::thread& t : threads)
-        t.join();
 }
 
 void

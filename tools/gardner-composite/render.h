@@ -16,6 +16,11 @@
 /// see screen_bounds()) is binned into 16×16-pixel tiles.  Every pixel is
 /// computed on its own from its column and row, so any thread count gives
 /// the same bits.
+///
+/// Each row's texture samples are evaluated in packets: pass by pass, every
+/// sample's next hit that is not hidden behind an opaque composite has its
+/// geometry found and is queued by material, each queue goes through the
+/// packet evaluator at once, and the hits are composited in order.
 
 #include "scene.h"
 
@@ -25,6 +30,7 @@
 #include "gardner/texture.h"
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -99,17 +105,26 @@ private:
 };
 
 struct RenderOptions {
-    int threads = 0; ///< 0: every core
+    /// At most this many threads (OpenImageIO's parallel_for); 0: as many
+    /// as OpenImageIO's `threads` attribute allows (every core unless set).
+    int threads = 0;
     int samples = 1; ///< N: N×N samples per pixel
     /// false: every ray tests every ellipsoid (the plain path the binned
     /// one must equal, for tests).
     bool cull = true;
+    /// true: each row's texture samples are evaluated in packets, per
+    /// material (GardnerTexture::eval2d_packet(), eval3d_packet());
+    /// false: one at a time by eval2d() and eval3d() (the plain path the
+    /// packet one equals within kPacketTolerance, for tests and
+    /// gardner-bench).
+    bool packets = true;
     /// The pixels to render; empty: the whole image.  A pixel's value does
     /// not depend on which others are rendered, so parts of a frame
     /// stitched together equal the whole frame bit for bit.
     PixelRect region;
-    /// Called on the calling thread about ten times a second, with the
-    /// rows done so far.
+    /// Called about ten times a second with the rows done so far, from
+    /// one render thread at a time, and last from the calling thread with
+    /// (rows, rows).
     std::function<void(int rows_done, int rows)> progress;
 };
 
@@ -145,7 +160,8 @@ public:
     /// is done (the whole image in float never needs to exist).
     void render(const RenderOptions& options, const RowSink& sink) const;
 
-    /// One pixel's channels (what render() writes there).
+    /// One pixel's channels (what render() writes there with `packets`
+    /// false).
     void render_pixel(int i, int j, int samples, bool cull, float* out) const;
 
     /// How many ellipsoids are visible (non-empty screen bounds).
@@ -187,15 +203,52 @@ private:
         glm::dmat3 tex_rot {1.0};
     };
     struct Hit;
+    struct Surface;
+    struct RowScratch;
 
+    // The steps of Create(); each that can fail returns false or -1 with
+    // `error` naming the scene's JSON path.
+
+    /// The material of `p` (shared with any earlier one of equal
+    /// parameters, `by_key`), or -1.
+    int add_material(const ModelParams& p, const std::string& path,
+                     std::map<std::string, int>& by_key, std::string* error);
+    /// Layer `index` with its visible ellipsoids; `sees_something` becomes
+    /// true if the camera sees any of it.
+    bool add_layer(const LayerDesc& desc, int index,
+                   std::map<std::string, int>& materials, bool& sees_something,
+                   std::string* error);
+    /// Whether some ray of the camera meets the plane Z = `altitude` ahead.
+    bool sees_plane(double altitude) const;
+    /// shadow_density: the occluders of the layer's groups, and each
+    /// visible ellipsoid's (object_of: desc's ellipsoid to m_objects, or -1).
+    void add_shadow_groups(const LayerDesc& desc,
+                           const std::vector<int>& object_of);
+    /// Bin the ellipsoids' screen rectangles into kTile-pixel tiles.
+    void bin_tiles();
+
+    /// The ray of the sample at (px, py), its differentials per sample
+    /// step (`scale` of a pixel).
+    Ray sample_ray(double px, double py, double scale) const;
+    /// Appends every surface `ray` (of pixel (i, j), in `tile`) meets
+    /// ahead to `hits`, and sorts what it appended nearest first.
+    void find_hits(const Ray& ray, int i, int j, bool cull, int tile,
+                   std::vector<Hit>& hits) const;
+    /// The geometry half of shading hit `h`: point, normal, footprint,
+    /// texture point and sunlight; what the texture is evaluated at.
+    void prepare_hit(const Ray& ray, const Hit& h, Surface& s) const;
+    /// The other half, from the texture's T and removed variance `s2`:
+    /// `h`'s premultiplied colour (eq. 8, eq. 9 or 11, haze) into `rgba`.
+    void finish_hit(const Ray& ray, const Hit& h, const Surface& s, double T,
+                    double s2, double* rgba) const;
     /// One sample: adds its composite and layers (premultiplied RGBA, in
     /// channel order without Z) to `acc`; its Z to `z`.
     void shade_sample(double px, double py, double scale, bool cull, int tile,
                       std::vector<Hit>& hits, double* acc, float& z) const;
-    void shade_plane(const Ray& ray, double s, const Layer& layer,
-                     double* rgba) const;
-    void shade_ellipsoid(const Ray& ray, double s, const Object& o,
-                         double* rgba) const;
+    /// Pixels [x0, x1) of row j, as render_pixel() of each but with the
+    /// texture evaluated in packets, pass by pass over the row's samples.
+    void render_row_packets(int j, int x0, int x1, int samples, bool cull,
+                            RowScratch& scratch, float* out) const;
     /// eq. 8 for normal N and view ray d, premultiplied by alpha.
     /// `sun` (shadow_density): the transmittance of the sun's light to
     /// the point, which scales Id and Is (1: eq. 8 as it is).

@@ -1,11 +1,11 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "progress.h"
+#include "common/progress.h"
 
 #include <cstdint>
 
-namespace gardner::composite {
+namespace gardner::tools {
 
 ProgressMode
 resolve_progress_mode(ProgressMode requested, bool quiet, bool verbose,
@@ -28,15 +28,19 @@ Progress::Progress(std::FILE* stream, ProgressMode mode, std::string label)
 {
 }
 
+double
+Progress::elapsed() const
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now()
+                                         - m_start)
+        .count();
+}
+
 void
 Progress::update(int done, int total)
 {
-    if (!active())
-        return;
-    update(done, total,
-           std::chrono::duration<double>(std::chrono::steady_clock::now()
-                                         - m_start)
-               .count());
+    if (active())
+        update(done, total, elapsed());
 }
 
 void
@@ -78,6 +82,24 @@ Progress::update(int done, int total, double elapsed)
 }
 
 void
+Progress::note(const std::string& what)
+{
+    if (active())
+        note(what, elapsed());
+}
+
+void
+Progress::note(const std::string& what, double elapsed)
+{
+    if (!active())
+        return;
+    finish();
+    std::fprintf(m_stream, "%s[%6.1fs] %s\n", m_label.c_str(), elapsed,
+                 what.c_str());
+    std::fflush(m_stream);
+}
+
+void
 Progress::finish()
 {
     if (m_mode == ProgressMode::Bar && m_drawn) {
@@ -87,4 +109,4 @@ Progress::finish()
     m_drawn = false;
 }
 
-} // namespace gardner::composite
+} // namespace gardner::tools
