@@ -96,6 +96,10 @@ set_tests_properties("client: texture_threads" PROPERTIES ENVIRONMENT "${_env}"
 if(TARGET gardner_composite)
     target_link_libraries(gardner_tests PRIVATE gardner_composite)
 endif()
+# gardner-aa's sources (tools/gardner-aa) for its unit tests.
+if(TARGET gardner_aa_lib)
+    target_link_libraries(gardner_tests PRIVATE gardner_aa_lib)
+endif()
 
 # The plug-in's read errors through ImageInput's native read calls.
 add_executable(gardner_read_errors clients/read_errors.cpp)

@@ -21,7 +21,7 @@ aa_phase=filter, aa_widen=12):
   T of the removed variance) beats box on TR and S;
 * the TextureSystem rows are there and beat none.
 
-"fade beats truncate on T" (issue 12's order of the modes) holds on the
+"fade beats truncate on T" (the order of the modes docs/aa.md expects) holds on the
 sky and the zoom and is asserted there; elsewhere it does not hold and is printed as a
 KNOWN line with the measured figures (docs/aa.md explains why), not
 counted; each says so when it starts to hold.
@@ -112,7 +112,7 @@ MARGINS = {
     "box_truncate": 0.9,     # box RMSE / truncate's
     "erf_box": 0.97,         # box+erf / box on TR and S
     "ts_none": 0.6,          # TextureSystem / none
-    "fade_truncate": 1.0,    # fade / truncate on T (issue 12)
+    "fade_truncate": 1.0,    # fade / truncate on T
 }
 
 for scene in SCENES:

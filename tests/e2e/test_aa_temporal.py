@@ -12,7 +12,7 @@ channel, for the model's modes with the defaults (model.md §5 revision 2):
 * the filtered modes remove most of the flicker of aa=none (flicker: mean
   |frame-to-frame change - the reference's|), and so does TextureSystem;
 * box flickers less than truncate, by the margin recorded below;
-* issue 12's targets for the default (box): its flicker at most the 4x4
+* the targets of docs/aa.md for the default (box): its flicker at most the 4x4
   aa=none render's, and its "pop" (the error's second difference in time:
   a jump shows there, a gradual change does not) at most truncate's;
 * the reference itself changes from frame to frame (the camera moves).
@@ -51,8 +51,8 @@ CHANNELS = ("T", "TR", "S")
 MARGINS = {
     "none": 0.5,          # a filtered mode's flicker / none's
     "box_truncate": 0.9,
-    "box_4x4": 0.8,       # issue 12: <= 1
-    "box_pop": 0.97,      # issue 12: <= 1
+    "box_4x4": 0.8,       # target: <= 1
+    "box_pop": 0.97,      # target: <= 1
 }
 
 

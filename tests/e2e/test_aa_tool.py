@@ -14,6 +14,8 @@
   that fade keeps every term, fade and fade r1 equal none.
 * Determinism: two runs on 1 and 2 threads write the same pixels and the
   same table (all but the timing column).
+* --help lists every option and exits 0; --version prints the project's
+  version (CMakeLists.txt's) and exits 0.
 * Errors: bad options and keys exit 2 with a message naming the option
   and what is expected; a failing run, or one stopped by SIGTERM, leaves
   the output folder as it was (no partial outputs, no staging folder).
@@ -22,6 +24,7 @@
 
 import csv
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -88,7 +91,7 @@ t.check("every output is written, nothing else (%d files)" % len(files),
                                   sorted(set(files) - expected)))
 table_txt = open(os.path.join(out1, "table.txt")).read()
 t.check("table.txt has the table and the targets",
-        "Targets (issue 12)" in table_txt and "rmse/4x4" in table_txt
+        "Targets (docs/aa.md)" in table_txt and "rmse/4x4" in table_txt
         and "ns/px" in table_txt, table_txt[:2000])
 t.check("the table goes to stdout too", r.out == table_txt,
         "stdout and table.txt differ")
@@ -219,6 +222,25 @@ for scene, tol in (("sky", 1e-6), ("ellipsoids", 2e-5)):
             if near.any() else "no pixel")
 
 # --------------------------------------------------------------------------
+# --help and --version
+# --------------------------------------------------------------------------
+OPTIONS = ["--scenes", "--res", "--zoom-res", "--zoom-frames", "--ref",
+           "--frames", "--frame-res", "--frame-ref", "--no-revision-1",
+           "--no-erf", "--sidebands", "--no-texture-system", "--bake-max",
+           "--time", "--threads", "--out", "--quiet", "-q", "-h", "--help",
+           "--version"]
+for flag in ("--help", "-h"):
+    r = run_tool([flag])
+    missing = [o for o in OPTIONS if o + " " not in r.out]
+    t.check("%s exits 0 and lists every option" % flag,
+            r.rc == 0 and not missing and r.err == "", (missing, r))
+with open(os.path.join(e2e.SOURCE_DIR, "CMakeLists.txt")) as f:
+    version = re.search(r"project\(gardner VERSION ([0-9.]+)", f.read()).group(1)
+r = run_tool(["--version"])
+t.check("--version prints the project's version, %s" % version,
+        r.rc == 0 and r.out == version + "\n", r)
+
+# --------------------------------------------------------------------------
 # Errors: message, exit code, no partial outputs
 # --------------------------------------------------------------------------
 before = snapshot(out1)
@@ -232,7 +254,7 @@ BAD = [
     (["gain=1.5"], "key 'gain'", "expected a number in (0, 1)"),
     (["seeds=3"], "unknown key 'seeds'", "expected a model key"),
     (["aa=box"], "key 'aa'", "every row sets its own mode"),
-    (["pitch=100"], "key 'pitch'", "degrees in [-90, 90]"),
+    (["pitch=100"], "key 'pitch'", "a number of degrees in [-90, 90]"),
 ]
 saved_asan = os.environ.get("ASAN_OPTIONS")
 os.environ.update({k: v for k, v in tool_env().items()

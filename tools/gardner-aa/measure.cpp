@@ -117,8 +117,9 @@ add_errors(Stats& st, const Frame& img, const Frame& ref, const Bins& bins)
     }
 }
 
-void
-add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads)
+bool
+add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
+          std::string* error)
 {
     const int W = m.width, H = m.height, s = m.s;
     const double inv = 1.0 / (double(ref.n) * ref.n);
@@ -145,7 +146,7 @@ add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads)
             }
         }
     if (p1 - p0 < 2 || q1 - q0 < 2)
-        return;
+        return true;
     // The transform covers the valid points' bounding box, under a Hann
     // window: for the planes that box is all valid (the sky's ends at the
     // horizon), so no edge of the mask leaks power across frequencies.
@@ -164,7 +165,8 @@ add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads)
             if (valid[size_t(q + q0) * W + (p + p0)])
                 weight += wx[p] * wx[p] * wy[q] * wy[q];
 
-    std::vector<std::complex<double>> x(size_t(Wb) * Hb);
+    std::vector<float> x(size_t(Wb) * Hb);
+    std::vector<std::complex<float>> X;
     for (int c = 0; c < kChannels; ++c) {
         const std::vector<float>& blk = ref.block[c];
         for (int q = 0; q < Hb; ++q)
@@ -179,25 +181,30 @@ add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads)
                 for (int b = 0; b < s; ++b)
                     for (int a = 0; a < s; ++a)
                         r += blk[size_t(q + q0 + b) * ref.bw + (p + p0 + a)];
-                x[j] = (m.v[c][k] - r * inv) * wx[p] * wy[q];
+                x[j] = float((m.v[c][k] - r * inv) * wx[p] * wy[q]);
             }
-        fft2d(x, Wb, Hb, threads);
+        if (!dft2d(x, Wb, Hb, X, threads, error))
+            return false;
         double high = 0;
         for (int q = 0; q < Hb; ++q) {
             int kq    = q <= Hb / 2 ? q : q - Hb;  // signed frequency index
             bool hi_y = std::abs(kq) * 2 * s > Hb; // |f| > 1/2 cycle/pixel
             for (int p = 0; p < Wb; ++p) {
                 int kp = p <= Wb / 2 ? p : p - Wb;
-                if (hi_y || std::abs(kp) * 2 * s > Wb)
-                    high += std::norm(x[size_t(q) * Wb + p]);
+                if (hi_y || std::abs(kp) * 2 * s > Wb) {
+                    std::complex<double> v = X[size_t(q) * Wb + p];
+                    high += std::norm(v);
+                }
             }
         }
-        // Parseval: Σ|X|² = N·Σ|x|²; the window's Σw² over valid points
-        // turns the high band's windowed energy into a mean square.
-        st[c].alias_power += high / (double(Wb) * Hb);
+        // Parseval, the transform being unitary: Σ|X|² = Σ|x|²; the
+        // window's Σw² over valid points turns the high band's windowed
+        // energy into a mean square.
+        st[c].alias_power += high;
         st[c].alias_weight += weight;
         st[c].has_alias = true;
     }
+    return true;
 }
 
 void

@@ -3,80 +3,36 @@
 
 #include "options.h"
 
-#include "cleanup.h"
+#include "common/program.h"
 
+#include <OpenImageIO/argparse.h>
+
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 
 namespace gardner::aa {
 
 namespace {
 
-const char* kUsage = R"(usage: gardner-aa [options] [key=value ...]
+const char* kIntro
+    = "gardner-aa -- measure the Gardner texture's antialiasing (the series "
+      "filtered against the footprint, model.md §5) in the scenes sky, "
+      "sky_rotated, zoom and ellipsoids: each aa mode at one sample per "
+      "pixel (with the model's keys: revision 2's aa_phase=filter and "
+      "aa_widen=12 unless given), and revision 1's modes, against a "
+      "reference of N x N stratified aa=none samples per pixel (box "
+      "filter), next to a 4x4 stratified aa=none render and to "
+      "OpenImageIO's TextureSystem (trilinear, anisotropic) on a maketx "
+      "texture.";
 
-Measure the Gardner texture's antialiasing (the series filtered against the
-footprint, model.md §5) in the scenes sky, sky_rotated, zoom and ellipsoids:
-each aa mode at one sample per pixel (with the model's keys: revision 2's
-aa_phase=filter and aa_widen=12 unless given), and revision 1's modes, against
-a reference of N x N stratified aa=none samples per pixel (box filter), next
-to a 4x4 stratified aa=none render and to OpenImageIO's TextureSystem
-(trilinear, anisotropic) on a maketx texture.
+const char* kKeys
+    = "key=value: a model key (model names, as in the plug-in: seed=3, "
+      "terms=8, t1=0.3, ...; not aa, which every row sets) or a scene key: "
+      "altitude, camera_height, heading, pitch, roll, fov, step, "
+      "zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.";
 
-Options:
-  --scenes LIST       comma-separated: sky, sky_rotated, zoom, ellipsoids
-                      (default all)
-  --res WxH           sky and ellipsoid images (default 512x256)
-  --zoom-res WxH      each zoom frame (default 128x128)
-  --zoom-frames N     frames of the zoom sweep, 2..64 (default 12)
-  --ref N             the reference's N x N samples per pixel, a multiple of
-                      4 in 4..64 (default 16)
-  --frames N          frames of the sky and ellipsoid cameras moving forward,
-                      for flicker, 0..256 (default 8; 0 or 1: none)
-  --frame-res WxH     their size (default half of --res)
-  --frame-ref N       their reference's N x N, 1..64 (default 8)
-  --no-revision-1     no rows truncate r1, fade r1, box r1 (model.md §5's
-                      first revision: aa_phase=carson, aa_widen=0, fade
-                      over q*pi/2..q*pi)
-  --no-erf            no row box+erf (box with TR the expectation of eq.
-                      9/11's ramp over a normal T of the removed variance,
-                      instead of aa_widen's wider D)
-  --sidebands         add the row box+sb: every term's Jacobi-Anger sidebands
-                      each weighted by the box filter of its own wave vector
-                      (an experiment of docs/aa.md; some 50x slower)
-  --no-texture-system no bake, maketx or TextureSystem rows
-  --bake-max N        largest side of the baked texture, 16..16384
-                      (default 4096)
-  --time SECONDS      minimum duration of each timing run, 0..60 (default
-                      0.1; each figure is the best of three runs)
-  --threads N         render threads, 0..1024 (default 0: every core)
-  --out DIR           write table.txt, table.csv, profile.csv and images
-                      there (created if missing; nothing is written if the
-                      run fails)
-  -q, --quiet         no progress on stderr
-  -h, --help          this text
-
-key=value           a model key (model names, as in the plug-in: seed=3,
-                    terms=8, t1=0.3, ...; not aa, which every row sets) or a
-                    scene key: altitude, camera_height, heading, pitch,
-                    roll, fov, step, zoom=NU0,NU1, zoom_center=X,Y,
-                    field_pitch, field_fov
-)";
-
-} // namespace
-
-[[noreturn]] void
-usage_error(const std::string& why)
-{
-    cleanup_now();
-    std::fprintf(stderr,
-                 "gardner-aa: %s\n(gardner-aa --help lists the "
-                 "options)\n",
-                 why.c_str());
-    std::exit(2);
-}
-
-namespace {
+const char* kSceneNames[] = {"sky", "sky_rotated", "zoom", "ellipsoids"};
 
 std::string
 option_message(const std::string& opt, const std::string& value,
@@ -86,30 +42,34 @@ option_message(const std::string& opt, const std::string& value,
            + expected;
 }
 
-int
-parse_int(const std::string& opt, const std::string& v, int lo, int hi)
+/// The checks of the option values: each returns "" or the message.
+std::string
+parse_int(const std::string& opt, const std::string& v, int lo, int hi, int& x)
 {
-    int64_t x;
-    if (!parse_integer(v, x).empty() || x < lo || x > hi)
-        usage_error(option_message(opt, v,
-                                   "an integer in " + std::to_string(lo) + ".."
-                                       + std::to_string(hi)));
-    return int(x);
+    int64_t n;
+    if (!parse_integer(v, n).empty() || n < lo || n > hi)
+        return option_message(opt, v,
+                              "an integer in " + std::to_string(lo) + ".."
+                                  + std::to_string(hi));
+    x = int(n);
+    return {};
 }
 
-double
-parse_real(const std::string& opt, const std::string& v, double lo, double hi)
+std::string
+parse_real(const std::string& opt, const std::string& v, double lo, double hi,
+           double& x)
 {
-    double x;
-    if (!parse_number(v, x).empty() || x < lo || x > hi) {
+    double d;
+    if (!parse_number(v, d).empty() || d < lo || d > hi) {
         char buf[96];
         std::snprintf(buf, sizeof(buf), "a number in [%g, %g]", lo, hi);
-        usage_error(option_message(opt, v, buf));
+        return option_message(opt, v, buf);
     }
-    return x;
+    x = d;
+    return {};
 }
 
-void
+std::string
 parse_res(const std::string& opt, const std::string& v, int& w, int& h)
 {
     size_t x = v.find('x');
@@ -117,122 +77,232 @@ parse_res(const std::string& opt, const std::string& v, int& w, int& h)
     if (x == std::string::npos || !parse_integer(v.substr(0, x), a).empty()
         || !parse_integer(v.substr(x + 1), b).empty() || a < 2 || b < 2
         || a > 8192 || b > 8192)
-        usage_error(option_message(opt, v, "WxH with W, H in 2..8192"));
+        return option_message(opt, v, "WxH with W, H in 2..8192");
     w = int(a);
     h = int(b);
+    return {};
+}
+
+std::string
+parse_scenes(const std::string& v, std::vector<std::string>& scenes)
+{
+    std::vector<std::string> list;
+    for (size_t start = 0;;) {
+        size_t comma  = v.find(',', start);
+        std::string s = v.substr(start, comma - start);
+        if (std::find(std::begin(kSceneNames), std::end(kSceneNames), s)
+            == std::end(kSceneNames))
+            return option_message("--scenes", v,
+                                  "a comma-separated list of sky, "
+                                  "sky_rotated, zoom, ellipsoids");
+        if (std::find(list.begin(), list.end(), s) != list.end())
+            return option_message("--scenes", v, "each scene once");
+        list.push_back(s);
+        if (comma == std::string::npos)
+            break;
+        start = comma + 1;
+    }
+    scenes = std::move(list);
+    return {};
+}
+
+std::string
+parse_ref(const std::string& v, int& ref)
+{
+    std::string err = parse_int("--ref", v, 4, 64, ref);
+    if (err.empty() && ref % 4)
+        err = option_message("--ref", v,
+                             "a multiple of 4 in 4..64 (the spectrum's fine "
+                             "grid has 4 points per pixel)");
+    return err;
+}
+
+/// A `key=value` argument: a scene key, else a model key.
+std::string
+parse_key(const std::string& a, Options& o)
+{
+    if (!a.empty() && a[0] == '-')
+        return "unknown option '" + a + "'";
+    size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0)
+        return "'" + a + "' is neither an option nor key=value";
+    std::string key = a.substr(0, eq), v = a.substr(eq + 1);
+    if (key == "aa")
+        return "key 'aa': every row sets its own mode; use aa_cutoff for the "
+               "cutoff";
+    bool known;
+    std::string err = set_scene_param(o.scene, key, v, known);
+    if (known)
+        return err;
+    if (!is_model_key(key))
+        return "unknown key '" + key + "' (in '" + a
+               + "'); expected a model key (model names) or a scene key: "
+                 "altitude, camera_height, heading, pitch, roll, fov, step, "
+                 "zoom, zoom_center, field_pitch, field_fov";
+    return set_param(o.model, key, v);
+}
+
+/// ArgParse's own refusals (an unknown option, a missing value) in this
+/// program's words; `arg` is the argument ArgParse stopped at.
+std::string
+argparse_error(const std::string& e, const std::string& arg)
+{
+    if (e.rfind("Missing parameter", 0) == 0)
+        return "option '" + arg + "' needs a value";
+    if (e.rfind("Invalid option", 0) == 0) {
+        // Keep ArgParse's suggestion: ' (did you mean --res?)'.
+        size_t hint = e.find(" (did you mean");
+        return "unknown option '" + arg + "'"
+               + (hint == std::string::npos ? "" : e.substr(hint));
+    }
+    return e;
 }
 
 } // namespace
 
-Options
-parse_args(int argc, char** argv)
+ParseStatus
+parse_args(int argc, const char* const* argv, Options& o, std::string& error)
 {
-    Options o;
     o.command = "gardner-aa";
     for (int k = 1; k < argc; ++k)
         o.command += std::string(" ") + argv[k];
-    auto value = [&](int& k) -> std::string {
-        if (k + 1 >= argc)
-            usage_error("option '" + std::string(argv[k]) + "' needs a value");
-        return argv[++k];
-    };
-    for (int k = 1; k < argc; ++k) {
-        std::string a = argv[k];
-        if (a == "-h" || a == "--help") {
-            std::fputs(kUsage, stdout);
-            std::exit(0);
-        } else if (a == "-q" || a == "--quiet") {
-            o.quiet = true;
-        } else if (a == "--scenes") {
-            std::string v = value(k);
-            o.scenes.clear();
-            size_t start = 0;
-            while (true) {
-                size_t comma  = v.find(',', start);
-                std::string s = v.substr(start, comma - start);
-                if (s != "sky" && s != "sky_rotated" && s != "zoom"
-                    && s != "ellipsoids")
-                    usage_error(option_message(
-                        "--scenes", v,
-                        "a comma-separated list of sky, sky_rotated, zoom, "
-                        "ellipsoids"));
-                for (auto& seen : o.scenes)
-                    if (seen == s)
-                        usage_error(
-                            option_message("--scenes", v, "each scene once"));
-                o.scenes.push_back(s);
-                if (comma == std::string::npos)
-                    break;
-                start = comma + 1;
-            }
-        } else if (a == "--res") {
-            parse_res(a, value(k), o.width, o.height);
-        } else if (a == "--zoom-res") {
-            parse_res(a, value(k), o.zoom_width, o.zoom_height);
-        } else if (a == "--frame-res") {
-            parse_res(a, value(k), o.frame_width, o.frame_height);
-        } else if (a == "--zoom-frames") {
-            o.zoom_frames = parse_int(a, value(k), 2, 64);
-        } else if (a == "--ref") {
-            std::string v = value(k);
-            o.ref         = parse_int(a, v, 4, 64);
-            if (o.ref % 4)
-                usage_error(option_message(a, v,
-                                           "a multiple of 4 in 4..64 "
-                                           "(the spectrum's fine grid "
-                                           "has 4 points per pixel)"));
-        } else if (a == "--frames") {
-            o.frames = parse_int(a, value(k), 0, 256);
-        } else if (a == "--frame-ref") {
-            o.frame_ref = parse_int(a, value(k), 1, 64);
-        } else if (a == "--no-revision-1") {
-            o.revision1 = false;
-        } else if (a == "--no-erf") {
-            o.expect_row = false;
-        } else if (a == "--sidebands") {
-            o.sideband_row = true;
-        } else if (a == "--no-texture-system") {
-            o.texture_system = false;
-        } else if (a == "--bake-max") {
-            o.bake_max = parse_int(a, value(k), 16, 16384);
-        } else if (a == "--time") {
-            o.time = parse_real(a, value(k), 0, 60);
-        } else if (a == "--threads") {
-            o.threads = parse_int(a, value(k), 0, 1024);
-        } else if (a == "--out") {
-            o.out = value(k);
-            if (o.out.empty())
-                usage_error("option '--out': expected a folder name");
-        } else if (!a.empty() && a[0] == '-') {
-            usage_error("unknown option '" + a + "'");
-        } else {
-            size_t eq = a.find('=');
-            if (eq == std::string::npos || eq == 0)
-                usage_error("'" + a + "' is neither an option nor key=value");
-            std::string key = a.substr(0, eq), v = a.substr(eq + 1);
-            if (key == "aa")
-                usage_error("key 'aa': every row sets its own mode; use "
-                            "aa_cutoff for the cutoff");
-            bool known;
-            std::string err = set_scene_param(o.scene, key, v, known);
-            if (!known) {
-                if (!is_model_key(key))
-                    usage_error("unknown key '" + key + "' (in '" + a
-                                + "'); expected a model key (model names) or "
-                                  "a scene key: altitude, camera_height, "
-                                  "heading, pitch, roll, fov, step, zoom, "
-                                  "zoom_center, field_pitch, field_fov");
-                err = set_param(o.model, key, v);
-            }
-            if (!err.empty())
-                usage_error(err);
+
+    // Each action checks its value at once; the first refusal stops the
+    // parse, as ArgParse's own do.
+    error.clear();
+    OIIO::ArgParse ap;
+    auto refuse = [&](const std::string& why) {
+        if (!why.empty() && error.empty()) {
+            error = why;
+            ap.abort();
         }
+    };
+    ap.intro(kIntro)
+        .usage("gardner-aa [options] [key=value ...]")
+        .epilog(kKeys)
+        .prog("gardner-aa")
+        .add_version(tools::version())
+        .exit_on_error(false);
+    ap.arg("key=value").hidden().action([&](OIIO::cspan<const char*> a) {
+        refuse(parse_key(a[0], o));
+    });
+    // An option with a value: `check` reads it into `o`, or says why not.
+    using Check = std::string (*)(const std::string&, Options&);
+    auto value  = [&](const char* spec, const char* help, Check check) {
+        ap.arg(spec).help(help).action([&, check](OIIO::cspan<const char*> a) {
+            refuse(check(a[1], o));
+        });
+    };
+    auto flag = [&](const char* spec, const char* help, bool& dest, bool set) {
+        ap.arg(spec).help(help).action(
+            [&dest, set](OIIO::cspan<const char*>) { dest = set; });
+    };
+
+    ap.separator("Scenes and sizes:");
+    value("--scenes %s:LIST",
+          "comma-separated: sky, sky_rotated, zoom, ellipsoids (default all)",
+          [](const std::string& v, Options& o) {
+              return parse_scenes(v, o.scenes);
+          });
+    value("--res %s:WxH", "sky and ellipsoid images (default 512x256)",
+          [](const std::string& v, Options& o) {
+              return parse_res("--res", v, o.width, o.height);
+          });
+    value("--zoom-res %s:WxH", "each zoom frame (default 128x128)",
+          [](const std::string& v, Options& o) {
+              return parse_res("--zoom-res", v, o.zoom_width, o.zoom_height);
+          });
+    value("--zoom-frames %s:N", "frames of the zoom sweep, 2..64 (default 12)",
+          [](const std::string& v, Options& o) {
+              return parse_int("--zoom-frames", v, 2, 64, o.zoom_frames);
+          });
+    value("--ref %s:N",
+          "the reference's N x N samples per pixel, a multiple of 4 in 4..64 "
+          "(default 16)",
+          [](const std::string& v, Options& o) { return parse_ref(v, o.ref); });
+    value("--frames %s:N",
+          "frames of the sky and ellipsoid cameras moving forward, for "
+          "flicker, 0..256 (default 8; 0 or 1: none)",
+          [](const std::string& v, Options& o) {
+              return parse_int("--frames", v, 0, 256, o.frames);
+          });
+    value("--frame-res %s:WxH", "their size (default half of --res)",
+          [](const std::string& v, Options& o) {
+              return parse_res("--frame-res", v, o.frame_width,
+                               o.frame_height);
+          });
+    value("--frame-ref %s:N", "their reference's N x N, 1..64 (default 8)",
+          [](const std::string& v, Options& o) {
+              return parse_int("--frame-ref", v, 1, 64, o.frame_ref);
+          });
+    ap.separator("Rows:");
+    flag("--no-revision-1",
+         "no rows truncate r1, fade r1, box r1 (model.md §5's first "
+         "revision: aa_phase=carson, aa_widen=0, fade over q*pi/2..q*pi)",
+         o.revision1, false);
+    flag("--no-erf",
+         "no row box+erf (box with TR the expectation of eq. 9/11's ramp "
+         "over a normal T of the removed variance, instead of aa_widen's "
+         "wider D)",
+         o.expect_row, false);
+    flag("--sidebands",
+         "add the row box+sb: every term's Jacobi-Anger sidebands each "
+         "weighted by the box filter of its own wave vector (an experiment "
+         "of docs/aa.md; some 50x slower)",
+         o.sideband_row, true);
+    flag("--no-texture-system", "no bake, maketx or TextureSystem rows",
+         o.texture_system, false);
+    value("--bake-max %s:N",
+          "largest side of the baked texture, 16..16384 (default 4096)",
+          [](const std::string& v, Options& o) {
+              return parse_int("--bake-max", v, 16, 16384, o.bake_max);
+          });
+    ap.separator("Running:");
+    value("--time %s:SECONDS",
+          "minimum duration of each timing run, 0..60 (default 0.1; each "
+          "figure is the best of three runs)",
+          [](const std::string& v, Options& o) {
+              return parse_real("--time", v, 0, 60, o.time);
+          });
+    value("--threads %s:N",
+          "render threads, 0..1024 (default 0: OpenImageIO's default, every "
+          "core); sets OpenImageIO's `threads` attribute. Results do not "
+          "depend on it",
+          [](const std::string& v, Options& o) {
+              return parse_int("--threads", v, 0, 1024, o.threads);
+          });
+    value("--out %s:DIR",
+          "write table.txt, table.csv, profile.csv and images there (created "
+          "if missing; nothing is written if the run fails)",
+          [](const std::string& v, Options& o) -> std::string {
+              if (v.empty())
+                  return "option '--out': expected a folder name";
+              o.out = v;
+              return {};
+          });
+    flag("--quiet", "no progress on stderr", o.quiet, true);
+    flag("-q", "the same as --quiet", o.quiet, true);
+    ap.arg("-h").help("the same as --help").action(
+        [&ap](OIIO::cspan<const char*>) {
+            ap.print_help();
+            ap.abort();
+        });
+
+    if (ap.parse_args(argc, const_cast<const char**>(argv)) < 0) {
+        int k = ap.current_arg();
+        error = argparse_error(ap.geterror(),
+                               k > 0 && k < argc ? argv[k] : "");
+        return ParseStatus::Error;
     }
+    if (!error.empty())
+        return ParseStatus::Error;
+    if (ap.aborted())
+        return ParseStatus::Done;
     if (o.frame_width == 0) {
         o.frame_width  = std::max(2, o.width / 2);
         o.frame_height = std::max(2, o.height / 2);
     }
-    return o;
+    return ParseStatus::Run;
 }
 
 } // namespace gardner::aa

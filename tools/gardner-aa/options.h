@@ -4,8 +4,9 @@
 #pragma once
 
 /// \file
-/// gardner-aa's command line: every option and key checked in one place,
-/// each refusal naming the option (or key) and what is expected.
+/// gardner-aa's command line, read with OpenImageIO's ArgParse (as
+/// oiiotool and maketx read theirs): every option and key checked in one
+/// place, each refusal naming the option (or key) and what is expected.
 
 #include "scenes.h"
 
@@ -31,7 +32,7 @@ struct Options {
     bool sideband_row   = false; ///< the box+sb row (docs/aa.md), slow
     int bake_max        = 4096; ///< largest side of the baked texture
     double time         = 0.1;  ///< seconds per timing run
-    int threads         = 0;    ///< 0: every core
+    int threads         = 0;    ///< 0: OpenImageIO's `threads` (every core)
     std::string out;            ///< empty: the table on stdout only
     bool quiet = false;
     ModelParams model;   ///< key=value model keys (set_param())
@@ -39,12 +40,17 @@ struct Options {
     std::string command; ///< the command line, for the table's header
 };
 
-/// Parse the command line; on a bad option or key print the message and
-/// exit 2 (nothing has been written yet).  --help prints and exits 0.
-Options parse_args(int argc, char** argv);
+enum class ParseStatus {
+    Run,   ///< measure with the options
+    Done,  ///< --help or --version answered on stdout: exit 0
+    Error, ///< a bad command line: exit 2
+};
 
-/// Print "gardner-aa: why" and the --help hint, remove anything staged
-/// (cleanup.h) and exit 2.
-[[noreturn]] void usage_error(const std::string& why);
+/// Read `argv` into `options`.  On Error, `error` is the message without
+/// the program's name ("option '--ref': '6' is not valid; expected a
+/// multiple of 4 in 4..64 ...").  Nothing is written but --help's and
+/// --version's text on stdout.
+ParseStatus parse_args(int argc, const char* const* argv, Options& options,
+                       std::string& error);
 
 } // namespace gardner::aa

@@ -132,7 +132,7 @@ format_table(const std::vector<Row>& rows, const std::string& header)
                  + "\n";
         }
     }
-    t += "\nTargets (issue 12): at 1 spp the default (" + std::string(kDefaultRow)
+    t += "\nTargets (docs/aa.md): at 1 spp the default (" + std::string(kDefaultRow)
          + ") within 1.5x the RMSE of the 4x4\naa=none render on T and 2x on "
            "TR and S, in at most 1/8 of its time; on sky,\nsky_rotated and zoom "
            "no worse than ts aniso; its flicker at most the 4x4\nrender's and "

@@ -6,10 +6,9 @@
 #include "gardner/util/hash.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <thread>
+#include <vector>
 
 namespace gardner::aa {
 
@@ -29,6 +28,16 @@ jitter(uint64_t seed, int64_t cx, int64_t cy, double& u, double& v)
     v = hash_to_unit(mix64(h + 0x9e3779b97f4a7c15ull));
 }
 
+/// The centres (i + 0.5, j + 0.5) of row j, `width` pixels.
+void
+centre_row(int width, int j, std::vector<double>& px, std::vector<double>& py)
+{
+    px.resize(size_t(width));
+    py.assign(size_t(width), j + 0.5);
+    for (int i = 0; i < width; ++i)
+        px[i] = i + 0.5;
+}
+
 } // namespace
 
 void
@@ -46,44 +55,29 @@ Frame::resize(int w, int h)
     uniform.assign(n, 0);
 }
 
-void
-parallel_for(int count, int threads, const std::function<void(int)>& fn)
-{
-    int nt = threads > 0
-                 ? threads
-                 : int(std::max(1u, std::thread::hardware_concurrency()));
-    nt     = std::max(1, std::min(nt, count));
-    std::atomic<int> next {0};
-    auto work = [&]() {
-        for (int k; (k = next.fetch_add(1)) < count;)
-            fn(k);
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < nt; ++t)
-        pool.emplace_back(work);
-    work();
-    for (auto& t : pool)
-        t.join();
-}
-
 Frame
 render_centres(const View& view, const Shader& shader, int threads)
 {
     Frame f;
     f.resize(view.width(), view.height());
-    parallel_for(f.height, threads, [&](int j) {
+    OIIO::parallel_for(0, f.height, [&](int j) {
+        thread_local std::vector<double> px, py;
+        thread_local std::vector<Sample> row;
+        centre_row(f.width, j, px, py);
+        row.resize(size_t(f.width));
+        view.sample_row(f.width, px.data(), py.data(), shader, row.data());
         for (int i = 0; i < f.width; ++i) {
-            Sample s      = view.sample(i + 0.5, j + 0.5, shader);
-            size_t k      = size_t(j) * f.width + i;
-            f.T[k]        = float(s.T);
-            f.TR[k]       = float(s.TR);
-            f.S[k]        = float(s.S);
-            f.nu[k]       = float(s.nu);
-            f.distance[k] = float(s.distance);
-            f.id[k]       = s.id;
-            f.uniform[k]  = s.id >= 0;
+            const Sample& s = row[i];
+            size_t k        = size_t(j) * f.width + i;
+            f.T[k]          = float(s.T);
+            f.TR[k]         = float(s.TR);
+            f.S[k]          = float(s.S);
+            f.nu[k]         = float(s.nu);
+            f.distance[k]   = float(s.distance);
+            f.id[k]         = s.id;
+            f.uniform[k]    = s.id >= 0;
         }
-    });
+    }, row_tasks(threads));
     return f;
 }
 
@@ -101,30 +95,44 @@ render_supersampled(const View& view, const Shader& shader, int n, int s,
     for (auto& b : out.block)
         b.assign(nb, 0.f);
     out.block_id.assign(nb, -2);
-    // Blocks, one row of blocks per task: r × r jittered cells each.
-    parallel_for(out.bh, threads, [&](int by) {
-        for (int bx = 0; bx < out.bw; ++bx) {
-            double sum[kChannels] = {0, 0, 0};
-            int common            = -3; // none seen yet
+    // Blocks, one row of blocks per task: r × r jittered cells each, the
+    // whole row's cells in one View::sample_row() call.
+    OIIO::parallel_for(0, out.bh, [&](int by) {
+        const int cells = r * r;
+        thread_local std::vector<double> px, py;
+        thread_local std::vector<Sample> row;
+        px.resize(size_t(out.bw) * cells);
+        py.resize(px.size());
+        row.resize(px.size());
+        for (int bx = 0; bx < out.bw; ++bx)
             for (int b = 0; b < r; ++b)
                 for (int a = 0; a < r; ++a) {
                     int64_t cx = int64_t(bx) * r + a, cy = int64_t(by) * r + b;
                     double u, v;
                     jitter(seed, cx, cy, u, v);
-                    Sample smp
-                        = view.sample((cx + u) / n, (cy + v) / n, shader);
-                    sum[0] += smp.T;
-                    sum[1] += smp.TR;
-                    sum[2] += smp.S;
-                    common = common == -3 ? smp.id
-                                          : (common == smp.id ? common : -2);
+                    size_t c = size_t(bx) * cells + size_t(b) * r + a;
+                    px[c]    = (cx + u) / n;
+                    py[c]    = (cy + v) / n;
                 }
+        view.sample_row(int(px.size()), px.data(), py.data(), shader,
+                        row.data());
+        for (int bx = 0; bx < out.bw; ++bx) {
+            double sum[kChannels] = {0, 0, 0};
+            int common            = -3; // none seen yet
+            for (int c = 0; c < cells; ++c) {
+                const Sample& smp = row[size_t(bx) * cells + c];
+                sum[0] += smp.T;
+                sum[1] += smp.TR;
+                sum[2] += smp.S;
+                common = common == -3 ? smp.id
+                                      : (common == smp.id ? common : -2);
+            }
             size_t k = size_t(by) * out.bw + bx;
             for (int c = 0; c < kChannels; ++c)
                 out.block[c][k] = float(sum[c]);
             out.block_id[k] = common;
         }
-    });
+    }, row_tasks(threads));
     // Pixels: s × s blocks each, averaged over n² samples.
     Frame& f = out.image;
     f.resize(W, H);
@@ -149,14 +157,19 @@ render_supersampled(const View& view, const Shader& shader, int n, int s,
             f.uniform[k] = common >= 0;
         }
     // Geometry of the centre samples (for the bands), from any shader.
-    parallel_for(H, threads, [&](int j) {
+    OIIO::parallel_for(0, H, [&](int j) {
+        thread_local std::vector<double> px, py;
+        thread_local std::vector<Sample> row;
+        centre_row(W, j, px, py);
+        row.resize(size_t(W));
+        view.sample_row(W, px.data(), py.data(), shader, row.data());
         for (int i = 0; i < W; ++i) {
-            Sample c      = view.sample(i + 0.5, j + 0.5, shader);
-            size_t k      = size_t(j) * W + i;
+            const Sample& c = row[i];
+            size_t k        = size_t(j) * W + i;
             f.nu[k]       = float(c.nu);
             f.distance[k] = float(c.distance);
         }
-    });
+    }, row_tasks(threads));
     return out;
 }
 
@@ -171,17 +184,24 @@ render_fine(const View& view, const Shader& shader, int s, int threads)
     for (auto& v : f.v)
         v.assign(n, 0.f);
     f.id.assign(n, -1);
-    parallel_for(f.height, threads, [&](int q) {
+    OIIO::parallel_for(0, f.height, [&](int q) {
+        thread_local std::vector<double> px, py;
+        thread_local std::vector<Sample> row;
+        px.resize(size_t(f.width));
+        py.assign(size_t(f.width), double(q + s / 2) / s);
+        row.resize(size_t(f.width));
+        for (int p = 0; p < f.width; ++p)
+            px[p] = double(p + s / 2) / s;
+        view.sample_row(f.width, px.data(), py.data(), shader, row.data());
         for (int p = 0; p < f.width; ++p) {
-            Sample smp = view.sample(double(p + s / 2) / s,
-                                     double(q + s / 2) / s, shader);
-            size_t k   = size_t(q) * f.width + p;
+            const Sample& smp = row[p];
+            size_t k          = size_t(q) * f.width + p;
             f.v[0][k]  = float(smp.T);
             f.v[1][k]  = float(smp.TR);
             f.v[2][k]  = float(smp.S);
             f.id[k]    = smp.id;
         }
-    });
+    }, row_tasks(threads));
     return f;
 }
 
@@ -197,24 +217,37 @@ time_per_pixel(const View& view, const Shader& shader, int n,
     if (k > 1 && k % 2 == 0)
         ++k;
     const int64_t visits = (pixels + k - 1) / k;
+    // The samples' positions, made once; a pass renders them in rows of W
+    // through View::sample_row(), as the renders do.
+    std::vector<double> px, py;
+    px.reserve(size_t(visits) * n * n);
+    py.reserve(px.capacity());
+    for (int64_t p = 0; p < pixels; p += k) {
+        int i = int(p % W), j = int(p / W);
+        if (n == 1) {
+            px.push_back(i + 0.5);
+            py.push_back(j + 0.5);
+            continue;
+        }
+        for (int b = 0; b < n; ++b)
+            for (int a = 0; a < n; ++a) {
+                double u, v;
+                jitter(7, int64_t(i) * n + a, int64_t(j) * n + b, u, v);
+                px.push_back(i + (a + u) / n);
+                py.push_back(j + (b + v) / n);
+            }
+    }
+    const int64_t total = int64_t(px.size());
+    std::vector<Sample> row(size_t(std::min<int64_t>(W, total)));
     volatile double sink = 0;
     auto pass            = [&]() {
         double acc = 0;
-        for (int64_t p = 0; p < pixels; p += k) {
-            int i = int(p % W), j = int(p / W);
-            if (n == 1) {
-                Sample smp = view.sample(i + 0.5, j + 0.5, shader);
-                acc += smp.T + smp.TR + smp.S;
-                continue;
-            }
-            for (int b = 0; b < n; ++b)
-                for (int a = 0; a < n; ++a) {
-                    double u, v;
-                    jitter(7, int64_t(i) * n + a, int64_t(j) * n + b, u, v);
-                    Sample smp
-                        = view.sample(i + (a + u) / n, j + (b + v) / n, shader);
-                    acc += smp.T + smp.TR + smp.S;
-                }
+        for (int64_t first = 0; first < total; first += W) {
+            int m = int(std::min<int64_t>(W, total - first));
+            view.sample_row(m, px.data() + first, py.data() + first, shader,
+                            row.data());
+            for (int q = 0; q < m; ++q)
+                acc += row[q].T + row[q].TR + row[q].S;
         }
         sink = sink + acc;
     };

@@ -8,12 +8,16 @@
 /// (jittered) samples per pixel with a box filter; the continuous signal a
 /// 1-spp render samples, on a finer grid, for the spectrum; and timing.
 /// Every pixel is computed on its own from its position and a fixed hash,
-/// so results do not depend on the thread count.
+/// so results do not depend on the thread count.  Rows run in parallel
+/// with OpenImageIO's parallel_for on its thread pool (`threads` below: at
+/// most that many threads, 0 for the pool and the caller, OpenImageIO's
+/// `threads` attribute).
 
 #include "scenes.h"
 
+#include <OpenImageIO/parallel.h>
+
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 namespace gardner::aa {
@@ -72,12 +76,19 @@ Fine render_fine(const View& view, const Shader& shader, int s, int threads);
 
 /// Nanoseconds per pixel for `n` × `n` stratified samples (n = 1: the
 /// centre), on one thread, the best of several runs of at least
-/// `min_seconds` each; large renders time every k-th pixel.
+/// `min_seconds` each; large renders time every k-th pixel.  The samples
+/// go through View::sample_row() W at a time, as the renders' rows; the
+/// time to place them is not counted.
 double time_per_pixel(const View& view, const Shader& shader, int n,
                       double min_seconds);
 
-/// Run fn(index) for index in [0, count) on `threads` threads (0: every
-/// core), handing out indices in order.
-void parallel_for(int count, int threads, const std::function<void(int)>& fn);
+/// The parallel_for options of a loop over rows: at most `threads`
+/// threads (0: OpenImageIO's pool and the caller), down to one row a task
+/// (parallel_for's default would keep fewer than 1024 rows on one thread).
+inline OIIO::paropt
+row_tasks(int threads)
+{
+    return OIIO::paropt(threads, OIIO::paropt::SplitDir::Y, 1);
+}
 
 } // namespace gardner::aa

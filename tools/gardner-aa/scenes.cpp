@@ -3,6 +3,7 @@
 
 #include "scenes.h"
 
+#include "gardner/keys.h"
 #include "gardner/shading.h"
 #include "gardner/util/hash.h"
 
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace gardner::aa {
 
@@ -46,24 +48,53 @@ public:
     Sample sample(double px, double py, const Shader& shader) const override
     {
         Sample out;
-        Ray ray  = m_camera.generate_ray(px, py);
-        double s = (m_altitude - ray.o.z) / ray.d.z; // eq. 1: Z - A = 0
-        if (!(s > 0) || !std::isfinite(s))
-            return out; // at and below the horizon: nothing
-        glm::dvec3 P = ray.o + s * ray.d;
-        glm::dvec3 dPdu, dPdv;
-        hit_differentials(ray, s, m_N, dPdu, dPdv);
-        glm::dvec3 V = -glm::normalize(ray.d);
-        shader.plane(P, dPdu, dPdv, out.T, out.TR);
-        double alpha = 1 - out.TR;
-        out.S        = shade_surface(m_light.shading, m_N, V, m_light.sun,
-                                     out.T)
-                * m_light.shading.color.r * alpha; // eq. 8, premultiplied
-        out.nu = base_periods(footprint_from_derivatives(dPdu, dPdv), m_light,
-                              false);
-        out.distance = s * glm::length(ray.d);
-        out.id       = 0;
+        sample_row(1, &px, &py, shader, &out);
         return out;
+    }
+
+    void sample_row(int n, const double* px, const double* py,
+                    const Shader& shader, Sample* out) const override
+    {
+        // The hits of the row, then one batch of plane(), then eq. 8.
+        thread_local std::vector<int> hit;
+        thread_local std::vector<glm::dvec3> P, dPdu, dPdv, V;
+        thread_local std::vector<double> T, TR;
+        hit.clear();
+        P.clear();
+        dPdu.clear();
+        dPdv.clear();
+        V.clear();
+        for (int k = 0; k < n; ++k) {
+            out[k]   = Sample();
+            Ray ray  = m_camera.generate_ray(px[k], py[k]);
+            double s = (m_altitude - ray.o.z) / ray.d.z; // eq. 1: Z - A = 0
+            if (!(s > 0) || !std::isfinite(s))
+                continue; // at and below the horizon: nothing
+            glm::dvec3 u, v;
+            hit_differentials(ray, s, m_N, u, v);
+            hit.push_back(k);
+            P.push_back(ray.o + s * ray.d);
+            dPdu.push_back(u);
+            dPdv.push_back(v);
+            V.push_back(-glm::normalize(ray.d));
+            out[k].distance = s * glm::length(ray.d);
+        }
+        const int m = int(hit.size());
+        T.resize(size_t(m));
+        TR.resize(size_t(m));
+        shader.plane_batch(m, P.data(), dPdu.data(), dPdv.data(), T.data(),
+                           TR.data());
+        for (int h = 0; h < m; ++h) {
+            Sample& o    = out[hit[h]];
+            o.T          = T[h];
+            o.TR         = TR[h];
+            double alpha = 1 - o.TR;
+            o.S = shade_surface(m_light.shading, m_N, V[h], m_light.sun, o.T)
+                  * m_light.shading.color.r * alpha; // eq. 8, premultiplied
+            o.nu = base_periods(footprint_from_derivatives(dPdu[h], dPdv[h]),
+                                m_light, false);
+            o.id = 0;
+        }
     }
 
 private:
@@ -93,18 +124,39 @@ public:
     Sample sample(double px, double py, const Shader& shader) const override
     {
         Sample out;
-        // model.md §8: x = x0 + (i + 1/2)·(x1 - x0)/W at pixel centres.
-        glm::dvec3 P(m_x0 + px * m_dx, m_y0 + py * m_dy, 0.0);
-        glm::dvec3 dPdu(m_dx, 0.0, 0.0), dPdv(0.0, m_dy, 0.0);
-        shader.plane(P, dPdu, dPdv, out.T, out.TR);
-        const glm::dvec3 N(0.0, 0.0, -1.0), V(0.0, 0.0, -1.0);
-        out.S = shade_surface(m_light.shading, N, V, m_light.sun, out.T)
-                * m_light.shading.color.r * (1 - out.TR);
-        out.nu = base_periods(Footprint {std::fabs(m_dx), std::fabs(m_dy), 0},
-                              m_light, false);
-        out.distance = 0;
-        out.id       = 0;
+        sample_row(1, &px, &py, shader, &out);
         return out;
+    }
+
+    void sample_row(int n, const double* px, const double* py,
+                    const Shader& shader, Sample* out) const override
+    {
+        thread_local std::vector<glm::dvec3> P, dPdu, dPdv;
+        thread_local std::vector<double> T, TR;
+        P.resize(size_t(n));
+        dPdu.assign(size_t(n), glm::dvec3(m_dx, 0.0, 0.0));
+        dPdv.assign(size_t(n), glm::dvec3(0.0, m_dy, 0.0));
+        T.resize(size_t(n));
+        TR.resize(size_t(n));
+        // model.md §8: x = x0 + (i + 1/2)·(x1 - x0)/W at pixel centres.
+        for (int k = 0; k < n; ++k)
+            P[k] = glm::dvec3(m_x0 + px[k] * m_dx, m_y0 + py[k] * m_dy, 0.0);
+        shader.plane_batch(n, P.data(), dPdu.data(), dPdv.data(), T.data(),
+                           TR.data());
+        const glm::dvec3 N(0.0, 0.0, -1.0), V(0.0, 0.0, -1.0);
+        const double nu = base_periods(
+            Footprint {std::fabs(m_dx), std::fabs(m_dy), 0}, m_light, false);
+        for (int k = 0; k < n; ++k) {
+            Sample& o = out[k];
+            o         = Sample();
+            o.T       = T[k];
+            o.TR      = TR[k];
+            o.S = shade_surface(m_light.shading, N, V, m_light.sun, o.T)
+                  * m_light.shading.color.r * (1 - o.TR);
+            o.nu       = nu;
+            o.distance = 0;
+            o.id       = 0;
+        }
     }
 
 private:
@@ -135,48 +187,106 @@ public:
     Sample sample(double px, double py, const Shader& shader) const override
     {
         Sample out;
-        Ray ray         = m_camera.generate_ray(px, py);
-        const double dd = glm::dot(ray.d, ray.d);
+        sample_row(1, &px, &py, shader, &out);
+        return out;
+    }
+
+    void sample_row(int n, const double* px, const double* py,
+                    const Shader& shader, Sample* out) const override
+    {
+        // Each sample's hits nearest first; then in rounds, the h-th hit
+        // of every sample still not opaque in one ellipsoid() batch,
+        // composited over what is in front of it.
+        struct Pending {
+            Ray ray;
+            double dd;
+            int first, count; ///< its hits in `hits`
+            double C, A;      ///< premultiplied composite so far
+        };
+        thread_local std::vector<Pending> pend;
         thread_local std::vector<std::pair<double, int>> hits;
+        pend.resize(size_t(n));
         hits.clear();
-        for (int k = 0; k < int(m_objects.size()); ++k) {
-            const Object& o = m_objects[k];
-            // The bounding sphere first: most rays miss most ellipsoids.
-            glm::dvec3 oc = o.e.center() - ray.o;
-            double along  = glm::dot(oc, ray.d);
-            if (glm::dot(oc, oc) - along * along / dd > o.radius * o.radius)
-                continue;
-            if (auto q = o.e.intersect(ray.o, ray.d))
-                hits.push_back({q->s_entry, k});
+        int rounds = 0;
+        for (int k = 0; k < n; ++k) {
+            Pending& q = pend[k];
+            q.ray      = m_camera.generate_ray(px[k], py[k]);
+            q.dd       = glm::dot(q.ray.d, q.ray.d);
+            q.first    = int(hits.size());
+            q.C = q.A = 0;
+            for (int j = 0; j < int(m_objects.size()); ++j) {
+                const Object& o = m_objects[j];
+                // The bounding sphere first: most rays miss most ellipsoids.
+                glm::dvec3 oc = o.e.center() - q.ray.o;
+                double along  = glm::dot(oc, q.ray.d);
+                if (glm::dot(oc, oc) - along * along / q.dd
+                    > o.radius * o.radius)
+                    continue;
+                if (auto e = o.e.intersect(q.ray.o, q.ray.d))
+                    hits.push_back({e->s_entry, j});
+            }
+            q.count = int(hits.size()) - q.first;
+            std::sort(hits.begin() + q.first, hits.end());
+            rounds = std::max(rounds, q.count);
+            out[k] = Sample();
         }
-        std::sort(hits.begin(), hits.end());
-        double C = 0, A = 0; // premultiplied composite
-        const glm::dvec3 V = -ray.d / std::sqrt(dd);
-        for (size_t h = 0; h < hits.size() && A < 1; ++h) {
-            const Object& o = m_objects[hits[h].second];
-            double s        = hits[h].first;
-            glm::dvec3 P    = ray.o + s * ray.d;
-            glm::dvec3 N    = o.e.normal(P);
-            glm::dvec3 dPdu, dPdv;
-            hit_differentials(ray, s, N, dPdu, dPdv);
-            double T, TR;
-            shader.ellipsoid(P, dPdu, dPdv, o.limb.g(ray.o, ray.d), T, TR);
-            double alpha = 1 - TR;
-            double I     = shade_surface(m_light.shading, N, V, m_light.sun, T)
-                       * m_light.shading.color.r; // eq. 8
-            C += (1 - A) * I * alpha;             // over, nearest first
-            A += (1 - A) * alpha;
-            if (h == 0) {
-                out.T  = T;
-                out.nu = base_periods(footprint_from_derivatives(dPdu, dPdv),
-                                      m_light, true);
-                out.distance = s * std::sqrt(dd);
-                out.id       = hits[h].second;
+        thread_local std::vector<int> who;
+        thread_local std::vector<glm::dvec3> P, N, dPdu, dPdv;
+        thread_local std::vector<double> g, T, TR;
+        for (int h = 0; h < rounds; ++h) {
+            who.clear();
+            P.clear();
+            N.clear();
+            dPdu.clear();
+            dPdv.clear();
+            g.clear();
+            for (int k = 0; k < n; ++k) {
+                const Pending& q = pend[k];
+                if (h >= q.count || !(q.A < 1))
+                    continue;
+                const Object& o = m_objects[hits[q.first + h].second];
+                double s        = hits[q.first + h].first;
+                glm::dvec3 p    = q.ray.o + s * q.ray.d;
+                glm::dvec3 nrm  = o.e.normal(p);
+                glm::dvec3 u, v;
+                hit_differentials(q.ray, s, nrm, u, v);
+                who.push_back(k);
+                P.push_back(p);
+                N.push_back(nrm);
+                dPdu.push_back(u);
+                dPdv.push_back(v);
+                g.push_back(o.limb.g(q.ray.o, q.ray.d));
+            }
+            const int m = int(who.size());
+            T.resize(size_t(m));
+            TR.resize(size_t(m));
+            shader.ellipsoid_batch(m, P.data(), dPdu.data(), dPdv.data(),
+                                   g.data(), T.data(), TR.data());
+            for (int w = 0; w < m; ++w) {
+                const int k        = who[w];
+                Pending& q         = pend[k];
+                const glm::dvec3 V = -q.ray.d / std::sqrt(q.dd);
+                double alpha       = 1 - TR[w];
+                double I = shade_surface(m_light.shading, N[w], V, m_light.sun,
+                                         T[w])
+                           * m_light.shading.color.r; // eq. 8
+                q.C += (1 - q.A) * I * alpha;         // over, nearest first
+                q.A += (1 - q.A) * alpha;
+                if (h == 0) {
+                    Sample& o = out[k];
+                    o.T       = T[w];
+                    o.nu      = base_periods(
+                        footprint_from_derivatives(dPdu[w], dPdv[w]), m_light,
+                        true);
+                    o.distance = hits[q.first].first * std::sqrt(q.dd);
+                    o.id       = hits[q.first].second;
+                }
             }
         }
-        out.S  = C;
-        out.TR = 1 - A;
-        return out;
+        for (int k = 0; k < n; ++k) {
+            out[k].S  = pend[k].C;
+            out[k].TR = 1 - pend[k].A;
+        }
     }
 
 private:
@@ -185,55 +295,28 @@ private:
     Lighting m_light;
 };
 
-std::string
-check_number(const std::string& key, const std::string& value, double& out,
-             double lo, double hi, bool open_lo, bool open_hi,
-             const char* expected)
-{
-    std::string why = parse_number(value, out);
-    if (!why.empty())
-        return bad_value_message(key, value, why, expected);
-    bool ok
-        = (open_lo ? out > lo : out >= lo) && (open_hi ? out < hi : out <= hi);
-    return ok ? std::string()
-              : bad_value_message(key, value, "is out of range", expected);
-}
-
 } // namespace
 
 std::string
 set_scene_param(SceneParams& p, const std::string& key,
                 const std::string& value, bool& known)
 {
-    known                 = true;
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    auto any              = [&](double& v) {
-        return check_number(key, value, v, -kInf, kInf, false, false,
-                                         "a number");
-    };
-    if (key == "altitude")
-        return any(p.altitude);
-    if (key == "camera_height")
-        return any(p.camera_height);
-    if (key == "heading")
-        return any(p.heading);
-    if (key == "roll")
-        return any(p.roll);
-    if (key == "pitch")
-        return check_number(key, value, p.pitch, -90, 90, false, false,
-                            "degrees in [-90, 90]");
-    if (key == "fov")
-        return check_number(key, value, p.fov, 0, 180, true, true,
-                            "degrees in (0, 180)");
-    if (key == "field_pitch")
-        return check_number(key, value, p.field_pitch, -90, 90, false, false,
-                            "degrees in [-90, 90]");
-    if (key == "field_fov")
-        return check_number(key, value, p.field_fov, 0, 180, true, true,
-                            "degrees in (0, 180)");
-    if (key == "step")
-        return check_number(key, value, p.step, 0, kInf, false, true,
-                            "a number >= 0");
+    known = true;
+    // The numbers: read and refused through the key table, in the words
+    // of the plug-in's keys of the same name.
+    static const std::pair<const char*, double SceneParams::*> numbers[] = {
+        {"altitude", &SceneParams::altitude},
+        {"camera_height", &SceneParams::camera_height},
+        {"heading", &SceneParams::heading},
+        {"pitch", &SceneParams::pitch},
+        {"roll", &SceneParams::roll},
+        {"fov", &SceneParams::fov},
+        {"field_pitch", &SceneParams::field_pitch},
+        {"field_fov", &SceneParams::field_fov},
+        {"step", &SceneParams::step}};
+    for (const auto& [name, field] : numbers)
+        if (key == name)
+            return set_number(*find_key("aa", name), value, p.*field);
     if (key == "zoom" || key == "zoom_center") {
         double v[2];
         std::string why = parse_numbers(value, 2, v);

@@ -67,6 +67,16 @@ public:
     /// The sample at continuous pixel position (px, py); pixel (i, j)'s
     /// centre is (i + 0.5, j + 0.5).
     virtual Sample sample(double px, double py, const Shader& shader) const = 0;
+    /// sample() at n positions (px[k], py[k]) into out[k], each equal to
+    /// sample() at that position alone whatever n: the scenes find the
+    /// geometry of every sample, shade them in one Shader batch call, then
+    /// light them.
+    virtual void sample_row(int n, const double* px, const double* py,
+                            const Shader& shader, Sample* out) const
+    {
+        for (int k = 0; k < n; ++k)
+            out[k] = sample(px[k], py[k], shader);
+    }
 };
 
 /// The scenes' geometry, set by `key=value` arguments next to the model's.

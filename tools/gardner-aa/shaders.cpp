@@ -69,6 +69,47 @@ GardnerShader::ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
     TR = translucency(T, m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g), s2);
 }
 
+void
+GardnerShader::plane_batch(int n, const glm::dvec3* P, const glm::dvec3* dPdu,
+                           const glm::dvec3* dPdv, double* T, double* TR) const
+{
+    thread_local std::vector<Footprint> fp;
+    thread_local std::vector<double> s2;
+    fp.resize(size_t(n));
+    s2.assign(size_t(n), 0.0);
+    for (int k = 0; k < n; ++k)
+        fp[k] = footprint_from_derivatives(dPdu[k], dPdv[k]);
+    // eval2d_packet's arrays of X and Y, here from P (z ignored, as plane()).
+    thread_local std::vector<double> X, Y;
+    X.resize(size_t(n));
+    Y.resize(size_t(n));
+    for (int k = 0; k < n; ++k)
+        X[k] = P[k].x, Y[k] = P[k].y;
+    m_texture.eval2d_packet(X.data(), Y.data(), fp.data(), n, T,
+                            m_widen.on ? s2.data() : nullptr);
+    for (int k = 0; k < n; ++k)
+        TR[k] = translucency(T[k], m_tr.T1, s2[k]);
+}
+
+void
+GardnerShader::ellipsoid_batch(int n, const glm::dvec3* P,
+                               const glm::dvec3* dPdu, const glm::dvec3* dPdv,
+                               const double* g, double* T, double* TR) const
+{
+    thread_local std::vector<Footprint> fp;
+    thread_local std::vector<double> s2;
+    fp.resize(size_t(n));
+    s2.assign(size_t(n), 0.0);
+    for (int k = 0; k < n; ++k)
+        fp[k] = footprint_from_derivatives(dPdu[k], dPdv[k]);
+    m_texture.eval3d_packet(P, fp.data(), n, T,
+                            m_widen.on ? s2.data() : nullptr);
+    // eq. 11: the threshold rises from T1 at the centre to T2 at the limb.
+    for (int k = 0; k < n; ++k)
+        TR[k] = translucency(T[k], m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g[k]),
+                             s2[k]);
+}
+
 SidebandShader::SidebandShader(const GardnerTexture& texture,
                                const Translucency& tr, double widen_k)
     : m_texture(texture)

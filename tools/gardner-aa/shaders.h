@@ -44,6 +44,27 @@ public:
                            const glm::dvec3& dPdv, double g, double& T,
                            double& TR) const = 0;
 
+    /// plane() at n samples (arrays of n); one call per row or block of
+    /// samples lets a shader evaluate them together.  Each sample's T and
+    /// TR are plane()'s at that sample alone, whatever n and its place.
+    virtual void plane_batch(int n, const glm::dvec3* P,
+                             const glm::dvec3* dPdu, const glm::dvec3* dPdv,
+                             double* T, double* TR) const
+    {
+        for (int k = 0; k < n; ++k)
+            plane(P[k], dPdu[k], dPdv[k], T[k], TR[k]);
+    }
+
+    /// ellipsoid() at n samples, as plane_batch().
+    virtual void ellipsoid_batch(int n, const glm::dvec3* P,
+                                 const glm::dvec3* dPdu,
+                                 const glm::dvec3* dPdv, const double* g,
+                                 double* T, double* TR) const
+    {
+        for (int k = 0; k < n; ++k)
+            ellipsoid(P[k], dPdu[k], dPdv[k], g[k], T[k], TR[k]);
+    }
+
     /// False when ellipsoid() cannot be served (a 2-D texture file).
     virtual bool serves_ellipsoids() const { return true; }
 };
@@ -82,6 +103,16 @@ public:
     void ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
                    const glm::dvec3& dPdv, double g, double& T,
                    double& TR) const override;
+    /// The library's packet evaluator (GardnerTexture::eval2d_packet()):
+    /// plane()'s values within kPacketTolerance, bit for bit but under
+    /// aa=box.
+    void plane_batch(int n, const glm::dvec3* P, const glm::dvec3* dPdu,
+                     const glm::dvec3* dPdv, double* T,
+                     double* TR) const override;
+    /// GardnerTexture::eval3d_packet(), as plane_batch().
+    void ellipsoid_batch(int n, const glm::dvec3* P, const glm::dvec3* dPdu,
+                         const glm::dvec3* dPdv, const double* g, double* T,
+                         double* TR) const override;
 
 private:
     /// eq. 9/11 with threshold `thr` (T1, or eq. 11's T1 + (T2-T1)(1-g)).

@@ -1,0 +1,222 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+// gardner-aa's command line (tools/gardner-aa/options.h): every option
+// read into Options, and each refusal's exact text.
+
+#include "options.h"
+#include "scenes.h"
+
+#include "gardnername.h"
+
+#include "gardner/keys.h"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+using namespace gardner::aa;
+
+namespace {
+
+/// parse_args() on `args` (the program's name is added).
+ParseStatus
+parse(std::vector<std::string> args, Options& o, std::string& error)
+{
+    args.insert(args.begin(), "gardner-aa");
+    std::vector<const char*> argv;
+    for (const std::string& a : args)
+        argv.push_back(a.c_str());
+    o = Options();
+    return parse_args(int(argv.size()), argv.data(), o, error);
+}
+
+std::string
+error_of(std::vector<std::string> args)
+{
+    Options o;
+    std::string error;
+    return parse(std::move(args), o, error) == ParseStatus::Error ? error
+                                                                  : "(none)";
+}
+
+} // namespace
+
+TEST_CASE("aa options: the defaults of --help", "[aa]")
+{
+    Options o;
+    std::string error;
+    REQUIRE(parse({}, o, error) == ParseStatus::Run);
+    CHECK(error.empty());
+    CHECK(o.scenes
+          == std::vector<std::string> {"sky", "sky_rotated", "zoom",
+                                       "ellipsoids"});
+    CHECK((o.width == 512 && o.height == 256));
+    CHECK((o.zoom_width == 128 && o.zoom_height == 128));
+    CHECK(o.zoom_frames == 12);
+    CHECK(o.ref == 16);
+    // --frame-res defaults to half of --res.
+    CHECK((o.frames == 8 && o.frame_width == 256 && o.frame_height == 128));
+    CHECK(o.frame_ref == 8);
+    CHECK((o.texture_system && o.revision1 && o.expect_row));
+    CHECK_FALSE(o.sideband_row);
+    CHECK(o.bake_max == 4096);
+    CHECK(o.time == 0.1);
+    CHECK(o.threads == 0);
+    CHECK(o.out.empty());
+    CHECK_FALSE(o.quiet);
+    CHECK(o.command == "gardner-aa");
+}
+
+TEST_CASE("aa options: every option and key is read", "[aa]")
+{
+    Options o;
+    std::string error;
+    REQUIRE(parse({"--scenes", "zoom,sky", "--res", "96x64", "--zoom-res",
+                   "48x40", "--zoom-frames", "6", "--ref", "8", "--frames",
+                   "3", "--frame-ref", "2", "--no-revision-1", "--no-erf",
+                   "--sidebands", "--no-texture-system", "--bake-max", "64",
+                   "--time", "0.25", "--threads", "3", "--out", "o/aa", "-q",
+                   "seed=3", "pitch=20"},
+                  o, error)
+            == ParseStatus::Run);
+    CHECK(error.empty());
+    CHECK(o.scenes == std::vector<std::string> {"zoom", "sky"});
+    CHECK((o.width == 96 && o.height == 64));
+    CHECK((o.zoom_width == 48 && o.zoom_height == 40));
+    CHECK(o.zoom_frames == 6);
+    CHECK(o.ref == 8);
+    CHECK((o.frames == 3 && o.frame_width == 48 && o.frame_height == 32));
+    CHECK(o.frame_ref == 2);
+    CHECK_FALSE((o.revision1 || o.expect_row || o.texture_system));
+    CHECK(o.sideband_row);
+    CHECK(o.bake_max == 64);
+    CHECK(o.time == 0.25);
+    CHECK(o.threads == 3);
+    CHECK(o.out == "o/aa");
+    CHECK(o.quiet);
+    CHECK(o.model.texture.seed == 3);
+    CHECK(o.scene.pitch == 20);
+    CHECK(o.command.rfind("gardner-aa --scenes zoom,sky --res 96x64", 0) == 0);
+
+    REQUIRE(parse({"--frame-res", "30x20", "--res", "96x64", "--quiet"}, o,
+                  error)
+            == ParseStatus::Run);
+    CHECK((o.frame_width == 30 && o.frame_height == 20));
+    CHECK(o.quiet);
+}
+
+TEST_CASE("aa options: --help and --version answer and stop", "[aa]")
+{
+    Options o;
+    std::string error;
+    CHECK(parse({"--version"}, o, error) == ParseStatus::Done);
+    CHECK(parse({"--res", "96x64", "--help"}, o, error) == ParseStatus::Done);
+    CHECK(parse({"-h"}, o, error) == ParseStatus::Done);
+    CHECK(error.empty());
+}
+
+TEST_CASE("aa options: a refusal names the option and what it expects",
+          "[aa]")
+{
+    CHECK(error_of({"--res", "0x5"})
+          == "option '--res': '0x5' is not valid; expected WxH with W, H in "
+             "2..8192");
+    CHECK(error_of({"--zoom-res", "64"})
+          == "option '--zoom-res': '64' is not valid; expected WxH with W, H "
+             "in 2..8192");
+    CHECK(error_of({"--ref", "6"})
+          == "option '--ref': '6' is not valid; expected a multiple of 4 in "
+             "4..64 (the spectrum's fine grid has 4 points per pixel)");
+    CHECK(error_of({"--ref", "68"})
+          == "option '--ref': '68' is not valid; expected an integer in "
+             "4..64");
+    CHECK(error_of({"--zoom-frames", "1"})
+          == "option '--zoom-frames': '1' is not valid; expected an integer "
+             "in 2..64");
+    CHECK(error_of({"--threads", "x"})
+          == "option '--threads': 'x' is not valid; expected an integer in "
+             "0..1024");
+    CHECK(error_of({"--time", "-1"})
+          == "option '--time': '-1' is not valid; expected a number in [0, "
+             "60]");
+    CHECK(error_of({"--scenes", "sky,moon"})
+          == "option '--scenes': 'sky,moon' is not valid; expected a "
+             "comma-separated list of sky, sky_rotated, zoom, ellipsoids");
+    CHECK(error_of({"--scenes", "sky,sky"})
+          == "option '--scenes': 'sky,sky' is not valid; expected each scene "
+             "once");
+    CHECK(error_of({"--out", ""}) == "option '--out': expected a folder name");
+    CHECK(error_of({"--out"}) == "option '--out' needs a value");
+    CHECK(error_of({"--bogus"}) == "unknown option '--bogus'");
+    CHECK(error_of({"--rez", "8x8"})
+          == "unknown option '--rez' (did you mean --res?)");
+    CHECK(error_of({"-5"}) == "unknown option '-5'");
+    CHECK(error_of({"foo"}) == "'foo' is neither an option nor key=value");
+    CHECK(error_of({"aa=box"})
+          == "key 'aa': every row sets its own mode; use aa_cutoff for the "
+             "cutoff");
+    CHECK(error_of({"seeds=3"})
+          == "unknown key 'seeds' (in 'seeds=3'); expected a model key "
+             "(model names) or a scene key: altitude, camera_height, "
+             "heading, pitch, roll, fov, step, zoom, zoom_center, "
+             "field_pitch, field_fov");
+    CHECK(error_of({"pitch=100"})
+          == "key 'pitch': '100' is out of range; expected a number of "
+             "degrees in [-90, 90]");
+    CHECK(error_of({"gain=1.5"})
+          == "key 'gain': '1.5' is out of range; expected a number in (0, "
+             "1)");
+    // The first refusal is the one reported, and nothing after it runs.
+    CHECK(error_of({"--ref", "6", "--res", "0x5", "--help"})
+          == "option '--ref': '6' is not valid; expected a multiple of 4 in "
+             "4..64 (the spectrum's fine grid has 4 points per pixel)");
+}
+
+TEST_CASE("aa options: a scene key is refused in the plug-in's words", "[aa]")
+{
+    using gardner::find_key;
+    // set_scene_param's message for `key`=`value`, and whether it is a
+    // scene key.
+    auto scene_error = [](const std::string& key, const std::string& value) {
+        SceneParams p;
+        bool known      = false;
+        std::string err = set_scene_param(p, key, value, known);
+        CHECK(known);
+        return err;
+    };
+    // The plug-in's name parser on its key of the same name.
+    auto plugin_error = [](const char* key, const std::string& value) {
+        gardner::ImageRequest r;
+        return gardner::apply_key(r, key, value);
+    };
+    CHECK(scene_error("pitch", "95") == plugin_error("pitch", "95"));
+    CHECK(scene_error("pitch", "95")
+          == "key 'pitch': '95' is out of range; expected a number of "
+             "degrees in [-90, 90]");
+    CHECK(scene_error("pitch", "up") == plugin_error("pitch", "up"));
+    CHECK(scene_error("fov", "180") == plugin_error("fov", "180"));
+    CHECK(scene_error("fov", "180")
+          == "key 'fov': '180' is out of range; expected a number of "
+             "degrees in (0, 180)");
+    CHECK(scene_error("heading", "north") == plugin_error("heading", "north"));
+    CHECK(scene_error("altitude", "nan") == plugin_error("altitude", "nan"));
+    // field_pitch and field_fov have the ranges of pitch and fov.
+    CHECK(find_key("aa", "field_pitch")->range_text()
+          == find_key("view", "pitch")->range_text());
+    CHECK(scene_error("field_fov", "0")
+          == "key 'field_fov': '0' is out of range; expected a number of "
+             "degrees in (0, 180)");
+    CHECK(scene_error("step", "-1")
+          == "key 'step': '-1' is out of range; expected a number >= 0");
+    // Accepted values are stored.
+    SceneParams p;
+    bool known = false;
+    CHECK(set_scene_param(p, "field_pitch", "-12.5", known).empty());
+    CHECK((known && p.field_pitch == -12.5));
+    CHECK(set_scene_param(p, "zoom", "0.5,2", known).empty());
+    CHECK((p.zoom_from == 0.5 && p.zoom_to == 2));
+    CHECK(set_scene_param(p, "gain", "0.5", known).empty());
+    CHECK_FALSE(known);
+}

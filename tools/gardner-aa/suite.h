@@ -1,0 +1,132 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// A run of gardner-aa: the renders the options ask for, each scene
+/// measured against its reference, the table, and the output folder.
+/// Every function returns its failure; only main() exits.
+///
+///     Options o;  ... parse_args() ...
+///     Results results;
+///     Failure failure;
+///     if (!run(o, progress, stdout, results, failure))
+///         ... exit 2 if failure.usage, else 1 ...
+
+#include "measure.h"
+#include "options.h"
+#include "report.h"
+#include "shaders.h"
+
+#include <OpenImageIO/texture.h>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gardner::aa {
+
+/// Reports what a run is doing ("sky: reference 16x16"), one line each.
+using ProgressFn = std::function<void(const std::string&)>;
+
+/// Why a run stopped: the message, and whether the command line asked for
+/// something that cannot be (main() exits 2) or the run failed (exits 1).
+struct Failure {
+    std::string message;
+    bool usage = false;
+};
+
+/// One render the table compares.
+struct Variant {
+    std::string name;
+    const Shader* shader = nullptr;
+    int n                = 1; ///< n × n stratified samples (1: the centre)
+    bool planar_only     = false; ///< not on the ellipsoids (TextureSystem)
+};
+
+/// Everything the scenes share: the textures, shaders and rows.
+struct Setup {
+    const Options* o = nullptr;
+    Lighting light;
+    Translucency tr;
+    /// The model's texture in each mode of model.md §5.3: none,
+    /// truncate, fade, box.
+    std::vector<GardnerTexture> textures;
+    /// The TextureSystem the ts rows look up (destroyed after them).
+    std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> ts {
+        nullptr, [](OIIO::TextureSystem* t) { OIIO::TextureSystem::destroy(t); }
+    };
+    std::vector<std::unique_ptr<GardnerTexture>> revision1; ///< r1 rows'
+    std::vector<std::unique_ptr<Shader>> shaders;
+    std::vector<Variant> variants; ///< the table's rows after the reference
+    const Shader* none = nullptr;  ///< aa=none, for the references
+    std::string log;               ///< notes for the table's header
+
+    /// The rows of `scene` (no TextureSystem rows on the ellipsoids).
+    std::vector<const Variant*> variants_of(const std::string& scene) const;
+};
+
+/// Every render but the TextureSystem rows, with the options' model keys:
+/// the four modes, revision 1's (unless --no-revision-1), the experiments
+/// box+erf and box+sb if asked for, and 4×4 aa=none.  False and `error`
+/// (a usage failure: the keys) if a texture cannot be made.
+bool make_setup(const Options& o, Setup& setup, std::string* error);
+
+/// The camera of `scene`'s `frame` of `nframes`, W × H pixels; null and
+/// `error` ("scene 'sky': ...") if the scene cannot be made.
+std::unique_ptr<View> make_view(const Setup& setup, const std::string& scene,
+                                int frame, int W, int H, int nframes,
+                                std::string* error);
+
+/// The rows ts trilinear and ts aniso: one period of the texture baked at
+/// `scratch_dir`/bake.tx by maketx, looked up by TextureSystem; none (a
+/// note in setup.log) when the texture does not repeat.  False and
+/// `error` if baking fails.
+bool add_texture_system(Setup& setup, const std::string& scratch_dir,
+                        const ProgressFn& progress, std::string* error);
+
+/// Images of one scene, frames stacked top to bottom.
+struct SceneImages {
+    int width = 0, height = 0;    ///< of the stack
+    std::vector<float> reference; ///< T, TR, S, nu, distance, measured
+    std::vector<std::vector<float>> renders; ///< per variant: T, TR, S
+};
+
+/// What a run measured.
+struct Results {
+    std::vector<Row> rows; ///< per scene: the reference, then each variant
+    std::vector<std::pair<std::string, Bins>> bins;
+    std::vector<std::pair<std::string, SceneImages>> images;
+    std::string table; ///< format_table() under the header
+};
+
+/// The table's rows of one scene, its bins and images, appended to
+/// `results`.  False and `error` if a view or the FFT fails.
+bool measure_scene(const Setup& setup, const std::string& scene,
+                   const ProgressFn& progress, Results& results,
+                   std::string* error);
+
+/// The table's header: the command line, the model, the scenes' sizes and
+/// cameras, and setup.log.
+std::string format_header(const Setup& setup);
+
+/// table.txt, table.csv, profile.csv and every scene's images, staged in
+/// `out` (OutputDir::commit() moves them into place).
+bool write_outputs(const Setup& setup, const Results& results, OutputDir& out,
+                   std::string* error);
+
+/// The whole run: make the renders, check every camera, open --out (before
+/// anything is measured), bake for TextureSystem, measure every scene,
+/// print the table on `table_stream` (if not null) and write the outputs.
+/// Rows run on at most o.threads threads of OpenImageIO's pool (0: all of
+/// it; main() sizes it with the `threads` attribute), with the same
+/// results on any number.  False and `failure` if anything fails; the
+/// output folder is then as it was.
+bool run(const Options& o, const ProgressFn& progress,
+         std::FILE* table_stream, Results& results, Failure& failure);
+
+} // namespace gardner::aa
