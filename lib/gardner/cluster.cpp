@@ -149,14 +149,18 @@ build_cluster(const ClusterShape& shape)
     // The budget: nb flat base blobs, a tower (a column under an anvil) of
     // m links, na anvil blobs, the rest turrets.
     const int nb = n >= 24 ? 4 : n >= 10 ? 3 : n >= 4 ? 2 : 1;
-    const int na = !anvil ? 0 : n >= 10 ? 3 : n >= 6 ? 2 : 1;
+    const int na = !anvil ? 0 : n >= 40 ? 6 : n >= 10 ? 3 : n >= 6 ? 2 : 1;
     const int m  = std::min(std::clamp(int(0.3 * n + 0.5), 1, anvil ? 6 : 4),
                             n - nb - na);
     if (n == 1)  // one ellipsoid filling the footprint, base to top
         blobs.push_back({{0, 0, z0 + H / 2}, {B.a, B.b, H / 2}});
 
     // The anvil is sized first: the column's top must reach its centre.
-    glm::dvec2 ra = anvil ? B.section(rnd.uniform(1.35, 1.6)) : glm::dvec2(0);
+    // Drawn out along the footprint's x axis (downwind; the heading turns
+    // it), 0.7 of that across.
+    glm::dvec2 ra = anvil
+                        ? B.section(rnd.uniform(1.35, 1.6)) * glm::dvec2(1, 0.7)
+                        : glm::dvec2(0);
     double rza    = std::min(0.15 * H, 0.22 * std::min(ra.x, ra.y));
 
     // Link k of the tower stands on link k-1, centre inside it:
@@ -205,7 +209,8 @@ build_cluster(const ClusterShape& shape)
 
     // The tower: cumulus links a little wider than tall and narrower than
     // the link below, leaning up to 0.2 of it; a column of a constant
-    // width, 0.5-0.65 of the footprint, nearly straight.
+    // width, 0.7-0.85 of the footprint, nearly straight (a cumulonimbus is
+    // a broad tower, not a stem under a cap).
     double rz = rz0, z = z0 + hb * (1 + f[0]);
     size_t below = 0;
     for (int k = 0; k < m; ++k) {
@@ -218,7 +223,7 @@ build_cluster(const ClusterShape& shape)
                 {}};
         o.c.z = z;
         if (anvil) {
-            o.r = glm::dvec3(B.section(rnd.uniform(0.5, 0.65)), rz);
+            o.r = glm::dvec3(B.section(rnd.uniform(0.7, 0.85)), rz);
         } else {
             double w = rz * rnd.uniform(1.1, 1.5);
             o.r      = {std::min(w * rnd.uniform(0.85, 1), 0.9 * p.r.x),
@@ -237,7 +242,7 @@ build_cluster(const ClusterShape& shape)
     const double tb    = std::min(2 * hb / H, 0.5);  // above the base
     while (int(blobs.size()) < n - na) {
         double t   = tb + (0.95 - tb) * std::sqrt(rnd.uniform());
-        double rho = (anvil ? 0.6 : std::sqrt(1 - t * t * t)) * 0.85
+        double rho = (anvil ? 0.8 : std::sqrt(1 - t * t * t)) * 0.85
                      * std::sqrt(rnd.uniform());
         double th = rnd.uniform();
         glm::dvec3 x(rho * B.a * cos2pi(th), rho * B.b * sin2pi(th),
@@ -270,16 +275,17 @@ build_cluster(const ClusterShape& shape)
     }
 
     // The anvil: flat, over the column's last link (whose top is at its
-    // centre), its top at the top; the rest downwind, centres inside it.
+    // centre), its top at the top; the rest downwind (+x), centres inside
+    // it, so that it overhangs one side far more than the other rather than
+    // capping the column evenly.
     if (anvil) {
         const glm::dvec3 c = blobs[below].c;
         const Blob main
             = B.fit({{c.x, c.y, B.top - rza}, {ra.x, ra.y, rza}}, kAnvilSpread);
         blobs.push_back(main);
-        double wind = rnd.uniform();
         for (int i = 1; i < na; ++i) {
             Blob o {B.inside(main, rnd.uniform(0.45, 0.75),
-                             wind + rnd.uniform(-0.12, 0.12)),
+                             rnd.uniform(-0.12, 0.12)),
                     {main.r.x * rnd.uniform(0.5, 0.75),
                      main.r.y * rnd.uniform(0.5, 0.75),
                      rza * rnd.uniform(0.6, 0.9)}};

@@ -65,7 +65,7 @@ preset_table()
          "plane",
          CloudForm::Heaped, 1500, 500, 2000,
          "terms=auto:fx=0.0011:fy=0.0011:zphase=3.14159:seed=3"
-         ":t1=0.08:t2=0.42:d=0.22:ambient=0.35:texmix=0.45:specmix=0.15"
+         ":t1=-0.15:t2=0.9:d=0.22:ambient=0.35:texmix=0.45:specmix=0.15"
          ":shininess=4",
          "fx=3e-4:fy=3e-4:gain=0.5:phase=1.2:t1=0.35:d=0.2:ambient=0.45"
          ":texmix=0.6:specmix=0.1",
@@ -75,7 +75,7 @@ preset_table()
          "heavy base as a plane",
          CloudForm::Heaped, 1000, 500, 2000,
          "terms=auto:fx=5e-4:fy=5e-4:gain=0.68:zphase=3.14159:seed=8"
-         ":t1=-0.05:t2=0.4:d=0.2:ambient=0.3:texmix=0.5:specmix=0.1"
+         ":t1=-0.25:t2=0.9:d=0.2:ambient=0.3:texmix=0.5:specmix=0.1"
          ":shininess=4:color=0.9,0.91,0.95",
          "fx=8e-5:fy=9e-5:gain=0.62:phase=2:t1=-0.3:d=0.35:ambient=0.3"
          ":texmix=0.6:specmix=0.02:color=0.45,0.47,0.52",

@@ -25,6 +25,27 @@ shade(const ShadingParams& p, double Id, double Is, double It)
     return (1 - a) * ((1 - t) * ((1 - s) * Id + s * Is) + t * It) + a;
 }
 
+/// What a sun transmittance τ = exp(-σℓ) (`shadow_density`, model.md
+/// §10.9) multiplies in eq. 8.
+enum class ShadowTerms {
+    Direct,       ///< Id and Is: the ambient and texture terms stay
+    DirectTexture ///< Id, Is and It: only the ambient term stays
+};
+
+/// eq. 8 under a sun transmittance `sun` in [0, 1] (model.md §10.9):
+/// Direct: I = (1-a)·((1-t)·((1-s)·Id·τ + s·Is·τ) + t·It) + a;
+/// DirectTexture: I = (1-a)·τ·((1-t)·((1-s)·Id + s·Is) + t·It) + a.
+/// τ = 1 is eq. 8 for either.
+inline double
+shade_shadowed(const ShadingParams& p, double Id, double Is, double It,
+               double sun, ShadowTerms terms)
+{
+    if (terms == ShadowTerms::Direct)
+        return shade(p, Id * sun, Is * sun, It);
+    double a = p.ambient, t = p.texmix, s = p.specmix;
+    return (1 - a) * sun * ((1 - t) * ((1 - s) * Id + s * Is) + t * It) + a;
+}
+
 /// Lambert's Id = max(0, N·L).  N, L unit; L points towards the light.
 inline double
 lambert(const glm::dvec3& N, const glm::dvec3& L)

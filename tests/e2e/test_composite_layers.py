@@ -149,7 +149,7 @@ if half is not None and full is not None:
             attrs.get("composite:working_space") == "Linear Rec.709 (sRGB)"
             and attrs.get("composite:scene", "").endswith("half.json")
             and "type=plane" in attrs.get("composite:layer:cirrus", "")
-            and "t2=0.42" in attrs.get("composite:layer:cumulus", ""), attrs)
+            and "t2=0.9" in attrs.get("composite:layer:cumulus", ""), attrs)
 
 # The shipped example scenes render (small, fast).
 for path in sorted(glob.glob(os.path.join(ce.SCENES, "*.json"))):

@@ -267,7 +267,11 @@ TEST_CASE("cluster: an anvil is a wide flat top on a column", "[cluster]")
                     [](const auto& a, const auto& b) { return top(a) < top(b); });
             INFO("seed " << seed << " count " << n);
             double mean_radius = (s.footprint.x + s.footprint.y) / 4;
-            CHECK(std::min(anvil.radii.x, anvil.radii.y) > mean_radius);
+            // Wide downwind, 0.7 of that across: 0.7 × the footprint's
+            // 7000/8000 × a jitter of 0.85-1 on each axis: in [0.52, 0.73).
+            CHECK(std::max(anvil.radii.x, anvil.radii.y) > mean_radius);
+            CHECK(anvil.radii.y > 0.5 * anvil.radii.x);
+            CHECK(anvil.radii.y < 0.75 * anvil.radii.x);
             CHECK(anvil.radii.z < std::min(anvil.radii.x, anvil.radii.y) / 3);
             // The column: everything with its centre in the middle of the
             // height stays within the footprint, narrower than the anvil.
@@ -280,7 +284,8 @@ TEST_CASE("cluster: an anvil is a wide flat top on a column", "[cluster]")
                 }
             }
             CHECK(middle >= 1);
-            CHECK(section_reach(s, anvil) > 1.2);
+            // Downwind 1.35-1.6 × the footprint, jittered by 0.85-1.
+            CHECK(section_reach(s, anvil) > 1.1);
         }
     // Too few for a column and an anvil (count < 3): a cumulus.
     ClusterShape s = shape_of(2, 1, true);

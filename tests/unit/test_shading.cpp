@@ -83,7 +83,32 @@ TEST_CASE("Shading: eq. 8 weights each term as the model does", "[shading]")
     CHECK(shade(p, 0.3, 0.9, 0.7) == 1.0);
 }
 
-
+TEST_CASE("Shading: a sun transmittance scales the terms it names", "[shading]")
+{
+    ShadingParams p;
+    p.ambient       = 0.2;
+    p.texmix        = 0.35;
+    p.specmix       = 0.15;
+    const double Id = 0.8, Is = 0.3, It = 0.6, tau = 0.25;
+    // Direct: (1-a)((1-t)((1-s)Id·τ + s·Is·τ) + t·It) + a, expanded.
+    double direct
+        = 0.8 * (0.65 * (0.85 * 0.8 * tau + 0.15 * 0.3 * tau) + 0.35 * 0.6)
+          + 0.2;
+    CHECK(shade_shadowed(p, Id, Is, It, tau, ShadowTerms::Direct)
+          == Approx(direct).margin(1e-15));
+    // DirectTexture: (1-a)·τ·((1-t)((1-s)Id + s·Is) + t·It) + a.
+    double both
+        = 0.8 * tau * (0.65 * (0.85 * 0.8 + 0.15 * 0.3) + 0.35 * 0.6) + 0.2;
+    CHECK(shade_shadowed(p, Id, Is, It, tau, ShadowTerms::DirectTexture)
+          == Approx(both).margin(1e-15));
+    // Full shadow leaves the ambient term alone under DirectTexture.
+    CHECK(shade_shadowed(p, Id, Is, It, 0, ShadowTerms::DirectTexture)
+          == Approx(0.2).margin(1e-15));
+    // No shadow is eq. 8 for both.
+    for (ShadowTerms k : {ShadowTerms::Direct, ShadowTerms::DirectTexture})
+        CHECK(shade_shadowed(p, Id, Is, It, 1, k)
+              == Approx(shade(p, Id, Is, It)).margin(1e-15));
+}
 
 TEST_CASE("Shading: lambert is max(0, N.L)", "[shading]")
 {

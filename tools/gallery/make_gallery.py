@@ -38,19 +38,38 @@ COMPOSITE = os.path.join(BUILD, "tools", "gardner-composite",
 SCENES = os.path.join(OUT, "gallery-scenes")
 SCRATCH = None  # set by main(): a folder in OUT, removed at the end
 
-SUN = {"azimuth": 215, "elevation": 35, "color": [1.0, 0.97, 0.92],
+# The sun to the right of the view and a little behind it (the cameras
+# look north, +Y), low enough that each cloud has a lit and a shaded side.
+SUN = {"azimuth": 110, "elevation": 30, "color": [1.0, 0.97, 0.92],
        "intensity": 1.15}
 SKY = {"gradient": {"zenith": [0.035, 0.1, 0.36],
                     "horizon": [0.42, 0.55, 0.76], "exponent": 0.55}}
+# Aerial perspective: the horizon's colour at 50 km's e-folding distance.
+HAZE = {"visibility": 50000}
+# The ground of the default scene: fields under the haze.
+GROUND = {"name": "ground", "type": "ground", "terms": "auto",
+          "fx": 0.0021, "fy": 0.0017, "seed": 12, "texture_rotation": 27,
+          "ambient": 0.45, "texmix": 0.55, "specmix": 0.0,
+          "color": [0.2, 0.25, 0.14]}
+# Heaped clouds: self-shadowed, each ellipsoid's texture turned its own way.
+HEAPED = {"shadow_density": 0.004, "texture_rotation": "random"}
 
 
 def scene(camera, *layers):
-    return {"camera": camera, "sun": SUN, "background": SKY,
-            "layers": list(layers)}
+    out = []
+    for l in layers:
+        l = dict(l)
+        if l.get("type") in ("cluster", "field") or "position" in l:
+            l = dict(HEAPED, **l)
+        out.append(l)
+    return {"camera": camera, "sun": SUN, "background": SKY, "haze": HAZE,
+            "layers": [GROUND] + out}
 
 
 def ground(pitch, vfov=60, res=(480, 270), heading=0):
-    return {"position": [0, 0, 2], "heading": heading, "pitch": pitch,
+    # 300 m up, as the default scene: the ground below the horizon lies
+    # kilometres away, where the haze lays the horizon's colour over it.
+    return {"position": [0, 0, 300], "heading": heading, "pitch": pitch,
             "vfov": vfov, "resolution": list(res)}
 
 
@@ -126,11 +145,12 @@ def make():
     render("preset_stratocumulus",
            scene(ground(18), {"name": "c", "preset": "stratocumulus"}))
     render("preset_cumulus",
-           scene(ground(24, vfov=45), {"name": "c", "preset": "cumulus",
+           scene(ground(24, vfov=32), {"name": "c", "preset": "cumulus",
                                        "position": [0, 4500], "seed": 3}))
     render("preset_cumulonimbus",
            scene(ground(17, vfov=50), {"name": "c", "preset": "cumulonimbus",
-                                       "position": [0, 24000], "seed": 5}))
+                                       "position": [0, 24000], "seed": 5,
+                                       "heading": 30}))
     # A cumulus close-up and a field from the ground.
     render("cluster_closeup",
            scene(ground(25, vfov=42, res=(640, 360)),

@@ -17,10 +17,12 @@ prints the figures of docs/look.md:
 * ratio_g, ratio_p: mean luminance of the sun-facing half of the
   silhouette over the other half, split through its centroid by the
   screen-projected sun direction, for gardner and for POV-Ray;
-* with --time: both whole processes timed at the given size.
+* seconds_gardner, seconds_povray: both whole processes timed (NaN for
+  POV-Ray when --work already holds its render of the same .pov, which is
+  then reused).
 
     measure.py SCENE.json|default --layer NAME [--res 320x180] [--sigma 0.006]
-               [--samples 10] [--work DIR] [--figure OUT.png] [--json OUT]
+               [--samples 640] [--work DIR] [--figure OUT.png] [--json OUT]
 """
 
 import argparse
@@ -78,10 +80,22 @@ def povray_render(build, scene_path, layer, res, sigma, samples, work,
     run([tool(build, "gardner-povray"), scene_path, "--layer", layer,
          "--res", res, "--sigma", str(sigma), "--samples", str(samples),
          "-o", pov])
+    # A work folder that already holds the render of the same POV-Ray
+    # scene (the media depend on the ellipsoids, sun and σ only, not on
+    # gardner's model keys) keeps it: no time is reported then.
+    done = pov + ".rendered"
+    with open(pov) as f:
+        text = f.read()
+    if os.path.isfile(png) and os.path.isfile(done):
+        with open(done) as f:
+            if f.read() == text:
+                return pov, png, float("nan")
     # Linear 16-bit PNG, no antialiasing (one ray per pixel, as gardner's
     # default), no display window.
     run(["povray", "-D", "-GA", "+W" + w, "+H" + h, "+I" + pov, "+O" + png,
          "+FN16", "File_Gamma=1.0", "Output_Alpha=off"], cwd=work)
+    with open(done, "w") as f:
+        f.write(text)
     return pov, png, time.monotonic() - t0
 
 
@@ -256,7 +270,9 @@ def main():
     ap.add_argument("--layer", required=True)
     ap.add_argument("--res", default="320x180")
     ap.add_argument("--sigma", type=float, default=0.006)
-    ap.add_argument("--samples", type=int, default=10)
+    ap.add_argument("--samples", type=int, default=640,
+                    help="media samples per interval (default 640: the "
+                    "luminance within ~1%% of converged, docs/look.md)")
     ap.add_argument("--build", default=os.environ.get(
         "GARDNER_BUILD_DIR", os.path.join(SOURCE, "build")))
     ap.add_argument("--work")
