@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: gardner-composite never crashes, never hangs and never
-writes a silently wrong image, whatever the input (issue 15).  A scene
+writes a silently wrong image, whatever the input.  A scene
 nested 30000 deep, a device or a folder as the scene, a scene on standard
 input or a FIFO, a background plate larger than the memory limit, output
 names at the file system's length limit, the temporaries a killed run

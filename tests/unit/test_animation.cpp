@@ -187,7 +187,7 @@ TEST_CASE("malformed keyframes are refused with their path", "[animation]")
 TEST_CASE("nesting is bounded: a deep document is refused by its path",
           "[animation]")
 {
-    // 30000 `[` inside a comment crashed the recursive walk (issue 15).
+    // 30000 `[` inside a comment: comments are skipped, never walked.
     std::string deep = "{\"comment\": " + std::string(30000, '[')
                        + std::string(30000, ']') + "}";
     std::string err;

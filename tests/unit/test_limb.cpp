@@ -11,6 +11,7 @@
 #include "gardner/camera.h"
 #include "gardner/limb.h"
 #include "gardner/quadric.h"
+#include "gardner/util/math.h"
 
 #include "test_matrix.h"
 
@@ -35,7 +36,7 @@ using gardner_test::M3;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using gardner::kPi;
 
 /// splitmix64: a portable, deterministic source of test directions.
 struct Rng {

@@ -2,7 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 
 /// \file
-/// Limits (issue 7): numbers at the edges of a double that each key accepts
+/// Limits: numbers at the edges of a double that each key accepts
 /// one at a time but that break what is built from them, and the fuzzers'
 /// findings kept as regression cases.
 

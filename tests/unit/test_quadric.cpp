@@ -8,6 +8,7 @@
 
 #include "gardner/limb.h"
 #include "gardner/quadric.h"
+#include "gardner/util/math.h"
 
 #include "test_matrix.h"
 
@@ -30,7 +31,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using gardner::kPi;
 
 /// splitmix64: a portable, deterministic source of test points.
 struct Rng {
