@@ -14,38 +14,38 @@ namespace gardner {
 
 namespace {
 
-bool
-make_basis(const glm::dvec3& forward, const glm::dvec3& up, glm::dvec3& f,
-           glm::dvec3& r, glm::dvec3& u, std::string* error)
-{
-    double lf = glm::length(forward);
-    if (!(lf > 0) || !std::isfinite(lf)) {
-        if (error)
-            *error = "the view direction is zero or not finite";
-        return false;
-    }
-    f            = forward / lf;
-    glm::dvec3 x = glm::cross(f, up);
-    double lx    = glm::length(x);
-    if (!(lx > 1e-9 * glm::length(up))) {
-        if (error)
-            *error = "the up vector is zero or parallel to the view direction";
-        return false;
-    }
-    r = x / lx;
-    u = glm::cross(r, f);
-    return true;
-}
-
-bool
-check_resolution(int width, int height, std::string* error)
-{
-    if (width >= 1 && height >= 1)
+    bool make_basis(const glm::dvec3& forward, const glm::dvec3& up,
+                    glm::dvec3& f, glm::dvec3& r, glm::dvec3& u,
+                    std::string* error)
+    {
+        double lf = glm::length(forward);
+        if (!(lf > 0) || !std::isfinite(lf)) {
+            if (error)
+                *error = "the view direction is zero or not finite";
+            return false;
+        }
+        f            = forward / lf;
+        glm::dvec3 x = glm::cross(f, up);
+        double lx    = glm::length(x);
+        if (!(lx > 1e-9 * glm::length(up))) {
+            if (error)
+                *error
+                    = "the up vector is zero or parallel to the view direction";
+            return false;
+        }
+        r = x / lx;
+        u = glm::cross(r, f);
         return true;
-    if (error)
-        *error = "the resolution must be at least 1x1";
-    return false;
-}
+    }
+
+    bool check_resolution(int width, int height, std::string* error)
+    {
+        if (width >= 1 && height >= 1)
+            return true;
+        if (error)
+            *error = "the resolution must be at least 1x1";
+        return false;
+    }
 
 }  // namespace
 
@@ -109,8 +109,8 @@ Camera::orientation(double heading_deg, double pitch_deg, double roll_deg,
     forward  = { std::sin(h) * std::cos(p), std::cos(h) * std::cos(p),
                  std::sin(p) };
     // Up with no roll: the world's +Z made orthogonal to forward.
-    glm::dvec3 up0    = { -std::sin(h) * std::sin(p), -std::cos(h) * std::sin(p),
-                          std::cos(p) };
+    glm::dvec3 up0 = { -std::sin(h) * std::sin(p), -std::cos(h) * std::sin(p),
+                       std::cos(p) };
     glm::dvec3 right0 = glm::cross(forward, up0);
     // Banking right: up turns towards right.
     up = std::cos(r) * up0 + std::sin(r) * right0;
@@ -122,19 +122,19 @@ Ray
 Camera::generate_ray(double px, double py) const
 {
     // Normalised device coordinates in [-1, 1], +y up.
-    double sx = 2 * px / m_width - 1;
-    double sy = 1 - 2 * py / m_height;
+    double sx     = 2 * px / m_width - 1;
+    double sy     = 1 - 2 * py / m_height;
     glm::dvec3 du = m_right * (2 * m_half_w / m_width);
     glm::dvec3 dv = -m_up * (2 * m_half_h / m_height);
     Ray ray;
     if (m_orthographic) {
-        ray.o    = m_position + m_right * (sx * m_half_w) + m_up * (sy * m_half_h);
-        ray.d    = m_forward;
+        ray.o = m_position + m_right * (sx * m_half_w) + m_up * (sy * m_half_h);
+        ray.d = m_forward;
         ray.dodu = du;
         ray.dodv = dv;
     } else {
-        ray.o    = m_position;
-        ray.d    = m_forward + m_right * (sx * m_half_w) + m_up * (sy * m_half_h);
+        ray.o = m_position;
+        ray.d = m_forward + m_right * (sx * m_half_w) + m_up * (sy * m_half_h);
         ray.dddu = du;
         ray.dddv = dv;
     }
@@ -152,7 +152,7 @@ RayRows::RayRows(const Camera& camera, int xbegin, int xend)
     const Camera& c       = camera;
     const glm::dvec3 base = c.m_orthographic ? c.m_position : c.m_forward;
     for (int i = xbegin; i < xend; ++i) {
-        double sx             = 2 * (i + 0.5) / c.m_width - 1;
+        double sx            = 2 * (i + 0.5) / c.m_width - 1;
         m_column[i - xbegin] = base + c.m_right * (sx * c.m_half_w);
     }
 }

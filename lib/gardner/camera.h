@@ -33,10 +33,11 @@ public:
     /// Pinhole at `position` looking along `forward`, `up` fixing the roll
     /// (it need not be orthogonal to forward, only not parallel); vertical
     /// field of view in degrees, in (0, 180).
-    static std::optional<Camera>
-    pinhole(const glm::dvec3& position, const glm::dvec3& forward,
-            const glm::dvec3& up, double vfov_deg, int width, int height,
-            std::string* error = nullptr);
+    static std::optional<Camera> pinhole(const glm::dvec3& position,
+                                         const glm::dvec3& forward,
+                                         const glm::dvec3& up, double vfov_deg,
+                                         int width, int height,
+                                         std::string* error = nullptr);
 
     /// Orthographic: parallel rays along `forward`; the image is
     /// `view_height` world units high.
@@ -93,7 +94,7 @@ public:
     /// The ray of pixel (xbegin + k, j), j the current row.
     Ray ray(int k) const
     {
-        Ray r = m_base;
+        Ray r                        = m_base;
         (m_orthographic ? r.o : r.d) = m_column[k] + m_row;
         return r;
     }

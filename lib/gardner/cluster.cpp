@@ -15,102 +15,108 @@ namespace gardner {
 
 namespace {
 
-constexpr uint64_t kGamma       = 0x9e3779b97f4a7c15ull;
-constexpr uint64_t kClusterSalt = 0x636c7573746572ull;  // "cluster"
-constexpr uint64_t kFieldSalt   = 0x6669656c64ull;      // "field"
-constexpr uint64_t kTextureSalt = 0x74657874757265ull;  // "texture"
-constexpr double kAnvilSpread   = 1.8;  // cluster.h: the anvil's ellipse
+    constexpr uint64_t kGamma       = 0x9e3779b97f4a7c15ull;
+    constexpr uint64_t kClusterSalt = 0x636c7573746572ull;  // "cluster"
+    constexpr uint64_t kFieldSalt   = 0x6669656c64ull;      // "field"
+    constexpr uint64_t kTextureSalt = 0x74657874757265ull;  // "texture"
+    constexpr double kAnvilSpread   = 1.8;  // cluster.h: the anvil's ellipse
 
-/// Value k of a stream is hash_to_unit(mix64(key + k·γ)): SplitMix64's own
-/// sequence, integer arithmetic only, so every platform draws the same.
-class Draws {
-public:
-    Draws(uint64_t seed, uint64_t salt)
-        : m_key(mix64(seed ^ salt))
+    /// Value k of a stream is hash_to_unit(mix64(key + k·γ)): SplitMix64's own
+    /// sequence, integer arithmetic only, so every platform draws the same.
+    class Draws {
+    public:
+        Draws(uint64_t seed, uint64_t salt)
+            : m_key(mix64(seed ^ salt))
+        {
+        }
+        double uniform()
+        {
+            return hash_to_unit(mix64(m_key + ++m_count * kGamma));
+        }
+        double uniform(double lo, double hi)
+        {
+            return lo + (hi - lo) * uniform();
+        }
+
+    private:
+        uint64_t m_key, m_count = 0;
+    };
+
+    /// An ellipsoid in the footprint's frame: centre (u, v, z), u and v along
+    /// the footprint's axes, and radii along u, v, z.
+    struct Blob {
+        glm::dvec3 c, r;
+    };
+
+    /// A cluster grown in the footprint's frame, where the footprint is
+    /// (u/a)² + (v/b)² <= 1; "normalised" means u/a, v/b.  Every blob's centre
+    /// is put inside a blob placed before it, so each overlaps its parent.
+    class Builder {
+    public:
+        explicit Builder(const ClusterShape& s)
+            : a(s.footprint.x / 2)
+            , b(s.footprint.y / 2)
+            , z0(s.base.z)
+            , H(s.height)
+            , top(s.base.z + s.height)
+            , rnd(s.seed, kClusterSalt)
+        {
+            blobs.reserve(size_t(s.count));
+        }
+
+        /// Shrink the horizontal radii so the blob's section lies inside the
+        /// footprint's ellipse scaled by `limit`: normalised, the section lies
+        /// within max(r.x/a, r.y/b) of the centre.
+        Blob fit(Blob o, double limit = 1) const
+        {
+            double room = limit - std::sqrt(sq(o.c.x / a) + sq(o.c.y / b));
+            double s    = std::max(o.r.x / a, o.r.y / b);
+            if (s > room)
+                o.r *= glm::dvec3(room / s, room / s, 1);
+            return o;
+        }
+
+        /// The point of `p` a fraction e of the way to its surface, towards
+        /// azimuth θ (cycles) and elevation sine `sin_el`: inside p for e < 1.
+        glm::dvec3 inside(const Blob& p, double e, double theta,
+                          double sin_el = 0) const
+        {
+            double h = e * std::sqrt(1 - sin_el * sin_el);
+            return p.c
+                   + glm::dvec3(h * p.r.x * cos2pi(theta),
+                                h * p.r.y * sin2pi(theta), e * p.r.z * sin_el);
+        }
+
+        /// Horizontal radii s·(a, b), each with a little jitter.
+        glm::dvec2 section(double s)
+        {
+            return { s * a * rnd.uniform(0.85, 1),
+                     s * b * rnd.uniform(0.85, 1) };
+        }
+
+        static double sq(double x) { return x * x; }
+
+        double a, b, z0, H, top;
+        Draws rnd;
+        std::vector<Blob> blobs;
+    };
+
+    /// p(D) ∝ D^-α on [lo, hi]: F(D) = ((D/lo)^k - 1) / ((hi/lo)^k - 1) with
+    /// k = 1 - α, inverted at u; α = 1 is the log form, F = ln(D/lo)/ln(hi/lo).
+    double power_law_diameter(double u, double lo, double hi, double alpha)
     {
+        double k = 1 - alpha;
+        double D
+            = std::fabs(k) < 1e-9
+                  ? lo * std::pow(hi / lo, u)
+                  : lo * std::pow(1 + u * (std::pow(hi / lo, k) - 1), 1 / k);
+        return std::clamp(D, lo, hi);  // rounding only
     }
-    double uniform() { return hash_to_unit(mix64(m_key + ++m_count * kGamma)); }
-    double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
-private:
-    uint64_t m_key, m_count = 0;
-};
-
-/// An ellipsoid in the footprint's frame: centre (u, v, z), u and v along
-/// the footprint's axes, and radii along u, v, z.
-struct Blob {
-    glm::dvec3 c, r;
-};
-
-/// A cluster grown in the footprint's frame, where the footprint is
-/// (u/a)² + (v/b)² <= 1; "normalised" means u/a, v/b.  Every blob's centre
-/// is put inside a blob placed before it, so each overlaps its parent.
-class Builder {
-public:
-    explicit Builder(const ClusterShape& s)
-        : a(s.footprint.x / 2)
-        , b(s.footprint.y / 2)
-        , z0(s.base.z)
-        , H(s.height)
-        , top(s.base.z + s.height)
-        , rnd(s.seed, kClusterSalt)
+    std::string pair(const glm::dvec2& v)
     {
-        blobs.reserve(size_t(s.count));
+        return format_number(v.x) + "," + format_number(v.y);
     }
-
-    /// Shrink the horizontal radii so the blob's section lies inside the
-    /// footprint's ellipse scaled by `limit`: normalised, the section lies
-    /// within max(r.x/a, r.y/b) of the centre.
-    Blob fit(Blob o, double limit = 1) const
-    {
-        double room = limit - std::sqrt(sq(o.c.x / a) + sq(o.c.y / b));
-        double s    = std::max(o.r.x / a, o.r.y / b);
-        if (s > room)
-            o.r *= glm::dvec3(room / s, room / s, 1);
-        return o;
-    }
-
-    /// The point of `p` a fraction e of the way to its surface, towards
-    /// azimuth θ (cycles) and elevation sine `sin_el`: inside p for e < 1.
-    glm::dvec3 inside(const Blob& p, double e, double theta,
-                      double sin_el = 0) const
-    {
-        double h = e * std::sqrt(1 - sin_el * sin_el);
-        return p.c
-               + glm::dvec3(h * p.r.x * cos2pi(theta),
-                            h * p.r.y * sin2pi(theta), e * p.r.z * sin_el);
-    }
-
-    /// Horizontal radii s·(a, b), each with a little jitter.
-    glm::dvec2 section(double s)
-    {
-        return {s * a * rnd.uniform(0.85, 1), s * b * rnd.uniform(0.85, 1)};
-    }
-
-    static double sq(double x) { return x * x; }
-
-    double a, b, z0, H, top;
-    Draws rnd;
-    std::vector<Blob> blobs;
-};
-
-/// p(D) ∝ D^-α on [lo, hi]: F(D) = ((D/lo)^k - 1) / ((hi/lo)^k - 1) with
-/// k = 1 - α, inverted at u; α = 1 is the log form, F = ln(D/lo)/ln(hi/lo).
-double
-power_law_diameter(double u, double lo, double hi, double alpha)
-{
-    double k = 1 - alpha;
-    double D = std::fabs(k) < 1e-9
-                   ? lo * std::pow(hi / lo, u)
-                   : lo * std::pow(1 + u * (std::pow(hi / lo, k) - 1), 1 / k);
-    return std::clamp(D, lo, hi);  // rounding only
-}
-
-std::string
-pair(const glm::dvec2& v)
-{
-    return format_number(v.x) + "," + format_number(v.y);
-}
 
 }  // namespace
 
@@ -153,7 +159,7 @@ build_cluster(const ClusterShape& shape)
     const int m  = std::min(std::clamp(int(0.3 * n + 0.5), 1, anvil ? 6 : 4),
                             n - nb - na);
     if (n == 1)  // one ellipsoid filling the footprint, base to top
-        blobs.push_back({{0, 0, z0 + H / 2}, {B.a, B.b, H / 2}});
+        blobs.push_back({ { 0, 0, z0 + H / 2 }, { B.a, B.b, H / 2 } });
 
     // The anvil is sized first: the column's top must reach its centre.
     // Drawn out along the footprint's x axis (downwind; the heading turns
@@ -194,14 +200,14 @@ build_cluster(const ClusterShape& shape)
         double e0 = 0.1 * rnd.uniform(), t0 = rnd.uniform();
         glm::dvec2 s0 = B.section(rnd.uniform(0.6, 0.7));
         blobs.push_back(
-            B.fit({{e0 * B.a * cos2pi(t0), e0 * B.b * sin2pi(t0), z0 + hb},
-                   {s0.x, s0.y, hb}}));
+            B.fit({ { e0 * B.a * cos2pi(t0), e0 * B.b * sin2pi(t0), z0 + hb },
+                    { s0.x, s0.y, hb } }));
         for (int i = 1; i < nb; ++i) {
-            double theta
-                = t0 + double(i - 1) / (nb - 1) + rnd.uniform(-0.08, 0.08);
-            Blob o {B.inside(blobs[0], rnd.uniform(0.5, 0.75), theta),
-                    glm::dvec3(B.section(rnd.uniform(0.4, 0.55)),
-                               hb * rnd.uniform(0.75, 1))};
+            double theta = t0 + double(i - 1) / (nb - 1)
+                           + rnd.uniform(-0.08, 0.08);
+            Blob o { B.inside(blobs[0], rnd.uniform(0.5, 0.75), theta),
+                     glm::dvec3(B.section(rnd.uniform(0.4, 0.55)),
+                                hb * rnd.uniform(0.75, 1)) };
             o.c.z = z0 + o.r.z;
             blobs.push_back(B.fit(o));
         }
@@ -219,15 +225,15 @@ build_cluster(const ClusterShape& shape)
             rz *= q[size_t(k)];
         }
         const Blob& p = blobs[below];
-        Blob o {B.inside(p, rnd.uniform(0, anvil ? 0.1 : 0.2), rnd.uniform()),
-                {}};
+        Blob o { B.inside(p, rnd.uniform(0, anvil ? 0.1 : 0.2), rnd.uniform()),
+                 {} };
         o.c.z = z;
         if (anvil) {
             o.r = glm::dvec3(B.section(rnd.uniform(0.7, 0.85)), rz);
         } else {
             double w = rz * rnd.uniform(1.1, 1.5);
-            o.r      = {std::min(w * rnd.uniform(0.85, 1), 0.9 * p.r.x),
-                        std::min(w * rnd.uniform(0.85, 1), 0.9 * p.r.y), rz};
+            o.r      = { std::min(w * rnd.uniform(0.85, 1), 0.9 * p.r.x),
+                         std::min(w * rnd.uniform(0.85, 1), 0.9 * p.r.y), rz };
         }
         below = blobs.size();
         blobs.push_back(B.fit(o));
@@ -260,15 +266,15 @@ build_cluster(const ClusterShape& shape)
         const Blob p = blobs[near];
         if (d > 0.8)
             x = p.c + (x - p.c) * (0.8 / d);
-        double s
-            = scale * rnd.uniform(0.22, 0.38) * (1 - 0.55 * (x.z - z0) / H);
-        Blob o {x, glm::dvec3(B.section(s), 0)};
+        double s = scale * rnd.uniform(0.22, 0.38)
+                   * (1 - 0.55 * (x.z - z0) / H);
+        Blob o { x, glm::dvec3(B.section(s), 0) };
         o.r.z = std::max(o.r.x, o.r.y) * rnd.uniform(0.75, 1);
         // Under the top and over the base; lowering the centre towards
         // p's keeps it inside p.
         if (o.c.z > p.c.z)
             o.c.z = std::min(o.c.z, std::max(p.c.z, B.top - o.r.z));
-        o.r.z = std::min({o.r.z, B.top - o.c.z, o.c.z - z0});
+        o.r.z = std::min({ o.r.z, B.top - o.c.z, o.c.z - z0 });
         o     = B.fit(o);
         o.r.z = std::min(o.r.z, 1.3 * std::max(o.r.x, o.r.y));  // no spikes
         blobs.push_back(o);
@@ -281,14 +287,15 @@ build_cluster(const ClusterShape& shape)
     if (anvil) {
         const glm::dvec3 c = blobs[below].c;
         const Blob main
-            = B.fit({{c.x, c.y, B.top - rza}, {ra.x, ra.y, rza}}, kAnvilSpread);
+            = B.fit({ { c.x, c.y, B.top - rza }, { ra.x, ra.y, rza } },
+                    kAnvilSpread);
         blobs.push_back(main);
         for (int i = 1; i < na; ++i) {
-            Blob o {B.inside(main, rnd.uniform(0.45, 0.75),
-                             rnd.uniform(-0.12, 0.12)),
-                    {main.r.x * rnd.uniform(0.5, 0.75),
-                     main.r.y * rnd.uniform(0.5, 0.75),
-                     rza * rnd.uniform(0.6, 0.9)}};
+            Blob o { B.inside(main, rnd.uniform(0.45, 0.75),
+                              rnd.uniform(-0.12, 0.12)),
+                     { main.r.x * rnd.uniform(0.5, 0.75),
+                       main.r.y * rnd.uniform(0.5, 0.75),
+                       rza * rnd.uniform(0.6, 0.9) } };
             o.c.z -= rza * rnd.uniform(0, 0.4);
             blobs.push_back(B.fit(o, kAnvilSpread));
         }
@@ -305,11 +312,11 @@ build_cluster(const ClusterShape& shape)
         glm::dvec3 tr;
         for (int k = 0; k < 3; ++k)
             tr[k] = turn.uniform(0, 360);
-        out.push_back({{shape.base.x + ch * o.c.x - sh * o.c.y,
-                        shape.base.y + sh * o.c.x + ch * o.c.y, o.c.z},
-                       o.r,
-                       {0, 0, shape.heading},
-                       tr});
+        out.push_back({ { shape.base.x + ch * o.c.x - sh * o.c.y,
+                          shape.base.y + sh * o.c.x + ch * o.c.y, o.c.z },
+                        o.r,
+                        { 0, 0, shape.heading },
+                        tr });
     }
     return out;
 }
@@ -328,8 +335,8 @@ validate(const FieldShape& field)
           && std::fabs(lo.y) <= kMaxFieldCoordinate
           && std::fabs(hi.x) <= kMaxFieldCoordinate
           && std::fabs(hi.y) <= kMaxFieldCoordinate))
-        return "min/max: expected coordinates within +-1e9, got min "
-               + pair(lo) + " max " + pair(hi);
+        return "min/max: expected coordinates within +-1e9, got min " + pair(lo)
+               + " max " + pair(hi);
     if (!std::isfinite(field.base))
         return "base: expected a finite number, got "
                + format_number(field.base);
@@ -403,8 +410,8 @@ scatter_field(const FieldShape& field)
     double area = 0, tries = 0;
     while (area < target && tries++ < 50 * double(out.size() + 1)
            && out.size() < 100000) {
-        glm::dvec2 p
-            = field.min + size * glm::dvec2(rnd.uniform(), rnd.uniform());
+        glm::dvec2 p = field.min
+                       + size * glm::dvec2(rnd.uniform(), rnd.uniform());
         double D      = power_law_diameter(rnd.uniform(), field.size_min,
                                            field.size_max, field.size_exponent);
         double aspect = rnd.uniform(0.7, 1.0), heading = rnd.uniform(0, 180);
@@ -412,8 +419,8 @@ scatter_field(const FieldShape& field)
         if (crowded(p, D / 2))
             continue;
         ClusterShape c;
-        c.base      = {p.x, p.y, field.base};
-        c.footprint = {D, aspect * D};
+        c.base      = { p.x, p.y, field.base };
+        c.footprint = { D, aspect * D };
         c.height    = height;
         c.count     = int(
             std::clamp(std::floor(field.density * D / 1000 + 0.5), 3.0, 64.0));

@@ -28,23 +28,23 @@ namespace gardner {
 struct ClusterEllipsoid {
     glm::dvec3 center;
     glm::dvec3 radii;
-    glm::dvec3 rotation {0.0};  ///< degrees about x, y, z
+    glm::dvec3 rotation { 0.0 };  ///< degrees about x, y, z
     /// A texture-space rotation of its own (degrees about x, y, z, each
     /// uniform in [0, 360)), drawn from the seed in a stream apart from
     /// the shape's, for `texture_rotation: "random"` (docs/look.md): no
     /// two neighbouring ellipsoids' lattices align.
-    glm::dvec3 texture_rotation {0.0};
+    glm::dvec3 texture_rotation { 0.0 };
 };
 
 /// A cumulus (or, with `anvil`, cumulonimbus) cluster.
 struct ClusterShape {
-    glm::dvec3 base {0.0};         ///< centre of the flat base (Z = cloud base)
-    glm::dvec2 footprint {1000.0}; ///< extent on the ground along x, y
-    double height  = 800;          ///< base to top
-    int count      = 12;           ///< ellipsoids, >= 1
+    glm::dvec3 base { 0.0 };  ///< centre of the flat base (Z = cloud base)
+    glm::dvec2 footprint { 1000.0 };  ///< extent on the ground along x, y
+    double height  = 800;             ///< base to top
+    int count      = 12;              ///< ellipsoids, >= 1
     uint64_t seed  = 0;
-    double heading = 0;     ///< rotation of the footprint about Z, degrees
-    bool anvil     = false; ///< a flattened, spreading top
+    double heading = 0;      ///< rotation of the footprint about Z, degrees
+    bool anvil     = false;  ///< a flattened, spreading top
 };
 
 /// Check a shape: base and heading finite, footprint and height finite and
@@ -71,16 +71,16 @@ build_cluster(const ClusterShape& shape);
 
 /// A field of clusters over a rectangle of the ground.
 struct FieldShape {
-    glm::dvec2 min {0.0}, max {10000.0};  ///< the region, x and y
-    double base  = 1000;   ///< cloud base altitude
-    double cover = 0.3;    ///< fraction of the region under footprints, (0, 1)
+    glm::dvec2 min { 0.0 }, max { 10000.0 };  ///< the region, x and y
+    double base  = 1000;                      ///< cloud base altitude
+    double cover = 0.3;  ///< fraction of the region under footprints, (0, 1)
     /// Footprint diameters follow a power law, p(D) ∝ D^-size_exponent on
     /// [size_min, size_max] (cumulus fields: exponent near 2).
     double size_min = 300, size_max = 3000, size_exponent = 2;
-    double aspect   = 0.8;  ///< height / footprint diameter
-    double density  = 12;   ///< ellipsoids per cluster at 1000 m of footprint
-    uint64_t seed   = 0;
-    bool anvil      = false;
+    double aspect  = 0.8;  ///< height / footprint diameter
+    double density = 12;   ///< ellipsoids per cluster at 1000 m of footprint
+    uint64_t seed  = 0;
+    bool anvil     = false;
 };
 
 /// Check a field: region finite with min < max on x and y, base finite,

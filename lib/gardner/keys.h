@@ -27,14 +27,14 @@
 namespace gardner {
 
 enum class KeyType {
-    Int,    ///< an integer
-    Real,   ///< a number
-    Enum,   ///< one word of a list
-    Vec3,   ///< three numbers
-    Bool,   ///< 0 or 1 (true or false in a scene)
-    String, ///< a name
-    Size,   ///< WxH, or [width, height] in a scene
-    List,   ///< anything else that has a syntax of its own
+    Int,     ///< an integer
+    Real,    ///< a number
+    Enum,    ///< one word of a list
+    Vec3,    ///< three numbers
+    Bool,    ///< 0 or 1 (true or false in a scene)
+    String,  ///< a name
+    Size,    ///< WxH, or [width, height] in a scene
+    List,    ///< anything else that has a syntax of its own
 };
 
 /// A numeric range with open or closed ends; infinite ends are unbounded.
@@ -56,18 +56,17 @@ struct Range {
 
 /// One key: where it is read, its type, range, default and what is accepted.
 struct KeyDesc {
-    const char*
-        section;      ///< "model", "view" (the plug-in), "camera", "sun", ...
-    const char* name; ///< as written: `pitch`, `aa_cutoff`
+    const char* section;  ///< "model", "view" (the plug-in), "camera", "sun", ...
+    const char* name;     ///< as written: `pitch`, `aa_cutoff`
     KeyType type;
-    Range range;                ///< of the number, or of each component
-    const char* default_value;  ///< as the documents write it; "" if none
-    const char* noun = nullptr; ///< "a number of degrees"; null: "a number"
+    Range range;                 ///< of the number, or of each component
+    const char* default_value;   ///< as the documents write it; "" if none
+    const char* noun = nullptr;  ///< "a number of degrees"; null: "a number"
     /// What is accepted, when the noun and range do not say it all
     /// (`terms`: "an integer from 1 to 16, or 'auto'"); null: built.
     const char* expected    = nullptr;
-    const char* choices     = nullptr; ///< Enum: "plane, sky"
-    const char* note        = nullptr; ///< appended in parentheses
+    const char* choices     = nullptr;  ///< Enum: "plane, sky"
+    const char* note        = nullptr;  ///< appended in parentheses
     const char* description = "";
 
     /// What the messages say is accepted, e.g. "a number of degrees in
@@ -79,53 +78,63 @@ struct KeyDesc {
 };
 
 /// Every key, grouped by section in reading order.
-const std::vector<KeyDesc>& key_table();
+const std::vector<KeyDesc>&
+key_table();
 
 /// The key `name` of `section`, or null.
-const KeyDesc* find_key(std::string_view section, std::string_view name);
+const KeyDesc*
+find_key(std::string_view section, std::string_view name);
 
 /// The names of the keys of `section`, in the table's order.
-std::vector<std::string> key_names(std::string_view section);
+std::vector<std::string>
+key_names(std::string_view section);
 
 /// Why a value was refused, and what is accepted: the part of a message
 /// that is the same wherever the key is read.  An empty reason: accepted.
 struct Refusal {
-    std::string reason; ///< "is out of range", "is not a number", ...
+    std::string reason;  ///< "is out of range", "is not a number", ...
     std::string expected;
     bool refused() const { return !reason.empty(); }
 };
 
 /// "VALUE REASON; expected EXPECTED".
-std::string refusal_text(std::string_view value, const Refusal& r);
+std::string
+refusal_text(std::string_view value, const Refusal& r);
 
 /// "key 'KEY': 'VALUE' REASON; expected EXPECTED": the message of a key
 /// read from text (a name, a preset file, a command line).
-std::string bad_value_message(std::string_view key, std::string_view value,
-                              std::string_view reason,
-                              std::string_view expected);
-std::string key_message(std::string_view key, std::string_view value,
-                        const Refusal& r);
+std::string
+bad_value_message(std::string_view key, std::string_view value,
+                  std::string_view reason, std::string_view expected);
+std::string
+key_message(std::string_view key, std::string_view value, const Refusal& r);
 
 /// \name Value parsers shared by every key.  Each returns an empty string
 /// or the reason ("is not a number").  Numbers are read in the C locale,
 /// and NaN and infinities are refused.
 /// @{
-std::string parse_number(std::string_view text, double& out);
-std::string parse_integer(std::string_view text, int64_t& out);
+std::string
+parse_number(std::string_view text, double& out);
+std::string
+parse_integer(std::string_view text, int64_t& out);
 /// Exactly `n` comma-separated numbers.
-std::string parse_numbers(std::string_view text, int n, double* out);
+std::string
+parse_numbers(std::string_view text, int n, double* out);
 /// @}
 
 /// \name Numbers checked against a key's range.
 /// @{
 /// `v` inside the range of `key`, or why not.
-Refusal check_number(const KeyDesc& key, double v);
+Refusal
+check_number(const KeyDesc& key, double v);
 /// `text` read as a number of `key` into `out` (unchanged on refusal).
-Refusal parse_number(const KeyDesc& key, std::string_view text, double& out);
+Refusal
+parse_number(const KeyDesc& key, std::string_view text, double& out);
 /// The same with the message of a key read from text: "" or
 /// "key 'pitch': '95' is out of range; expected a number of degrees in
 /// [-90, 90]".
-std::string set_number(const KeyDesc& key, std::string_view text, double& out);
+std::string
+set_number(const KeyDesc& key, std::string_view text, double& out);
 /// @}
 
-} // namespace gardner
+}  // namespace gardner

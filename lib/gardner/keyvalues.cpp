@@ -11,23 +11,21 @@ namespace gardner {
 
 namespace {
 
-bool
-is_key_char(char c)
-{
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-}
+    bool is_key_char(char c)
+    {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    }
 
-/// True when `s` starts with `name=`, name being [A-Za-z_][A-Za-z0-9_]*.
-bool
-starts_with_key(std::string_view s)
-{
-    if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0])))
-        return false;
-    size_t i = 0;
-    while (i < s.size() && is_key_char(s[i]))
-        ++i;
-    return i > 0 && i < s.size() && s[i] == '=';
-}
+    /// True when `s` starts with `name=`, name being [A-Za-z_][A-Za-z0-9_]*.
+    bool starts_with_key(std::string_view s)
+    {
+        if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0])))
+            return false;
+        size_t i = 0;
+        while (i < s.size() && is_key_char(s[i]))
+            ++i;
+        return i > 0 && i < s.size() && s[i] == '=';
+    }
 
 }  // namespace
 

@@ -12,44 +12,45 @@ namespace gardner {
 
 namespace {
 
-/// Any unit vector orthogonal to unit `n`, and the third of the frame.
-void
-plane_frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
-{
-    glm::dvec3 a = std::fabs(n.x) < 0.9 ? glm::dvec3(1, 0, 0)
-                                        : glm::dvec3(0, 1, 0);
-    e1 = glm::normalize(glm::cross(n, a));
-    e2 = glm::cross(n, e1);
-}
-
-/// Eigenvalues of a symmetric 3×3 matrix by cyclic Jacobi rotations: a
-/// fixed sequence of operations, so the same on every run.
-glm::dvec3
-symmetric_eigenvalues(glm::dmat3 M)
-{
-    for (int sweep = 0; sweep < 50; ++sweep) {
-        double off = M[0][1] * M[0][1] + M[0][2] * M[0][2] + M[1][2] * M[1][2];
-        if (off < 1e-30 * (M[0][0] * M[0][0] + M[1][1] * M[1][1]
-                           + M[2][2] * M[2][2]))
-            break;
-        for (int p = 0; p < 2; ++p)
-            for (int q = p + 1; q < 3; ++q) {
-                if (M[p][q] == 0)
-                    continue;
-                double theta = (M[q][q] - M[p][p]) / (2 * M[p][q]);
-                double t     = std::copysign(1.0, theta)
-                           / (std::fabs(theta) + std::sqrt(theta * theta + 1));
-                double c = 1 / std::sqrt(t * t + 1), s = t * c;
-                glm::dmat3 J(1.0);
-                J[p][p] = c;
-                J[q][q] = c;
-                J[q][p] = s;   // column q, row p
-                J[p][q] = -s;  // column p, row q
-                M       = glm::transpose(J) * M * J;
-            }
+    /// Any unit vector orthogonal to unit `n`, and the third of the frame.
+    void plane_frame(const glm::dvec3& n, glm::dvec3& e1, glm::dvec3& e2)
+    {
+        glm::dvec3 a = std::fabs(n.x) < 0.9 ? glm::dvec3(1, 0, 0)
+                                            : glm::dvec3(0, 1, 0);
+        e1           = glm::normalize(glm::cross(n, a));
+        e2           = glm::cross(n, e1);
     }
-    return { M[0][0], M[1][1], M[2][2] };
-}
+
+    /// Eigenvalues of a symmetric 3×3 matrix by cyclic Jacobi rotations: a
+    /// fixed sequence of operations, so the same on every run.
+    glm::dvec3 symmetric_eigenvalues(glm::dmat3 M)
+    {
+        for (int sweep = 0; sweep < 50; ++sweep) {
+            double off = M[0][1] * M[0][1] + M[0][2] * M[0][2]
+                         + M[1][2] * M[1][2];
+            if (off < 1e-30
+                          * (M[0][0] * M[0][0] + M[1][1] * M[1][1]
+                             + M[2][2] * M[2][2]))
+                break;
+            for (int p = 0; p < 2; ++p)
+                for (int q = p + 1; q < 3; ++q) {
+                    if (M[p][q] == 0)
+                        continue;
+                    double theta = (M[q][q] - M[p][p]) / (2 * M[p][q]);
+                    double t     = std::copysign(1.0, theta)
+                               / (std::fabs(theta)
+                                  + std::sqrt(theta * theta + 1));
+                    double c = 1 / std::sqrt(t * t + 1), s = t * c;
+                    glm::dmat3 J(1.0);
+                    J[p][p] = c;
+                    J[q][q] = c;
+                    J[q][p] = s;   // column q, row p
+                    J[p][q] = -s;  // column p, row q
+                    M       = glm::transpose(J) * M * J;
+                }
+        }
+        return { M[0][0], M[1][1], M[2][2] };
+    }
 
 }  // namespace
 
@@ -119,10 +120,10 @@ LimbFunction::orthographic(const Ellipsoid& e, const glm::dvec3& dir)
     plane_frame(L.m_dir, e1, e2);
     // o = c + x1·e1 + x2·e2, d fixed: β = β0 + uᵀx, γ = Q(c) + (∇Q(c)=0)
     // + xᵀ(EᵀAE)x, α constant; f = β² - αγ.
-    glm::dmat3 A = Q.A();
-    glm::dvec3 d = L.m_dir;
-    double alpha = glm::dot(d, A * d);
-    double beta0 = glm::dot(d, A * c) + 0.5 * glm::dot(Q.b(), d);
+    glm::dmat3 A  = Q.A();
+    glm::dvec3 d  = L.m_dir;
+    double alpha  = glm::dot(d, A * d);
+    double beta0  = glm::dot(d, A * c) + 0.5 * glm::dot(Q.b(), d);
     glm::dvec3 Ad = A * d;
     glm::dvec2 u  = { glm::dot(e1, Ad), glm::dot(e2, Ad) };
     glm::dvec3 gQ = Q.gradient(c);
@@ -130,7 +131,7 @@ LimbFunction::orthographic(const Ellipsoid& e, const glm::dvec3& dir)
     L.m_g         = beta0 * u
             - 0.5 * alpha * glm::dvec2(glm::dot(e1, gQ), glm::dot(e2, gQ));
     glm::dvec3 Ae1 = A * e1, Ae2 = A * e2;
-    double a12     = glm::dot(e1, Ae2);
+    double a12 = glm::dot(e1, Ae2);
     glm::dmat2 EAE(glm::dot(e1, Ae1), a12, a12, glm::dot(e2, Ae2));
     L.m_H = glm::outerProduct(u, u) - alpha * EAE;
     if (!L.finish())

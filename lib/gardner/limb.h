@@ -37,8 +37,8 @@ public:
     /// plane perpendicular to `dir`, d is fixed, and f itself, a quadratic
     /// polynomial on that plane, is normalised by its maximum
     /// (model.md §7.1).
-    static std::optional<LimbFunction>
-    orthographic(const Ellipsoid& e, const glm::dvec3& dir);
+    static std::optional<LimbFunction> orthographic(const Ellipsoid& e,
+                                                    const glm::dvec3& dir);
 
     /// The camera's limb function for `e`: perspective() at the camera's
     /// eye, whatever its orientation, or orthographic() along its forward
@@ -70,14 +70,13 @@ private:
     /// Find the maximum of the plane polynomial; false if it has none.
     bool finish();
     /// β² - αγ for the ray o + s·d.
-    double quarter_discriminant(const glm::dvec3& o,
-                                const glm::dvec3& d) const;
+    double quarter_discriminant(const glm::dvec3& o, const glm::dvec3& d) const;
 
     bool m_orthographic = false;
     glm::dvec3 m_eye { 0.0 };  ///< pinhole eye
     glm::dvec3 m_dir { 0.0 };  ///< orthographic direction (unit)
     Quadric m_q;
-    double m_f0 = 0;           ///< orthographic plane polynomial
+    double m_f0 = 0;  ///< orthographic plane polynomial
     glm::dvec2 m_g { 0.0 };
     glm::dmat2 m_H { 0.0 };
     double m_fmax = 1;

@@ -14,242 +14,261 @@ namespace gardner {
 
 namespace {
 
-using Setter = std::function<Refusal(ModelParams&, const KeyDesc& key,
-                                     std::string_view value)>;
-using Getter = std::function<std::string(const ModelParams&)>;
+    using Setter = std::function<Refusal(ModelParams&, const KeyDesc& key,
+                                         std::string_view value)>;
+    using Getter = std::function<std::string(const ModelParams&)>;
 
-/// A model key: its entry in the key table, and how it is set and printed.
-struct ParamDesc {
-    const KeyDesc* key;
-    Setter set;
-    Getter get;
-};
+    /// A model key: its entry in the key table, and how it is set and printed.
+    struct ParamDesc {
+        const KeyDesc* key;
+        Setter set;
+        Getter get;
+    };
 
-const KeyDesc&
-model_key(const char* name)
-{
-    // Every name below is in the key table; test_key_tables.cpp checks
-    // that the two list the same keys.
-    return *find_key("model", name);
-}
+    const KeyDesc& model_key(const char* name)
+    {
+        // Every name below is in the key table; test_key_tables.cpp checks
+        // that the two list the same keys.
+        return *find_key("model", name);
+    }
 
-Refusal
-vec3_into(const KeyDesc& key, std::string_view value, glm::dvec3& out)
-{
-    double v[3];
-    std::string why = parse_numbers(value, 3, v);
-    if (!why.empty())
-        return { why, key.expected_text() };
-    for (double c : v)
-        if (!key.range.contains(c))
-            return { "is out of range", key.expected_text() };
-    out = glm::dvec3(v[0], v[1], v[2]);
-    return {};
-}
+    Refusal vec3_into(const KeyDesc& key, std::string_view value,
+                      glm::dvec3& out)
+    {
+        double v[3];
+        std::string why = parse_numbers(value, 3, v);
+        if (!why.empty())
+            return { why, key.expected_text() };
+        for (double c : v)
+            if (!key.range.contains(c))
+                return { "is out of range", key.expected_text() };
+        out = glm::dvec3(v[0], v[1], v[2]);
+        return {};
+    }
 
-/// A scalar parameter: `field` picks the double it sets.
-template<typename Field>
-ParamDesc
-number_param(const char* name, Field field)
-{
-    return { &model_key(name),
-             [field](ModelParams& p, const KeyDesc& k, std::string_view v) {
-                 return parse_number(k, v, field(p));
-             },
-             [field](const ModelParams& p) {
-                 return format_number(field(const_cast<ModelParams&>(p)));
-             } };
-}
+    /// A scalar parameter: `field` picks the double it sets.
+    template<typename Field>
+    ParamDesc number_param(const char* name, Field field)
+    {
+        return { &model_key(name),
+                 [field](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                     return parse_number(k, v, field(p));
+                 },
+                 [field](const ModelParams& p) {
+                     return format_number(field(const_cast<ModelParams&>(p)));
+                 } };
+    }
 
-template<typename Field>
-ParamDesc
-vec3_param(const char* name, Field field)
-{
-    return { &model_key(name),
-             [field](ModelParams& p, const KeyDesc& k, std::string_view v) {
-                 return vec3_into(k, v, field(p));
-             },
-             [field](const ModelParams& p) {
-                 return format_vec3(field(const_cast<ModelParams&>(p)));
-             } };
-}
+    template<typename Field> ParamDesc vec3_param(const char* name, Field field)
+    {
+        return { &model_key(name),
+                 [field](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                     return vec3_into(k, v, field(p));
+                 },
+                 [field](const ModelParams& p) {
+                     return format_vec3(field(const_cast<ModelParams&>(p)));
+                 } };
+    }
 
-const std::vector<ParamDesc>&
-param_table()
-{
-    // The model's order: texture (§3-5), shading (§6), translucency (§7).
-    static const std::vector<ParamDesc> table = {
-        { &model_key("terms"),
-          [](ModelParams& p, const KeyDesc& k, std::string_view v) {
-              if (trim(v) == "auto") {
-                  p.texture.terms = 0;
-                  return Refusal();
-              }
-              int64_t n;
-              std::string why = parse_integer(v, n);
-              if (!why.empty())
-                  return Refusal { why, k.expected_text() };
-              if (!k.range.contains(double(n)))
-                  return Refusal { "is out of range", k.expected_text() };
-              p.texture.terms = int(n);
-              return Refusal();
-          },
-          [](const ModelParams& p) {
-              return p.texture.terms == 0 ? std::string("auto")
-                                          : std::to_string(p.texture.terms);
-          } },
-        number_param("fx",
-                     [](ModelParams& p) -> double& { return p.texture.fx; }),
-        number_param("fy",
-                     [](ModelParams& p) -> double& { return p.texture.fy; }),
-        number_param("lacunarity", [](ModelParams& p) -> double& {
-            return p.texture.lacunarity;
-        }),
-        number_param("c1",
-                     [](ModelParams& p) -> double& { return p.texture.c1; }),
-        number_param("gain",
-                     [](ModelParams& p) -> double& { return p.texture.gain; }),
-        { &model_key("t0"),
-          [](ModelParams& p, const KeyDesc& k, std::string_view v) {
-              if (trim(v) == "auto") {
-                  p.texture.t0.reset();
-                  return Refusal();
-              }
-              double t0 = 0;
-              Refusal r = parse_number(k, v, t0);
-              if (!r.refused())
-                  p.texture.t0 = t0;
-              return r;
-          },
-          [](const ModelParams& p) {
-              return p.texture.t0 ? format_number(*p.texture.t0)
-                                  : std::string("auto");
-          } },
-        number_param("phase",
-                     [](ModelParams& p) -> double& { return p.texture.phase; }),
-        number_param("zphase", [](ModelParams& p) -> double& {
-            return p.texture.zphase;
-        }),
-        { &model_key("seed"),
-          [](ModelParams& p, const KeyDesc& k, std::string_view v) {
-              // Any 64-bit integer: signed values keep their two's-complement
-              // bits, so seed=-1 and seed=18446744073709551615 agree.
-              std::string_view t = trim(v);
-              uint64_t u;
-              auto r = std::from_chars(t.data(), t.data() + t.size(), u);
-              if (r.ec == std::errc() && r.ptr == t.data() + t.size()
-                  && !t.empty()) {
-                  p.texture.seed = u;
-                  return Refusal();
-              }
-              int64_t s;
-              std::string why = parse_integer(v, s);
-              if (!why.empty())
-                  return Refusal { why, k.expected_text() };
-              p.texture.seed = uint64_t(s);
-              return Refusal();
-          },
-          [](const ModelParams& p) { return std::to_string(p.texture.seed); } },
-        vec3_param("offset", [](ModelParams& p) -> glm::dvec3& {
-            return p.texture.offset;
-        }),
-        number_param("time",
-                     [](ModelParams& p) -> double& { return p.texture.time; }),
-        vec3_param("wind",
-                   [](ModelParams& p) -> glm::dvec3& { return p.texture.wind; }),
-        number_param("evolve", [](ModelParams& p) -> double& {
-            return p.texture.evolve;
-        }),
-        { &model_key("aa"),
-          [](ModelParams& p, const KeyDesc& k, std::string_view v) {
-              std::string_view t = trim(v);
-              static const std::pair<const char*, AAMode> modes[]
-                  = { { "none", AAMode::None },
-                      { "truncate", AAMode::Truncate },
-                      { "fade", AAMode::Fade },
-                      { "box", AAMode::Box } };
-              for (auto& m : modes)
-                  if (t == m.first) {
-                      p.texture.aa = m.second;
+    const std::vector<ParamDesc>& param_table()
+    {
+        // The model's order: texture (§3-5), shading (§6), translucency (§7).
+        static const std::vector<ParamDesc> table = {
+            { &model_key("terms"),
+              [](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                  if (trim(v) == "auto") {
+                      p.texture.terms = 0;
                       return Refusal();
                   }
-              return Refusal { "is not a mode", k.expected_text() };
-          },
-          [](const ModelParams& p) {
-              return std::string(aa_mode_name(p.texture.aa));
-          } },
-        number_param("aa_cutoff", [](ModelParams& p) -> double& {
-            return p.texture.aa_cutoff;
-        }),
-        { &model_key("aa_phase"),
-          [](ModelParams& p, const KeyDesc& k, std::string_view v) {
-              std::string_view t = trim(v);
-              if (t == "carson")
-                  p.texture.aa_phase = AAPhase::Carson;
-              else if (t == "filter")
-                  p.texture.aa_phase = AAPhase::Filter;
-              else
-                  return Refusal { "is not a mode", k.expected_text() };
-              return Refusal();
-          },
-          [](const ModelParams& p) {
-              return std::string(aa_phase_name(p.texture.aa_phase));
-          } },
-        number_param("ambient", [](ModelParams& p) -> double& {
-            return p.shading.ambient;
-        }),
-        number_param("texmix", [](ModelParams& p) -> double& {
-            return p.shading.texmix;
-        }),
-        number_param("specmix", [](ModelParams& p) -> double& {
-            return p.shading.specmix;
-        }),
-        number_param("shininess", [](ModelParams& p) -> double& {
-            return p.shading.shininess;
-        }),
-        vec3_param("color", [](ModelParams& p) -> glm::dvec3& {
-            return p.shading.color;
-        }),
-        number_param("t1", [](ModelParams& p) -> double& {
-            return p.translucency.t1;
-        }),
-        number_param("t2", [](ModelParams& p) -> double& {
-            return p.translucency.t2;
-        }),
-        number_param("d",
-                     [](ModelParams& p) -> double& { return p.translucency.d; }),
-        { &model_key("coverage"),
-          [](ModelParams& p, const KeyDesc& k, std::string_view v) {
-              if (trim(v) == "unset") {
-                  p.translucency.coverage.reset();
+                  int64_t n;
+                  std::string why = parse_integer(v, n);
+                  if (!why.empty())
+                      return Refusal { why, k.expected_text() };
+                  if (!k.range.contains(double(n)))
+                      return Refusal { "is out of range", k.expected_text() };
+                  p.texture.terms = int(n);
                   return Refusal();
-              }
-              double c  = 0;
-              Refusal r = parse_number(k, v, c);
-              if (!r.refused())
-                  p.translucency.coverage = c;
-              return r;
-          },
-          [](const ModelParams& p) {
-              return p.translucency.coverage
-                         ? format_number(*p.translucency.coverage)
-                         : std::string("unset");
-          } },
-        number_param("aa_widen", [](ModelParams& p) -> double& {
-            return p.translucency.aa_widen;
-        }),
-    };
-    return table;
-}
+              },
+              [](const ModelParams& p) {
+                  return p.texture.terms == 0 ? std::string("auto")
+                                              : std::to_string(p.texture.terms);
+              } },
+            number_param("fx",
+                         [](ModelParams& p) -> double& { return p.texture.fx; }),
+            number_param("fy",
+                         [](ModelParams& p) -> double& { return p.texture.fy; }),
+            number_param("lacunarity",
+                         [](ModelParams& p) -> double& {
+                             return p.texture.lacunarity;
+                         }),
+            number_param("c1",
+                         [](ModelParams& p) -> double& { return p.texture.c1; }),
+            number_param("gain",
+                         [](ModelParams& p) -> double& {
+                             return p.texture.gain;
+                         }),
+            { &model_key("t0"),
+              [](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                  if (trim(v) == "auto") {
+                      p.texture.t0.reset();
+                      return Refusal();
+                  }
+                  double t0 = 0;
+                  Refusal r = parse_number(k, v, t0);
+                  if (!r.refused())
+                      p.texture.t0 = t0;
+                  return r;
+              },
+              [](const ModelParams& p) {
+                  return p.texture.t0 ? format_number(*p.texture.t0)
+                                      : std::string("auto");
+              } },
+            number_param("phase",
+                         [](ModelParams& p) -> double& {
+                             return p.texture.phase;
+                         }),
+            number_param("zphase",
+                         [](ModelParams& p) -> double& {
+                             return p.texture.zphase;
+                         }),
+            { &model_key("seed"),
+              [](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                  // Any 64-bit integer: signed values keep their two's-complement
+                  // bits, so seed=-1 and seed=18446744073709551615 agree.
+                  std::string_view t = trim(v);
+                  uint64_t u;
+                  auto r = std::from_chars(t.data(), t.data() + t.size(), u);
+                  if (r.ec == std::errc() && r.ptr == t.data() + t.size()
+                      && !t.empty()) {
+                      p.texture.seed = u;
+                      return Refusal();
+                  }
+                  int64_t s;
+                  std::string why = parse_integer(v, s);
+                  if (!why.empty())
+                      return Refusal { why, k.expected_text() };
+                  p.texture.seed = uint64_t(s);
+                  return Refusal();
+              },
+              [](const ModelParams& p) {
+                  return std::to_string(p.texture.seed);
+              } },
+            vec3_param("offset",
+                       [](ModelParams& p) -> glm::dvec3& {
+                           return p.texture.offset;
+                       }),
+            number_param("time",
+                         [](ModelParams& p) -> double& {
+                             return p.texture.time;
+                         }),
+            vec3_param("wind",
+                       [](ModelParams& p) -> glm::dvec3& {
+                           return p.texture.wind;
+                       }),
+            number_param("evolve",
+                         [](ModelParams& p) -> double& {
+                             return p.texture.evolve;
+                         }),
+            { &model_key("aa"),
+              [](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                  std::string_view t = trim(v);
+                  static const std::pair<const char*, AAMode> modes[]
+                      = { { "none", AAMode::None },
+                          { "truncate", AAMode::Truncate },
+                          { "fade", AAMode::Fade },
+                          { "box", AAMode::Box } };
+                  for (auto& m : modes)
+                      if (t == m.first) {
+                          p.texture.aa = m.second;
+                          return Refusal();
+                      }
+                  return Refusal { "is not a mode", k.expected_text() };
+              },
+              [](const ModelParams& p) {
+                  return std::string(aa_mode_name(p.texture.aa));
+              } },
+            number_param("aa_cutoff",
+                         [](ModelParams& p) -> double& {
+                             return p.texture.aa_cutoff;
+                         }),
+            { &model_key("aa_phase"),
+              [](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                  std::string_view t = trim(v);
+                  if (t == "carson")
+                      p.texture.aa_phase = AAPhase::Carson;
+                  else if (t == "filter")
+                      p.texture.aa_phase = AAPhase::Filter;
+                  else
+                      return Refusal { "is not a mode", k.expected_text() };
+                  return Refusal();
+              },
+              [](const ModelParams& p) {
+                  return std::string(aa_phase_name(p.texture.aa_phase));
+              } },
+            number_param("ambient",
+                         [](ModelParams& p) -> double& {
+                             return p.shading.ambient;
+                         }),
+            number_param("texmix",
+                         [](ModelParams& p) -> double& {
+                             return p.shading.texmix;
+                         }),
+            number_param("specmix",
+                         [](ModelParams& p) -> double& {
+                             return p.shading.specmix;
+                         }),
+            number_param("shininess",
+                         [](ModelParams& p) -> double& {
+                             return p.shading.shininess;
+                         }),
+            vec3_param("color",
+                       [](ModelParams& p) -> glm::dvec3& {
+                           return p.shading.color;
+                       }),
+            number_param("t1",
+                         [](ModelParams& p) -> double& {
+                             return p.translucency.t1;
+                         }),
+            number_param("t2",
+                         [](ModelParams& p) -> double& {
+                             return p.translucency.t2;
+                         }),
+            number_param("d",
+                         [](ModelParams& p) -> double& {
+                             return p.translucency.d;
+                         }),
+            { &model_key("coverage"),
+              [](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                  if (trim(v) == "unset") {
+                      p.translucency.coverage.reset();
+                      return Refusal();
+                  }
+                  double c  = 0;
+                  Refusal r = parse_number(k, v, c);
+                  if (!r.refused())
+                      p.translucency.coverage = c;
+                  return r;
+              },
+              [](const ModelParams& p) {
+                  return p.translucency.coverage
+                             ? format_number(*p.translucency.coverage)
+                             : std::string("unset");
+              } },
+            number_param("aa_widen",
+                         [](ModelParams& p) -> double& {
+                             return p.translucency.aa_widen;
+                         }),
+        };
+        return table;
+    }
 
-const ParamDesc*
-find_param(std::string_view key)
-{
-    for (const ParamDesc& d : param_table())
-        if (key == d.key->name)
-            return &d;
-    return nullptr;
-}
+    const ParamDesc* find_param(std::string_view key)
+    {
+        for (const ParamDesc& d : param_table())
+            if (key == d.key->name)
+                return &d;
+        return nullptr;
+    }
 
 }  // namespace
 

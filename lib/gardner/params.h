@@ -37,26 +37,26 @@ enum class AAPhase { Carson, Filter };
 
 constexpr int kMaxTerms     = 16;  ///< largest explicit `terms`
 constexpr int kAutoMaxTerms = 24;  ///< model.md §5.4: `terms=auto` stops by then
-constexpr int kAutoKTerms   = 16;  ///< model.md §5.4: K uses the first 16 terms
+constexpr int kAutoKTerms = 16;  ///< model.md §5.4: K uses the first 16 terms
 
 /// model.md §3-4: the texture function.
 struct TextureParams {
     int terms         = 6;  ///< n; 0 stands for `auto` (model.md §5.4)
     double fx         = 1;  ///< base frequency, cycles per unit
     double fy         = 1;
-    double lacunarity = 2;      ///< eq. 4
-    double c1         = 1;      ///< eq. 5
-    double gain       = 0.707;  ///< eq. 5, C(i+1)/C(i)
-    std::optional<double> t0;   ///< unset: `auto` = ΣCi
+    double lacunarity = 2;                   ///< eq. 4
+    double c1         = 1;                   ///< eq. 5
+    double gain       = 0.707;               ///< eq. 5, C(i+1)/C(i)
+    std::optional<double> t0;                ///< unset: `auto` = ΣCi
     double phase  = 1.57079632679489661923;  ///< eq. 6, π/2
     double zphase = 3.14159265358979323846;  ///< eq. 7, π
     uint64_t seed = 0;  ///< 0: the paper's texture (all phases 0)
     glm::dvec3 offset { 0.0 };
-    double time = 0;  ///< model.md §4, seconds
+    double time = 0;          ///< model.md §4, seconds
     glm::dvec3 wind { 0.0 };  ///< units per second
-    double evolve    = 0;  ///< radians per second
+    double evolve    = 0;     ///< radians per second
     AAMode aa        = AAMode::Box;
-    double aa_cutoff = 1;  ///< q of model.md §5.3
+    double aa_cutoff = 1;                ///< q of model.md §5.3
     AAPhase aa_phase = AAPhase::Filter;  ///< model.md §5.2: see AAPhase
 };
 

@@ -14,21 +14,21 @@ namespace gardner {
 
 namespace {
 
-/// What the row kernel (planeview_kernel.inc) needs of one row of a block.
-struct PlaneRowArgs {
-    const float *sinA, *cosA, *sinPY, *cosPY;  ///< PlaneColumns' tables
-    size_t cw;                                 ///< their stride
-    size_t off;                                ///< the block's first column
-    const float *a, *b, *c, *d;                ///< PlaneRows' coefficients
-    float sy0;                                 ///< Sy's row constant
-    int nx, ny;
-    float K, T0, T1, invD;
-    bool double_ramp;  ///< eq. 9 in double, with T1d and Dd
-    double T1d, Dd;
-};
+    /// What the row kernel (planeview_kernel.inc) needs of one row of a block.
+    struct PlaneRowArgs {
+        const float *sinA, *cosA, *sinPY, *cosPY;  ///< PlaneColumns' tables
+        size_t cw;                                 ///< their stride
+        size_t off;                                ///< the block's first column
+        const float *a, *b, *c, *d;                ///< PlaneRows' coefficients
+        float sy0;                                 ///< Sy's row constant
+        int nx, ny;
+        float K, T0, T1, invD;
+        bool double_ramp;  ///< eq. 9 in double, with T1d and Dd
+        double T1d, Dd;
+    };
 
-using PlaneRowKernel = void (*)(const PlaneRowArgs&, int, float*, float*,
-                                float*, float*, std::ptrdiff_t);
+    using PlaneRowKernel = void (*)(const PlaneRowArgs&, int, float*, float*,
+                                    float*, float*, std::ptrdiff_t);
 
 }  // namespace
 
@@ -74,21 +74,20 @@ namespace avx512 {
 
 namespace {
 
-/// The row kernel for `isa`, never one this CPU lacks.
-PlaneRowKernel
-row_kernel_of(PacketIsa isa)
-{
-    if (isa == PacketIsa::Best || !packet_isa_supported(isa)) {
-        isa = packet_isa_supported(PacketIsa::AVX512) ? PacketIsa::AVX512
-              : packet_isa_supported(PacketIsa::AVX2) ? PacketIsa::AVX2
-                                                      : PacketIsa::SSE2;
+    /// The row kernel for `isa`, never one this CPU lacks.
+    PlaneRowKernel row_kernel_of(PacketIsa isa)
+    {
+        if (isa == PacketIsa::Best || !packet_isa_supported(isa)) {
+            isa = packet_isa_supported(PacketIsa::AVX512) ? PacketIsa::AVX512
+                  : packet_isa_supported(PacketIsa::AVX2) ? PacketIsa::AVX2
+                                                          : PacketIsa::SSE2;
+        }
+        switch (isa) {
+        case PacketIsa::AVX512: return avx512::plane_row;
+        case PacketIsa::AVX2: return avx2::plane_row;
+        default: return sse2::plane_row;
+        }
     }
-    switch (isa) {
-    case PacketIsa::AVX512: return avx512::plane_row;
-    case PacketIsa::AVX2: return avx2::plane_row;
-    default: return sse2::plane_row;
-    }
-}
 
 }  // namespace
 
@@ -123,12 +122,12 @@ PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
     } else {
         texture.weights(m_footprint, false, m_wx, &m_nx, m_wy, &m_ny);
     }
-    Ramp ramp = widen_ramp(Ramp { T1, T1, D }, aa_widen,
+    Ramp ramp      = widen_ramp(Ramp { T1, T1, D }, aa_widen,
                            aa_widen > 0
-                               ? texture.removed_variance(m_footprint, false)
-                               : 0.0);
-    m_T1 = ramp.T1;
-    m_D  = ramp.D;
+                                    ? texture.removed_variance(m_footprint, false)
+                                    : 0.0);
+    m_T1           = ramp.T1;
+    m_D            = ramp.D;
     const double K = texture.K();
     if (!(K >= 1e-30 && K <= 1e30) && K > 0 && std::isfinite(K))
         m_scale = std::sqrt(K);
@@ -190,8 +189,8 @@ PlaneView::render(int xbegin, int xend, int ybegin, int yend, float* T,
 void
 PlaneView::columns(int begin, int end, PlaneColumns& out) const
 {
-    const int w = std::max(0, end - begin);
-    const auto& terms = m_texture.terms();
+    const int w        = std::max(0, end - begin);
+    const auto& terms  = m_texture.terms();
     const double phase = m_texture.params().phase;
     const double shift = m_texture.to_texture_space(glm::dvec3(0.0)).x;
     const int nx = m_nx, ny = m_ny;
@@ -208,7 +207,7 @@ PlaneView::columns(int begin, int end, PlaneColumns& out) const
         for (int i = 0; i < std::max(nx, ny); ++i) {
             const auto& t = terms[i];
             if (i < nx) {
-                double a = reduce_cycles(t.fx * x + t.psix);
+                double a                    = reduce_cycles(t.fx * x + t.psix);
                 out.sinA[size_t(i) * w + k] = float(sin2pi_reduced(a));
                 out.cosA[size_t(i) * w + k] = float(cos2pi(a));
             }
@@ -226,8 +225,8 @@ PlaneView::columns(int begin, int end, PlaneColumns& out) const
 void
 PlaneView::rows(int begin, int end, PlaneRows& out) const
 {
-    const int h = std::max(0, end - begin);
-    const auto& terms = m_texture.terms();
+    const int h        = std::max(0, end - begin);
+    const auto& terms  = m_texture.terms();
     const double phase = m_texture.params().phase;
     const double shift = m_texture.to_texture_space(glm::dvec3(0.0)).y;
     const double J0    = m_texture.J0();
@@ -252,7 +251,7 @@ PlaneView::rows(int begin, int end, PlaneRows& out) const
                 if (m_filter) {
                     // wc·C·[g·sin(A + PX) + (1 - g)·J₀·sin A] (texture.h).
                     double g = m_gx[i];
-                    a[i] = float(m_scale * m_wx[i] * t.C
+                    a[i]     = float(m_scale * m_wx[i] * t.C
                                  * (g * std::cos(PX) + (1 - g) * J0));
                     b[i] = float(m_scale * m_wx[i] * t.C * g * std::sin(PX));
                 } else {

@@ -75,9 +75,8 @@ public:
     /// yend), written to `T` and `TR` (either may be null) with strides in
     /// floats between pixels and between rows.  Pixel (xbegin, ybegin) goes
     /// to T[0].
-    void render(int xbegin, int xend, int ybegin, int yend, float* T,
-                float* TR, std::ptrdiff_t xstride,
-                std::ptrdiff_t ystride) const;
+    void render(int xbegin, int xend, int ybegin, int yend, float* T, float* TR,
+                std::ptrdiff_t xstride, std::ptrdiff_t ystride) const;
 
     /// The column tables for columns [begin, end) and the row coefficients
     /// for rows [begin, end), as render() computes them.

@@ -79,7 +79,7 @@ plane_row(const PlaneRowArgs& r, int w, float* __restrict px,
           float* __restrict py, float* T, float* TR, std::ptrdiff_t xstride)
 {
     constexpr int kChunk = 32;  // floats: 2 to 8 vector registers a sum
-    int k0 = 0;
+    int k0               = 0;
     for (; k0 + kChunk <= w; k0 += kChunk)
         plane_sums<kChunk>(r, r.off + size_t(k0), px + k0, py + k0);
     for (; k0 + 8 <= w; k0 += 8)

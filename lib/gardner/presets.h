@@ -31,8 +31,8 @@ struct CloudPreset {
     std::string_view name;         ///< `cirrus`
     std::string_view description;  ///< one line, for the README and errors
     CloudForm form;
-    double altitude;                   ///< metres: plane Z, or cluster base
-    double altitude_min, altitude_max; ///< the class's usual range, metres
+    double altitude;                    ///< metres: plane Z, or cluster base
+    double altitude_min, altitude_max;  ///< the class's usual range, metres
     /// Model keys, `key=value:key=value` (keyvalues.h), for ellipsoids and
     /// planes alike.
     std::string_view keys;
@@ -45,7 +45,7 @@ struct CloudPreset {
     /// Heaped types: the cluster a preset layer builds by default
     /// (cluster.h), metres.
     double footprint = 0, height = 0;
-    int count = 0;
+    int count  = 0;
     bool anvil = false;  ///< cumulonimbus: a flattened top
 };
 

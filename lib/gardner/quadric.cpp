@@ -51,13 +51,12 @@ Quadric::gradient(const glm::dvec3& p) const
 
 namespace {
 
-bool
-fail(std::string* error, const std::string& why)
-{
-    if (error)
-        *error = why;
-    return false;
-}
+    bool fail(std::string* error, const std::string& why)
+    {
+        if (error)
+            *error = why;
+        return false;
+    }
 
 }  // namespace
 
@@ -132,8 +131,8 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
     // Q(c) = Q0 + bᵀc + cᵀAc is a sum of terms that cancel; a value within
     // rounding of their size (about 50 ulps) is a single point, not an
     // ellipsoid; a small ellipsoid far from the origin stays well above it.
-    glm::dvec3 c    = e.m_center;
-    double terms    = std::fabs(Q.c()) + std::fabs(glm::dot(Q.b(), c))
+    glm::dvec3 c = e.m_center;
+    double terms = std::fabs(Q.c()) + std::fabs(glm::dot(Q.b(), c))
                    + std::fabs(glm::dot(c, Q.A() * c));
     if (!(qc < -1e-14 * terms)) {
         fail(error, qc > 1e-14 * terms
@@ -178,10 +177,9 @@ Ellipsoid::from_center_radii(const glm::dvec3& center, const glm::dvec3& radii,
     glm::dmat3 A = R * Dinv2 * glm::transpose(R);
     glm::dvec3 b = -2.0 * (A * center);
     double c     = glm::dot(center, A * center) - 1.0;
-    std::array<double, 10> q = { A[0][0],     A[1][1],     A[2][2],
-                                 2 * A[1][0], 2 * A[2][1], 2 * A[2][0],
-                                 b.x,         b.y,         b.z,
-                                 c };
+    std::array<double, 10> q
+        = { A[0][0],     A[1][1], A[2][2], 2 * A[1][0], 2 * A[2][1],
+            2 * A[2][0], b.x,     b.y,     b.z,         c };
     return from_coefficients(q, error);
 }
 
@@ -192,8 +190,7 @@ Ellipsoid::translated(const glm::dvec3& t, std::string* error) const
 {
     glm::dmat3 A = m_quadric.A();
     glm::dvec3 b = m_quadric.b() - 2.0 * (A * t);
-    double c     = m_quadric.c() - glm::dot(m_quadric.b(), t)
-               + glm::dot(t, A * t);
+    double c = m_quadric.c() - glm::dot(m_quadric.b(), t) + glm::dot(t, A * t);
     std::array<double, 10> q = m_quadric.q;
     q[6] = b.x, q[7] = b.y, q[8] = b.z, q[9] = c;
     return from_coefficients(q, error);

@@ -25,8 +25,8 @@ struct Quadric {
 
     double eval(const glm::dvec3& p) const;
     glm::dvec3 gradient(const glm::dvec3& p) const;  ///< ∇Q = 2Ap + b
-    glm::dmat3 A() const;  ///< symmetric quadratic part
-    glm::dvec3 b() const;  ///< (Q7, Q8, Q9)
+    glm::dmat3 A() const;              ///< symmetric quadratic part
+    glm::dvec3 b() const;              ///< (Q7, Q8, Q9)
     double c() const { return q[9]; }  ///< Q0
 };
 

@@ -28,8 +28,8 @@ shade(const ShadingParams& p, double Id, double Is, double It)
 /// What a sun transmittance τ = exp(-σℓ) (`shadow_density`, model.md
 /// §10.9) multiplies in eq. 8.
 enum class ShadowTerms {
-    Direct,       ///< Id and Is: the ambient and texture terms stay
-    DirectTexture ///< Id, Is and It: only the ambient term stays
+    Direct,        ///< Id and Is: the ambient and texture terms stay
+    DirectTexture  ///< Id, Is and It: only the ambient term stays
 };
 
 /// eq. 8 under a sun transmittance `sun` in [0, 1] (model.md §10.9):
@@ -66,8 +66,8 @@ phong(const glm::dvec3& N, const glm::dvec3& L, const glm::dvec3& V,
 /// eq. 8 at a surface point with unit normal N, unit vector V towards the
 /// eye and unit vector L towards the light: Lambert's Id, Phong's Is.
 inline double
-shade_surface(const ShadingParams& p, const glm::dvec3& N,
-              const glm::dvec3& V, const glm::dvec3& L, double It)
+shade_surface(const ShadingParams& p, const glm::dvec3& N, const glm::dvec3& V,
+              const glm::dvec3& L, double It)
 {
     return shade(p, lambert(N, L), phong(N, L, V, p.shininess), It);
 }

@@ -15,35 +15,33 @@ namespace gardner {
 
 namespace {
 
-/// intersect_sky_plane() of `ray` without V and the distance, which
-/// render() needs only for I, or not at all: false where the ray misses the
-/// plane.
-bool
-hit_sky_plane(const Ray& ray, double altitude, glm::dvec3& P,
-              Footprint& footprint)
-{
-    double s = (altitude - ray.o.z) / ray.d.z;  // eq. 1: Z - A = 0
-    // Rays with d.z = 0 give ±inf or NaN and fail here, as do rays that
-    // leave the plane behind them.
-    if (!(s > 0) || !std::isfinite(s))
-        return false;
-    P = ray.o + s * ray.d;
-    // The plane's normal faces the camera; its sign does not change the
-    // differentials.
-    glm::dvec3 N(0.0, 0.0, ray.o.z < altitude ? -1.0 : 1.0);
-    glm::dvec3 dPdu, dPdv;
-    hit_differentials(ray, s, N, dPdu, dPdv);
-    footprint = footprint_from_derivatives(dPdu, dPdv);
-    return true;
-}
+    /// intersect_sky_plane() of `ray` without V and the distance, which
+    /// render() needs only for I, or not at all: false where the ray misses the
+    /// plane.
+    bool hit_sky_plane(const Ray& ray, double altitude, glm::dvec3& P,
+                       Footprint& footprint)
+    {
+        double s = (altitude - ray.o.z) / ray.d.z;  // eq. 1: Z - A = 0
+        // Rays with d.z = 0 give ±inf or NaN and fail here, as do rays that
+        // leave the plane behind them.
+        if (!(s > 0) || !std::isfinite(s))
+            return false;
+        P = ray.o + s * ray.d;
+        // The plane's normal faces the camera; its sign does not change the
+        // differentials.
+        glm::dvec3 N(0.0, 0.0, ray.o.z < altitude ? -1.0 : 1.0);
+        glm::dvec3 dPdu, dPdv;
+        hit_differentials(ray, s, N, dPdu, dPdv);
+        footprint = footprint_from_derivatives(dPdu, dPdv);
+        return true;
+    }
 
 }  // namespace
 
 
 
 std::optional<PlaneHit>
-intersect_sky_plane(const Camera& camera, double altitude, double px,
-                    double py)
+intersect_sky_plane(const Camera& camera, double altitude, double px, double py)
 {
     Ray ray = camera.generate_ray(px, py);
     PlaneHit hit;
@@ -76,46 +74,46 @@ SkyView::SkyView(const GardnerTexture& texture, double T1, double D,
 
 namespace {
 
-/// One row's hits on the plane, in column order: what the packets take.
-/// The rays are intersect_sky_plane()'s, from RayRows.
-struct RowHits {
-    int n = 0;
-    RayRows rays;
-    std::vector<int> column;
-    std::vector<double> X, Y;
-    std::vector<Footprint> fp;
-    std::vector<glm::dvec3> V;  ///< when I is wanted
+    /// One row's hits on the plane, in column order: what the packets take.
+    /// The rays are intersect_sky_plane()'s, from RayRows.
+    struct RowHits {
+        int n = 0;
+        RayRows rays;
+        std::vector<int> column;
+        std::vector<double> X, Y;
+        std::vector<Footprint> fp;
+        std::vector<glm::dvec3> V;  ///< when I is wanted
 
-    RowHits(const Camera& camera, int xbegin, int xend, bool want_V)
-        : rays(camera, xbegin, xend)
-    {
-        const int width = std::max(xend - xbegin, 0);
-        column.resize(width);
-        X.resize(width);
-        Y.resize(width);
-        fp.resize(width);
-        V.resize(want_V ? width : 0);
-    }
-
-    /// The hits of pixels [xbegin, xend) of row j.
-    void find(double altitude, int xbegin, int xend, int j)
-    {
-        n = 0;
-        rays.set_row(j);
-        for (int i = xbegin; i < xend; ++i) {
-            const Ray ray = rays.ray(i - xbegin);
-            glm::dvec3 P;
-            if (!hit_sky_plane(ray, altitude, P, fp[n]))
-                continue;
-            if (!V.empty())
-                V[n] = -glm::normalize(ray.d);  // as intersect_sky_plane()
-            column[n] = i;
-            X[n]      = P.x;
-            Y[n]      = P.y;
-            ++n;
+        RowHits(const Camera& camera, int xbegin, int xend, bool want_V)
+            : rays(camera, xbegin, xend)
+        {
+            const int width = std::max(xend - xbegin, 0);
+            column.resize(width);
+            X.resize(width);
+            Y.resize(width);
+            fp.resize(width);
+            V.resize(want_V ? width : 0);
         }
-    }
-};
+
+        /// The hits of pixels [xbegin, xend) of row j.
+        void find(double altitude, int xbegin, int xend, int j)
+        {
+            n = 0;
+            rays.set_row(j);
+            for (int i = xbegin; i < xend; ++i) {
+                const Ray ray = rays.ray(i - xbegin);
+                glm::dvec3 P;
+                if (!hit_sky_plane(ray, altitude, P, fp[n]))
+                    continue;
+                if (!V.empty())
+                    V[n] = -glm::normalize(ray.d);  // as intersect_sky_plane()
+                column[n] = i;
+                X[n]      = P.x;
+                Y[n]      = P.y;
+                ++n;
+            }
+        }
+    };
 
 }  // namespace
 
@@ -134,9 +132,8 @@ SkyView::translucency_at(double t, double s2) const
 
 
 void
-SkyView::render(int xbegin, int xend, int ybegin, int yend, float* T,
-                float* TR, float* I, std::ptrdiff_t xstride,
-                std::ptrdiff_t ystride) const
+SkyView::render(int xbegin, int xend, int ybegin, int yend, float* T, float* TR,
+                float* I, std::ptrdiff_t xstride, std::ptrdiff_t ystride) const
 {
     const glm::dvec3 N(0.0, 0.0,
                        m_camera.position().z < m_altitude ? -1.0 : 1.0);
@@ -191,9 +188,9 @@ SkyView::render_plain(int xbegin, int xend, int ybegin, int yend, float* T,
                                                j + 0.5)) {
                 // One evaluation of the weights for T and σ² (model.md §5.5).
                 double s2 = 0;
-                t  = m_texture.eval2d(hit->P.x, hit->P.y, hit->footprint,
-                                      m_aa_widen > 0 ? &s2 : nullptr);
-                tr = translucency_at(t, s2);
+                t         = m_texture.eval2d(hit->P.x, hit->P.y, hit->footprint,
+                                     m_aa_widen > 0 ? &s2 : nullptr);
+                tr        = translucency_at(t, s2);
                 if (I)
                     in = shade_surface(m_shading, N, hit->V, m_sun, t);
             }

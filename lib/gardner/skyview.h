@@ -20,10 +20,10 @@ namespace gardner {
 
 /// One pixel's ray where it meets the sky plane.
 struct PlaneHit {
-    glm::dvec3 P { 0.0 };   ///< the hit point (world)
-    glm::dvec3 V { 0.0 };   ///< unit vector from P towards the eye
-    Footprint footprint;    ///< model.md §5.1 at P: a = dP/du, b = dP/dv
-    double distance = 0;    ///< |P - eye|
+    glm::dvec3 P { 0.0 };  ///< the hit point (world)
+    glm::dvec3 V { 0.0 };  ///< unit vector from P towards the eye
+    Footprint footprint;   ///< model.md §5.1 at P: a = dP/du, b = dP/dv
+    double distance = 0;   ///< |P - eye|
 };
 
 /// Where the ray of pixel position (px, py) meets the plane Z = altitude in
@@ -42,8 +42,8 @@ public:
     SkyView(const GardnerTexture& texture, double T1, double D,
             const Camera& camera, double altitude,
             const ShadingParams& shading = ShadingParams(),
-            const glm::dvec3& sun = glm::dvec3(0.0, 0.0, 1.0),
-            double aa_widen = 0);
+            const glm::dvec3& sun        = glm::dvec3(0.0, 0.0, 1.0),
+            double aa_widen              = 0);
 
     /// T, TR and I (eq. 3, 9, 8) for pixels [xbegin, xend) × [ybegin,
     /// yend), strided as PlaneView::render(); any output may be null.
@@ -53,9 +53,8 @@ public:
     /// (GardnerTexture::eval2d_packet()), so a pixel is render_plain()'s
     /// but for T within kPacketTolerance under `aa=box`, whatever the
     /// window or tile it is rendered in.
-    void render(int xbegin, int xend, int ybegin, int yend, float* T,
-                float* TR, float* I, std::ptrdiff_t xstride,
-                std::ptrdiff_t ystride) const;
+    void render(int xbegin, int xend, int ybegin, int yend, float* T, float* TR,
+                float* I, std::ptrdiff_t xstride, std::ptrdiff_t ystride) const;
 
     /// render() with GardnerTexture::eval2d() at each pixel, the plain path
     /// (for tests and gardner-bench).

@@ -30,32 +30,31 @@ footprint_from_derivatives(const glm::dvec3& dPdu, const glm::dvec3& dPdv)
 
 namespace {
 
-inline double
-weight(AAMode mode, double q, double rho)
-{
-    switch (mode) {
-    case AAMode::None: return 1.0;
-    case AAMode::Truncate: return rho <= q * kPi ? 1.0 : 0.0;
-    case AAMode::Fade: return 1.0 - smoothstep(q * kPi, 2 * q * kPi, rho);
-    case AAMode::Box: return rho < kTwoPi * q ? sinc(rho / 2) : 0.0;
+    inline double weight(AAMode mode, double q, double rho)
+    {
+        switch (mode) {
+        case AAMode::None: return 1.0;
+        case AAMode::Truncate: return rho <= q * kPi ? 1.0 : 0.0;
+        case AAMode::Fade: return 1.0 - smoothstep(q * kPi, 2 * q * kPi, rho);
+        case AAMode::Box: return rho < kTwoPi * q ? sinc(rho / 2) : 0.0;
+        }
+        return 1.0;
     }
-    return 1.0;
-}
 
-/// model.md §5.1, §5.3: the weight of the sinusoid of angular frequency k
-/// over the parallelogram spanned by a and b.
-inline double
-weight(AAMode mode, double q, const glm::dvec3& k, const Footprint& fp)
-{
-    double wu  = glm::dot(k, fp.a), wv = glm::dot(k, fp.b);
-    double rho = std::max(std::fabs(wu), std::fabs(wv));
-    if (mode != AAMode::Box)
-        return weight(mode, q, rho);
-    // The box filter of sin(k·p + c) over p + s·a + t·b, s, t in
-    // [-1/2, 1/2]: sinc(ω_u/2)·sinc(ω_v/2).  Past 2π·q it stops, as the
-    // one-dimensional box does.
-    return rho < kTwoPi * q ? sinc(wu / 2) * sinc(wv / 2) : 0.0;
-}
+    /// model.md §5.1, §5.3: the weight of the sinusoid of angular frequency k
+    /// over the parallelogram spanned by a and b.
+    inline double weight(AAMode mode, double q, const glm::dvec3& k,
+                         const Footprint& fp)
+    {
+        double wu = glm::dot(k, fp.a), wv = glm::dot(k, fp.b);
+        double rho = std::max(std::fabs(wu), std::fabs(wv));
+        if (mode != AAMode::Box)
+            return weight(mode, q, rho);
+        // The box filter of sin(k·p + c) over p + s·a + t·b, s, t in
+        // [-1/2, 1/2]: sinc(ω_u/2)·sinc(ω_v/2).  Past 2π·q it stops, as the
+        // one-dimensional box does.
+        return rho < kTwoPi * q ? sinc(wu / 2) * sinc(wv / 2) : 0.0;
+    }
 
 }  // namespace
 
@@ -106,10 +105,18 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
             sumC += t.C;
         // model.md §3: seed 0 is the paper's texture, every phase 0.
         bool seeded = params.seed != 0;
-        t.phix = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PhiX)) : 0;
-        t.phiy = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PhiY)) : 0;
-        t.psix = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PsiX)) : 0;
-        t.psiy = seeded ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PsiY)) : 0;
+        t.phix      = seeded
+                          ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PhiX))
+                          : 0;
+        t.phiy      = seeded
+                          ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PhiY))
+                          : 0;
+        t.psix      = seeded
+                          ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PsiX))
+                          : 0;
+        t.psiy      = seeded
+                          ? hash_to_unit(phase_hash(params.seed, i, PhaseSlot::PsiY))
+                          : 0;
         // model.md §4, implementation-defined rate: term i's ψ advance
         // evolve·time·lac^((i-1)/2) radians.  It grows more slowly than the
         // frequency (lac^(i-1)), so evolution is not a translation: small
@@ -124,7 +131,7 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
     // aa_phase=filter's carriers (libstdc++'s C++17 special functions).
     tex.m_J0  = std::cyl_bessel_j(0.0, params.phase);
     tex.m_J0z = std::cyl_bessel_j(0.0, params.zphase);
-    tex.m_K  = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
+    tex.m_K   = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
     // Each value is in range alone, but their products may not be: the
     // highest term's frequency fx·lacunarity^(n-1) and the amplitudes'
     // sum must stay finite, and K positive.
@@ -145,8 +152,8 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
     // texture coordinates of the origin times the highest frequency are
     // products of accepted values: each must stay finite (a sine of an
     // infinite argument is NaN).
-    const Term& top = tex.m_terms.back();
-    const double f_max = std::max(top.fx, top.fy);
+    const Term& top          = tex.m_terms.back();
+    const double f_max       = std::max(top.fx, top.fy);
     const double advance_max = params.evolve * params.time
                                * std::pow(params.lacunarity, 0.5 * (n - 1));
     const glm::dvec3 shift = params.offset + params.wind * params.time;
@@ -198,7 +205,7 @@ GardnerTexture::weights(const Footprint& fp, bool three_d, double* wx, int* nx,
 {
     const double phase = m_params.phase, zphase = m_params.zphase;
     int n = int(m_terms.size());
-    *nx = *ny = n;
+    *nx = *ny   = n;
     bool x_done = false, y_done = false;
     for (int i = 0; i < n; ++i) {
         const Term& t = m_terms[i];
@@ -238,8 +245,8 @@ GardnerTexture::eval(const glm::dvec3& p, bool three_d, const double* wx,
     // Term by term, as loops over the terms that g++ vectorises: the phase
     // terms of eq. 6 (and 7) first, then the sines of the two series.
     const double phase = m_params.phase, zphase = m_params.zphase;
-    const int n        = std::max(nx, ny);
-    const Term* t      = m_terms.data();
+    const int n   = std::max(nx, ny);
+    const Term* t = m_terms.data();
     double PX[kAutoMaxTerms], PY[kAutoMaxTerms];
     for (int i = 0; i < n; ++i) {
         PX[i] = phase * sin2pi(t[i].fy * (0.5 * p.y) + t[i].phiy);  // eq. 6
@@ -272,8 +279,8 @@ GardnerTexture::filter_weights(const Footprint& fp, bool three_d,
     // model.md §5.2: every weight is that of one sinusoid's frequency
     // vector over the footprint (§5.3).
     auto weight_of = [this, &fp](double kx, double ky, double kz) {
-        return weight(m_params.aa, m_params.aa_cutoff,
-                      glm::dvec3(kx, ky, kz), fp);
+        return weight(m_params.aa, m_params.aa_cutoff, glm::dvec3(kx, ky, kz),
+                      fp);
     };
     const int n = int(m_terms.size());
     w.nx = w.ny = n;
@@ -281,7 +288,7 @@ GardnerTexture::filter_weights(const Footprint& fp, bool three_d,
     for (int i = 0; i < n; ++i) {
         const Term& t = m_terms[i];
         double FX = kTwoPi * t.fx, FY = kTwoPi * t.fy;
-        w.gz[i]   = three_d ? weight_of(0, 0, FX / 2) : 1.0;  // eq. 7, along z
+        w.gz[i] = three_d ? weight_of(0, 0, FX / 2) : 1.0;  // eq. 7, along z
         if (!x_done) {
             w.wcx[i] = weight_of(FX, 0, 0);      // the carrier along x
             w.gx[i]  = weight_of(0, FY / 2, 0);  // PX_i varies along y
@@ -307,22 +314,21 @@ GardnerTexture::filter_weights(const Footprint& fp, bool three_d,
 
 namespace {
 
-/// One filtered term (cycles): carrier `a`, modulations m1 = β1·sin θ1 and
-/// m2 = β2·sin θ2 already in cycles, sideband weights g1, g2 and carriers
-/// J₀(β1), J₀(β2).
-double
-filtered_term(double a, double m1, double g1, double j1, double m2, double g2,
-              double j2)
-{
-    double v = g1 * g2 * sin2pi(a + m1 + m2);
-    if (g1 < 1)
-        v += (1 - g1) * g2 * j1 * sin2pi(a + m2);
-    if (g2 < 1)
-        v += g1 * (1 - g2) * j2 * sin2pi(a + m1);
-    if (g1 < 1 && g2 < 1)
-        v += (1 - g1) * (1 - g2) * j1 * j2 * sin2pi(a);
-    return v;
-}
+    /// One filtered term (cycles): carrier `a`, modulations m1 = β1·sin θ1 and
+    /// m2 = β2·sin θ2 already in cycles, sideband weights g1, g2 and carriers
+    /// J₀(β1), J₀(β2).
+    double filtered_term(double a, double m1, double g1, double j1, double m2,
+                         double g2, double j2)
+    {
+        double v = g1 * g2 * sin2pi(a + m1 + m2);
+        if (g1 < 1)
+            v += (1 - g1) * g2 * j1 * sin2pi(a + m2);
+        if (g2 < 1)
+            v += g1 * (1 - g2) * j2 * sin2pi(a + m1);
+        if (g1 < 1 && g2 < 1)
+            v += (1 - g1) * (1 - g2) * j1 * j2 * sin2pi(a);
+        return v;
+    }
 
 }  // namespace
 
@@ -334,7 +340,7 @@ GardnerTexture::eval_filtered(const glm::dvec3& p, bool three_d,
 {
     constexpr double kInvTwoPi = 1.0 / kTwoPi;
     const double phase = m_params.phase, zphase = m_params.zphase;
-    const Term* t      = m_terms.data();
+    const Term* t = m_terms.data();
     double Sx = 0, Sy = 0;
     for (int i = 0; i < std::max(w.nx, w.ny); ++i) {
         // eq. 7's modulation, shared by both series (0 in 2-D).
@@ -484,8 +490,8 @@ GardnerTexture::to_string() const
     std::snprintf(buf, sizeof(buf), " K=%.9g T0=%.9g terms:", m_K, m_T0);
     s += buf;
     for (const Term& t : m_terms) {
-        std::snprintf(buf, sizeof(buf), " (fx=%.9g fy=%.9g C=%.9g)", t.fx,
-                      t.fy, t.C);
+        std::snprintf(buf, sizeof(buf), " (fx=%.9g fy=%.9g C=%.9g)", t.fx, t.fy,
+                      t.C);
         s += buf;
     }
     return s + " ]";

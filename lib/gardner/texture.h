@@ -34,7 +34,11 @@ struct Footprint {
     /// the same (ω_u, ω_v) up to sign as under one axis-aligned box (the
     /// plane view's a = (Δx, 0, 0), b = (0, Δy, 0), model.md §5.6).
     Footprint(double dx_, double dy_, double dz_)
-        : a(dx_, 0.0, dz_), b(0.0, dy_, 0.0), dx(dx_), dy(dy_), dz(dz_)
+        : a(dx_, 0.0, dz_)
+        , b(0.0, dy_, 0.0)
+        , dx(dx_)
+        , dy(dy_)
+        , dz(dz_)
     {
     }
 };

@@ -19,27 +19,27 @@ namespace gardner {
 
 namespace {
 
-/// What the kernel needs of a texture, as scalars.
-struct PacketModel {
-    const GardnerTexture::Term* terms;
-    int n;
-    bool three_d;
-    AAMode mode;
-    double q_pi, two_q_pi, cut;  ///< qπ, 2qπ (truncate, fade), 2πq (box)
-    bool small_cut;              ///< aa_cutoff <= 1: box sincs of |u| < π
-    double phase, zphase, J0, J0z, K, T0;
-    /// FX_i/2 == FX_(i-1) bit for bit (and FY's), as with lacunarity 2.
-    bool half_is_prev_x[kAutoMaxTerms], half_is_prev_y[kAutoMaxTerms];
-};
+    /// What the kernel needs of a texture, as scalars.
+    struct PacketModel {
+        const GardnerTexture::Term* terms;
+        int n;
+        bool three_d;
+        AAMode mode;
+        double q_pi, two_q_pi, cut;  ///< qπ, 2qπ (truncate, fade), 2πq (box)
+        bool small_cut;              ///< aa_cutoff <= 1: box sincs of |u| < π
+        double phase, zphase, J0, J0z, K, T0;
+        /// FX_i/2 == FX_(i-1) bit for bit (and FY's), as with lacunarity 2.
+        bool half_is_prev_x[kAutoMaxTerms], half_is_prev_y[kAutoMaxTerms];
+    };
 
-/// One packet's samples lane by lane: texture-space position, footprint.
-struct PacketIn {
-    double x[8], y[8], z[8];
-    double ax[8], ay[8], az[8], bx[8], by[8], bz[8];
-};
+    /// One packet's samples lane by lane: texture-space position, footprint.
+    struct PacketIn {
+        double x[8], y[8], z[8];
+        double ax[8], ay[8], az[8], bx[8], by[8], bz[8];
+    };
 
-using PacketKernel = void (*)(const PacketModel&, const PacketIn&, double*,
-                              double*);
+    using PacketKernel = void (*)(const PacketModel&, const PacketIn&, double*,
+                                  double*);
 
 }  // namespace
 
@@ -92,42 +92,39 @@ namespace avx512 {
 
 namespace {
 
-PacketIsa
-best_isa()
-{
-    static const PacketIsa best = [] {
-        __builtin_cpu_init();
-        if (__builtin_cpu_supports("avx512f"))
-            return PacketIsa::AVX512;
-        if (__builtin_cpu_supports("avx2"))
-            return PacketIsa::AVX2;
-        return PacketIsa::SSE2;
-    }();
-    return best;
-}
-
-PacketKernel
-kernel_of(PacketIsa isa)
-{
-    if (isa == PacketIsa::AVX512 && best_isa() != PacketIsa::AVX512)
-        isa = PacketIsa::Best;  // never an instruction this CPU lacks
-    if (isa == PacketIsa::AVX2 && best_isa() == PacketIsa::SSE2)
-        isa = PacketIsa::Best;
-    switch (isa == PacketIsa::Best ? best_isa() : isa) {
-    case PacketIsa::AVX512: return avx512::filtered_packet;
-    case PacketIsa::AVX2: return avx2::filtered_packet;
-    default: return sse2::filtered_packet;
+    PacketIsa best_isa()
+    {
+        static const PacketIsa best = [] {
+            __builtin_cpu_init();
+            if (__builtin_cpu_supports("avx512f"))
+                return PacketIsa::AVX512;
+            if (__builtin_cpu_supports("avx2"))
+                return PacketIsa::AVX2;
+            return PacketIsa::SSE2;
+        }();
+        return best;
     }
-}
 
-bool
-finite_sample(const glm::dvec3& p, const Footprint& fp)
-{
-    double s = 0;
-    for (int c = 0; c < 3; ++c)
-        s += 0.0 * p[c] + 0.0 * fp.a[c] + 0.0 * fp.b[c];
-    return s == 0.0;  // NaN where any of them is infinite or NaN
-}
+    PacketKernel kernel_of(PacketIsa isa)
+    {
+        if (isa == PacketIsa::AVX512 && best_isa() != PacketIsa::AVX512)
+            isa = PacketIsa::Best;  // never an instruction this CPU lacks
+        if (isa == PacketIsa::AVX2 && best_isa() == PacketIsa::SSE2)
+            isa = PacketIsa::Best;
+        switch (isa == PacketIsa::Best ? best_isa() : isa) {
+        case PacketIsa::AVX512: return avx512::filtered_packet;
+        case PacketIsa::AVX2: return avx2::filtered_packet;
+        default: return sse2::filtered_packet;
+        }
+    }
+
+    bool finite_sample(const glm::dvec3& p, const Footprint& fp)
+    {
+        double s = 0;
+        for (int c = 0; c < 3; ++c)
+            s += 0.0 * p[c] + 0.0 * fp.a[c] + 0.0 * fp.b[c];
+        return s == 0.0;  // NaN where any of them is infinite or NaN
+    }
 
 }  // namespace
 
@@ -192,20 +189,19 @@ GardnerTexture::eval_packet(PacketIsa isa, bool three_d, const glm::dvec3* P,
 {
     if (m_params.aa_phase != AAPhase::Filter) {
         for (int k = 0; k < n; ++k)
-            T[k] = eval_at(to_texture_space(three_d ? P[k]
-                                                    : glm::dvec3(P[k].x,
-                                                                 P[k].y, 0.0)),
+            T[k] = eval_at(to_texture_space(
+                               three_d ? P[k] : glm::dvec3(P[k].x, P[k].y, 0.0)),
                            three_d, fp[k], removed ? removed + k : nullptr);
         return;
     }
     PacketModel model;
-    model.terms    = m_terms.data();
-    model.n        = int(m_terms.size());
-    model.three_d  = three_d;
-    model.mode     = m_params.aa;
-    model.q_pi     = m_params.aa_cutoff * kPi;  // as weight() of texture.cpp
-    model.two_q_pi = 2 * m_params.aa_cutoff * kPi;
-    model.cut      = kTwoPi * m_params.aa_cutoff;
+    model.terms     = m_terms.data();
+    model.n         = int(m_terms.size());
+    model.three_d   = three_d;
+    model.mode      = m_params.aa;
+    model.q_pi      = m_params.aa_cutoff * kPi;  // as weight() of texture.cpp
+    model.two_q_pi  = 2 * m_params.aa_cutoff * kPi;
+    model.cut       = kTwoPi * m_params.aa_cutoff;
     model.small_cut = m_params.aa_cutoff <= 1;
     for (int i = 0; i < model.n; ++i) {
         // The frequencies as filter_weights() forms them.
@@ -215,12 +211,12 @@ GardnerTexture::eval_packet(PacketIsa isa, bool three_d, const glm::dvec3* P,
         model.half_is_prev_x[i] = i > 0 && F(i, false) / 2 == F(i - 1, false);
         model.half_is_prev_y[i] = i > 0 && F(i, true) / 2 == F(i - 1, true);
     }
-    model.phase    = m_params.phase;
-    model.zphase   = m_params.zphase;
-    model.J0       = m_J0;
-    model.J0z      = m_J0z;
-    model.K        = m_K;
-    model.T0       = m_T0;
+    model.phase         = m_params.phase;
+    model.zphase        = m_params.zphase;
+    model.J0            = m_J0;
+    model.J0z           = m_J0z;
+    model.K             = m_K;
+    model.T0            = m_T0;
     PacketKernel kernel = kernel_of(isa);
 
     PacketIn in;
@@ -233,7 +229,7 @@ GardnerTexture::eval_packet(PacketIsa isa, bool three_d, const glm::dvec3* P,
             // infinite or NaN input, whose weights the plain path's
             // arithmetic alone decides, is evaluated there, its lane
             // given the footprint 0.
-            const int s = k + (l < m ? l : 0);
+            const int s  = k + (l < m ? l : 0);
             glm::dvec3 p = P[s];
             if (!three_d)
                 p.z = 0.0;

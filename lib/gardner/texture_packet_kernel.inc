@@ -100,9 +100,8 @@ GARDNER_VINLINE vd
 sinc_v(vd u)
 {
     constexpr double kInvTwoPi = 1.0 / kTwoPi;
-    vd r    = reduce_cycles_v(u * kInvTwoPi);
-    vd half = (vd)(((vm)r & (long long)0x8000000000000000ULL)
-                   | (vm)splat(0.5));
+    vd r                       = reduce_cycles_v(u * kInvTwoPi);
+    vd half = (vd)(((vm)r & (long long)0x8000000000000000ULL) | (vm)splat(0.5));
     vd f    = vabs(r) > 0.25 ? half - r : r;
     vd x    = kTwoPi * f;
     vd x2   = x * x;
@@ -195,9 +194,9 @@ filtered_term_3d(vd a, vd m1, vd g1, double j1, vd m2, vd g2, double j2)
 {
     vd v  = g1 * g2 * sin2pi_v(a + m1 + m2);
     vm c1 = g1 < 1.0, c2 = g2 < 1.0;
-    v     = c1 ? v + (1.0 - g1) * g2 * j1 * sin2pi_v(a + m2) : v;
-    v     = c2 ? v + g1 * (1.0 - g2) * j2 * sin2pi_v(a + m1) : v;
-    v     = (c1 & c2) ? v + (1.0 - g1) * (1.0 - g2) * j1 * j2 * sin2pi_v(a) : v;
+    v = c1 ? v + (1.0 - g1) * g2 * j1 * sin2pi_v(a + m2) : v;
+    v = c2 ? v + g1 * (1.0 - g2) * j2 * sin2pi_v(a + m1) : v;
+    v = (c1 & c2) ? v + (1.0 - g1) * (1.0 - g2) * j1 * j2 * sin2pi_v(a) : v;
     return v;
 }
 
@@ -206,7 +205,7 @@ GARDNER_VINLINE void
 filtered_lanes(const PacketModel& m, const PacketIn& in, int c, double* T_out,
                double* removed_out)
 {
-    constexpr double kInvTwoPi = 1.0 / kTwoPi;
+    constexpr double kInvTwoPi    = 1.0 / kTwoPi;
     const GardnerTexture::Term* t = m.terms;
     const vd x = load(in.x + c), y = load(in.y + c), z = load(in.z + c);
     const vd ax = load(in.ax + c), ay = load(in.ay + c), az = load(in.az + c);
@@ -224,14 +223,14 @@ filtered_lanes(const PacketModel& m, const PacketIn& in, int c, double* T_out,
         // model.md §5.2: the carriers' weights and their modulations'.  A
         // modulation's frequency FY_i/2 that is term i-1's FY (lacunarity
         // 2) has the weight already computed for term i-1's carrier.
-        vd wcx = weight_v(m, FX * ax, FX * bx, nz_cx);
-        vd wcy = weight_v(m, FY * ay, FY * by, nz_cy);
-        vd gx  = m.half_is_prev_y[i]
-                     ? wcy_prev
-                     : weight_v(m, (FY / 2) * ay, (FY / 2) * by, nz);
-        vd gy  = m.half_is_prev_x[i]
-                     ? wcx_prev
-                     : weight_v(m, (FX / 2) * ax, (FX / 2) * bx, nz);
+        vd wcx   = weight_v(m, FX * ax, FX * bx, nz_cx);
+        vd wcy   = weight_v(m, FY * ay, FY * by, nz_cy);
+        vd gx    = m.half_is_prev_y[i]
+                       ? wcy_prev
+                       : weight_v(m, (FY / 2) * ay, (FY / 2) * by, nz);
+        vd gy    = m.half_is_prev_x[i]
+                       ? wcx_prev
+                       : weight_v(m, (FX / 2) * ax, (FX / 2) * bx, nz);
         wcx_prev = wcx;
         wcy_prev = wcy;
         alive_x &= nz_cx;
@@ -243,10 +242,8 @@ filtered_lanes(const PacketModel& m, const PacketIn& in, int c, double* T_out,
             mz = m.zphase * sin2pi_v(t[i].fx * (0.5 * z)) * kInvTwoPi;
         }
         // eq. 6: PX_i and PY_i, in cycles.
-        vd mx = m.phase * sin2pi_v(t[i].fy * (0.5 * y) + t[i].phiy)
-                * kInvTwoPi;
-        vd my = m.phase * sin2pi_v(t[i].fx * (0.5 * x) + t[i].phix)
-                * kInvTwoPi;
+        vd mx = m.phase * sin2pi_v(t[i].fy * (0.5 * y) + t[i].phiy) * kInvTwoPi;
+        vd my = m.phase * sin2pi_v(t[i].fx * (0.5 * x) + t[i].phix) * kInvTwoPi;
         vd cx = t[i].fx * x + t[i].psix;  // the carriers, A of texture.h
         vd cy = t[i].fy * y + t[i].psiy;
         vd vx, vy;
@@ -268,8 +265,8 @@ filtered_lanes(const PacketModel& m, const PacketIn& in, int c, double* T_out,
                 ex    = ex * ez;
                 ey    = ey * ez;
             }
-            vd kx = alive_x ? ex * (1.0 - (1.0 - gx * gx) * sj) : zero;
-            vd ky = alive_y ? ey * (1.0 - (1.0 - gy * gy) * sj) : zero;
+            vd kx     = alive_x ? ex * (1.0 - (1.0 - gx * gx) * sj) : zero;
+            vd ky     = alive_y ? ey * (1.0 - (1.0 - gy * gy) * sj) : zero;
             double c2 = t[i].C * t[i].C / 2;
             Vx += c2 * kx;
             Vy += c2 * ky;
@@ -290,7 +287,7 @@ filtered_lanes(const PacketModel& m, const PacketIn& in, int c, double* T_out,
             Ry += c2 * (1.0 - zero);
         }
         double T02 = m.T0 * m.T0;
-        vd R = m.K * m.K * ((T02 + Vy) * Rx + (T02 + Vx) * Ry + Rx * Ry);
+        vd R       = m.K * m.K * ((T02 + Vy) * Rx + (T02 + Vx) * Ry + Rx * Ry);
         store(removed_out + c, R);
     }
 }

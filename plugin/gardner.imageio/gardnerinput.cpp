@@ -153,12 +153,12 @@ add_key_attribute(ImageSpec& spec, const gardner::KeyValue& kv)
         if ((count == 1 || count == 3 || count == 4)
             && gardner::parse_numbers(v, count, d).empty()) {
             const bool colour = kv.key == "color" || kv.key == "sun_color";
-            TypeDesc type = count == 1 ? TypeDesc(TypeDesc::DOUBLE)
-                            : count == 4
-                                ? TypeDesc(TypeDesc::DOUBLE, 4)
-                                : TypeDesc(TypeDesc::DOUBLE, TypeDesc::VEC3,
+            TypeDesc type     = count == 1 ? TypeDesc(TypeDesc::DOUBLE)
+                                : count == 4
+                                    ? TypeDesc(TypeDesc::DOUBLE, 4)
+                                    : TypeDesc(TypeDesc::DOUBLE, TypeDesc::VEC3,
                                            colour ? TypeDesc::COLOR
-                                                  : TypeDesc::VECTOR);
+                                                      : TypeDesc::VECTOR);
             spec.attribute(name, type, d);
             return;
         }
@@ -249,9 +249,9 @@ private:
         }
         // Made outside the lock, so threads needing different blocks make
         // them at once; two making the same block make the same bits.
-        auto table     = std::make_shared<Table>();
-        const int b    = block * gardner::PlaneView::kBlock;
-        const int e    = std::min(size, b + gardner::PlaneView::kBlock);
+        auto table  = std::make_shared<Table>();
+        const int b = block * gardner::PlaneView::kBlock;
+        const int e = std::min(size, b + gardner::PlaneView::kBlock);
         if constexpr (std::is_same_v<Table, gardner::PlaneColumns>)
             view.columns(b, e, *table);
         else
@@ -261,8 +261,7 @@ private:
         if (!inserted.second)
             return inserted.first->second;
         m_bytes += table->bytes();
-        m_order.emplace_back(std::is_same_v<Table, gardner::PlaneColumns>,
-                             key);
+        m_order.emplace_back(std::is_same_v<Table, gardner::PlaneColumns>, key);
         while (m_bytes > kMaxBytes && m_order.size() > 1) {
             auto [is_column, old] = m_order.front();
             m_order.pop_front();
@@ -347,14 +346,14 @@ public:
         return read_native_scanlines(subimage, miplevel, y, y + 1, z, 0,
                                      m_topspec.nchannels, data);
     }
-    bool read_native_scanlines(int subimage, int miplevel, int ybegin,
-                               int yend, int z, void* data) override
+    bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend,
+                               int z, void* data) override
     {
         return read_native_scanlines(subimage, miplevel, ybegin, yend, z, 0,
                                      m_topspec.nchannels, data);
     }
-    bool read_native_scanlines(int subimage, int miplevel, int ybegin,
-                               int yend, int z, int chbegin, int chend,
+    bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend,
+                               int z, int chbegin, int chend,
                                void* data) override;
     bool read_native_tile(int subimage, int miplevel, int x, int y, int z,
                           void* data) override;
@@ -362,17 +361,16 @@ public:
     /// Pixels in the native type, contiguous (read_image()'s and
     /// ImageBuf's usual request) render straight into the host's buffer;
     /// ImageInput's version would render into a scratch buffer and copy.
-    bool read_scanlines(int subimage, int miplevel, int ybegin, int yend,
-                        int z, int chbegin, int chend, TypeDesc format,
-                        void* data, stride_t xstride = AutoStride,
+    bool read_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
+                        int chbegin, int chend, TypeDesc format, void* data,
+                        stride_t xstride = AutoStride,
                         stride_t ystride = AutoStride) override;
     bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend,
                            int ybegin, int yend, int zbegin, int zend,
                            void* data) override
     {
-        return read_native_tiles(subimage, miplevel, xbegin, xend, ybegin,
-                                 yend, zbegin, zend, 0, m_topspec.nchannels,
-                                 data);
+        return read_native_tiles(subimage, miplevel, xbegin, xend, ybegin, yend,
+                                 zbegin, zend, 0, m_topspec.nchannels, data);
     }
     bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend,
                            int ybegin, int yend, int zbegin, int zend,
@@ -385,11 +383,11 @@ private:
     std::optional<gardner::GardnerTexture> m_texture;  ///< built from it
     /// The plane view's tables (they refer to *m_texture).
     mutable PlaneTables m_tables;
-    double m_T1 = 0;          ///< resolved threshold (eq. 9)
-    int m_nlevels = 0;        ///< MIP levels served
-    ImageSpec m_topspec;      ///< level 0
-    int m_subimage = -1;      ///< current subimage
-    int m_miplevel = -1;      ///< current MIP level
+    double m_T1   = 0;    ///< resolved threshold (eq. 9)
+    int m_nlevels = 0;    ///< MIP levels served
+    ImageSpec m_topspec;  ///< level 0
+    int m_subimage = -1;  ///< current subimage
+    int m_miplevel = -1;  ///< current MIP level
 
     /// Reset everything to the initial state.
     void init()
@@ -425,10 +423,7 @@ private:
 
     /// model.md §8: level m is max(1, W>>m) × max(1, H>>m).
     int level_width(int m) const { return std::max(1, m_request.width >> m); }
-    int level_height(int m) const
-    {
-        return std::max(1, m_request.height >> m);
-    }
+    int level_height(int m) const { return std::max(1, m_request.height >> m); }
 
     /// The caller's subimage/level/region/channels are those of this image.
     bool check_read(int subimage, int miplevel, int xbegin, int xend,
@@ -529,7 +524,7 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     // The fingerprint hashes every resolved key and the version: it changes
     // whenever a pixel could.
     std::vector<gardner::KeyValue> resolved = m_request.resolved();
-    std::string canonical = "gardner " GARDNER_VERSION "\n";
+    std::string canonical                   = "gardner " GARDNER_VERSION "\n";
     for (const auto& kv : resolved)
         canonical += kv.key + "=" + kv.value + "\n";
     std::string sha1 = SHA1::digest(canonical.data(), canonical.size());
@@ -538,12 +533,13 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     const auto& r = m_request;
     m_nlevels     = 1;
     if (r.mip)
-        while (level_width(m_nlevels - 1) > 1 || level_height(m_nlevels - 1) > 1)
+        while (level_width(m_nlevels - 1) > 1
+               || level_height(m_nlevels - 1) > 1)
             ++m_nlevels;
 
     ImageSpec& s = m_topspec;
-    s = ImageSpec(r.width, r.height, int(r.channels.size()),
-                  native_type(r.type));
+    s            = ImageSpec(r.width, r.height, int(r.channels.size()),
+                             native_type(r.type));
     s.channelnames.clear();
     for (gardner::Channel c : r.channels)
         s.channelnames.emplace_back(gardner::channel_name(c));
@@ -584,7 +580,8 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
         s.attribute("oiio:ColorSpace", "Linear");
     if (r.mip) {
         s.attribute("textureformat", "Plain Texture");
-        s.attribute("wrapmodes", r.tileable ? "periodic,periodic" : "black,black");
+        s.attribute("wrapmodes",
+                    r.tileable ? "periodic,periodic" : "black,black");
     }
 
     bool ok = seek_subimage(0, 0);
@@ -603,12 +600,12 @@ GardnerInput::seek_subimage(int subimage, int miplevel)
         return true;
     if (subimage != 0 || miplevel < 0 || miplevel >= m_nlevels)
         return false;  // one subimage; levels only as far as 1×1
-    m_subimage        = subimage;
-    m_miplevel        = miplevel;
-    m_spec            = m_topspec;
-    m_spec.width      = level_width(miplevel);
-    m_spec.height     = level_height(miplevel);
-    m_spec.full_width = m_spec.width;
+    m_subimage         = subimage;
+    m_miplevel         = miplevel;
+    m_spec             = m_topspec;
+    m_spec.width       = level_width(miplevel);
+    m_spec.height      = level_height(miplevel);
+    m_spec.full_width  = m_spec.width;
     m_spec.full_height = m_spec.height;
     return true;
 }
@@ -653,8 +650,8 @@ GardnerInput::read_native_scanlines(int subimage, int miplevel, int ybegin,
                                     void* data)
 {
     lock_guard lock(*this);
-    if (!check_read(subimage, miplevel, 0, level_width(miplevel), ybegin,
-                    yend, z, z + 1, chbegin, chend))
+    if (!check_read(subimage, miplevel, 0, level_width(miplevel), ybegin, yend,
+                    z, z + 1, chbegin, chend))
         return false;
     stride_t ystride = stride_t(level_width(miplevel)) * (chend - chbegin)
                        * m_topspec.format.size();
@@ -677,11 +674,11 @@ GardnerInput::read_scanlines(int subimage, int miplevel, int ybegin, int yend,
     if ((format != TypeUnknown && format != native)
         || (xstride != AutoStride && xstride != pixel) || !data) {
         return ImageInput::read_scanlines(subimage, miplevel, ybegin, yend, z,
-                                          chbegin, chend, format, data,
-                                          xstride, ystride);
+                                          chbegin, chend, format, data, xstride,
+                                          ystride);
     }
-    if (!check_read(subimage, miplevel, 0, level_width(miplevel), ybegin,
-                    yend, z, z + 1, chbegin, chend))
+    if (!check_read(subimage, miplevel, 0, level_width(miplevel), ybegin, yend,
+                    z, z + 1, chbegin, chend))
         return false;
     if (ystride == AutoStride)
         ystride = pixel * level_width(miplevel);
@@ -741,8 +738,9 @@ GardnerInput::read_native_tiles(int subimage, int miplevel, int xbegin,
     if (!check_read(subimage, miplevel, xbegin, xclip, ybegin, yclip, zbegin,
                     zend, chbegin, chend))
         return false;
-    const size_t pixel_bytes = size_t(chend - chbegin) * m_topspec.format.size();
-    const stride_t ystride   = stride_t(pixel_bytes) * (xend - xbegin);
+    const size_t pixel_bytes = size_t(chend - chbegin)
+                               * m_topspec.format.size();
+    const stride_t ystride = stride_t(pixel_bytes) * (xend - xbegin);
     if (xclip < xend || yclip < yend)
         std::memset(data, 0, size_t(ystride) * (yend - ybegin));
     render_region(miplevel, xbegin, xclip, ybegin, yclip, chbegin, chend,
@@ -818,13 +816,13 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
                 *m_texture, m_T1, D, level_width(m), level_height(m),
                 r.resolved_window(), r.model.translucency.aa_widen);
         });
-        constexpr int B = gardner::PlaneView::kBlock;
+        constexpr int B                = gardner::PlaneView::kBlock;
         for (int y0 = ybegin; y0 < yend;) {
             auto rows    = m_tables.rows(view, m, y0 / B);
             const int y1 = std::min(yend, rows->end);
             for (int x0 = xbegin; x0 < xend;) {
-                auto cols    = m_tables.columns(view, m, x0 / B);
-                const int x1 = std::min(xend, cols->end);
+                auto cols       = m_tables.columns(view, m, x0 / B);
+                const int x1    = std::min(xend, cols->end);
                 const size_t at = size_t(y0 - ybegin) * w + (x0 - xbegin);
                 view.render(*cols, *rows, x0, x1, y0, y1, T.data() + at,
                             TR.data() + at, 1, w);
@@ -845,9 +843,10 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
         glm::dvec3 forward, up;
         gardner::Camera::orientation(r.sky.heading, r.sky.pitch, r.sky.roll,
                                      forward, up);
-        auto camera = gardner::Camera::pinhole(
-            glm::dvec3(0.0, 0.0, r.sky.camera_height), forward, up, r.sky.fov,
-            level_width(m), level_height(m));
+        auto camera = gardner::Camera::pinhole(glm::dvec3(0.0, 0.0,
+                                                          r.sky.camera_height),
+                                               forward, up, r.sky.fov,
+                                               level_width(m), level_height(m));
         gardner::SkyView view(*m_texture, m_T1, D, *camera, r.sky.altitude,
                               r.model.shading, r.sun,
                               r.model.translucency.aa_widen);
@@ -858,15 +857,15 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
     // Assemble the requested channels, one channel at a time along the row
     // (float goes straight into the caller's buffer), then convert each row
     // to the native type.
-    const int nch       = chend - chbegin;
-    const glm::dvec3 rgb = r.model.shading.color * r.sun_color;
+    const int nch         = chend - chbegin;
+    const glm::dvec3 rgb  = r.model.shading.color * r.sun_color;
     const TypeDesc format = m_topspec.format;
     const bool direct     = format == TypeFloat;
     if (!direct && row.size() < size_t(w) * nch)
         row.resize(size_t(w) * nch);
     for (int j = 0; j < h; ++j) {
-        float* out = direct ? reinterpret_cast<float*>(data + j * ystride)
-                            : row.data();
+        float* out      = direct ? reinterpret_cast<float*>(data + j * ystride)
+                                 : row.data();
         const float* t  = T.data() + size_t(j) * w;
         const float* tr = TR.data() + size_t(j) * w;
         const float* in = need_I ? I.data() + size_t(j) * w : nullptr;

@@ -20,405 +20,389 @@ namespace gardner {
 
 namespace {
 
-/// `WxH` with both sides in the key's range.
-std::string
-parse_size(const KeyDesc& key, std::string_view value, int& w, int& h)
-{
-    const std::string expected = key.expected_text();
-    size_t x                   = value.find('x');
-    if (x == std::string_view::npos)
-        return bad_value_message(key.name, value, "is not of the form WxH",
-                                 expected);
-    int64_t iw = 0, ih = 0;
-    std::string why = parse_integer(value.substr(0, x), iw);
-    if (why.empty())
-        why = parse_integer(value.substr(x + 1), ih);
-    if (!why.empty())
-        return bad_value_message(key.name, value, "has a side that " + why,
-                                 expected);
-    if (!key.range.contains(double(iw)) || !key.range.contains(double(ih)))
-        return bad_value_message(key.name, value, "is out of range",
-                                 expected);
-    w = int(iw);
-    h = int(ih);
-    return {};
-}
-
-std::string
-parse_flag(const KeyDesc& key, std::string_view value, bool& out)
-{
-    std::string_view t = trim(value);
-    if (t == "0" || t == "1") {
-        out = t == "1";
-        return {};
-    }
-    return bad_value_message(key.name, value, "is not 0 or 1",
-                             key.expected_text());
-}
-
-std::string
-parse_channels(const KeyDesc& key, std::string_view value,
-               std::vector<Channel>& out)
-{
-    const std::string expected = key.expected_text();
-    std::string_view t = trim(value);
-    if (t == "rgba") {
-        out = { Channel::R, Channel::G, Channel::B, Channel::A };
-        return {};
-    }
-    static const std::pair<const char*, Channel> names[]
-        = { { "T", Channel::T }, { "TR", Channel::TR }, { "A", Channel::A },
-            { "I", Channel::I }, { "R", Channel::R },   { "G", Channel::G },
-            { "B", Channel::B } };
-    std::vector<Channel> list;
-    size_t start = 0;
-    while (start <= t.size()) {
-        size_t comma          = t.find(',', start);
-        std::string_view item = trim(t.substr(start, comma - start));
-        if (item.empty())
-            return bad_value_message(key.name, value,
-                                     t.empty() ? "is empty"
-                                               : "has an empty channel name",
+    /// `WxH` with both sides in the key's range.
+    std::string parse_size(const KeyDesc& key, std::string_view value, int& w,
+                           int& h)
+    {
+        const std::string expected = key.expected_text();
+        size_t x                   = value.find('x');
+        if (x == std::string_view::npos)
+            return bad_value_message(key.name, value, "is not of the form WxH",
                                      expected);
-        bool found = false;
-        for (auto& n : names)
-            if (item == n.first) {
-                for (Channel c : list)
-                    if (c == n.second)
-                        return bad_value_message(key.name, value,
-                                                 "repeats '" + std::string(item)
-                                                     + "'",
-                                                 expected);
-                list.push_back(n.second);
-                found = true;
-            }
-        if (!found)
-            return bad_value_message(key.name, value,
-                                     "has the unknown channel '"
-                                         + std::string(item) + "'",
+        int64_t iw = 0, ih = 0;
+        std::string why = parse_integer(value.substr(0, x), iw);
+        if (why.empty())
+            why = parse_integer(value.substr(x + 1), ih);
+        if (!why.empty())
+            return bad_value_message(key.name, value, "has a side that " + why,
                                      expected);
-        if (comma == std::string_view::npos)
-            break;
-        start = comma + 1;
-    }
-    out = list;
-    return {};
-}
-
-std::string
-unknown_key_message(std::string_view key, std::string_view value)
-{
-    std::string m = "unknown key '" + std::string(key) + "' (in '"
-                    + std::string(key) + "=" + std::string(value)
-                    + "'); expected one of ";
-    bool first = true;
-    for (const std::string& k : key_names("view")) {
-        m += (first ? "" : ", ") + k;
-        first = false;
-    }
-    for (const std::string& k : model_keys())
-        m += ", " + k;
-    return m;
-}
-
-/// Split the REST form: base, then `&`-separated pairs after the first `?`.
-/// Not OpenImageIO's Strutil::get_rest_arguments(), whose std::map keeps
-/// the last of a key given twice and sorts the pairs, and which refuses
-/// an empty pair without saying which: here pairs stay in order (so
-/// apply_keys() refuses a repeated key and reports the first bad pair as
-/// written), empty pairs are skipped as `::` is in the colon form, and
-/// keys and values are trimmed.  Neither decodes %-escapes.
-std::string
-split_rest(std::string_view name, std::string& base,
-           std::vector<KeyValue>& pairs)
-{
-    size_t q = name.find('?');
-    base     = std::string(name.substr(0, q));
-    if (q == std::string_view::npos)
-        return {};
-    for (std::string_view p : OIIO::Strutil::splitsv(name.substr(q + 1), "&")) {
-        std::string err = append_key_value(p, pairs);
-        if (!err.empty())
-            return err;
-    }
-    return {};
-}
-
-/// A pair of a name and where it was read: "FILE:LINE: " for a preset
-/// file's line, "" for the name itself; messages start with it.
-struct SourcedKey {
-    KeyValue pair;
-    std::string at;
-    std::string file;  ///< the preset file's path; "" for the name's keys
-};
-
-std::vector<SourcedKey>
-from_name(const std::vector<KeyValue>& pairs)
-{
-    std::vector<SourcedKey> keys;
-    for (const KeyValue& kv : pairs)
-        keys.push_back({ kv, std::string(), std::string() });
-    return keys;
-}
-
-/// The UTF-8 byte-order mark, U+FEFF.
-constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
-
-/// The `key = value` lines of a preset file, appended to `out`.
-std::string
-read_preset_lines(const std::string& path, std::vector<SourcedKey>& out)
-{
-    std::ifstream in(path);
-    if (!in) {
-        std::string why = errno ? std::strerror(errno) : "cannot be opened";
-        return "cannot read preset file '" + path + "': " + why;
-    }
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-        ++number;
-        std::string_view l = line;
-        // A UTF-8 byte-order mark, as some editors write, is not part of
-        // the first key.
-        if (number == 1 && l.substr(0, kUtf8Bom.size()) == kUtf8Bom)
-            l.remove_prefix(kUtf8Bom.size());
-        l                  = trim(l.substr(0, l.find('#')));
-        if (l.empty())
-            continue;
-        size_t eq      = l.find('=');
-        std::string at = path + ":" + std::to_string(number) + ": ";
-        if (eq == std::string_view::npos || trim(l.substr(0, eq)).empty())
-            return at + "'" + std::string(l)
-                   + "' is not of the form key = value";
-        out.push_back({ { std::string(trim(l.substr(0, eq))),
-                          std::string(trim(l.substr(eq + 1))) },
-                        at, path });
-    }
-    if (in.bad())
-        return "cannot read preset file '" + path + "'";
-    return {};
-}
-
-/// Apply `keys` in order, except the cloud type: `preset` goes first,
-/// wherever it stands, so that every other key overrides its keys.
-std::string
-apply_keys(ImageRequest& r, const std::vector<SourcedKey>& keys)
-{
-    // One rule for names, preset files and scenes: a key given twice in
-    // one place is refused, as it would silently keep one of two values.
-    // A name's key over a preset file's (`p.gardner?seed=4`) overrides it:
-    // the two come from different places.
-    for (size_t i = 0; i < keys.size(); ++i)
-        for (size_t j = 0; j < i; ++j)
-            if (keys[j].pair.key == keys[i].pair.key
-                && keys[j].file == keys[i].file && keys[i].pair.key != "preset")
-                return keys[i].at + "key '" + keys[i].pair.key
-                       + "' is given twice ('" + keys[j].pair.value
-                       + "' and '" + keys[i].pair.value
-                       + "'); each key may appear once in "
-                       + (keys[i].file.empty() ? "a name"
-                                               : "a preset file");
-    const SourcedKey* preset = nullptr;
-    for (const SourcedKey& k : keys) {
-        if (k.pair.key != "preset")
-            continue;
-        if (preset)
-            return k.at
-                   + bad_value_message("preset", k.pair.value,
-                                       "is a second cloud type (the name "
-                                       "already gives '"
-                                           + preset->pair.value + "')",
-                                       "one preset per name");
-        preset = &k;
-    }
-    if (preset) {
-        std::string err = apply_key(r, "preset", preset->pair.value);
-        if (!err.empty())
-            return preset->at + err;
-    }
-    for (const SourcedKey& k : keys) {
-        if (&k == preset)
-            continue;
-        std::string err = apply_key(r, k.pair.key, k.pair.value);
-        if (!err.empty())
-            return k.at + err;
-    }
-    return {};
-}
-
-/// How each view key (the key table's section "view") is set; its range
-/// and what it accepts are its entry's.
-struct ViewKeyReader {
-    const char* name;
-    std::string (*set)(ImageRequest& r, const KeyDesc& key,
-                       std::string_view value);
-};
-
-std::string
-set_preset(ImageRequest& r, const KeyDesc& key, std::string_view value)
-{
-    std::string_view t = trim(value);
-    if (t == "none") {
-        r.preset = nullptr;
-        return {};
-    }
-    const CloudPreset* p = find_cloud_preset(t);
-    if (!p)
-        return bad_value_message(key.name, value, "is not a cloud type",
-                                 "one of " + cloud_preset_names()
-                                     + ", or 'none'");
-    std::string err = apply_cloud_preset(*p, true, r.model);
-    if (!err.empty())  // a table entry that does not parse: a bug
-        return "key 'preset': cloud type '" + std::string(p->name)
-               + "': " + err;
-    r.preset       = p;
-    r.sky.altitude = p->altitude;
-    return {};
-}
-
-std::string
-set_window(ImageRequest& r, const KeyDesc& key, std::string_view value)
-{
-    const std::string expected = key.expected_text();
-    double v[4];
-    std::string why = parse_numbers(value, 4, v);
-    if (!why.empty())
-        return bad_value_message(key.name, value, why, expected);
-    if (v[0] == v[2] || v[1] == v[3])
-        return bad_value_message(key.name, value, "is empty", expected);
-    // Each corner is finite, but a side like 1e308 - -1e308 is not: the
-    // footprint |x1-x0|/W would be inf and every pixel NaN.
-    if (!std::isfinite(v[2] - v[0]) || !std::isfinite(v[3] - v[1]))
-        return bad_value_message(key.name, value, "is too large", expected);
-    r.window = Window { v[0], v[1], v[2], v[3] };
-    return {};
-}
-
-std::string
-set_view(ImageRequest& r, const KeyDesc& key, std::string_view value)
-{
-    std::string_view t = trim(value);
-    if (t == "plane" || t == "sky") {
-        r.view = t == "sky" ? View::Sky : View::Plane;
-        return {};
-    }
-    return bad_value_message(key.name, value, "is not a view",
-                             key.expected_text());
-}
-
-std::string
-set_type(ImageRequest& r, const KeyDesc& key, std::string_view value)
-{
-    static const std::pair<const char*, PixelType> types[]
-        = { { "float", PixelType::Float },
-            { "half", PixelType::Half },
-            { "uint16", PixelType::UInt16 },
-            { "uint8", PixelType::UInt8 } };
-    for (auto& t : types)
-        if (trim(value) == t.first) {
-            r.type = t.second;
-            return {};
-        }
-    return bad_value_message(key.name, value, "is not a supported type",
-                             key.expected_text());
-}
-
-std::string
-set_tile(ImageRequest& r, const KeyDesc& key, std::string_view value)
-{
-    // `none`, as resolved() writes scanlines, so its keys read back.
-    if (trim(value) == "none") {
-        r.tile_width = r.tile_height = 0;
-        return {};
-    }
-    return parse_size(key, value, r.tile_width, r.tile_height);
-}
-
-std::string
-set_sun(ImageRequest& r, const KeyDesc& key, std::string_view value)
-{
-    const std::string expected = key.expected_text();
-    double v[3];
-    std::string why = parse_numbers(value, 3, v);
-    if (!why.empty())
-        return bad_value_message(key.name, value, why, expected);
-    glm::dvec3 s(v[0], v[1], v[2]);
-    if (!(glm::length(s) > 0))
-        return bad_value_message(key.name, value, "is zero", expected);
-    r.sun = glm::normalize(s);
-    return {};
-}
-
-std::string
-set_sun_color(ImageRequest& r, const KeyDesc& key, std::string_view value)
-{
-    const std::string expected = key.expected_text();
-    double v[3];
-    std::string why = parse_numbers(value, 3, v);
-    if (!why.empty())
-        return bad_value_message(key.name, value, why, expected);
-    for (double c : v)
-        if (!key.range.contains(c))
+        if (!key.range.contains(double(iw)) || !key.range.contains(double(ih)))
             return bad_value_message(key.name, value, "is out of range",
                                      expected);
-    r.sun_color = glm::dvec3(v[0], v[1], v[2]);
-    return {};
-}
+        w = int(iw);
+        h = int(ih);
+        return {};
+    }
 
-const std::vector<ViewKeyReader>&
-view_key_readers()
-{
-    using K = const KeyDesc&;
-    using V = std::string_view;
-    static const std::vector<ViewKeyReader> readers = {
-        { "preset", set_preset },
-        { "res",
-          [](ImageRequest& r, K k, V v) {
-              return parse_size(k, v, r.width, r.height);
-          } },
-        { "window", set_window },
-        { "view", set_view },
-        { "camera_height",
-          [](ImageRequest& r, K k, V v) {
-              return set_number(k, v, r.sky.camera_height);
-          } },
-        { "heading",
-          [](ImageRequest& r, K k, V v) {
-              return set_number(k, v, r.sky.heading);
-          } },
-        { "pitch",
-          [](ImageRequest& r, K k, V v) {
-              return set_number(k, v, r.sky.pitch);
-          } },
-        { "roll",
-          [](ImageRequest& r, K k, V v) {
-              return set_number(k, v, r.sky.roll);
-          } },
-        { "fov",
-          [](ImageRequest& r, K k, V v) {
-              return set_number(k, v, r.sky.fov);
-          } },
-        { "altitude",
-          [](ImageRequest& r, K k, V v) {
-              return set_number(k, v, r.sky.altitude);
-          } },
-        { "channels",
-          [](ImageRequest& r, K k, V v) {
-              return parse_channels(k, v, r.channels);
-          } },
-        { "type", set_type },
-        { "tile", set_tile },
-        { "mip",
-          [](ImageRequest& r, K k, V v) { return parse_flag(k, v, r.mip); } },
-        { "tileable",
-          [](ImageRequest& r, K k, V v) {
-              return parse_flag(k, v, r.tileable);
-          } },
-        { "sun", set_sun },
-        { "sun_color", set_sun_color },
+    std::string parse_flag(const KeyDesc& key, std::string_view value,
+                           bool& out)
+    {
+        std::string_view t = trim(value);
+        if (t == "0" || t == "1") {
+            out = t == "1";
+            return {};
+        }
+        return bad_value_message(key.name, value, "is not 0 or 1",
+                                 key.expected_text());
+    }
+
+    std::string parse_channels(const KeyDesc& key, std::string_view value,
+                               std::vector<Channel>& out)
+    {
+        const std::string expected = key.expected_text();
+        std::string_view t         = trim(value);
+        if (t == "rgba") {
+            out = { Channel::R, Channel::G, Channel::B, Channel::A };
+            return {};
+        }
+        static const std::pair<const char*, Channel> names[]
+            = { { "T", Channel::T }, { "TR", Channel::TR }, { "A", Channel::A },
+                { "I", Channel::I }, { "R", Channel::R },   { "G", Channel::G },
+                { "B", Channel::B } };
+        std::vector<Channel> list;
+        size_t start = 0;
+        while (start <= t.size()) {
+            size_t comma          = t.find(',', start);
+            std::string_view item = trim(t.substr(start, comma - start));
+            if (item.empty())
+                return bad_value_message(key.name, value,
+                                         t.empty()
+                                             ? "is empty"
+                                             : "has an empty channel name",
+                                         expected);
+            bool found = false;
+            for (auto& n : names)
+                if (item == n.first) {
+                    for (Channel c : list)
+                        if (c == n.second)
+                            return bad_value_message(key.name, value,
+                                                     "repeats '"
+                                                         + std::string(item)
+                                                         + "'",
+                                                     expected);
+                    list.push_back(n.second);
+                    found = true;
+                }
+            if (!found)
+                return bad_value_message(key.name, value,
+                                         "has the unknown channel '"
+                                             + std::string(item) + "'",
+                                         expected);
+            if (comma == std::string_view::npos)
+                break;
+            start = comma + 1;
+        }
+        out = list;
+        return {};
+    }
+
+    std::string unknown_key_message(std::string_view key,
+                                    std::string_view value)
+    {
+        std::string m = "unknown key '" + std::string(key) + "' (in '"
+                        + std::string(key) + "=" + std::string(value)
+                        + "'); expected one of ";
+        bool first = true;
+        for (const std::string& k : key_names("view")) {
+            m += (first ? "" : ", ") + k;
+            first = false;
+        }
+        for (const std::string& k : model_keys())
+            m += ", " + k;
+        return m;
+    }
+
+    /// Split the REST form: base, then `&`-separated pairs after the first `?`.
+    /// Not OpenImageIO's Strutil::get_rest_arguments(), whose std::map keeps
+    /// the last of a key given twice and sorts the pairs, and which refuses
+    /// an empty pair without saying which: here pairs stay in order (so
+    /// apply_keys() refuses a repeated key and reports the first bad pair as
+    /// written), empty pairs are skipped as `::` is in the colon form, and
+    /// keys and values are trimmed.  Neither decodes %-escapes.
+    std::string split_rest(std::string_view name, std::string& base,
+                           std::vector<KeyValue>& pairs)
+    {
+        size_t q = name.find('?');
+        base     = std::string(name.substr(0, q));
+        if (q == std::string_view::npos)
+            return {};
+        for (std::string_view p :
+             OIIO::Strutil::splitsv(name.substr(q + 1), "&")) {
+            std::string err = append_key_value(p, pairs);
+            if (!err.empty())
+                return err;
+        }
+        return {};
+    }
+
+    /// A pair of a name and where it was read: "FILE:LINE: " for a preset
+    /// file's line, "" for the name itself; messages start with it.
+    struct SourcedKey {
+        KeyValue pair;
+        std::string at;
+        std::string file;  ///< the preset file's path; "" for the name's keys
     };
-    return readers;
-}
+
+    std::vector<SourcedKey> from_name(const std::vector<KeyValue>& pairs)
+    {
+        std::vector<SourcedKey> keys;
+        for (const KeyValue& kv : pairs)
+            keys.push_back({ kv, std::string(), std::string() });
+        return keys;
+    }
+
+    /// The UTF-8 byte-order mark, U+FEFF.
+    constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+    /// The `key = value` lines of a preset file, appended to `out`.
+    std::string read_preset_lines(const std::string& path,
+                                  std::vector<SourcedKey>& out)
+    {
+        std::ifstream in(path);
+        if (!in) {
+            std::string why = errno ? std::strerror(errno) : "cannot be opened";
+            return "cannot read preset file '" + path + "': " + why;
+        }
+        std::string line;
+        int number = 0;
+        while (std::getline(in, line)) {
+            ++number;
+            std::string_view l = line;
+            // A UTF-8 byte-order mark, as some editors write, is not part of
+            // the first key.
+            if (number == 1 && l.substr(0, kUtf8Bom.size()) == kUtf8Bom)
+                l.remove_prefix(kUtf8Bom.size());
+            l = trim(l.substr(0, l.find('#')));
+            if (l.empty())
+                continue;
+            size_t eq      = l.find('=');
+            std::string at = path + ":" + std::to_string(number) + ": ";
+            if (eq == std::string_view::npos || trim(l.substr(0, eq)).empty())
+                return at + "'" + std::string(l)
+                       + "' is not of the form key = value";
+            out.push_back({ { std::string(trim(l.substr(0, eq))),
+                              std::string(trim(l.substr(eq + 1))) },
+                            at,
+                            path });
+        }
+        if (in.bad())
+            return "cannot read preset file '" + path + "'";
+        return {};
+    }
+
+    /// Apply `keys` in order, except the cloud type: `preset` goes first,
+    /// wherever it stands, so that every other key overrides its keys.
+    std::string apply_keys(ImageRequest& r, const std::vector<SourcedKey>& keys)
+    {
+        // One rule for names, preset files and scenes: a key given twice in
+        // one place is refused, as it would silently keep one of two values.
+        // A name's key over a preset file's (`p.gardner?seed=4`) overrides it:
+        // the two come from different places.
+        for (size_t i = 0; i < keys.size(); ++i)
+            for (size_t j = 0; j < i; ++j)
+                if (keys[j].pair.key == keys[i].pair.key
+                    && keys[j].file == keys[i].file
+                    && keys[i].pair.key != "preset")
+                    return keys[i].at + "key '" + keys[i].pair.key
+                           + "' is given twice ('" + keys[j].pair.value
+                           + "' and '" + keys[i].pair.value
+                           + "'); each key may appear once in "
+                           + (keys[i].file.empty() ? "a name"
+                                                   : "a preset file");
+        const SourcedKey* preset = nullptr;
+        for (const SourcedKey& k : keys) {
+            if (k.pair.key != "preset")
+                continue;
+            if (preset)
+                return k.at
+                       + bad_value_message("preset", k.pair.value,
+                                           "is a second cloud type (the name "
+                                           "already gives '"
+                                               + preset->pair.value + "')",
+                                           "one preset per name");
+            preset = &k;
+        }
+        if (preset) {
+            std::string err = apply_key(r, "preset", preset->pair.value);
+            if (!err.empty())
+                return preset->at + err;
+        }
+        for (const SourcedKey& k : keys) {
+            if (&k == preset)
+                continue;
+            std::string err = apply_key(r, k.pair.key, k.pair.value);
+            if (!err.empty())
+                return k.at + err;
+        }
+        return {};
+    }
+
+    /// How each view key (the key table's section "view") is set; its range
+    /// and what it accepts are its entry's.
+    struct ViewKeyReader {
+        const char* name;
+        std::string (*set)(ImageRequest& r, const KeyDesc& key,
+                           std::string_view value);
+    };
+
+    std::string set_preset(ImageRequest& r, const KeyDesc& key,
+                           std::string_view value)
+    {
+        std::string_view t = trim(value);
+        if (t == "none") {
+            r.preset = nullptr;
+            return {};
+        }
+        const CloudPreset* p = find_cloud_preset(t);
+        if (!p)
+            return bad_value_message(key.name, value, "is not a cloud type",
+                                     "one of " + cloud_preset_names()
+                                         + ", or 'none'");
+        std::string err = apply_cloud_preset(*p, true, r.model);
+        if (!err.empty())  // a table entry that does not parse: a bug
+            return "key 'preset': cloud type '" + std::string(p->name)
+                   + "': " + err;
+        r.preset       = p;
+        r.sky.altitude = p->altitude;
+        return {};
+    }
+
+    std::string set_window(ImageRequest& r, const KeyDesc& key,
+                           std::string_view value)
+    {
+        const std::string expected = key.expected_text();
+        double v[4];
+        std::string why = parse_numbers(value, 4, v);
+        if (!why.empty())
+            return bad_value_message(key.name, value, why, expected);
+        if (v[0] == v[2] || v[1] == v[3])
+            return bad_value_message(key.name, value, "is empty", expected);
+        // Each corner is finite, but a side like 1e308 - -1e308 is not: the
+        // footprint |x1-x0|/W would be inf and every pixel NaN.
+        if (!std::isfinite(v[2] - v[0]) || !std::isfinite(v[3] - v[1]))
+            return bad_value_message(key.name, value, "is too large", expected);
+        r.window = Window { v[0], v[1], v[2], v[3] };
+        return {};
+    }
+
+    std::string set_view(ImageRequest& r, const KeyDesc& key,
+                         std::string_view value)
+    {
+        std::string_view t = trim(value);
+        if (t == "plane" || t == "sky") {
+            r.view = t == "sky" ? View::Sky : View::Plane;
+            return {};
+        }
+        return bad_value_message(key.name, value, "is not a view",
+                                 key.expected_text());
+    }
+
+    std::string set_type(ImageRequest& r, const KeyDesc& key,
+                         std::string_view value)
+    {
+        static const std::pair<const char*, PixelType> types[]
+            = { { "float", PixelType::Float },
+                { "half", PixelType::Half },
+                { "uint16", PixelType::UInt16 },
+                { "uint8", PixelType::UInt8 } };
+        for (auto& t : types)
+            if (trim(value) == t.first) {
+                r.type = t.second;
+                return {};
+            }
+        return bad_value_message(key.name, value, "is not a supported type",
+                                 key.expected_text());
+    }
+
+    std::string set_tile(ImageRequest& r, const KeyDesc& key,
+                         std::string_view value)
+    {
+        // `none`, as resolved() writes scanlines, so its keys read back.
+        if (trim(value) == "none") {
+            r.tile_width = r.tile_height = 0;
+            return {};
+        }
+        return parse_size(key, value, r.tile_width, r.tile_height);
+    }
+
+    std::string set_sun(ImageRequest& r, const KeyDesc& key,
+                        std::string_view value)
+    {
+        const std::string expected = key.expected_text();
+        double v[3];
+        std::string why = parse_numbers(value, 3, v);
+        if (!why.empty())
+            return bad_value_message(key.name, value, why, expected);
+        glm::dvec3 s(v[0], v[1], v[2]);
+        if (!(glm::length(s) > 0))
+            return bad_value_message(key.name, value, "is zero", expected);
+        r.sun = glm::normalize(s);
+        return {};
+    }
+
+    std::string set_sun_color(ImageRequest& r, const KeyDesc& key,
+                              std::string_view value)
+    {
+        const std::string expected = key.expected_text();
+        double v[3];
+        std::string why = parse_numbers(value, 3, v);
+        if (!why.empty())
+            return bad_value_message(key.name, value, why, expected);
+        for (double c : v)
+            if (!key.range.contains(c))
+                return bad_value_message(key.name, value, "is out of range",
+                                         expected);
+        r.sun_color = glm::dvec3(v[0], v[1], v[2]);
+        return {};
+    }
+
+    const std::vector<ViewKeyReader>& view_key_readers()
+    {
+        using K                                         = const KeyDesc&;
+        using V                                         = std::string_view;
+        static const std::vector<ViewKeyReader> readers = {
+            { "preset", set_preset },
+            { "res", [](ImageRequest& r, K k,
+                        V v) { return parse_size(k, v, r.width, r.height); } },
+            { "window", set_window },
+            { "view", set_view },
+            { "camera_height",
+              [](ImageRequest& r, K k, V v) {
+                  return set_number(k, v, r.sky.camera_height);
+              } },
+            { "heading", [](ImageRequest& r, K k,
+                            V v) { return set_number(k, v, r.sky.heading); } },
+            { "pitch", [](ImageRequest& r, K k,
+                          V v) { return set_number(k, v, r.sky.pitch); } },
+            { "roll", [](ImageRequest& r, K k,
+                         V v) { return set_number(k, v, r.sky.roll); } },
+            { "fov", [](ImageRequest& r, K k,
+                        V v) { return set_number(k, v, r.sky.fov); } },
+            { "altitude", [](ImageRequest& r, K k,
+                             V v) { return set_number(k, v, r.sky.altitude); } },
+            { "channels", [](ImageRequest& r, K k,
+                             V v) { return parse_channels(k, v, r.channels); } },
+            { "type", set_type },
+            { "tile", set_tile },
+            { "mip", [](ImageRequest& r, K k,
+                        V v) { return parse_flag(k, v, r.mip); } },
+            { "tileable", [](ImageRequest& r, K k,
+                             V v) { return parse_flag(k, v, r.tileable); } },
+            { "sun", set_sun },
+            { "sun_color", set_sun_color },
+        };
+        return readers;
+    }
 
 }  // namespace
 
@@ -469,13 +453,14 @@ ImageRequest::resolved() const
 {
     static const char* const type_names[] = { "float", "half", "uint16",
                                               "uint8" };
-    Window w = resolved_window();
+    Window w                              = resolved_window();
     std::vector<KeyValue> kv;
     // First, as it is applied first: every key after it overrides it, and
     // every model key is listed, so reading these keys back as a name
     // gives the same image.
     kv.push_back({ "preset", preset ? std::string(preset->name) : "none" });
-    kv.push_back({ "res", std::to_string(width) + "x" + std::to_string(height) });
+    kv.push_back(
+        { "res", std::to_string(width) + "x" + std::to_string(height) });
     kv.push_back({ "window", format_number(w.x0) + "," + format_number(w.y0)
                                  + "," + format_number(w.x1) + ","
                                  + format_number(w.y1) });
@@ -576,13 +561,13 @@ finish_request(ImageRequest& r)
     // finite, or eq. 4's sines are of inf.
     if (r.view == View::Plane) {
         const TextureParams& tp = r.model.texture;
-        const int n   = tp.terms == 0 ? kAutoMaxTerms : tp.terms;
-        double f_max  = std::max(tp.fx, tp.fy)
+        const int n             = tp.terms == 0 ? kAutoMaxTerms : tp.terms;
+        double f_max            = std::max(tp.fx, tp.fy)
                        * std::pow(tp.lacunarity, double(n - 1));
-        Window w      = r.resolved_window();
-        double reach  = std::max(std::max(std::fabs(w.x0), std::fabs(w.x1)),
-                                 std::max(std::fabs(w.y0), std::fabs(w.y1)));
-        glm::dvec3 s  = tp.offset + tp.wind * tp.time;
+        Window w     = r.resolved_window();
+        double reach = std::max(std::max(std::fabs(w.x0), std::fabs(w.x1)),
+                                std::max(std::fabs(w.y0), std::fabs(w.y1)));
+        glm::dvec3 s = tp.offset + tp.wind * tp.time;
         reach += std::max(std::fabs(s.x), std::fabs(s.y));
         if (std::isfinite(f_max) && std::isfinite(reach)
             && !std::isfinite(reach * f_max))
@@ -599,9 +584,9 @@ finish_request(ImageRequest& r)
         // Every sinusoid of eq. 3-6 must complete whole cycles across the
         // window, the half-frequency phase terms PX_i, PY_i included:
         // fx·|x1-x0|/2 a whole number >= 1, and a whole lacunarity.
-        Window w           = r.resolved_window();
-        TextureParams& tp  = r.model.texture;
-        auto round_base    = [](double f, double span) {
+        Window w          = r.resolved_window();
+        TextureParams& tp = r.model.texture;
+        auto round_base   = [](double f, double span) {
             double n = std::max(1.0, std::round(f * span / 2));
             return 2 * n / span;
         };

@@ -78,11 +78,11 @@ struct ImageRequest {
     View view = View::Plane;
     SkyCamera sky;
     std::vector<Channel> channels { Channel::T, Channel::TR };
-    PixelType type   = PixelType::Float;
-    int tile_width   = 0;  ///< 0: scanlines
-    int tile_height  = 0;
-    bool mip         = false;
-    bool tileable    = false;
+    PixelType type  = PixelType::Float;
+    int tile_width  = 0;  ///< 0: scanlines
+    int tile_height = 0;
+    bool mip        = false;
+    bool tileable   = false;
     glm::dvec3 sun { 0.0, 0.0, 1.0 };  ///< unit, towards the sun
     glm::dvec3 sun_color { 1.0 };
     /// The cloud type, `preset=NAME` (presets.h); null for `preset=none`,

@@ -47,7 +47,7 @@ main()
     auto flat = ImageInput::open("flat.gardner?res=64x32");
     check(bool(flat), "a scanline image opens");
     if (flat) {
-        bool ok = flat->read_native_tile(0, 0, 0, 0, 0, buf.data());
+        bool ok         = flat->read_native_tile(0, 0, 0, 0, 0, buf.data());
         std::string err = flat->geterror();
         check(!ok && has(err, "the image is not tiled (name it with tile=WxH)"),
               "read_native_tile on a scanline image: '" + err + "'");
@@ -64,14 +64,16 @@ main()
     auto tiled = ImageInput::open("tiled.gardner?res=64x64&tile=16x16&mip=1");
     check(bool(tiled), "a tiled MIP-mapped image opens");
     if (tiled) {
-        bool ok = tiled->read_native_tile(0, 0, 5, 0, 0, buf.data());
+        bool ok         = tiled->read_native_tile(0, 0, 5, 0, 0, buf.data());
         std::string err = tiled->geterror();
-        check(!ok && has(err, "tile origin 5,0 is not a multiple of the tile "
+        check(!ok
+                  && has(err, "tile origin 5,0 is not a multiple of the tile "
                               "size 16x16"),
               "a misaligned tile origin: '" + err + "'");
         ok  = tiled->read_native_tile(0, 9, 0, 0, 0, buf.data());
         err = tiled->geterror();
-        check(!ok && has(err, "subimage 0 MIP level 9 does not exist (one "
+        check(!ok
+                  && has(err, "subimage 0 MIP level 9 does not exist (one "
                               "subimage, 7 levels)"),
               "a MIP level past 1x1: '" + err + "'");
         ok  = tiled->read_native_tile(1, 0, 0, 0, 0, buf.data());

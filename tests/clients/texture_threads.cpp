@@ -95,10 +95,10 @@ main()
             pool.emplace_back([&, t] {
                 Lcg rng { uint64_t(t) * 7919 + 1 };
                 for (int k = 0; k < 300; ++k) {
-                    int m = int(rng.next() % nlevels);
+                    int m              = int(rng.next() % nlevels);
                     const ImageSpec& s = specs[m];
-                    int x0 = int(rng.next() % s.width);
-                    int y0 = int(rng.next() % s.height);
+                    int x0             = int(rng.next() % s.width);
+                    int y0             = int(rng.next() % s.height);
                     int x1 = std::min(s.width, x0 + 1 + int(rng.next() % 80));
                     int y1 = std::min(s.height, y0 + 1 + int(rng.next() % 80));
                     std::vector<float> got(size_t(x1 - x0) * (y1 - y0) * 2);
@@ -110,8 +110,13 @@ main()
                     for (int y = y0; y < y1; ++y)
                         for (int x = x0; x < x1; ++x)
                             for (int c = 0; c < 2; ++c) {
-                                float want = levels[m][(size_t(y) * s.width + x) * 2 + c];
-                                float have = got[(size_t(y - y0) * (x1 - x0) + (x - x0)) * 2 + c];
+                                float want
+                                    = levels[m]
+                                            [(size_t(y) * s.width + x) * 2 + c];
+                                float have
+                                    = got[(size_t(y - y0) * (x1 - x0) + (x - x0))
+                                              * 2
+                                          + c];
                                 if (std::memcmp(&want, &have, sizeof(float)))
                                     mismatches++;
                             }
@@ -133,7 +138,7 @@ main()
     // the same bits; closest-texel lookups without MIP-mapping return
     // level 0's texels.
     const int nlookups = 4000;
-    auto lookups = [&](TextureSystem* ts, int thread, int nthreads,
+    auto lookups       = [&](TextureSystem* ts, int thread, int nthreads,
                        std::vector<float>& out) {
         Lcg rng { 12345 };
         TextureOpt opt;

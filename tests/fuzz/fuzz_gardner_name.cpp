@@ -24,8 +24,8 @@ namespace {
 const std::string&
 preset_path()
 {
-    static const std::string path
-        = "/tmp/gardner-fuzz-" + std::to_string(getpid()) + ".gardner";
+    static const std::string path = "/tmp/gardner-fuzz-"
+                                    + std::to_string(getpid()) + ".gardner";
     return path;
 }
 
@@ -40,7 +40,7 @@ exercise(const std::string& error, const gardner::ImageRequest& request)
     }
 }
 
-} // namespace
+}  // namespace
 
 extern "C" int
 LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
@@ -64,16 +64,15 @@ LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         std::ofstream(preset_path(), std::ios::binary | std::ios::trunc)
             << text;
         gardner::ImageRequest request;
-        std::string error
-            = gardner::read_preset_file(preset_path(), request);
+        std::string error = gardner::read_preset_file(preset_path(), request);
         if (error.empty())
             error = gardner::finish_request(request);
         exercise(error, request);
         // The preset file extended by REST pairs, as `cumulus.gardner?seed=4`.
         gardner::ImageRequest extended;
-        exercise(
-            gardner::parse_gardner_name(preset_path() + "?seed=4", extended),
-            extended);
+        exercise(gardner::parse_gardner_name(preset_path() + "?seed=4",
+                                             extended),
+                 extended);
     }
     return 0;
 }

@@ -19,8 +19,8 @@ main(int argc, char** argv)
     }
     gardner::ModelParams params;
     for (int i = 1; i < argc - 2; ++i) {
-        std::string kv = argv[i];
-        size_t eq      = kv.find('=');
+        std::string kv  = argv[i];
+        size_t eq       = kv.find('=');
         std::string err = gardner::set_param(params, kv.substr(0, eq),
                                              eq == std::string::npos
                                                  ? std::string()

@@ -40,15 +40,15 @@ Options
 small_options(int threads)
 {
     Options o;
-    o.scenes      = {"sky", "zoom"};
-    o.width       = 32;
-    o.height      = 24;
-    o.zoom_width  = 16;
-    o.zoom_height = 16;
-    o.zoom_frames = 2;
-    o.ref         = 4;
-    o.frames      = 3;
-    o.frame_width = 16;
+    o.scenes         = { "sky", "zoom" };
+    o.width          = 32;
+    o.height         = 24;
+    o.zoom_width     = 16;
+    o.zoom_height    = 16;
+    o.zoom_frames    = 2;
+    o.ref            = 4;
+    o.frames         = 3;
+    o.frame_width    = 16;
     o.frame_height   = 12;
     o.frame_ref      = 2;
     o.revision1      = false;
@@ -70,7 +70,7 @@ stats_of(const Results& r, const std::string& scene, const std::string& mode,
     return r.rows[0].stats[0];
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("aa dft2d: a sinusoid is two bins of magnitude sqrt(N)/2", "[aa]")
 {
@@ -101,7 +101,7 @@ TEST_CASE("aa dft2d: a sinusoid is two bins of magnitude sqrt(N)/2", "[aa]")
 
 TEST_CASE("aa dft2d: Parseval, and a direct sum, at prime sizes", "[aa]")
 {
-    const int W = 37, H = 29; // primes: no fast radix at all
+    const int W = 37, H = 29;  // primes: no fast radix at all
     gardner_test::TestRng rng(17);
     std::vector<float> x(size_t(W) * H);
     double energy = 0;
@@ -110,7 +110,7 @@ TEST_CASE("aa dft2d: Parseval, and a direct sum, at prime sizes", "[aa]")
         energy += double(v) * v;
     }
     std::vector<std::complex<float>> X = transform(x, W, H);
-    double sum = 0;
+    double sum                         = 0;
     for (const std::complex<float>& v : X)
         sum += std::norm(std::complex<double>(v));
     CHECK(sum == Approx(energy).epsilon(1e-5));
@@ -123,11 +123,13 @@ TEST_CASE("aa dft2d: Parseval, and a direct sum, at prime sizes", "[aa]")
             for (int j = 0; j < H; ++j)
                 for (int i = 0; i < W; ++i)
                     s += double(x[size_t(j) * W + i])
-                         * std::polar(1.0, -kTwoPi * (double(p) * i / W
-                                                      + double(q) * j / H));
+                         * std::polar(1.0, -kTwoPi
+                                               * (double(p) * i / W
+                                                  + double(q) * j / H));
             s /= std::sqrt(double(W) * H);
-            worst = std::max(worst, std::abs(s - std::complex<double>(
-                                                     X[size_t(q) * W + p])));
+            worst = std::max(worst, std::abs(s
+                                             - std::complex<double>(
+                                                 X[size_t(q) * W + p])));
         }
     CHECK(worst < 2e-5);
 }
@@ -178,13 +180,14 @@ TEST_CASE("aa run: filtering removes aliased energy", "[aa]")
 {
     Results r;
     Failure f;
-    REQUIRE(run(small_options(0), [](const std::string&) {}, nullptr, r, f));
-    for (const char* scene : {"sky", "zoom"})
+    REQUIRE(run(
+        small_options(0), [](const std::string&) {}, nullptr, r, f));
+    for (const char* scene : { "sky", "zoom" })
         for (int c = 0; c < kChannels; ++c) {
             INFO(scene << " " << kChannelNames[c]);
             double none = stats_of(r, scene, "none", c).alias_rms();
             REQUIRE(none > 0);
-            for (const char* mode : {"truncate", "box"})
+            for (const char* mode : { "truncate", "box" })
                 CHECK(stats_of(r, scene, mode, c).alias_rms() < 0.8 * none);
         }
     CHECK(r.table.find("gardner-aa (unit test)") == 0);
@@ -194,9 +197,10 @@ TEST_CASE("aa run: a failure is returned, with its kind", "[aa]")
 {
     Results r;
     Failure f;
-    Options o       = small_options(1);
-    o.scene.pitch   = -30; // looks down: no sky plane
-    CHECK_FALSE(run(o, [](const std::string&) {}, nullptr, r, f));
+    Options o     = small_options(1);
+    o.scene.pitch = -30;  // looks down: no sky plane
+    CHECK_FALSE(run(
+        o, [](const std::string&) {}, nullptr, r, f));
     CHECK(f.message.find("scene 'sky': ") == 0);
     CHECK(f.message.find("sees no plane") != std::string::npos);
     CHECK_FALSE(f.usage);

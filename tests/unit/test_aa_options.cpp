@@ -41,7 +41,7 @@ error_of(std::vector<std::string> args)
                                                                   : "(none)";
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("aa options: the defaults of --help", "[aa]")
 {
@@ -50,8 +50,8 @@ TEST_CASE("aa options: the defaults of --help", "[aa]")
     REQUIRE(parse({}, o, error) == ParseStatus::Run);
     CHECK(error.empty());
     CHECK(o.scenes
-          == std::vector<std::string> {"sky", "sky_rotated", "zoom",
-                                       "ellipsoids"});
+          == std::vector<std::string> { "sky", "sky_rotated", "zoom",
+                                        "ellipsoids" });
     CHECK((o.width == 512 && o.height == 256));
     CHECK((o.zoom_width == 128 && o.zoom_height == 128));
     CHECK(o.zoom_frames == 12);
@@ -73,16 +73,39 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
 {
     Options o;
     std::string error;
-    REQUIRE(parse({"--scenes", "zoom,sky", "--res", "96x64", "--zoom-res",
-                   "48x40", "--zoom-frames", "6", "--ref", "8", "--frames",
-                   "3", "--frame-ref", "2", "--no-revision-1", "--no-erf",
-                   "--sidebands", "--no-texture-system", "--bake-max", "64",
-                   "--time", "0.25", "--threads", "3", "--out", "o/aa", "-q",
-                   "seed=3", "pitch=20"},
+    REQUIRE(parse({ "--scenes",
+                    "zoom,sky",
+                    "--res",
+                    "96x64",
+                    "--zoom-res",
+                    "48x40",
+                    "--zoom-frames",
+                    "6",
+                    "--ref",
+                    "8",
+                    "--frames",
+                    "3",
+                    "--frame-ref",
+                    "2",
+                    "--no-revision-1",
+                    "--no-erf",
+                    "--sidebands",
+                    "--no-texture-system",
+                    "--bake-max",
+                    "64",
+                    "--time",
+                    "0.25",
+                    "--threads",
+                    "3",
+                    "--out",
+                    "o/aa",
+                    "-q",
+                    "seed=3",
+                    "pitch=20" },
                   o, error)
             == ParseStatus::Run);
     CHECK(error.empty());
-    CHECK(o.scenes == std::vector<std::string> {"zoom", "sky"});
+    CHECK(o.scenes == std::vector<std::string> { "zoom", "sky" });
     CHECK((o.width == 96 && o.height == 64));
     CHECK((o.zoom_width == 48 && o.zoom_height == 40));
     CHECK(o.zoom_frames == 6);
@@ -100,9 +123,9 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
     CHECK(o.scene.pitch == 20);
     CHECK(o.command.rfind("gardner-aa --scenes zoom,sky --res 96x64", 0) == 0);
 
-    REQUIRE(parse({"--frame-res", "30x20", "--res", "96x64", "--quiet"}, o,
-                  error)
-            == ParseStatus::Run);
+    REQUIRE(
+        parse({ "--frame-res", "30x20", "--res", "96x64", "--quiet" }, o, error)
+        == ParseStatus::Run);
     CHECK((o.frame_width == 30 && o.frame_height == 20));
     CHECK(o.quiet);
 }
@@ -111,65 +134,65 @@ TEST_CASE("aa options: --help and --version answer and stop", "[aa]")
 {
     Options o;
     std::string error;
-    CHECK(parse({"--version"}, o, error) == ParseStatus::Done);
-    CHECK(parse({"--res", "96x64", "--help"}, o, error) == ParseStatus::Done);
-    CHECK(parse({"-h"}, o, error) == ParseStatus::Done);
+    CHECK(parse({ "--version" }, o, error) == ParseStatus::Done);
+    CHECK(parse({ "--res", "96x64", "--help" }, o, error) == ParseStatus::Done);
+    CHECK(parse({ "-h" }, o, error) == ParseStatus::Done);
     CHECK(error.empty());
 }
 
-TEST_CASE("aa options: a refusal names the option and what it expects",
-          "[aa]")
+TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
 {
-    CHECK(error_of({"--res", "0x5"})
+    CHECK(error_of({ "--res", "0x5" })
           == "option '--res': '0x5' is not valid; expected WxH with W, H in "
              "2..8192");
-    CHECK(error_of({"--zoom-res", "64"})
+    CHECK(error_of({ "--zoom-res", "64" })
           == "option '--zoom-res': '64' is not valid; expected WxH with W, H "
              "in 2..8192");
-    CHECK(error_of({"--ref", "6"})
+    CHECK(error_of({ "--ref", "6" })
           == "option '--ref': '6' is not valid; expected a multiple of 4 in "
              "4..64 (the spectrum's fine grid has 4 points per pixel)");
-    CHECK(error_of({"--ref", "68"})
+    CHECK(error_of({ "--ref", "68" })
           == "option '--ref': '68' is not valid; expected an integer in "
              "4..64");
-    CHECK(error_of({"--zoom-frames", "1"})
+    CHECK(error_of({ "--zoom-frames", "1" })
           == "option '--zoom-frames': '1' is not valid; expected an integer "
              "in 2..64");
-    CHECK(error_of({"--threads", "x"})
+    CHECK(error_of({ "--threads", "x" })
           == "option '--threads': 'x' is not valid; expected an integer in "
              "0..1024");
-    CHECK(error_of({"--time", "-1"})
+    CHECK(error_of({ "--time", "-1" })
           == "option '--time': '-1' is not valid; expected a number in [0, "
              "60]");
-    CHECK(error_of({"--scenes", "sky,moon"})
+    CHECK(error_of({ "--scenes", "sky,moon" })
           == "option '--scenes': 'sky,moon' is not valid; expected a "
              "comma-separated list of sky, sky_rotated, zoom, ellipsoids");
-    CHECK(error_of({"--scenes", "sky,sky"})
+    CHECK(error_of({ "--scenes", "sky,sky" })
           == "option '--scenes': 'sky,sky' is not valid; expected each scene "
              "once");
-    CHECK(error_of({"--out", ""}) == "option '--out': expected a folder name");
-    CHECK(error_of({"--out"}) == "option '--out' needs a value");
-    CHECK(error_of({"--bogus"}) == "unknown option '--bogus'");
-    CHECK(error_of({"--rez", "8x8"})
+    CHECK(error_of({ "--out", "" })
+          == "option '--out': expected a folder name");
+    CHECK(error_of({ "--out" }) == "option '--out' needs a value");
+    CHECK(error_of({ "--bogus" }) == "unknown option '--bogus'");
+    CHECK(error_of({ "--rez", "8x8" })
           == "unknown option '--rez' (did you mean --res?)");
-    CHECK(error_of({"-5"}) == "unknown option '-5'");
-    CHECK(error_of({"foo"}) == "'foo' is neither an option nor key=value");
-    CHECK(error_of({"aa=box"})
+    CHECK(error_of({ "-5" }) == "unknown option '-5'");
+    CHECK(error_of({ "foo" }) == "'foo' is neither an option nor key=value");
+    CHECK(error_of({ "aa=box" })
           == "key 'aa': every row sets its own mode; use aa_cutoff for the "
              "cutoff");
-    CHECK(error_of({"seeds=3"})
+    CHECK(error_of({ "seeds=3" })
           == "unknown key 'seeds' (in 'seeds=3'); expected a model key "
              "(model names) or a scene key: altitude, camera_height, "
              "heading, pitch, roll, fov, step, zoom, zoom_center, "
              "field_pitch, field_fov");
-    CHECK(error_of({"pitch=100"})
+    CHECK(error_of({ "pitch=100" })
           == "key 'pitch': '100' is out of range; expected a number of "
              "degrees in [-90, 90]");
-    CHECK(error_of({"gain=1.5"})
+    CHECK(error_of({ "gain=1.5" })
           == "key 'gain': '1.5' is out of range; expected a number in (0, "
              "1)");
     // The first refusal is the one reported, and nothing after it runs.
-    CHECK(error_of({"--ref", "6", "--res", "0x5", "--help"})
+    CHECK(error_of({ "--ref", "6", "--res", "0x5", "--help" })
           == "option '--ref': '6' is not valid; expected a multiple of 4 in "
              "4..64 (the spectrum's fine grid has 4 points per pixel)");
 }

@@ -69,19 +69,19 @@ views(const Lighting& light)
     return v;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("aa views: a row of samples is each sample alone", "[aa]")
 {
     Lighting light;
-    const AAMode modes[] = {AAMode::None, AAMode::Fade, AAMode::Box};
+    const AAMode modes[] = { AAMode::None, AAMode::Fade, AAMode::Box };
     for (AAMode mode : modes)
-        for (bool widen : {false, true}) {
+        for (bool widen : { false, true }) {
             TextureParams tp;
             tp.aa                           = mode;
             std::optional<GardnerTexture> t = GardnerTexture::Create(tp);
             REQUIRE(t);
-            GardnerShader shader(*t, Translucency(), Widen {widen, 12});
+            GardnerShader shader(*t, Translucency(), Widen { widen, 12 });
             OneByOne one(shader);
             for (const auto& view : views(light)) {
                 const int W = view->width(), H = view->height();
@@ -112,9 +112,9 @@ TEST_CASE("aa views: a row of samples is each sample alone", "[aa]")
                     hits += alone.id >= 0;
                     // One by one through plane() and ellipsoid().
                     const Sample& o = loop[k];
-                    double d        = std::max({std::fabs(o.T - alone.T),
-                                                std::fabs(o.TR - alone.TR),
-                                                std::fabs(o.S - alone.S)});
+                    double d        = std::max({ std::fabs(o.T - alone.T),
+                                                 std::fabs(o.TR - alone.TR),
+                                                 std::fabs(o.S - alone.S) });
                     worst           = std::max(worst, d);
                     apart += !(o.nu == alone.nu && o.id == alone.id
                                && o.distance == alone.distance);

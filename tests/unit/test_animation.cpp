@@ -43,7 +43,7 @@ keyframe_error(const std::string& value)
     return {};
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("frame ranges read as oiiotool's --frames", "[animation]")
 {
@@ -54,27 +54,27 @@ TEST_CASE("frame ranges read as oiiotool's --frames", "[animation]")
     using V = std::vector<int>;
     std::vector<int> f;
     REQUIRE(parse_frames("1-5", f).empty());
-    CHECK(f == V {1, 2, 3, 4, 5});
+    CHECK(f == V { 1, 2, 3, 4, 5 });
     REQUIRE(parse_frames("1-9x4,20,30-31", f).empty());
-    CHECK(f == V {1, 5, 9, 20, 30, 31});
+    CHECK(f == V { 1, 5, 9, 20, 30, 31 });
     REQUIRE(parse_frames("7", f).empty());
-    CHECK(f == V {7});
+    CHECK(f == V { 7 });
     REQUIRE(parse_frames("10-1", f).empty());
-    CHECK(f == V {10, 9, 8, 7, 6, 5, 4, 3, 2, 1});
+    CHECK(f == V { 10, 9, 8, 7, 6, 5, 4, 3, 2, 1 });
     REQUIRE(parse_frames("1-10x3", f).empty());
-    CHECK(f == V {1, 4, 7, 10});
+    CHECK(f == V { 1, 4, 7, 10 });
     REQUIRE(parse_frames("1-10y3", f).empty());
-    CHECK(f == V {2, 3, 5, 6, 8, 9});
+    CHECK(f == V { 2, 3, 5, 6, 8, 9 });
     REQUIRE(parse_frames("10-1x3", f).empty());
-    CHECK(f == V {10, 7, 4, 1});
+    CHECK(f == V { 10, 7, 4, 1 });
     REQUIRE(parse_frames("1-10x-3", f).empty());
-    CHECK(f == V {10, 7, 4, 1});
+    CHECK(f == V { 10, 7, 4, 1 });
     REQUIRE(parse_frames("-3--1", f).empty());
-    CHECK(f == V {-3, -2, -1});
+    CHECK(f == V { -3, -2, -1 });
     REQUIRE(parse_frames("-2-2x2,-7", f).empty());
-    CHECK(f == V {-2, 0, 2, -7});
-    REQUIRE(parse_frames("1-3,2", f).empty()); // as given, repeats kept
-    CHECK(f == V {1, 2, 3, 2});
+    CHECK(f == V { -2, 0, 2, -7 });
+    REQUIRE(parse_frames("1-3,2", f).empty());  // as given, repeats kept
+    CHECK(f == V { 1, 2, 3, 2 });
     const std::string expected
         = "expected frames as oiiotool's --frames gives them: N, A-B, A-BxS "
           "or A-ByS (S a whole number, not 0), comma-separated, frames in "
@@ -91,8 +91,9 @@ TEST_CASE("frame ranges read as oiiotool's --frames", "[animation]")
     CHECK(frames_error("5x2") == "'5x2' in '5x2': " + expected);
     CHECK(frames_error("100000000")
           == "'100000000' in '100000000': " + expected);
-    CHECK(frames_error("1-10y1") == "'1-10y1': no frames (a y step of 1 "
-                                    "leaves none)");
+    CHECK(frames_error("1-10y1")
+          == "'1-10y1': no frames (a y step of 1 "
+             "leaves none)");
     // Counted before any list is built.
     CHECK(frames_error("0-99999999")
           == "'0-99999999': more than a million frames");
@@ -141,7 +142,7 @@ TEST_CASE("keyframed values interpolate and hold", "[animation]")
     CHECK(at(lin, 0) == "10.0");  // held before the first key
     CHECK(at(lin, 2) == "20.0");
     CHECK(at(lin, 3.5) == "15.0");
-    CHECK(at(lin, 9) == "0.0");   // held after the last
+    CHECK(at(lin, 9) == "0.0");  // held after the last
     // smooth: u²(3 - 2u) of the segment's fraction u.
     const std::string smooth
         = "{\"keyframes\": [[0, 0], [2, 8]], \"interpolation\": \"smooth\"}";
@@ -179,8 +180,8 @@ TEST_CASE("malformed keyframes are refused with their path", "[animation]")
               "{\"keyframes\": [[0, 1]], \"interpolation\": \"cubic\"}")
           == "v.interpolation: expected \"linear\", \"smooth\" or \"step\", "
              "got \"cubic\"");
-    CHECK(keyframe_error("{\"keyframes\": [[0, 1]], \"ease\": 1}").find(
-              "v.ease: unknown key")
+    CHECK(keyframe_error("{\"keyframes\": [[0, 1]], \"ease\": 1}")
+              .find("v.ease: unknown key")
           == 0);
 }
 
@@ -207,7 +208,7 @@ TEST_CASE("nesting is bounded: a deep document is refused by its path",
     std::string ok = std::string(kMaxJsonDepth, '[')
                      + "{\"keyframes\": [[0, 1], [2, 3]]}"
                      + std::string(kMaxJsonDepth, ']');
-    CHECK_THROWS_AS(parse_json(ok), SceneError); // the object is one more
+    CHECK_THROWS_AS(parse_json(ok), SceneError);  // the object is one more
     ok = std::string(kMaxJsonDepth - 1, '[') + "{\"v\": 1}"
          + std::string(kMaxJsonDepth - 1, ']');
     CHECK_NOTHROW(parse_json(ok));
@@ -215,7 +216,7 @@ TEST_CASE("nesting is bounded: a deep document is refused by its path",
     // walk instead of recursing without end.
     Json built = 1;
     for (int k = 0; k < 1000; ++k)
-        built = Json::array({built});
+        built = Json::array({ built });
     CHECK_THROWS_WITH(resolve_keyframes(built, 0),
                       Catch::Contains("nested deeper than 64"));
 }
@@ -246,12 +247,12 @@ TEST_CASE("a sequence checks every frame within the keys and the ends",
     std::vector<int> frames;
     REQUIRE(parse_frames("0-999999", frames).empty());
     Json still = parse_json("{\"a\": 1}");
-    CHECK(frames_to_check(still, frames, 24) == std::vector<int> {0, 999999});
+    CHECK(frames_to_check(still, frames, 24) == std::vector<int> { 0, 999999 });
     // Keys from 1 s to 2 s at 24 fps: frames 24..48, and the ends.
-    Json keyed
-        = parse_json("{\"a\": {\"keyframes\": [[1, 0], [2, 1]]}, \"comment\": "
-                     "{\"keyframes\": [[100, 0]]}}");
-    std::vector<int> expected {0, 23};
+    Json keyed = parse_json(
+        "{\"a\": {\"keyframes\": [[1, 0], [2, 1]]}, \"comment\": "
+        "{\"keyframes\": [[100, 0]]}}");
+    std::vector<int> expected { 0, 23 };
     for (int f = 24; f <= 48; ++f)
         expected.push_back(f);
     expected.push_back(49);

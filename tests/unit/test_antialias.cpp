@@ -34,7 +34,7 @@ spec_weight(AAMode mode, double q, double rho)
     case AAMode::Truncate: return rho <= q * kTestPi ? 1 : 0;
     case AAMode::Fade: {
         double e0 = q * kTestPi, e1 = 2 * q * kTestPi;  // revision 2
-        double t  = std::min(std::max((rho - e0) / (e1 - e0), 0.0), 1.0);
+        double t = std::min(std::max((rho - e0) / (e1 - e0), 0.0), 1.0);
         return 1 - t * t * (3 - 2 * t);
     }
     case AAMode::Box:
@@ -122,10 +122,10 @@ TEST_CASE("AA: revision 1's fade is fade with aa_cutoff halved", "[aa]")
     for (double q : { 1.0, 0.5, 1.7 })
         for (int k = 0; k <= 200; ++k) {
             double rho = 1.2 * q * kTestPi * k / 200;
-            double t   = std::min(std::max((rho - q * kTestPi / 2)
-                                               / (q * kTestPi / 2),
-                                           0.0),
-                                  1.0);
+            double t
+                = std::min(std::max((rho - q * kTestPi / 2) / (q * kTestPi / 2),
+                                    0.0),
+                           1.0);
             CAPTURE(q, rho);
             CHECK(aa_weight(AAMode::Fade, q / 2, rho)
                   == Approx(1 - t * t * (3 - 2 * t)).margin(1e-14));
@@ -170,9 +170,12 @@ TEST_CASE("AA: box over a turned parallelogram is its box filter", "[aa]")
     // w·sin(k·p0 + c); c is chosen so that sin(k·p0 + c) = 1.
     TestRng rng(31);
     for (int n = 0; n < 60; ++n) {
-        glm::dvec3 a(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-        glm::dvec3 b(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-        glm::dvec3 k(rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3));
+        glm::dvec3 a(rng.uniform(-1, 1), rng.uniform(-1, 1),
+                     rng.uniform(-1, 1));
+        glm::dvec3 b(rng.uniform(-1, 1), rng.uniform(-1, 1),
+                     rng.uniform(-1, 1));
+        glm::dvec3 k(rng.uniform(-3, 3), rng.uniform(-3, 3),
+                     rng.uniform(-3, 3));
         const double q = n % 3 == 0 ? 0.5 : 1.0;
         Footprint fp   = footprint_from_derivatives(a, b);
         const int M    = 256;
@@ -210,8 +213,7 @@ TEST_CASE("AA: box over a turned parallelogram is its box filter", "[aa]")
 
 
 
-TEST_CASE("AA: footprint_from_derivatives keeps a, b and their max |.|",
-          "[aa]")
+TEST_CASE("AA: footprint_from_derivatives keeps a, b and their max |.|", "[aa]")
 {
     Footprint fp = footprint_from_derivatives({ -0.5, 0.25, 0.0 },
                                               { 0.125, -2.0, -3.0 });
@@ -244,13 +246,11 @@ std::vector<WeightCase>
 weight_cases()
 {
     std::vector<WeightCase> cases;
-    const Footprint fps[] = { { 0, 0, 0 },
-                              { 1e-3, 1e-3, 0 },
-                              { 0.01, 0.002, 0.003 },
-                              { 0.002, 0.02, 0.0 },
-                              { 0.001, 0.001, 0.05 },
-                              { 0.3, 0.3, 0.3 },
-                              { 5.0, 5.0, 5.0 } };
+    const Footprint fps[] = {
+        { 0, 0, 0 },          { 1e-3, 1e-3, 0 },      { 0.01, 0.002, 0.003 },
+        { 0.002, 0.02, 0.0 }, { 0.001, 0.001, 0.05 }, { 0.3, 0.3, 0.3 },
+        { 5.0, 5.0, 5.0 }
+    };
     for (AAMode mode :
          { AAMode::None, AAMode::Truncate, AAMode::Fade, AAMode::Box })
         for (double q : { 1.0, 0.5, 1.7 })
@@ -274,7 +274,8 @@ weight_cases()
 
 
 
-TEST_CASE("AA: weights follow the per-term phase rates of model.md §5.2", "[aa]")
+TEST_CASE("AA: weights follow the per-term phase rates of model.md §5.2",
+          "[aa]")
 {
     for (const WeightCase& c : weight_cases()) {
         const TextureParams& p = c.params;
@@ -374,7 +375,8 @@ TEST_CASE("AA: removing every term leaves T = K*T0^2, K unchanged", "[aa]")
                 REQUIRE(nx == 0);
                 REQUIRE(ny == 0);
                 CAPTURE(aa_mode_name(mode), terms, t0);
-                CHECK(tex.eval2d(0.3, 0.7, huge) == Approx(want).epsilon(1e-12));
+                CHECK(tex.eval2d(0.3, 0.7, huge)
+                      == Approx(want).epsilon(1e-12));
                 CHECK(tex.eval3d({ 0.3, 0.7, 0.2 }, huge)
                       == Approx(want).epsilon(1e-12));
                 if (t0 < 0) {
@@ -396,7 +398,7 @@ TEST_CASE("AA: a truncated series keeps the K of all n terms", "[aa]")
     p.aa               = AAMode::Truncate;
     p.aa_phase         = AAPhase::Carson;  // model.md §5.2's first revision
     GardnerTexture tex = make(p);
-    double sumC = 0;
+    double sumC        = 0;
     for (int i = 0; i < 6; ++i)
         sumC += std::pow(0.707, i);
     const double K = 1 / (4 * sumC * sumC), T0 = sumC;

@@ -16,11 +16,11 @@
 #include <limits>
 #include <string>
 
+using Catch::Matchers::Contains;
 using gardner::Camera;
 using gardner::Ray;
 using gardner::RayRows;
 using glm::dvec3;
-using Catch::Matchers::Contains;
 
 namespace {
 
@@ -58,8 +58,8 @@ struct Frame {
 };
 
 Camera
-pinhole(const dvec3& pos, const dvec3& fwd, const dvec3& up, double vfov,
-        int w, int h)
+pinhole(const dvec3& pos, const dvec3& fwd, const dvec3& up, double vfov, int w,
+        int h)
 {
     std::string err;
     auto cam = Camera::pinhole(pos, fwd, up, vfov, w, h, &err);
@@ -85,15 +85,16 @@ struct TestEllipsoid {
     dvec3 R[3];  // rows of the rotation
     TestEllipsoid(const dvec3& c_, const dvec3& r_, double yaw_deg,
                   double tilt_deg)
-        : c(c_), r(r_)
+        : c(c_)
+        , r(r_)
     {
         // Rz(yaw)·Rx(tilt), by hand.
         double a = yaw_deg * kPi / 180, b = tilt_deg * kPi / 180;
         double ca = std::cos(a), sa = std::sin(a), cb = std::cos(b),
                sb = std::sin(b);
-        R[0] = { ca, -sa * cb, sa * sb };
-        R[1] = { sa, ca * cb, -ca * sb };
-        R[2] = { 0, sb, cb };
+        R[0]      = { ca, -sa * cb, sa * sb };
+        R[1]      = { sa, ca * cb, -ca * sb };
+        R[2]      = { 0, sb, cb };
     }
     dvec3 to_local(const dvec3& v) const  // Rᵀv / r
     {
@@ -121,8 +122,8 @@ struct TestEllipsoid {
     dvec3 gradient(const dvec3& p) const
     {
         dvec3 w = to_local(p - c) / r;
-        return 2.0 * dvec3(glm::dot(R[0], w), glm::dot(R[1], w),
-                           glm::dot(R[2], w));
+        return 2.0
+               * dvec3(glm::dot(R[0], w), glm::dot(R[1], w), glm::dot(R[2], w));
     }
 };
 
@@ -167,9 +168,10 @@ TEST_CASE("Pinhole: the horizontal field follows the aspect ratio", "[camera]")
     const double vfov = 50;
     for (auto wh : { std::pair<int, int>(64, 48), { 48, 64 }, { 300, 100 } }) {
         const int W = wh.first, H = wh.second;
-        Camera cam = pinhole({ 5, 5, 5 }, fwd, up, vfov, W, H);
+        Camera cam  = pinhole({ 5, 5, 5 }, fwd, up, vfov, W, H);
         double want = deg(std::atan(std::tan(vfov * kPi / 360) * W / H));
-        Ray left = cam.generate_ray(0, H / 2.0), right = cam.generate_ray(W, H / 2.0);
+        Ray left    = cam.generate_ray(0, H / 2.0),
+            right   = cam.generate_ray(W, H / 2.0);
         INFO(W << "x" << H);
         CHECK(angle_deg(left.d, F.f) == Approx(want).epsilon(1e-12));
         CHECK(angle_deg(right.d, F.f) == Approx(want).epsilon(1e-12));
@@ -179,7 +181,8 @@ TEST_CASE("Pinhole: the horizontal field follows the aspect ratio", "[camera]")
         CHECK(std::fabs(glm::dot(left.d, F.u)) < 1e-12);
         // Square pixels.
         Ray c = cam.generate_ray(W / 2.0, H / 2.0);
-        CHECK(glm::length(c.dddu) == Approx(glm::length(c.dddv)).epsilon(1e-14));
+        CHECK(glm::length(c.dddu)
+              == Approx(glm::length(c.dddv)).epsilon(1e-14));
     }
 }
 
@@ -189,8 +192,8 @@ TEST_CASE("Pinhole: the top-left corner ray", "[camera]")
     const Frame F(fwd, up);
     const int W = 640, H = 360;
     const double vfov = 70, t = std::tan(vfov * kPi / 360);
-    Camera cam = pinhole({ 0, 0, 2 }, fwd, up, vfov, W, H);
-    Ray ray    = cam.generate_ray(0, 0);
+    Camera cam    = pinhole({ 0, 0, 2 }, fwd, up, vfov, W, H);
+    Ray ray       = cam.generate_ray(0, 0);
     double aspect = double(W) / H;
     CHECK(angle_deg(ray.d, F.f)
           == Approx(deg(std::atan(t * std::sqrt(1 + aspect * aspect))))
@@ -246,7 +249,7 @@ TEST_CASE("Pinhole ray differentials match finite differences of "
     const double h = 1e-3;
     for (double px : { 0.5, 17.25, 160.0, 319.5 })
         for (double py : { 0.5, 99.0, 199.5 }) {
-            Ray r = cam.generate_ray(px, py);
+            Ray r     = cam.generate_ray(px, py);
             dvec3 fdu = (cam.generate_ray(px + h, py).d
                          - cam.generate_ray(px - h, py).d)
                         / (2 * h);
@@ -319,7 +322,7 @@ TEST_CASE("Orthographic ray differentials match finite differences of "
     const double h = 1e-3;
     for (double px : { 0.5, 64.0, 127.5 })
         for (double py : { 0.5, 47.0, 95.5 }) {
-            Ray r = cam.generate_ray(px, py);
+            Ray r     = cam.generate_ray(px, py);
             dvec3 fdu = (cam.generate_ray(px + h, py).o
                          - cam.generate_ray(px - h, py).o)
                         / (2 * h);
@@ -352,7 +355,7 @@ TEST_CASE("hit_differentials on the sky plane match neighbouring pixels' hits "
         for (double py : { 0.5, 60.5, 120.0, 239.5 }) {
             Ray r = cam.generate_ray(px, py);
             REQUIRE(r.d.z > 0);
-            double s = (A - r.o.z) / r.d.z;
+            double s  = (A - r.o.z) / r.d.z;
             dvec3 fdu = (P(px + h, py) - P(px - h, py)) / (2 * h);
             dvec3 fdv = (P(px, py + h) - P(px, py - h)) / (2 * h);
             for (dvec3 N : { dvec3(0, 0, -1), dvec3(0, 0, 1) }) {
@@ -398,7 +401,7 @@ TEST_CASE("hit_differentials on an ellipsoid match neighbouring pixels' hits "
           "[camera]")
 {
     const TestEllipsoid e({ 0, 50, 20 }, { 15, 8, 10 }, 35, 20);
-    const double h = 1e-3;
+    const double h    = 1e-3;
     auto check_camera = [&](const Camera& cam) {
         auto P = [&](double px, double py) {
             Ray r    = cam.generate_ray(px, py);
@@ -432,8 +435,8 @@ TEST_CASE("hit_differentials on an ellipsoid match neighbouring pixels' hits "
     };
     check_camera(pinhole({ 3, 0, 2 }, dvec3(0, 50, 20) - dvec3(3, 0, 2),
                          { 0, 0, 1 }, 40, 160, 120));
-    check_camera(ortho({ -20, 0, 15 }, { 0.4, 1, 0.1 }, { 0, 0, 1 }, 30, 160,
-                       120));
+    check_camera(
+        ortho({ -20, 0, 15 }, { 0.4, 1, 0.1 }, { 0, 0, 1 }, 30, 160, 120));
 }
 
 TEST_CASE("orientation(): heading 0 looks north (+Y) with up +Z", "[camera]")
@@ -458,8 +461,7 @@ TEST_CASE("orientation(): heading is a compass bearing", "[camera]")
     CHECK(glm::length(f - dvec3(std::sqrt(0.5), std::sqrt(0.5), 0)) < 1e-15);
 }
 
-TEST_CASE("orientation(): pitch > 0 looks up, pitch 90 looks at +Z",
-          "[camera]")
+TEST_CASE("orientation(): pitch > 0 looks up, pitch 90 looks at +Z", "[camera]")
 {
     dvec3 f, u;
     Camera::orientation(0, 90, 0, f, u);
@@ -530,8 +532,8 @@ TEST_CASE("Camera refuses a zero or non-finite view direction", "[camera]")
     const double inf = std::numeric_limits<double>::infinity();
     for (dvec3 fwd : { dvec3(0, 0, 0), dvec3(nan, 1, 0), dvec3(inf, 0, 0) }) {
         std::string err;
-        CHECK_FALSE(Camera::pinhole({ 0, 0, 0 }, fwd, { 0, 0, 1 }, 60, 10, 10,
-                                    &err));
+        CHECK_FALSE(
+            Camera::pinhole({ 0, 0, 0 }, fwd, { 0, 0, 1 }, 60, 10, 10, &err));
         CHECK_THAT(err, Contains("view direction", Catch::CaseSensitive::No));
         err.clear();
         CHECK_FALSE(Camera::orthographic({ 0, 0, 0 }, fwd, { 0, 0, 1 }, 1, 10,
@@ -540,13 +542,12 @@ TEST_CASE("Camera refuses a zero or non-finite view direction", "[camera]")
     }
 }
 
-TEST_CASE("Camera refuses an up vector parallel to forward or zero",
-          "[camera]")
+TEST_CASE("Camera refuses an up vector parallel to forward or zero", "[camera]")
 {
     for (dvec3 up : { dvec3(0, 2, 0), dvec3(0, -1, 0), dvec3(0, 0, 0) }) {
         std::string err;
-        CHECK_FALSE(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, up, 60, 10, 10,
-                                    &err));
+        CHECK_FALSE(
+            Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, up, 60, 10, 10, &err));
         CHECK_THAT(err, Contains("up", Catch::CaseSensitive::No));
         CHECK_THAT(err, Contains("parallel", Catch::CaseSensitive::No));
         err.clear();
@@ -555,14 +556,14 @@ TEST_CASE("Camera refuses an up vector parallel to forward or zero",
         CHECK_THAT(err, Contains("up", Catch::CaseSensitive::No));
     }
     // Straight up with the default up: refused, not a NaN camera.
-    CHECK_FALSE(Camera::pinhole({ 0, 0, 0 }, { 0, 0, 1 }, { 0, 0, 1 }, 60, 10,
-                                10));
+    CHECK_FALSE(
+        Camera::pinhole({ 0, 0, 0 }, { 0, 0, 1 }, { 0, 0, 1 }, 60, 10, 10));
 }
 
 TEST_CASE("Camera refuses a resolution below 1x1", "[camera]")
 {
-    for (auto wh : { std::pair<int, int>(0, 10), { 10, 0 }, { -1, 10 },
-                     { 0, 0 } }) {
+    for (auto wh :
+         { std::pair<int, int>(0, 10), { 10, 0 }, { -1, 10 }, { 0, 0 } }) {
         std::string err;
         CHECK_FALSE(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, 60,
                                     wh.first, wh.second, &err));

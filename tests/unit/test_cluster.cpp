@@ -46,7 +46,7 @@ glm::dvec2
 unturn(glm::dvec2 p, double deg)
 {
     double t = deg * kTestPi / 180, c = std::cos(t), s = std::sin(t);
-    return {c * p.x + s * p.y, -s * p.x + c * p.y};
+    return { c * p.x + s * p.y, -s * p.x + c * p.y };
 }
 
 /// (x/a)² + (y/b)² of a world point in the footprint's frame, square-rooted:
@@ -98,7 +98,7 @@ overlap(const ClusterEllipsoid& a, const ClusterEllipsoid& b)
 bool
 connected(const std::vector<ClusterEllipsoid>& es)
 {
-    std::vector<int> seen(es.size(), 0), stack {0};
+    std::vector<int> seen(es.size(), 0), stack { 0 };
     seen[0] = 1;
     while (!stack.empty()) {
         int i = stack.back();
@@ -123,15 +123,15 @@ ClusterShape
 shape_of(int count, uint64_t seed, bool anvil = false)
 {
     ClusterShape s;
-    s.base      = {120, -340, 1500};
-    s.footprint = {2000, 1500};
+    s.base      = { 120, -340, 1500 };
+    s.footprint = { 2000, 1500 };
     s.height    = 1600;
     s.count     = count;
     s.seed      = seed;
     s.heading   = 25;
     s.anvil     = anvil;
     if (anvil) {
-        s.footprint = {8000, 7000};
+        s.footprint = { 8000, 7000 };
         s.height    = 10000;
     }
     return s;
@@ -147,7 +147,7 @@ footprint_area(const ClusterShape& c)
 
 TEST_CASE("cluster: the same shape gives the same ellipsoids", "[cluster]")
 {
-    for (bool anvil : {false, true}) {
+    for (bool anvil : { false, true }) {
         auto a = build_cluster(shape_of(20, 7, anvil));
         auto b = build_cluster(shape_of(20, 7, anvil));
         REQUIRE(a.size() == b.size());
@@ -165,8 +165,9 @@ TEST_CASE("cluster: the same shape gives the same ellipsoids", "[cluster]")
 TEST_CASE("cluster: exactly count ellipsoids, rotated about Z by the heading",
           "[cluster]")
 {
-    for (bool anvil : {false, true})
-        for (int n : {1, 2, 3, 4, 5, 6, 9, 10, 12, 23, 24, 40, 64, 500, 4096}) {
+    for (bool anvil : { false, true })
+        for (int n :
+             { 1, 2, 3, 4, 5, 6, 9, 10, 12, 23, 24, 40, 64, 500, 4096 }) {
             auto es = build_cluster(shape_of(n, 3, anvil));
             CHECK(int(es.size()) == n);
             for (const auto& e : es) {
@@ -178,7 +179,7 @@ TEST_CASE("cluster: exactly count ellipsoids, rotated about Z by the heading",
 
 TEST_CASE("cluster: a flat base, a top at the given height", "[cluster]")
 {
-    for (bool anvil : {false, true})
+    for (bool anvil : { false, true })
         for (uint64_t seed = 1; seed <= 50; ++seed)
             for (int n = 1; n <= 40; ++n) {
                 ClusterShape s = shape_of(n, seed, anvil);
@@ -205,7 +206,7 @@ TEST_CASE("cluster: a flat base, a top at the given height", "[cluster]")
 TEST_CASE("cluster: every section inside the footprint's ellipse", "[cluster]")
 {
     for (uint64_t seed = 1; seed <= 50; ++seed)
-        for (int n : {1, 2, 3, 4, 7, 12, 24, 40, 200}) {
+        for (int n : { 1, 2, 3, 4, 7, 12, 24, 40, 200 }) {
             ClusterShape s = shape_of(n, seed);
             for (const auto& e : build_cluster(s)) {
                 INFO("seed " << seed << " count " << n);
@@ -244,11 +245,12 @@ TEST_CASE("cluster: the overlap graph is connected", "[cluster]")
 {
     // The condition itself: two spheres of radius 1 overlap below distance
     // 2, and the test says so only then.
-    ClusterEllipsoid u {{0, 0, 0}, {1, 1, 1}}, v {{1.99, 0, 0}, {1, 1, 1}};
+    ClusterEllipsoid u { { 0, 0, 0 }, { 1, 1, 1 } },
+        v { { 1.99, 0, 0 }, { 1, 1, 1 } };
     CHECK(overlap(u, v));
     v.center.x = 2.01;
     CHECK(!overlap(u, v));
-    for (bool anvil : {false, true})
+    for (bool anvil : { false, true })
         for (uint64_t seed = 1; seed <= 50; ++seed)
             for (int n = 1; n <= 40; ++n) {
                 INFO("seed " << seed << " count " << n << " anvil " << anvil);
@@ -259,12 +261,13 @@ TEST_CASE("cluster: the overlap graph is connected", "[cluster]")
 TEST_CASE("cluster: an anvil is a wide flat top on a column", "[cluster]")
 {
     for (uint64_t seed = 1; seed <= 50; ++seed)
-        for (int n : {3, 4, 6, 12, 30}) {
+        for (int n : { 3, 4, 6, 12, 30 }) {
             ClusterShape s = shape_of(n, seed, true);
             auto es        = build_cluster(s);
-            auto anvil     = *std::max_element(
-                    es.begin(), es.end(),
-                    [](const auto& a, const auto& b) { return top(a) < top(b); });
+            auto anvil     = *std::max_element(es.begin(), es.end(),
+                                               [](const auto& a, const auto& b) {
+                                               return top(a) < top(b);
+                                           });
             INFO("seed " << seed << " count " << n);
             double mean_radius = (s.footprint.x + s.footprint.y) / 4;
             // Wide downwind, 0.7 of that across: 0.7 × the footprint's
@@ -303,7 +306,7 @@ TEST_CASE("cluster: validate names the field and what it expects", "[cluster]")
     ClusterShape s;
     CHECK(validate(s).empty());
     CHECK(build_cluster(s).size() == 12);
-    s.footprint = {0, 100};
+    s.footprint = { 0, 100 };
     CHECK(validate(s) == "footprint: expected two numbers > 0, got 0,100");
     CHECK(build_cluster(s).empty());
     s             = {};
@@ -327,11 +330,11 @@ TEST_CASE("cluster: validate names the field and what it expects", "[cluster]")
 
 TEST_CASE("field: cover reached, clusters inside the region", "[cluster]")
 {
-    for (double cover : {0.05, 0.1, 0.3, 0.5})
-        for (uint64_t seed : {1, 2, 3}) {
+    for (double cover : { 0.05, 0.1, 0.3, 0.5 })
+        for (uint64_t seed : { 1, 2, 3 }) {
             FieldShape f;
-            f.min   = {-5000, 2000};
-            f.max   = {7000, 9000};
+            f.min   = { -5000, 2000 };
+            f.max   = { 7000, 9000 };
             f.cover = cover;
             f.seed  = seed;
             auto cs = scatter_field(f);
@@ -422,15 +425,15 @@ TEST_CASE("field: diameters follow the power law's CDF", "[cluster]")
         double alpha, D, F;
     };
     const Case cases[] = {
-        {2, 600, (1 - 300.0 / 600) / (1 - 300.0 / 3000)},  // 0.5556
-        {1, std::sqrt(300.0 * 3000), 0.5},
-        {0, 1650, 0.5},
-        {3, 450, (1 - std::pow(300.0 / 450, 2)) / (1 - std::pow(0.1, 2))},
+        { 2, 600, (1 - 300.0 / 600) / (1 - 300.0 / 3000) },  // 0.5556
+        { 1, std::sqrt(300.0 * 3000), 0.5 },
+        { 0, 1650, 0.5 },
+        { 3, 450, (1 - std::pow(300.0 / 450, 2)) / (1 - std::pow(0.1, 2)) },
     };
     for (const Case& k : cases) {
         FieldShape f;
-        f.min           = {0, 0};
-        f.max           = {1e6, 1e6};
+        f.min           = { 0, 0 };
+        f.max           = { 1e6, 1e6 };
         f.size_exponent = k.alpha;
         f.seed          = 11;
         // About 2000 clusters: the mean footprint area × 2000 / 1e12.

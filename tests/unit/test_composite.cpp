@@ -51,21 +51,21 @@ random_camera(Rng& rng, bool ortho, int W, int H)
     glm::dvec3 pos(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 1));
     glm::dvec3 fwd(rng.uniform(-0.5, 0.5), 1, rng.uniform(-0.4, 0.4));
     if (ortho)
-        return *Camera::orthographic(pos, fwd, {0, 0, 1}, rng.uniform(2, 8), W,
-                                     H);
-    return *Camera::pinhole(pos, fwd, {0, 0, 1}, rng.uniform(20, 100), W, H);
+        return *Camera::orthographic(pos, fwd, { 0, 0, 1 }, rng.uniform(2, 8),
+                                     W, H);
+    return *Camera::pinhole(pos, fwd, { 0, 0, 1 }, rng.uniform(20, 100), W, H);
 }
 
 Ellipsoid
 random_ellipsoid(Rng& rng)
 {
     return *Ellipsoid::from_center_radii(
-        {rng.uniform(-6, 6), rng.uniform(-3, 12), rng.uniform(-4, 4)},
-        {rng.uniform(0.2, 3), rng.uniform(0.2, 3), rng.uniform(0.2, 3)},
-        {rng.uniform(0, 360), rng.uniform(0, 360), rng.uniform(0, 360)});
+        { rng.uniform(-6, 6), rng.uniform(-3, 12), rng.uniform(-4, 4) },
+        { rng.uniform(0.2, 3), rng.uniform(0.2, 3), rng.uniform(0.2, 3) },
+        { rng.uniform(0, 360), rng.uniform(0, 360), rng.uniform(0, 360) });
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("screen_bounds holds every pixel whose ray meets the ellipsoid",
           "[composite]")
@@ -81,7 +81,7 @@ TEST_CASE("screen_bounds holds every pixel whose ray meets the ellipsoid",
         int x0 = W, x1 = -1, y0 = H, y1 = -1;
         for (int j = 0; j < H; ++j)
             for (int i = 0; i < W; ++i)
-                for (double f : {0.01, 0.5, 0.99}) { // sub-pixel samples
+                for (double f : { 0.01, 0.5, 0.99 }) {  // sub-pixel samples
                     Ray r = camera.generate_ray(i + f, j + 1 - f);
                     if (!e.intersect(r.o, r.d))
                         continue;
@@ -96,8 +96,8 @@ TEST_CASE("screen_bounds holds every pixel whose ray meets the ellipsoid",
         ++tested;
         if (x1 >= 0) {
             ++with_hits;
-            bool full
-                = rect.x0 == 0 && rect.x1 == W && rect.y0 == 0 && rect.y1 == H;
+            bool full = rect.x0 == 0 && rect.x1 == W && rect.y0 == 0
+                        && rect.y1 == H;
             partly_behind += full;
             // Tight where the silhouette is bounded: one pixel of margin,
             // one of rounding and one for the silhouette's slivers that the
@@ -134,10 +134,10 @@ TEST_CASE("screen_bounds holds every pixel whose ray meets the ellipsoid",
 TEST_CASE("screen_bounds: an ellipsoid wholly behind the camera is empty",
           "[composite]")
 {
-    Camera camera
-        = *Camera::pinhole({0, 0, 0}, {0, 1, 0}, {0, 0, 1}, 60, 32, 24);
-    Ellipsoid e
-        = *Ellipsoid::from_center_radii({0, -5, 0}, {1, 1, 1}, {0, 0, 0});
+    Camera camera = *Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, 60,
+                                     32, 24);
+    Ellipsoid e   = *Ellipsoid::from_center_radii({ 0, -5, 0 }, { 1, 1, 1 },
+                                                  { 0, 0, 0 });
     CHECK(screen_bounds(e, camera).empty());
 }
 
@@ -151,14 +151,15 @@ busy_scene(int W, int H)
     Rng rng(7);
     for (int k = 0; k < 60; ++k) {
         char buf[256];
-        std::snprintf(
-            buf, sizeof(buf),
-            "%s{\"center\": [%.3f, %.3f, %.3f], \"radii\": [%.3f, "
-            "%.3f, %.3f], \"rotation\": [0, %.1f, %.1f]%s}",
-            k ? "," : "", rng.uniform(-8, 8), rng.uniform(8, 30),
-            rng.uniform(0, 6), rng.uniform(0.5, 3), rng.uniform(0.5, 2),
-            rng.uniform(0.5, 2), rng.uniform(0, 90), rng.uniform(0, 90),
-            k % 7 == 0 ? ", \"t1\": 0.2, \"color\": [1, 0.8, 0.6]" : "");
+        std::snprintf(buf, sizeof(buf),
+                      "%s{\"center\": [%.3f, %.3f, %.3f], \"radii\": [%.3f, "
+                      "%.3f, %.3f], \"rotation\": [0, %.1f, %.1f]%s}",
+                      k ? "," : "", rng.uniform(-8, 8), rng.uniform(8, 30),
+                      rng.uniform(0, 6), rng.uniform(0.5, 3),
+                      rng.uniform(0.5, 2), rng.uniform(0.5, 2),
+                      rng.uniform(0, 90), rng.uniform(0, 90),
+                      k % 7 == 0 ? ", \"t1\": 0.2, \"color\": [1, 0.8, 0.6]"
+                                 : "");
         ellipsoids += buf;
     }
     std::string text = R"({
@@ -185,8 +186,8 @@ make_renderer(const Scene& scene)
 {
     Background bg;
     bg.kind    = BackgroundDesc::Kind::Gradient;
-    bg.zenith  = {0.1, 0.2, 0.5};
-    bg.horizon = {0.5, 0.6, 0.8};
+    bg.zenith  = { 0.1, 0.2, 0.5 };
+    bg.horizon = { 0.5, 0.6, 0.8 };
     std::string err;
     auto r = Renderer::Create(scene, bg, &err);
     INFO(err);
@@ -194,7 +195,7 @@ make_renderer(const Scene& scene)
     return r;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("the binned render equals the plain render that tests every "
           "ellipsoid for every ray",
@@ -203,7 +204,7 @@ TEST_CASE("the binned render equals the plain render that tests every "
     Scene scene = busy_scene(80, 50);
     auto r      = make_renderer(scene);
     REQUIRE(r->visible_ellipsoids() > 30);
-    for (int samples : {1, 2}) {
+    for (int samples : { 1, 2 }) {
         PixelBuffer binned, plain;
         RenderOptions o;
         o.samples = samples;
@@ -227,7 +228,7 @@ TEST_CASE("the render does not depend on the thread count", "[composite]")
     RenderOptions o;
     o.threads = 1;
     r->render(o, ref);
-    for (int threads : {2, 3, 7}) {
+    for (int threads : { 2, 3, 7 }) {
         PixelBuffer img;
         o.threads = threads;
         r->render(o, img);
@@ -249,7 +250,7 @@ TEST_CASE("one render thread is the calling thread", "[composite]")
         ids.insert(std::this_thread::get_id());
         rows.push_back(j);
     });
-    CHECK(ids == std::set<std::thread::id> {std::this_thread::get_id()});
+    CHECK(ids == std::set<std::thread::id> { std::this_thread::get_id() });
     // Every row once.
     std::sort(rows.begin(), rows.end());
     REQUIRE(rows.size() == 24);
@@ -325,7 +326,7 @@ scene_error(const std::string& extra, Scene* out = nullptr)
     return err;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("reading a scene is linear in its size", "[composite][scene]")
 {
@@ -338,11 +339,11 @@ TEST_CASE("reading a scene is linear in its size", "[composite][scene]")
         text += std::string(k ? "," : "") + "{\"center\": [" + std::to_string(k)
                 + ", 1, 2], \"radii\": [1, 1, 1]}";
     text += "]}";
-    auto t0 = std::chrono::steady_clock::now();
-    Json j  = parse_json(text);
-    double s
-        = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
-              .count();
+    auto t0  = std::chrono::steady_clock::now();
+    Json j   = parse_json(text);
+    double s = std::chrono::duration<double>(std::chrono::steady_clock::now()
+                                             - t0)
+                   .count();
     REQUIRE(j["e"].size() == size_t(n));
     CHECK(j["e"][n - 1]["center"][0].get<int>() == n - 1);
     CHECK(s < 5.0);
@@ -358,13 +359,13 @@ TEST_CASE("the sun's direction is normalised whatever its scale",
           "[composite][scene]")
 {
     const double h = std::sqrt(0.5);
-    for (const char* d : {"[1e200, 0, 1e200]", "[1e-200, 0, 1e-200]",
-                          "[1.7e308, 0, 1.7e308]", "[5e-324, 0, 5e-324]"}) {
+    for (const char* d : { "[1e200, 0, 1e200]", "[1e-200, 0, 1e-200]",
+                           "[1.7e308, 0, 1.7e308]", "[5e-324, 0, 5e-324]" }) {
         Scene s;
         INFO(d);
-        REQUIRE(scene_error(
-                    std::string(", \"sun\": {\"direction\": ") + d + "}", &s)
-                    .empty());
+        REQUIRE(
+            scene_error(std::string(", \"sun\": {\"direction\": ") + d + "}", &s)
+                .empty());
         CHECK(s.sun.direction.x == Approx(h).epsilon(1e-15));
         CHECK(s.sun.direction.y == 0);
         CHECK(s.sun.direction.z == Approx(h).epsilon(1e-15));
@@ -507,7 +508,7 @@ render_both(const Renderer& r, int samples, int threads, PixelBuffer& packets,
     REQUIRE(packets.size() == plain.size());
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("the packet render equals the per-sample render bit for bit where "
           "the packet evaluator does",
@@ -515,15 +516,16 @@ TEST_CASE("the packet render equals the per-sample render bit for bit where "
 {
     // aa=fade and aa_phase=carson: the packet evaluator's T is eval2d()'s
     // and eval3d()'s bit for bit, so every channel of every pixel is.
-    for (const char* aa : {R"(, "aa": "fade")", R"(, "aa_phase": "carson")"}) {
+    for (const char* aa :
+         { R"(, "aa": "fade")", R"(, "aa_phase": "carson")" }) {
         auto r = make_renderer(look_scene(64, 40, aa));
-        for (int samples : {1, 2}) {
+        for (int samples : { 1, 2 }) {
             PixelBuffer packets, plain;
             render_both(*r, samples, 2, packets, plain);
             size_t differ = 0;
             for (size_t k = 0; k < plain.size(); ++k)
-                differ
-                    += std::memcmp(&packets[k], &plain[k], sizeof(float)) != 0;
+                differ += std::memcmp(&packets[k], &plain[k], sizeof(float))
+                          != 0;
             INFO(aa << ", samples " << samples);
             CHECK(differ == 0);
         }
@@ -538,7 +540,7 @@ TEST_CASE("the packet render equals the per-sample render within "
     // T, with derivatives of order 1) by far less than a float's half
     // ulp, so each float is the plain one or its neighbour.
     auto r = make_renderer(look_scene(64, 40, ""));
-    for (int samples : {1, 3}) {
+    for (int samples : { 1, 3 }) {
         PixelBuffer packets, plain;
         render_both(*r, samples, 3, packets, plain);
         size_t beyond = 0, shaded = 0;
@@ -551,6 +553,6 @@ TEST_CASE("the packet render equals the per-sample render within "
         }
         INFO("samples " << samples);
         CHECK(beyond == 0);
-        CHECK(shaded > plain.size() / 2); // the scene is not empty
+        CHECK(shaded > plain.size() / 2);  // the scene is not empty
     }
 }

@@ -52,8 +52,8 @@ error_of(std::vector<std::string> args)
 std::string
 lines_of(const std::vector<std::pair<int, double>>& updates, int total)
 {
-    char* buf   = nullptr;
-    size_t size = 0;
+    char* buf    = nullptr;
+    size_t size  = 0;
     std::FILE* f = open_memstream(&buf, &size);
     {
         Progress p(f, ProgressMode::Lines, "gardner-composite: frame 3: ");
@@ -67,29 +67,40 @@ lines_of(const std::vector<std::pair<int, double>>& updates, int total)
     return out;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("the command line keeps every option and its meaning", "[cli]")
 {
     Options o;
     std::string e;
-    REQUIRE(parse({"s.json", "-o", "a.#.exr", "-o", "b.@.png", "--samples", "3",
-                   "--type", "float", "--compression", "zips:4", "--res",
-                   "64x32", "--threads", "2", "--frames", "10-1x3", "--fps",
-                   "25", "--framepadding", "3", "--tile", "2/4",
-                   "--max-memory", "2G", "--far-depth", "1e6", "--progress",
-                   "lines", "--working-space", "ACEScg", "--view", "Raw", "-v"},
+    REQUIRE(parse({ "s.json",  "-o",
+                    "a.#.exr", "-o",
+                    "b.@.png", "--samples",
+                    "3",       "--type",
+                    "float",   "--compression",
+                    "zips:4",  "--res",
+                    "64x32",   "--threads",
+                    "2",       "--frames",
+                    "10-1x3",  "--fps",
+                    "25",      "--framepadding",
+                    "3",       "--tile",
+                    "2/4",     "--max-memory",
+                    "2G",      "--far-depth",
+                    "1e6",     "--progress",
+                    "lines",   "--working-space",
+                    "ACEScg",  "--view",
+                    "Raw",     "-v" },
                   o, e)
             == ParseStatus::Run);
     CHECK(e.empty());
     CHECK(o.scene_file == "s.json");
-    CHECK(o.outputs == std::vector<std::string> {"a.#.exr", "b.@.png"});
+    CHECK(o.outputs == std::vector<std::string> { "a.#.exr", "b.@.png" });
     CHECK(o.samples == 3);
     CHECK(o.type == OIIO::TypeDesc::FLOAT);
     CHECK(o.compression == "zips:4");
     CHECK((o.res_w == 64 && o.res_h == 32));
     CHECK(o.threads == 2);
-    CHECK(o.frames == std::vector<int> {10, 7, 4, 1});
+    CHECK(o.frames == std::vector<int> { 10, 7, 4, 1 });
     CHECK(o.fps == 25);
     CHECK(o.frame_padding == 3);
     CHECK((o.tile == 2 && o.tiles == 4));
@@ -102,7 +113,7 @@ TEST_CASE("the command line keeps every option and its meaning", "[cli]")
     CHECK(o.verbose);
     CHECK(!o.quiet);
 
-    REQUIRE(parse({"--default-scene", "-q", "-o", "x.exr"}, o, e)
+    REQUIRE(parse({ "--default-scene", "-q", "-o", "x.exr" }, o, e)
             == ParseStatus::Run);
     CHECK(o.default_scene);
     CHECK(o.quiet);
@@ -110,63 +121,64 @@ TEST_CASE("the command line keeps every option and its meaning", "[cli]")
     CHECK(o.progress == ProgressMode::Auto);
     CHECK(o.frames.empty());
     // A scene from standard input, and values that start with '-'.
-    REQUIRE(parse({"-", "-o", "x.#.exr", "--frames", "-5--3"}, o, e)
+    REQUIRE(parse({ "-", "-o", "x.#.exr", "--frames", "-5--3" }, o, e)
             == ParseStatus::Run);
     CHECK(o.scene_file == "-");
-    CHECK(o.frames == std::vector<int> {-5, -4, -3});
-    CHECK(parse({"--print-default-scene"}, o, e) == ParseStatus::Run);
+    CHECK(o.frames == std::vector<int> { -5, -4, -3 });
+    CHECK(parse({ "--print-default-scene" }, o, e) == ParseStatus::Run);
     CHECK(o.print_default_scene);
 }
 
-TEST_CASE("a bad command line names the option and what it expects",
-          "[cli]")
+TEST_CASE("a bad command line names the option and what it expects", "[cli]")
 {
-    const std::vector<std::string> good {"--default-scene", "-o", "x.exr"};
+    const std::vector<std::string> good { "--default-scene", "-o", "x.exr" };
     auto with = [&](std::vector<std::string> extra) {
         std::vector<std::string> a = good;
         a.insert(a.end(), extra.begin(), extra.end());
         return error_of(a);
     };
-    CHECK(with({"--samples", "0"}) == "--samples: '0' is not an integer in 1..64");
-    CHECK(with({"--samples", "2.5"})
+    CHECK(with({ "--samples", "0" })
+          == "--samples: '0' is not an integer in 1..64");
+    CHECK(with({ "--samples", "2.5" })
           == "--samples: '2.5' is not an integer in 1..64");
-    CHECK(with({"--threads", "0"})
+    CHECK(with({ "--threads", "0" })
           == "--threads: '0' is not an integer in 1..1024");
-    CHECK(with({"--res", "64"}) == "--res: '64'; expected WxH");
-    CHECK(with({"--type", "double"}) == "--type: 'double'; expected half or float");
-    CHECK(with({"--far-depth", "0"})
+    CHECK(with({ "--res", "64" }) == "--res: '64'; expected WxH");
+    CHECK(with({ "--type", "double" })
+          == "--type: 'double'; expected half or float");
+    CHECK(with({ "--far-depth", "0" })
           == "--far-depth: '0' is not a number in (0, 3.4e38]");
-    CHECK(with({"--far-depth", "inf"})
+    CHECK(with({ "--far-depth", "inf" })
           == "--far-depth: 'inf' is not a number in (0, 3.4e38]");
-    CHECK(with({"--progress", "dots"})
+    CHECK(with({ "--progress", "dots" })
           == "--progress: 'dots'; expected bar, lines or none");
-    CHECK(with({"--max-memory", "12X"})
+    CHECK(with({ "--max-memory", "12X" })
           == "--max-memory: '12X' is not a size; expected a whole number of "
              "bytes >= 1, optionally with K, M, G or T");
-    CHECK(with({"--tile", "5/4"})
+    CHECK(with({ "--tile", "5/4" })
           == "--tile: '5/4'; expected I/N with N in 1..65536 and I in 1..N "
              "(tile I of N)");
-    CHECK(with({"--fps", "0"}) == "--fps: '0' is not a number > 0");
-    CHECK(with({"--bogus"}) == "unknown option '--bogus'");
-    CHECK(with({"--samples"}) == "--samples needs a value");
-    CHECK(with({"--frames", "1", "--time", "2"})
+    CHECK(with({ "--fps", "0" }) == "--fps: '0' is not a number > 0");
+    CHECK(with({ "--bogus" }) == "unknown option '--bogus'");
+    CHECK(with({ "--samples" }) == "--samples needs a value");
+    CHECK(with({ "--frames", "1", "--time", "2" })
           == "give --frames or --time, not both");
-    CHECK(with({"--region", "0,0,4,4", "--tile", "1/2"})
+    CHECK(with({ "--region", "0,0,4,4", "--tile", "1/2" })
           == "give --region or --tile, not both");
-    CHECK(with({"--frames", "1-3"})
+    CHECK(with({ "--frames", "1-3" })
           == "-o x.exr: with several --frames every output needs a "
              "frame-number wildcard (# for 4 digits, @ for one, or %04d)");
-    CHECK(error_of({"-o", "x.exr"})
+    CHECK(error_of({ "-o", "x.exr" })
           == "no scene: give a scene file or --default-scene");
-    CHECK(error_of({"--default-scene"}) == "no output: give -o FILE");
-    CHECK(error_of({"a.json", "b.json", "-o", "x.exr"})
+    CHECK(error_of({ "--default-scene" }) == "no output: give -o FILE");
+    CHECK(error_of({ "a.json", "b.json", "-o", "x.exr" })
           == "one scene file only (got 'a.json' and 'b.json')");
-    CHECK(error_of({"a.json", "--default-scene", "-o", "x.exr"})
+    CHECK(error_of({ "a.json", "--default-scene", "-o", "x.exr" })
           == "give a scene file or --default-scene, not both");
 
     Options o;
     std::string e;
-    REQUIRE(parse({"--default-scene", "-o", "f.####.exr", "--frames", "1-2"},
+    REQUIRE(parse({ "--default-scene", "-o", "f.####.exr", "--frames", "1-2" },
                   o, e)
             == ParseStatus::Run);
     REQUIRE(o.warnings.size() == 1);
@@ -195,7 +207,7 @@ TEST_CASE("progress: notes carry the label and the seconds, clear a bar",
           == "gardner-aa: [  12.3s] baking 512x512\n");
     CHECK(written(ProgressMode::None, false).empty());
     // The bar is cleared (70 blanks between carriage returns) first.
-    const std::string bar = written(ProgressMode::Bar, true);
+    const std::string bar   = written(ProgressMode::Bar, true);
     const std::string clear = "\r" + std::string(70, ' ') + "\r";
     const size_t at         = bar.find(clear);
     REQUIRE(at != std::string::npos);
@@ -219,25 +231,28 @@ TEST_CASE("progress: a bar on a terminal, lines in a log with -v", "[cli]")
     // rate so far, the last line at 100 %.
     std::vector<std::pair<int, double>> updates;
     for (int done = 0; done < 720; done += 50)
-        updates.push_back({done, done * 0.01});
-    updates.push_back({720, 7.2});
+        updates.push_back({ done, done * 0.01 });
+    updates.push_back({ 720, 7.2 });
     const std::string out = lines_of(updates, 720);
     CHECK(out.find('\r') == std::string::npos);
     std::vector<std::string> lines;
     for (size_t s = 0, n; (n = out.find('\n', s)) != std::string::npos;
-         s = n + 1)
+         s        = n + 1)
         lines.push_back(out.substr(s, n - s));
     REQUIRE(lines.size() == 10);
     // 100 rows (1.0 s): the first update past 72 rows.
-    CHECK(lines[0] == "gardner-composite: frame 3:  10%, 1.0 s, about 6.2 s left");
-    CHECK(lines[4] == "gardner-composite: frame 3:  50%, 4.0 s, about 3.2 s left");
+    CHECK(lines[0]
+          == "gardner-composite: frame 3:  10%, 1.0 s, about 6.2 s left");
+    CHECK(lines[4]
+          == "gardner-composite: frame 3:  50%, 4.0 s, about 3.2 s left");
     CHECK(lines[9] == "gardner-composite: frame 3: 100%, 7.2 s");
     const std::regex form(
         R"(gardner-composite: frame 3: ( [1-9]0%, \d+\.\d s, about \d+\.\d s left|100%, \d+\.\d s))");
     for (const std::string& l : lines)
         CHECK(std::regex_match(l, form));
     // A jump straight to the end is one line.
-    CHECK(lines_of({{720, 2.0}}, 720) == "gardner-composite: frame 3: 100%, 2.0 s\n");
+    CHECK(lines_of({ { 720, 2.0 } }, 720)
+          == "gardner-composite: frame 3: 100%, 2.0 s\n");
 }
 
 TEST_CASE("the EXR's Z is finite where nothing is hit", "[cli]")
@@ -246,10 +261,11 @@ TEST_CASE("the EXR's Z is finite where nothing is hit", "[cli]")
     int fd      = mkstemps(name, 4);
     REQUIRE(fd >= 0);
     close(fd);
-    for (float far : {kDefaultFarDepth, 123.5f}) {
-        ExrImage img({0, 2, 0, 1}, 2, 1, {"R", "G", "B", "A", "Z"}, true, far);
-        const float row[10] = {0.5f, 0.5f, 0.5f, 1, 42.25f,
-                               0,    0,    0,    0, HUGE_VALF};
+    for (float far : { kDefaultFarDepth, 123.5f }) {
+        ExrImage img({ 0, 2, 0, 1 }, 2, 1, { "R", "G", "B", "A", "Z" }, true,
+                     far);
+        const float row[10] = { 0.5f, 0.5f, 0.5f, 1, 42.25f,
+                                0,    0,    0,    0, HUGE_VALF };
         img.store_row(0, row);
         ExrHeaderExtras extras;
         REQUIRE(img.write(name, "zip", {}, extras).empty());
@@ -273,12 +289,14 @@ TEST_CASE("chromaticities come from the config for every working space",
         float xy[8];
     };
     const Case cases[] = {
-        {"Linear Rec.709 (sRGB)",
-         {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f}},
-        {"ACEScg",
-         {0.713f, 0.293f, 0.165f, 0.830f, 0.128f, 0.044f, 0.32168f, 0.33767f}},
-        {"ACES2065-1",
-         {0.7347f, 0.2653f, 0.0f, 1.0f, 0.0001f, -0.077f, 0.32168f, 0.33767f}},
+        { "Linear Rec.709 (sRGB)",
+          { 0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f } },
+        { "ACEScg",
+          { 0.713f, 0.293f, 0.165f, 0.830f, 0.128f, 0.044f, 0.32168f,
+            0.33767f } },
+        { "ACES2065-1",
+          { 0.7347f, 0.2653f, 0.0f, 1.0f, 0.0001f, -0.077f, 0.32168f,
+            0.33767f } },
     };
     for (const Case& c : cases) {
         ColorSettings s;

@@ -76,19 +76,19 @@ default_document()
 RunError
 plan(const Options& o, FramePlan& p)
 {
-    return plan_frame(o, default_document(), "", {0.0, -1, o.outputs}, p);
+    return plan_frame(o, default_document(), "", { 0.0, -1, o.outputs }, p);
 }
 
 const char* const kMemoryAdvice
     = "; lower the resolution or raise the limit with --max-memory";
 
-} // namespace
+}  // namespace
 
 TEST_CASE("the memory estimate counts each large buffer once", "[frame]")
 {
     TempDir dir;
     FramePlan p;
-    Options o = default_scene(1000, 500, {dir.path + "/a.exr"});
+    Options o = default_scene(1000, 500, { dir.path + "/a.exr" });
     REQUIRE(!plan(o, p));
     REQUIRE(p.scene.layers.size() == 3);
     // half RGBA of the composite and of each of 3 layers, float Z.
@@ -114,7 +114,7 @@ TEST_CASE("a frame larger than --max-memory is refused before any file is "
 {
     TempDir dir;
     FramePlan p;
-    Options o    = default_scene(1000, 1000, {dir.path + "/a.exr"});
+    Options o    = default_scene(1000, 1000, { dir.path + "/a.exr" });
     o.max_memory = uint64_t(1) << 20;
     RunError e   = plan(o, p);
     // 10⁶ pixels × 36 bytes = 34.33 MiB.
@@ -126,7 +126,8 @@ TEST_CASE("a frame larger than --max-memory is refused before any file is "
                  + kMemoryAdvice);
     CHECK(dir.files().empty());
     // render_frame() stops at the same check, with the same error.
-    RunError r = render_frame(o, default_document(), "", {0.0, -1, o.outputs});
+    RunError r = render_frame(o, default_document(), "",
+                              { 0.0, -1, o.outputs });
     CHECK(r.status == 1);
     CHECK(r.message == e.message);
     CHECK(dir.files().empty());
@@ -137,7 +138,7 @@ TEST_CASE("without --max-memory the limit is half of the physical memory",
 {
     TempDir dir;
     FramePlan p;
-    Options o = default_scene(65536, 65536, {dir.path + "/a.exr"});
+    Options o = default_scene(65536, 65536, { dir.path + "/a.exr" });
     CHECK(default_memory_limit() == OIIO::Sysutil::physical_memory() / 2);
     // 2³² pixels × 36 bytes = 144 GiB.
     const uint64_t need = (uint64_t(1) << 32) * 36;
@@ -150,8 +151,8 @@ TEST_CASE("without --max-memory the limit is half of the physical memory",
     const std::string head
         = "default scene: the render needs about 144.0 GiB (65536x65536, 3 "
           "layer(s)), more than the limit of ";
-    const std::string tail
-        = std::string(" (half of the physical memory)") + kMemoryAdvice;
+    const std::string tail = std::string(" (half of the physical memory)")
+                             + kMemoryAdvice;
     CHECK(e.message.rfind(head, 0) == 0);
     REQUIRE(e.message.size() > tail.size());
     CHECK(e.message.substr(e.message.size() - tail.size()) == tail);
@@ -163,20 +164,20 @@ TEST_CASE("an output that cannot be written is refused before the render",
     TempDir dir;
     FramePlan p;
     const std::string missing = dir.path + "/nowhere/a.exr";
-    RunError e                = plan(default_scene(32, 18, {missing}), p);
+    RunError e                = plan(default_scene(32, 18, { missing }), p);
     CHECK(e.status == 1);
     CHECK(e.message
           == "-o " + missing + ": the folder '" + dir.path
                  + "/nowhere' does not exist");
 
     const std::string bmp = dir.path + "/a.bmp";
-    e                     = plan(default_scene(32, 18, {bmp}), p);
+    e                     = plan(default_scene(32, 18, { bmp }), p);
     CHECK(e.status == 1);
     CHECK(e.message.rfind("-o " + bmp + ": unsupported output type '.bmp'", 0)
           == 0);
 
     const std::string twice = dir.path + "/a.exr";
-    e                       = plan(default_scene(32, 18, {twice, twice}), p);
+    e                       = plan(default_scene(32, 18, { twice, twice }), p);
     CHECK(e.status == 1);
     CHECK(e.message == "-o " + twice + ": given twice");
     CHECK(dir.files().empty());
@@ -187,7 +188,7 @@ TEST_CASE("a part of a frame is written only as OpenEXR", "[frame]")
     TempDir dir;
     FramePlan p;
     const std::string png = dir.path + "/a.png";
-    Options o             = default_scene(32, 18, {dir.path + "/a.exr", png});
+    Options o             = default_scene(32, 18, { dir.path + "/a.exr", png });
     o.region_text         = "0,0,16,9";
     RunError e            = plan(o, p);
     CHECK(e.status == 1);
@@ -227,7 +228,7 @@ TEST_CASE("a bad --region or --tile is a usage error", "[frame]")
 TEST_CASE("a camera that sees nothing names the scene", "[frame]")
 {
     TempDir dir;
-    Options o       = default_scene(32, 18, {dir.path + "/a.exr"});
+    Options o       = default_scene(32, 18, { dir.path + "/a.exr" });
     o.default_scene = false;
     o.scene_file    = "down.json";
     o.res_w = o.res_h = 0;
@@ -235,7 +236,7 @@ TEST_CASE("a camera that sees nothing names the scene", "[frame]")
         "camera": {"position": [0, 0, 0], "heading": 0, "pitch": -60,
                    "vfov": 30, "resolution": [32, 18]},
         "layers": [{"name": "sky", "type": "plane", "altitude": 12}]})");
-    RunError e        = render_frame(o, down, "", {0.0, -1, o.outputs});
+    RunError e        = render_frame(o, down, "", { 0.0, -1, o.outputs });
     CHECK(e.status == 1);
     CHECK(e.message
           == "down.json: camera: sees nothing: every plane layer is out of "
@@ -247,12 +248,13 @@ TEST_CASE("a camera that sees nothing names the scene", "[frame]")
 TEST_CASE("a frame leaves exactly its outputs", "[frame]")
 {
     TempDir dir;
-    Options o
-        = default_scene(32, 18, {dir.path + "/a.exr", dir.path + "/a.png"});
-    RunError e = render_frame(o, default_document(), "", {0.0, -1, o.outputs});
+    Options o  = default_scene(32, 18,
+                               { dir.path + "/a.exr", dir.path + "/a.png" });
+    RunError e = render_frame(o, default_document(), "",
+                              { 0.0, -1, o.outputs });
     INFO(e.message);
     CHECK(!e);
-    CHECK(dir.files() == std::set<std::string> {"a.exr", "a.png"});
+    CHECK(dir.files() == std::set<std::string> { "a.exr", "a.png" });
 }
 
 TEST_CASE("a sequence checks every frame's outputs before the first render",
@@ -261,8 +263,8 @@ TEST_CASE("a sequence checks every frame's outputs before the first render",
     TempDir dir;
     // The folder holds the frame number: frame 2's does not exist.
     fs::create_directory(dir.path + "/f1");
-    Options o  = default_scene(32, 18, {dir.path + "/f@/a.exr"});
-    o.frames   = {1, 2};
+    Options o  = default_scene(32, 18, { dir.path + "/f@/a.exr" });
+    o.frames   = { 1, 2 };
     RunError e = run(o);
     CHECK(e.status == 1);
     CHECK(e.message

@@ -40,7 +40,7 @@ scene_error(const std::string& camera, const std::string& layer = "")
     return composite::parse_scene(text, "", scene);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("Errors: the plug-in's cross-key messages", "[errors][gardnername]")
 {
@@ -109,8 +109,9 @@ TEST_CASE("Errors: a key given twice in a name or a preset file",
     std::string rest_error = parse_gardner_name(path + "?seed=9", rest);
     std::remove(path.c_str());
     CHECK(twice
-          == path + ":4: key 'seed' is given twice ('3' and '3'); each key "
-                    "may appear once in a preset file");
+          == path
+                 + ":4: key 'seed' is given twice ('3' and '3'); each key "
+                   "may appear once in a preset file");
     CHECK_THAT(over_error, Contains(path + ":4: key 'seed' is given twice"));
     CHECK(rest_error.empty());
     CHECK(rest.model.texture.seed == 9);

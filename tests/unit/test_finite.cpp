@@ -53,21 +53,20 @@ struct KeyDraw {
     bool negative_ok;
 };
 const KeyDraw kKeys[] = {
-    { "fx", 1, false },        { "fy", 1, false },
+    { "fx", 1, false },         { "fy", 1, false },
     { "lacunarity", 1, false },  // refused below 1: the parser decides
-    { "c1", 1, false },        { "gain", 1, false },
-    { "t0", 1, false },        { "phase", 1, false },
-    { "zphase", 1, false },    { "offset", 3, true },
-    { "time", 1, true },       { "wind", 3, true },
-    { "evolve", 1, true },     { "aa_cutoff", 1, false },
-    { "ambient", 1, false },   { "texmix", 1, false },
-    { "specmix", 1, false },   { "shininess", 1, false },
-    { "t1", 1, true },         { "t2", 1, true },
-    { "d", 1, false },         { "aa_widen", 1, false },
+    { "c1", 1, false },         { "gain", 1, false },
+    { "t0", 1, false },         { "phase", 1, false },
+    { "zphase", 1, false },     { "offset", 3, true },
+    { "time", 1, true },        { "wind", 3, true },
+    { "evolve", 1, true },      { "aa_cutoff", 1, false },
+    { "ambient", 1, false },    { "texmix", 1, false },
+    { "specmix", 1, false },    { "shininess", 1, false },
+    { "t1", 1, true },          { "t2", 1, true },
+    { "d", 1, false },          { "aa_widen", 1, false },
     { "window", 4, true },
 };
-const char* const kModes[] = { "aa=none", "aa=truncate", "aa=fade",
-                               "aa=box" };
+const char* const kModes[] = { "aa=none", "aa=truncate", "aa=fade", "aa=box" };
 
 /// The accepted names among the draws whose pixels are not all finite, by
 /// the bulk evaluator (`bulk`) or the per-sample path.
@@ -133,8 +132,7 @@ void
 check_finite(bool bulk)
 {
     int accepted = 0, tried = 0;
-    std::vector<std::string> failures = non_finite_names(bulk, accepted,
-                                                         tried);
+    std::vector<std::string> failures = non_finite_names(bulk, accepted, tried);
     std::string list;
     for (size_t k = 0; k < failures.size() && k < 12; ++k)
         list += "\n" + failures[k];

@@ -60,7 +60,7 @@ std::string
 normal(std::string s)
 {
     for (auto [from, to] :
-         {std::pair<std::string, std::string> {"≥", ">="}, {"≤", "<="}})
+         { std::pair<std::string, std::string> { "≥", ">=" }, { "≤", "<=" } })
         for (size_t at; (at = s.find(from)) != std::string::npos;)
             s.replace(at, from.size(), to);
     std::string out;
@@ -73,9 +73,9 @@ normal(std::string s)
 /// One row of a documented key table.
 struct DocRow {
     std::string file, heading, line;
-    std::vector<std::string> names; ///< the backticked names of cell 1
-    std::string defaults;           ///< the `default` cell
-    std::string accepted;           ///< `accepted`, else `meaning`
+    std::vector<std::string> names;  ///< the backticked names of cell 1
+    std::string defaults;            ///< the `default` cell
+    std::string accepted;            ///< `accepted`, else `meaning`
 };
 
 /// The tables of `file` whose first header cell is `key` or `name`, under
@@ -113,7 +113,7 @@ doc_rows(const std::string& file,
         if (cells[0].rfind("---", 0) == 0 || section.empty()
             || (header[0] != "key" && header[0] != "name"))
             continue;
-        DocRow row {file, heading, line, {}, {}, {}};
+        DocRow row { file, heading, line, {}, {}, {} };
         std::string first = "`" + cells[0] + "`";
         for (size_t at = 0; (at = first.find('`', at)) != std::string::npos;) {
             size_t end = first.find('`', at + 1);
@@ -143,7 +143,7 @@ std::string
 default_part(const DocRow& row, size_t i)
 {
     size_t n = row.names.size();
-    for (const char* sep : {";", ", "}) {
+    for (const char* sep : { ";", ", " }) {
         std::vector<std::string> parts = split(row.defaults, sep);
         if (n > 1 && parts.size() == n) {
             std::string p = strip(parts[i]);
@@ -183,25 +183,26 @@ check_rows(const std::vector<std::pair<std::string, DocRow>>& rows,
     }
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("Key tables: the documents' key tables agree with the key table",
           "[keys][docs]")
 {
     std::map<std::string, std::set<std::string>> documented;
-    check_rows(doc_rows("docs/plugin.md", {{"## Keys", "view"}}), documented);
-    check_rows(
-        doc_rows("docs/model.md", {{"## 3. The texture", "model"},
-                                   {"## 5. Antialiasing", "model"},
-                                   {"## 6. Shading", "model"},
-                                   {"## 7. Translucency", "model"},
-                                   {"### 10.6 The plug-in's views", "view"}}),
-        documented);
-    check_rows(doc_rows("docs/compositor.md",
-                        {{"### `camera`", "camera"}, {"### `sun`", "sun"}}),
+    check_rows(doc_rows("docs/plugin.md", { { "## Keys", "view" } }),
+               documented);
+    check_rows(doc_rows("docs/model.md",
+                        { { "## 3. The texture", "model" },
+                          { "## 5. Antialiasing", "model" },
+                          { "## 6. Shading", "model" },
+                          { "## 7. Translucency", "model" },
+                          { "### 10.6 The plug-in's views", "view" } }),
+               documented);
+    check_rows(doc_rows("docs/compositor.md", { { "### `camera`", "camera" },
+                                                { "### `sun`", "sun" } }),
                documented);
     // README.md points into docs/ and has no key table of its own.
-    for (const char* section : {"view", "model", "camera", "sun"}) {
+    for (const char* section : { "view", "model", "camera", "sun" }) {
         INFO(section);
         for (const std::string& name : key_names(section)) {
             INFO(name);

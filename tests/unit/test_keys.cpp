@@ -47,8 +47,8 @@ scene_with(const KeyDesc& k, const std::string& value, std::string& path)
     } else if (s == "haze") {
         extra = R"(, "haze": {")" + n + "\": " + value + "}";
     } else if (s == "background.gradient") {
-        extra
-            = R"(, "background": {"gradient": {")" + n + "\": " + value + "}}";
+        extra = R"(, "background": {"gradient": {")" + n + "\": " + value
+                + "}}";
     } else if (s == "layer") {
         layer
             = R"({"name": "e", "type": "ellipsoids", ")" + n + "\": " + value
@@ -137,19 +137,19 @@ probes(const KeyDesc& k)
     if (r.bounded_below()) {
         double out = whole ? r.lo - 1 : std::nextafter(r.lo, -HUGE_VAL);
         double in  = whole ? r.lo : std::nextafter(r.lo, HUGE_VAL);
-        p.push_back({r.lo, r.lo_closed});
-        p.push_back({r.lo_closed ? out : in, !r.lo_closed});
+        p.push_back({ r.lo, r.lo_closed });
+        p.push_back({ r.lo_closed ? out : in, !r.lo_closed });
     }
     if (r.bounded_above()) {
         double out = whole ? r.hi + 1 : std::nextafter(r.hi, HUGE_VAL);
         double in  = whole ? r.hi : std::nextafter(r.hi, -HUGE_VAL);
-        p.push_back({r.hi, r.hi_closed});
-        p.push_back({r.hi_closed ? out : in, !r.hi_closed});
+        p.push_back({ r.hi, r.hi_closed });
+        p.push_back({ r.hi_closed ? out : in, !r.hi_closed });
     }
     return p;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("Keys: every key has a unique name in its section and a default",
           "[keys]")
@@ -307,8 +307,8 @@ TEST_CASE("Keys: a cluster's count and a field's cover at and beyond their "
     const KeyDesc& seed = *find_key("cluster", "shape_seed");
     CHECK(scene_error(seed, 0, path, json) == "");
     composite::Scene scene;
-    CHECK(composite::parse_scene(
-              scene_with(seed, "18446744073709551615", path), "", scene)
+    CHECK(composite::parse_scene(scene_with(seed, "18446744073709551615", path),
+                                 "", scene)
           == "");
     CHECK(scene_error(seed, -1, path, json)
           == "layers[0].shape_seed: -1 is out of range; expected an integer "
@@ -318,7 +318,7 @@ TEST_CASE("Keys: a cluster's count and a field's cover at and beyond their "
 TEST_CASE("Keys: sizes are accepted at their ends and refused outside",
           "[keys]")
 {
-    for (const char* name : {"res", "tile"}) {
+    for (const char* name : { "res", "tile" }) {
         const KeyDesc& k = *find_key("view", name);
         std::string lo   = format_number(k.range.lo),
                     hi   = format_number(k.range.hi);
@@ -409,7 +409,7 @@ TEST_CASE("Keys: the scene's sections accept the table's keys", "[keys]")
     std::string model;
     for (const std::string& name : model_keys())
         model += (model.empty() ? "" : ", ") + name;
-    for (const char* type : {"cluster", "field"}) {
+    for (const char* type : { "cluster", "field" }) {
         INFO(type);
         const KeyDesc& k = *find_key(type, "anvil");
         std::string path;
@@ -418,8 +418,8 @@ TEST_CASE("Keys: the scene's sections accept the table's keys", "[keys]")
         CHECK(composite::parse_scene(text, "", scene)
               == "layers[0].anvl: unknown key; expected one of "
                      + composite::scene_key_list("layer") + ", "
-                     + composite::scene_key_list(type)
-                     + ", or a model key (" + model + ")");
+                     + composite::scene_key_list(type) + ", or a model key ("
+                     + model + ")");
     }
     CHECK(composite::scene_key_list("cluster")
           == "position, footprint, height, count, heading, anvil, "

@@ -31,8 +31,8 @@ using gardner::Camera;
 using gardner::Ellipsoid;
 using gardner::LimbFunction;
 using gardner::Ray;
-using glm::dvec3;
 using gardner_test::M3;
+using glm::dvec3;
 
 namespace {
 
@@ -41,7 +41,10 @@ using gardner::kPi;
 /// splitmix64: a portable, deterministic source of test directions.
 struct Rng {
     uint64_t s;
-    explicit Rng(uint64_t seed) : s(seed) {}
+    explicit Rng(uint64_t seed)
+        : s(seed)
+    {
+    }
     double uniform(double a, double b)
     {
         uint64_t z = (s += 0x9E3779B97F4A7C15ull);
@@ -84,7 +87,10 @@ struct TestEllipsoid {
     dvec3 c, r;
     M3 R, Rt;
     TestEllipsoid(const dvec3& c_, const dvec3& r_, const dvec3& rot_deg)
-        : c(c_), r(r_), R(rotation_zyx(rot_deg)), Rt(R.transposed())
+        : c(c_)
+        , r(r_)
+        , R(rotation_zyx(rot_deg))
+        , Rt(R.transposed())
     {
     }
     dvec3 local_dir(const dvec3& v) const { return (Rt * v) / r; }
@@ -98,9 +104,9 @@ struct TestEllipsoid {
              double& gamma) const
     {
         dvec3 a = local_dir(o - c), b = local_dir(d);
-        alpha   = glm::dot(b, b);
-        beta    = glm::dot(a, b);
-        gamma   = glm::dot(a, a) - 1;
+        alpha = glm::dot(b, b);
+        beta  = glm::dot(a, b);
+        gamma = glm::dot(a, a) - 1;
     }
     /// The quarter-discriminant f = β² - αγ (model.md §7.1).
     double f(const dvec3& o, const dvec3& d) const
@@ -143,10 +149,9 @@ struct TestEllipsoid {
             D.m[k][k] = 1 / (r[k] * r[k]);
         M3 A     = R * D * Rt;
         dvec3 Ac = A * c;
-        return { A.m[0][0],     A.m[1][1],     A.m[2][2],
-                 2 * A.m[0][1], 2 * A.m[1][2], 2 * A.m[0][2],
-                 -2 * Ac.x,     -2 * Ac.y,     -2 * Ac.z,
-                 glm::dot(c, Ac) - 1 };
+        return { A.m[0][0],     A.m[1][1],          A.m[2][2], 2 * A.m[0][1],
+                 2 * A.m[1][2], 2 * A.m[0][2],      -2 * Ac.x, -2 * Ac.y,
+                 -2 * Ac.z,     glm::dot(c, Ac) - 1 };
     }
     Ellipsoid ellipsoid() const
     {
@@ -215,7 +220,7 @@ check_silhouette(const LimbFunction& L, const TestEllipsoid& t,
     };
     int found = 0;
     for (int row = 1; row < 48; ++row) {
-        double y = w.y0 - w.hw + 2 * w.hw * row / 48;
+        double y    = w.y0 - w.hw + 2 * w.hw * row / 48;
         const int n = 300;
         double xa = w.x0 - w.hw, fa = disc(xa, y);
         for (int i = 1; i <= n; ++i) {
@@ -364,9 +369,11 @@ straddle_cases()
 {
     std::vector<StraddleCase> cases = {
         { TestEllipsoid({ 6, 2, 0.5 }, { 4, 7, 3 }, { 10, 20, 30 }),
-          { 0, 0, 0 }, { 0, 1, 0 } },
+          { 0, 0, 0 },
+          { 0, 1, 0 } },
         { TestEllipsoid({ -3, 1, 12 }, { 6, 5, 9 }, { -40, 15, 75 }),
-          { 1, -2, 2 }, glm::normalize(dvec3(0.2, 1, 0.3)) },
+          { 1, -2, 2 },
+          glm::normalize(dvec3(0.2, 1, 0.3)) },
     };
     for (const auto& sc : cases) {
         // Preconditions: the eye outside, the ellipsoid on both sides of the
@@ -456,9 +463,11 @@ ortho_cases()
 {
     return {
         { TestEllipsoid({ 0, 0, 0 }, { 3, 1, 2 }, { 0, 0, 0 }),
-          glm::normalize(dvec3(0.3, 1, -0.2)), { 0.4, 0, 0.7 } },
+          glm::normalize(dvec3(0.3, 1, -0.2)),
+          { 0.4, 0, 0.7 } },
         { TestEllipsoid({ 5, -2, 7 }, { 2, 4, 1 }, { 30, 60, -20 }),
-          glm::normalize(dvec3(-1, 0.5, 0.25)), { 1, 1, -1 } },
+          glm::normalize(dvec3(-1, 0.5, 0.25)),
+          { 1, 1, -1 } },
     };
 }
 
@@ -485,7 +494,7 @@ TEST_CASE("Limb, perspective: fmax is the maximum of f/|d|² over directions "
     for (const auto& s : eye_settings()) {
         const TestEllipsoid& t = s.first;
         const dvec3 eye        = s.second;
-        auto L = LimbFunction::perspective(t.ellipsoid(), eye);
+        auto L                 = LimbFunction::perspective(t.ellipsoid(), eye);
         REQUIRE(L);
         double lambda;
         dvec3 a = cone_axis_by_search(t, eye, lambda);
@@ -506,7 +515,7 @@ TEST_CASE("Limb, perspective: g is f/|d|² over that maximum for every "
     for (const auto& s : eye_settings()) {
         const TestEllipsoid& t = s.first;
         const dvec3 eye        = s.second;
-        auto L = LimbFunction::perspective(t.ellipsoid(), eye);
+        auto L                 = LimbFunction::perspective(t.ellipsoid(), eye);
         REQUIRE(L);
         double lambda;
         cone_axis_by_search(t, eye, lambda);
@@ -514,8 +523,9 @@ TEST_CASE("Limb, perspective: g is f/|d|² over that maximum for every "
             // All of the sphere of directions, at assorted lengths.
             dvec3 d = rng.uniform(0.01, 100) * rng.unit();
             CHECK(L->g(eye, d)
-                  == Approx(unit_f(t, eye, d) / lambda).epsilon(1e-9).margin(
-                      1e-9));
+                  == Approx(unit_f(t, eye, d) / lambda)
+                         .epsilon(1e-9)
+                         .margin(1e-9));
         }
     }
 }
@@ -537,7 +547,7 @@ TEST_CASE("Limb, perspective: g <= 1, > 0 on rays that hit, < 0 on rays that "
     for (const auto& s : eye_settings()) {
         const TestEllipsoid& t = s.first;
         const dvec3 eye        = s.second;
-        auto L = LimbFunction::perspective(t.ellipsoid(), eye);
+        auto L                 = LimbFunction::perspective(t.ellipsoid(), eye);
         REQUIRE(L);
         const dvec3 to_c = glm::normalize(t.c - eye);
         int hit = 0, behind = 0, miss = 0;
@@ -567,8 +577,7 @@ TEST_CASE("Limb, perspective: g <= 1, > 0 on rays that hit, < 0 on rays that "
     }
 }
 
-TEST_CASE("Limb, perspective: g depends on the ray's direction only",
-          "[limb]")
+TEST_CASE("Limb, perspective: g depends on the ray's direction only", "[limb]")
 {
     // Any positive multiple of a direction is the same ray.
     const auto pc = perspective_cases()[1];
@@ -595,10 +604,9 @@ TEST_CASE("Limb, perspective: a sphere seen head-on has "
     // same g (model.md §7.1, revision 2).
     const dvec3 c(3, 8, 5), eye(-1, -2, 0.5);
     const double r = 1.5, D = glm::length(c - eye);
-    std::array<double, 10> q = { 1,        1,        1,
-                                 0,        0,        0,
-                                 -2 * c.x, -2 * c.y, -2 * c.z,
-                                 glm::dot(c, c) - r * r };
+    std::array<double, 10> q = {
+        1, 1, 1, 0, 0, 0, -2 * c.x, -2 * c.y, -2 * c.z, glm::dot(c, c) - r * r
+    };
     auto e = Ellipsoid::from_coefficients(q);
     REQUIRE(e);
     const dvec3 n = glm::normalize(c - eye);
@@ -662,9 +670,9 @@ TEST_CASE("Limb, for_camera: g of a ray does not change when the camera "
         REQUIRE(std::fabs(glm::dot(t.c - eye, beside->forward()))
                 < t.half_width(beside->forward()));
         Ellipsoid e = t.ellipsoid();
-        auto La = LimbFunction::for_camera(e, *at);
-        auto Lb = LimbFunction::for_camera(e, *beside);
-        auto Lw = LimbFunction::for_camera(e, *away);
+        auto La     = LimbFunction::for_camera(e, *at);
+        auto Lb     = LimbFunction::for_camera(e, *beside);
+        auto Lw     = LimbFunction::for_camera(e, *away);
         REQUIRE(La);
         REQUIRE(Lb);
         REQUIRE(Lw);
@@ -681,7 +689,7 @@ TEST_CASE("Limb, for_camera: g of a ray does not change when the camera "
                         double along = glm::dot(ray.d, other->forward());
                         if (!(along > 0.05))
                             continue;  // behind that camera: not its ray
-                        dvec3 d_other = ray.d / along;
+                        dvec3 d_other  = ray.d / along;
                         const auto& Lo = other == &*beside ? Lb : Lw;
                         INFO("pixel " << i << "," << j << " g " << g);
                         CHECK(Lo->g(eye, d_other)
@@ -729,15 +737,15 @@ TEST_CASE("Limb, orthographic: a sphere seen head-on has g = 1 - rho²/r²",
     // d fixed and unit, A = I: f(ρ) = r² - ρ², ρ the distance of the ray
     // from the centre.
     const dvec3 c(-2, 4, 1);
-    const double r = 2.5;
-    std::array<double, 10> q = { 1,        1,        1,
-                                 0,        0,        0,
-                                 -2 * c.x, -2 * c.y, -2 * c.z,
-                                 glm::dot(c, c) - r * r };
+    const double r           = 2.5;
+    std::array<double, 10> q = {
+        1, 1, 1, 0, 0, 0, -2 * c.x, -2 * c.y, -2 * c.z, glm::dot(c, c) - r * r
+    };
     auto e = Ellipsoid::from_coefficients(q);
     REQUIRE(e);
     const dvec3 dir = glm::normalize(dvec3(0.2, -1, 0.4));
-    auto cam = Camera::orthographic(c - 10.0 * dir, dir, { 0, 0, 1 }, 6, 64, 64);
+    auto cam = Camera::orthographic(c - 10.0 * dir, dir, { 0, 0, 1 }, 6, 64,
+                                    64);
     REQUIRE(cam);
     auto L = LimbFunction::for_camera(*e, *cam);
     REQUIRE(L);
@@ -748,7 +756,8 @@ TEST_CASE("Limb, orthographic: a sphere seen head-on has g = 1 - rho²/r²",
             Ray ray     = cam->generate_ray(i + 0.5, j + 0.5);
             dvec3 v     = ray.o - c;
             double rho2 = glm::dot(v, v) - std::pow(glm::dot(v, dir), 2);
-            CHECK(L->g(ray.o, ray.d) == Approx(1 - rho2 / (r * r)).margin(1e-9));
+            CHECK(L->g(ray.o, ray.d)
+                  == Approx(1 - rho2 / (r * r)).margin(1e-9));
             ++tested;
         }
     CHECK(tested > 400);
@@ -797,10 +806,10 @@ TEST_CASE("Limb, orthographic: H is the plane polynomial of f", "[limb]")
             auto od = ray(x, y);
             return oc.t.f(od.first, od.second);
         };
-        double f0  = f(0, 0);
-        double hxx = (f(1, 0) - 2 * f0 + f(-1, 0)) / 2;
-        double hyy = (f(0, 1) - 2 * f0 + f(0, -1)) / 2;
-        double hxy = (f(1, 1) - f(1, -1) - f(-1, 1) + f(-1, -1)) / 8;
+        double f0    = f(0, 0);
+        double hxx   = (f(1, 0) - 2 * f0 + f(-1, 0)) / 2;
+        double hyy   = (f(0, 1) - 2 * f0 + f(0, -1)) / 2;
+        double hxy   = (f(1, 1) - f(1, -1) - f(-1, 1) + f(-1, -1)) / 8;
         glm::dmat2 H = L->H();
         CHECK(H[0][0] + H[1][1] == Approx(hxx + hyy).epsilon(1e-9));
         CHECK(H[0][0] * H[1][1] - H[0][1] * H[1][0]
@@ -812,8 +821,8 @@ TEST_CASE("Limb, for_camera: an orthographic camera's rays", "[limb]")
 {
     const TestEllipsoid t({ 5, -2, 7 }, { 2, 4, 1 }, { 30, 60, -20 });
     const dvec3 dir = glm::normalize(dvec3(-1, 0.5, 0.25));
-    auto cam = Camera::orthographic(t.c - 20.0 * dir + dvec3(0.5, 0.5, 0.5), dir,
-                                    { 0, 0, 1 }, 12, 120, 120);
+    auto cam = Camera::orthographic(t.c - 20.0 * dir + dvec3(0.5, 0.5, 0.5),
+                                    dir, { 0, 0, 1 }, 12, 120, 120);
     REQUIRE(cam);
     auto L = LimbFunction::for_camera(t.ellipsoid(), *cam);
     REQUIRE(L);

@@ -36,7 +36,7 @@ TEST_CASE("Limits: underflow is 'too small', overflow 'too large'",
 TEST_CASE("Limits: a window whose side overflows is refused",
           "[limits][gardnername]")
 {
-    for (const char* bad : {"-1e308,0,1e308,1", "0,-1.7e308,1,1.7e308"}) {
+    for (const char* bad : { "-1e308,0,1e308,1", "0,-1.7e308,1,1.7e308" }) {
         CAPTURE(bad);
         ImageRequest r;
         std::string error
@@ -94,14 +94,14 @@ TEST_CASE("Limits: res is range-checked before any byte count is formed",
     CHECK(parse_gardner_name(
               "gardner:res=1048576x1048576:channels=T,TR,A,I,R,G,B", r)
           == "");
-    for (const char* bad : {"1048577x1", "1x1048577", "0x1", "-1x1",
-                            "4294967297x1", "99999999999999999999x1"}) {
+    for (const char* bad : { "1048577x1", "1x1048577", "0x1", "-1x1",
+                             "4294967297x1", "99999999999999999999x1" }) {
         CAPTURE(bad);
         ImageRequest b;
         CHECK_THAT(parse_gardner_name(std::string("gardner:res=") + bad, b),
                    Contains("key 'res'"));
     }
-    for (const char* bad : {"4097x64", "0x0", "64x-64"}) {
+    for (const char* bad : { "4097x64", "0x0", "64x-64" }) {
         CAPTURE(bad);
         ImageRequest b;
         CHECK_THAT(parse_gardner_name(std::string("gardner:tile=") + bad, b),

@@ -27,70 +27,74 @@ sphere(const glm::dvec3& c, double r)
     return *Ellipsoid::from_center_radii(c, glm::dvec3(r), glm::dvec3(0.0));
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("sun_path_length: chords of two ellipsoids, merged where they "
-          "overlap", "[look]")
+          "overlap",
+          "[look]")
 {
     const glm::dvec3 L(0, 0, 1), P(0, 0, 0);
-    Ellipsoid a = sphere({0, 0, 10}, 3);  // chord 6 on the axis
-    Ellipsoid b = sphere({1, 0, 20}, 2);  // offset 1: chord 2·sqrt(3)
-    const Ellipsoid* ab[] = {&a, &b};
-    CHECK_THAT(sun_path_length(ab, 2, P, L), WithinAbs(6 + 2 * std::sqrt(3.0), 1e-12));
+    Ellipsoid a = sphere({ 0, 0, 10 }, 3);  // chord 6 on the axis
+    Ellipsoid b = sphere({ 1, 0, 20 }, 2);  // offset 1: chord 2·sqrt(3)
+    const Ellipsoid* ab[] = { &a, &b };
+    CHECK_THAT(sun_path_length(ab, 2, P, L),
+               WithinAbs(6 + 2 * std::sqrt(3.0), 1e-12));
     // Overlapping: [7, 13] and [11, 15] along the axis: the union is 8.
-    Ellipsoid c = sphere({0, 0, 13}, 2);
-    const Ellipsoid* ac[] = {&a, &c};
+    Ellipsoid c           = sphere({ 0, 0, 13 }, 2);
+    const Ellipsoid* ac[] = { &a, &c };
     CHECK_THAT(sun_path_length(ac, 2, P, L), WithinAbs(8.0, 1e-12));
     // Starting inside a: only the part ahead counts (13 - 9 = 4).
-    CHECK_THAT(sun_path_length(ab, 1, {0, 0, 9}, L), WithinAbs(4.0, 1e-12));
+    CHECK_THAT(sun_path_length(ab, 1, { 0, 0, 9 }, L), WithinAbs(4.0, 1e-12));
     // Behind the point, or beside the ray: nothing.
-    CHECK(sun_path_length(ab, 2, {0, 0, 30}, L) == 0);
-    CHECK(sun_path_length(ab, 2, {10, 0, 0}, L) == 0);
+    CHECK(sun_path_length(ab, 2, { 0, 0, 30 }, L) == 0);
+    CHECK(sun_path_length(ab, 2, { 10, 0, 0 }, L) == 0);
     // A turned flat ellipsoid, semi-axes 4, 4, 1 tilted 90 degrees about
     // x: along z its semi-axis is 4, so the axial chord is 8.
-    Ellipsoid d = *Ellipsoid::from_center_radii({0, 0, 10}, {4, 4, 1},
-                                                {90, 0, 0});
-    const Ellipsoid* dd[] = {&d};
+    Ellipsoid d = *Ellipsoid::from_center_radii({ 0, 0, 10 }, { 4, 4, 1 },
+                                                { 90, 0, 0 });
+    const Ellipsoid* dd[] = { &d };
     CHECK_THAT(sun_path_length(dd, 1, P, L), WithinAbs(8.0, 1e-9));
 }
 
 TEST_CASE("texture_rotation_matrix: the ellipsoid's Z·Y·X convention, "
-          "orthonormal, inverted by its transpose", "[look]")
+          "orthonormal, inverted by its transpose",
+          "[look]")
 {
-    glm::dmat3 R = texture_rotation_matrix({0, 0, 90});
+    glm::dmat3 R = texture_rotation_matrix({ 0, 0, 90 });
     glm::dvec3 x = R * glm::dvec3(1, 0, 0);
     CHECK_THAT(x.x, WithinAbs(0, 1e-15));
     CHECK_THAT(x.y, WithinAbs(1, 1e-15));
-    glm::dmat3 Q = texture_rotation_matrix({30, -40, 125});
+    glm::dmat3 Q = texture_rotation_matrix({ 30, -40, 125 });
     glm::dmat3 I = glm::transpose(Q) * Q;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
             CHECK_THAT(I[i][j], WithinAbs(i == j ? 1 : 0, 1e-15));
     // X first: (1,0,0) turned 90 about x stays, then 90 about z.
-    glm::dvec3 v = texture_rotation_matrix({90, 0, 90}) * glm::dvec3(0, 1, 0);
-    CHECK_THAT(v.x, WithinAbs(0, 1e-15)); // y -> z by x, z stays under z
+    glm::dvec3 v = texture_rotation_matrix({ 90, 0, 90 }) * glm::dvec3(0, 1, 0);
+    CHECK_THAT(v.x, WithinAbs(0, 1e-15));  // y -> z by x, z stays under z
     CHECK_THAT(v.z, WithinAbs(1, 1e-15));
 }
 
 TEST_CASE("apply_haze: Koschmieder's C·τ + h·α·(1 - τ)", "[look]")
 {
-    double c[4] = {0.2, 0.4, 0.6, 0.5};
-    apply_haze(1000, 2000, {1, 0.5, 0}, c);
+    double c[4] = { 0.2, 0.4, 0.6, 0.5 };
+    apply_haze(1000, 2000, { 1, 0.5, 0 }, c);
     double tau = std::exp(-0.5);
     CHECK_THAT(c[0], WithinAbs(0.2 * tau + 0.5 * (1 - tau), 1e-15));
     CHECK_THAT(c[1], WithinAbs(0.4 * tau + 0.25 * (1 - tau), 1e-15));
     CHECK_THAT(c[2], WithinAbs(0.6 * tau, 1e-15));
     CHECK(c[3] == 0.5);
-    double z[4] = {0.2, 0.4, 0.6, 0.5};
-    apply_haze(0, 2000, {1, 1, 1}, z);
+    double z[4] = { 0.2, 0.4, 0.6, 0.5 };
+    apply_haze(0, 2000, { 1, 1, 1 }, z);
     CHECK(z[0] == 0.2);
 }
 
 TEST_CASE("build_cluster: texture rotations drawn from the seed, apart "
-          "from the shape", "[look]")
+          "from the shape",
+          "[look]")
 {
     ClusterShape s;
-    s.seed = 17;
+    s.seed                          = 17;
     std::vector<ClusterEllipsoid> a = build_cluster(s), b = build_cluster(s);
     REQUIRE(a.size() == size_t(s.count));
     bool differ = false;

@@ -62,8 +62,7 @@ random_samples(TestRng& rng, int n, bool three_d)
     Samples s;
     for (int k = 0; k < n; ++k) {
         double range = k % 3 == 0 ? 1e5 : 50;  // model.md §3: to 1e5
-        s.P.emplace_back(rng.uniform(-range, range),
-                         rng.uniform(-range, range),
+        s.P.emplace_back(rng.uniform(-range, range), rng.uniform(-range, range),
                          three_d ? rng.uniform(-range, range) : 0.0);
         s.fp.push_back(random_footprint(rng, three_d));
     }
@@ -77,19 +76,19 @@ TextureParams
 random_params(TestRng& rng, AAMode mode, AAPhase phase, int k)
 {
     TextureParams p;
-    p.aa        = mode;
-    p.aa_phase  = phase;
-    p.seed      = k % 4 == 0 ? 0 : 100 + k;
-    p.terms     = k % 3 == 0 ? 0 : (k % 3 == 1 ? 4 : 16);
+    p.aa         = mode;
+    p.aa_phase   = phase;
+    p.seed       = k % 4 == 0 ? 0 : 100 + k;
+    p.terms      = k % 3 == 0 ? 0 : (k % 3 == 1 ? 4 : 16);
     p.lacunarity = k % 2 ? 2.0 : rng.uniform(1.5, 2.5);
-    p.gain      = rng.uniform(0.5, 0.8);
-    p.phase     = rng.uniform(0, 3);
-    p.zphase    = rng.uniform(0, 3.5);
-    p.aa_cutoff = k % 4 == 1 ? rng.uniform(1, 3) : rng.uniform(0.3, 1);
-    p.offset    = glm::dvec3(rng.uniform(-9, 9), rng.uniform(-9, 9), 1.5);
-    p.time      = k % 5 == 0 ? 2.5 : 0.0;
-    p.wind      = glm::dvec3(0.3, -0.2, 0.1);
-    p.evolve    = 0.4;
+    p.gain       = rng.uniform(0.5, 0.8);
+    p.phase      = rng.uniform(0, 3);
+    p.zphase     = rng.uniform(0, 3.5);
+    p.aa_cutoff  = k % 4 == 1 ? rng.uniform(1, 3) : rng.uniform(0.3, 1);
+    p.offset     = glm::dvec3(rng.uniform(-9, 9), rng.uniform(-9, 9), 1.5);
+    p.time       = k % 5 == 0 ? 2.5 : 0.0;
+    p.wind       = glm::dvec3(0.3, -0.2, 0.1);
+    p.evolve     = 0.4;
     return p;
 }
 
@@ -147,8 +146,8 @@ TEST_CASE("Packet: equals the plain path under every aa mode and aa_phase",
                     // the plain path's operations.
                     const bool exact = !(mode == AAMode::Box
                                          && phase == AAPhase::Filter);
-                    CAPTURE(aa_mode_name(mode), aa_phase_name(phase),
-                            three_d, k);
+                    CAPTURE(aa_mode_name(mode), aa_phase_name(phase), three_d,
+                            k);
                     int mismatches = 0;
                     for (size_t j = 0; j < T0.size(); ++j) {
                         bool ok = exact ? same_bits(T0[j], T1[j])
@@ -193,8 +192,7 @@ TEST_CASE("Packet: a zero footprint is the plain path bit for bit, box too",
 
 
 
-TEST_CASE("Packet: a sample's bits do not depend on n or its place",
-          "[packet]")
+TEST_CASE("Packet: a sample's bits do not depend on n or its place", "[packet]")
 {
     TestRng rng(99);
     for (AAMode mode : { AAMode::Box, AAMode::Fade })
@@ -210,13 +208,13 @@ TEST_CASE("Packet: a sample's bits do not depend on n or its place",
                 // other samples (n = 8 + place + 1, a partial second
                 // packet included).
                 double t1 = 0, r1 = 0;
-                tex.eval_packet(PacketIsa::Best, three_d, &s.P[j], &s.fp[j],
-                                1, &t1, &r1);
+                tex.eval_packet(PacketIsa::Best, three_d, &s.P[j], &s.fp[j], 1,
+                                &t1, &r1);
                 CHECK(same_bits(t1, T[j]));
                 CHECK(same_bits(r1, R[j]));
                 for (int place = 0; place < 2 * GardnerTexture::kPacketLanes;
                      place += 3) {
-                    Samples o = random_samples(rng, place + 1, three_d);
+                    Samples o   = random_samples(rng, place + 1, three_d);
                     o.P[place]  = s.P[j];
                     o.fp[place] = s.fp[j];
                     std::vector<double> To, Ro;
@@ -236,8 +234,8 @@ TEST_CASE("Packet: a sample's bits do not depend on n or its place",
                 std::vector<double> X(n), Y(n);
                 for (int j = 0; j < n; ++j)
                     X[j] = s.P[j].x, Y[j] = s.P[j].y;
-                tex.eval2d_packet(X.data(), Y.data(), s.fp.data(), n,
-                                  T2.data(), R2.data());
+                tex.eval2d_packet(X.data(), Y.data(), s.fp.data(), n, T2.data(),
+                                  R2.data());
             }
             for (int j = 0; j < n; ++j) {
                 CHECK(same_bits(T2[j], T[j]));
@@ -291,8 +289,11 @@ TEST_CASE("Packet: infinite and NaN inputs give the plain path's values",
         p.seed             = 4;
         GardnerTexture tex = make(p);
         Samples s;
-        s.P  = { { 1.0, 2.0, 3.0 }, { inf, 2.0, 0.0 }, { 1.0, nan, 0.5 },
-                { 0.5, 0.25, 0.0 }, { 0.5, 0.25, 0.0 } };
+        s.P  = { { 1.0, 2.0, 3.0 },
+                 { inf, 2.0, 0.0 },
+                 { 1.0, nan, 0.5 },
+                 { 0.5, 0.25, 0.0 },
+                 { 0.5, 0.25, 0.0 } };
         s.fp = { Footprint(0.01, 0.02, 0.0), Footprint(0.01, 0.01, 0.0),
                  Footprint(), Footprint(inf, 0.01, 0.0),
                  footprint_from_derivatives({ 0.0, nan, 0.0 },

@@ -47,8 +47,8 @@ std::string
 first_difference(const ModelParams& a, const ModelParams& b)
 {
     const TextureParams &s = a.texture, &t = b.texture;
-#define GARDNER_CMP(name, x, y)  \
-    if (!same_bits(x, y))        \
+#define GARDNER_CMP(name, x, y) \
+    if (!same_bits(x, y))       \
         return name;
     if (s.terms != t.terms)
         return "terms";
@@ -88,44 +88,43 @@ first_difference(const ModelParams& a, const ModelParams& b)
 /// The the model's names, in the model's order (§3, §4, §5, §6, §7), with the two
 /// keys beyond it, aa_phase (by the other §5 keys) and aa_widen (last).
 const std::vector<std::string> kSpecNames
-    = { "terms",   "fx",     "fy",        "lacunarity", "c1",
-        "gain",    "t0",     "phase",     "zphase",     "seed",
-        "offset",  "time",   "wind",      "evolve",     "aa",
-        "aa_cutoff", "aa_phase", "ambient", "texmix", "specmix", "shininess",
-        "color",   "t1",     "t2",        "d",          "coverage",
-        "aa_widen" };
+    = { "terms",  "fx",       "fy",        "lacunarity", "c1",       "gain",
+        "t0",     "phase",    "zphase",    "seed",       "offset",   "time",
+        "wind",   "evolve",   "aa",        "aa_cutoff",  "aa_phase", "ambient",
+        "texmix", "specmix",  "shininess", "color",      "t1",       "t2",
+        "d",      "coverage", "aa_widen" };
 
 /// A value that differs from every default, to see set_param() store.
 ModelParams
 unusual_params()
 {
     ModelParams p;
-    TextureParams& t = p.texture;
-    t.terms          = 11;
-    t.fx             = 0.37;
-    t.fy             = 2.0 / 3.0;
-    t.lacunarity     = 2.6180339887;
-    t.c1             = 0.1 + 0.2;  // not a short decimal
-    t.gain           = 0.55;
-    t.t0             = 1.25;
-    t.phase          = 0.1;
-    t.zphase         = 1e-300;
-    t.seed           = 0xdeadbeefcafef00dull;
-    t.offset         = { -1e5, 1.0 / 3.0, 7.5e-8 };
-    t.time           = -2.5;
-    t.wind           = { 3, -4, 1e10 };
-    t.evolve         = 0.3;
-    t.aa             = AAMode::Truncate;  // not the default box
-    t.aa_cutoff      = 0.8;
-    t.aa_phase       = AAPhase::Carson;  // not the default filter
-    p.shading.ambient   = 0.125;
-    p.shading.texmix    = 1;
-    p.shading.specmix   = 0;
-    p.shading.shininess = 31.5;
-    p.shading.color     = { 0.2, 0.7, 1.9 };
-    p.translucency.t1   = -0.1;
-    p.translucency.t2   = 0.9;
-    p.translucency.d    = 0.05;
+    TextureParams& t        = p.texture;
+    t.terms                 = 11;
+    t.fx                    = 0.37;
+    t.fy                    = 2.0 / 3.0;
+    t.lacunarity            = 2.6180339887;
+    t.c1                    = 0.1 + 0.2;  // not a short decimal
+    t.gain                  = 0.55;
+    t.t0                    = 1.25;
+    t.phase                 = 0.1;
+    t.zphase                = 1e-300;
+    t.seed                  = 0xdeadbeefcafef00dull;
+    t.offset                = { -1e5, 1.0 / 3.0, 7.5e-8 };
+    t.time                  = -2.5;
+    t.wind                  = { 3, -4, 1e10 };
+    t.evolve                = 0.3;
+    t.aa                    = AAMode::Truncate;  // not the default box
+    t.aa_cutoff             = 0.8;
+    t.aa_phase              = AAPhase::Carson;  // not the default filter
+    p.shading.ambient       = 0.125;
+    p.shading.texmix        = 1;
+    p.shading.specmix       = 0;
+    p.shading.shininess     = 31.5;
+    p.shading.color         = { 0.2, 0.7, 1.9 };
+    p.translucency.t1       = -0.1;
+    p.translucency.t2       = 0.9;
+    p.translucency.d        = 0.05;
     p.translucency.coverage = 0.6;
     p.translucency.aa_widen = 12.5;
     return p;
@@ -187,15 +186,13 @@ TEST_CASE("Params: param_strings of the defaults lists the model defaults",
         const char* key;
         double value;
     };
-    const Num scalars[] = { { "fx", 1 },         { "fy", 1 },
-                            { "lacunarity", 2 }, { "c1", 1 },
-                            { "gain", 0.707 },   { "phase", kTestPi / 2 },
-                            { "zphase", kTestPi }, { "time", 0 },
-                            { "evolve", 0 },     { "aa_cutoff", 1 },
-                            { "ambient", 0.5 },  { "texmix", 0.4 },
-                            { "specmix", 0.25 }, { "shininess", 8 },
-                            { "t1", 0.25 },      { "t2", 0.45 },
-                            { "d", 0.25 },       { "aa_widen", 12 } };
+    const Num scalars[]
+        = { { "fx", 1 },           { "fy", 1 },        { "lacunarity", 2 },
+            { "c1", 1 },           { "gain", 0.707 },  { "phase", kTestPi / 2 },
+            { "zphase", kTestPi }, { "time", 0 },      { "evolve", 0 },
+            { "aa_cutoff", 1 },    { "ambient", 0.5 }, { "texmix", 0.4 },
+            { "specmix", 0.25 },   { "shininess", 8 }, { "t1", 0.25 },
+            { "t2", 0.45 },        { "d", 0.25 },      { "aa_widen", 12 } };
     for (const Num& n : scalars) {
         CAPTURE(n.key, value_of(p, n.key));
         CHECK(std::stod(value_of(p, n.key)) == n.value);
@@ -216,19 +213,31 @@ TEST_CASE("Params: param_strings of the defaults lists the model defaults",
 TEST_CASE("Params: every model name accepts its default", "[params]")
 {
     const std::pair<const char*, const char*> defaults[]
-        = { { "terms", "6" },          { "fx", "1" },
-            { "fy", "1" },             { "lacunarity", "2" },
-            { "c1", "1" },             { "gain", "0.707" },
-            { "t0", "auto" },          { "phase", "1.5707963267948966" },
-            { "zphase", "3.141592653589793" }, { "seed", "0" },
-            { "offset", "0,0,0" },     { "time", "0" },
-            { "wind", "0,0,0" },       { "evolve", "0" },
-            { "aa", "box" },           { "aa_cutoff", "1" },
+        = { { "terms", "6" },
+            { "fx", "1" },
+            { "fy", "1" },
+            { "lacunarity", "2" },
+            { "c1", "1" },
+            { "gain", "0.707" },
+            { "t0", "auto" },
+            { "phase", "1.5707963267948966" },
+            { "zphase", "3.141592653589793" },
+            { "seed", "0" },
+            { "offset", "0,0,0" },
+            { "time", "0" },
+            { "wind", "0,0,0" },
+            { "evolve", "0" },
+            { "aa", "box" },
+            { "aa_cutoff", "1" },
             { "aa_phase", "filter" },
-            { "ambient", "0.5" },      { "texmix", "0.4" },
-            { "specmix", "0.25" },     { "shininess", "8" },
-            { "color", "1,1,1" },      { "t1", "0.25" },
-            { "t2", "0.45" },          { "d", "0.25" },
+            { "ambient", "0.5" },
+            { "texmix", "0.4" },
+            { "specmix", "0.25" },
+            { "shininess", "8" },
+            { "color", "1,1,1" },
+            { "t1", "0.25" },
+            { "t2", "0.45" },
+            { "d", "0.25" },
             { "aa_widen", "12" } };
     ModelParams p = unusual_params();
     for (auto& kv : defaults) {
@@ -294,14 +303,14 @@ TEST_CASE("Params: out-of-range values are refused with key, value, range",
 
 TEST_CASE("Params: NaN, infinities and non-numbers are refused", "[params]")
 {
-    const char* numeric[]
-        = { "fx",     "fy",     "lacunarity", "c1",        "gain",
-            "t0",     "phase",  "zphase",     "time",      "evolve",
-            "aa_cutoff", "ambient", "texmix", "specmix",   "shininess",
-            "t1",     "t2",     "d",          "coverage",  "terms",
-            "seed" };
-    const char* bad[] = { "nan", "NaN", "inf", "-inf", "infinity", "abc",
-                          "",    "1.5x", "0x10", "1e999", "1,2", " " };
+    const char* numeric[] = { "fx",     "fy",      "lacunarity", "c1",
+                              "gain",   "t0",      "phase",      "zphase",
+                              "time",   "evolve",  "aa_cutoff",  "ambient",
+                              "texmix", "specmix", "shininess",  "t1",
+                              "t2",     "d",       "coverage",   "terms",
+                              "seed" };
+    const char* bad[]     = { "nan", "NaN",  "inf",  "-inf",  "infinity", "abc",
+                              "",    "1.5x", "0x10", "1e999", "1,2",      " " };
     for (const char* key : numeric)
         for (const char* value : bad) {
             CAPTURE(key, value);
@@ -484,8 +493,7 @@ TEST_CASE("Params: param_strings -> set_param round-trips every value",
 
 
 
-TEST_CASE("Params: param_strings of an unset coverage reads back",
-          "[params]")
+TEST_CASE("Params: param_strings of an unset coverage reads back", "[params]")
 {
     // params.h: "set_param() reads each one back to the same value" -- also
     // for the defaults, whose coverage is unset.
@@ -510,20 +518,20 @@ TEST_CASE("Params: validate names the bad field of a struct", "[params]")
         void (*spoil)(ModelParams&);
     };
     const Case cases[] = {
-        { "gain", [](ModelParams& p) { p.texture.gain = 1.5; } },
-        { "terms", [](ModelParams& p) { p.texture.terms = 17; } },
-        { "terms", [](ModelParams& p) { p.texture.terms = -1; } },
-        { "fx", [](ModelParams& p) { p.texture.fx = std::nan(""); } },
-        { "fy", [](ModelParams& p) { p.texture.fy = HUGE_VAL; } },
-        { "lacunarity", [](ModelParams& p) { p.texture.lacunarity = 1; } },
-        { "t0", [](ModelParams& p) { p.texture.t0 = -0.5; } },
-        { "phase", [](ModelParams& p) { p.texture.phase = -1; } },
-        { "offset", [](ModelParams& p) { p.texture.offset.y = std::nan(""); } },
-        { "aa_cutoff", [](ModelParams& p) { p.texture.aa_cutoff = 0; } },
-        { "ambient", [](ModelParams& p) { p.shading.ambient = 2; } },
-        { "color", [](ModelParams& p) { p.shading.color.z = -1; } },
-        { "d", [](ModelParams& p) { p.translucency.d = 0; } },
-        { "coverage", [](ModelParams& p) { p.translucency.coverage = 2; } },
+        { "gain", [](ModelParams& p) { p.texture.gain   = 1.5; } },
+        { "terms", [](ModelParams& p) { p.texture.terms= 17; } },
+        { "terms", [](ModelParams& p) { p.texture.terms= -1; } },
+        { "fx", [](ModelParams& p) { p.texture.fx= std::nan(""); } },
+        { "fy", [](ModelParams& p) { p.texture.fy= HUGE_VAL; } },
+        { "lacunarity", [](ModelParams& p) { p.texture.lacunarity= 1; } },
+        { "t0", [](ModelParams& p) { p.texture.t0= -0.5; } },
+        { "phase", [](ModelParams& p) { p.texture.phase= -1; } },
+        { "offset", [](ModelParams& p) { p.texture.offset.y= std::nan(""); } },
+        { "aa_cutoff", [](ModelParams& p) { p.texture.aa_cutoff= 0; } },
+        { "ambient", [](ModelParams& p) { p.shading.ambient= 2; } },
+        { "color", [](ModelParams& p) { p.shading.color.z= -1; } },
+        { "d", [](ModelParams& p) { p.translucency.d= 0; } },
+        { "coverage", [](ModelParams& p) { p.translucency.coverage= 2; } },
     };
     for (const Case& c : cases) {
         ModelParams p = unusual_params();
@@ -668,8 +676,8 @@ TEST_CASE("GardnerName: an explicit window, including flipped ones",
 TEST_CASE("GardnerName: bad res values name res and the value",
           "[params][gardnername]")
 {
-    for (const char* bad :
-         { "0x5", "5x0", "abc", "5", "5x", "x5", "-5x5", "5.5x5", "2000000x1" }) {
+    for (const char* bad : { "0x5", "5x0", "abc", "5", "5x", "x5", "-5x5",
+                             "5.5x5", "2000000x1" }) {
         CAPTURE(bad);
         ImageRequest r;
         std::string error

@@ -15,8 +15,8 @@ using namespace gardner::composite;
 
 TEST_CASE("parts: the tile grid is as square as N allows", "[parts]")
 {
-    const int want[][3] = { { 1, 1, 1 }, { 2, 1, 2 }, { 4, 2, 2 },
-                            { 5, 1, 5 }, { 6, 2, 3 }, { 8, 2, 4 },
+    const int want[][3] = { { 1, 1, 1 }, { 2, 1, 2 },  { 4, 2, 2 },
+                            { 5, 1, 5 }, { 6, 2, 3 },  { 8, 2, 4 },
                             { 9, 3, 3 }, { 12, 3, 4 }, { 16, 4, 4 } };
     for (const auto& w : want) {
         int rows, cols;

@@ -44,7 +44,7 @@ build(const ViewCase& c)
     Built b;
     b.texture = std::make_unique<GardnerTexture>(*tex);
     b.view    = std::make_unique<PlaneView>(*b.texture, c.T1, c.D, c.width,
-                                            c.height, c.window);
+                                         c.height, c.window);
     return b;
 }
 
@@ -57,25 +57,25 @@ view_cases()
     c.window = { 0, 0, 37.0 / 23.0, 1 };
     cases.push_back(c);
 
-    c               = ViewCase();
-    c.name          = "none, 16 terms, seed 3";
-    c.params.aa     = AAMode::None;
-    c.params.terms  = 16;
-    c.params.seed   = 3;
-    c.window        = { 0, 0, 1.6, 1 };
+    c              = ViewCase();
+    c.name         = "none, 16 terms, seed 3";
+    c.params.aa    = AAMode::None;
+    c.params.terms = 16;
+    c.params.seed  = 3;
+    c.window       = { 0, 0, 1.6, 1 };
     cases.push_back(c);
 
-    c                = ViewCase();
-    c.name           = "truncate, seed 99, offset, wind, time";
-    c.params.aa      = AAMode::Truncate;
-    c.params.seed    = 99;
-    c.params.offset  = { 0.3, -2, 0.5 };
-    c.params.wind    = { 1.5, 0.25, 0 };
-    c.params.time    = 3.5;
-    c.params.terms   = 12;
-    c.window         = { -0.5, -0.25, 0.3, 0.4 };
-    c.T1             = 0.4;
-    c.D              = 0.1;
+    c               = ViewCase();
+    c.name          = "truncate, seed 99, offset, wind, time";
+    c.params.aa     = AAMode::Truncate;
+    c.params.seed   = 99;
+    c.params.offset = { 0.3, -2, 0.5 };
+    c.params.wind   = { 1.5, 0.25, 0 };
+    c.params.time   = 3.5;
+    c.params.terms  = 12;
+    c.window        = { -0.5, -0.25, 0.3, 0.4 };
+    c.T1            = 0.4;
+    c.D             = 0.1;
     cases.push_back(c);
 
     c                  = ViewCase();
@@ -87,18 +87,18 @@ view_cases()
     c.window           = { 2, 1, -1, -0.5 };
     cases.push_back(c);
 
-    c               = ViewCase();
-    c.name          = "fade, terms auto, window near 1e5";
-    c.params.terms  = 0;
-    c.params.seed   = 8;
-    c.window        = { 1e5, -1e5, 1e5 + 0.2, -1e5 + 0.13 };
+    c              = ViewCase();
+    c.name         = "fade, terms auto, window near 1e5";
+    c.params.terms = 0;
+    c.params.seed  = 8;
+    c.window       = { 1e5, -1e5, 1e5 + 0.2, -1e5 + 0.13 };
     cases.push_back(c);
 
-    c               = ViewCase();
-    c.name          = "none, terms auto (24), flipped window near -1e5";
-    c.params.aa     = AAMode::None;
-    c.params.terms  = 0;
-    c.window        = { -1e5 + 1.5, 1e5 + 1, -1e5, 1e5 };
+    c              = ViewCase();
+    c.name         = "none, terms auto (24), flipped window near -1e5";
+    c.params.aa    = AAMode::None;
+    c.params.terms = 0;
+    c.window       = { -1e5 + 1.5, 1e5 + 1, -1e5, 1e5 };
     cases.push_back(c);
 
     c                   = ViewCase();
@@ -111,28 +111,28 @@ view_cases()
     c.D                 = 0.05;
     cases.push_back(c);
 
-    c                = ViewCase();
-    c.name           = "fade, large offset, small window, high detail";
-    c.params.terms   = 16;
-    c.params.offset  = { -99999.5, 77777.25, 0 };
-    c.params.seed    = ~uint64_t(0);
-    c.window         = { 0, 0, 0.01, 0.01 };
-    cases.push_back(c);
-
     c               = ViewCase();
-    c.name          = "truncate, huge window: every term removed";
-    c.params.aa     = AAMode::Truncate;
-    c.window        = { 0, 0, 1000, 700 };
+    c.name          = "fade, large offset, small window, high detail";
+    c.params.terms  = 16;
+    c.params.offset = { -99999.5, 77777.25, 0 };
+    c.params.seed   = ~uint64_t(0);
+    c.window        = { 0, 0, 0.01, 0.01 };
     cases.push_back(c);
 
-    c                 = ViewCase();
-    c.name            = "none, fx 3, fy 0.4, 1x1 image";
-    c.params.aa       = AAMode::None;
-    c.params.fx       = 3;
-    c.params.fy       = 0.4;
-    c.width           = 1;
-    c.height          = 1;
-    c.window          = { 0.1, 0.2, 0.7, 0.3 };
+    c           = ViewCase();
+    c.name      = "truncate, huge window: every term removed";
+    c.params.aa = AAMode::Truncate;
+    c.window    = { 0, 0, 1000, 700 };
+    cases.push_back(c);
+
+    c           = ViewCase();
+    c.name      = "none, fx 3, fy 0.4, 1x1 image";
+    c.params.aa = AAMode::None;
+    c.params.fx = 3;
+    c.params.fy = 0.4;
+    c.width     = 1;
+    c.height    = 1;
+    c.window    = { 0.1, 0.2, 0.7, 0.3 };
     cases.push_back(c);
     return cases;
 }
@@ -175,14 +175,16 @@ TEST_CASE("PlaneView: pixel centres and footprint per model.md §8",
         for (int i = 0; i < W; ++i) {
             long double want = (long double)w.x0
                                + (i + 0.5L) * ((long double)w.x1 - w.x0) / W;
-            CHECK(v.x_center(i)
-                  == Approx(double(want)).margin(1e-15 * (1 + std::fabs(w.x0))));
+            CHECK(
+                v.x_center(i)
+                == Approx(double(want)).margin(1e-15 * (1 + std::fabs(w.x0))));
         }
         for (int j = 0; j < H; ++j) {
             long double want = (long double)w.y0
                                + (j + 0.5L) * ((long double)w.y1 - w.y0) / H;
-            CHECK(v.y_center(j)
-                  == Approx(double(want)).margin(1e-15 * (1 + std::fabs(w.y0))));
+            CHECK(
+                v.y_center(j)
+                == Approx(double(want)).margin(1e-15 * (1 + std::fabs(w.y0))));
         }
         CHECK(v.footprint().dx == std::fabs(w.x1 - w.x0) / W);
         CHECK(v.footprint().dy == std::fabs(w.y1 - w.y0) / H);
@@ -203,7 +205,7 @@ TEST_CASE("PlaneView: pixel centres and footprint per model.md §8",
 TEST_CASE("PlaneView: the plain path samples the pixel centre", "[planeview]")
 {
     for (const ViewCase& c : view_cases()) {
-        Built b = build(c);
+        Built b         = build(c);
         const Window& w = c.window;
         Footprint fp { std::fabs(w.x1 - w.x0) / c.width,
                        std::fabs(w.y1 - w.y0) / c.height, 0 };
@@ -214,17 +216,16 @@ TEST_CASE("PlaneView: the plain path samples the pixel centre", "[planeview]")
                 double y = w.y0 + (j + 0.5) * (w.y1 - w.y0) / c.height;
                 double T = b.texture->eval2d(x, y, fp);
                 CHECK(b.view->plain_T(i, j) == Approx(T).margin(1e-12));
-                CHECK(b.view->plain_TR(i, j)
-                      == Approx(translucency_plane(T, c.T1, c.D))
-                             .margin(1e-11));
+                CHECK(
+                    b.view->plain_TR(i, j)
+                    == Approx(translucency_plane(T, c.T1, c.D)).margin(1e-11));
             }
     }
 }
 
 
 
-TEST_CASE("PlaneView: render equals the plain path within 2e-6",
-          "[planeview]")
+TEST_CASE("PlaneView: render equals the plain path within 2e-6", "[planeview]")
 {
     for (const ViewCase& c : view_cases()) {
         Built b = build(c);
@@ -252,34 +253,36 @@ TEST_CASE("PlaneView: render equals the plain path for every aa mode and "
           "[planeview]")
 {
     for (AAPhase phase : { AAPhase::Carson, AAPhase::Filter })
-    for (AAMode mode :
-         { AAMode::None, AAMode::Truncate, AAMode::Fade, AAMode::Box })
-        for (uint64_t seed : { uint64_t(0), uint64_t(2), uint64_t(31337) })
-            for (int terms : { 1, 6, 0 }) {
-                ViewCase c;
-                c.name          = "mode sweep";
-                c.params.aa     = mode;
-                c.params.aa_phase = phase;
-                c.params.seed   = seed;
-                c.params.terms  = terms;
-                c.params.offset = { 0.5 * double(seed % 7), -1.25, 0 };
-                c.width         = 19;
-                c.height        = 11;
-                c.window        = { -0.7, 0.4, 0.9, -0.3 };
-                Built b         = build(c);
-                std::vector<float> T, TR;
-                render_full(*b.view, T, TR);
-                double worst = 0;
-                for (int j = 0; j < c.height; ++j)
-                    for (int i = 0; i < c.width; ++i) {
-                        size_t k = size_t(j) * c.width + i;
-                        worst    = std::max(
-                            { worst, std::fabs(T[k] - b.view->plain_T(i, j)),
-                              std::fabs(TR[k] - b.view->plain_TR(i, j)) });
-                    }
-                CAPTURE(aa_phase_name(phase), aa_mode_name(mode), seed, terms);
-                CHECK(worst <= 2e-6);
-            }
+        for (AAMode mode :
+             { AAMode::None, AAMode::Truncate, AAMode::Fade, AAMode::Box })
+            for (uint64_t seed : { uint64_t(0), uint64_t(2), uint64_t(31337) })
+                for (int terms : { 1, 6, 0 }) {
+                    ViewCase c;
+                    c.name            = "mode sweep";
+                    c.params.aa       = mode;
+                    c.params.aa_phase = phase;
+                    c.params.seed     = seed;
+                    c.params.terms    = terms;
+                    c.params.offset   = { 0.5 * double(seed % 7), -1.25, 0 };
+                    c.width           = 19;
+                    c.height          = 11;
+                    c.window          = { -0.7, 0.4, 0.9, -0.3 };
+                    Built b           = build(c);
+                    std::vector<float> T, TR;
+                    render_full(*b.view, T, TR);
+                    double worst = 0;
+                    for (int j = 0; j < c.height; ++j)
+                        for (int i = 0; i < c.width; ++i) {
+                            size_t k = size_t(j) * c.width + i;
+                            worst    = std::max(
+                                   { worst,
+                                     std::fabs(T[k] - b.view->plain_T(i, j)),
+                                     std::fabs(TR[k] - b.view->plain_TR(i, j)) });
+                        }
+                    CAPTURE(aa_phase_name(phase), aa_mode_name(mode), seed,
+                            terms);
+                    CHECK(worst <= 2e-6);
+                }
 }
 
 
@@ -307,10 +310,10 @@ TEST_CASE("PlaneView: the same window at 3x the resolution samples the same "
     double worst = 0;
     for (int j = 0; j < c.height; ++j)
         for (int i = 0; i < c.width; ++i)
-            worst = std::max(worst,
-                             double(std::fabs(T[size_t(j) * c.width + i]
-                                              - T3[size_t(3 * j + 1) * fine.width
-                                                   + 3 * i + 1])));
+            worst = std::max(
+                worst, double(std::fabs(
+                           T[size_t(j) * c.width + i]
+                           - T3[size_t(3 * j + 1) * fine.width + 3 * i + 1])));
     CHECK(worst <= 2e-6);
 }
 
@@ -320,7 +323,7 @@ TEST_CASE("PlaneView: sub-regions render the same bits as the full image",
           "[planeview]")
 {
     for (const ViewCase& c : view_cases()) {
-        Built b = build(c);
+        Built b            = build(c);
         const PlaneView& v = *b.view;
         const int W = c.width, H = c.height;
         std::vector<float> T, TR;
@@ -339,8 +342,9 @@ TEST_CASE("PlaneView: sub-regions render the same bits as the full image",
                 v.render(x0, x1, y0, y1, bt.data(), btr.data(), 1, tw);
                 for (int j = y0; j < y1; ++j)
                     for (int i = x0; i < x1; ++i) {
-                        tT[size_t(j) * W + i]  = bt[size_t(j - y0) * tw + i - x0];
-                        tTR[size_t(j) * W + i] = btr[size_t(j - y0) * tw + i - x0];
+                        tT[size_t(j) * W + i] = bt[size_t(j - y0) * tw + i - x0];
+                        tTR[size_t(j) * W + i]
+                            = btr[size_t(j - y0) * tw + i - x0];
                     }
             }
         CHECK(same_bits(tT, T));
@@ -349,8 +353,8 @@ TEST_CASE("PlaneView: sub-regions render the same bits as the full image",
         // Single rows, written in place in the full-size buffer.
         std::vector<float> rT(size_t(W) * H, -2.0f), rTR(size_t(W) * H, -2.0f);
         for (int j = H - 1; j >= 0; --j)
-            v.render(0, W, j, j + 1, &rT[size_t(j) * W], &rTR[size_t(j) * W],
-                     1, W);
+            v.render(0, W, j, j + 1, &rT[size_t(j) * W], &rTR[size_t(j) * W], 1,
+                     W);
         CHECK(same_bits(rT, T));
         CHECK(same_bits(rTR, TR));
 
@@ -367,8 +371,8 @@ TEST_CASE("PlaneView: sub-regions render the same bits as the full image",
         bool pixels_same = true;
         for (int j = 0; j < H; j += 3)
             pixels_same = pixels_same
-                          && std::memcmp(&pTR[size_t(j) * W], &TR[size_t(j) * W],
-                                         W * sizeof(float))
+                          && std::memcmp(&pTR[size_t(j) * W],
+                                         &TR[size_t(j) * W], W * sizeof(float))
                                  == 0;
         CHECK(pixels_same);
     }
@@ -380,7 +384,7 @@ TEST_CASE("PlaneView: strided, interleaved and one-channel output",
           "[planeview]")
 {
     for (const ViewCase& c : view_cases()) {
-        Built b = build(c);
+        Built b            = build(c);
         const PlaneView& v = *b.view;
         const int W = c.width, H = c.height;
         std::vector<float> T, TR;
@@ -431,8 +435,7 @@ TEST_CASE("PlaneView: strided, interleaved and one-channel output",
                 for (int i = x0; i < x1; ++i) {
                     size_t at = size_t((j - y0) * 2 * tw + 2 * (i - x0));
                     size_t k  = size_t(j) * W + i;
-                    tile_ok   = tile_ok
-                              && std::memcmp(&tile[at], &T[k], 4) == 0
+                    tile_ok   = tile_ok && std::memcmp(&tile[at], &T[k], 4) == 0
                               && std::memcmp(&tile[at + 1], &TR[k], 4) == 0;
                 }
             CHECK(tile_ok);
@@ -451,7 +454,7 @@ TEST_CASE("PlaneView: strided, interleaved and one-channel output",
 TEST_CASE("PlaneView: 1, 2 and 4 threads give the same bits", "[planeview]")
 {
     for (const ViewCase& c : view_cases()) {
-        Built b = build(c);
+        Built b            = build(c);
         const PlaneView& v = *b.view;
         const int W = c.width, H = c.height;
         std::vector<float> T, TR;
@@ -560,7 +563,7 @@ TEST_CASE("PlaneView: every instruction set gives the same bits, in every "
         render_layouts(*b.view, base);
         // The layouts hold the same bits.
         const size_t n = size_t(c.width) * c.height;
-        auto same = [&](size_t i, size_t j) {
+        auto same      = [&](size_t i, size_t j) {
             return std::memcmp(&base[i], &base[j], sizeof(float)) == 0;
         };
         bool layouts_agree = true;

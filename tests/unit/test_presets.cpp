@@ -101,8 +101,7 @@ TEST_CASE("Presets: names are unique and found, descriptions given",
 
 
 
-TEST_CASE("Presets: altitudes lie in each type's range, in metres",
-          "[presets]")
+TEST_CASE("Presets: altitudes lie in each type's range, in metres", "[presets]")
 {
     for (const CloudPreset& p : cloud_presets()) {
         CAPTURE(p.name);
@@ -116,8 +115,8 @@ TEST_CASE("Presets: altitudes lie in each type's range, in metres",
     CHECK(preset("cirrostratus").altitude_min >= 5000);
     CHECK(preset("altostratus").altitude >= 2000);
     CHECK(preset("altostratus").altitude <= 7000);
-    for (const char* low : { "stratus", "stratocumulus", "cumulus",
-                             "cumulonimbus" }) {
+    for (const char* low :
+         { "stratus", "stratocumulus", "cumulus", "cumulonimbus" }) {
         CAPTURE(low);
         CHECK(preset(low).altitude_max <= 2000);
     }
@@ -236,7 +235,7 @@ TEST_CASE("GardnerName: a preset sets the altitude and the window unless "
           "[presets][gardnername]")
 {
     const CloudPreset& ci = preset("cirrus");
-    ImageRequest sky = request("gardner:view=sky:preset=cirrus");
+    ImageRequest sky      = request("gardner:view=sky:preset=cirrus");
     CHECK(sky.sky.altitude == ci.altitude);
     ImageRequest low = request("gardner:altitude=500:view=sky:preset=cirrus");
     CHECK(low.sky.altitude == 500);
@@ -249,8 +248,8 @@ TEST_CASE("GardnerName: a preset sets the altitude and the window unless "
     CHECK(w.y0 == 0);
     CHECK(w.x1 == 2 * ci.extent);
     CHECK(w.y1 == ci.extent);
-    Window given = request("gardner:window=0,0,3,1:preset=cirrus")
-                       .resolved_window();
+    Window given
+        = request("gardner:window=0,0,3,1:preset=cirrus").resolved_window();
     CHECK(given.x1 == 3);
     CHECK(given.y1 == 1);
     Window plain = request("gardner:res=64x32").resolved_window();
@@ -295,10 +294,10 @@ TEST_CASE("GardnerName: an unknown or repeated preset is refused by name",
              "cirrus, cirrostratus, altostratus, stratus, stratocumulus, "
              "cumulus, cumulonimbus, or 'none'");
     ImageRequest twice;
-    CHECK(parse_gardner_name("gardner:preset=cirrus:seed=1:preset=stratus",
-                             twice)
-          == "key 'preset': 'stratus' is a second cloud type (the name "
-             "already gives 'cirrus'); expected one preset per name");
+    CHECK(
+        parse_gardner_name("gardner:preset=cirrus:seed=1:preset=stratus", twice)
+        == "key 'preset': 'stratus' is a second cloud type (the name "
+           "already gives 'cirrus'); expected one preset per name");
     ImageRequest same;
     CHECK_THAT(parse_gardner_name("gardner:preset=cirrus:preset=cirrus", same),
                Contains("second cloud type"));
@@ -337,9 +336,10 @@ TEST_CASE("GardnerName: a preset file's `preset` line goes first",
     CHECK(r.model.translucency.t1 == st.translucency.t1);
 
     CHECK(bad_err
-          == path + ":2: key 'preset': 'stratos' is not a cloud type; "
-                    "expected one of "
-                    + cloud_preset_names() + ", or 'none'");
+          == path
+                 + ":2: key 'preset': 'stratos' is not a cloud type; "
+                   "expected one of "
+                 + cloud_preset_names() + ", or 'none'");
     CHECK_THAT(twice_err, Contains("key 'preset': 'cirrus' is a second "
                                    "cloud type (the name already gives "
                                    "'stratus')"));

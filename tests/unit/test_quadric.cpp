@@ -23,11 +23,11 @@
 #include <string>
 #include <vector>
 
+using Catch::Matchers::Contains;
 using gardner::Ellipsoid;
 using gardner::Quadric;
-using glm::dvec3;
 using gardner_test::M3;
-using Catch::Matchers::Contains;
+using glm::dvec3;
 
 namespace {
 
@@ -36,7 +36,10 @@ using gardner::kPi;
 /// splitmix64: a portable, deterministic source of test points.
 struct Rng {
     uint64_t s;
-    explicit Rng(uint64_t seed) : s(seed) {}
+    explicit Rng(uint64_t seed)
+        : s(seed)
+    {
+    }
     double uniform()  // [0, 1)
     {
         uint64_t z = (s += 0x9E3779B97F4A7C15ull);
@@ -54,7 +57,7 @@ struct Rng {
     dvec3 unit()
     {
         for (;;) {
-            dvec3 v = vec(-1, 1);
+            dvec3 v  = vec(-1, 1);
             double l = glm::length(v);
             if (l > 0.1 && l <= 1)
                 return v / l;
@@ -113,12 +116,11 @@ struct TestEllipsoid {
         M3 Rm = R(), D {};
         for (int k = 0; k < 3; ++k)
             D.m[k][k] = 1 / (r[k] * r[k]);
-        M3 A    = Rm * D * Rm.transposed();
+        M3 A     = Rm * D * Rm.transposed();
         dvec3 Ac = A * c;
-        return { A.m[0][0],       A.m[1][1],       A.m[2][2],
-                 2 * A.m[0][1],   2 * A.m[1][2],   2 * A.m[0][2],
-                 -2 * Ac.x,       -2 * Ac.y,       -2 * Ac.z,
-                 glm::dot(c, Ac) - 1 };
+        return { A.m[0][0],     A.m[1][1],          A.m[2][2], 2 * A.m[0][1],
+                 2 * A.m[1][2], 2 * A.m[0][2],      -2 * Ac.x, -2 * Ac.y,
+                 -2 * Ac.z,     glm::dot(c, Ac) - 1 };
     }
 };
 
@@ -232,8 +234,8 @@ TEST_CASE("Quadric gradient matches central finite differences", "[quadric]")
         Quadric Q;
         for (double& v : Q.q)
             v = rng.uniform(-2, 2);
-        dvec3 p = rng.vec(-3, 3);
-        dvec3 g = Q.gradient(p);
+        dvec3 p        = rng.vec(-3, 3);
+        dvec3 g        = Q.gradient(p);
         const double h = 1e-4;
         for (int k = 0; k < 3; ++k) {
             dvec3 e(0.0);
@@ -249,7 +251,7 @@ TEST_CASE("Quadric gradient matches central finite differences", "[quadric]")
 TEST_CASE("Quadric A, b and c are the matrix form pᵀAp + bᵀp + c", "[quadric]")
 {
     Quadric Q;
-    Q.q = { 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 };
+    Q.q          = { 1, 2, 3, 4, 5, 6, 7, 8, 9, 10 };
     glm::dmat3 A = Q.A();
     // Symmetric, diagonal Q1..Q3, off-diagonals half the cross terms.
     CHECK(A[0][0] == 1);
@@ -276,7 +278,7 @@ TEST_CASE("from_center_radii: center + R·diag(r)·u lies on the surface",
 {
     const auto dirs = sphere_points(500);
     for (const auto& t : test_ellipsoids()) {
-        Ellipsoid e = make(t);
+        Ellipsoid e  = make(t);
         double worst = 0;
         for (const dvec3& u : dirs)
             worst = std::max(worst, std::fabs(e.quadric().eval(t.surface(u))));
@@ -355,8 +357,8 @@ TEST_CASE("from_center_radii rotates counter-clockwise (right-handed)",
                                           { 0, 0, 30 });
     REQUIRE(e);
     const double c = std::cos(kPi / 6), s = std::sin(kPi / 6);
-    dvec3 on  = dvec3(1, 2, 3) + 3.0 * dvec3(c, s, 0);
-    dvec3 off = dvec3(1, 2, 3) + 3.0 * dvec3(c, -s, 0);
+    dvec3 on     = dvec3(1, 2, 3) + 3.0 * dvec3(c, s, 0);
+    dvec3 off    = dvec3(1, 2, 3) + 3.0 * dvec3(c, -s, 0);
     double scale = std::fabs(e->quadric().eval({ 1, 2, 3 }));
     CHECK(std::fabs(e->quadric().eval(on)) <= 1e-12 * scale);
     CHECK_FALSE(e->contains(off));
@@ -485,8 +487,8 @@ TEST_CASE("from_coefficients refuses a cylinder (singular: z missing)",
           "[quadric]")
 {
     std::string err;
-    CHECK_FALSE(Ellipsoid::from_coefficients({ 1, 1, 0, 0, 0, 0, 0, 0, 0, -1 },
-                                             &err));
+    CHECK_FALSE(
+        Ellipsoid::from_coefficients({ 1, 1, 0, 0, 0, 0, 0, 0, 0, -1 }, &err));
     CHECK_THAT(err, Contains("cylinder", Catch::CaseSensitive::No));
     CHECK_THAT(err, Contains("singular", Catch::CaseSensitive::No));
     // A tilted cylinder: (x - y)² + z² - 1, singular through the cross term.
@@ -531,20 +533,22 @@ TEST_CASE("from_coefficients refuses a single point whatever the rounding of "
     // non-degenerate ellipsoid).  Off the origin Q(c) is zero only up to
     // rounding, and the refusal must not depend on the sign of the last bit
     // of Q0 (the pivot tests are relative; this one must be too).
-    const dvec3 centres[] = { { 0.1, 0.2, 0.3 }, { 0.1, 0, 1.7 },
-                              { 0.2, 0.3, 1.7 }, { 0.3, 2.4, 1.7 },
-                              { 8.7825558993052084, 5.5677847107783958,
-                                4.3194102207233414 } };
+    const dvec3 centres[]
+        = { { 0.1, 0.2, 0.3 },
+            { 0.1, 0, 1.7 },
+            { 0.2, 0.3, 1.7 },
+            { 0.3, 2.4, 1.7 },
+            { 8.7825558993052084, 5.5677847107783958, 4.3194102207233414 } };
     for (const dvec3& c : centres) {
-        std::array<double, 10> q = { 1,        1,        1,
-                                     0,        0,        0,
-                                     -2 * c.x, -2 * c.y, -2 * c.z,
-                                     c.x * c.x + c.y * c.y + c.z * c.z };
+        std::array<double, 10> q = {
+            1, 1,        1,        0,        0,
+            0, -2 * c.x, -2 * c.y, -2 * c.z, c.x * c.x + c.y * c.y + c.z * c.z
+        };
         auto e = Ellipsoid::from_coefficients(q);
         INFO("point at " << c.x << "," << c.y << "," << c.z);
         if (e)
-            UNSCOPED_INFO("accepted, half-extent " << e->half_extent().x
-                          << ", Q(centre) = "
+            UNSCOPED_INFO("accepted, half-extent "
+                          << e->half_extent().x << ", Q(centre) = "
                           << e->quadric().eval(e->center()));
         CHECK_FALSE(e);
     }
@@ -569,8 +573,8 @@ TEST_CASE("from_center_radii refuses radii <= 0", "[quadric]")
     for (dvec3 r : { dvec3(0, 1, 1), dvec3(1, 0, 1), dvec3(1, 1, 0),
                      dvec3(-1, 1, 1), dvec3(1, 1, -0.5) }) {
         std::string err;
-        CHECK_FALSE(Ellipsoid::from_center_radii({ 0, 0, 0 }, r, { 0, 0, 0 },
-                                                 &err));
+        CHECK_FALSE(
+            Ellipsoid::from_center_radii({ 0, 0, 0 }, r, { 0, 0, 0 }, &err));
         CHECK_THAT(err, Contains("radi", Catch::CaseSensitive::No));
     }
 }
@@ -587,10 +591,10 @@ TEST_CASE("from_center_radii refuses a non-finite centre, radius or rotation",
             c[k] = bad;
             CHECK_FALSE(Ellipsoid::from_center_radii(c, r, rot, &err));
             CHECK_THAT(err, Contains("finite", Catch::CaseSensitive::No));
-            c = dvec3(1, 2, 3);
+            c    = dvec3(1, 2, 3);
             r[k] = bad;
             CHECK_FALSE(Ellipsoid::from_center_radii(c, r, rot));
-            r = dvec3(1, 1, 1);
+            r      = dvec3(1, 1, 1);
             rot[k] = bad;
             CHECK_FALSE(Ellipsoid::from_center_radii(c, r, rot));
         }
@@ -626,18 +630,16 @@ TEST_CASE("A small ellipsoid far from the origin is accepted", "[quadric]")
         dvec3 c;
         double r;
     };
-    const Case cases[] = { { { 3e3, 0, 0 }, 0.01 },
-                           { { 1e5, 0, 0 }, 1.0 },
-                           { { 1e5, 0, 0 }, 0.1 },
-                           { { 1e4, 2e4, 3e4 }, 0.05 },
-                           { { 1e5, 2e5, 1e4 }, 0.3 },
-                           { { 0, 0, 1e4 }, 0.01 } };
+    const Case cases[]
+        = { { { 3e3, 0, 0 }, 0.01 },    { { 1e5, 0, 0 }, 1.0 },
+            { { 1e5, 0, 0 }, 0.1 },     { { 1e4, 2e4, 3e4 }, 0.05 },
+            { { 1e5, 2e5, 1e4 }, 0.3 }, { { 0, 0, 1e4 }, 0.01 } };
     for (const Case& k : cases) {
         std::string err;
         auto e = Ellipsoid::from_center_radii(k.c, { k.r, k.r, k.r },
                                               { 0, 0, 0 }, &err);
-        INFO("radius " << k.r << " at " << k.c.x << "," << k.c.y << ","
-                       << k.c.z << ": " << err);
+        INFO("radius " << k.r << " at " << k.c.x << "," << k.c.y << "," << k.c.z
+                       << ": " << err);
         CHECK(e);
         if (e)
             CHECK(e->half_extent().x == Approx(k.r).epsilon(1e-3));
@@ -649,7 +651,7 @@ TEST_CASE("intersect() matches the closed-form sphere/ray intersection",
 {
     const dvec3 c(1, -2, 3);
     const double r = 1.5;
-    auto e = Ellipsoid::from_center_radii(c, { r, r, r }, { 0, 0, 0 });
+    auto e         = Ellipsoid::from_center_radii(c, { r, r, r }, { 0, 0, 0 });
     REQUIRE(e);
     Rng rng(4);
     for (int trial = 0; trial < 200; ++trial) {
@@ -661,7 +663,7 @@ TEST_CASE("intersect() matches the closed-form sphere/ray intersection",
         double k  = glm::dot(o - c, o - c) - r * r;
         double sq = std::sqrt(b * b - a * k);
         double s0 = (-b - sq) / a, s1 = (-b + sq) / a;
-        auto hit  = e->intersect(o, d);
+        auto hit = e->intersect(o, d);
         REQUIRE(hit);
         CHECK(hit->s_entry == Approx(s0).epsilon(1e-10));
         CHECK(hit->s_exit == Approx(s1).epsilon(1e-10));
@@ -675,8 +677,8 @@ TEST_CASE("intersect() hits a rotated ellipsoid on its surface, entry first",
 {
     Rng rng(5);
     for (const auto& t : test_ellipsoids()) {
-        Ellipsoid e     = make(t);
-        double extent   = std::max(t.r.x, std::max(t.r.y, t.r.z));
+        Ellipsoid e   = make(t);
+        double extent = std::max(t.r.x, std::max(t.r.y, t.r.z));
         for (int trial = 0; trial < 50; ++trial) {
             dvec3 o      = t.c + rng.unit() * (3.0 * extent);
             dvec3 target = t.surface(rng.unit() * rng.uniform(0.0, 0.9));
@@ -752,7 +754,7 @@ TEST_CASE("normal() of a sphere is (p - c)/r", "[quadric]")
 {
     const dvec3 c(3, -1, 2);
     const double r = 2.5;
-    auto e = Ellipsoid::from_center_radii(c, { r, r, r }, { 0, 0, 0 });
+    auto e         = Ellipsoid::from_center_radii(c, { r, r, r }, { 0, 0, 0 });
     REQUIRE(e);
     for (const dvec3& u : sphere_points(100)) {
         dvec3 n = e->normal(c + r * u);
@@ -810,7 +812,7 @@ TEST_CASE("from_coefficients is scale-invariant from 1e-300 to 1e300",
         // The limb function g (eq. 10) multiplies coefficients together: it
         // is what under- or overflowed, the ellipsoid then drawn nowhere.
         const dvec3 eye = t.c + dvec3(0.5, -4, 0.25) * R;
-        auto L1 = gardner::LimbFunction::perspective(e1, eye);
+        auto L1         = gardner::LimbFunction::perspective(e1, eye);
         REQUIRE(L1);
         for (double s : scales) {
             std::array<double, 10> q;
@@ -818,8 +820,8 @@ TEST_CASE("from_coefficients is scale-invariant from 1e-300 to 1e300",
                 q[i] = q1[i] * s;
             std::string err;
             auto e = Ellipsoid::from_coefficients(q, &err);
-            INFO("centre " << t.c.x << "," << t.c.y << "," << t.c.z
-                           << " scale " << s << ": " << err);
+            INFO("centre " << t.c.x << "," << t.c.y << "," << t.c.z << " scale "
+                           << s << ": " << err);
             REQUIRE(e);
             // q·s differs from q by a rounding of each coefficient, which
             // the 1000:1 ellipsoid's conditioning (Q(c) = -1 from terms of
@@ -880,8 +882,8 @@ TEST_CASE("from_coefficients refuses the same quadrics at every scale",
         { { 1, 1, 1, 0, 0, 0, -2, 0, 0, 1 }, "single point" },
     };
     for (const auto& [q1, reason] : cases)
-        for (double s : { 1e-300, 1e-150, 1e-100, 1.0, 1e100, 1e150, 1e300,
-                          -1e300 }) {
+        for (double s :
+             { 1e-300, 1e-150, 1e-100, 1.0, 1e100, 1e150, 1e300, -1e300 }) {
             std::array<double, 10> q;
             for (int i = 0; i < 10; ++i)
                 q[i] = q1[i] * s;

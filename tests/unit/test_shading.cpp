@@ -62,7 +62,7 @@ TEST_CASE("Shading: eq. 8 weights each term as the model does", "[shading]")
         p.texmix  = rng.uniform(0, 1);
         p.specmix = rng.uniform(0, 1);
         double Id = rng.uniform(0, 1), Is = rng.uniform(0, 1);
-        double It = rng.uniform(0, 1);
+        double It      = rng.uniform(0, 1);
         const double a = p.ambient, t = p.texmix, s = p.specmix;
         // eq. 8 multiplied out
         double want = (1 - a) * (1 - t) * (1 - s) * Id
@@ -97,15 +97,15 @@ TEST_CASE("Shading: a sun transmittance scales the terms it names", "[shading]")
     CHECK(shade_shadowed(p, Id, Is, It, tau, ShadowTerms::Direct)
           == Approx(direct).margin(1e-15));
     // DirectTexture: (1-a)·τ·((1-t)((1-s)Id + s·Is) + t·It) + a.
-    double both
-        = 0.8 * tau * (0.65 * (0.85 * 0.8 + 0.15 * 0.3) + 0.35 * 0.6) + 0.2;
+    double both = 0.8 * tau * (0.65 * (0.85 * 0.8 + 0.15 * 0.3) + 0.35 * 0.6)
+                  + 0.2;
     CHECK(shade_shadowed(p, Id, Is, It, tau, ShadowTerms::DirectTexture)
           == Approx(both).margin(1e-15));
     // Full shadow leaves the ambient term alone under DirectTexture.
     CHECK(shade_shadowed(p, Id, Is, It, 0, ShadowTerms::DirectTexture)
           == Approx(0.2).margin(1e-15));
     // No shadow is eq. 8 for both.
-    for (ShadowTerms k : {ShadowTerms::Direct, ShadowTerms::DirectTexture})
+    for (ShadowTerms k : { ShadowTerms::Direct, ShadowTerms::DirectTexture })
         CHECK(shade_shadowed(p, Id, Is, It, 1, k)
               == Approx(shade(p, Id, Is, It)).margin(1e-15));
 }
@@ -118,13 +118,11 @@ TEST_CASE("Shading: lambert is max(0, N.L)", "[shading]")
     CHECK(lambert(N, { 1, 0, 0 }) == 0.0);
     CHECK(lambert(N, { 0, 0.6, -0.8 }) == 0.0);
     // the sky plane seen from below
-    CHECK(lambert({ 0, 0, -1 }, { 0, 0.6, -0.8 })
-          == Approx(0.8).margin(1e-15));
+    CHECK(lambert({ 0, 0, -1 }, { 0, 0.6, -0.8 }) == Approx(0.8).margin(1e-15));
     TestRng rng(2);
     for (int k = 0; k < 100; ++k) {
         glm::dvec3 n = rng.unit_vector(), l = rng.unit_vector();
-        CHECK(lambert(n, l)
-              == Approx(std::max(0.0, dot3(n, l))).margin(1e-15));
+        CHECK(lambert(n, l) == Approx(std::max(0.0, dot3(n, l))).margin(1e-15));
     }
 }
 
@@ -176,8 +174,7 @@ TEST_CASE("Translucency: eq. 9 and its clamping", "[shading]")
 
 
 
-TEST_CASE("Translucency: eq. 11, clamping, and g = 1 gives eq. 9",
-          "[shading]")
+TEST_CASE("Translucency: eq. 11, clamping, and g = 1 gives eq. 9", "[shading]")
 {
     const double T1 = 0.25, T2 = 0.45, D = 0.25;
     for (double It = 0; It <= 1.0; It += 0.02) {
@@ -287,8 +284,8 @@ TEST_CASE("Coverage: 0 and 1 give the max and min of the estimator's T",
         q.aa            = AAMode::None;
         auto tex        = GardnerTexture::Create(q);
         REQUIRE(tex);
-        const int N       = 256 * 256;
-        const double phi  = (std::sqrt(5.0) - 1) / 2;
+        const int N      = 256 * 256;
+        const double phi = (std::sqrt(5.0) - 1) / 2;
         double lo = HUGE_VAL, hi = -HUGE_VAL;
         for (int k = 0; k < N; ++k) {
             double u = (k + 0.5) / N;

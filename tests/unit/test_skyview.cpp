@@ -40,8 +40,7 @@ exact_hit(const Camera& c, double A, double px, double py)
 
 
 
-TEST_CASE("Sky view: hits lie on the plane, along the pixel's ray",
-          "[skyview]")
+TEST_CASE("Sky view: hits lie on the plane, along the pixel's ray", "[skyview]")
 {
     Camera cam = ground_camera(30, 25, 5, 64, 48);
     for (int j = 0; j < 48; j += 7)
@@ -70,7 +69,7 @@ TEST_CASE("Sky view: footprints equal finite differences of real hits",
     for (int j = 0; j < 60; j += 11)
         for (int i = 0; i < 80; i += 13) {
             double px = i + 0.5, py = j + 0.5;
-            auto hit  = intersect_sky_plane(cam, 7, px, py);
+            auto hit = intersect_sky_plane(cam, 7, px, py);
             REQUIRE(hit);
             glm::dvec3 du = (exact_hit(cam, 7, px + h, py)
                              - exact_hit(cam, 7, px - h, py))
@@ -147,9 +146,9 @@ TEST_CASE("Sky view: render gives eval2d at each hit, and T=0, TR=1 "
             CHECK(TR[k] == Approx(tr).margin(1e-6));
             // eq. 8 with N = (0,0,-1) from below, written out.
             glm::dvec3 N(0, 0, -1);
-            double Id = std::max(0.0, glm::dot(N, sun));
+            double Id    = std::max(0.0, glm::dot(N, sun));
             glm::dvec3 R = 2 * glm::dot(N, sun) * N - sun;
-            double Is = std::pow(std::max(0.0, glm::dot(R, hit->V)), 8.0);
+            double Is    = std::pow(std::max(0.0, glm::dot(R, hit->V)), 8.0);
             double in = 0.5 * (0.6 * (0.75 * Id + 0.25 * Is) + 0.4 * t) + 0.5;
             CHECK(I[k] == Approx(in).margin(1e-6));
         }
@@ -170,7 +169,7 @@ TEST_CASE("Sky view: a far footprint truncates the series to its mean",
     Camera cam = ground_camera(0, 0.5, 0, 64, 64);
     auto hit   = intersect_sky_plane(cam, 10, 20.5, 28.5);
     REQUIRE(hit);
-    double t = tex->eval2d(hit->P.x, hit->P.y, hit->footprint);
+    double t    = tex->eval2d(hit->P.x, hit->P.y, hit->footprint);
     double sumC = 0;
     for (auto& term : tex->terms())
         sumC += term.C;
@@ -197,8 +196,7 @@ TEST_CASE("Sky view: render's packets give render_plain's pixels, in any "
     for (double widen : { 0.0, 12.0 }) {
         SkyView view(*tex, 0.3, 0.2, cam, 6, ShadingParams(), sun, widen);
         const size_t npx = 53 * 37;
-        std::vector<float> T(npx), TR(npx), I(npx), pT(npx), pTR(npx),
-            pI(npx);
+        std::vector<float> T(npx), TR(npx), I(npx), pT(npx), pTR(npx), pI(npx);
         view.render(0, 53, 0, 37, T.data(), TR.data(), I.data(), 1, 53);
         view.render_plain(0, 53, 0, 37, pT.data(), pTR.data(), pI.data(), 1,
                           53);
@@ -206,7 +204,7 @@ TEST_CASE("Sky view: render's packets give render_plain's pixels, in any "
         for (size_t k = 0; k < npx; ++k) {
             CAPTURE(widen, k);
             misses += pTR[k] == 1.0f && pT[k] == 0.0f;
-            CHECK(std::fabs(T[k] - pT[k]) <= 6e-8f);    // one float ulp
+            CHECK(std::fabs(T[k] - pT[k]) <= 6e-8f);  // one float ulp
             CHECK(std::fabs(TR[k] - pTR[k]) <= 1.2e-7f);
             CHECK(std::fabs(I[k] - pI[k]) <= 1.2e-7f);
         }
@@ -216,9 +214,9 @@ TEST_CASE("Sky view: render's packets give render_plain's pixels, in any "
         for (int y0 = 0; y0 < 37; y0 += 10)
             for (int x0 = 0; x0 < 53; x0 += 7) {
                 size_t k0 = size_t(y0) * 53 + x0;
-                view.render(x0, std::min(x0 + 7, 53), y0,
-                            std::min(y0 + 10, 37), tT.data() + k0,
-                            tTR.data() + k0, tI.data() + k0, 1, 53);
+                view.render(x0, std::min(x0 + 7, 53), y0, std::min(y0 + 10, 37),
+                            tT.data() + k0, tTR.data() + k0, tI.data() + k0, 1,
+                            53);
             }
         CHECK(std::memcmp(tT.data(), T.data(), npx * sizeof(float)) == 0);
         CHECK(std::memcmp(tTR.data(), TR.data(), npx * sizeof(float)) == 0);

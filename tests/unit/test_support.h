@@ -21,7 +21,10 @@ namespace gardner_test {
 /// A SplitMix64 stream for deterministic test inputs.
 struct TestRng {
     uint64_t state;
-    explicit TestRng(uint64_t s) : state(s) {}
+    explicit TestRng(uint64_t s)
+        : state(s)
+    {
+    }
     uint64_t next()
     {
         uint64_t z = (state += 0x9e3779b97f4a7c15ull);

@@ -21,7 +21,7 @@ using gardner_test::TestRng;
 
 namespace {
 
-using LD = long double;
+using LD        = long double;
 const LD kRefPi = 3.141592653589793238462643383279502884L;
 
 
@@ -132,7 +132,7 @@ struct RefResult {
     LD T;          ///< clamped, eq. 3
     LD unclamped;  ///< K·(Sx+T0)·(Sy+T0)
     LD K, T0;
-    int nx, ny;    ///< terms up to the first zero weight
+    int nx, ny;  ///< terms up to the first zero weight
 };
 
 /// model.md eq. 3-7 with the weights of §5, for world point (X, Y, Z).
@@ -238,14 +238,14 @@ ref_eval_filtered(const TextureParams& p, double X, double Y, double Z,
         // model.md §5.2: each frequency's own weight over the footprint.
         const AAMode m = p.aa;
         const LD q     = p.aa_cutoff;
-        LD wcx = ref_weight(m, q, FX, 0, 0, fp);      // carrier along x
-        LD wcy = ref_weight(m, q, 0, FY, 0, fp);      // carrier along y
-        LD gx  = ref_weight(m, q, 0, FY / 2, 0, fp);  // PX_i along y
-        LD gy  = ref_weight(m, q, FX / 2, 0, 0, fp);  // PY_i along x
-        LD gz  = three_d ? ref_weight(m, q, 0, 0, FX / 2, fp) : 1;  // eq. 7
-        x_on   = x_on && wcx != 0;
-        y_on   = y_on && wcy != 0;
-        LD mz  = zphase * std::sin(FX * z / 2);  // eq. 7
+        LD wcx         = ref_weight(m, q, FX, 0, 0, fp);      // carrier along x
+        LD wcy         = ref_weight(m, q, 0, FY, 0, fp);      // carrier along y
+        LD gx          = ref_weight(m, q, 0, FY / 2, 0, fp);  // PX_i along y
+        LD gy          = ref_weight(m, q, FX / 2, 0, 0, fp);  // PY_i along x
+        LD gz = three_d ? ref_weight(m, q, 0, 0, FX / 2, fp) : 1;  // eq. 7
+        x_on  = x_on && wcx != 0;
+        y_on  = y_on && wcy != 0;
+        LD mz = zphase * std::sin(FX * z / 2);  // eq. 7
         if (x_on)
             Sx += wcx * C
                   * term(FX * x + psx, phase * std::sin(FY * y / 2 + phy), gx,
@@ -276,16 +276,16 @@ max_error(const TextureParams& p, bool three_d, const Footprint& fp,
     TestRng rng(rng_seed);
     double worst = 0;
     for (int k = 0; k < count; ++k) {
-        double X = rng.uniform(-extent, extent);
-        double Y = rng.uniform(-extent, extent);
-        double Z = rng.uniform(-extent, extent);
+        double X   = rng.uniform(-extent, extent);
+        double Y   = rng.uniform(-extent, extent);
+        double Z   = rng.uniform(-extent, extent);
         double got = three_d ? tex.eval3d({ X, Y, Z }, fp)
                              : tex.eval2d(X, Y, fp);
         // model.md §5.2: the filtered series (the default) or Carson's.
         double want = p.aa_phase == AAPhase::Filter
                           ? double(ref_eval_filtered(p, X, Y, Z, three_d, fp))
                           : double(ref_eval(p, X, Y, Z, three_d, fp).T);
-        worst = std::max(worst, std::fabs(got - want));
+        worst       = std::max(worst, std::fabs(got - want));
     }
     return worst;
 }
@@ -313,9 +313,9 @@ reference_sets()
     p       = TextureParams();
     p.phase = 0;
     sets.push_back(p);
-    p       = TextureParams();
-    p.t0    = 0.0;  // the product goes negative and is clamped to 0
-    p.terms = 16;
+    p            = TextureParams();
+    p.t0         = 0.0;  // the product goes negative and is clamped to 0
+    p.terms      = 16;
     p.lacunarity = 2.5;
     sets.push_back(p);
     for (auto& s : sets)
@@ -353,8 +353,8 @@ TEST_CASE("Texture: eval3d matches the model formulas incl. eq. 7", "[texture]")
 
 TEST_CASE("Texture: eval3d with zphase 0 equals eval2d", "[texture]")
 {
-    TextureParams p = aa_none(TextureParams());
-    p.zphase        = 0;
+    TextureParams p    = aa_none(TextureParams());
+    p.zphase           = 0;
     GardnerTexture tex = make(p);
     TestRng rng(7);
     for (int k = 0; k < 100; ++k) {
@@ -534,10 +534,10 @@ TEST_CASE("Texture: with t0 auto, T <= 1 and the unclamped product <= 1",
 {
     for (int terms : { 1, 2, 6, 16 }) {
         for (double gain : { 0.3, 0.707, 0.95 }) {
-            TextureParams p = aa_none(TextureParams());
-            p.terms         = terms;
-            p.gain          = gain;
-            p.seed          = uint64_t(terms * 100 + int(gain * 10));
+            TextureParams p    = aa_none(TextureParams());
+            p.terms            = terms;
+            p.gain             = gain;
+            p.seed             = uint64_t(terms * 100 + int(gain * 10));
             GardnerTexture tex = make(p);
             // The bound of eq. 3: |Sx|, |Sy| <= ΣC = T0, so
             // (Sx+T0)(Sy+T0) <= (2ΣC)² = 1/K.
@@ -550,8 +550,8 @@ TEST_CASE("Texture: with t0 auto, T <= 1 and the unclamped product <= 1",
             double max_T = 0, max_product = -1;
             for (int k = 0; k < 400; ++k) {
                 double X = rng.uniform(-20, 20), Y = rng.uniform(-20, 20);
-                double T = tex.eval2d(X, Y, Footprint {});
-                max_T    = std::max(max_T, T);
+                double T    = tex.eval2d(X, Y, Footprint {});
+                max_T       = std::max(max_T, T);
                 RefResult r = ref_eval(p, X, Y, 0, false, Footprint {});
                 max_product = std::max(max_product, double(r.unclamped));
                 CHECK(T >= 0.0);
@@ -565,12 +565,11 @@ TEST_CASE("Texture: with t0 auto, T <= 1 and the unclamped product <= 1",
 
 
 
-TEST_CASE("Texture: offset, wind and time translate texture space",
-          "[texture]")
+TEST_CASE("Texture: offset, wind and time translate texture space", "[texture]")
 {
-    TextureParams base = aa_none(TextureParams());
-    base.seed          = 5;
-    base.terms         = 8;
+    TextureParams base  = aa_none(TextureParams());
+    base.seed           = 5;
+    base.terms          = 8;
     TextureParams moved = base;
     moved.offset        = { 0.37, -1.25, 2.5 };
     moved.wind          = { 3.0, 0.5, -0.25 };
@@ -586,8 +585,7 @@ TEST_CASE("Texture: offset, wind and time translate texture space",
         glm::dvec3 Q = P + shift;
         worst2       = std::max(worst2, std::fabs(b.eval2d(Q.x, Q.y, fp)
                                                   - a.eval2d(P.x, P.y, fp)));
-        worst3 = std::max(worst3,
-                          std::fabs(b.eval3d(Q, fp) - a.eval3d(P, fp)));
+        worst3 = std::max(worst3, std::fabs(b.eval3d(Q, fp) - a.eval3d(P, fp)));
     }
     CHECK(worst2 <= 1e-9);
     CHECK(worst3 <= 1e-9);
@@ -599,10 +597,10 @@ TEST_CASE("Texture: offset, wind and time translate texture space",
 
 TEST_CASE("Texture: evolve with time 0 changes nothing", "[texture]")
 {
-    TextureParams p = aa_none(TextureParams());
-    p.seed          = 9;
-    TextureParams q = p;
-    q.evolve        = 2.5;
+    TextureParams p  = aa_none(TextureParams());
+    p.seed           = 9;
+    TextureParams q  = p;
+    q.evolve         = 2.5;
     GardnerTexture a = make(p), b = make(q);
     TestRng rng(13);
     for (int k = 0; k < 100; ++k) {
@@ -642,8 +640,8 @@ period_moments(const GardnerTexture& tex)
 TEST_CASE("Texture: evolve changes the shape, not just the position",
           "[texture]")
 {
-    TextureParams p = aa_none(TextureParams());
-    p.terms         = 4;
+    TextureParams p      = aa_none(TextureParams());
+    p.terms              = 4;
     GardnerTexture still = make(p);
 
     // Control: a pure translation keeps the moments over a period.
@@ -681,9 +679,9 @@ TEST_CASE("Texture: evolve changes the shape, not just the position",
 
 TEST_CASE("Texture: terms=auto with aa none uses 24 terms, K 16", "[texture]")
 {
-    TextureParams p = aa_none(TextureParams());
-    p.terms         = 0;
-    p.seed          = 21;
+    TextureParams p    = aa_none(TextureParams());
+    p.terms            = 0;
+    p.seed             = 21;
     GardnerTexture tex = make(p);
     REQUIRE(tex.terms().size() == 24);
     double sum16 = 0;
@@ -698,8 +696,8 @@ TEST_CASE("Texture: terms=auto with aa none uses 24 terms, K 16", "[texture]")
     CHECK(ny == 24);
     CHECK(max_error(p, false, Footprint {}, 3, 200) <= 1e-6);
     // The 24th term is really there: the 16-term texture differs.
-    TextureParams p16 = p;
-    p16.terms         = 16;
+    TextureParams p16  = p;
+    p16.terms          = 16;
     GardnerTexture t16 = make(p16);
     double diff        = 0;
     TestRng rng(23);
@@ -770,7 +768,7 @@ TEST_CASE("Texture: Create refuses invalid parameters and names them",
     std::string err;
     CHECK_FALSE(GardnerTexture::Create(p, &err));
     CHECK_THAT(err, Catch::Matchers::Contains("gain"));
-    p      = TextureParams();
+    p       = TextureParams();
     p.terms = 17;
     err.clear();
     CHECK_FALSE(GardnerTexture::Create(p, &err));
@@ -791,21 +789,21 @@ TEST_CASE("Texture: eval with a footprint is the model-weighted series",
                               { 0.02, 0.003, 0.01 },
                               { 0.001, 0.03, 0.002 } };
     for (AAPhase ph : { AAPhase::Filter, AAPhase::Carson })
-    for (AAMode mode :
-         { AAMode::Truncate, AAMode::Fade, AAMode::Box, AAMode::None })
-        for (double q : { 1.0, 0.5 })
-            for (const Footprint& fp : fps) {
-                TextureParams p;
-                p.aa        = mode;
-                p.aa_cutoff = q;
-                p.aa_phase  = ph;
-                p.terms     = 16;
-                p.seed      = 8;
-                CAPTURE(aa_mode_name(mode), aa_phase_name(ph), q, fp.dx,
-                        fp.dy, fp.dz);
-                CHECK(max_error(p, false, fp, 10, 60) <= 1e-6);
-                CHECK(max_error(p, true, fp, 10, 60) <= 1e-6);
-            }
+        for (AAMode mode :
+             { AAMode::Truncate, AAMode::Fade, AAMode::Box, AAMode::None })
+            for (double q : { 1.0, 0.5 })
+                for (const Footprint& fp : fps) {
+                    TextureParams p;
+                    p.aa        = mode;
+                    p.aa_cutoff = q;
+                    p.aa_phase  = ph;
+                    p.terms     = 16;
+                    p.seed      = 8;
+                    CAPTURE(aa_mode_name(mode), aa_phase_name(ph), q, fp.dx,
+                            fp.dy, fp.dz);
+                    CHECK(max_error(p, false, fp, 10, 60) <= 1e-6);
+                    CHECK(max_error(p, true, fp, 10, 60) <= 1e-6);
+                }
 }
 
 
@@ -815,8 +813,8 @@ TEST_CASE("Texture: aa_phase=filter keeps J0 of each modulated carrier",
 {
     for (double beta : { 0.0, 0.5, 1.5707963267948966, 3.141592653589793 }) {
         TextureParams p;
-        p.phase  = beta;
-        p.zphase = beta * 0.7;
+        p.phase            = beta;
+        p.zphase           = beta * 0.7;
         GardnerTexture tex = make(p);
         CHECK(tex.J0() == Approx(double(ref_J0(beta))).margin(1e-15));
         CHECK(tex.J0z() == Approx(double(ref_J0(beta * 0.7))).margin(1e-15));
@@ -826,20 +824,19 @@ TEST_CASE("Texture: aa_phase=filter keeps J0 of each modulated carrier",
     CHECK(double(ref_J0(kRefPi)) == Approx(-0.30424).margin(1e-5));
 }
 
-TEST_CASE("Texture: aa_phase=filter matches the filtered series",
-          "[texture]")
+TEST_CASE("Texture: aa_phase=filter matches the filtered series", "[texture]")
 {
     TestRng rng(11);
     for (AAMode mode : { AAMode::Truncate, AAMode::Fade, AAMode::Box })
         for (bool three_d : { false, true })
             for (int k = 0; k < 300; ++k) {
                 TextureParams p;
-                p.aa       = mode;
-                p.aa_phase = AAPhase::Filter;
-                p.terms    = k % 3 == 0 ? 0 : 8;
-                p.seed     = 1 + k;
-                p.phase    = rng.uniform(0, 3);
-                p.zphase   = rng.uniform(0, 3.5);
+                p.aa        = mode;
+                p.aa_phase  = AAPhase::Filter;
+                p.terms     = k % 3 == 0 ? 0 : 8;
+                p.seed      = 1 + k;
+                p.phase     = rng.uniform(0, 3);
+                p.zphase    = rng.uniform(0, 3.5);
                 p.aa_cutoff = rng.uniform(0.5, 2);
                 Footprint fp { std::exp(rng.uniform(-7, 0)),
                                std::exp(rng.uniform(-7, 0)),
@@ -857,12 +854,12 @@ TEST_CASE("Texture: aa_phase=filter matches the filtered series",
                     fp = footprint_from_derivatives(a, b);
                 }
                 double X = rng.uniform(-50, 50), Y = rng.uniform(-50, 50);
-                double Z = rng.uniform(-50, 50);
+                double Z           = rng.uniform(-50, 50);
                 GardnerTexture tex = make(p);
-                double got = three_d ? tex.eval3d({ X, Y, Z }, fp)
-                                     : tex.eval2d(X, Y, fp);
-                double want
-                    = double(ref_eval_filtered(p, X, Y, Z, three_d, fp));
+                double got         = three_d ? tex.eval3d({ X, Y, Z }, fp)
+                                             : tex.eval2d(X, Y, fp);
+                double want        = double(
+                    ref_eval_filtered(p, X, Y, Z, three_d, fp));
                 CAPTURE(aa_mode_name(mode), three_d, k, fp.dx, fp.dy, fp.dz);
                 CHECK(got == Approx(want).margin(1e-9));
             }
@@ -874,12 +871,12 @@ TEST_CASE("Texture: aa_phase=filter with every weight 1 is the model's series",
     TestRng rng(5);
     for (int k = 0; k < 500; ++k) {
         TextureParams p;
-        p.seed     = k;
-        p.aa       = AAMode::Fade;
-        p.aa_phase = AAPhase::Carson;
-        p.terms    = 10;
-        TextureParams q = p;
-        q.aa_phase      = AAPhase::Filter;
+        p.seed           = k;
+        p.aa             = AAMode::Fade;
+        p.aa_phase       = AAPhase::Carson;
+        p.terms          = 10;
+        TextureParams q  = p;
+        q.aa_phase       = AAPhase::Filter;
         GardnerTexture a = make(p), b = make(q);
         double X = rng.uniform(-20, 20), Y = rng.uniform(-20, 20);
         double Z = rng.uniform(-20, 20);

@@ -34,10 +34,10 @@ TEST_CASE("Widen: removed_variance is the spread of T inside the footprint",
     // here by brute force: 32 × 32 positions × 32 × 32 midpoint samples.
     for (double fpx : { 0.02, 0.05, 0.09 }) {
         TextureParams p;
-        p.terms = 4;  // the fourth term has 8 cycles per unit
-        p.phase = 0;
-        p.seed  = 7;
-        p.aa    = AAMode::Box;
+        p.terms            = 4;  // the fourth term has 8 cycles per unit
+        p.phase            = 0;
+        p.seed             = 7;
+        p.aa               = AAMode::Box;
         GardnerTexture tex = make(p);
         Footprint fp { fpx, fpx * 1.3, 0 };
         const int N = 32, M = 32;
@@ -67,7 +67,8 @@ TEST_CASE("Widen: removed_variance is the spread of T inside the footprint",
         GardnerTexture tex = make(p);
         CHECK(tex.removed_variance(Footprint {}, false) == 0);
         CHECK(tex.removed_variance(Footprint {}, true) == 0);
-        double tiny = tex.removed_variance(Footprint { 1e-9, 1e-9, 1e-9 }, true);
+        double tiny = tex.removed_variance(Footprint { 1e-9, 1e-9, 1e-9 },
+                                           true);
         CHECK(tiny >= 0);
         CHECK(tiny < 1e-14);
         p.aa = AAMode::Fade;  // every weight exactly 1 below q·π
@@ -84,16 +85,20 @@ TEST_CASE("Widen: eval2d/eval3d give removed_variance from the same weights",
     TestRng rng(17);
     for (int n = 0; n < 400; ++n) {
         TextureParams p;
-        p.aa       = AAMode(n % 4);
-        p.aa_phase = n % 8 < 4 ? AAPhase::Filter : AAPhase::Carson;
-        p.seed     = uint64_t(n);
-        p.terms    = n % 3 == 0 ? 0 : 6;
+        p.aa               = AAMode(n % 4);
+        p.aa_phase         = n % 8 < 4 ? AAPhase::Filter : AAPhase::Carson;
+        p.seed             = uint64_t(n);
+        p.terms            = n % 3 == 0 ? 0 : 6;
         GardnerTexture tex = make(p);
-        glm::dvec3 a(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-        glm::dvec3 b(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-        Footprint fp = footprint_from_derivatives(std::exp(rng.uniform(-7, 0)) * a,
-                                                  std::exp(rng.uniform(-7, 0)) * b);
-        glm::dvec3 P(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
+        glm::dvec3 a(rng.uniform(-1, 1), rng.uniform(-1, 1),
+                     rng.uniform(-1, 1));
+        glm::dvec3 b(rng.uniform(-1, 1), rng.uniform(-1, 1),
+                     rng.uniform(-1, 1));
+        Footprint fp
+            = footprint_from_derivatives(std::exp(rng.uniform(-7, 0)) * a,
+                                         std::exp(rng.uniform(-7, 0)) * b);
+        glm::dvec3 P(rng.uniform(-9, 9), rng.uniform(-9, 9),
+                     rng.uniform(-9, 9));
         double s2 = -1, s3 = -1;
         CAPTURE(n, aa_mode_name(p.aa), aa_phase_name(p.aa_phase));
         CHECK(tex.eval2d(P.x, P.y, fp, &s2) == tex.eval2d(P.x, P.y, fp));
@@ -116,10 +121,9 @@ TEST_CASE("Widen: widen_ramp widens eq. 9 about its midpoint", "[widen]")
         CHECK(r.D == Approx(Dw).epsilon(1e-14));
         // eq. 9 widened: TR = clamp(1/2 - (It - T1 - D/2)/D', 0, 1).
         double want = std::clamp(0.5 - (It - T1 - D / 2) / Dw, 0.0, 1.0);
-        CHECK(translucency_plane(It, r.T1, r.D)
-              == Approx(want).margin(1e-12));
+        CHECK(translucency_plane(It, r.T1, r.D) == Approx(want).margin(1e-12));
         // eq. 11 widened the same way about its own threshold.
-        double thr = T1 + (T2 - T1) * (1 - g);
+        double thr    = T1 + (T2 - T1) * (1 - g);
         double want11 = std::clamp(0.5 - (It - thr - D / 2) / Dw, 0.0, 1.0);
         CHECK(translucency_ellipsoid(It, g, r.T1, r.T2, r.D)
               == Approx(want11).margin(1e-12));

@@ -10,19 +10,18 @@ namespace gardner::tools {
 
 namespace {
 
-std::string g_name      = "gardner";
-void (*g_before_exit)() = nullptr;
+    std::string g_name      = "gardner";
+    void (*g_before_exit)() = nullptr;
 
-[[noreturn]] void
-exit_with(int status, const std::string& message)
-{
-    if (g_before_exit)
-        g_before_exit();
-    std::fputs(message.c_str(), stderr);
-    std::exit(status);
-}
+    [[noreturn]] void exit_with(int status, const std::string& message)
+    {
+        if (g_before_exit)
+            g_before_exit();
+        std::fputs(message.c_str(), stderr);
+        std::exit(status);
+    }
 
-} // namespace
+}  // namespace
 
 void
 set_program_name(const std::string& name, void (*before_exit)())
@@ -55,4 +54,4 @@ version()
     return GARDNER_VERSION;
 }
 
-} // namespace gardner::tools
+}  // namespace gardner::tools

@@ -24,21 +24,26 @@ namespace gardner::tools {
 /// Set the name messages start with ("gardner-aa") and, optionally, a
 /// function fatal() and usage_error() call before they print (to remove
 /// partial outputs).  Until it is called the name is "gardner".
-void set_program_name(const std::string& name, void (*before_exit)() = nullptr);
+void
+set_program_name(const std::string& name, void (*before_exit)() = nullptr);
 
 /// The name set_program_name() gave.
-const std::string& program_name();
+const std::string&
+program_name();
 
 /// Print "<program>: <why>" on stderr and exit with `status` (1: a failed
 /// run).
-[[noreturn]] void fatal(const std::string& why, int status = 1);
+[[noreturn]] void
+fatal(const std::string& why, int status = 1);
 
 /// Print "<program>: <why>" and "(see <program> --help)" on stderr and
 /// exit with status 2: a bad command line.
-[[noreturn]] void usage_error(const std::string& why);
+[[noreturn]] void
+usage_error(const std::string& why);
 
 /// The project's version ("0.1.0"), for `--version` and the outputs'
 /// `Software` attribute.
-const char* version();
+const char*
+version();
 
-} // namespace gardner::tools
+}  // namespace gardner::tools

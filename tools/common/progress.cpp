@@ -109,4 +109,4 @@ Progress::finish()
     m_drawn = false;
 }
 
-} // namespace gardner::tools
+}  // namespace gardner::tools

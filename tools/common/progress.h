@@ -25,17 +25,18 @@ namespace gardner::tools {
 
 /// How progress is shown (gardner-composite's `--progress`).
 enum class ProgressMode {
-    Auto,  ///< Bar on a terminal; Lines off a terminal with -v; else None
-    Bar,   ///< a bar redrawn in place
-    Lines, ///< a line each 10 percent
-    None,  ///< nothing
+    Auto,   ///< Bar on a terminal; Lines off a terminal with -v; else None
+    Bar,    ///< a bar redrawn in place
+    Lines,  ///< a line each 10 percent
+    None,   ///< nothing
 };
 
 /// The mode `requested` stands for: Auto becomes Bar when stderr is a
 /// terminal (and not `quiet`), Lines when it is not and `verbose` asks for
 /// a report, else None; `quiet` makes Auto None.  An explicit mode is kept.
-ProgressMode resolve_progress_mode(ProgressMode requested, bool quiet,
-                                   bool verbose, bool terminal);
+ProgressMode
+resolve_progress_mode(ProgressMode requested, bool quiet, bool verbose,
+                      bool terminal);
 
 class Progress {
 public:
@@ -66,9 +67,9 @@ private:
     std::FILE* m_stream;
     ProgressMode m_mode;
     std::string m_label;
-    bool m_drawn   = false; ///< Bar: a bar is on the line
-    int m_reported = 0;     ///< Lines: the tenths already reported
+    bool m_drawn   = false;  ///< Bar: a bar is on the line
+    int m_reported = 0;      ///< Lines: the tenths already reported
     std::chrono::steady_clock::time_point m_start;
 };
 
-} // namespace gardner::tools
+}  // namespace gardner::tools

@@ -12,20 +12,19 @@ namespace gardner::aa {
 
 namespace {
 
-constexpr int kMaxPaths = 1024;
-constexpr int kMaxPath  = 4096;
-char g_paths[kMaxPaths][kMaxPath];
-std::atomic<int> g_count {0};
+    constexpr int kMaxPaths = 1024;
+    constexpr int kMaxPath  = 4096;
+    char g_paths[kMaxPaths][kMaxPath];
+    std::atomic<int> g_count { 0 };
 
-extern "C" void
-on_signal(int sig)
-{
-    cleanup_now();
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-}
+    extern "C" void on_signal(int sig)
+    {
+        cleanup_now();
+        std::signal(sig, SIG_DFL);
+        std::raise(sig);
+    }
 
-} // namespace
+}  // namespace
 
 void
 cleanup_register(const std::string& path)
@@ -50,4 +49,4 @@ cleanup_now()
             rmdir(g_paths[k]);
 }
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

@@ -14,10 +14,12 @@ namespace gardner::aa {
 
 /// Remove `path` (a file, or an empty folder) if the program ends early.
 /// The first call installs the signal handlers.
-void cleanup_register(const std::string& path);
+void
+cleanup_register(const std::string& path);
 
 /// Remove every registered path now, most recent first; only unlink() and
 /// rmdir(), so a signal handler may call it.
-void cleanup_now();
+void
+cleanup_now();
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

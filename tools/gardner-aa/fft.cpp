@@ -32,4 +32,4 @@ dft2d(const std::vector<float>& x, int width, int height,
     return true;
 }
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

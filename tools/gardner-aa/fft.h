@@ -21,8 +21,8 @@ namespace gardner::aa {
 /// p is p - width for p > width/2, likewise q.  Rows and columns run on at
 /// most `threads` threads (0: OpenImageIO's pool); the result does not
 /// depend on it.  False and `error` if OpenImageIO fails.
-bool dft2d(const std::vector<float>& x, int width, int height,
-           std::vector<std::complex<float>>& X, int threads,
-           std::string* error);
+bool
+dft2d(const std::vector<float>& x, int width, int height,
+      std::vector<std::complex<float>>& X, int threads, std::string* error);
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

@@ -54,8 +54,9 @@ main(int argc, char** argv)
                              "gardner-aa: ");
     Results results;
     Failure failure;
-    if (!run(o, [&](const std::string& what) { progress.note(what); }, stdout,
-             results, failure)) {
+    if (!run(
+            o, [&](const std::string& what) { progress.note(what); }, stdout,
+            results, failure)) {
         if (failure.usage)
             tools::usage_error(failure.message);
         tools::fatal(failure.message);

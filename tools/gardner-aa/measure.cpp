@@ -11,13 +11,13 @@
 
 namespace gardner::aa {
 
-const char* const kBandNames[kBands] = {"near", "middle", "far", "horizon"};
-const double kBandEdges[kBands - 1]  = {1.0 / 32, 1.0 / 4, 2.0};
+const char* const kBandNames[kBands] = { "near", "middle", "far", "horizon" };
+const double kBandEdges[kBands - 1]  = { 1.0 / 32, 1.0 / 4, 2.0 };
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kPi  = 3.14159265358979323846;
-} // namespace
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    constexpr double kPi  = 3.14159265358979323846;
+}  // namespace
 
 Band
 band_of(double nu)
@@ -187,8 +187,8 @@ add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
             return false;
         double high = 0;
         for (int q = 0; q < Hb; ++q) {
-            int kq    = q <= Hb / 2 ? q : q - Hb;  // signed frequency index
-            bool hi_y = std::abs(kq) * 2 * s > Hb; // |f| > 1/2 cycle/pixel
+            int kq    = q <= Hb / 2 ? q : q - Hb;   // signed frequency index
+            bool hi_y = std::abs(kq) * 2 * s > Hb;  // |f| > 1/2 cycle/pixel
             for (int p = 0; p < Wb; ++p) {
                 int kp = p <= Wb / 2 ? p : p - Wb;
                 if (hi_y || std::abs(kp) * 2 * s > Wb) {
@@ -243,4 +243,4 @@ FlickerMeter::add(Stats& st, const Frame& img, const Frame& ref)
     ++m_frames;
 }
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

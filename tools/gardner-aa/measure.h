@@ -25,12 +25,13 @@ namespace gardner::aa {
 /// terms, and at the horizon even the base period is under a pixel.
 enum Band { kNear, kMiddle, kFar, kHorizon, kBands };
 extern const char* const kBandNames[kBands];
-extern const double kBandEdges[kBands - 1]; ///< 1/32, 1/4, 2
-Band band_of(double nu);
+extern const double kBandEdges[kBands - 1];  ///< 1/32, 1/4, 2
+Band
+band_of(double nu);
 
 /// Logarithmic bins of a positive quantity (distance, or ν), for the plot.
 struct Bins {
-    std::string quantity; ///< "distance" or "nu"
+    std::string quantity;  ///< "distance" or "nu"
     double lo = 1, hi = 2;
     int count = 0;
     int bin(double x) const;
@@ -42,9 +43,9 @@ struct ChannelStats {
     int64_t n = 0;
     std::array<double, kBands> band_sum2 {}, band_max {};
     std::array<int64_t, kBands> band_n {};
-    double alias_power = 0, alias_weight = 0; ///< see add_alias()
+    double alias_power = 0, alias_weight = 0;  ///< see add_alias()
     bool has_alias = false;
-    double flicker = 0, raw = 0, raw_ref = 0; ///< sums, see FlickerMeter
+    double flicker = 0, raw = 0, raw_ref = 0;  ///< sums, see FlickerMeter
     int64_t flicker_n = 0;
     double pop        = 0;
     int64_t pop_n     = 0;
@@ -53,11 +54,11 @@ struct ChannelStats {
 
     double rmse() const;
     double band_rmse(int b) const;
-    double alias_rms() const;    ///< NaN when not measured
-    double mean_flicker() const; ///< NaN when not measured
+    double alias_rms() const;     ///< NaN when not measured
+    double mean_flicker() const;  ///< NaN when not measured
     double mean_raw() const;
     double mean_raw_ref() const;
-    double mean_pop() const; ///< NaN when not measured
+    double mean_pop() const;  ///< NaN when not measured
 };
 
 /// The three channels of one render.
@@ -66,8 +67,8 @@ using Stats = std::array<ChannelStats, kChannels>;
 /// Errors of `img` against the reference over the pixels whose reference
 /// samples all saw one surface (ref.uniform), by band of ref.nu, and into
 /// `bins` by ref.distance or ref.nu.
-void add_errors(Stats& st, const Frame& img, const Frame& ref,
-                const Bins& bins);
+void
+add_errors(Stats& st, const Frame& img, const Frame& ref, const Bins& bins);
 
 /// Aliased energy: e = m - r on the fine grid, m the signal the 1-spp
 /// render samples (render_fine()) and r the reference's box filter of one
@@ -78,8 +79,9 @@ void add_errors(Stats& st, const Frame& img, const Frame& ref,
 /// valid points.  That is the part of the 1-spp error the sampler folds
 /// down from above Nyquist; alias_rms() is its square root.  The FFT is
 /// dft2d()'s, on at most `threads` threads; false and `error` if it fails.
-bool add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
-               std::string* error);
+bool
+add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
+          std::string* error);
 
 /// Flicker of a frame sequence, fed one frame (and its reference) at a
 /// time.  With Δ = this frame - the previous one per pixel:
@@ -98,8 +100,8 @@ public:
 private:
     int m_frames = 0;
     Frame m_prev, m_prev_ref;
-    std::array<std::vector<float>, kChannels> m_delta; ///< last Δ error
+    std::array<std::vector<float>, kChannels> m_delta;  ///< last Δ error
     std::vector<uint8_t> m_delta_valid;
 };
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

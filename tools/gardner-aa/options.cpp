@@ -15,150 +15,145 @@ namespace gardner::aa {
 
 namespace {
 
-const char* kIntro
-    = "gardner-aa -- measure the Gardner texture's antialiasing (the series "
-      "filtered against the footprint, model.md §5) in the scenes sky, "
-      "sky_rotated, zoom and ellipsoids: each aa mode at one sample per "
-      "pixel (with the model's keys: revision 2's aa_phase=filter and "
-      "aa_widen=12 unless given), and revision 1's modes, against a "
-      "reference of N x N stratified aa=none samples per pixel (box "
-      "filter), next to a 4x4 stratified aa=none render and to "
-      "OpenImageIO's TextureSystem (trilinear, anisotropic) on a maketx "
-      "texture.";
+    const char* kIntro
+        = "gardner-aa -- measure the Gardner texture's antialiasing (the series "
+          "filtered against the footprint, model.md §5) in the scenes sky, "
+          "sky_rotated, zoom and ellipsoids: each aa mode at one sample per "
+          "pixel (with the model's keys: revision 2's aa_phase=filter and "
+          "aa_widen=12 unless given), and revision 1's modes, against a "
+          "reference of N x N stratified aa=none samples per pixel (box "
+          "filter), next to a 4x4 stratified aa=none render and to "
+          "OpenImageIO's TextureSystem (trilinear, anisotropic) on a maketx "
+          "texture.";
 
-const char* kKeys
-    = "key=value: a model key (model names, as in the plug-in: seed=3, "
-      "terms=8, t1=0.3, ...; not aa, which every row sets) or a scene key: "
-      "altitude, camera_height, heading, pitch, roll, fov, step, "
-      "zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.";
+    const char* kKeys
+        = "key=value: a model key (model names, as in the plug-in: seed=3, "
+          "terms=8, t1=0.3, ...; not aa, which every row sets) or a scene key: "
+          "altitude, camera_height, heading, pitch, roll, fov, step, "
+          "zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.";
 
-const char* kSceneNames[] = {"sky", "sky_rotated", "zoom", "ellipsoids"};
+    const char* kSceneNames[] = { "sky", "sky_rotated", "zoom", "ellipsoids" };
 
-std::string
-option_message(const std::string& opt, const std::string& value,
-               const std::string& expected)
-{
-    return "option '" + opt + "': '" + value + "' is not valid; expected "
-           + expected;
-}
-
-/// The checks of the option values: each returns "" or the message.
-std::string
-parse_int(const std::string& opt, const std::string& v, int lo, int hi, int& x)
-{
-    int64_t n;
-    if (!parse_integer(v, n).empty() || n < lo || n > hi)
-        return option_message(opt, v,
-                              "an integer in " + std::to_string(lo) + ".."
-                                  + std::to_string(hi));
-    x = int(n);
-    return {};
-}
-
-std::string
-parse_real(const std::string& opt, const std::string& v, double lo, double hi,
-           double& x)
-{
-    double d;
-    if (!parse_number(v, d).empty() || d < lo || d > hi) {
-        char buf[96];
-        std::snprintf(buf, sizeof(buf), "a number in [%g, %g]", lo, hi);
-        return option_message(opt, v, buf);
+    std::string option_message(const std::string& opt, const std::string& value,
+                               const std::string& expected)
+    {
+        return "option '" + opt + "': '" + value + "' is not valid; expected "
+               + expected;
     }
-    x = d;
-    return {};
-}
 
-std::string
-parse_res(const std::string& opt, const std::string& v, int& w, int& h)
-{
-    size_t x = v.find('x');
-    int64_t a, b;
-    if (x == std::string::npos || !parse_integer(v.substr(0, x), a).empty()
-        || !parse_integer(v.substr(x + 1), b).empty() || a < 2 || b < 2
-        || a > 8192 || b > 8192)
-        return option_message(opt, v, "WxH with W, H in 2..8192");
-    w = int(a);
-    h = int(b);
-    return {};
-}
-
-std::string
-parse_scenes(const std::string& v, std::vector<std::string>& scenes)
-{
-    std::vector<std::string> list;
-    for (size_t start = 0;;) {
-        size_t comma  = v.find(',', start);
-        std::string s = v.substr(start, comma - start);
-        if (std::find(std::begin(kSceneNames), std::end(kSceneNames), s)
-            == std::end(kSceneNames))
-            return option_message("--scenes", v,
-                                  "a comma-separated list of sky, "
-                                  "sky_rotated, zoom, ellipsoids");
-        if (std::find(list.begin(), list.end(), s) != list.end())
-            return option_message("--scenes", v, "each scene once");
-        list.push_back(s);
-        if (comma == std::string::npos)
-            break;
-        start = comma + 1;
+    /// The checks of the option values: each returns "" or the message.
+    std::string parse_int(const std::string& opt, const std::string& v, int lo,
+                          int hi, int& x)
+    {
+        int64_t n;
+        if (!parse_integer(v, n).empty() || n < lo || n > hi)
+            return option_message(opt, v,
+                                  "an integer in " + std::to_string(lo) + ".."
+                                      + std::to_string(hi));
+        x = int(n);
+        return {};
     }
-    scenes = std::move(list);
-    return {};
-}
 
-std::string
-parse_ref(const std::string& v, int& ref)
-{
-    std::string err = parse_int("--ref", v, 4, 64, ref);
-    if (err.empty() && ref % 4)
-        err = option_message("--ref", v,
-                             "a multiple of 4 in 4..64 (the spectrum's fine "
-                             "grid has 4 points per pixel)");
-    return err;
-}
+    std::string parse_real(const std::string& opt, const std::string& v,
+                           double lo, double hi, double& x)
+    {
+        double d;
+        if (!parse_number(v, d).empty() || d < lo || d > hi) {
+            char buf[96];
+            std::snprintf(buf, sizeof(buf), "a number in [%g, %g]", lo, hi);
+            return option_message(opt, v, buf);
+        }
+        x = d;
+        return {};
+    }
 
-/// A `key=value` argument: a scene key, else a model key.
-std::string
-parse_key(const std::string& a, Options& o)
-{
-    if (!a.empty() && a[0] == '-')
-        return "unknown option '" + a + "'";
-    size_t eq = a.find('=');
-    if (eq == std::string::npos || eq == 0)
-        return "'" + a + "' is neither an option nor key=value";
-    std::string key = a.substr(0, eq), v = a.substr(eq + 1);
-    if (key == "aa")
-        return "key 'aa': every row sets its own mode; use aa_cutoff for the "
-               "cutoff";
-    bool known;
-    std::string err = set_scene_param(o.scene, key, v, known);
-    if (known)
+    std::string parse_res(const std::string& opt, const std::string& v, int& w,
+                          int& h)
+    {
+        size_t x = v.find('x');
+        int64_t a, b;
+        if (x == std::string::npos || !parse_integer(v.substr(0, x), a).empty()
+            || !parse_integer(v.substr(x + 1), b).empty() || a < 2 || b < 2
+            || a > 8192 || b > 8192)
+            return option_message(opt, v, "WxH with W, H in 2..8192");
+        w = int(a);
+        h = int(b);
+        return {};
+    }
+
+    std::string parse_scenes(const std::string& v,
+                             std::vector<std::string>& scenes)
+    {
+        std::vector<std::string> list;
+        for (size_t start = 0;;) {
+            size_t comma  = v.find(',', start);
+            std::string s = v.substr(start, comma - start);
+            if (std::find(std::begin(kSceneNames), std::end(kSceneNames), s)
+                == std::end(kSceneNames))
+                return option_message("--scenes", v,
+                                      "a comma-separated list of sky, "
+                                      "sky_rotated, zoom, ellipsoids");
+            if (std::find(list.begin(), list.end(), s) != list.end())
+                return option_message("--scenes", v, "each scene once");
+            list.push_back(s);
+            if (comma == std::string::npos)
+                break;
+            start = comma + 1;
+        }
+        scenes = std::move(list);
+        return {};
+    }
+
+    std::string parse_ref(const std::string& v, int& ref)
+    {
+        std::string err = parse_int("--ref", v, 4, 64, ref);
+        if (err.empty() && ref % 4)
+            err = option_message("--ref", v,
+                                 "a multiple of 4 in 4..64 (the spectrum's fine "
+                                 "grid has 4 points per pixel)");
         return err;
-    if (!is_model_key(key))
-        return "unknown key '" + key + "' (in '" + a
-               + "'); expected a model key (model names) or a scene key: "
-                 "altitude, camera_height, heading, pitch, roll, fov, step, "
-                 "zoom, zoom_center, field_pitch, field_fov";
-    return set_param(o.model, key, v);
-}
-
-/// ArgParse's own refusals (an unknown option, a missing value) in this
-/// program's words; `arg` is the argument ArgParse stopped at.
-std::string
-argparse_error(const std::string& e, const std::string& arg)
-{
-    if (e.rfind("Missing parameter", 0) == 0)
-        return "option '" + arg + "' needs a value";
-    if (e.rfind("Invalid option", 0) == 0) {
-        // Keep ArgParse's suggestion: ' (did you mean --res?)'.
-        size_t hint = e.find(" (did you mean");
-        return "unknown option '" + arg + "'"
-               + (hint == std::string::npos ? "" : e.substr(hint));
     }
-    return e;
-}
 
-} // namespace
+    /// A `key=value` argument: a scene key, else a model key.
+    std::string parse_key(const std::string& a, Options& o)
+    {
+        if (!a.empty() && a[0] == '-')
+            return "unknown option '" + a + "'";
+        size_t eq = a.find('=');
+        if (eq == std::string::npos || eq == 0)
+            return "'" + a + "' is neither an option nor key=value";
+        std::string key = a.substr(0, eq), v = a.substr(eq + 1);
+        if (key == "aa")
+            return "key 'aa': every row sets its own mode; use aa_cutoff for the "
+                   "cutoff";
+        bool known;
+        std::string err = set_scene_param(o.scene, key, v, known);
+        if (known)
+            return err;
+        if (!is_model_key(key))
+            return "unknown key '" + key + "' (in '" + a
+                   + "'); expected a model key (model names) or a scene key: "
+                     "altitude, camera_height, heading, pitch, roll, fov, step, "
+                     "zoom, zoom_center, field_pitch, field_fov";
+        return set_param(o.model, key, v);
+    }
+
+    /// ArgParse's own refusals (an unknown option, a missing value) in this
+    /// program's words; `arg` is the argument ArgParse stopped at.
+    std::string argparse_error(const std::string& e, const std::string& arg)
+    {
+        if (e.rfind("Missing parameter", 0) == 0)
+            return "option '" + arg + "' needs a value";
+        if (e.rfind("Invalid option", 0) == 0) {
+            // Keep ArgParse's suggestion: ' (did you mean --res?)'.
+            size_t hint = e.find(" (did you mean");
+            return "unknown option '" + arg + "'"
+                   + (hint == std::string::npos ? "" : e.substr(hint));
+        }
+        return e;
+    }
+
+}  // namespace
 
 ParseStatus
 parse_args(int argc, const char* const* argv, Options& o, std::string& error)
@@ -189,9 +184,8 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
     // An option with a value: `check` reads it into `o`, or says why not.
     using Check = std::string (*)(const std::string&, Options&);
     auto value  = [&](const char* spec, const char* help, Check check) {
-        ap.arg(spec).help(help).action([&, check](OIIO::cspan<const char*> a) {
-            refuse(check(a[1], o));
-        });
+        ap.arg(spec).help(help).action(
+            [&, check](OIIO::cspan<const char*> a) { refuse(check(a[1], o)); });
     };
     auto flag = [&](const char* spec, const char* help, bool& dest, bool set) {
         ap.arg(spec).help(help).action(
@@ -228,8 +222,7 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
           });
     value("--frame-res %s:WxH", "their size (default half of --res)",
           [](const std::string& v, Options& o) {
-              return parse_res("--frame-res", v, o.frame_width,
-                               o.frame_height);
+              return parse_res("--frame-res", v, o.frame_width, o.frame_height);
           });
     value("--frame-ref %s:N", "their reference's N x N, 1..64 (default 8)",
           [](const std::string& v, Options& o) {
@@ -282,16 +275,16 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
           });
     flag("--quiet", "no progress on stderr", o.quiet, true);
     flag("-q", "the same as --quiet", o.quiet, true);
-    ap.arg("-h").help("the same as --help").action(
-        [&ap](OIIO::cspan<const char*>) {
+    ap.arg("-h")
+        .help("the same as --help")
+        .action([&ap](OIIO::cspan<const char*>) {
             ap.print_help();
             ap.abort();
         });
 
     if (ap.parse_args(argc, const_cast<const char**>(argv)) < 0) {
         int k = ap.current_arg();
-        error = argparse_error(ap.geterror(),
-                               k > 0 && k < argc ? argv[k] : "");
+        error = argparse_error(ap.geterror(), k > 0 && k < argc ? argv[k] : "");
         return ParseStatus::Error;
     }
     if (!error.empty())
@@ -305,4 +298,4 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
     return ParseStatus::Run;
 }
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

@@ -19,38 +19,39 @@ namespace gardner::aa {
 
 /// What the command line asks for, with the defaults of --help.
 struct Options {
-    std::vector<std::string> scenes {"sky", "sky_rotated", "zoom",
-                                     "ellipsoids"};
-    int width = 512, height = 256; ///< --res: sky and ellipsoids
+    std::vector<std::string> scenes { "sky", "sky_rotated", "zoom",
+                                      "ellipsoids" };
+    int width = 512, height = 256;  ///< --res: sky and ellipsoids
     int zoom_width = 128, zoom_height = 128, zoom_frames = 12;
-    int ref = 16; ///< the reference's n × n; a multiple of 4
+    int ref = 16;  ///< the reference's n × n; a multiple of 4
     /// Temporal frames; their size (0: half of --res) and reference.
     int frames = 8, frame_width = 0, frame_height = 0, frame_ref = 8;
-    bool texture_system = true; ///< the ts rows
-    bool revision1      = true; ///< the r1 rows (model.md §5, revision 1)
-    bool expect_row     = true; ///< the box+erf row (docs/aa.md)
-    bool sideband_row   = false; ///< the box+sb row (docs/aa.md), slow
-    int bake_max        = 4096; ///< largest side of the baked texture
-    double time         = 0.1;  ///< seconds per timing run
-    int threads         = 0;    ///< 0: OpenImageIO's `threads` (every core)
-    std::string out;            ///< empty: the table on stdout only
+    bool texture_system = true;   ///< the ts rows
+    bool revision1      = true;   ///< the r1 rows (model.md §5, revision 1)
+    bool expect_row     = true;   ///< the box+erf row (docs/aa.md)
+    bool sideband_row   = false;  ///< the box+sb row (docs/aa.md), slow
+    int bake_max        = 4096;   ///< largest side of the baked texture
+    double time         = 0.1;    ///< seconds per timing run
+    int threads         = 0;      ///< 0: OpenImageIO's `threads` (every core)
+    std::string out;              ///< empty: the table on stdout only
     bool quiet = false;
-    ModelParams model;   ///< key=value model keys (set_param())
-    SceneParams scene;   ///< key=value scene keys (set_scene_param())
-    std::string command; ///< the command line, for the table's header
+    ModelParams model;    ///< key=value model keys (set_param())
+    SceneParams scene;    ///< key=value scene keys (set_scene_param())
+    std::string command;  ///< the command line, for the table's header
 };
 
 enum class ParseStatus {
-    Run,   ///< measure with the options
-    Done,  ///< --help or --version answered on stdout: exit 0
-    Error, ///< a bad command line: exit 2
+    Run,    ///< measure with the options
+    Done,   ///< --help or --version answered on stdout: exit 0
+    Error,  ///< a bad command line: exit 2
 };
 
 /// Read `argv` into `options`.  On Error, `error` is the message without
 /// the program's name ("option '--ref': '6' is not valid; expected a
 /// multiple of 4 in 4..64 ...").  Nothing is written but --help's and
 /// --version's text on stdout.
-ParseStatus parse_args(int argc, const char* const* argv, Options& options,
-                       std::string& error);
+ParseStatus
+parse_args(int argc, const char* const* argv, Options& options,
+           std::string& error);
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

@@ -22,61 +22,56 @@ namespace gardner::aa {
 
 namespace {
 
-std::string
-num(double v, const char* fmt = "%.4f")
-{
-    if (std::isnan(v))
-        return "-";
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), fmt, v);
-    return buf;
-}
-
-/// CSV numbers: full precision, empty when not measured.
-std::string
-csv(double v)
-{
-    if (std::isnan(v))
-        return "";
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.6g", v);
-    return buf;
-}
-
-std::string
-pad(const std::string& s, size_t w, bool right = true)
-{
-    if (s.size() >= w)
-        return s + " ";
-    std::string sp(w - s.size(), ' ');
-    return right ? sp + s + " " : s + sp + " ";
-}
-
-const Row*
-find(const std::vector<Row>& rows, const std::string& scene,
-     const std::string& mode)
-{
-    for (const Row& r : rows)
-        if (r.scene == scene && r.mode == mode)
-            return &r;
-    return nullptr;
-}
-
-void
-remove_tree(const std::string& dir)
-{
-    if (DIR* d = opendir(dir.c_str())) {
-        while (dirent* e = readdir(d)) {
-            std::string n = e->d_name;
-            if (n != "." && n != "..")
-                std::remove((dir + "/" + n).c_str());
-        }
-        closedir(d);
+    std::string num(double v, const char* fmt = "%.4f")
+    {
+        if (std::isnan(v))
+            return "-";
+        char buf[64];
+        std::snprintf(buf, sizeof(buf), fmt, v);
+        return buf;
     }
-    rmdir(dir.c_str());
-}
 
-} // namespace
+    /// CSV numbers: full precision, empty when not measured.
+    std::string csv(double v)
+    {
+        if (std::isnan(v))
+            return "";
+        char buf[64];
+        std::snprintf(buf, sizeof(buf), "%.6g", v);
+        return buf;
+    }
+
+    std::string pad(const std::string& s, size_t w, bool right = true)
+    {
+        if (s.size() >= w)
+            return s + " ";
+        std::string sp(w - s.size(), ' ');
+        return right ? sp + s + " " : s + sp + " ";
+    }
+
+    const Row* find(const std::vector<Row>& rows, const std::string& scene,
+                    const std::string& mode)
+    {
+        for (const Row& r : rows)
+            if (r.scene == scene && r.mode == mode)
+                return &r;
+        return nullptr;
+    }
+
+    void remove_tree(const std::string& dir)
+    {
+        if (DIR* d = opendir(dir.c_str())) {
+            while (dirent* e = readdir(d)) {
+                std::string n = e->d_name;
+                if (n != "." && n != "..")
+                    std::remove((dir + "/" + n).c_str());
+            }
+            closedir(d);
+        }
+        rmdir(dir.c_str());
+    }
+
+}  // namespace
 
 double
 ratio_of(const std::vector<Row>& rows, const std::string& scene, int c,
@@ -132,7 +127,8 @@ format_table(const std::vector<Row>& rows, const std::string& header)
                  + "\n";
         }
     }
-    t += "\nTargets (docs/aa.md): at 1 spp the default (" + std::string(kDefaultRow)
+    t += "\nTargets (docs/aa.md): at 1 spp the default ("
+         + std::string(kDefaultRow)
          + ") within 1.5x the RMSE of the 4x4\naa=none render on T and 2x on "
            "TR and S, in at most 1/8 of its time; on sky,\nsky_rotated and zoom "
            "no worse than ts aniso; its flicker at most the 4x4\nrender's and "
@@ -227,7 +223,7 @@ format_csv(const std::vector<Row>& rows)
                 t += ",,";
                 for (int b = 0; b < kBands; ++b)
                     t += ",,,";
-                t += ",," + csv(r.ns_per_pixel) + ",,,,\n"; // no alias
+                t += ",," + csv(r.ns_per_pixel) + ",,,,\n";  // no alias
                 continue;
             }
             t += "," + csv(s.rmse()) + "," + csv(s.max);
@@ -302,10 +298,7 @@ OutputDir::open(const std::string& dir, std::string* error)
     return out;
 }
 
-OutputDir::~OutputDir()
-{
-    remove_tree(m_stage);
-}
+OutputDir::~OutputDir() { remove_tree(m_stage); }
 
 std::string
 OutputDir::scratch(const std::string& name) const
@@ -371,4 +364,4 @@ OutputDir::commit(std::string* error)
     return true;
 }
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

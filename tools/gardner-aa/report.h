@@ -20,8 +20,8 @@ namespace gardner::aa {
 /// One line of the table: one render of one scene.
 struct Row {
     std::string scene;
-    std::string mode;   ///< none, truncate, fade, box, box r1, ..., reference
-    int spp        = 1; ///< samples per pixel
+    std::string mode;    ///< none, truncate, fade, box, box r1, ..., reference
+    int spp        = 1;  ///< samples per pixel
     bool reference = false;
     Stats stats;
     double ns_per_pixel = 0;
@@ -29,11 +29,12 @@ struct Row {
 
 /// The fixed-width text table, then the targets checked per scene
 /// and channel.
-std::string format_table(const std::vector<Row>& rows,
-                         const std::string& header);
+std::string
+format_table(const std::vector<Row>& rows, const std::string& header);
 
 /// Every measured figure, one line per (scene, mode, channel).
-std::string format_csv(const std::vector<Row>& rows);
+std::string
+format_csv(const std::vector<Row>& rows);
 
 /// RMSE per bin of distance (sky, ellipsoids) or ν (zoom), for the plot.
 std::string
@@ -47,10 +48,10 @@ constexpr const char* kExpectRow = "box+erf";
 
 /// `mode`'s figure over `against`'s, of one scene and channel (NaN when a
 /// row is missing).
-double ratio_of(const std::vector<Row>& rows, const std::string& scene,
-                int channel, const std::string& mode,
-                const std::string& against,
-                double (ChannelStats::*figure)() const);
+double
+ratio_of(const std::vector<Row>& rows, const std::string& scene, int channel,
+         const std::string& mode, const std::string& against,
+         double (ChannelStats::*figure)() const);
 
 /// A staging folder inside `dir`; files are written there and moved into
 /// `dir` by commit().  Destruction removes the staging folder and anything
@@ -80,4 +81,4 @@ private:
     std::vector<std::string> m_files;
 };
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

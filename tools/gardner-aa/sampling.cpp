@@ -12,33 +12,33 @@
 
 namespace gardner::aa {
 
-const char* const kChannelNames[kChannels] = {"T", "TR", "S"};
+const char* const kChannelNames[kChannels] = { "T", "TR", "S" };
 
 namespace {
 
-/// The jitter of cell (cx, cy) of a render with `seed`: two numbers in
-/// [0, 1).
-inline void
-jitter(uint64_t seed, int64_t cx, int64_t cy, double& u, double& v)
-{
-    uint64_t h
-        = mix64(seed * 0x9e3779b97f4a7c15ull
-                ^ mix64(uint64_t(cx) * 0xd1b54a32d192ed03ull + uint64_t(cy)));
-    u = hash_to_unit(h);
-    v = hash_to_unit(mix64(h + 0x9e3779b97f4a7c15ull));
-}
+    /// The jitter of cell (cx, cy) of a render with `seed`: two numbers in
+    /// [0, 1).
+    inline void jitter(uint64_t seed, int64_t cx, int64_t cy, double& u,
+                       double& v)
+    {
+        uint64_t h = mix64(
+            seed * 0x9e3779b97f4a7c15ull
+            ^ mix64(uint64_t(cx) * 0xd1b54a32d192ed03ull + uint64_t(cy)));
+        u = hash_to_unit(h);
+        v = hash_to_unit(mix64(h + 0x9e3779b97f4a7c15ull));
+    }
 
-/// The centres (i + 0.5, j + 0.5) of row j, `width` pixels.
-void
-centre_row(int width, int j, std::vector<double>& px, std::vector<double>& py)
-{
-    px.resize(size_t(width));
-    py.assign(size_t(width), j + 0.5);
-    for (int i = 0; i < width; ++i)
-        px[i] = i + 0.5;
-}
+    /// The centres (i + 0.5, j + 0.5) of row j, `width` pixels.
+    void centre_row(int width, int j, std::vector<double>& px,
+                    std::vector<double>& py)
+    {
+        px.resize(size_t(width));
+        py.assign(size_t(width), j + 0.5);
+        for (int i = 0; i < width; ++i)
+            px[i] = i + 0.5;
+    }
 
-} // namespace
+}  // namespace
 
 void
 Frame::resize(int w, int h)
@@ -60,24 +60,27 @@ render_centres(const View& view, const Shader& shader, int threads)
 {
     Frame f;
     f.resize(view.width(), view.height());
-    OIIO::parallel_for(0, f.height, [&](int j) {
-        thread_local std::vector<double> px, py;
-        thread_local std::vector<Sample> row;
-        centre_row(f.width, j, px, py);
-        row.resize(size_t(f.width));
-        view.sample_row(f.width, px.data(), py.data(), shader, row.data());
-        for (int i = 0; i < f.width; ++i) {
-            const Sample& s = row[i];
-            size_t k        = size_t(j) * f.width + i;
-            f.T[k]          = float(s.T);
-            f.TR[k]         = float(s.TR);
-            f.S[k]          = float(s.S);
-            f.nu[k]         = float(s.nu);
-            f.distance[k]   = float(s.distance);
-            f.id[k]         = s.id;
-            f.uniform[k]    = s.id >= 0;
-        }
-    }, row_tasks(threads));
+    OIIO::parallel_for(
+        0, f.height,
+        [&](int j) {
+            thread_local std::vector<double> px, py;
+            thread_local std::vector<Sample> row;
+            centre_row(f.width, j, px, py);
+            row.resize(size_t(f.width));
+            view.sample_row(f.width, px.data(), py.data(), shader, row.data());
+            for (int i = 0; i < f.width; ++i) {
+                const Sample& s = row[i];
+                size_t k        = size_t(j) * f.width + i;
+                f.T[k]          = float(s.T);
+                f.TR[k]         = float(s.TR);
+                f.S[k]          = float(s.S);
+                f.nu[k]         = float(s.nu);
+                f.distance[k]   = float(s.distance);
+                f.id[k]         = s.id;
+                f.uniform[k]    = s.id >= 0;
+            }
+        },
+        row_tasks(threads));
     return f;
 }
 
@@ -97,49 +100,53 @@ render_supersampled(const View& view, const Shader& shader, int n, int s,
     out.block_id.assign(nb, -2);
     // Blocks, one row of blocks per task: r × r jittered cells each, the
     // whole row's cells in one View::sample_row() call.
-    OIIO::parallel_for(0, out.bh, [&](int by) {
-        const int cells = r * r;
-        thread_local std::vector<double> px, py;
-        thread_local std::vector<Sample> row;
-        px.resize(size_t(out.bw) * cells);
-        py.resize(px.size());
-        row.resize(px.size());
-        for (int bx = 0; bx < out.bw; ++bx)
-            for (int b = 0; b < r; ++b)
-                for (int a = 0; a < r; ++a) {
-                    int64_t cx = int64_t(bx) * r + a, cy = int64_t(by) * r + b;
-                    double u, v;
-                    jitter(seed, cx, cy, u, v);
-                    size_t c = size_t(bx) * cells + size_t(b) * r + a;
-                    px[c]    = (cx + u) / n;
-                    py[c]    = (cy + v) / n;
+    OIIO::parallel_for(
+        0, out.bh,
+        [&](int by) {
+            const int cells = r * r;
+            thread_local std::vector<double> px, py;
+            thread_local std::vector<Sample> row;
+            px.resize(size_t(out.bw) * cells);
+            py.resize(px.size());
+            row.resize(px.size());
+            for (int bx = 0; bx < out.bw; ++bx)
+                for (int b = 0; b < r; ++b)
+                    for (int a = 0; a < r; ++a) {
+                        int64_t cx = int64_t(bx) * r + a,
+                                cy = int64_t(by) * r + b;
+                        double u, v;
+                        jitter(seed, cx, cy, u, v);
+                        size_t c = size_t(bx) * cells + size_t(b) * r + a;
+                        px[c]    = (cx + u) / n;
+                        py[c]    = (cy + v) / n;
+                    }
+            view.sample_row(int(px.size()), px.data(), py.data(), shader,
+                            row.data());
+            for (int bx = 0; bx < out.bw; ++bx) {
+                double sum[kChannels] = { 0, 0, 0 };
+                int common            = -3;  // none seen yet
+                for (int c = 0; c < cells; ++c) {
+                    const Sample& smp = row[size_t(bx) * cells + c];
+                    sum[0] += smp.T;
+                    sum[1] += smp.TR;
+                    sum[2] += smp.S;
+                    common = common == -3 ? smp.id
+                                          : (common == smp.id ? common : -2);
                 }
-        view.sample_row(int(px.size()), px.data(), py.data(), shader,
-                        row.data());
-        for (int bx = 0; bx < out.bw; ++bx) {
-            double sum[kChannels] = {0, 0, 0};
-            int common            = -3; // none seen yet
-            for (int c = 0; c < cells; ++c) {
-                const Sample& smp = row[size_t(bx) * cells + c];
-                sum[0] += smp.T;
-                sum[1] += smp.TR;
-                sum[2] += smp.S;
-                common = common == -3 ? smp.id
-                                      : (common == smp.id ? common : -2);
+                size_t k = size_t(by) * out.bw + bx;
+                for (int c = 0; c < kChannels; ++c)
+                    out.block[c][k] = float(sum[c]);
+                out.block_id[k] = common;
             }
-            size_t k = size_t(by) * out.bw + bx;
-            for (int c = 0; c < kChannels; ++c)
-                out.block[c][k] = float(sum[c]);
-            out.block_id[k] = common;
-        }
-    }, row_tasks(threads));
+        },
+        row_tasks(threads));
     // Pixels: s × s blocks each, averaged over n² samples.
     Frame& f = out.image;
     f.resize(W, H);
     const double inv = 1.0 / (double(n) * n);
     for (int j = 0; j < H; ++j)
         for (int i = 0; i < W; ++i) {
-            double sum[kChannels] = {0, 0, 0};
+            double sum[kChannels] = { 0, 0, 0 };
             int common = out.block_id[size_t(j * s) * out.bw + i * s];
             for (int b = 0; b < s; ++b)
                 for (int a = 0; a < s; ++a) {
@@ -157,19 +164,22 @@ render_supersampled(const View& view, const Shader& shader, int n, int s,
             f.uniform[k] = common >= 0;
         }
     // Geometry of the centre samples (for the bands), from any shader.
-    OIIO::parallel_for(0, H, [&](int j) {
-        thread_local std::vector<double> px, py;
-        thread_local std::vector<Sample> row;
-        centre_row(W, j, px, py);
-        row.resize(size_t(W));
-        view.sample_row(W, px.data(), py.data(), shader, row.data());
-        for (int i = 0; i < W; ++i) {
-            const Sample& c = row[i];
-            size_t k        = size_t(j) * W + i;
-            f.nu[k]       = float(c.nu);
-            f.distance[k] = float(c.distance);
-        }
-    }, row_tasks(threads));
+    OIIO::parallel_for(
+        0, H,
+        [&](int j) {
+            thread_local std::vector<double> px, py;
+            thread_local std::vector<Sample> row;
+            centre_row(W, j, px, py);
+            row.resize(size_t(W));
+            view.sample_row(W, px.data(), py.data(), shader, row.data());
+            for (int i = 0; i < W; ++i) {
+                const Sample& c = row[i];
+                size_t k        = size_t(j) * W + i;
+                f.nu[k]         = float(c.nu);
+                f.distance[k]   = float(c.distance);
+            }
+        },
+        row_tasks(threads));
     return out;
 }
 
@@ -184,24 +194,27 @@ render_fine(const View& view, const Shader& shader, int s, int threads)
     for (auto& v : f.v)
         v.assign(n, 0.f);
     f.id.assign(n, -1);
-    OIIO::parallel_for(0, f.height, [&](int q) {
-        thread_local std::vector<double> px, py;
-        thread_local std::vector<Sample> row;
-        px.resize(size_t(f.width));
-        py.assign(size_t(f.width), double(q + s / 2) / s);
-        row.resize(size_t(f.width));
-        for (int p = 0; p < f.width; ++p)
-            px[p] = double(p + s / 2) / s;
-        view.sample_row(f.width, px.data(), py.data(), shader, row.data());
-        for (int p = 0; p < f.width; ++p) {
-            const Sample& smp = row[p];
-            size_t k          = size_t(q) * f.width + p;
-            f.v[0][k]  = float(smp.T);
-            f.v[1][k]  = float(smp.TR);
-            f.v[2][k]  = float(smp.S);
-            f.id[k]    = smp.id;
-        }
-    }, row_tasks(threads));
+    OIIO::parallel_for(
+        0, f.height,
+        [&](int q) {
+            thread_local std::vector<double> px, py;
+            thread_local std::vector<Sample> row;
+            px.resize(size_t(f.width));
+            py.assign(size_t(f.width), double(q + s / 2) / s);
+            row.resize(size_t(f.width));
+            for (int p = 0; p < f.width; ++p)
+                px[p] = double(p + s / 2) / s;
+            view.sample_row(f.width, px.data(), py.data(), shader, row.data());
+            for (int p = 0; p < f.width; ++p) {
+                const Sample& smp = row[p];
+                size_t k          = size_t(q) * f.width + p;
+                f.v[0][k]         = float(smp.T);
+                f.v[1][k]         = float(smp.TR);
+                f.v[2][k]         = float(smp.S);
+                f.id[k]           = smp.id;
+            }
+        },
+        row_tasks(threads));
     return f;
 }
 
@@ -245,7 +258,7 @@ time_per_pixel(const View& view, const Shader& shader, int n,
         for (int64_t first = 0; first < total; first += W) {
             int m = int(std::min<int64_t>(W, total - first));
             view.sample_row(m, px.data() + first, py.data() + first, shader,
-                            row.data());
+                                       row.data());
             for (int q = 0; q < m; ++q)
                 acc += row[q].T + row[q].TR + row[q].S;
         }
@@ -268,4 +281,4 @@ time_per_pixel(const View& view, const Shader& shader, int n,
     return best / double(visits) * 1e9;
 }
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

@@ -40,22 +40,22 @@ namespace gardner::aa {
 
 /// What one sample sees.
 struct Sample {
-    double T  = 0; ///< It of the nearest surface; 0 where there is none
-    double TR = 1; ///< translucency of the composite, 1 - alpha
-    double S  = 0; ///< shaded result: eq. 8's I premultiplied by alpha,
-                   ///< composited (the plug-in's R with color = 1)
+    double T  = 0;  ///< It of the nearest surface; 0 where there is none
+    double TR = 1;  ///< translucency of the composite, 1 - alpha
+    double S  = 0;  ///< shaded result: eq. 8's I premultiplied by alpha,
+                    ///< composited (the plug-in's R with color = 1)
     /// The nearest surface's footprint in base periods,
     /// max(Δx·fx, Δy·fy, Δz·fx): what decides which terms alias.
     double nu       = std::numeric_limits<double>::infinity();
-    double distance = 0;  ///< to the nearest surface
-    int id          = -1; ///< the nearest surface; -1 where there is none
+    double distance = 0;   ///< to the nearest surface
+    int id          = -1;  ///< the nearest surface; -1 where there is none
 };
 
 /// Shading shared by every frame: eq. 8's constants, the sun, and the
 /// base frequencies that turn footprints into base periods.
 struct Lighting {
     ShadingParams shading;
-    glm::dvec3 sun {0.0, 0.0, 1.0}; ///< unit, towards the sun
+    glm::dvec3 sun { 0.0, 0.0, 1.0 };  ///< unit, towards the sun
     double fx = 1, fy = 1;
 };
 
@@ -82,7 +82,7 @@ public:
 /// The scenes' geometry, set by `key=value` arguments next to the model's.
 struct SceneParams {
     // sky (and the ellipsoid deck's height): the plug-in's view=sky keys.
-    double altitude      = 2; ///< the sky plane Z = A; two base periods
+    double altitude      = 2;  ///< the sky plane Z = A; two base periods
     double camera_height = 0;
     double heading = 0, pitch = 10, roll = 0, fov = 40;
     /// Temporal frames: the sky and ellipsoid cameras move this far along
@@ -91,8 +91,8 @@ struct SceneParams {
     double step = 0.01;
     // zoom: the footprint in base periods (Sample::nu) of the first and
     // last frame; the window follows from it at any resolution.
-    double zoom_from = 0.003, zoom_to = 4; // not powers of two: see aa.md
-    double zoom_x = 0.37, zoom_y = 0.61;   ///< the fixed centre
+    double zoom_from = 0.003, zoom_to = 4;  // not powers of two: see aa.md
+    double zoom_x = 0.37, zoom_y = 0.61;    ///< the fixed centre
     // ellipsoids: camera pitch and field of view for the grazing view.
     double field_pitch = 6, field_fov = 40;
 };
@@ -101,31 +101,33 @@ struct SceneParams {
 /// step, zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov): an
 /// empty string, or the message in set_param()'s words; `known` tells
 /// whether `key` is a scene key at all.
-std::string set_scene_param(SceneParams& p, const std::string& key,
-                            const std::string& value, bool& known);
+std::string
+set_scene_param(SceneParams& p, const std::string& key,
+                const std::string& value, bool& known);
 
 /// sky_rotated: the sky scene's heading and roll plus these (degrees).
 constexpr double kRotatedHeading = 35, kRotatedRoll = 20;
 
 /// The sky frame `frame` (0: the table's), W × H; nothing and `error` for
 /// a camera that sees no plane.
-std::unique_ptr<View> make_sky_view(const SceneParams& p, const Lighting& light,
-                                    int W, int H, int frame,
-                                    std::string* error);
+std::unique_ptr<View>
+make_sky_view(const SceneParams& p, const Lighting& light, int W, int H,
+              int frame, std::string* error);
 
 /// Zoom frame k of n: footprint ν_k = zoom_from·(zoom_to/zoom_from)^(k/(n-1))
 /// base periods, i.e. a window ν_k·H/max(fx, fy) units high (square
 /// pixels) centred on zoom_center.
-std::unique_ptr<View> make_zoom_view(const SceneParams& p,
-                                     const Lighting& light, int W, int H, int k,
-                                     int n);
+std::unique_ptr<View>
+make_zoom_view(const SceneParams& p, const Lighting& light, int W, int H, int k,
+               int n);
 /// ν_k of zoom frame k of n.
-double zoom_footprint(const SceneParams& p, int k, int n);
+double
+zoom_footprint(const SceneParams& p, int k, int n);
 
 /// The ellipsoid field, W × H, seen from the camera of frame `frame`
 /// (moved forward as the sky's).
-std::unique_ptr<View> make_ellipsoid_view(const SceneParams& p,
-                                          const Lighting& light, int W, int H,
-                                          int frame, std::string* error);
+std::unique_ptr<View>
+make_ellipsoid_view(const SceneParams& p, const Lighting& light, int W, int H,
+                    int frame, std::string* error);
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

@@ -22,7 +22,7 @@ double
 ramp_expectation(double mu, double thr, double D, double s2)
 {
     if (!(s2 > 0))
-        return std::clamp(1 - (mu - thr) / D, 0.0, 1.0); // eq. 9 / 11
+        return std::clamp(1 - (mu - thr) / D, 0.0, 1.0);  // eq. 9 / 11
     const double s = std::sqrt(s2);
     auto G         = [](double z) {
         constexpr double kInvSqrt2   = 0.70710678118654752440;
@@ -39,11 +39,11 @@ GardnerShader::translucency(double T, double thr, double sigma2) const
 {
     const double D = m_tr.D;
     if (!m_widen.on)
-        return std::clamp(1 - (T - thr) / D, 0.0, 1.0); // eq. 9 / 11
+        return std::clamp(1 - (T - thr) / D, 0.0, 1.0);  // eq. 9 / 11
     if (m_widen.expect)
         return ramp_expectation(T, thr, D, m_widen.k * sigma2);
     // The library's aa_widen: the same ramp with moved thresholds.
-    Ramp r = widen_ramp({thr, thr, D}, m_widen.k, sigma2);
+    Ramp r = widen_ramp({ thr, thr, D }, m_widen.k, sigma2);
     return translucency_plane(T, r.T1, r.D);
 }
 
@@ -52,7 +52,7 @@ GardnerShader::plane(const glm::dvec3& P, const glm::dvec3& dPdu,
                      const glm::dvec3& dPdv, double& T, double& TR) const
 {
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
-    double s2    = 0; // σ² from the same weights, as the library's views
+    double s2    = 0;  // σ² from the same weights, as the library's views
     T            = m_texture.eval2d(P.x, P.y, fp, m_widen.on ? &s2 : nullptr);
     TR           = translucency(T, m_tr.T1, s2);
 }
@@ -117,11 +117,13 @@ SidebandShader::SidebandShader(const GardnerTexture& texture,
     , m_k(widen_k)
 {
     for (int n = -kN; n <= kN; ++n) {
-        double sign = (n < 0 && (-n) % 2) ? -1.0 : 1.0; // J_-n = (-1)^n J_n
-        m_J[n + kN] = sign * std::cyl_bessel_j(double(std::abs(n)),
-                                               texture.params().phase);
-        m_Jz[n + kN] = sign * std::cyl_bessel_j(double(std::abs(n)),
-                                                texture.params().zphase);
+        double sign = (n < 0 && (-n) % 2) ? -1.0 : 1.0;  // J_-n = (-1)^n J_n
+        m_J[n + kN] = sign
+                      * std::cyl_bessel_j(double(std::abs(n)),
+                                          texture.params().phase);
+        m_Jz[n + kN] = sign
+                       * std::cyl_bessel_j(double(std::abs(n)),
+                                           texture.params().zphase);
     }
 }
 
@@ -130,7 +132,7 @@ SidebandShader::eval(const glm::dvec3& P, const Footprint& fp,
                      bool three_d) const
 {
     constexpr double kTwoPi = 6.283185307179586476925;
-    auto sinc = [](double v) {
+    auto sinc               = [](double v) {
         return std::fabs(v) < 1e-8 ? 1.0 : std::sin(v) / v;
     };
     auto box = [&](const glm::dvec3& k) {
@@ -141,7 +143,7 @@ SidebandShader::eval(const glm::dvec3& P, const Footprint& fp,
     double Sx = 0, Sy = 0;
     for (const auto& t : m_texture.terms()) {
         const double FX = kTwoPi * t.fx, FY = kTwoPi * t.fy;
-        const double thz = FX * p.z / 2; // eq. 7's modulation, along z
+        const double thz = FX * p.z / 2;  // eq. 7's modulation, along z
         for (int axis = 0; axis < 2; ++axis) {
             // x series: carrier along x, eq. 6's modulation along y.
             glm::dvec3 kc = axis == 0 ? glm::dvec3(FX, 0, 0)
@@ -149,10 +151,10 @@ SidebandShader::eval(const glm::dvec3& P, const Footprint& fp,
             glm::dvec3 km = axis == 0 ? glm::dvec3(0, FY / 2, 0)
                                       : glm::dvec3(FX / 2, 0, 0);
             glm::dvec3 kz(0, 0, FX / 2);
-            double c  = axis == 0 ? FX * p.x + kTwoPi * t.psix
-                                  : FY * p.y + kTwoPi * t.psiy;
-            double th = axis == 0 ? FY * p.y / 2 + kTwoPi * t.phiy
-                                  : FX * p.x / 2 + kTwoPi * t.phix;
+            double c   = axis == 0 ? FX * p.x + kTwoPi * t.psix
+                                   : FY * p.y + kTwoPi * t.psiy;
+            double th  = axis == 0 ? FY * p.y / 2 + kTwoPi * t.phiy
+                                   : FX * p.x / 2 + kTwoPi * t.phix;
             double sum = 0;
             for (int n = -kN; n <= kN; ++n)
                 for (int m = -nz; m <= nz; ++m) {
@@ -166,7 +168,7 @@ SidebandShader::eval(const glm::dvec3& P, const Footprint& fp,
         }
     }
     double T = m_texture.K() * (Sx + m_texture.T0()) * (Sy + m_texture.T0());
-    return std::clamp(T, 0.0, 1.0); // eq. 3
+    return std::clamp(T, 0.0, 1.0);  // eq. 3
 }
 
 void
@@ -175,9 +177,9 @@ SidebandShader::plane(const glm::dvec3& P, const glm::dvec3& dPdu,
 {
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
     T            = eval(P, fp, false);
-    Ramp r = widen_ramp({m_tr.T1, m_tr.T1, m_tr.D}, m_k,
-                        m_texture.removed_variance(fp, false));
-    TR     = translucency_plane(T, r.T1, r.D);
+    Ramp r       = widen_ramp({ m_tr.T1, m_tr.T1, m_tr.D }, m_k,
+                              m_texture.removed_variance(fp, false));
+    TR           = translucency_plane(T, r.T1, r.D);
 }
 
 void
@@ -187,8 +189,8 @@ SidebandShader::ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
 {
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
     T            = eval(P, fp, true);
-    double thr   = m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g); // eq. 11
-    Ramp r       = widen_ramp({thr, thr, m_tr.D}, m_k,
+    double thr   = m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g);  // eq. 11
+    Ramp r       = widen_ramp({ thr, thr, m_tr.D }, m_k,
                               m_texture.removed_variance(fp, true));
     TR           = translucency_plane(T, r.T1, r.D);
 }
@@ -224,15 +226,15 @@ bake_texture(const GardnerTexture& texture, const Translucency& tr,
              double period, int N, const std::string& path)
 {
     OIIO::ImageSpec spec(N, N, 2, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = {"T", "TR"};
+    spec.channelnames = { "T", "TR" };
     OIIO::ImageBuf src(spec);
     PlaneView view(texture, tr.T1, tr.D, N, N,
-                   Window {0.0, 0.0, period, period});
+                   Window { 0.0, 0.0, period, period });
     auto* px = static_cast<float*>(src.localpixels());
     view.render(0, N, 0, N, px, px + 1, 2, std::ptrdiff_t(2) * N);
 
     OIIO::ImageSpec config;
-    config.tile_width  = 64; // maketx's defaults
+    config.tile_width  = 64;  // maketx's defaults
     config.tile_height = 64;
     config.tile_depth  = 1;
     config.attribute("maketx:filtername", "box");
@@ -272,7 +274,7 @@ TextureSystemShader::plane(const glm::dvec3& P, const glm::dvec3& dPdu,
     double s = P.x * inv, t = P.y * inv;
     s -= std::floor(s);
     t -= std::floor(t);
-    float out[2]         = {0, 1};
+    float out[2]         = { 0, 1 };
     OIIO::TextureOpt opt = m_opt;
     m_ts->texture(m_handle, m_ts->get_perthread_info(), opt, float(s), float(t),
                   float(dPdu.x * inv), float(dPdu.y * inv), float(dPdv.x * inv),
@@ -287,4 +289,4 @@ TextureSystemShader::error() const
     return m_ts->geterror();
 }
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

@@ -47,9 +47,9 @@ public:
     /// plane() at n samples (arrays of n); one call per row or block of
     /// samples lets a shader evaluate them together.  Each sample's T and
     /// TR are plane()'s at that sample alone, whatever n and its place.
-    virtual void plane_batch(int n, const glm::dvec3* P,
-                             const glm::dvec3* dPdu, const glm::dvec3* dPdv,
-                             double* T, double* TR) const
+    virtual void plane_batch(int n, const glm::dvec3* P, const glm::dvec3* dPdu,
+                             const glm::dvec3* dPdv, double* T,
+                             double* TR) const
     {
         for (int k = 0; k < n; ++k)
             plane(P[k], dPdu[k], dPdv[k], T[k], TR[k]);
@@ -57,9 +57,8 @@ public:
 
     /// ellipsoid() at n samples, as plane_batch().
     virtual void ellipsoid_batch(int n, const glm::dvec3* P,
-                                 const glm::dvec3* dPdu,
-                                 const glm::dvec3* dPdv, const double* g,
-                                 double* T, double* TR) const
+                                 const glm::dvec3* dPdu, const glm::dvec3* dPdv,
+                                 const double* g, double* T, double* TR) const
     {
         for (int k = 0; k < n; ++k)
             ellipsoid(P[k], dPdu[k], dPdv[k], g[k], T[k], TR[k]);
@@ -87,7 +86,8 @@ struct Widen {
 /// distribution and G(z) = z·Φ(z) + φ(z) its integral,
 ///     E = (σ/D)·(G((thr + D - mu)/σ) - G((thr - mu)/σ));
 /// s2 = 0 is the ramp itself.
-double ramp_expectation(double mu, double thr, double D, double s2);
+double
+ramp_expectation(double mu, double thr, double D, double s2);
 
 class GardnerShader final : public Shader {
 public:
@@ -147,7 +147,7 @@ private:
     Translucency m_tr;
     double m_k;
     static constexpr int kN = 8;
-    double m_J[2 * kN + 1], m_Jz[2 * kN + 1]; ///< J_n, n = -kN..kN
+    double m_J[2 * kN + 1], m_Jz[2 * kN + 1];  ///< J_n, n = -kN..kN
 };
 
 /// The smallest P > 0 over which the planar texture repeats exactly, or
@@ -155,13 +155,15 @@ private:
 /// terms, completes whole cycles over P when fx·P and fy·P are even
 /// integers and the lacunarity is an integer; P = 2k/fx for the first
 /// k in 1..64 that makes fy·P even.
-std::optional<double> texture_period(const TextureParams& p);
+std::optional<double>
+texture_period(const TextureParams& p);
 
 /// Texels per period for a bake that resolves the planar texture: four
 /// per cycle of its highest frequency, 2·max(fx_n, fy_n)·(1 + phase/2)
 /// (eq. 6's phase modulation widens each term, the product of eq. 3 adds
 /// the two series' frequencies), as a power of two, at most `max_side`.
-int bake_resolution(const GardnerTexture& texture, double period, int max_side);
+int
+bake_resolution(const GardnerTexture& texture, double period, int max_side);
 
 /// The sky plane over [0, P]² baked into `path`: the plane view (model.md §8)
 /// at N × N, channels T and TR, through ImageBufAlgo::make_texture with
@@ -169,8 +171,9 @@ int bake_resolution(const GardnerTexture& texture, double period, int max_side);
 /// periodic wrap, float texels.  `texture` should be the default aa=fade:
 /// at this resolution it keeps every term the bake resolves.  Returns an
 /// empty string or the error.
-std::string bake_texture(const GardnerTexture& texture, const Translucency& tr,
-                         double period, int N, const std::string& path);
+std::string
+bake_texture(const GardnerTexture& texture, const Translucency& tr,
+             double period, int N, const std::string& path);
 
 /// A texture file made by bake_texture() through one TextureSystem.
 class TextureSystemShader final : public Shader {
@@ -199,4 +202,4 @@ private:
     OIIO::TextureOpt m_opt;
 };
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

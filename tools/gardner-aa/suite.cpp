@@ -20,140 +20,134 @@ namespace gardner::aa {
 
 namespace {
 
-/// A folder for the baked texture, removed when done (and, through
-/// cleanup.h, when the program ends early).
-struct ScratchDir {
-    std::string path;
-    ScratchDir()
+    /// A folder for the baked texture, removed when done (and, through
+    /// cleanup.h, when the program ends early).
+    struct ScratchDir {
+        std::string path;
+        ScratchDir()
+        {
+            const char* tmp = std::getenv("TMPDIR");
+            std::string t   = std::string(tmp && *tmp ? tmp : "/tmp")
+                            + "/gardner-aa.XXXXXX";
+            std::vector<char> buf(t.begin(), t.end());
+            buf.push_back('\0');
+            if (mkdtemp(buf.data())) {
+                path = buf.data();
+                cleanup_register(path);
+                // make_texture writes bake.temp.tx, then renames it bake.tx.
+                cleanup_register(path + "/bake.temp.tx");
+                cleanup_register(path + "/bake.tx");
+            }
+        }
+        ~ScratchDir()
+        {
+            if (!path.empty()) {
+                std::remove((path + "/bake.tx").c_str());
+                std::remove((path + "/bake.temp.tx").c_str());
+                rmdir(path.c_str());
+            }
+        }
+    };
+
+    void append(std::vector<float>& dst, const Frame& f, bool geometry)
     {
-        const char* tmp = std::getenv("TMPDIR");
-        std::string t
-            = std::string(tmp && *tmp ? tmp : "/tmp") + "/gardner-aa.XXXXXX";
-        std::vector<char> buf(t.begin(), t.end());
-        buf.push_back('\0');
-        if (mkdtemp(buf.data())) {
-            path = buf.data();
-            cleanup_register(path);
-            // make_texture writes bake.temp.tx, then renames it bake.tx.
-            cleanup_register(path + "/bake.temp.tx");
-            cleanup_register(path + "/bake.tx");
+        for (size_t k = 0; k < f.size(); ++k) {
+            dst.push_back(f.T[k]);
+            dst.push_back(f.TR[k]);
+            dst.push_back(f.S[k]);
+            if (geometry) {
+                dst.push_back(std::isfinite(f.nu[k]) ? f.nu[k] : 0.f);
+                dst.push_back(f.distance[k]);
+                dst.push_back(f.uniform[k] ? 1.f : 0.f);
+            }
         }
     }
-    ~ScratchDir()
+
+    std::string file_name(const std::string& mode)
     {
-        if (!path.empty()) {
-            std::remove((path + "/bake.tx").c_str());
-            std::remove((path + "/bake.temp.tx").c_str());
-            rmdir(path.c_str());
+        std::string s;
+        for (char c : mode)
+            s += (c == ' ' || c == '+') ? '_' : c;
+        return s;
+    }
+
+    /// A render at one sample per pixel, or `v.n` × `v.n` stratified.
+    Frame render(const View& view, const Variant& v, int threads)
+    {
+        if (v.n == 1)
+            return render_centres(view, *v.shader, threads);
+        return render_supersampled(view, *v.shader, v.n, 1, 2, threads).image;
+    }
+
+    /// Nanoseconds per pixel on one thread, averaged over `views` (a scene's
+    /// frames), `seconds` of timing runs in all.
+    double time_views(const std::vector<std::unique_ptr<View>>& views,
+                      const Shader& shader, int n, double seconds)
+    {
+        double sum = 0;
+        for (const std::unique_ptr<View>& view : views)
+            sum += time_per_pixel(*view, shader, n, seconds / views.size());
+        return sum / views.size();
+    }
+
+    /// Flicker and pop into `rows` (one per variant): the camera of `scene`
+    /// moving forward over o.frames frames, each render against its own
+    /// reference.
+    bool measure_flicker(const Setup& setup, const std::string& scene,
+                         const std::vector<const Variant*>& variants,
+                         const ProgressFn& progress, std::vector<Row>& rows,
+                         std::string* error)
+    {
+        const Options& o = *setup.o;
+        std::vector<FlickerMeter> meters(variants.size());
+        for (int f = 0; f < o.frames; ++f) {
+            progress(scene + " temporal frame " + std::to_string(f + 1) + " of "
+                     + std::to_string(o.frames));
+            std::unique_ptr<View> view = make_view(setup, scene, f,
+                                                   o.frame_width,
+                                                   o.frame_height, 1, error);
+            if (!view)
+                return false;
+            Frame ref = render_supersampled(*view, *setup.none, o.frame_ref, 1,
+                                            1, o.threads)
+                            .image;
+            for (size_t k = 0; k < variants.size(); ++k)
+                meters[k].add(rows[k].stats,
+                              render(*view, *variants[k], o.threads), ref);
         }
-    }
-};
-
-void
-append(std::vector<float>& dst, const Frame& f, bool geometry)
-{
-    for (size_t k = 0; k < f.size(); ++k) {
-        dst.push_back(f.T[k]);
-        dst.push_back(f.TR[k]);
-        dst.push_back(f.S[k]);
-        if (geometry) {
-            dst.push_back(std::isfinite(f.nu[k]) ? f.nu[k] : 0.f);
-            dst.push_back(f.distance[k]);
-            dst.push_back(f.uniform[k] ? 1.f : 0.f);
-        }
-    }
-}
-
-std::string
-file_name(const std::string& mode)
-{
-    std::string s;
-    for (char c : mode)
-        s += (c == ' ' || c == '+') ? '_' : c;
-    return s;
-}
-
-/// A render at one sample per pixel, or `v.n` × `v.n` stratified.
-Frame
-render(const View& view, const Variant& v, int threads)
-{
-    if (v.n == 1)
-        return render_centres(view, *v.shader, threads);
-    return render_supersampled(view, *v.shader, v.n, 1, 2, threads).image;
-}
-
-/// Nanoseconds per pixel on one thread, averaged over `views` (a scene's
-/// frames), `seconds` of timing runs in all.
-double
-time_views(const std::vector<std::unique_ptr<View>>& views,
-           const Shader& shader, int n, double seconds)
-{
-    double sum = 0;
-    for (const std::unique_ptr<View>& view : views)
-        sum += time_per_pixel(*view, shader, n, seconds / views.size());
-    return sum / views.size();
-}
-
-/// Flicker and pop into `rows` (one per variant): the camera of `scene`
-/// moving forward over o.frames frames, each render against its own
-/// reference.
-bool
-measure_flicker(const Setup& setup, const std::string& scene,
-                const std::vector<const Variant*>& variants,
-                const ProgressFn& progress, std::vector<Row>& rows,
-                std::string* error)
-{
-    const Options& o = *setup.o;
-    std::vector<FlickerMeter> meters(variants.size());
-    for (int f = 0; f < o.frames; ++f) {
-        progress(scene + " temporal frame " + std::to_string(f + 1) + " of "
-                 + std::to_string(o.frames));
-        std::unique_ptr<View> view
-            = make_view(setup, scene, f, o.frame_width, o.frame_height, 1,
-                        error);
-        if (!view)
-            return false;
-        Frame ref = render_supersampled(*view, *setup.none, o.frame_ref, 1, 1,
-                                        o.threads)
-                        .image;
-        for (size_t k = 0; k < variants.size(); ++k)
-            meters[k].add(rows[k].stats,
-                          render(*view, *variants[k], o.threads), ref);
-    }
-    return true;
-}
-
-/// The bins of the error profile, from the first frame's reference: one
-/// per zoom frame, centred on its footprint, or 24 over the distances of
-/// the measured pixels.
-bool
-make_bins(const Options& o, const std::string& scene, int nframes,
-          const Frame& ref, Bins& bins, std::string* error)
-{
-    if (scene == "zoom") {
-        double nu0  = zoom_footprint(o.scene, 0, nframes);
-        double nu1  = zoom_footprint(o.scene, nframes - 1, nframes);
-        double half = std::sqrt(std::pow(nu1 / nu0, 1.0 / (nframes - 1)));
-        bins        = {"nu", nu0 / half, nu1 * half, nframes};
         return true;
     }
-    double lo = HUGE_VAL, hi = 0;
-    for (size_t k = 0; k < ref.size(); ++k)
-        if (ref.uniform[k] && ref.distance[k] > 0) {
-            lo = std::min(lo, double(ref.distance[k]));
-            hi = std::max(hi, double(ref.distance[k]));
-        }
-    if (!(hi > lo)) {
-        *error = "scene '" + scene
-                 + "': no pixel sees one surface in all its reference "
-                   "samples; widen the view";
-        return false;
-    }
-    bins = {"distance", lo, hi * (1 + 1e-9), 24};
-    return true;
-}
 
-} // namespace
+    /// The bins of the error profile, from the first frame's reference: one
+    /// per zoom frame, centred on its footprint, or 24 over the distances of
+    /// the measured pixels.
+    bool make_bins(const Options& o, const std::string& scene, int nframes,
+                   const Frame& ref, Bins& bins, std::string* error)
+    {
+        if (scene == "zoom") {
+            double nu0  = zoom_footprint(o.scene, 0, nframes);
+            double nu1  = zoom_footprint(o.scene, nframes - 1, nframes);
+            double half = std::sqrt(std::pow(nu1 / nu0, 1.0 / (nframes - 1)));
+            bins        = { "nu", nu0 / half, nu1 * half, nframes };
+            return true;
+        }
+        double lo = HUGE_VAL, hi = 0;
+        for (size_t k = 0; k < ref.size(); ++k)
+            if (ref.uniform[k] && ref.distance[k] > 0) {
+                lo = std::min(lo, double(ref.distance[k]));
+                hi = std::max(hi, double(ref.distance[k]));
+            }
+        if (!(hi > lo)) {
+            *error = "scene '" + scene
+                     + "': no pixel sees one surface in all its reference "
+                       "samples; widen the view";
+            return false;
+        }
+        bins = { "distance", lo, hi * (1 + 1e-9), 24 };
+        return true;
+    }
+
+}  // namespace
 
 std::vector<const Variant*>
 Setup::variants_of(const std::string& scene) const
@@ -177,8 +171,8 @@ make_setup(const Options& o, Setup& setup, std::string* error)
     setup.tr.D          = o.model.translucency.d;
 
     // The four modes of model.md §5.3, the same parameters otherwise.
-    const AAMode modes[4]
-        = {AAMode::None, AAMode::Truncate, AAMode::Fade, AAMode::Box};
+    const AAMode modes[4] = { AAMode::None, AAMode::Truncate, AAMode::Fade,
+                              AAMode::Box };
     for (AAMode m : modes) {
         TextureParams tp                = o.model.texture;
         tp.aa                           = m;
@@ -189,7 +183,8 @@ make_setup(const Options& o, Setup& setup, std::string* error)
     }
     auto add = [&](std::string name, std::unique_ptr<Shader> shader) {
         setup.shaders.push_back(std::move(shader));
-        setup.variants.push_back({std::move(name), setup.shaders.back().get()});
+        setup.variants.push_back(
+            { std::move(name), setup.shaders.back().get() });
     };
     // The model's rows take the model's keys, aa_widen (model.md §5.5)
     // included, as the plug-in and the compositor do.
@@ -197,12 +192,12 @@ make_setup(const Options& o, Setup& setup, std::string* error)
     for (int m = 0; m < 4; ++m)
         add(aa_mode_name(modes[m]),
             std::make_unique<GardnerShader>(setup.textures[m], setup.tr,
-                                            Widen {k > 0, k}));
+                                            Widen { k > 0, k }));
     setup.none = setup.shaders[0].get();
     if (o.revision1) {
         // model.md §5.6: revision 1 is aa_phase=carson with aa_widen=0, and
         // its fade is today's with the cutoff halved.
-        for (AAMode m : {AAMode::Truncate, AAMode::Fade, AAMode::Box}) {
+        for (AAMode m : { AAMode::Truncate, AAMode::Fade, AAMode::Box }) {
             TextureParams tp = o.model.texture;
             tp.aa            = m;
             tp.aa_phase      = AAPhase::Carson;
@@ -214,7 +209,7 @@ make_setup(const Options& o, Setup& setup, std::string* error)
             setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
             add(std::string(aa_mode_name(m)) + " r1",
                 std::make_unique<GardnerShader>(*setup.revision1.back(),
-                                                setup.tr, Widen {false, 0}));
+                                                setup.tr, Widen { false, 0 }));
         }
     }
     if (o.expect_row) {
@@ -223,12 +218,12 @@ make_setup(const Options& o, Setup& setup, std::string* error)
         // (ramp_expectation()) in place of the widened D.
         add("box+erf",
             std::make_unique<GardnerShader>(setup.textures[3], setup.tr,
-                                            Widen {true, 1.0, true}));
+                                            Widen { true, 1.0, true }));
     }
     if (o.sideband_row)
-        add("box+sb", std::make_unique<SidebandShader>(setup.textures[3],
-                                                       setup.tr, k));
-    setup.variants.push_back({"none 4x4", setup.none, 4});
+        add("box+sb",
+            std::make_unique<SidebandShader>(setup.textures[3], setup.tr, k));
+    setup.variants.push_back({ "none 4x4", setup.none, 4 });
     return true;
 }
 
@@ -282,8 +277,8 @@ add_texture_system(Setup& setup, const std::string& scratch_dir,
         *error = err;
         return false;
     }
-    double secs = std::chrono::duration<double>(
-                      std::chrono::steady_clock::now() - t0)
+    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now()
+                                                - t0)
                       .count();
     char buf[320];
     std::snprintf(buf, sizeof(buf),
@@ -296,11 +291,12 @@ add_texture_system(Setup& setup, const std::string& scratch_dir,
     setup.log += buf;
     setup.ts.reset(OIIO::TextureSystem::create(false));
     for (auto [name, mode] :
-         {std::make_pair("ts trilinear", OIIO::TextureOpt::MipModeTrilinear),
-          std::make_pair("ts aniso", OIIO::TextureOpt::MipModeAniso)}) {
-        setup.shaders.push_back(std::make_unique<TextureSystemShader>(
-            setup.ts.get(), path, *P, mode));
-        setup.variants.push_back({name, setup.shaders.back().get(), 1, true});
+         { std::make_pair("ts trilinear", OIIO::TextureOpt::MipModeTrilinear),
+           std::make_pair("ts aniso", OIIO::TextureOpt::MipModeAniso) }) {
+        setup.shaders.push_back(
+            std::make_unique<TextureSystemShader>(setup.ts.get(), path, *P,
+                                                  mode));
+        setup.variants.push_back({ name, setup.shaders.back().get(), 1, true });
     }
     return true;
 }
@@ -314,7 +310,7 @@ measure_scene(const Setup& setup, const std::string& scene,
     const int W       = zoom ? o.zoom_width : o.width;
     const int H       = zoom ? o.zoom_height : o.height;
     const int nframes = zoom ? o.zoom_frames : 1;
-    constexpr int s   = 4; // fine-grid points per pixel for the spectrum
+    constexpr int s   = 4;  // fine-grid points per pixel for the spectrum
 
     const std::vector<const Variant*> variants = setup.variants_of(scene);
     Row ref_row;
@@ -328,14 +324,14 @@ measure_scene(const Setup& setup, const std::string& scene,
         vrows[k].mode  = variants[k]->name;
         vrows[k].spp   = variants[k]->n * variants[k]->n;
     }
-    results.images.push_back({scene, SceneImages()});
+    results.images.push_back({ scene, SceneImages() });
     SceneImages& images = results.images.back().second;
     images.width        = W;
     images.height       = H * nframes;
     images.renders.assign(variants.size(), {});
 
     Bins bins;
-    std::vector<std::unique_ptr<View>> views; // every frame's, for the timing
+    std::vector<std::unique_ptr<View>> views;  // every frame's, for the timing
     for (int f = 0; f < nframes; ++f) {
         views.push_back(make_view(setup, scene, f, W, H, nframes, error));
         if (!views.back())
@@ -344,12 +340,12 @@ measure_scene(const Setup& setup, const std::string& scene,
         progress(scene + (zoom ? " frame " + std::to_string(f) : "")
                  + ": reference " + std::to_string(o.ref) + "x"
                  + std::to_string(o.ref));
-        Supersampled ref
-            = render_supersampled(*view, *setup.none, o.ref, s, 1, o.threads);
+        Supersampled ref = render_supersampled(*view, *setup.none, o.ref, s, 1,
+                                               o.threads);
         if (f == 0) {
             if (!make_bins(o, scene, nframes, ref.image, bins, error))
                 return false;
-            results.bins.push_back({scene, bins});
+            results.bins.push_back({ scene, bins });
         }
         append(images.reference, ref.image, true);
         for (size_t k = 0; k < variants.size(); ++k) {
@@ -394,13 +390,12 @@ format_header(const Setup& setup)
         "footprint %g to %g base periods.  ellipsoids: %dx%d, pitch %g, "
         "fov %g.  reference %dx%d stratified aa=none; temporal: "
         "%d frames of %dx%d, step %g heights, reference %dx%d.\n",
-        setup.tr.T1, o.width, o.height, o.scene.altitude,
-        o.scene.camera_height, o.scene.heading, o.scene.pitch, o.scene.roll,
-        o.scene.fov, kRotatedHeading, kRotatedRoll, o.zoom_frames,
-        o.zoom_width, o.zoom_height, o.scene.zoom_from, o.scene.zoom_to,
-        o.width, o.height, o.scene.field_pitch, o.scene.field_fov, o.ref, o.ref,
-        o.frames, o.frame_width, o.frame_height, o.scene.step, o.frame_ref,
-        o.frame_ref);
+        setup.tr.T1, o.width, o.height, o.scene.altitude, o.scene.camera_height,
+        o.scene.heading, o.scene.pitch, o.scene.roll, o.scene.fov,
+        kRotatedHeading, kRotatedRoll, o.zoom_frames, o.zoom_width,
+        o.zoom_height, o.scene.zoom_from, o.scene.zoom_to, o.width, o.height,
+        o.scene.field_pitch, o.scene.field_fov, o.ref, o.ref, o.frames,
+        o.frame_width, o.frame_height, o.scene.step, o.frame_ref, o.frame_ref);
     return header + buf + setup.log + "\n";
 }
 
@@ -415,7 +410,7 @@ write_outputs(const Setup& setup, const Results& results, OutputDir& out,
         return false;
     for (const auto& [scene, im] : results.images) {
         if (!out.write_image(scene + "_reference.exr",
-                             {"T", "TR", "S", "nu", "distance", "measured"},
+                             { "T", "TR", "S", "nu", "distance", "measured" },
                              im.width, im.height, im.reference, error))
             return false;
         const std::vector<const Variant*> vs = setup.variants_of(scene);
@@ -425,9 +420,9 @@ write_outputs(const Setup& setup, const Results& results, OutputDir& out,
             for (size_t p = 0; p < r.size(); ++p)
                 diff[p] = r[p] - im.reference[p / 3 * 6 + p % 3];
             std::string base = scene + "_" + file_name(vs[k]->name);
-            if (!out.write_image(base + ".exr", {"T", "TR", "S"}, im.width,
+            if (!out.write_image(base + ".exr", { "T", "TR", "S" }, im.width,
                                  im.height, r, error)
-                || !out.write_image(base + "_diff.exr", {"T", "TR", "S"},
+                || !out.write_image(base + "_diff.exr", { "T", "TR", "S" },
                                     im.width, im.height, diff, error))
                 return false;
         }
@@ -440,7 +435,7 @@ run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
     Results& results, Failure& failure)
 {
     auto fail = [&](std::string why, bool usage) {
-        failure = {std::move(why), usage};
+        failure = { std::move(why), usage };
         return false;
     };
     std::string err;
@@ -488,4 +483,4 @@ run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
     return true;
 }
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

@@ -44,8 +44,8 @@ struct Failure {
 struct Variant {
     std::string name;
     const Shader* shader = nullptr;
-    int n                = 1; ///< n × n stratified samples (1: the centre)
-    bool planar_only     = false; ///< not on the ellipsoids (TextureSystem)
+    int n                = 1;  ///< n × n stratified samples (1: the centre)
+    bool planar_only     = false;  ///< not on the ellipsoids (TextureSystem)
 };
 
 /// Everything the scenes share: the textures, shaders and rows.
@@ -60,11 +60,11 @@ struct Setup {
     std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> ts {
         nullptr, [](OIIO::TextureSystem* t) { OIIO::TextureSystem::destroy(t); }
     };
-    std::vector<std::unique_ptr<GardnerTexture>> revision1; ///< r1 rows'
+    std::vector<std::unique_ptr<GardnerTexture>> revision1;  ///< r1 rows'
     std::vector<std::unique_ptr<Shader>> shaders;
-    std::vector<Variant> variants; ///< the table's rows after the reference
-    const Shader* none = nullptr;  ///< aa=none, for the references
-    std::string log;               ///< notes for the table's header
+    std::vector<Variant> variants;  ///< the table's rows after the reference
+    const Shader* none = nullptr;   ///< aa=none, for the references
+    std::string log;                ///< notes for the table's header
 
     /// The rows of `scene` (no TextureSystem rows on the ellipsoids).
     std::vector<const Variant*> variants_of(const std::string& scene) const;
@@ -74,50 +74,54 @@ struct Setup {
 /// the four modes, revision 1's (unless --no-revision-1), the experiments
 /// box+erf and box+sb if asked for, and 4×4 aa=none.  False and `error`
 /// (a usage failure: the keys) if a texture cannot be made.
-bool make_setup(const Options& o, Setup& setup, std::string* error);
+bool
+make_setup(const Options& o, Setup& setup, std::string* error);
 
 /// The camera of `scene`'s `frame` of `nframes`, W × H pixels; null and
 /// `error` ("scene 'sky': ...") if the scene cannot be made.
-std::unique_ptr<View> make_view(const Setup& setup, const std::string& scene,
-                                int frame, int W, int H, int nframes,
-                                std::string* error);
+std::unique_ptr<View>
+make_view(const Setup& setup, const std::string& scene, int frame, int W, int H,
+          int nframes, std::string* error);
 
 /// The rows ts trilinear and ts aniso: one period of the texture baked at
 /// `scratch_dir`/bake.tx by maketx, looked up by TextureSystem; none (a
 /// note in setup.log) when the texture does not repeat.  False and
 /// `error` if baking fails.
-bool add_texture_system(Setup& setup, const std::string& scratch_dir,
-                        const ProgressFn& progress, std::string* error);
+bool
+add_texture_system(Setup& setup, const std::string& scratch_dir,
+                   const ProgressFn& progress, std::string* error);
 
 /// Images of one scene, frames stacked top to bottom.
 struct SceneImages {
-    int width = 0, height = 0;    ///< of the stack
-    std::vector<float> reference; ///< T, TR, S, nu, distance, measured
-    std::vector<std::vector<float>> renders; ///< per variant: T, TR, S
+    int width = 0, height = 0;     ///< of the stack
+    std::vector<float> reference;  ///< T, TR, S, nu, distance, measured
+    std::vector<std::vector<float>> renders;  ///< per variant: T, TR, S
 };
 
 /// What a run measured.
 struct Results {
-    std::vector<Row> rows; ///< per scene: the reference, then each variant
+    std::vector<Row> rows;  ///< per scene: the reference, then each variant
     std::vector<std::pair<std::string, Bins>> bins;
     std::vector<std::pair<std::string, SceneImages>> images;
-    std::string table; ///< format_table() under the header
+    std::string table;  ///< format_table() under the header
 };
 
 /// The table's rows of one scene, its bins and images, appended to
 /// `results`.  False and `error` if a view or the FFT fails.
-bool measure_scene(const Setup& setup, const std::string& scene,
-                   const ProgressFn& progress, Results& results,
-                   std::string* error);
+bool
+measure_scene(const Setup& setup, const std::string& scene,
+              const ProgressFn& progress, Results& results, std::string* error);
 
 /// The table's header: the command line, the model, the scenes' sizes and
 /// cameras, and setup.log.
-std::string format_header(const Setup& setup);
+std::string
+format_header(const Setup& setup);
 
 /// table.txt, table.csv, profile.csv and every scene's images, staged in
 /// `out` (OutputDir::commit() moves them into place).
-bool write_outputs(const Setup& setup, const Results& results, OutputDir& out,
-                   std::string* error);
+bool
+write_outputs(const Setup& setup, const Results& results, OutputDir& out,
+              std::string* error);
 
 /// The whole run: make the renders, check every camera, open --out (before
 /// anything is measured), bake for TextureSystem, measure every scene,
@@ -126,7 +130,8 @@ bool write_outputs(const Setup& setup, const Results& results, OutputDir& out,
 /// it; main() sizes it with the `threads` attribute), with the same
 /// results on any number.  False and `failure` if anything fails; the
 /// output folder is then as it was.
-bool run(const Options& o, const ProgressFn& progress,
-         std::FILE* table_stream, Results& results, Failure& failure);
+bool
+run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
+    Results& results, Failure& failure);
 
-} // namespace gardner::aa
+}  // namespace gardner::aa

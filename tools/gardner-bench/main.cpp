@@ -77,7 +77,7 @@ best_seconds(int repeat, const std::function<void()>& run)
         auto t0 = std::chrono::steady_clock::now();
         run();
         auto t1 = std::chrono::steady_clock::now();
-        best    = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+        best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
     }
     return best;
 }
@@ -108,15 +108,19 @@ main(int argc, char** argv)
         .add_version(GARDNER_VERSION)
         .exit_on_error(false);
     ap.arg("--res %s:WxH").help("the pixel grid (default 2048x1024)");
-    ap.arg("--terms %s:N").help("terms of each series: 1..16 or auto "
-                                "(default: the model's, 6)");
-    ap.arg("--repeat %s:N").help("runs of each case; the fastest is reported "
-                                 "(default 3)");
-    ap.arg("--isa %s:NAME").help("the bulk and packet cases' instruction set: "
-                                 "sse2, avx2 or avx512f (default: the best "
-                                 "this CPU runs)");
-    ap.arg("--scene %s:FILE").help("the compositor cases' scene, rendered at "
-                                   "--res (default tools/scenes/bench500.json)");
+    ap.arg("--terms %s:N")
+        .help("terms of each series: 1..16 or auto "
+              "(default: the model's, 6)");
+    ap.arg("--repeat %s:N")
+        .help("runs of each case; the fastest is reported "
+              "(default 3)");
+    ap.arg("--isa %s:NAME")
+        .help("the bulk and packet cases' instruction set: "
+              "sse2, avx2 or avx512f (default: the best "
+              "this CPU runs)");
+    ap.arg("--scene %s:FILE")
+        .help("the compositor cases' scene, rendered at "
+              "--res (default tools/scenes/bench500.json)");
     ap["res"]    = "2048x1024";
     ap["scene"]  = GARDNER_BENCH_SCENE;
     ap["repeat"] = "3";
@@ -131,7 +135,7 @@ main(int argc, char** argv)
     if (!parse_resolution(res, width, height))
         usage_error("--res: '" + res + "'; expected WxH with W, H >= 1");
     const std::string repeat_text = ap["repeat"].get();
-    int repeat = OIIO::Strutil::stoi(repeat_text);
+    int repeat                    = OIIO::Strutil::stoi(repeat_text);
     if (!OIIO::Strutil::string_is_int(repeat_text) || repeat < 1)
         usage_error("--repeat: '" + repeat_text
                     + "'; expected an integer >= 1");
@@ -139,9 +143,9 @@ main(int argc, char** argv)
     gardner::PacketIsa isa     = gardner::PacketIsa::Best;
     if (!isa_name.empty()) {
         bool known = false;
-        for (auto candidate : { gardner::PacketIsa::SSE2,
-                                gardner::PacketIsa::AVX2,
-                                gardner::PacketIsa::AVX512 })
+        for (auto candidate :
+             { gardner::PacketIsa::SSE2, gardner::PacketIsa::AVX2,
+               gardner::PacketIsa::AVX512 })
             if (isa_name == gardner::packet_isa_name(candidate)) {
                 isa   = candidate;
                 known = true;
@@ -170,10 +174,13 @@ main(int argc, char** argv)
     double checksum = 0;
 
     std::printf("gardner-bench: %dx%d pixels, terms=%s, best of %d\n", width,
-                height, params.texture.terms ? std::to_string(params.texture.terms).c_str() : "auto",
+                height,
+                params.texture.terms
+                    ? std::to_string(params.texture.terms).c_str()
+                    : "auto",
                 repeat);
-    std::printf("%-14s %10s %10s %10s %10s\n", "case", "ms", "ns/px",
-                "Mpix/s", "x bulk");
+    std::printf("%-14s %10s %10s %10s %10s\n", "case", "ms", "ns/px", "Mpix/s",
+                "x bulk");
 
     auto bulk = [&](gardner::PacketIsa bulk_isa) {
         view.set_isa(bulk_isa);
@@ -185,10 +192,10 @@ main(int argc, char** argv)
         return t;
     };
     double t_bulk = bulk(isa);
-    auto report = [&](const char* name, double t) {
+    auto report   = [&](const char* name, double t) {
         std::printf("%-14s %10.1f %10.2f %10.2f %10.2f\n", name, t * 1e3,
-                    t * 1e9 / (double(width) * height),
-                    double(width) * height / t * 1e-6, t / t_bulk);
+                      t * 1e9 / (double(width) * height),
+                      double(width) * height / t * 1e-6, t / t_bulk);
     };
     report("bulk", t_bulk);
     if (isa != gardner::PacketIsa::SSE2)
@@ -200,7 +207,7 @@ main(int argc, char** argv)
         name += ":terms=" + terms;
     for (int nthreads : { 1, 2 }) {
         const std::string label = "plugin" + std::to_string(nthreads);
-        auto probe = OIIO::ImageInput::open(name);
+        auto probe              = OIIO::ImageInput::open(name);
         if (!probe) {
             OIIO::geterror();  // cleared: the row says why it is missing
             std::printf("%-14s (not run: OIIO_LIBRARY_PATH does not reach "
@@ -229,8 +236,9 @@ main(int argc, char** argv)
             for (int i = 0; i < width; ++i) {
                 size_t k   = (size_t(j) * width + i) * 2;
                 buf[k]     = float(view.plain_T(i, j));
-                buf[k + 1] = float(gardner::translucency_plane(
-                    buf[k], params.translucency.t1, params.translucency.d));
+                buf[k + 1] = float(
+                    gardner::translucency_plane(buf[k], params.translucency.t1,
+                                                params.translucency.d));
             }
     });
     checksum += buf[buf.size() / 3];
@@ -248,8 +256,9 @@ main(int argc, char** argv)
             for (int i = 0; i < width; ++i) {
                 size_t k   = (size_t(j) * width + i) * 2;
                 buf[k]     = float(ts[i]);
-                buf[k + 1] = float(gardner::translucency_plane(
-                    buf[k], params.translucency.t1, params.translucency.d));
+                buf[k + 1] = float(
+                    gardner::translucency_plane(buf[k], params.translucency.t1,
+                                                params.translucency.d));
             }
         }
     });
@@ -266,8 +275,8 @@ main(int argc, char** argv)
                          *camera, 10, params.shading, glm::dvec3(0, 0, 1),
                          params.translucency.aa_widen);
     double t_sky = best_seconds(repeat, [&] {
-        sky.render(0, width, 0, height, buf.data(), buf.data() + 1, nullptr,
-                   2, 2 * ptrdiff_t(width));
+        sky.render(0, width, 0, height, buf.data(), buf.data() + 1, nullptr, 2,
+                   2 * ptrdiff_t(width));
     });
     checksum += buf[buf.size() / 3];
     report("sky", t_sky);
@@ -279,7 +288,7 @@ main(int argc, char** argv)
     report("skyplain", t_skyplain);
 
     // The compositor: the whole scene's render at --res (no file written).
-    namespace gc      = gardner::composite;
+    namespace gc           = gardner::composite;
     std::string scene_path = ap["scene"].get();
     gc::Scene scene;
     std::string why = gc::load_scene_file(scene_path, scene);
@@ -287,7 +296,7 @@ main(int argc, char** argv)
         usage_error("--scene: " + scene_path + ": " + why);
     scene.camera.width  = width;
     scene.camera.height = height;
-    auto renderer = gc::Renderer::Create(scene, gc::Background(), &why);
+    auto renderer       = gc::Renderer::Create(scene, gc::Background(), &why);
     if (!renderer)
         usage_error("--scene: " + scene_path + ": " + why);
     gc::PixelBuffer image;

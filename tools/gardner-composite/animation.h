@@ -28,19 +28,21 @@ namespace gardner::composite {
 
 /// Replace every keyframed value in `root` by its value at `time`.  Throws
 /// SceneError naming the JSON path of a malformed one.
-void resolve_keyframes(Json& root, double time);
+void
+resolve_keyframes(Json& root, double time);
 
 /// The earliest and latest key time of all keyframed values of `root`
 /// (comments aside); false when it has none.
-bool keyframe_time_span(const Json& root, double& first, double& last);
+bool
+keyframe_time_span(const Json& root, double& first, double& last);
 
 /// The frames whose scenes a sequence checks before it renders any: every
 /// frame within the keys' time span (where keyframed values change), and
 /// the first and last frame before and after it, where the scene differs
 /// only in its time (texture time, wind drift: largest at the ends).  The
 /// other frames are checked as they are rendered.  Sorted, each once.
-std::vector<int> frames_to_check(const Json& root,
-                                 const std::vector<int>& frames, double fps);
+std::vector<int>
+frames_to_check(const Json& root, const std::vector<int>& frames, double fps);
 
 /// The frames of oiiotool's `--frames` syntax, in its order, by OpenImageIO's
 /// own Filesystem::enumerate_sequence: comma-separated `N`, `A-B` (A to B,
@@ -49,16 +51,19 @@ std::vector<int> frames_to_check(const Json& root,
 /// A-BxS leaves out); frames may be negative (`-5--1`), |frame| <=
 /// 99999999, at most a million in all.  Returns an empty string or the
 /// reason.
-std::string parse_frames(const std::string& text, std::vector<int>& frames);
+std::string
+parse_frames(const std::string& text, std::vector<int>& frames);
 
 /// A warning for an output name whose `#` run is longer than one when no
 /// --framepadding is given (`####` is 16 digits in oiiotool's convention,
 /// which frame_file_name() follows, but 4 in Nuke's), else empty.
-std::string frame_pattern_warning(const std::string& name, int padding);
+std::string
+frame_pattern_warning(const std::string& name, int padding);
 
 /// Whether `name` holds a frame-number wildcard: `#`, `@` or printf's
 /// `%d` / `%0Nd` (OpenImageIO's Filesystem::parse_pattern, as oiiotool).
-bool has_frame_pattern(const std::string& name);
+bool
+has_frame_pattern(const std::string& name);
 
 /// `name` with its wildcard replaced by `frame`, by OpenImageIO's own
 /// Filesystem::parse_pattern and enumerate_file_sequence, exactly as
@@ -67,7 +72,7 @@ bool has_frame_pattern(const std::string& name);
 /// and `%d` as many as it takes; `padding` > 0 (--framepadding) sets the
 /// digits of a `#` or `@` run.  A name without a wildcard is returned as
 /// it is.
-std::string frame_file_name(const std::string& name, int frame,
-                            int padding = 0);
+std::string
+frame_file_name(const std::string& name, int frame, int padding = 0);
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -64,7 +64,7 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
                + "': " + in->geterror();
     in->close();
     spec.set_format(OIIO::TypeFloat);
-    OIIO::ImageBuf src(spec, pixels.get()); // wraps, does not copy
+    OIIO::ImageBuf src(spec, pixels.get());  // wraps, does not copy
 
     // The colour space: declared, else the file's metadata.
     std::string from;
@@ -140,4 +140,4 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
     return {};
 }
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

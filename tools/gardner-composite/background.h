@@ -23,9 +23,9 @@ namespace gardner::composite {
 /// A plate whose pixels, as float, would take more than `max_source_bytes`
 /// is refused from its header, before any pixel is read.  Returns an empty
 /// string or the error, naming its JSON path.
-std::string prepare_background(const BackgroundDesc& desc,
-                               const ColorPipeline& color, int width,
-                               int height, uint64_t max_source_bytes,
-                               Background& out);
+std::string
+prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
+                   int width, int height, uint64_t max_source_bytes,
+                   Background& out);
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

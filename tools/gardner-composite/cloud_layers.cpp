@@ -12,72 +12,73 @@ namespace gardner::composite {
 
 namespace {
 
-/// A number > 0 or two of them, [x, y]: a cluster's footprint.
-glm::dvec2
-read_footprint(const Json& v, const std::string& path)
-{
-    const std::string expected
-        = scene_key("cluster", "footprint").expected_text();
-    glm::dvec2 f(0.0);
-    if (v.is_number()) {
-        f = glm::dvec2(v.get<double>());
-    } else if (v.is_array() && v.size() == 2 && v[0].is_number()
-               && v[1].is_number()) {
-        f = {v[0].get<double>(), v[1].get<double>()};
+    /// A number > 0 or two of them, [x, y]: a cluster's footprint.
+    glm::dvec2 read_footprint(const Json& v, const std::string& path)
+    {
+        const std::string expected
+            = scene_key("cluster", "footprint").expected_text();
+        glm::dvec2 f(0.0);
+        if (v.is_number()) {
+            f = glm::dvec2(v.get<double>());
+        } else if (v.is_array() && v.size() == 2 && v[0].is_number()
+                   && v[1].is_number()) {
+            f = { v[0].get<double>(), v[1].get<double>() };
+        }
+        if (!(f.x > 0 && f.y > 0 && std::isfinite(f.x) && std::isfinite(f.y)))
+            throw SceneError(path,
+                             "expected " + expected + ", got " + describe(v));
+        return f;
     }
-    if (!(f.x > 0 && f.y > 0 && std::isfinite(f.x) && std::isfinite(f.y)))
-        throw SceneError(path, "expected " + expected + ", got " + describe(v));
-    return f;
-}
 
-/// The ellipsoids of one generated cluster, with the layer's keys.
-void
-add_cluster(const ClusterShape& shape, const LayerDesc& layer,
-            const std::string& path, std::vector<EllipsoidDesc>& out)
-{
-    // Each cluster a shadow group of its own (scene.h EllipsoidDesc::group).
-    const int group = out.empty() ? 0 : out.back().group + 1;
-    for (const ClusterEllipsoid& c : build_cluster(shape)) {
-        EllipsoidDesc e;
-        e.params           = layer.params;
-        e.group            = group;
-        e.texture_rotation = layer.random_texture_rotation
-                                 ? c.texture_rotation
-                                 : layer.texture_rotation;
-        e.path   = child_path(path, "ellipsoids") + "["
-                 + std::to_string(out.size()) + "] (generated)";
-        std::string why;
-        std::optional<Ellipsoid> q = Ellipsoid::from_center_radii(
-            c.center, c.radii, c.rotation, &why);
-        if (!q)
-            throw SceneError(path, "a generated ellipsoid is not one (" + why
-                                       + "): the cluster is too small or "
-                                         "too far out for double precision");
-        e.ellipsoid = *q;
-        drift_with_wind(path, e);
-        out.push_back(std::move(e));
+    /// The ellipsoids of one generated cluster, with the layer's keys.
+    void add_cluster(const ClusterShape& shape, const LayerDesc& layer,
+                     const std::string& path, std::vector<EllipsoidDesc>& out)
+    {
+        // Each cluster a shadow group of its own (scene.h EllipsoidDesc::group).
+        const int group = out.empty() ? 0 : out.back().group + 1;
+        for (const ClusterEllipsoid& c : build_cluster(shape)) {
+            EllipsoidDesc e;
+            e.params           = layer.params;
+            e.group            = group;
+            e.texture_rotation = layer.random_texture_rotation
+                                     ? c.texture_rotation
+                                     : layer.texture_rotation;
+            e.path             = child_path(path, "ellipsoids") + "["
+                     + std::to_string(out.size()) + "] (generated)";
+            std::string why;
+            std::optional<Ellipsoid> q
+                = Ellipsoid::from_center_radii(c.center, c.radii, c.rotation,
+                                               &why);
+            if (!q)
+                throw SceneError(path,
+                                 "a generated ellipsoid is not one (" + why
+                                     + "): the cluster is too small or "
+                                       "too far out for double precision");
+            e.ellipsoid = *q;
+            drift_with_wind(path, e);
+            out.push_back(std::move(e));
+        }
     }
-}
 
-/// `shape_seed` of `section` (cluster, field), else the texture's `seed`:
-/// the layout's seed, any unsigned 64-bit integer.
-uint64_t
-read_shape_seed(ObjectReader& obj, const char* section, const LayerDesc& layer)
-{
-    const Json* v = obj.get("shape_seed");
-    if (!v)
-        return layer.params.texture.seed;
-    if (v->is_number_unsigned())
-        return v->get<uint64_t>();
-    const KeyDesc& key = scene_key(section, "shape_seed");
-    throw SceneError(obj.path_of("shape_seed"),
-                     refusal_text(describe(*v),
-                                  {v->is_number_integer() ? "is out of range"
+    /// `shape_seed` of `section` (cluster, field), else the texture's `seed`:
+    /// the layout's seed, any unsigned 64-bit integer.
+    uint64_t read_shape_seed(ObjectReader& obj, const char* section,
+                             const LayerDesc& layer)
+    {
+        const Json* v = obj.get("shape_seed");
+        if (!v)
+            return layer.params.texture.seed;
+        if (v->is_number_unsigned())
+            return v->get<uint64_t>();
+        const KeyDesc& key = scene_key(section, "shape_seed");
+        throw SceneError(obj.path_of("shape_seed"),
+                         refusal_text(describe(*v), { v->is_number_integer()
+                                                          ? "is out of range"
                                                           : "is not an integer",
-                                   key.expected_text()}));
-}
+                                                      key.expected_text() }));
+    }
 
-} // namespace
+}  // namespace
 
 void
 drift_with_wind(const std::string& path, EllipsoidDesc& e)
@@ -90,7 +91,8 @@ drift_with_wind(const std::string& path, EllipsoidDesc& e)
     std::optional<Ellipsoid> moved = e.ellipsoid.translated(shift, &why);
     if (!moved)
         throw SceneError(path, "drifted by wind x time, it is no longer an "
-                               "ellipsoid (" + why + ")");
+                               "ellipsoid ("
+                                   + why + ")");
     e.ellipsoid = *moved;
 }
 
@@ -106,8 +108,8 @@ read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     }
     const Json& p     = obj.require("position");
     std::string ppath = obj.path_of("position");
-    if (!p.is_array() || p.size() != 2 || !p[0].is_number()
-        || !p[1].is_number() || !std::isfinite(p[0].get<double>())
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()
+        || !std::isfinite(p[0].get<double>())
         || !std::isfinite(p[1].get<double>()))
         throw SceneError(ppath,
                          "expected "
@@ -120,7 +122,7 @@ read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     else
         throw SceneError(obj.path(), "missing key 'altitude' (the cloud "
                                      "base; a heaped preset gives one)");
-    shape.base = {p[0].get<double>(), p[1].get<double>(), layer.altitude};
+    shape.base = { p[0].get<double>(), p[1].get<double>(), layer.altitude };
     if (const Json* v = obj.get("footprint"))
         shape.footprint = read_footprint(*v, obj.path_of("footprint"));
     if (const Json* v = obj.get("height"))
@@ -134,7 +136,7 @@ read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
                                         scene_key("cluster", "heading"));
     if (const Json* v = obj.get("anvil"))
         shape.anvil = read_bool(*v, obj.path_of("anvil"));
-    shape.seed = read_shape_seed(obj, "cluster", layer);
+    shape.seed      = read_shape_seed(obj, "cluster", layer);
     std::string why = validate(shape);
     if (!why.empty())
         throw SceneError(layer.path, why);
@@ -165,8 +167,8 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
                          "expected "
                              + scene_key("field", "region").expected_text()
                              + ", got " + describe(r));
-    field.min = {r[0].get<double>(), r[1].get<double>()};
-    field.max = {r[2].get<double>(), r[3].get<double>()};
+    field.min = { r[0].get<double>(), r[1].get<double>() };
+    field.max = { r[2].get<double>(), r[3].get<double>() };
     if (const Json* v = obj.get("altitude"))
         field.base = read_number(*v, obj.path_of("altitude"));
     else if (!heaped)
@@ -179,16 +181,17 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
         std::string p = obj.path_of("sizes");
         if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number()
             || !(*v)[1].is_number())
-            throw SceneError(p, "expected "
-                                    + scene_key("field", "sizes").expected_text()
-                                    + ", got " + describe(*v));
+            throw SceneError(p,
+                             "expected "
+                                 + scene_key("field", "sizes").expected_text()
+                                 + ", got " + describe(*v));
         field.size_min = (*v)[0].get<double>();
         field.size_max = (*v)[1].get<double>();
     }
     if (const Json* v = obj.get("size_exponent"))
-        field.size_exponent = read_key_number(
-            *v, obj.path_of("size_exponent"),
-            scene_key("field", "size_exponent"));
+        field.size_exponent
+            = read_key_number(*v, obj.path_of("size_exponent"),
+                              scene_key("field", "size_exponent"));
     if (const Json* v = obj.get("aspect"))
         field.aspect = read_key_number(*v, obj.path_of("aspect"),
                                        scene_key("field", "aspect"));
@@ -224,4 +227,4 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
                                      "footprint");
 }
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

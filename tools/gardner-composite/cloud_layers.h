@@ -22,13 +22,14 @@ namespace gardner::composite {
 
 /// Move an ellipsoid by its texture's wind·time (model.md §4 moves texture
 /// space by the same amount, so the texture rides on the cloud).
-void drift_with_wind(const std::string& path, EllipsoidDesc& e);
+void
+drift_with_wind(const std::string& path, EllipsoidDesc& e);
 
 /// The keys of a `cluster` layer (position, altitude, footprint, height,
 /// count, heading, anvil, shape_seed; the defaults from a heaped
 /// `preset`), and its ellipsoids with the layer's model keys.
-void read_cluster(ObjectReader& obj, const CloudPreset* preset,
-                  LayerDesc& layer);
+void
+read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer);
 
 /// The most ellipsoids a field may hold (about 1.5 GB of scene).
 constexpr size_t kMaxFieldEllipsoids = 1000000;
@@ -36,7 +37,7 @@ constexpr size_t kMaxFieldEllipsoids = 1000000;
 /// The keys of a `field` layer (region, altitude, cover, sizes,
 /// size_exponent, aspect, density, anvil, shape_seed), and the ellipsoids
 /// of all its clusters.
-void read_field(ObjectReader& obj, const CloudPreset* preset,
-                LayerDesc& layer);
+void
+read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer);
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -19,7 +19,7 @@ namespace gardner::composite {
 /// Each name carries where it came from (`--view`, `color.view`) for
 /// messages.
 struct ColorSettings {
-    std::string config_file; ///< --colorconfig; empty: $OCIO or built-in
+    std::string config_file;  ///< --colorconfig; empty: $OCIO or built-in
     std::string working_space, working_space_from;
     std::string display, display_from;
     std::string view, view_from;
@@ -34,7 +34,8 @@ struct ColorSettings {
 constexpr const char* kDefaultWorkingSpace = "Linear Rec.709 (sRGB)";
 
 /// The text of tools/ocio/config.ocio, compiled in.
-const std::string& builtin_ocio_config_text();
+const std::string&
+builtin_ocio_config_text();
 
 class ColorPipeline {
 public:
@@ -87,4 +88,4 @@ private:
     std::string m_config_desc, m_working, m_display, m_view, m_look;
 };
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

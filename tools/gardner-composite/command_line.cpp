@@ -18,186 +18,189 @@ namespace gardner::composite {
 
 namespace {
 
-/// `text` as an integer in [lo, hi] into `out`; empty, or why not.
-std::string
-parse_int(const std::string& opt, const std::string& text, int lo, int hi,
-          int& out)
-{
-    int64_t v;
-    if (!gardner::parse_integer(text, v).empty() || v < lo || v > hi)
-        return opt + ": '" + text + "' is not an integer in "
-               + std::to_string(lo) + ".." + std::to_string(hi);
-    out = int(v);
-    return {};
-}
-
-/// `SIZE` of --max-memory: a whole number of bytes, or with a K, M, G or T
-/// suffix (powers of 1024).
-std::string
-parse_size(const std::string& opt, const std::string& text, uint64_t& out)
-{
-    std::string digits = text;
-    uint64_t unit      = 1;
-    if (!digits.empty()) {
-        const char* units = "KMGT";
-        const char* u
-            = std::strchr(units, std::toupper((unsigned char)digits.back()));
-        if (u && *u) {
-            unit = uint64_t(1) << (10 * (u - units + 1));
-            digits.pop_back();
-        }
+    /// `text` as an integer in [lo, hi] into `out`; empty, or why not.
+    std::string parse_int(const std::string& opt, const std::string& text,
+                          int lo, int hi, int& out)
+    {
+        int64_t v;
+        if (!gardner::parse_integer(text, v).empty() || v < lo || v > hi)
+            return opt + ": '" + text + "' is not an integer in "
+                   + std::to_string(lo) + ".." + std::to_string(hi);
+        out = int(v);
+        return {};
     }
-    int64_t v;
-    if (!gardner::parse_integer(digits, v).empty() || v < 1
-        || uint64_t(v) > UINT64_MAX / unit)
-        return opt + ": '" + text
-               + "' is not a size; expected a whole number of bytes >= 1, "
-                 "optionally with K, M, G or T";
-    out = uint64_t(v) * unit;
-    return {};
-}
 
-/// ArgParse's own messages in this program's words.
-std::string
-argparse_error(const std::string& e)
-{
-    const std::string invalid = "Invalid option \"", missing = "from option \"";
-    if (e.compare(0, invalid.size(), invalid) == 0 && e.back() == '"')
-        return "unknown option '" + e.substr(invalid.size(),
-                                             e.size() - invalid.size() - 1)
-               + "'";
-    size_t m = e.find(missing);
-    if (e.compare(0, 7, "Missing") == 0 && m != std::string::npos
-        && e.back() == '"')
-        return e.substr(m + missing.size(), e.size() - m - missing.size() - 1)
-               + " needs a value";
-    return e;
-}
-
-/// Option `a` with value `v` into `o`; empty, or what is wrong.
-std::string
-apply_option(const std::string& a, const std::string& v, Options& o)
-{
-    if (a == "--type") {
-        if (v == "half")
-            o.type = OIIO::TypeDesc::HALF;
-        else if (v == "float")
-            o.type = OIIO::TypeDesc::FLOAT;
-        else
-            return "--type: '" + v + "'; expected half or float";
-    } else if (a == "--compression") {
-        if (!is_exr_compression(v))
-            return "--compression: '" + v
-                   + "'; expected none, rle, zips, zip, piz, pxr24, "
-                     "b44, b44a, dwaa or dwab (zip and zips may add "
-                     ":LEVEL, 1..9)";
-        o.compression = v;
-    } else if (a == "--samples") {
-        return parse_int(a, v, 1, 64, o.samples);
-    } else if (a == "--threads") {
-        return parse_int(a, v, 1, 1024, o.threads);
-    } else if (a == "--res") {
-        size_t x = v.find('x');
-        if (x == std::string::npos)
-            return "--res: '" + v + "'; expected WxH";
-        std::string why = parse_int(a, v.substr(0, x), 1, 65536, o.res_w);
-        if (why.empty())
-            why = parse_int(a, v.substr(x + 1), 1, 65536, o.res_h);
-        return why;
-    } else if (a == "--far-depth") {
-        double d;
-        if (!gardner::parse_number(v, d).empty() || !(d > 0) || !(d <= 3.4e38))
-            return "--far-depth: '" + v + "' is not a number in (0, 3.4e38]";
-        o.far_depth = float(d);
-    } else if (a == "--progress") {
-        if (v == "bar")
-            o.progress = ProgressMode::Bar;
-        else if (v == "lines")
-            o.progress = ProgressMode::Lines;
-        else if (v == "none")
-            o.progress = ProgressMode::None;
-        else
-            return "--progress: '" + v + "'; expected bar, lines or none";
-    } else if (a == "--frames") {
-        std::string why = parse_frames(v, o.frames);
-        if (!why.empty())
-            return "--frames: " + why;
-    } else if (a == "--fps") {
-        if (!gardner::parse_number(v, o.fps).empty() || !(o.fps > 0))
-            return "--fps: '" + v + "' is not a number > 0";
-    } else if (a == "--framepadding") {
-        return parse_int(a, v, 1, 20, o.frame_padding);
-    } else if (a == "--time") {
-        if (!gardner::parse_number(v, o.time).empty())
-            return "--time: '" + v + "' is not a number of seconds";
-        o.time_given = true;
-    } else if (a == "--region") {
-        o.region_text = v;
-    } else if (a == "--tile") {
-        size_t slash = v.find('/');
-        int64_t i, n;
-        if (slash == std::string::npos
-            || !gardner::parse_integer(v.substr(0, slash), i).empty()
-            || !gardner::parse_integer(v.substr(slash + 1), n).empty() || n < 1
-            || n > 65536 || i < 1 || i > n)
-            return "--tile: '" + v
-                   + "'; expected I/N with N in 1..65536 "
-                     "and I in 1..N (tile I of N)";
-        o.tile = int(i), o.tiles = int(n);
-    } else if (a == "--max-memory") {
-        return parse_size(a, v, o.max_memory);
-    } else if (a == "--colorconfig") {
-        o.color.config_file = v;
-    } else if (a == "--working-space") {
-        o.color.working_space = v, o.color.working_space_from = a;
-    } else if (a == "--display") {
-        o.color.display = v, o.color.display_from = a;
-    } else if (a == "--view") {
-        o.color.view = v, o.color.view_from = a;
-    } else if (a == "--look") {
-        o.color.look = v, o.color.look_from = a;
-    }
-    return {};
-}
-
-/// What no single option shows: the scene, the outputs and options that
-/// exclude each other; warnings go to o.warnings.  Empty, or what is
-/// wrong.
-std::string
-check_options(const std::vector<std::string>& positional, Options& o)
-{
-    if (positional.size() > 1)
-        return "one scene file only (got '" + positional[0] + "' and '"
-               + positional[1] + "')";
-    if (!positional.empty())
-        o.scene_file = positional[0];
-    if (o.default_scene && !o.scene_file.empty())
-        return "give a scene file or --default-scene, not both";
-    if (!o.default_scene && o.scene_file.empty())
-        return "no scene: give a scene file or --default-scene";
-    if (o.outputs.empty())
-        return "no output: give -o FILE";
-    if (!o.frames.empty() && o.time_given)
-        return "give --frames or --time, not both";
-    if (!o.region_text.empty() && o.tiles)
-        return "give --region or --tile, not both";
-    if (o.frames.size() > 1)
-        for (const std::string& out : o.outputs)
-            if (!has_frame_pattern(out))
-                return "-o " + out
-                       + ": with several --frames every output needs a "
-                         "frame-number wildcard (# for 4 digits, @ for "
-                         "one, or %04d)";
-    if (!o.frames.empty())
-        for (const std::string& out : o.outputs) {
-            std::string w = frame_pattern_warning(out, o.frame_padding);
-            if (!w.empty())
-                o.warnings.push_back(w);
+    /// `SIZE` of --max-memory: a whole number of bytes, or with a K, M, G or T
+    /// suffix (powers of 1024).
+    std::string parse_size(const std::string& opt, const std::string& text,
+                           uint64_t& out)
+    {
+        std::string digits = text;
+        uint64_t unit      = 1;
+        if (!digits.empty()) {
+            const char* units = "KMGT";
+            const char* u
+                = std::strchr(units,
+                              std::toupper((unsigned char)digits.back()));
+            if (u && *u) {
+                unit = uint64_t(1) << (10 * (u - units + 1));
+                digits.pop_back();
+            }
         }
-    return {};
-}
+        int64_t v;
+        if (!gardner::parse_integer(digits, v).empty() || v < 1
+            || uint64_t(v) > UINT64_MAX / unit)
+            return opt + ": '" + text
+                   + "' is not a size; expected a whole number of bytes >= 1, "
+                     "optionally with K, M, G or T";
+        out = uint64_t(v) * unit;
+        return {};
+    }
 
-} // namespace
+    /// ArgParse's own messages in this program's words.
+    std::string argparse_error(const std::string& e)
+    {
+        const std::string invalid = "Invalid option \"",
+                          missing = "from option \"";
+        if (e.compare(0, invalid.size(), invalid) == 0 && e.back() == '"')
+            return "unknown option '"
+                   + e.substr(invalid.size(), e.size() - invalid.size() - 1)
+                   + "'";
+        size_t m = e.find(missing);
+        if (e.compare(0, 7, "Missing") == 0 && m != std::string::npos
+            && e.back() == '"')
+            return e.substr(m + missing.size(),
+                            e.size() - m - missing.size() - 1)
+                   + " needs a value";
+        return e;
+    }
+
+    /// Option `a` with value `v` into `o`; empty, or what is wrong.
+    std::string apply_option(const std::string& a, const std::string& v,
+                             Options& o)
+    {
+        if (a == "--type") {
+            if (v == "half")
+                o.type = OIIO::TypeDesc::HALF;
+            else if (v == "float")
+                o.type = OIIO::TypeDesc::FLOAT;
+            else
+                return "--type: '" + v + "'; expected half or float";
+        } else if (a == "--compression") {
+            if (!is_exr_compression(v))
+                return "--compression: '" + v
+                       + "'; expected none, rle, zips, zip, piz, pxr24, "
+                         "b44, b44a, dwaa or dwab (zip and zips may add "
+                         ":LEVEL, 1..9)";
+            o.compression = v;
+        } else if (a == "--samples") {
+            return parse_int(a, v, 1, 64, o.samples);
+        } else if (a == "--threads") {
+            return parse_int(a, v, 1, 1024, o.threads);
+        } else if (a == "--res") {
+            size_t x = v.find('x');
+            if (x == std::string::npos)
+                return "--res: '" + v + "'; expected WxH";
+            std::string why = parse_int(a, v.substr(0, x), 1, 65536, o.res_w);
+            if (why.empty())
+                why = parse_int(a, v.substr(x + 1), 1, 65536, o.res_h);
+            return why;
+        } else if (a == "--far-depth") {
+            double d;
+            if (!gardner::parse_number(v, d).empty() || !(d > 0)
+                || !(d <= 3.4e38))
+                return "--far-depth: '" + v
+                       + "' is not a number in (0, 3.4e38]";
+            o.far_depth = float(d);
+        } else if (a == "--progress") {
+            if (v == "bar")
+                o.progress = ProgressMode::Bar;
+            else if (v == "lines")
+                o.progress = ProgressMode::Lines;
+            else if (v == "none")
+                o.progress = ProgressMode::None;
+            else
+                return "--progress: '" + v + "'; expected bar, lines or none";
+        } else if (a == "--frames") {
+            std::string why = parse_frames(v, o.frames);
+            if (!why.empty())
+                return "--frames: " + why;
+        } else if (a == "--fps") {
+            if (!gardner::parse_number(v, o.fps).empty() || !(o.fps > 0))
+                return "--fps: '" + v + "' is not a number > 0";
+        } else if (a == "--framepadding") {
+            return parse_int(a, v, 1, 20, o.frame_padding);
+        } else if (a == "--time") {
+            if (!gardner::parse_number(v, o.time).empty())
+                return "--time: '" + v + "' is not a number of seconds";
+            o.time_given = true;
+        } else if (a == "--region") {
+            o.region_text = v;
+        } else if (a == "--tile") {
+            size_t slash = v.find('/');
+            int64_t i, n;
+            if (slash == std::string::npos
+                || !gardner::parse_integer(v.substr(0, slash), i).empty()
+                || !gardner::parse_integer(v.substr(slash + 1), n).empty()
+                || n < 1 || n > 65536 || i < 1 || i > n)
+                return "--tile: '" + v
+                       + "'; expected I/N with N in 1..65536 "
+                         "and I in 1..N (tile I of N)";
+            o.tile = int(i), o.tiles = int(n);
+        } else if (a == "--max-memory") {
+            return parse_size(a, v, o.max_memory);
+        } else if (a == "--colorconfig") {
+            o.color.config_file = v;
+        } else if (a == "--working-space") {
+            o.color.working_space = v, o.color.working_space_from = a;
+        } else if (a == "--display") {
+            o.color.display = v, o.color.display_from = a;
+        } else if (a == "--view") {
+            o.color.view = v, o.color.view_from = a;
+        } else if (a == "--look") {
+            o.color.look = v, o.color.look_from = a;
+        }
+        return {};
+    }
+
+    /// What no single option shows: the scene, the outputs and options that
+    /// exclude each other; warnings go to o.warnings.  Empty, or what is
+    /// wrong.
+    std::string check_options(const std::vector<std::string>& positional,
+                              Options& o)
+    {
+        if (positional.size() > 1)
+            return "one scene file only (got '" + positional[0] + "' and '"
+                   + positional[1] + "')";
+        if (!positional.empty())
+            o.scene_file = positional[0];
+        if (o.default_scene && !o.scene_file.empty())
+            return "give a scene file or --default-scene, not both";
+        if (!o.default_scene && o.scene_file.empty())
+            return "no scene: give a scene file or --default-scene";
+        if (o.outputs.empty())
+            return "no output: give -o FILE";
+        if (!o.frames.empty() && o.time_given)
+            return "give --frames or --time, not both";
+        if (!o.region_text.empty() && o.tiles)
+            return "give --region or --tile, not both";
+        if (o.frames.size() > 1)
+            for (const std::string& out : o.outputs)
+                if (!has_frame_pattern(out))
+                    return "-o " + out
+                           + ": with several --frames every output needs a "
+                             "frame-number wildcard (# for 4 digits, @ for "
+                             "one, or %04d)";
+        if (!o.frames.empty())
+            for (const std::string& out : o.outputs) {
+                std::string w = frame_pattern_warning(out, o.frame_padding);
+                if (!w.empty())
+                    o.warnings.push_back(w);
+            }
+        return {};
+    }
+
+}  // namespace
 
 ParseStatus
 parse_command_line(int argc, const char** argv, Options& o, std::string& error)
@@ -234,7 +237,8 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
     };
     ap.arg("-o %s:FILE")
         .help("an output (several allowed)")
-        .action([&](OIIO::cspan<const char*> a) { o.outputs.emplace_back(a[1]); });
+        .action(
+            [&](OIIO::cspan<const char*> a) { o.outputs.emplace_back(a[1]); });
     flag("--default-scene", "render the built-in default scene",
          o.default_scene);
     flag("--print-default-scene",
@@ -286,12 +290,14 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
     ap.separator("Reports:");
     flag("-q", "quiet: no progress, no summary", o.quiet);
     flag("--quiet", "the same as -q", o.quiet);
-    flag("-v", "verbose: the summary line (sizes and times) even when "
-               "stderr is not a terminal, and progress lines there",
+    flag("-v",
+         "verbose: the summary line (sizes and times) even when "
+         "stderr is not a terminal, and progress lines there",
          o.verbose);
     flag("--verbose", "the same as -v", o.verbose);
-    ap.arg("-h").help("the same as --help").action(
-        [&ap](OIIO::cspan<const char*>) {
+    ap.arg("-h")
+        .help("the same as --help")
+        .action([&ap](OIIO::cspan<const char*>) {
             ap.print_help();
             ap.abort();
         });
@@ -313,4 +319,4 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
     return error.empty() ? ParseStatus::Run : ParseStatus::Error;
 }
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

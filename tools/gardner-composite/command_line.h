@@ -26,36 +26,37 @@ using tools::ProgressMode;
 struct Options {
     std::string scene_file;
     bool default_scene       = false;
-    bool print_default_scene = false; ///< print it and exit
+    bool print_default_scene = false;  ///< print it and exit
     std::vector<std::string> outputs;
     OIIO::TypeDesc type     = OIIO::TypeDesc::HALF;
     std::string compression = "zip";
     int samples = 1, threads = 0;
     int res_w = 0, res_h = 0;
-    uint64_t max_memory = 0; ///< 0: half of physical memory
+    uint64_t max_memory = 0;  ///< 0: half of physical memory
     bool quiet = false, verbose = false;
     ProgressMode progress = ProgressMode::Auto;
-    std::vector<int> frames; ///< empty: one frame at `time`
+    std::vector<int> frames;  ///< empty: one frame at `time`
     double fps = 24, time = 0;
     bool time_given   = false;
-    int frame_padding = 0;   ///< 0: oiiotool's (4 per #)
-    float far_depth = kDefaultFarDepth; ///< Z where nothing is hit
-    std::string region_text; ///< --region, as given
-    int tile = 0, tiles = 0; ///< --tile I/N
+    int frame_padding = 0;                 ///< 0: oiiotool's (4 per #)
+    float far_depth   = kDefaultFarDepth;  ///< Z where nothing is hit
+    std::string region_text;               ///< --region, as given
+    int tile = 0, tiles = 0;               ///< --tile I/N
     ColorSettings color;
-    std::vector<std::string> warnings; ///< one stderr line each
+    std::vector<std::string> warnings;  ///< one stderr line each
 };
 
 enum class ParseStatus {
-    Run,   ///< render with the options
-    Done,  ///< --help or --version answered: exit 0
-    Error, ///< a bad command line: exit 2
+    Run,    ///< render with the options
+    Done,   ///< --help or --version answered: exit 0
+    Error,  ///< a bad command line: exit 2
 };
 
 /// Read `argv`.  On Error, `error` is the message without the program's
 /// name ("--samples: '0' is not an integer in 1..64").  --help and
 /// --version print to stdout.
-ParseStatus parse_command_line(int argc, const char** argv, Options& options,
-                               std::string& error);
+ParseStatus
+parse_command_line(int argc, const char** argv, Options& options,
+                   std::string& error);
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -22,7 +22,8 @@ namespace gardner::composite {
 
 /// EXR compression names, as oiiotool spells them, optionally with a zlib
 /// level (`zip:4`); returns whether `name` is one.
-bool is_exr_compression(const std::string& name);
+bool
+is_exr_compression(const std::string& name);
 
 /// The far depth written for `Z` where a ray meets nothing (the model's
 /// +inf, model.md §9), unless --far-depth says otherwise: finite, so that
@@ -36,13 +37,13 @@ constexpr float kDefaultFarDepth = 1e10f;
 struct ExrHeaderExtras {
     /// worldToCamera and worldToNDC (Imath row-vector 4x4, p' = p·M), when
     /// `camera` is set.
-    bool camera = false;
+    bool camera               = false;
     float world_to_camera[16] = {};
     float world_to_ndc[16]    = {};
     /// framesPerSecond (a rational) when > 0: sequences only.
     double fps = 0;
     /// chromaticities (red, green, blue, white xy) when set.
-    bool has_chromaticities  = false;
+    bool has_chromaticities = false;
     float chromaticities[8] = {};
 };
 
@@ -70,15 +71,15 @@ public:
 
 private:
     PixelRect m_data;
-    int m_width, m_height; ///< of the data window
+    int m_width, m_height;  ///< of the data window
     int m_full_width, m_full_height;
     std::vector<std::string> m_names;
-    std::vector<bool> m_half;     ///< per channel
-    std::vector<size_t> m_offset; ///< per channel, bytes into a pixel
+    std::vector<bool> m_half;      ///< per channel
+    std::vector<size_t> m_offset;  ///< per channel, bytes into a pixel
     size_t m_pixel_bytes = 0;
-    int m_z = -1; ///< the channel index of Z, or -1
+    int m_z              = -1;  ///< the channel index of Z, or -1
     float m_far_depth;
-    PixelBuffer m_storage; ///< the file's layout, in float units
+    PixelBuffer m_storage;  ///< the file's layout, in float units
 };
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -32,177 +32,176 @@ using tools::resolve_progress_mode;
 
 namespace {
 
-/// `bytes` as the memory messages give a size: "34.3 MiB", "2.0 GiB".
-std::string
-size_text(uint64_t bytes)
-{
-    char buf[64];
-    if (bytes >= (uint64_t(1) << 30))
-        std::snprintf(buf, sizeof(buf), "%.1f GiB", bytes / 1073741824.0);
-    else
-        std::snprintf(buf, sizeof(buf), "%.1f MiB", bytes / 1048576.0);
-    return buf;
-}
+    /// `bytes` as the memory messages give a size: "34.3 MiB", "2.0 GiB".
+    std::string size_text(uint64_t bytes)
+    {
+        char buf[64];
+        if (bytes >= (uint64_t(1) << 30))
+            std::snprintf(buf, sizeof(buf), "%.1f GiB", bytes / 1073741824.0);
+        else
+            std::snprintf(buf, sizeof(buf), "%.1f MiB", bytes / 1048576.0);
+        return buf;
+    }
 
-/// What the outputs' headers say about the render.  The prefix is not
-/// `gardner:`: OpenImageIO's writers drop attributes named after another
-/// format, and `gardner` is the plug-in's.
-OIIO::ParamValueList
-metadata(const Scene& scene, const ColorPipeline& color, const Options& o)
-{
-    OIIO::ParamValueList m;
-    m.attribute("Software",
-                std::string("gardner-composite ") + gardner::tools::version());
-    m.attribute("composite:scene", scene.source);
-    m.attribute("composite:colorconfig", color.config_description());
-    m.attribute("composite:working_space", color.working_space());
-    const CameraDesc& c = scene.camera;
-    std::string cam     = (c.orthographic ? "orthographic" : "pinhole")
-                      + std::string(" position=")
-                      + gardner::format_vec3(c.position);
-    if (c.look_at)
-        cam += " look_at=" + gardner::format_vec3(*c.look_at)
-               + " up=" + gardner::format_vec3(c.up);
-    else
-        cam += " heading/pitch/roll="
-               + gardner::format_vec3({c.heading, c.pitch, c.roll});
-    cam += c.orthographic
-               ? " view_height=" + gardner::format_number(c.view_height)
-               : " vfov=" + gardner::format_number(c.vfov);
-    cam += " resolution=" + std::to_string(c.width) + "x"
-           + std::to_string(c.height);
-    m.attribute("composite:camera", cam);
-    m.attribute("composite:sun",
-                "direction=" + gardner::format_vec3(scene.sun.direction)
-                    + " color=" + gardner::format_vec3(scene.sun.color)
-                    + " intensity="
-                    + gardner::format_number(scene.sun.intensity));
-    m.attribute("composite:samples", o.samples);
-    std::string names;
-    for (const LayerDesc& l : scene.layers) {
-        names += (names.empty() ? "" : ",") + l.name;
-        std::string text;
-        if (l.kind == LayerDesc::Kind::Plane) {
-            text = "type=plane altitude=" + gardner::format_number(l.altitude)
-                   + " ";
+    /// What the outputs' headers say about the render.  The prefix is not
+    /// `gardner:`: OpenImageIO's writers drop attributes named after another
+    /// format, and `gardner` is the plug-in's.
+    OIIO::ParamValueList metadata(const Scene& scene,
+                                  const ColorPipeline& color, const Options& o)
+    {
+        OIIO::ParamValueList m;
+        m.attribute("Software", std::string("gardner-composite ")
+                                    + gardner::tools::version());
+        m.attribute("composite:scene", scene.source);
+        m.attribute("composite:colorconfig", color.config_description());
+        m.attribute("composite:working_space", color.working_space());
+        const CameraDesc& c = scene.camera;
+        std::string cam     = (c.orthographic ? "orthographic" : "pinhole")
+                          + std::string(" position=")
+                          + gardner::format_vec3(c.position);
+        if (c.look_at)
+            cam += " look_at=" + gardner::format_vec3(*c.look_at)
+                   + " up=" + gardner::format_vec3(c.up);
+        else
+            cam += " heading/pitch/roll="
+                   + gardner::format_vec3({ c.heading, c.pitch, c.roll });
+        cam += c.orthographic
+                   ? " view_height=" + gardner::format_number(c.view_height)
+                   : " vfov=" + gardner::format_number(c.vfov);
+        cam += " resolution=" + std::to_string(c.width) + "x"
+               + std::to_string(c.height);
+        m.attribute("composite:camera", cam);
+        m.attribute("composite:sun",
+                    "direction=" + gardner::format_vec3(scene.sun.direction)
+                        + " color=" + gardner::format_vec3(scene.sun.color)
+                        + " intensity="
+                        + gardner::format_number(scene.sun.intensity));
+        m.attribute("composite:samples", o.samples);
+        std::string names;
+        for (const LayerDesc& l : scene.layers) {
+            names += (names.empty() ? "" : ",") + l.name;
+            std::string text;
+            if (l.kind == LayerDesc::Kind::Plane) {
+                text = "type=plane altitude="
+                       + gardner::format_number(l.altitude) + " ";
+            } else {
+                size_t overrides = 0;
+                for (const EllipsoidDesc& e : l.ellipsoids)
+                    overrides += e.has_overrides;
+                text = "type=" + l.type
+                       + " count=" + std::to_string(l.ellipsoids.size())
+                       + " with_overrides=" + std::to_string(overrides) + " ";
+            }
+            if (!l.preset.empty())
+                text = "preset=" + l.preset + " " + text;
+            m.attribute("composite:layer:" + l.name,
+                        text + gardner::to_string(l.params));
+        }
+        m.attribute("composite:layers", names);
+        return m;
+    }
+
+    /// The colour settings: the command line's, else the scene's.
+    RunError make_color(const Options& o, const FramePlan& plan,
+                        std::unique_ptr<ColorPipeline>& color)
+    {
+        ColorSettings cs = o.color;
+        auto pick        = [](std::string& value, std::string& from,
+                       const std::string& scene_value, const char* path) {
+            if (value.empty() && !scene_value.empty()) {
+                value = scene_value;
+                from  = path;
+            }
+        };
+        const ColorDesc& sc = plan.scene.color;
+        pick(cs.working_space, cs.working_space_from, sc.working_space,
+             "color.working_space");
+        pick(cs.display, cs.display_from, sc.display, "color.display");
+        pick(cs.view, cs.view_from, sc.view, "color.view");
+        pick(cs.look, cs.look_from, sc.look, "color.look");
+        cs.display_outputs = plan.want_display;
+        std::string err;
+        color = ColorPipeline::Create(cs, &err);
+        if (!color)
+            return RunError::failure(scene_name(o) + ": " + err);
+        return {};
+    }
+
+    /// The background plate and the renderer.
+    RunError make_renderer(const Options& o, const FramePlan& plan,
+                           const ColorPipeline& color,
+                           std::unique_ptr<Renderer>& renderer)
+    {
+        // The estimate counted a plate's source as one frame of float RGBA;
+        // its real size is known only from its header: what the limit leaves.
+        const Scene& scene = plan.scene;
+        Background bg;
+        const uint64_t plate_source = scene.background.image.empty()
+                                          ? 0
+                                          : uint64_t(scene.camera.width)
+                                                * scene.camera.height * 4 * 4;
+        std::string err
+            = prepare_background(scene.background, color, scene.camera.width,
+                                 scene.camera.height,
+                                 plan.limit - plan.need + plate_source, bg);
+        if (!err.empty())
+            return RunError::failure(scene_name(o) + ": " + err);
+        renderer = Renderer::Create(scene, std::move(bg), &err);
+        if (!renderer)
+            return RunError::failure(scene_name(o) + ": " + err);
+        return {};
+    }
+
+    /// OpenEXR's worldToCamera and worldToNDC of `camera` (Imath's row-vector
+    /// convention, p' = p·M).  Camera space is OpenEXR's: left-handed, origin
+    /// at the camera, +x right, +y up, +z the viewing direction.  NDC is the
+    /// display window's: (0, 0) its top left corner, (1, 1) its bottom right;
+    /// the third coordinate is 1/z for a pinhole and z for an orthographic
+    /// camera, so that the matrix is invertible.
+    void camera_matrices(const gardner::Camera& camera,
+                         float world_to_camera[16], float world_to_ndc[16])
+    {
+        const glm::dvec3 p = camera.position(), r = camera.right(),
+                         u = camera.up(), f = camera.forward();
+        double m[4][4]
+            = { { r.x, u.x, f.x, 0 },
+                { r.y, u.y, f.y, 0 },
+                { r.z, u.z, f.z, 0 },
+                { -glm::dot(p, r), -glm::dot(p, u), -glm::dot(p, f), 1 } };
+        // The half width and height of the image at distance 1 (pinhole) or
+        // in world units (orthographic), from the ray through the top right
+        // corner of the image.
+        const gardner::Ray corner = camera.generate_ray(camera.width(), 0);
+        const glm::dvec3 off      = camera.is_orthographic() ? corner.o - p
+                                                             : corner.d - f;
+        const double hw = glm::dot(off, r), hh = glm::dot(off, u);
+        double proj[4][4];
+        if (camera.is_orthographic()) {
+            // ndc = (x/(2hw) + 1/2, -y/(2hh) + 1/2, z), w = 1
+            double q[4][4] = { { 0.5 / hw, 0, 0, 0 },
+                               { 0, -0.5 / hh, 0, 0 },
+                               { 0, 0, 1, 0 },
+                               { 0.5, 0.5, 0, 1 } };
+            std::memcpy(proj, q, sizeof(q));
         } else {
-            size_t overrides = 0;
-            for (const EllipsoidDesc& e : l.ellipsoids)
-                overrides += e.has_overrides;
-            text = "type=" + l.type
-                   + " count=" + std::to_string(l.ellipsoids.size())
-                   + " with_overrides=" + std::to_string(overrides) + " ";
+            // ndc·w = (x/(2hw) + z/2, -y/(2hh) + z/2, 1), w = z
+            double q[4][4] = { { 0.5 / hw, 0, 0, 0 },
+                               { 0, -0.5 / hh, 0, 0 },
+                               { 0.5, 0.5, 0, 1 },
+                               { 0, 0, 1, 0 } };
+            std::memcpy(proj, q, sizeof(q));
         }
-        if (!l.preset.empty())
-            text = "preset=" + l.preset + " " + text;
-        m.attribute("composite:layer:" + l.name,
-                    text + gardner::to_string(l.params));
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) {
+                double ndc = 0;
+                for (int k = 0; k < 4; ++k)
+                    ndc += m[i][k] * proj[k][j];
+                world_to_camera[4 * i + j] = float(m[i][j]);
+                world_to_ndc[4 * i + j]    = float(ndc);
+            }
     }
-    m.attribute("composite:layers", names);
-    return m;
-}
 
-/// The colour settings: the command line's, else the scene's.
-RunError
-make_color(const Options& o, const FramePlan& plan,
-           std::unique_ptr<ColorPipeline>& color)
-{
-    ColorSettings cs = o.color;
-    auto pick        = [](std::string& value, std::string& from,
-                   const std::string& scene_value, const char* path) {
-        if (value.empty() && !scene_value.empty()) {
-            value = scene_value;
-            from  = path;
-        }
-    };
-    const ColorDesc& sc = plan.scene.color;
-    pick(cs.working_space, cs.working_space_from, sc.working_space,
-         "color.working_space");
-    pick(cs.display, cs.display_from, sc.display, "color.display");
-    pick(cs.view, cs.view_from, sc.view, "color.view");
-    pick(cs.look, cs.look_from, sc.look, "color.look");
-    cs.display_outputs = plan.want_display;
-    std::string err;
-    color = ColorPipeline::Create(cs, &err);
-    if (!color)
-        return RunError::failure(scene_name(o) + ": " + err);
-    return {};
-}
-
-/// The background plate and the renderer.
-RunError
-make_renderer(const Options& o, const FramePlan& plan,
-              const ColorPipeline& color, std::unique_ptr<Renderer>& renderer)
-{
-    // The estimate counted a plate's source as one frame of float RGBA;
-    // its real size is known only from its header: what the limit leaves.
-    const Scene& scene = plan.scene;
-    Background bg;
-    const uint64_t plate_source
-        = scene.background.image.empty()
-              ? 0
-              : uint64_t(scene.camera.width) * scene.camera.height * 4 * 4;
-    std::string err = prepare_background(
-        scene.background, color, scene.camera.width, scene.camera.height,
-        plan.limit - plan.need + plate_source, bg);
-    if (!err.empty())
-        return RunError::failure(scene_name(o) + ": " + err);
-    renderer = Renderer::Create(scene, std::move(bg), &err);
-    if (!renderer)
-        return RunError::failure(scene_name(o) + ": " + err);
-    return {};
-}
-
-/// OpenEXR's worldToCamera and worldToNDC of `camera` (Imath's row-vector
-/// convention, p' = p·M).  Camera space is OpenEXR's: left-handed, origin
-/// at the camera, +x right, +y up, +z the viewing direction.  NDC is the
-/// display window's: (0, 0) its top left corner, (1, 1) its bottom right;
-/// the third coordinate is 1/z for a pinhole and z for an orthographic
-/// camera, so that the matrix is invertible.
-void
-camera_matrices(const gardner::Camera& camera, float world_to_camera[16],
-                float world_to_ndc[16])
-{
-    const glm::dvec3 p = camera.position(), r = camera.right(), u = camera.up(),
-                     f = camera.forward();
-    double m[4][4]     = {{r.x, u.x, f.x, 0},
-                          {r.y, u.y, f.y, 0},
-                          {r.z, u.z, f.z, 0},
-                          {-glm::dot(p, r), -glm::dot(p, u), -glm::dot(p, f), 1}};
-    // The half width and height of the image at distance 1 (pinhole) or
-    // in world units (orthographic), from the ray through the top right
-    // corner of the image.
-    const gardner::Ray corner = camera.generate_ray(camera.width(), 0);
-    const glm::dvec3 off
-        = camera.is_orthographic() ? corner.o - p : corner.d - f;
-    const double hw = glm::dot(off, r), hh = glm::dot(off, u);
-    double proj[4][4];
-    if (camera.is_orthographic()) {
-        // ndc = (x/(2hw) + 1/2, -y/(2hh) + 1/2, z), w = 1
-        double q[4][4] = {{0.5 / hw, 0, 0, 0},
-                          {0, -0.5 / hh, 0, 0},
-                          {0, 0, 1, 0},
-                          {0.5, 0.5, 0, 1}};
-        std::memcpy(proj, q, sizeof(q));
-    } else {
-        // ndc·w = (x/(2hw) + z/2, -y/(2hh) + z/2, 1), w = z
-        double q[4][4] = {{0.5 / hw, 0, 0, 0},
-                          {0, -0.5 / hh, 0, 0},
-                          {0.5, 0.5, 0, 1},
-                          {0, 0, 1, 0}};
-        std::memcpy(proj, q, sizeof(q));
-    }
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-            double ndc = 0;
-            for (int k = 0; k < 4; ++k)
-                ndc += m[i][k] * proj[k][j];
-            world_to_camera[4 * i + j] = float(m[i][j]);
-            world_to_ndc[4 * i + j]    = float(ndc);
-        }
-}
-
-} // namespace
+}  // namespace
 
 /// Counted in 64 bits: width and height are at most 65536 (2³² pixels), so
 /// a product could overflow only with about 2²⁸ layers, far more than a
@@ -211,16 +210,16 @@ uint64_t
 estimate_memory(const Scene& scene, const PixelRect& region,
                 const std::vector<OutputFile>& files, bool half)
 {
-    const uint64_t pixels
-        = uint64_t(region.x1 - region.x0) * uint64_t(region.y1 - region.y0);
+    const uint64_t pixels = uint64_t(region.x1 - region.x0)
+                            * uint64_t(region.y1 - region.y0);
     bool want_exr = false, want_display = false;
     for (const OutputFile& f : files)
         (f.exr ? want_exr : want_display) = true;
     uint64_t bytes = 0;
-    if (want_exr) // colour channels half or float, Z float
-        bytes
-            += pixels
-               * ((4 + 4 * uint64_t(scene.layers.size())) * (half ? 2 : 4) + 4);
+    if (want_exr)  // colour channels half or float, Z float
+        bytes += pixels
+                 * ((4 + 4 * uint64_t(scene.layers.size())) * (half ? 2 : 4)
+                    + 4);
     // Display outputs: float RGBA, then a JPEG's float RGB or the writer's
     // 8- or 16-bit copy.
     if (want_display)
@@ -270,7 +269,7 @@ load_frame_scene(const Options& o, const Json& document,
 RunError
 frame_region(const Options& o, int W, int H, PixelRect& part)
 {
-    part = {0, W, 0, H};
+    part = { 0, W, 0, H };
     std::string why;
     if (o.tiles) {
         why = tile_rect(o.tile, o.tiles, W, H, part);
@@ -297,8 +296,8 @@ plan_frame(const Options& o, const Json& document, const std::string& base_dir,
     if (RunError e = frame_region(o, cam.width, cam.height, plan.region))
         return e;
     const PixelRect& r = plan.region;
-    const bool partial
-        = r.x0 != 0 || r.y0 != 0 || r.x1 != cam.width || r.y1 != cam.height;
+    const bool partial = r.x0 != 0 || r.y0 != 0 || r.x1 != cam.width
+                         || r.y1 != cam.height;
     std::set<std::string> seen;
     for (const std::string& path : job.paths) {
         OutputFile f;
@@ -334,104 +333,105 @@ plan_frame(const Options& o, const Json& document, const std::string& base_dir,
 
 namespace {
 
-/// "frame 12: " in a sequence, else nothing.
-std::string
-frame_label(int frame)
-{
-    return frame >= 0 ? "frame " + std::to_string(frame) + ": " : std::string();
-}
-
-/// A frame's pixels as its outputs want them: the EXR's own layout and,
-/// for display outputs, the composite's premultiplied RGBA in the working
-/// space.  Each finished row goes straight into both: no full float image.
-struct FramePixels {
-    std::unique_ptr<ExrImage> exr;
-    PixelBuffer display;
-};
-
-void
-render_pixels(const Options& o, const FramePlan& plan, const Renderer& renderer,
-              int frame, FramePixels& px)
-{
-    const PixelRect& region = plan.region;
-    Progress progress(stderr,
-                      resolve_progress_mode(o.progress, o.quiet, o.verbose,
-                                            isatty(fileno(stderr))),
-                      "gardner-composite: " + frame_label(frame));
-    RenderOptions ro;
-    ro.threads = o.threads;
-    ro.samples = o.samples;
-    ro.region  = region;
-    if (progress.active())
-        ro.progress = [&progress](int done, int total) {
-            progress.update(done, total);
-        };
-    const int W = region.x1 - region.x0, H = region.y1 - region.y0;
-    const int nch = renderer.nchannels();
-    if (plan.want_exr)
-        px.exr = std::make_unique<ExrImage>(
-            region, renderer.width(), renderer.height(),
-            renderer.channel_names(), o.type == OIIO::TypeDesc::HALF,
-            o.far_depth);
-    if (plan.want_display)
-        px.display.allocate(size_t(W) * H * 4);
-    renderer.render(ro, [&](int j, const float* row) {
-        if (px.exr)
-            px.exr->store_row(j, row);
-        if (plan.want_display)
-            for (int i = 0; i < W; ++i)
-                std::copy(row + size_t(i) * nch, row + size_t(i) * nch + 4,
-                          px.display.data()
-                              + (size_t(j - region.y0) * W + i) * 4);
-    });
-    progress.finish();
-}
-
-/// Every output to its temporary, then all renamed into place; on failure
-/// none is (OutputSet removes the temporaries).
-RunError
-write_outputs(const Options& o, FramePlan& plan, const ColorPipeline& color,
-              const Renderer& renderer, const FrameJob& job, FramePixels& px)
-{
-    OIIO::ParamValueList meta = metadata(plan.scene, color, o);
-    if (job.frame >= 0)
-        meta.attribute("composite:frame", job.frame);
-    meta.attribute("composite:time", gardner::format_number(job.time));
-    ExrHeaderExtras extras;
-    extras.camera = true;
-    camera_matrices(renderer.camera(), extras.world_to_camera,
-                    extras.world_to_ndc);
-    if (job.frame >= 0)
-        extras.fps = o.fps;
-    extras.has_chromaticities = color.chromaticities(extras.chromaticities);
-
-    const int W = plan.region.x1 - plan.region.x0;
-    const int H = plan.region.y1 - plan.region.y0;
-    OutputSet outputs(std::move(plan.files));
-    if (plan.want_display)
-        color.to_display(px.display.data(), size_t(W) * H);
-    for (OutputFile& f : outputs.files()) {
-        std::string why;
-        if (f.exr) {
-            why = outputs.write_exr(f, *px.exr, o.compression, meta, extras);
-        } else {
-            OIIO::ParamValueList m = meta;
-            m.attribute("composite:display", color.display());
-            m.attribute("composite:view", color.view());
-            if (!color.look().empty())
-                m.attribute("composite:look", color.look());
-            why = outputs.write_display(f, px.display.data(), W, H, m);
-        }
-        if (!why.empty())
-            return RunError::failure("-o " + f.path + ": " + why);
+    /// "frame 12: " in a sequence, else nothing.
+    std::string frame_label(int frame)
+    {
+        return frame >= 0 ? "frame " + std::to_string(frame) + ": "
+                          : std::string();
     }
-    std::string why = outputs.commit();
-    if (!why.empty())
-        return RunError::failure(why);
-    return {};
-}
 
-} // namespace
+    /// A frame's pixels as its outputs want them: the EXR's own layout and,
+    /// for display outputs, the composite's premultiplied RGBA in the working
+    /// space.  Each finished row goes straight into both: no full float image.
+    struct FramePixels {
+        std::unique_ptr<ExrImage> exr;
+        PixelBuffer display;
+    };
+
+    void render_pixels(const Options& o, const FramePlan& plan,
+                       const Renderer& renderer, int frame, FramePixels& px)
+    {
+        const PixelRect& region = plan.region;
+        Progress progress(stderr,
+                          resolve_progress_mode(o.progress, o.quiet, o.verbose,
+                                                isatty(fileno(stderr))),
+                          "gardner-composite: " + frame_label(frame));
+        RenderOptions ro;
+        ro.threads = o.threads;
+        ro.samples = o.samples;
+        ro.region  = region;
+        if (progress.active())
+            ro.progress = [&progress](int done, int total) {
+                progress.update(done, total);
+            };
+        const int W = region.x1 - region.x0, H = region.y1 - region.y0;
+        const int nch = renderer.nchannels();
+        if (plan.want_exr)
+            px.exr = std::make_unique<ExrImage>(region, renderer.width(),
+                                                renderer.height(),
+                                                renderer.channel_names(),
+                                                o.type == OIIO::TypeDesc::HALF,
+                                                o.far_depth);
+        if (plan.want_display)
+            px.display.allocate(size_t(W) * H * 4);
+        renderer.render(ro, [&](int j, const float* row) {
+            if (px.exr)
+                px.exr->store_row(j, row);
+            if (plan.want_display)
+                for (int i = 0; i < W; ++i)
+                    std::copy(row + size_t(i) * nch, row + size_t(i) * nch + 4,
+                              px.display.data()
+                                  + (size_t(j - region.y0) * W + i) * 4);
+        });
+        progress.finish();
+    }
+
+    /// Every output to its temporary, then all renamed into place; on failure
+    /// none is (OutputSet removes the temporaries).
+    RunError write_outputs(const Options& o, FramePlan& plan,
+                           const ColorPipeline& color, const Renderer& renderer,
+                           const FrameJob& job, FramePixels& px)
+    {
+        OIIO::ParamValueList meta = metadata(plan.scene, color, o);
+        if (job.frame >= 0)
+            meta.attribute("composite:frame", job.frame);
+        meta.attribute("composite:time", gardner::format_number(job.time));
+        ExrHeaderExtras extras;
+        extras.camera = true;
+        camera_matrices(renderer.camera(), extras.world_to_camera,
+                        extras.world_to_ndc);
+        if (job.frame >= 0)
+            extras.fps = o.fps;
+        extras.has_chromaticities = color.chromaticities(extras.chromaticities);
+
+        const int W = plan.region.x1 - plan.region.x0;
+        const int H = plan.region.y1 - plan.region.y0;
+        OutputSet outputs(std::move(plan.files));
+        if (plan.want_display)
+            color.to_display(px.display.data(), size_t(W) * H);
+        for (OutputFile& f : outputs.files()) {
+            std::string why;
+            if (f.exr) {
+                why = outputs.write_exr(f, *px.exr, o.compression, meta,
+                                        extras);
+            } else {
+                OIIO::ParamValueList m = meta;
+                m.attribute("composite:display", color.display());
+                m.attribute("composite:view", color.view());
+                if (!color.look().empty())
+                    m.attribute("composite:look", color.look());
+                why = outputs.write_display(f, px.display.data(), W, H, m);
+            }
+            if (!why.empty())
+                return RunError::failure("-o " + f.path + ": " + why);
+        }
+        std::string why = outputs.commit();
+        if (!why.empty())
+            return RunError::failure(why);
+        return {};
+    }
+
+}  // namespace
 
 RunError
 render_frame(const Options& o, const Json& document,
@@ -475,4 +475,4 @@ render_frame(const Options& o, const Json& document,
     return {};
 }
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

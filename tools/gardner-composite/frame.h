@@ -25,19 +25,19 @@ namespace gardner::composite {
 /// What went wrong and the exit status it calls for: 2 for a bad command
 /// line, 1 for anything else; 0 (false) when nothing did.
 struct RunError {
-    std::string message; ///< without the program's name
+    std::string message;  ///< without the program's name
     int status = 0;
     explicit operator bool() const { return status != 0; }
 
-    static RunError usage(const std::string& why) { return {why, 2}; }
-    static RunError failure(const std::string& why) { return {why, 1}; }
+    static RunError usage(const std::string& why) { return { why, 2 }; }
+    static RunError failure(const std::string& why) { return { why, 1 }; }
 };
 
 /// One frame to render.
 struct FrameJob {
-    double time = 0;                ///< seconds: the keyframes' time
-    int frame   = -1;               ///< the frame number; -1 outside a sequence
-    std::vector<std::string> paths; ///< the -o names, frame number in
+    double time = 0;   ///< seconds: the keyframes' time
+    int frame   = -1;  ///< the frame number; -1 outside a sequence
+    std::vector<std::string> paths;  ///< the -o names, frame number in
     /// Seconds spent before this frame (parsing the scene text once for
     /// every frame), added to the setup time that -v reports.
     double setup_seconds = 0;
@@ -50,42 +50,48 @@ struct FramePlan {
     PixelRect region;
     std::vector<OutputFile> files;
     bool want_exr = false, want_display = false;
-    uint64_t need = 0, limit = 0; ///< bytes: estimated, allowed
+    uint64_t need = 0, limit = 0;  ///< bytes: estimated, allowed
 };
 
 /// The memory a render of `scene` needs, in bytes: the large buffers only
 /// (the EXR's pixels, `half` or float, the display image, a background
 /// plate and, while it is read, its source).
-uint64_t estimate_memory(const Scene& scene, const PixelRect& region,
-                         const std::vector<OutputFile>& files, bool half);
+uint64_t
+estimate_memory(const Scene& scene, const PixelRect& region,
+                const std::vector<OutputFile>& files, bool half);
 
 /// The default of --max-memory: half of the physical memory.
-uint64_t default_memory_limit();
+uint64_t
+default_memory_limit();
 
 /// The scene as messages name it: the file, or "default scene".
-std::string scene_name(const Options& options);
+std::string
+scene_name(const Options& options);
 
 /// The scene of `document` at `time`, with --res applied; the error names
 /// the scene (and the frame, `frame` >= 0).
-RunError load_frame_scene(const Options& options, const Json& document,
-                          const std::string& base_dir, double time, int frame,
-                          Scene& scene);
+RunError
+load_frame_scene(const Options& options, const Json& document,
+                 const std::string& base_dir, double time, int frame,
+                 Scene& scene);
 
 /// The pixels to render: --region, tile I of --tile's grid, or the whole
 /// W×H frame; a bad --region or --tile is a usage error.
-RunError frame_region(const Options& options, int W, int H, PixelRect& part);
+RunError
+frame_region(const Options& options, int W, int H, PixelRect& part);
 
 /// Plan `job` into `plan` (reset first): the scene, the region, each
 /// output checked (plan_output(), which probes its folder) and the memory
 /// estimate against --max-memory.
-RunError plan_frame(const Options& options, const Json& document,
-                    const std::string& base_dir, const FrameJob& job,
-                    FramePlan& plan);
+RunError
+plan_frame(const Options& options, const Json& document,
+           const std::string& base_dir, const FrameJob& job, FramePlan& plan);
 
 /// Plan, render and write `job`: every output to its temporary, then all
 /// renamed into place (output.h), or none.  -v (or a terminal) gets a
 /// summary line with the times.
-RunError render_frame(const Options& options, const Json& document,
-                      const std::string& base_dir, const FrameJob& job);
+RunError
+render_frame(const Options& options, const Json& document,
+             const std::string& base_dir, const FrameJob& job);
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -45,14 +45,18 @@ constexpr size_t kMaxSceneBytes = size_t(256) << 20;
 /// Parse JSON text in time linear in its size; syntax errors, duplicate
 /// keys, numbers beyond a double and nesting deeper than kMaxJsonDepth
 /// become SceneError naming the line and column, or the path of the value.
-Json parse_json(const std::string& text);
+Json
+parse_json(const std::string& text);
 
 /// Short description of a value for messages: `"wide"`, `[1,2]`, `true`.
-std::string describe(const Json& value);
+std::string
+describe(const Json& value);
 
 /// `path` joined with `key` or `[index]`.
-std::string child_path(const std::string& path, const std::string& key);
-std::string child_path(const std::string& path, size_t index);
+std::string
+child_path(const std::string& path, const std::string& key);
+std::string
+child_path(const std::string& path, size_t index);
 
 /// One JSON object being read: each key read is marked, and finish()
 /// refuses the keys nobody read, listing what is accepted.
@@ -90,34 +94,41 @@ private:
 
 /// \name Typed reads; each throws SceneError("<path>: expected ...").
 /// @{
-double read_number(const Json& v, const std::string& path);
+double
+read_number(const Json& v, const std::string& path);
 /// A number of a key of the key table (keys.h), in the key's range, refused
 /// in the table's words: "camera.pitch: 95 is out of range; expected a
 /// number of degrees in [-90, 90]".
-double read_key_number(const Json& v, const std::string& path,
-                       const KeyDesc& key);
+double
+read_key_number(const Json& v, const std::string& path, const KeyDesc& key);
 /// An integer of a key of the key table, in the key's range:
 /// "layers[0].count: 0 is out of range; expected an integer in [1, 4096]".
-int64_t read_key_integer(const Json& v, const std::string& path,
-                         const KeyDesc& key);
-bool read_bool(const Json& v, const std::string& path);
-std::string read_string(const Json& v, const std::string& path);
+int64_t
+read_key_integer(const Json& v, const std::string& path, const KeyDesc& key);
+bool
+read_bool(const Json& v, const std::string& path);
+std::string
+read_string(const Json& v, const std::string& path);
 /// Three numbers [x, y, z].
-glm::dvec3 read_vec3(const Json& v, const std::string& path,
-                     const std::string& expected = "three numbers [x, y, z]");
+glm::dvec3
+read_vec3(const Json& v, const std::string& path,
+          const std::string& expected = "three numbers [x, y, z]");
 /// @}
 
 /// The entry of key `name` in `section` of the key table; a name missing
 /// from the table is a bug, and throws std::logic_error.
-const KeyDesc& scene_key(const char* section, const char* name);
+const KeyDesc&
+scene_key(const char* section, const char* name);
 
 /// The names of `section`'s keys, comma-separated, for finish().
-std::string scene_key_list(const char* section);
+std::string
+scene_key_list(const char* section);
 
 /// A model value as the text set_param() reads: a number as its shortest
 /// round-trip text, an array of numbers as `x,y,z`, a string as itself.
 /// A string that spells a number is refused (wrong type): model values in
 /// a scene are JSON numbers, strings are for words (`auto`, `fade`).
-std::string model_value_text(const Json& v, const std::string& path);
+std::string
+model_value_text(const Json& v, const std::string& path);
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

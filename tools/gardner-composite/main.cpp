@@ -43,7 +43,7 @@ add_plugin_paths()
     std::string path;
     OIIO::getattribute("plugin_searchpath", path);
     const char* env = std::getenv("OIIO_LIBRARY_PATH");
-    for (const std::string& list : {path, std::string(env ? env : "")}) {
+    for (const std::string& list : { path, std::string(env ? env : "") }) {
         size_t start = 0;
         while (start <= list.size()) {
             size_t end = list.find_first_of(":;", start);
@@ -58,7 +58,8 @@ add_plugin_paths()
         OIIO::Sysutil::this_program_path());
     if (dir.empty())
         return;
-    for (const char* rel : {"/../../plugins", "/../lib/OpenImageIO-plugins"}) {
+    for (const char* rel :
+         { "/../../plugins", "/../lib/OpenImageIO-plugins" }) {
         char real[4096];
         if (realpath((dir + rel).c_str(), real) && has_plugin(real)) {
             OIIO::attribute("plugin_searchpath",
@@ -68,7 +69,7 @@ add_plugin_paths()
     }
 }
 
-} // namespace
+}  // namespace
 
 int
 main(int argc, char** argv)
@@ -91,6 +92,7 @@ main(int argc, char** argv)
     if (o.threads > 0)
         OIIO::attribute("threads", o.threads);
     if (RunError e = run(o))
-        gardner::tools::fatal(e.message, e.status); // 2: a bad --region, --tile
+        gardner::tools::fatal(e.message,
+                              e.status);  // 2: a bad --region, --tile
     return 0;
 }

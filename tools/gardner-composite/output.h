@@ -25,10 +25,10 @@ namespace gardner::composite {
 
 /// One `-o` of the command line.
 struct OutputFile {
-    std::string path;   ///< as given
-    bool exr = false;   ///< scene-linear OpenEXR, else display-referred
-    std::string format; ///< OpenImageIO format name: openexr, png, ...
-    std::string temp;   ///< the temporary file while it is being written
+    std::string path;    ///< as given
+    bool exr = false;    ///< scene-linear OpenEXR, else display-referred
+    std::string format;  ///< OpenImageIO format name: openexr, png, ...
+    std::string temp;    ///< the temporary file while it is being written
 };
 
 /// Check `path` before anything is rendered: a known extension (.exr, .png,
@@ -38,8 +38,8 @@ struct OutputFile {
 /// really takes a new file), and the temporaries of this output that a
 /// killed run left (`.NAME.tmp-PID-N` whose process is gone) are removed.
 /// Returns an empty string or the reason.
-std::string plan_output(const std::string& path, OutputFile& out,
-                        bool probe = true);
+std::string
+plan_output(const std::string& path, OutputFile& out, bool probe = true);
 
 /// The outputs of one run.  Files are written to temporaries; commit()
 /// renames them all into place; the destructor removes whatever was not
@@ -74,4 +74,4 @@ private:
     std::vector<OutputFile> m_files;
 };
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -26,11 +26,11 @@ tile_rect(int tile, int tiles, int width, int height, PixelRect& out)
     int rows, cols;
     tile_grid(tiles, rows, cols);
     const int r = (tile - 1) / cols, c = (tile - 1) % cols;
-    auto edge   = [](int size, int k, int n) {
+    auto edge = [](int size, int k, int n) {
         return int(int64_t(size) * k / n);
     };
-    out = {edge(width, c, cols), edge(width, c + 1, cols),
-           edge(height, r, rows), edge(height, r + 1, rows)};
+    out = { edge(width, c, cols), edge(width, c + 1, cols),
+            edge(height, r, rows), edge(height, r + 1, rows) };
     if (out.empty())
         return "the " + std::to_string(rows) + "x" + std::to_string(cols)
                + " grid of a " + std::to_string(width) + "x"
@@ -47,7 +47,7 @@ parse_region(const std::string& text, int width, int height, PixelRect& out)
     for (int k = 0; ok && k < 4; ++k)
         ok = v[k] == std::floor(v[k]) && std::fabs(v[k]) <= 65536;
     if (ok) {
-        out = {int(v[0]), int(v[2]), int(v[1]), int(v[3])};
+        out = { int(v[0]), int(v[2]), int(v[1]), int(v[3]) };
         ok  = v[0] >= 0 && v[1] >= 0 && v[2] <= width && v[3] <= height
              && !out.empty();
     }
@@ -59,4 +59,4 @@ parse_region(const std::string& text, int width, int height, PixelRect& out)
            + "x" + std::to_string(height) + ")";
 }
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -26,41 +26,39 @@ namespace gardner::composite {
 
 namespace {
 
-constexpr int kTile = 16; ///< bin size in pixels
+    constexpr int kTile = 16;  ///< bin size in pixels
 
-/// tan(vfov/2)·aspect and tan(vfov/2) (pinhole), or half the view's width
-/// and height (orthographic), from the camera's own ray differentials.
-void
-half_extents(const Camera& camera, double& half_w, double& half_h)
-{
-    Ray r  = camera.generate_ray(0, 0);
-    bool o = camera.is_orthographic();
-    half_w = glm::length(o ? r.dodu : r.dddu) * camera.width() / 2;
-    half_h = glm::length(o ? r.dodv : r.dddv) * camera.height() / 2;
-}
-
-/// [lo, hi] in image-plane units to a pixel range along an axis of `n`
-/// pixels, one pixel of margin either side.
-void
-to_pixels(double lo, double hi, int n, int& p0, int& p1)
-{
-    lo = std::max(lo, -1.0);
-    hi = std::min(hi, double(n) + 1);
-    if (!(lo <= hi)) {
-        p0 = p1 = 0;
-        return;
+    /// tan(vfov/2)·aspect and tan(vfov/2) (pinhole), or half the view's width
+    /// and height (orthographic), from the camera's own ray differentials.
+    void half_extents(const Camera& camera, double& half_w, double& half_h)
+    {
+        Ray r  = camera.generate_ray(0, 0);
+        bool o = camera.is_orthographic();
+        half_w = glm::length(o ? r.dodu : r.dddu) * camera.width() / 2;
+        half_h = glm::length(o ? r.dodv : r.dddv) * camera.height() / 2;
     }
-    p0 = std::max(0, int(std::floor(lo)) - 1);
-    p1 = std::min(n, int(std::floor(hi)) + 2);
-}
 
-} // namespace
+    /// [lo, hi] in image-plane units to a pixel range along an axis of `n`
+    /// pixels, one pixel of margin either side.
+    void to_pixels(double lo, double hi, int n, int& p0, int& p1)
+    {
+        lo = std::max(lo, -1.0);
+        hi = std::min(hi, double(n) + 1);
+        if (!(lo <= hi)) {
+            p0 = p1 = 0;
+            return;
+        }
+        p0 = std::max(0, int(std::floor(lo)) - 1);
+        p1 = std::min(n, int(std::floor(hi)) + 2);
+    }
+
+}  // namespace
 
 PixelRect
 screen_bounds(const Ellipsoid& e, const Camera& camera)
 {
     const int W = camera.width(), H = camera.height();
-    PixelRect all {0, W, 0, H};
+    PixelRect all { 0, W, 0, H };
     double half_w, half_h;
     half_extents(camera, half_w, half_h);
     // The ellipsoid is {p : (p-c)ᵀ S⁻¹ (p-c) <= 1}, S = -Q(c)·A⁻¹; its
@@ -73,7 +71,7 @@ screen_bounds(const Ellipsoid& e, const Camera& camera)
     double cF = glm::dot(F, oc), cR = glm::dot(R, oc), cU = glm::dot(U, oc);
     double SFF = glm::dot(F, S * F), SRR = glm::dot(R, S * R),
            SUU = glm::dot(U, S * U);
-    double aR0, aR1, aU0, aU1; // image-plane extents along right and up
+    double aR0, aR1, aU0, aU1;  // image-plane extents along right and up
     if (camera.is_orthographic()) {
         aR0 = cR - std::sqrt(SRR);
         aR1 = cR + std::sqrt(SRR);
@@ -82,9 +80,9 @@ screen_bounds(const Ellipsoid& e, const Camera& camera)
     } else {
         double reach = std::sqrt(SFF);
         if (cF + reach <= 0)
-            return {}; // wholly behind the eye's plane: no ray meets it
+            return {};  // wholly behind the eye's plane: no ray meets it
         if (cF - reach <= 1e-9 * reach)
-            return all; // reaches behind the eye: no bounded silhouette
+            return all;  // reaches behind the eye: no bounded silhouette
         // The plane through the eye containing the image column a = a0 has
         // normal n = R - a0·F; it touches the ellipsoid when
         // (n·(c-O))² = nᵀSn, a quadratic in a0 whose roots bound the
@@ -133,8 +131,8 @@ sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
         if (!(disc > 0 && alpha > 0))
             continue;
         double root = std::sqrt(disc);
-        double lo = std::max(0.0, (-beta - root) / alpha),
-               hi = (-beta + root) / alpha;
+        double lo   = std::max(0.0, (-beta - root) / alpha),
+               hi   = (-beta + root) / alpha;
         if (hi > lo)
             chords.emplace_back(lo, hi);
     }
@@ -163,86 +161,87 @@ void
 apply_haze(double distance, double visibility, const glm::dvec3& color,
            double* rgba)
 {
-    double tau = std::exp(-distance / visibility); // Koschmieder
+    double tau = std::exp(-distance / visibility);  // Koschmieder
     for (int k = 0; k < 3; ++k)
         rgba[k] = rgba[k] * tau + color[k] * rgba[3] * (1 - tau);
 }
 
 namespace {
 
-/// The texture point and footprint for a hit at P with differentials
-/// dPdu, dPdv under a texture rotation R about `pivot`: P' = Rᵀ(P - pivot)
-/// + pivot, the differentials turned alike.
-void
-turn_texture(const glm::dmat3& R, const glm::dvec3& pivot, glm::dvec3& P,
-             glm::dvec3& dPdu, glm::dvec3& dPdv)
-{
-    glm::dmat3 Rt = glm::transpose(R);
-    P             = Rt * (P - pivot) + pivot;
-    dPdu          = Rt * dPdu;
-    dPdv          = Rt * dPdv;
-}
-
-/// For each ellipsoid i of one shadow group (centres c, matrices S of
-/// (p-c)ᵀS⁻¹(p-c) <= 1), the group's ellipsoids that can meet a sun ray
-/// from a point of i: their shadows on the plane across L overlap i's
-/// (discs of radius sqrt(trace S) about the projected centres, binned in
-/// a grid of cells as wide as the largest disc, so only neighbouring
-/// cells are searched), and they reach further towards the sun than i's
-/// lowest point along L.  i itself is always one.
-std::vector<std::vector<int>>
-sun_candidates(const std::vector<const Ellipsoid*>& group, const glm::dvec3& L)
-{
-    const size_t n = group.size();
-    glm::dvec3 e1  = glm::normalize(
-        glm::cross(L, std::fabs(L.z) < 0.9 ? glm::dvec3(0, 0, 1)
-                                           : glm::dvec3(1, 0, 0)));
-    glm::dvec3 e2 = glm::cross(L, e1);
-    std::vector<double> u(n), v(n), a(n), r(n), h(n);
-    double cell = 0;
-    for (size_t k = 0; k < n; ++k) {
-        const Quadric& Q = group[k]->quadric();
-        glm::dvec3 c     = group[k]->center();
-        glm::dmat3 S     = -Q.eval(c) * glm::inverse(Q.A());
-        u[k]             = glm::dot(c, e1);
-        v[k]             = glm::dot(c, e2);
-        a[k]             = glm::dot(c, L);
-        r[k]             = std::sqrt(std::max(0.0, S[0][0] + S[1][1] + S[2][2]));
-        h[k]             = std::sqrt(std::max(0.0, glm::dot(L, S * L)));
-        cell             = std::max(cell, 2 * r[k]);
+    /// The texture point and footprint for a hit at P with differentials
+    /// dPdu, dPdv under a texture rotation R about `pivot`: P' = Rᵀ(P - pivot)
+    /// + pivot, the differentials turned alike.
+    void turn_texture(const glm::dmat3& R, const glm::dvec3& pivot,
+                      glm::dvec3& P, glm::dvec3& dPdu, glm::dvec3& dPdv)
+    {
+        glm::dmat3 Rt = glm::transpose(R);
+        P             = Rt * (P - pivot) + pivot;
+        dPdu          = Rt * dPdu;
+        dPdv          = Rt * dPdv;
     }
-    std::map<std::pair<int64_t, int64_t>, std::vector<int>> grid;
-    auto at = [&](double x) { return int64_t(std::floor(x / cell)); };
-    for (size_t k = 0; k < n; ++k)
-        grid[{at(u[k]), at(v[k])}].push_back(int(k));
-    std::vector<std::vector<int>> out(n);
-    for (size_t i = 0; i < n; ++i) {
-        int64_t cu = at(u[i]), cv = at(v[i]);
-        for (int64_t du = -1; du <= 1; ++du)
-            for (int64_t dv = -1; dv <= 1; ++dv) {
-                auto found = grid.find({cu + du, cv + dv});
-                if (found == grid.end())
-                    continue;
-                for (int j : found->second) {
-                    double dx = u[j] - u[i], dy = v[j] - v[i], rr = r[i] + r[j];
-                    if (dx * dx + dy * dy <= rr * rr
-                        && a[j] + h[j] >= a[i] - h[i])
-                        out[i].push_back(j);
+
+    /// For each ellipsoid i of one shadow group (centres c, matrices S of
+    /// (p-c)ᵀS⁻¹(p-c) <= 1), the group's ellipsoids that can meet a sun ray
+    /// from a point of i: their shadows on the plane across L overlap i's
+    /// (discs of radius sqrt(trace S) about the projected centres, binned in
+    /// a grid of cells as wide as the largest disc, so only neighbouring
+    /// cells are searched), and they reach further towards the sun than i's
+    /// lowest point along L.  i itself is always one.
+    std::vector<std::vector<int>>
+    sun_candidates(const std::vector<const Ellipsoid*>& group,
+                   const glm::dvec3& L)
+    {
+        const size_t n = group.size();
+        glm::dvec3 e1  = glm::normalize(
+             glm::cross(L, std::fabs(L.z) < 0.9 ? glm::dvec3(0, 0, 1)
+                                                : glm::dvec3(1, 0, 0)));
+        glm::dvec3 e2 = glm::cross(L, e1);
+        std::vector<double> u(n), v(n), a(n), r(n), h(n);
+        double cell = 0;
+        for (size_t k = 0; k < n; ++k) {
+            const Quadric& Q = group[k]->quadric();
+            glm::dvec3 c     = group[k]->center();
+            glm::dmat3 S     = -Q.eval(c) * glm::inverse(Q.A());
+            u[k]             = glm::dot(c, e1);
+            v[k]             = glm::dot(c, e2);
+            a[k]             = glm::dot(c, L);
+            r[k] = std::sqrt(std::max(0.0, S[0][0] + S[1][1] + S[2][2]));
+            h[k] = std::sqrt(std::max(0.0, glm::dot(L, S * L)));
+            cell = std::max(cell, 2 * r[k]);
+        }
+        std::map<std::pair<int64_t, int64_t>, std::vector<int>> grid;
+        auto at = [&](double x) { return int64_t(std::floor(x / cell)); };
+        for (size_t k = 0; k < n; ++k)
+            grid[{ at(u[k]), at(v[k]) }].push_back(int(k));
+        std::vector<std::vector<int>> out(n);
+        for (size_t i = 0; i < n; ++i) {
+            int64_t cu = at(u[i]), cv = at(v[i]);
+            for (int64_t du = -1; du <= 1; ++du)
+                for (int64_t dv = -1; dv <= 1; ++dv) {
+                    auto found = grid.find({ cu + du, cv + dv });
+                    if (found == grid.end())
+                        continue;
+                    for (int j : found->second) {
+                        double dx = u[j] - u[i], dy = v[j] - v[i],
+                               rr = r[i] + r[j];
+                        if (dx * dx + dy * dy <= rr * rr
+                            && a[j] + h[j] >= a[i] - h[i])
+                            out[i].push_back(j);
+                    }
                 }
-            }
-        std::sort(out[i].begin(), out[i].end());
+            std::sort(out[i].begin(), out[i].end());
+        }
+        return out;
     }
-    return out;
-}
 
-} // namespace
+}  // namespace
 
 /// One surface a ray meets, before shading: where along the ray and what.
 struct Renderer::Hit {
-    double s;  ///< ray parameter
-    int order; ///< ties in s: planes by layer, then ellipsoids by index
+    double s;   ///< ray parameter
+    int order;  ///< ties in s: planes by layer, then ellipsoids by index
     int layer;
-    int object; ///< index into m_objects, or -1 for the layer's plane
+    int object;  ///< index into m_objects, or -1 for the layer's plane
 };
 
 void
@@ -260,7 +259,7 @@ PixelBuffer::allocate(size_t count)
     if (!p)
         throw std::bad_alloc();
 #ifdef MADV_HUGEPAGE
-    madvise(p, bytes, MADV_HUGEPAGE); // a hint: failure changes nothing
+    madvise(p, bytes, MADV_HUGEPAGE);  // a hint: failure changes nothing
 #endif
     m_data.reset(static_cast<float*>(p));
     m_size = count;
@@ -298,8 +297,8 @@ Renderer::sees_plane(double altitude) const
     // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a corner
     // pixel: both factors are linear over the image.
     const int W = width(), H = height();
-    for (double py : {0.5, H - 0.5})
-        for (double px : {0.5, W - 0.5}) {
+    for (double py : { 0.5, H - 0.5 })
+        for (double px : { 0.5, W - 0.5 }) {
             Ray ray = m_camera.generate_ray(px, py);
             if ((altitude - ray.o.z) * ray.d.z > 0)
                 return true;
@@ -366,11 +365,11 @@ Renderer::add_layer(const LayerDesc& desc, int index,
         std::optional<LimbFunction> limb
             = LimbFunction::for_camera(ed.ellipsoid, m_camera);
         if (!limb)
-            continue; // model.md §7.1: a camera inside sees it absent
+            continue;  // model.md §7.1: a camera inside sees it absent
         PixelRect rect = screen_bounds(ed.ellipsoid, m_camera);
         if (rect.empty())
             continue;
-        Object o {ed.ellipsoid, *limb, index, layer.material, rect};
+        Object o { ed.ellipsoid, *limb, index, layer.material, rect };
         if (ed.has_overrides) {
             o.material = add_material(ed.params, ed.path, materials, error);
             if (o.material < 0)
@@ -445,9 +444,9 @@ Renderer::Create(const Scene& scene, Background background, std::string* error)
 std::vector<std::string>
 Renderer::channel_names() const
 {
-    std::vector<std::string> names = {"R", "G", "B", "A"};
+    std::vector<std::string> names = { "R", "G", "B", "A" };
     for (const Layer& l : m_layers)
-        for (const char* c : {".R", ".G", ".B", ".A"})
+        for (const char* c : { ".R", ".G", ".B", ".A" })
             names.push_back(l.name + c);
     names.push_back("Z");
     return names;
@@ -458,8 +457,7 @@ Renderer::background(int i, int j, const glm::dvec3& d) const
 {
     const Background& b = m_background;
     switch (b.kind) {
-    case BackgroundDesc::Kind::Color:
-        return b.color;
+    case BackgroundDesc::Kind::Color: return b.color;
     case BackgroundDesc::Kind::Gradient: {
         double up = std::max(0.0, d.z / glm::length(d));
         double t  = std::pow(up, b.exponent);
@@ -467,7 +465,7 @@ Renderer::background(int i, int j, const glm::dvec3& d) const
     }
     case BackgroundDesc::Kind::Image: {
         const float* p = &b.plate[(size_t(j) * b.plate_width + i) * 4];
-        return {p[0], p[1], p[2], p[3]};
+        return { p[0], p[1], p[2], p[3] };
     }
     }
     return b.color;
@@ -478,27 +476,27 @@ Renderer::color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
                    double T, double alpha, double* rgba, double sun) const
 {
     const glm::dvec3& L = m_sun_dir;
-    glm::dvec3 V        = -glm::normalize(d); // towards the eye
+    glm::dvec3 V        = -glm::normalize(d);  // towards the eye
     // shadow_density: the light reaching the point is sun × the sun's; the
     // ambient and texture terms stay (docs/look.md).
-    double Id = lambert(N, L) * sun;
-    double Is = phong(N, L, V, m.shading.shininess) * sun;
-    double I            = shade(m.shading, Id, Is, T); // eq. 8, It = T
-    glm::dvec3 c        = I * m.shading.color * m_sun_rgb;
+    double Id    = lambert(N, L) * sun;
+    double Is    = phong(N, L, V, m.shading.shininess) * sun;
+    double I     = shade(m.shading, Id, Is, T);  // eq. 8, It = T
+    glm::dvec3 c = I * m.shading.color * m_sun_rgb;
     for (int k = 0; k < 3; ++k)
-        rgba[k] = c[k] * alpha; // premultiplied (model.md §9)
+        rgba[k] = c[k] * alpha;  // premultiplied (model.md §9)
     rgba[3] = alpha;
 }
 
 /// A hit between the two halves of its shading: what its texture is
 /// evaluated at, and what finishing it needs besides T.
 struct Renderer::Surface {
-    glm::dvec3 N {0.0};  ///< the surface normal at the hit
-    glm::dvec3 Pt {0.0}; ///< the texture's point (planes: Pt.x, Pt.y)
+    glm::dvec3 N { 0.0 };   ///< the surface normal at the hit
+    glm::dvec3 Pt { 0.0 };  ///< the texture's point (planes: Pt.x, Pt.y)
     Footprint fp;
-    double sun   = 1; ///< shadow_density's transmittance of the sunlight
+    double sun   = 1;  ///< shadow_density's transmittance of the sunlight
     int material = 0;
-    bool three_d = false; ///< eval3d (ellipsoids) or eval2d (planes)
+    bool three_d = false;  ///< eval3d (ellipsoids) or eval2d (planes)
 };
 
 Ray
@@ -525,15 +523,15 @@ Renderer::find_hits(const Ray& ray, int i, int j, bool cull, int tile,
         if (!(m_layers[l].plane || m_layers[l].ground) || ray.d.z == 0)
             continue;
         if (m_layers[l].ground && !(ray.o.z > 0 && ray.d.z < 0))
-            continue; // the ground is seen from above only
+            continue;  // the ground is seen from above only
         double s = (m_layers[l].altitude - ray.o.z) / ray.d.z;
         if (s > 0 && std::isfinite(s))
-            hits.push_back({s, l, l, -1});
+            hits.push_back({ s, l, l, -1 });
     }
     auto test = [&](int k) {
         const Object& o = m_objects[k];
         if (std::optional<QuadricHit> q = o.ellipsoid.intersect(ray.o, ray.d))
-            hits.push_back({q->s_entry, nl + k, o.layer, k});
+            hits.push_back({ q->s_entry, nl + k, o.layer, k });
     };
     if (cull) {
         for (int k : m_tile_objects[tile]) {
@@ -600,7 +598,7 @@ Renderer::finish_hit(const Ray& ray, const Hit& h, const Surface& s, double T,
                      double s2, double* rgba) const
 {
     const Material& m = m_materials[s.material];
-    Ramp ramp         = widen_ramp({m.T1, m.T2, m.D}, m.widen, s2);
+    Ramp ramp         = widen_ramp({ m.T1, m.T2, m.D }, m.widen, s2);
     double alpha;
     if (h.object < 0) {
         // eq. 9; the ground is opaque (Gardner 1984's textured plane).
@@ -608,10 +606,10 @@ Renderer::finish_hit(const Ray& ray, const Hit& h, const Surface& s, double T,
                     ? 1.0
                     : 1 - translucency_plane(T, ramp.T1, ramp.D);
     } else {
-        double g = m_objects[h.object].limb.g(ray.o, ray.d); // model.md §7.1
+        double g = m_objects[h.object].limb.g(ray.o, ray.d);  // model.md §7.1
         alpha    = 1 - translucency_ellipsoid(T, g, ramp.T1, ramp.T2, ramp.D);
     }
-    color_of(m, s.N, ray.d, T, alpha, rgba, s.sun); // eq. 8
+    color_of(m, s.N, ray.d, T, alpha, rgba, s.sun);  // eq. 8
     if (m_haze)
         apply_haze(h.s * glm::length(ray.d), m_haze_visibility, m_haze_color,
                    rgba);
@@ -619,31 +617,29 @@ Renderer::finish_hit(const Ray& ray, const Hit& h, const Surface& s, double T,
 
 namespace {
 
-/// Whether a hit of the layer whose composite so far is L, behind the
-/// composite C, adds nothing: both are opaque and Z is already set.
-inline bool
-hidden(const double* C, const double* L, double dist)
-{
-    return C[3] == 1 && L[3] == 1 && dist != HUGE_VAL;
-}
-
-/// *over* (model.md §9): the premultiplied colour `c` of the next hit
-/// behind the composite C and its layer's L; Z, the distance `s_dist` of
-/// the nearest hit whose opacity passes 0.5, into `dist`.
-inline void
-composite_over(const double* c, double s_dist, double* C, double* L,
-               double& dist)
-{
-    double w = 1 - C[3], wl = 1 - L[3];
-    for (int k = 0; k < 4; ++k) {
-        C[k] += w * c[k];
-        L[k] += wl * c[k];
+    /// Whether a hit of the layer whose composite so far is L, behind the
+    /// composite C, adds nothing: both are opaque and Z is already set.
+    inline bool hidden(const double* C, const double* L, double dist)
+    {
+        return C[3] == 1 && L[3] == 1 && dist != HUGE_VAL;
     }
-    if (c[3] > 0.5 && dist == HUGE_VAL)
-        dist = s_dist;
-}
 
-} // namespace
+    /// *over* (model.md §9): the premultiplied colour `c` of the next hit
+    /// behind the composite C and its layer's L; Z, the distance `s_dist` of
+    /// the nearest hit whose opacity passes 0.5, into `dist`.
+    inline void composite_over(const double* c, double s_dist, double* C,
+                               double* L, double& dist)
+    {
+        double w = 1 - C[3], wl = 1 - L[3];
+        for (int k = 0; k < 4; ++k) {
+            C[k] += w * c[k];
+            L[k] += wl * c[k];
+        }
+        if (c[3] > 0.5 && dist == HUGE_VAL)
+            dist = s_dist;
+    }
+
+}  // namespace
 
 void
 Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
@@ -667,7 +663,7 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
         Surface sf;
         prepare_hit(ray, h, sf);
         const Material& m = m_materials[sf.material];
-        double s2       = 0; // σ² from the same weights as T (model.md §5.5)
+        double s2 = 0;  // σ² from the same weights as T (model.md §5.5)
         double* removed = m.widen > 0 ? &s2 : nullptr;
         double T        = sf.three_d
                               ? m.texture->eval3d(sf.Pt, sf.fp, removed)
@@ -687,9 +683,9 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
 struct Renderer::RowScratch {
     struct Sample {
         Ray ray;
-        int begin = 0, end = 0; ///< its hits, hits[begin, end)
-        int next    = 0;        ///< the first not composited yet
-        double dist = 0;        ///< Z so far
+        int begin = 0, end = 0;  ///< its hits, hits[begin, end)
+        int next    = 0;         ///< the first not composited yet
+        double dist = 0;         ///< Z so far
     };
     /// The hits of one pass that share a material and a dimension, laid
     /// out as the packet evaluator takes them.
@@ -712,8 +708,8 @@ struct Renderer::RowScratch {
     };
     std::vector<Sample> samples;
     std::vector<Hit> hits;
-    std::vector<double> acc;   ///< per sample, the channels but Z
-    std::vector<Queue> queues; ///< 2 per material: planes, ellipsoids
+    std::vector<double> acc;    ///< per sample, the channels but Z
+    std::vector<Queue> queues;  ///< 2 per material: planes, ellipsoids
     std::vector<double> sum;
 };
 
@@ -856,14 +852,14 @@ Renderer::render_pixel(int i, int j, int samples, bool cull, float* out) const
     const double inv = 1.0 / (double(n) * n);
     for (int c = 0; c < nch - 1; ++c)
         out[c] = float(n > 1 ? sum[c] * inv : sum[c]);
-    out[nch - 1] = zmin; // Z: the nearest of the samples'
+    out[nch - 1] = zmin;  // Z: the nearest of the samples'
 }
 
 PixelRect
 Renderer::region_of(const RenderOptions& options) const
 {
     if (options.region.empty())
-        return {0, width(), 0, height()};
+        return { 0, width(), 0, height() };
     return options.region;
 }
 
@@ -873,7 +869,7 @@ Renderer::render(const RenderOptions& options, const RowSink& sink) const
     using clock       = std::chrono::steady_clock;
     const PixelRect R = region_of(options);
     const int W = R.x1 - R.x0, H = R.y1 - R.y0, nch = nchannels();
-    std::atomic<int> rows_done {0};
+    std::atomic<int> rows_done { 0 };
     // Progress from whichever thread finishes a row, one at a time and at
     // most ten times a second; a thread that finds it busy moves on.
     std::mutex progress_mutex;
@@ -926,4 +922,4 @@ Renderer::render(const RenderOptions& options, PixelBuffer& pixels) const
     });
 }
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

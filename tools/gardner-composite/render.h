@@ -41,8 +41,8 @@ namespace gardner::composite {
 /// A background in the working space, ready to sample.
 struct Background {
     BackgroundDesc::Kind kind = BackgroundDesc::Kind::Color;
-    glm::dvec4 color {0.0, 0.0, 0.0, 1.0}; ///< premultiplied
-    glm::dvec3 zenith {0.0}, horizon {0.0};
+    glm::dvec4 color { 0.0, 0.0, 0.0, 1.0 };  ///< premultiplied
+    glm::dvec3 zenith { 0.0 }, horizon { 0.0 };
     double exponent = 1;
     /// Image: premultiplied RGBA at the output resolution, row 0 at the top.
     std::vector<float> plate;
@@ -60,28 +60,32 @@ struct PixelRect {
 /// along the image axes (orthographic); the whole image where the
 /// ellipsoid reaches behind the eye's plane, nothing where it lies wholly
 /// behind.
-PixelRect screen_bounds(const Ellipsoid& e, const Camera& camera);
+PixelRect
+screen_bounds(const Ellipsoid& e, const Camera& camera);
 
 /// `shadow_density` (docs/look.md): the length of the ray P + t·L, t > 0
 /// (L unit, towards the sun), inside the union of `n` ellipsoids: the
 /// chords of the analytic ray-ellipsoid intersections, merged where they
 /// overlap, so a region two ellipsoids share counts once.
-double sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
-                       const glm::dvec3& P, const glm::dvec3& L);
+double
+sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
+                const glm::dvec3& P, const glm::dvec3& L);
 
 /// `texture_rotation` (docs/look.md): the rotation of three angles in
 /// degrees about x, y and z, applied as Z·Y·X (x first), as an
 /// ellipsoid's `rotation`.  Texture space is turned by it about a pivot:
 /// the texture at world point P is the unturned texture at
 /// Rᵀ·(P - pivot) + pivot.
-glm::dmat3 texture_rotation_matrix(const glm::dvec3& degrees);
+glm::dmat3
+texture_rotation_matrix(const glm::dvec3& degrees);
 
 /// `haze` (docs/look.md): a surface's premultiplied colour `rgba` at
 /// distance `distance` along its ray, seen through haze of `visibility`
 /// and colour `color`: rgb·τ + color·α·(1 - τ), τ = exp(-distance /
 /// visibility) (Koschmieder); α unchanged.
-void apply_haze(double distance, double visibility, const glm::dvec3& color,
-                double* rgba);
+void
+apply_haze(double distance, double visibility, const glm::dvec3& color,
+           double* rgba);
 
 /// Uninitialised float storage for a whole image: every value is written
 /// by the render, so none is zeroed first, and the block is 2 MiB-aligned
@@ -108,7 +112,7 @@ struct RenderOptions {
     /// At most this many threads (OpenImageIO's parallel_for); 0: as many
     /// as OpenImageIO's `threads` attribute allows (every core unless set).
     int threads = 0;
-    int samples = 1; ///< N: N×N samples per pixel
+    int samples = 1;  ///< N: N×N samples per pixel
     /// false: every ray tests every ellipsoid (the plain path the binned
     /// one must equal, for tests).
     bool cull = true;
@@ -178,16 +182,16 @@ private:
         std::optional<GardnerTexture> texture;
         ShadingParams shading;
         double T1 = 0, T2 = 0, D = 1;
-        double widen = 0; ///< aa_widen: k of widen_ramp()
+        double widen = 0;  ///< aa_widen: k of widen_ramp()
     };
-    struct Object { ///< a visible ellipsoid
+    struct Object {  ///< a visible ellipsoid
         Ellipsoid ellipsoid;
         LimbFunction limb;
         int layer    = 0;
         int material = 0;
         PixelRect rect;
-        bool rotated = false; ///< texture_rotation: tex_rot is not I
-        glm::dmat3 tex_rot {1.0};
+        bool rotated = false;  ///< texture_rotation: tex_rot is not I
+        glm::dmat3 tex_rot { 1.0 };
         /// shadow_density: the ellipsoids that can lie on a sun ray from
         /// its surface, m_occluder_lists[shadow_begin, shadow_end).
         double shadow_density = 0;
@@ -196,11 +200,11 @@ private:
     struct Layer {
         std::string name;
         bool plane      = false;
-        bool ground     = false; ///< the opaque plane Z = 0 from above
+        bool ground     = false;  ///< the opaque plane Z = 0 from above
         double altitude = 0;
-        int material    = 0; ///< plane and ground layers
+        int material    = 0;  ///< plane and ground layers
         bool rotated    = false;
-        glm::dmat3 tex_rot {1.0};
+        glm::dmat3 tex_rot { 1.0 };
     };
     struct Hit;
     struct Surface;
@@ -253,23 +257,22 @@ private:
     /// `sun` (shadow_density): the transmittance of the sun's light to
     /// the point, which scales Id and Is (1: eq. 8 as it is).
     void color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
-                  double T, double alpha, double* rgba,
-                  double sun = 1) const;
+                  double T, double alpha, double* rgba, double sun = 1) const;
     glm::dvec4 background(int i, int j, const glm::dvec3& d) const;
 
     Camera m_camera;
-    glm::dvec3 m_sun_dir {0.0}, m_sun_rgb {1.0};
+    glm::dvec3 m_sun_dir { 0.0 }, m_sun_rgb { 1.0 };
     Background m_background;
     std::vector<Material> m_materials;
     std::vector<Layer> m_layers;
     std::vector<Object> m_objects;
-    std::vector<Ellipsoid> m_occluders; ///< every shadowing ellipsoid
-    std::vector<int> m_occluder_lists;  ///< indices into m_occluders
-    bool m_haze = false;
+    std::vector<Ellipsoid> m_occluders;  ///< every shadowing ellipsoid
+    std::vector<int> m_occluder_lists;   ///< indices into m_occluders
+    bool m_haze              = false;
     double m_haze_visibility = 0;
-    glm::dvec3 m_haze_color {0.0};
+    glm::dvec3 m_haze_color { 0.0 };
     int m_tiles_x = 0, m_tiles_y = 0;
-    std::vector<std::vector<int>> m_tile_objects; ///< per tile, sorted
+    std::vector<std::vector<int>> m_tile_objects;  ///< per tile, sorted
 };
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -8,8 +8,8 @@
 #include "json_reader.h"
 
 #include "gardner/presets.h"
-#include "gardner/util/text.h"
 #include "gardner/util/math.h"
+#include "gardner/util/text.h"
 
 #include <glm/geometric.hpp>
 
@@ -30,505 +30,510 @@ namespace gardner::composite {
 namespace {
 
 
-/// The largest colour a scene may give (background, sun light): the
-/// largest half float, so that the composite stays finite in a half EXR
-/// and through the display transform.
-constexpr double kMaxSceneColor = 65504;
+    /// The largest colour a scene may give (background, sun light): the
+    /// largest half float, so that the composite stays finite in a half EXR
+    /// and through the display transform.
+    constexpr double kMaxSceneColor = 65504;
 
-/// How many numbers model key `key` takes: 3 for a vector (`color`,
-/// `wind`, `offset`: the defaults print as `x,y,z`), else 1.
-size_t
-model_key_arity(const std::string& key)
-{
-    static const std::map<std::string, size_t> arity = [] {
-        std::map<std::string, size_t> m;
-        for (const auto& [k, text] : param_strings(ModelParams()))
-            m[k] = size_t(std::count(text.begin(), text.end(), ',')) + 1;
-        return m;
-    }();
-    auto it = arity.find(key);
-    return it == arity.end() ? 1 : it->second;
-}
-
-/// The model keys as one comma-separated list, for "expected one of".
-std::string
-model_key_list()
-{
-    std::string s;
-    for (const std::string& k : model_keys())
-        s += (s.empty() ? "" : ", ") + k;
-    return s;
-}
-
-/// Apply every model key of `obj` to `params` through set_param(), the one
-/// parser and validator of the model's parameters.  Returns whether any was
-/// given.
-bool
-read_model_keys(ObjectReader& obj, const Json& value, ModelParams& params)
-{
-    bool any = false;
-    for (const std::string& key : obj.keys()) {
-        if (!is_model_key(key))
-            continue;
-        obj.accept(key);
-        std::string path = obj.path_of(key);
-        const Json& v    = value.at(key);
-        // The JSON type first: set_param() reads text, where [1] and "1"
-        // and "1,1,1" would pass for what they spell.
-        size_t n = model_key_arity(key);
-        if (n > 1 && !v.is_array())
-            throw SceneError(path, "expected an array of " + std::to_string(n)
-                                       + " numbers, got " + describe(v));
-        if (n == 1 && v.is_array())
-            throw SceneError(path, "expected a single value, not an array, "
-                                   "got "
-                                       + describe(v));
-        // The path names the key, and the value is shown as JSON.
-        Refusal r = set_param_checked(params, key, model_value_text(v, path));
-        if (r.refused())
-            throw SceneError(path, refusal_text(describe(v), r));
-        any = true;
+    /// How many numbers model key `key` takes: 3 for a vector (`color`,
+    /// `wind`, `offset`: the defaults print as `x,y,z`), else 1.
+    size_t model_key_arity(const std::string& key)
+    {
+        static const std::map<std::string, size_t> arity = [] {
+            std::map<std::string, size_t> m;
+            for (const auto& [k, text] : param_strings(ModelParams()))
+                m[k] = size_t(std::count(text.begin(), text.end(), ',')) + 1;
+            return m;
+        }();
+        auto it = arity.find(key);
+        return it == arity.end() ? 1 : it->second;
     }
-    return any;
-}
 
-void
-read_camera(const Json& value, CameraDesc& cam)
-{
-    ObjectReader obj(value, "camera");
-    cam.position = read_vec3(obj.require("position"), obj.path_of("position"));
-    bool has_angles = obj.has("heading") || obj.has("pitch") || obj.has("roll");
-    if (const Json* v = obj.get("look_at")) {
-        if (has_angles)
-            throw SceneError("camera", "give look_at or heading/pitch/roll, "
-                                       "not both");
-        cam.look_at = read_vec3(*v, obj.path_of("look_at"));
-        if (const Json* u = obj.get("up"))
-            cam.up = read_vec3(*u, obj.path_of("up"));
-    } else if (has_angles) {
-        if (obj.has("up"))
-            throw SceneError(obj.path_of("up"),
-                             "'up' goes with look_at; with heading/pitch/roll "
-                             "use roll");
-        if (const Json* v = obj.get("heading"))
-            cam.heading = read_key_number(*v, obj.path_of("heading"),
-                                          scene_key("camera", "heading"));
-        if (const Json* v = obj.get("pitch"))
-            cam.pitch = read_key_number(*v, obj.path_of("pitch"),
-                                        scene_key("camera", "pitch"));
-        if (const Json* v = obj.get("roll"))
-            cam.roll = read_key_number(*v, obj.path_of("roll"),
-                                       scene_key("camera", "roll"));
-    } else {
-        throw SceneError("camera", "missing key 'look_at' (or heading, pitch "
-                                   "and roll)");
+    /// The model keys as one comma-separated list, for "expected one of".
+    std::string model_key_list()
+    {
+        std::string s;
+        for (const std::string& k : model_keys())
+            s += (s.empty() ? "" : ", ") + k;
+        return s;
     }
-    if (const Json* v = obj.get("orthographic"))
-        cam.orthographic = read_bool(*v, obj.path_of("orthographic"));
-    if (cam.orthographic) {
-        if (obj.has("vfov"))
-            throw SceneError(obj.path_of("vfov"),
-                             "an orthographic camera has no field of view; "
-                             "give view_height");
-        cam.view_height = read_key_number(obj.require("view_height"),
-                                          obj.path_of("view_height"),
-                                          scene_key("camera", "view_height"));
-    } else {
-        if (obj.has("view_height"))
-            throw SceneError(obj.path_of("view_height"),
-                             "only an orthographic camera has a view height");
-        if (const Json* v = obj.get("vfov"))
-            cam.vfov = read_key_number(*v, obj.path_of("vfov"),
-                                       scene_key("camera", "vfov"));
-    }
-    if (const Json* v = obj.get("resolution")) {
-        const KeyDesc& key = scene_key("camera", "resolution");
-        bool ok            = v->is_array() && v->size() == 2;
-        for (size_t i = 0; ok && i < 2; ++i)
-            ok = (*v)[i].is_number_integer()
-                 && key.range.contains(double((*v)[i].get<int64_t>()));
-        if (!ok)
-            throw SceneError(obj.path_of("resolution"),
-                             "expected two integers [width, height] in "
-                                 + key.range_text() + ", got "
-                                 + describe(*v));
-        cam.width  = (*v)[0].get<int>();
-        cam.height = (*v)[1].get<int>();
-    }
-    obj.finish(scene_key_list("camera"));
-    std::string why;
-    if (!make_camera(cam, &why))
-        throw SceneError("camera", why);
-}
 
-void
-read_sun(const Json& value, SunDesc& sun)
-{
-    ObjectReader obj(value, "sun");
-    bool has_angles = obj.has("azimuth") || obj.has("elevation");
-    if (const Json* v = obj.get("direction")) {
-        if (has_angles)
-            throw SceneError("sun", "give direction or azimuth/elevation, "
-                                    "not both");
-        glm::dvec3 d = read_vec3(*v, obj.path_of("direction"));
-        double m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
-        if (!(m > 0))
-            throw SceneError(obj.path_of("direction"),
-                             "expected a non-zero vector [x, y, z] towards "
-                             "the sun");
-        // Where the squares would overflow (1e200) or underflow (1e-200),
-        // scaled by the largest component first.
-        double len = glm::length(d);
-        if (!(std::isfinite(len) && len >= 1e-150)) {
-            d /= m;
-            len = glm::length(d);
+    /// Apply every model key of `obj` to `params` through set_param(), the one
+    /// parser and validator of the model's parameters.  Returns whether any was
+    /// given.
+    bool read_model_keys(ObjectReader& obj, const Json& value,
+                         ModelParams& params)
+    {
+        bool any = false;
+        for (const std::string& key : obj.keys()) {
+            if (!is_model_key(key))
+                continue;
+            obj.accept(key);
+            std::string path = obj.path_of(key);
+            const Json& v    = value.at(key);
+            // The JSON type first: set_param() reads text, where [1] and "1"
+            // and "1,1,1" would pass for what they spell.
+            size_t n = model_key_arity(key);
+            if (n > 1 && !v.is_array())
+                throw SceneError(path, "expected an array of "
+                                           + std::to_string(n)
+                                           + " numbers, got " + describe(v));
+            if (n == 1 && v.is_array())
+                throw SceneError(path, "expected a single value, not an array, "
+                                       "got "
+                                           + describe(v));
+            // The path names the key, and the value is shown as JSON.
+            Refusal r = set_param_checked(params, key,
+                                          model_value_text(v, path));
+            if (r.refused())
+                throw SceneError(path, refusal_text(describe(v), r));
+            any = true;
         }
-        sun.direction = d / len;
-    } else if (has_angles) {
-        // Azimuth as the camera's heading: 0 is +Y (north), 90 is +X (east);
-        // each defaults to the default direction's (azimuth 0, elevation 45).
-        double az = 0, el = 45;
-        if (const Json* a = obj.get("azimuth"))
-            az = read_key_number(*a, obj.path_of("azimuth"),
-                                 scene_key("sun", "azimuth"));
-        if (const Json* e = obj.get("elevation"))
-            el = read_key_number(*e, obj.path_of("elevation"),
-                                 scene_key("sun", "elevation"));
-        az *= kPi / 180;
-        el *= kPi / 180;
-        sun.direction = {std::sin(az) * std::cos(el),
-                         std::cos(az) * std::cos(el), std::sin(el)};
+        return any;
     }
-    if (const Json* v = obj.get("color")) {
-        sun.color = read_vec3(*v, obj.path_of("color"),
-                              "three numbers [r, g, b] >= 0");
-        if (sun.color.r < 0 || sun.color.g < 0 || sun.color.b < 0)
-            throw SceneError(obj.path_of("color"),
-                             "expected three numbers [r, g, b] >= 0, got "
-                                 + describe(*v));
-    }
-    if (const Json* v = obj.get("intensity"))
-        sun.intensity = read_key_number(*v, obj.path_of("intensity"),
-                                        scene_key("sun", "intensity"));
-    // The light the clouds receive is color × intensity: bounded so that
-    // it stays finite through shading and an EXR can hold it.
-    double light
-        = std::max({sun.color.r, sun.color.g, sun.color.b}) * sun.intensity;
-    if (!(light <= kMaxSceneColor))
-        throw SceneError(obj.has("intensity") ? obj.path_of("intensity")
-                                              : obj.path_of("color"),
-                         "the sun's color × intensity is more than "
-                             + format_number(kMaxSceneColor)
-                             + " (the largest half float); lower one of "
-                               "them");
-    obj.finish(scene_key_list("sun"));
-}
 
-glm::dvec3
-read_rgb(const Json& v, const std::string& path)
-{
-    const std::string expected = "three numbers [r, g, b] in [0, "
-                                 + format_number(kMaxSceneColor) + "]";
-    glm::dvec3 c = read_vec3(v, path, expected);
-    for (int k = 0; k < 3; ++k)
-        if (!(c[k] >= 0 && c[k] <= kMaxSceneColor))
+    void read_camera(const Json& value, CameraDesc& cam)
+    {
+        ObjectReader obj(value, "camera");
+        cam.position    = read_vec3(obj.require("position"),
+                                    obj.path_of("position"));
+        bool has_angles = obj.has("heading") || obj.has("pitch")
+                          || obj.has("roll");
+        if (const Json* v = obj.get("look_at")) {
+            if (has_angles)
+                throw SceneError("camera",
+                                 "give look_at or heading/pitch/roll, "
+                                 "not both");
+            cam.look_at = read_vec3(*v, obj.path_of("look_at"));
+            if (const Json* u = obj.get("up"))
+                cam.up = read_vec3(*u, obj.path_of("up"));
+        } else if (has_angles) {
+            if (obj.has("up"))
+                throw SceneError(
+                    obj.path_of("up"),
+                    "'up' goes with look_at; with heading/pitch/roll "
+                    "use roll");
+            if (const Json* v = obj.get("heading"))
+                cam.heading = read_key_number(*v, obj.path_of("heading"),
+                                              scene_key("camera", "heading"));
+            if (const Json* v = obj.get("pitch"))
+                cam.pitch = read_key_number(*v, obj.path_of("pitch"),
+                                            scene_key("camera", "pitch"));
+            if (const Json* v = obj.get("roll"))
+                cam.roll = read_key_number(*v, obj.path_of("roll"),
+                                           scene_key("camera", "roll"));
+        } else {
+            throw SceneError("camera",
+                             "missing key 'look_at' (or heading, pitch "
+                             "and roll)");
+        }
+        if (const Json* v = obj.get("orthographic"))
+            cam.orthographic = read_bool(*v, obj.path_of("orthographic"));
+        if (cam.orthographic) {
+            if (obj.has("vfov"))
+                throw SceneError(obj.path_of("vfov"),
+                                 "an orthographic camera has no field of view; "
+                                 "give view_height");
+            cam.view_height
+                = read_key_number(obj.require("view_height"),
+                                  obj.path_of("view_height"),
+                                  scene_key("camera", "view_height"));
+        } else {
+            if (obj.has("view_height"))
+                throw SceneError(
+                    obj.path_of("view_height"),
+                    "only an orthographic camera has a view height");
+            if (const Json* v = obj.get("vfov"))
+                cam.vfov = read_key_number(*v, obj.path_of("vfov"),
+                                           scene_key("camera", "vfov"));
+        }
+        if (const Json* v = obj.get("resolution")) {
+            const KeyDesc& key = scene_key("camera", "resolution");
+            bool ok            = v->is_array() && v->size() == 2;
+            for (size_t i = 0; ok && i < 2; ++i)
+                ok = (*v)[i].is_number_integer()
+                     && key.range.contains(double((*v)[i].get<int64_t>()));
+            if (!ok)
+                throw SceneError(obj.path_of("resolution"),
+                                 "expected two integers [width, height] in "
+                                     + key.range_text() + ", got "
+                                     + describe(*v));
+            cam.width  = (*v)[0].get<int>();
+            cam.height = (*v)[1].get<int>();
+        }
+        obj.finish(scene_key_list("camera"));
+        std::string why;
+        if (!make_camera(cam, &why))
+            throw SceneError("camera", why);
+    }
+
+    void read_sun(const Json& value, SunDesc& sun)
+    {
+        ObjectReader obj(value, "sun");
+        bool has_angles = obj.has("azimuth") || obj.has("elevation");
+        if (const Json* v = obj.get("direction")) {
+            if (has_angles)
+                throw SceneError("sun", "give direction or azimuth/elevation, "
+                                        "not both");
+            glm::dvec3 d = read_vec3(*v, obj.path_of("direction"));
+            double m     = std::max(
+                    { std::fabs(d.x), std::fabs(d.y), std::fabs(d.z) });
+            if (!(m > 0))
+                throw SceneError(obj.path_of("direction"),
+                                 "expected a non-zero vector [x, y, z] towards "
+                                 "the sun");
+            // Where the squares would overflow (1e200) or underflow (1e-200),
+            // scaled by the largest component first.
+            double len = glm::length(d);
+            if (!(std::isfinite(len) && len >= 1e-150)) {
+                d /= m;
+                len = glm::length(d);
+            }
+            sun.direction = d / len;
+        } else if (has_angles) {
+            // Azimuth as the camera's heading: 0 is +Y (north), 90 is +X (east);
+            // each defaults to the default direction's (azimuth 0, elevation 45).
+            double az = 0, el = 45;
+            if (const Json* a = obj.get("azimuth"))
+                az = read_key_number(*a, obj.path_of("azimuth"),
+                                     scene_key("sun", "azimuth"));
+            if (const Json* e = obj.get("elevation"))
+                el = read_key_number(*e, obj.path_of("elevation"),
+                                     scene_key("sun", "elevation"));
+            az *= kPi / 180;
+            el *= kPi / 180;
+            sun.direction = { std::sin(az) * std::cos(el),
+                              std::cos(az) * std::cos(el), std::sin(el) };
+        }
+        if (const Json* v = obj.get("color")) {
+            sun.color = read_vec3(*v, obj.path_of("color"),
+                                  "three numbers [r, g, b] >= 0");
+            if (sun.color.r < 0 || sun.color.g < 0 || sun.color.b < 0)
+                throw SceneError(obj.path_of("color"),
+                                 "expected three numbers [r, g, b] >= 0, got "
+                                     + describe(*v));
+        }
+        if (const Json* v = obj.get("intensity"))
+            sun.intensity = read_key_number(*v, obj.path_of("intensity"),
+                                            scene_key("sun", "intensity"));
+        // The light the clouds receive is color × intensity: bounded so that
+        // it stays finite through shading and an EXR can hold it.
+        double light = std::max({ sun.color.r, sun.color.g, sun.color.b })
+                       * sun.intensity;
+        if (!(light <= kMaxSceneColor))
+            throw SceneError(obj.has("intensity") ? obj.path_of("intensity")
+                                                  : obj.path_of("color"),
+                             "the sun's color × intensity is more than "
+                                 + format_number(kMaxSceneColor)
+                                 + " (the largest half float); lower one of "
+                                   "them");
+        obj.finish(scene_key_list("sun"));
+    }
+
+    glm::dvec3 read_rgb(const Json& v, const std::string& path)
+    {
+        const std::string expected = "three numbers [r, g, b] in [0, "
+                                     + format_number(kMaxSceneColor) + "]";
+        glm::dvec3 c = read_vec3(v, path, expected);
+        for (int k = 0; k < 3; ++k)
+            if (!(c[k] >= 0 && c[k] <= kMaxSceneColor))
+                throw SceneError(path, "expected " + expected + ", got "
+                                           + describe(v));
+        return c;
+    }
+
+    void read_background(const Json& value, const std::string& base_dir,
+                         BackgroundDesc& bg)
+    {
+        ObjectReader obj(value, "background");
+        int kinds = int(obj.has("color")) + int(obj.has("gradient"))
+                    + int(obj.has("image"));
+        if (kinds != 1)
+            throw SceneError("background", "expected exactly one of color, "
+                                           "gradient, image");
+        if (const Json* v = obj.get("color")) {
+            std::string path = obj.path_of("color");
+            bool ok = v->is_array() && (v->size() == 3 || v->size() == 4);
+            for (size_t i = 0; ok && i < v->size(); ++i)
+                ok = (*v)[i].is_number() && (*v)[i].get<double>() >= 0
+                     && (*v)[i].get<double>() <= (i < 3 ? kMaxSceneColor : 1.0);
+            if (!ok)
+                throw SceneError(path,
+                                 "expected [r, g, b] or [r, g, b, a] with "
+                                 "r, g, b in [0, "
+                                     + format_number(kMaxSceneColor)
+                                     + "] and a in [0, 1], got "
+                                     + describe(*v));
+            bg.kind  = BackgroundDesc::Kind::Color;
+            bg.color = { (*v)[0].get<double>(), (*v)[1].get<double>(),
+                         (*v)[2].get<double>(),
+                         v->size() == 4 ? (*v)[3].get<double>() : 1.0 };
+        } else if (const Json* v = obj.get("gradient")) {
+            ObjectReader g(*v, obj.path_of("gradient"));
+            bg.kind = BackgroundDesc::Kind::Gradient;
+            if (const Json* z = g.get("zenith"))
+                bg.zenith = read_rgb(*z, g.path_of("zenith"));
+            if (const Json* h = g.get("horizon"))
+                bg.horizon = read_rgb(*h, g.path_of("horizon"));
+            if (const Json* e = g.get("exponent"))
+                bg.exponent = read_key_number(*e, g.path_of("exponent"),
+                                              scene_key("background.gradient",
+                                                        "exponent"));
+            g.finish(scene_key_list("background.gradient"));
+        } else {
+            bg.kind  = BackgroundDesc::Kind::Image;
+            bg.image = read_string(obj.require("image"), obj.path_of("image"));
+            // File names are relative to the scene file; `gardner:` names and
+            // absolute paths are used as they are.
+            if (bg.image.compare(0, 8, "gardner:") != 0 && bg.image[0] != '/'
+                && !base_dir.empty())
+                bg.image = base_dir + "/" + bg.image;
+        }
+        if (const Json* v = obj.get("colorspace")) {
+            if (bg.kind != BackgroundDesc::Kind::Image)
+                throw SceneError(obj.path_of("colorspace"),
+                                 "only a background image has a colour space "
+                                 "(colours are in the working space)");
+            bg.colorspace = read_string(*v, obj.path_of("colorspace"));
+        }
+        obj.finish(scene_key_list("background"));
+    }
+
+    void read_color(const Json& value, ColorDesc& color)
+    {
+        ObjectReader obj(value, "color");
+        if (const Json* v = obj.get("working_space"))
+            color.working_space = read_string(*v, obj.path_of("working_space"));
+        if (const Json* v = obj.get("display"))
+            color.display = read_string(*v, obj.path_of("display"));
+        if (const Json* v = obj.get("view"))
+            color.view = read_string(*v, obj.path_of("view"));
+        if (const Json* v = obj.get("look"))
+            color.look = read_string(*v, obj.path_of("look"));
+        obj.finish(scene_key_list("color"));
+    }
+
+    void read_haze(const Json& value, const BackgroundDesc& bg, HazeDesc& haze)
+    {
+        ObjectReader obj(value, "haze");
+        haze.enabled    = true;
+        haze.visibility = read_key_number(obj.require("visibility"),
+                                          obj.path_of("visibility"),
+                                          scene_key("haze", "visibility"));
+        if (const Json* v = obj.get("color"))
+            haze.color = read_rgb(*v, obj.path_of("color"));
+        else if (bg.kind == BackgroundDesc::Kind::Gradient)
+            haze.color = bg.horizon;
+        else if (bg.kind == BackgroundDesc::Kind::Color)
+            haze.color = glm::dvec3(bg.color);
+        else
+            throw SceneError(obj.path(), "missing key 'color': a background "
+                                         "image has no horizon colour to "
+                                         "default to");
+        obj.finish(scene_key_list("haze"));
+    }
+
+    /// `texture_rotation`: a number of degrees about Z, or (when `three`) three
+    /// angles [x, y, z]; "random" where `random` is allowed.
+    glm::dvec3 read_texture_rotation(const Json& v, const std::string& path,
+                                     bool three, bool random_ok, bool* random)
+    {
+        if (random_ok && v.is_string() && v.get<std::string>() == "random") {
+            *random = true;
+            return glm::dvec3(0.0);
+        }
+        if (v.is_number()) {
+            double z = read_number(v, path);
+            return { 0.0, 0.0, z };
+        }
+        std::string expected = three ? "a number of degrees about Z or three "
+                                       "angles [x, y, z]"
+                                     : "a number of degrees about Z";
+        if (random_ok)
+            expected += " or \"random\"";
+        if (!three || !v.is_array())
             throw SceneError(path,
                              "expected " + expected + ", got " + describe(v));
-    return c;
-}
+        return read_vec3(v, path, expected);
+    }
 
-void
-read_background(const Json& value, const std::string& base_dir,
-                BackgroundDesc& bg)
-{
-    ObjectReader obj(value, "background");
-    int kinds = int(obj.has("color")) + int(obj.has("gradient"))
-                + int(obj.has("image"));
-    if (kinds != 1)
-        throw SceneError("background", "expected exactly one of color, "
-                                       "gradient, image");
-    if (const Json* v = obj.get("color")) {
-        std::string path = obj.path_of("color");
-        bool ok          = v->is_array() && (v->size() == 3 || v->size() == 4);
-        for (size_t i = 0; ok && i < v->size(); ++i)
-            ok = (*v)[i].is_number() && (*v)[i].get<double>() >= 0
-                 && (*v)[i].get<double>() <= (i < 3 ? kMaxSceneColor : 1.0);
-        if (!ok)
-            throw SceneError(path, "expected [r, g, b] or [r, g, b, a] with "
-                                   "r, g, b in [0, "
-                                       + format_number(kMaxSceneColor)
-                                       + "] and a in [0, 1], got "
-                                       + describe(*v));
-        bg.kind  = BackgroundDesc::Kind::Color;
-        bg.color = {(*v)[0].get<double>(), (*v)[1].get<double>(),
-                    (*v)[2].get<double>(),
-                    v->size() == 4 ? (*v)[3].get<double>() : 1.0};
-    } else if (const Json* v = obj.get("gradient")) {
-        ObjectReader g(*v, obj.path_of("gradient"));
-        bg.kind = BackgroundDesc::Kind::Gradient;
-        if (const Json* z = g.get("zenith"))
-            bg.zenith = read_rgb(*z, g.path_of("zenith"));
-        if (const Json* h = g.get("horizon"))
-            bg.horizon = read_rgb(*h, g.path_of("horizon"));
-        if (const Json* e = g.get("exponent"))
-            bg.exponent
-                = read_key_number(*e, g.path_of("exponent"),
-                                  scene_key("background.gradient", "exponent"));
-        g.finish(scene_key_list("background.gradient"));
-    } else {
-        bg.kind  = BackgroundDesc::Kind::Image;
-        bg.image = read_string(obj.require("image"), obj.path_of("image"));
-        // File names are relative to the scene file; `gardner:` names and
-        // absolute paths are used as they are.
-        if (bg.image.compare(0, 8, "gardner:") != 0 && bg.image[0] != '/'
-            && !base_dir.empty())
-            bg.image = base_dir + "/" + bg.image;
+    void read_ellipsoid(const Json& value, const std::string& path,
+                        const LayerDesc& layer, double time, EllipsoidDesc& out)
+    {
+        const ModelParams& layer_params = layer.params;
+        ObjectReader obj(value, path);
+        out.path             = path;
+        out.params           = layer_params;
+        out.texture_rotation = layer.texture_rotation;
+        if (const Json* v = obj.get("texture_rotation"))
+            out.texture_rotation
+                = read_texture_rotation(*v, obj.path_of("texture_rotation"),
+                                        true, false, nullptr);
+        out.has_overrides = read_model_keys(obj, value, out.params);
+        out.params.texture.time += time;
+        std::string why;
+        std::optional<Ellipsoid> e;
+        if (const Json* v = obj.get("q")) {
+            if (obj.has("center") || obj.has("radii") || obj.has("rotation"))
+                throw SceneError(path, "give q or center/radii/rotation, not "
+                                       "both");
+            std::string qpath = obj.path_of("q");
+            bool ok           = v->is_array() && v->size() == 10;
+            for (size_t i = 0; ok && i < 10; ++i)
+                ok = (*v)[i].is_number()
+                     && std::isfinite((*v)[i].get<double>());
+            if (!ok)
+                throw SceneError(qpath,
+                                 "expected ten numbers [Q1, ..., Q9, Q0] "
+                                 "(eq. 2), got "
+                                     + describe(*v));
+            std::array<double, 10> q;
+            for (size_t i = 0; i < 10; ++i)
+                q[i] = (*v)[i].get<double>();
+            e = Ellipsoid::from_coefficients(q, &why);
+            if (!e)
+                throw SceneError(qpath, "not an ellipsoid: " + why);
+        } else {
+            if (!obj.has("center") && !obj.has("radii"))
+                throw SceneError(path,
+                                 "expected q (ten coefficients) or center "
+                                 "and radii");
+            glm::dvec3 center      = read_vec3(obj.require("center"),
+                                               obj.path_of("center"));
+            const Json& r          = obj.require("radii");
+            const char* expected_r = "three numbers > 0";
+            glm::dvec3 radii = read_vec3(r, obj.path_of("radii"), expected_r);
+            if (!(radii.x > 0 && radii.y > 0 && radii.z > 0))
+                throw SceneError(obj.path_of("radii"),
+                                 std::string("expected ") + expected_r
+                                     + ", got " + describe(r));
+            glm::dvec3 rotation(0.0);
+            if (const Json* v = obj.get("rotation"))
+                rotation = read_vec3(*v, obj.path_of("rotation"),
+                                     "three angles [x, y, z] in degrees");
+            e = Ellipsoid::from_center_radii(center, radii, rotation, &why);
+            if (!e)
+                throw SceneError(path, "not an ellipsoid: " + why);
+        }
+        out.ellipsoid = *e;
+        obj.finish("q, center, radii, rotation, texture_rotation, or a model "
+                   "key ("
+                   + model_key_list() + ")");
+        drift_with_wind(path, out);
     }
-    if (const Json* v = obj.get("colorspace")) {
-        if (bg.kind != BackgroundDesc::Kind::Image)
-            throw SceneError(obj.path_of("colorspace"),
-                             "only a background image has a colour space "
-                             "(colours are in the working space)");
-        bg.colorspace = read_string(*v, obj.path_of("colorspace"));
-    }
-    obj.finish(scene_key_list("background"));
-}
 
-void
-read_color(const Json& value, ColorDesc& color)
-{
-    ObjectReader obj(value, "color");
-    if (const Json* v = obj.get("working_space"))
-        color.working_space = read_string(*v, obj.path_of("working_space"));
-    if (const Json* v = obj.get("display"))
-        color.display = read_string(*v, obj.path_of("display"));
-    if (const Json* v = obj.get("view"))
-        color.view = read_string(*v, obj.path_of("view"));
-    if (const Json* v = obj.get("look"))
-        color.look = read_string(*v, obj.path_of("look"));
-    obj.finish(scene_key_list("color"));
-}
-
-void
-read_haze(const Json& value, const BackgroundDesc& bg, HazeDesc& haze)
-{
-    ObjectReader obj(value, "haze");
-    haze.enabled    = true;
-    haze.visibility = read_key_number(obj.require("visibility"),
-                                      obj.path_of("visibility"),
-                                      scene_key("haze", "visibility"));
-    if (const Json* v = obj.get("color"))
-        haze.color = read_rgb(*v, obj.path_of("color"));
-    else if (bg.kind == BackgroundDesc::Kind::Gradient)
-        haze.color = bg.horizon;
-    else if (bg.kind == BackgroundDesc::Kind::Color)
-        haze.color = glm::dvec3(bg.color);
-    else
-        throw SceneError(obj.path(), "missing key 'color': a background "
-                                     "image has no horizon colour to "
-                                     "default to");
-    obj.finish(scene_key_list("haze"));
-}
-
-/// `texture_rotation`: a number of degrees about Z, or (when `three`) three
-/// angles [x, y, z]; "random" where `random` is allowed.
-glm::dvec3
-read_texture_rotation(const Json& v, const std::string& path, bool three,
-                      bool random_ok, bool* random)
-{
-    if (random_ok && v.is_string() && v.get<std::string>() == "random") {
-        *random = true;
-        return glm::dvec3(0.0);
-    }
-    if (v.is_number()) {
-        double z = read_number(v, path);
-        return {0.0, 0.0, z};
-    }
-    std::string expected = three ? "a number of degrees about Z or three "
-                                   "angles [x, y, z]"
-                                 : "a number of degrees about Z";
-    if (random_ok)
-        expected += " or \"random\"";
-    if (!three || !v.is_array())
-        throw SceneError(path, "expected " + expected + ", got "
-                                   + describe(v));
-    return read_vec3(v, path, expected);
-}
-
-void
-read_ellipsoid(const Json& value, const std::string& path,
-               const LayerDesc& layer, double time, EllipsoidDesc& out)
-{
-    const ModelParams& layer_params = layer.params;
-    ObjectReader obj(value, path);
-    out.path             = path;
-    out.params           = layer_params;
-    out.texture_rotation = layer.texture_rotation;
-    if (const Json* v = obj.get("texture_rotation"))
-        out.texture_rotation = read_texture_rotation(
-            *v, obj.path_of("texture_rotation"), true, false, nullptr);
-    out.has_overrides = read_model_keys(obj, value, out.params);
-    out.params.texture.time += time;
-    std::string why;
-    std::optional<Ellipsoid> e;
-    if (const Json* v = obj.get("q")) {
-        if (obj.has("center") || obj.has("radii") || obj.has("rotation"))
-            throw SceneError(path, "give q or center/radii/rotation, not "
-                                   "both");
-        std::string qpath = obj.path_of("q");
-        bool ok           = v->is_array() && v->size() == 10;
-        for (size_t i = 0; ok && i < 10; ++i)
-            ok = (*v)[i].is_number() && std::isfinite((*v)[i].get<double>());
-        if (!ok)
-            throw SceneError(qpath, "expected ten numbers [Q1, ..., Q9, Q0] "
-                                    "(eq. 2), got "
-                                        + describe(*v));
-        std::array<double, 10> q;
-        for (size_t i = 0; i < 10; ++i)
-            q[i] = (*v)[i].get<double>();
-        e = Ellipsoid::from_coefficients(q, &why);
-        if (!e)
-            throw SceneError(qpath, "not an ellipsoid: " + why);
-    } else {
-        if (!obj.has("center") && !obj.has("radii"))
-            throw SceneError(path, "expected q (ten coefficients) or center "
-                                   "and radii");
-        glm::dvec3 center
-            = read_vec3(obj.require("center"), obj.path_of("center"));
-        const Json& r          = obj.require("radii");
-        const char* expected_r = "three numbers > 0";
-        glm::dvec3 radii       = read_vec3(r, obj.path_of("radii"), expected_r);
-        if (!(radii.x > 0 && radii.y > 0 && radii.z > 0))
-            throw SceneError(obj.path_of("radii"), std::string("expected ")
-                                                       + expected_r + ", got "
-                                                       + describe(r));
-        glm::dvec3 rotation(0.0);
-        if (const Json* v = obj.get("rotation"))
-            rotation = read_vec3(*v, obj.path_of("rotation"),
-                                 "three angles [x, y, z] in degrees");
-        e = Ellipsoid::from_center_radii(center, radii, rotation, &why);
-        if (!e)
-            throw SceneError(path, "not an ellipsoid: " + why);
-    }
-    out.ellipsoid = *e;
-    obj.finish("q, center, radii, rotation, texture_rotation, or a model "
-               "key (" + model_key_list()
-               + ")");
-    drift_with_wind(path, out);
-}
-
-void
-read_layer(const Json& value, const std::string& path, double time,
-           LayerDesc& layer)
-{
-    ObjectReader obj(value, path);
-    layer.path = path;
-    layer.name = read_string(obj.require("name"), obj.path_of("name"));
-    if (!is_valid_layer_name(layer.name))
-        throw SceneError(obj.path_of("name"),
-                         "expected a name of letters, digits, '_' and '-' "
-                         "that starts with a letter or '_' (it prefixes "
-                         "OpenEXR channels), got "
-                             + describe(value["name"]));
-    // A preset's keys first, then the layer's own: every key overrides.
-    const CloudPreset* preset = nullptr;
-    if (const Json* v = obj.get("preset")) {
-        layer.preset = read_string(*v, obj.path_of("preset"));
-        preset       = find_cloud_preset(layer.preset);
-        if (!preset)
-            throw SceneError(obj.path_of("preset"),
-                             "unknown cloud type " + describe(*v)
-                                 + "; expected one of "
-                                 + cloud_preset_names());
-    }
-    if (const Json* v = obj.get("type"))
-        layer.type = read_string(*v, obj.path_of("type"));
-    else if (preset)
-        layer.type = preset->form == CloudForm::Sheet ? "plane" : "cluster";
-    else
-        throw SceneError(path, "missing key 'type' (plane, ellipsoids, "
-                               "cluster or field; a preset implies one)");
-    const std::string& type = layer.type;
-    if (type != "plane" && type != "ellipsoids" && type != "cluster"
-        && type != "field" && type != "ground")
-        throw SceneError(obj.path_of("type"),
-                         "expected \"plane\", \"ellipsoids\", \"cluster\", "
-                         "\"field\" or \"ground\", got "
-                             + describe(value["type"]));
-    if (preset) {
-        std::string err = apply_cloud_preset(*preset, type == "plane",
-                                             layer.params);
-        if (!err.empty())
-            throw SceneError(obj.path_of("preset"), err);
-    }
-    read_model_keys(obj, value, layer.params);
-    const std::string keys = "texture_rotation, or a model key ("
-                             + model_key_list() + ")";
-    const bool sheet = type == "plane" || type == "ground";
-    if (const Json* v = obj.get("texture_rotation"))
-        layer.texture_rotation = read_texture_rotation(
-            *v, obj.path_of("texture_rotation"), !sheet,
-            type == "cluster" || type == "field",
-            &layer.random_texture_rotation);
-    if (const Json* v = obj.get("shadow_density")) {
-        if (sheet)
-            throw SceneError(obj.path_of("shadow_density"),
-                             "only ellipsoids shadow each other; a " + type
-                                 + " layer has no shadow_density");
-        layer.shadow_density
-            = read_key_number(*v, obj.path_of("shadow_density"),
-                              scene_key("layer", "shadow_density"));
-    }
-    if (type == "ground") {
-        // model.md §10: the plane Z = 0, opaque, seen from above.
-        layer.kind = LayerDesc::Kind::Ground;
-        if (obj.has("altitude"))
-            throw SceneError(obj.path_of("altitude"),
-                             "the ground is the plane Z = 0; it has no "
-                             "altitude");
-        obj.finish("name, type, preset, " + keys);
-        layer.params.texture.time += time;
-    } else if (type == "plane") {
-        layer.kind = LayerDesc::Kind::Plane;
-        if (const Json* v = obj.get("altitude"))
-            layer.altitude = read_number(*v, obj.path_of("altitude"));
+    void read_layer(const Json& value, const std::string& path, double time,
+                    LayerDesc& layer)
+    {
+        ObjectReader obj(value, path);
+        layer.path = path;
+        layer.name = read_string(obj.require("name"), obj.path_of("name"));
+        if (!is_valid_layer_name(layer.name))
+            throw SceneError(obj.path_of("name"),
+                             "expected a name of letters, digits, '_' and '-' "
+                             "that starts with a letter or '_' (it prefixes "
+                             "OpenEXR channels), got "
+                                 + describe(value["name"]));
+        // A preset's keys first, then the layer's own: every key overrides.
+        const CloudPreset* preset = nullptr;
+        if (const Json* v = obj.get("preset")) {
+            layer.preset = read_string(*v, obj.path_of("preset"));
+            preset       = find_cloud_preset(layer.preset);
+            if (!preset)
+                throw SceneError(obj.path_of("preset"),
+                                 "unknown cloud type " + describe(*v)
+                                     + "; expected one of "
+                                     + cloud_preset_names());
+        }
+        if (const Json* v = obj.get("type"))
+            layer.type = read_string(*v, obj.path_of("type"));
         else if (preset)
-            layer.altitude = preset->altitude;
+            layer.type = preset->form == CloudForm::Sheet ? "plane" : "cluster";
         else
-            throw SceneError(path, "missing key 'altitude'");
-        obj.finish("name, type, preset, altitude, " + keys);
-        layer.params.texture.time += time;
-    } else if (type == "ellipsoids") {
-        layer.kind        = LayerDesc::Kind::Ellipsoids;
-        const Json& e     = obj.require("ellipsoids");
-        std::string epath = obj.path_of("ellipsoids");
-        if (!e.is_array() || e.empty())
-            throw SceneError(epath, "expected a non-empty array of "
-                                    "ellipsoids, got "
-                                        + describe(e));
-        layer.ellipsoids.resize(e.size());
-        for (size_t i = 0; i < e.size(); ++i)
-            read_ellipsoid(e[i], child_path(epath, i), layer, time,
-                           layer.ellipsoids[i]);
-        obj.finish("name, type, preset, ellipsoids, shadow_density, "
-                   + keys);
-        layer.params.texture.time += time;
-    } else {
-        // Generated ellipsoids share the layer's keys, time included.
-        layer.kind = LayerDesc::Kind::Ellipsoids;
-        layer.params.texture.time += time;
-        // Every key of the table's layer section, then the type's own.
-        const char* section = type == "cluster" ? "cluster" : "field";
-        if (type == "cluster")
-            read_cluster(obj, preset, layer);
-        else
-            read_field(obj, preset, layer);
-        obj.finish(scene_key_list("layer") + ", " + scene_key_list(section)
-                   + ", or a model key (" + model_key_list() + ")");
+            throw SceneError(path, "missing key 'type' (plane, ellipsoids, "
+                                   "cluster or field; a preset implies one)");
+        const std::string& type = layer.type;
+        if (type != "plane" && type != "ellipsoids" && type != "cluster"
+            && type != "field" && type != "ground")
+            throw SceneError(obj.path_of("type"),
+                             "expected \"plane\", \"ellipsoids\", \"cluster\", "
+                             "\"field\" or \"ground\", got "
+                                 + describe(value["type"]));
+        if (preset) {
+            std::string err = apply_cloud_preset(*preset, type == "plane",
+                                                 layer.params);
+            if (!err.empty())
+                throw SceneError(obj.path_of("preset"), err);
+        }
+        read_model_keys(obj, value, layer.params);
+        const std::string keys = "texture_rotation, or a model key ("
+                                 + model_key_list() + ")";
+        const bool sheet = type == "plane" || type == "ground";
+        if (const Json* v = obj.get("texture_rotation"))
+            layer.texture_rotation
+                = read_texture_rotation(*v, obj.path_of("texture_rotation"),
+                                        !sheet,
+                                        type == "cluster" || type == "field",
+                                        &layer.random_texture_rotation);
+        if (const Json* v = obj.get("shadow_density")) {
+            if (sheet)
+                throw SceneError(obj.path_of("shadow_density"),
+                                 "only ellipsoids shadow each other; a " + type
+                                     + " layer has no shadow_density");
+            layer.shadow_density
+                = read_key_number(*v, obj.path_of("shadow_density"),
+                                  scene_key("layer", "shadow_density"));
+        }
+        if (type == "ground") {
+            // model.md §10: the plane Z = 0, opaque, seen from above.
+            layer.kind = LayerDesc::Kind::Ground;
+            if (obj.has("altitude"))
+                throw SceneError(obj.path_of("altitude"),
+                                 "the ground is the plane Z = 0; it has no "
+                                 "altitude");
+            obj.finish("name, type, preset, " + keys);
+            layer.params.texture.time += time;
+        } else if (type == "plane") {
+            layer.kind = LayerDesc::Kind::Plane;
+            if (const Json* v = obj.get("altitude"))
+                layer.altitude = read_number(*v, obj.path_of("altitude"));
+            else if (preset)
+                layer.altitude = preset->altitude;
+            else
+                throw SceneError(path, "missing key 'altitude'");
+            obj.finish("name, type, preset, altitude, " + keys);
+            layer.params.texture.time += time;
+        } else if (type == "ellipsoids") {
+            layer.kind        = LayerDesc::Kind::Ellipsoids;
+            const Json& e     = obj.require("ellipsoids");
+            std::string epath = obj.path_of("ellipsoids");
+            if (!e.is_array() || e.empty())
+                throw SceneError(epath, "expected a non-empty array of "
+                                        "ellipsoids, got "
+                                            + describe(e));
+            layer.ellipsoids.resize(e.size());
+            for (size_t i = 0; i < e.size(); ++i)
+                read_ellipsoid(e[i], child_path(epath, i), layer, time,
+                               layer.ellipsoids[i]);
+            obj.finish("name, type, preset, ellipsoids, shadow_density, "
+                       + keys);
+            layer.params.texture.time += time;
+        } else {
+            // Generated ellipsoids share the layer's keys, time included.
+            layer.kind = LayerDesc::Kind::Ellipsoids;
+            layer.params.texture.time += time;
+            // Every key of the table's layer section, then the type's own.
+            const char* section = type == "cluster" ? "cluster" : "field";
+            if (type == "cluster")
+                read_cluster(obj, preset, layer);
+            else
+                read_field(obj, preset, layer);
+            obj.finish(scene_key_list("layer") + ", " + scene_key_list(section)
+                       + ", or a model key (" + model_key_list() + ")");
+        }
     }
-}
 
-} // namespace
+}  // namespace
 
 bool
 is_valid_layer_name(const std::string& name)
@@ -709,4 +714,4 @@ load_scene_file(const std::string& path, Scene& scene, double time)
     return parse_scene(text, base, scene, time);
 }
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

@@ -29,21 +29,21 @@ namespace gardner::composite {
 
 /// `camera`: where it is, where it looks, what it sees.
 struct CameraDesc {
-    glm::dvec3 position {0.0};
-    std::optional<glm::dvec3> look_at;       ///< else heading/pitch/roll
-    glm::dvec3 up {0.0, 0.0, 1.0};           ///< with look_at
-    double heading = 0, pitch = 0, roll = 0; ///< degrees (Camera::orientation)
-    double vfov        = 50;                 ///< degrees, pinhole
+    glm::dvec3 position { 0.0 };
+    std::optional<glm::dvec3> look_at;        ///< else heading/pitch/roll
+    glm::dvec3 up { 0.0, 0.0, 1.0 };          ///< with look_at
+    double heading = 0, pitch = 0, roll = 0;  ///< degrees (Camera::orientation)
+    double vfov        = 50;                  ///< degrees, pinhole
     bool orthographic  = false;
-    double view_height = 0; ///< world units, orthographic
+    double view_height = 0;  ///< world units, orthographic
     int width = 1280, height = 720;
 };
 
 /// `sun`: a directional light.
 struct SunDesc {
     /// Unit, towards the sun: azimuth 0 (north, +Y), elevation 45.
-    glm::dvec3 direction {0.0, 0.70710678118654752, 0.70710678118654752};
-    glm::dvec3 color {1.0}; ///< working space
+    glm::dvec3 direction { 0.0, 0.70710678118654752, 0.70710678118654752 };
+    glm::dvec3 color { 1.0 };  ///< working space
     double intensity = 1;
 };
 
@@ -51,12 +51,12 @@ struct SunDesc {
 struct BackgroundDesc {
     enum class Kind { Color, Gradient, Image };
     Kind kind = Kind::Gradient;
-    glm::dvec4 color {0.0, 0.0, 0.0, 1.0}; ///< straight RGB, alpha
-    glm::dvec3 zenith {0.045, 0.12, 0.40}; ///< gradient, working space
-    glm::dvec3 horizon {0.42, 0.55, 0.75};
-    double exponent = 0.5;  ///< gradient: mix by max(0, dz)^exponent
-    std::string image;      ///< file name (resolved) or `gardner:` name
-    std::string colorspace; ///< declared; empty: the image's metadata
+    glm::dvec4 color { 0.0, 0.0, 0.0, 1.0 };  ///< straight RGB, alpha
+    glm::dvec3 zenith { 0.045, 0.12, 0.40 };  ///< gradient, working space
+    glm::dvec3 horizon { 0.42, 0.55, 0.75 };
+    double exponent = 0.5;   ///< gradient: mix by max(0, dz)^exponent
+    std::string image;       ///< file name (resolved) or `gardner:` name
+    std::string colorspace;  ///< declared; empty: the image's metadata
 };
 
 /// `color`: the working space and the display-referred outputs' transform.
@@ -75,8 +75,8 @@ struct ColorDesc {
 /// section.
 struct HazeDesc {
     bool enabled      = false;
-    double visibility = 0; ///< world units: the e-folding distance, > 0
-    glm::dvec3 color {0.0}; ///< working space; default the horizon's
+    double visibility = 0;     ///< world units: the e-folding distance, > 0
+    glm::dvec3 color { 0.0 };  ///< working space; default the horizon's
 };
 
 /// One ellipsoid of an `ellipsoids` layer.
@@ -85,13 +85,13 @@ struct EllipsoidDesc {
     /// `texture_rotation` (degrees about x, y, z, as `rotation`): texture
     /// space turned about the ellipsoid's centre (docs/look.md); the
     /// layer's, or the ellipsoid's own, or drawn per ellipsoid.
-    glm::dvec3 texture_rotation {0.0};
+    glm::dvec3 texture_rotation { 0.0 };
     /// Which of its layer's clusters it belongs to (0 for a listed layer):
     /// only ellipsoids of the same group shadow each other.
-    int group = 0;
-    bool has_overrides = false; ///< keys of its own on top of the layer's
-    ModelParams params;         ///< the layer's, with its overrides
-    std::string path;           ///< `layers[1].ellipsoids[4]`
+    int group          = 0;
+    bool has_overrides = false;  ///< keys of its own on top of the layer's
+    ModelParams params;          ///< the layer's, with its overrides
+    std::string path;            ///< `layers[1].ellipsoids[4]`
 };
 
 /// A named layer: a sky plane, a group of ellipsoids, or the ground (the
@@ -103,10 +103,10 @@ struct LayerDesc {
     enum class Kind { Plane, Ellipsoids, Ground };
     std::string name;
     Kind kind = Kind::Plane;
-    std::string type;    ///< as given: plane, ellipsoids, cluster, field, ground
-    std::string preset;  ///< cloud type, or empty
-    double altitude = 0; ///< plane: A of eq. 1; cluster, field: cloud base
-    ModelParams params;  ///< the layer's model keys
+    std::string type;  ///< as given: plane, ellipsoids, cluster, field, ground
+    std::string preset;   ///< cloud type, or empty
+    double altitude = 0;  ///< plane: A of eq. 1; cluster, field: cloud base
+    ModelParams params;   ///< the layer's model keys
     /// `shadow_density` (docs/look.md, beyond the paper): the optical depth
     /// per world unit of the sun ray's path through the layer's ellipsoids
     /// (of the same cluster), which darkens eq. 8's diffuse and specular
@@ -117,15 +117,15 @@ struct LayerDesc {
     /// cluster and field layers also "random": each ellipsoid its own,
     /// drawn from the shape seed.  Texture space turns about each
     /// ellipsoid's centre (planes, the ground: about the origin).
-    glm::dvec3 texture_rotation {0.0};
+    glm::dvec3 texture_rotation { 0.0 };
     bool random_texture_rotation = false;
     std::vector<EllipsoidDesc> ellipsoids;
-    std::string path; ///< `layers[1]`
+    std::string path;  ///< `layers[1]`
 };
 
 struct Scene {
-    std::string source; ///< the scene file, or "built-in default scene"
-    double time = 0;    ///< the frame time, seconds (animation.h)
+    std::string source;  ///< the scene file, or "built-in default scene"
+    double time = 0;     ///< the frame time, seconds (animation.h)
     CameraDesc camera;
     SunDesc sun;
     BackgroundDesc background;
@@ -141,14 +141,15 @@ struct Scene {
 /// move.  `base_dir` resolves relative image file names.  Returns an empty
 /// string, or the first error as
 /// "<JSON path>: <what is wrong and what is expected>".
-std::string parse_scene(const std::string& text, const std::string& base_dir,
-                        Scene& scene, double time = 0);
+std::string
+parse_scene(const std::string& text, const std::string& base_dir, Scene& scene,
+            double time = 0);
 
 /// The same from a document parse_json() has read: a sequence parses its
 /// text once and reads the scene of each frame from the document.
-std::string parse_scene(const nlohmann::json& document,
-                        const std::string& base_dir, Scene& scene,
-                        double time = 0);
+std::string
+parse_scene(const nlohmann::json& document, const std::string& base_dir,
+            Scene& scene, double time = 0);
 
 /// Read the scene file `path` into `text` (and its folder into `base_dir`):
 /// a regular file, a FIFO, or `-` for standard input (then `base_dir` is
@@ -156,23 +157,27 @@ std::string parse_scene(const nlohmann::json& document,
 /// kMaxSceneBytes (json_reader.h).  Returns an empty string or the reason,
 /// with the system's for a file that cannot be opened ("cannot read the
 /// scene file: No such file or directory").
-std::string read_scene_file(const std::string& path, std::string& text,
-                            std::string& base_dir);
+std::string
+read_scene_file(const std::string& path, std::string& text,
+                std::string& base_dir);
 
 /// Read `path` and parse it; errors are prefixed with nothing (the caller
 /// names the file).
-std::string load_scene_file(const std::string& path, Scene& scene,
-                            double time = 0);
+std::string
+load_scene_file(const std::string& path, Scene& scene, double time = 0);
 
 /// The camera of `desc` (Camera::pinhole or Camera::orthographic); on
 /// failure returns nothing and sets `error` to the camera's reason.
-std::optional<Camera> make_camera(const CameraDesc& desc, std::string* error);
+std::optional<Camera>
+make_camera(const CameraDesc& desc, std::string* error);
 
 /// The built-in default scene (tools/scenes/default.json, compiled in).
-const std::string& default_scene_text();
+const std::string&
+default_scene_text();
 
 /// A layer name is usable as an OpenEXR channel prefix: letters, digits,
 /// `_` and `-`, starting with a letter or `_`.
-bool is_valid_layer_name(const std::string& name);
+bool
+is_valid_layer_name(const std::string& name);
 
-} // namespace gardner::composite
+}  // namespace gardner::composite

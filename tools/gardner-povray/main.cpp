@@ -79,7 +79,7 @@ cholesky(const double S[3][3], double L[3][3])
     return true;
 }
 
-} // namespace
+}  // namespace
 
 int
 main(int argc, char** argv)
@@ -105,15 +105,17 @@ main(int argc, char** argv)
             char* end     = nullptr;
             sigma         = std::strtod(v.c_str(), &end);
             if (*end || !(sigma > 0) || !std::isfinite(sigma))
-                fail("--sigma: '" + v + "'; expected a density > 0 per "
-                     "world unit");
+                fail("--sigma: '" + v
+                     + "'; expected a density > 0 per "
+                       "world unit");
         } else if (a == "--samples") {
             std::string v = next();
             char* end     = nullptr;
             long n        = std::strtol(v.c_str(), &end, 10);
             if (*end || n < 1 || n > 10000)
-                fail("--samples: '" + v + "'; expected an integer in "
-                     "1..10000");
+                fail("--samples: '" + v
+                     + "'; expected an integer in "
+                       "1..10000");
             samples = int(n);
         } else if (a == "--res") {
             std::string v = next();
@@ -143,8 +145,8 @@ main(int argc, char** argv)
                           ? parse_scene(default_scene_text(), "", scene)
                           : load_scene_file(scene_path, scene);
     if (!err.empty())
-        fail((default_scene ? std::string("default scene") : scene_path)
-             + ": " + err);
+        fail((default_scene ? std::string("default scene") : scene_path) + ": "
+             + err);
     if (width > 0) {
         scene.camera.width  = width;
         scene.camera.height = height;
@@ -174,10 +176,10 @@ main(int argc, char** argv)
     const Camera& cam = *camera;
     Ray r0            = cam.generate_ray(0, 0);
     bool ortho        = cam.is_orthographic();
-    double full_w
-        = glm::length(ortho ? r0.dodu : r0.dddu) * double(cam.width());
-    double full_h
-        = glm::length(ortho ? r0.dodv : r0.dddv) * double(cam.height());
+    double full_w     = glm::length(ortho ? r0.dodu : r0.dddu)
+                    * double(cam.width());
+    double full_h = glm::length(ortho ? r0.dodv : r0.dddv)
+                    * double(cam.height());
     pov << "camera {\n  " << (ortho ? "orthographic" : "perspective")
         << "\n  location " << vec(cam.position()) << "\n  direction "
         << vec(cam.forward()) << "\n  right " << vec(cam.right() * full_w)
@@ -231,7 +233,8 @@ main(int argc, char** argv)
              + std::string(only.empty() ? "" : " among the named layers"));
     // A parallel light from the sun's direction, placed beyond every
     // ellipsoid (its shadow rays end at its location's plane).
-    glm::dvec3 centre = 0.5 * (lo + hi), L = glm::normalize(scene.sun.direction);
+    glm::dvec3 centre = 0.5 * (lo + hi),
+               L      = glm::normalize(scene.sun.direction);
     double reach      = glm::length(hi - lo) * 10 + 1e5;
     pov << "light_source {\n  " << vec(centre + L * reach) << "\n  color rgb "
         << vec(scene.sun.color * scene.sun.intensity)

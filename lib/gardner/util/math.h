@@ -25,7 +25,7 @@ inline double
 reduce_cycles(double t)
 {
     constexpr double kRound = 6755399441055744.0;  // 1.5·2⁵²
-    double n = (t + kRound) - kRound;
+    double n                = (t + kRound) - kRound;
     return t - n;
 }
 
