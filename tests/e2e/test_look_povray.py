@@ -13,6 +13,7 @@ exporter's errors name the option.
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -55,4 +56,20 @@ if shutil.which("povray") and os.path.isfile(EXPORT):
                  t.path("x.pov")])
     t.check("--sigma 0 is refused", r.rc != 0 and "--sigma" in r.err
             and "> 0" in r.err, r)
+    r = e2e.run([EXPORT, "--default-scene", "--rez", "8x8", "-o",
+                 t.path("x.pov")])
+    t.check("an unknown option: usage error, exit 2, naming it",
+            r.rc == 2 and "--rez" in r.err and "--help" in r.err
+            and not os.path.exists(t.path("x.pov")), r)
+    r = e2e.run([EXPORT, "--help"])
+    t.check("--help lists every option",
+            r.rc == 0 and all(o in r.out for o in (
+                "-o", "--default-scene", "--layer", "--sigma", "--samples",
+                "--res", "--version")), r)
+    version = re.search(r"project\(gardner VERSION ([0-9.]+)",
+                        open(os.path.join(e2e.SOURCE_DIR,
+                                          "CMakeLists.txt")).read()).group(1)
+    r = e2e.run([EXPORT, "--version"])
+    t.check("--version prints the project's version (%s)" % version,
+            r.rc == 0 and r.out.strip() == version, r)
 t.finish()

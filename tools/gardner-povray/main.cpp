@@ -14,6 +14,11 @@
 #include "render.h"
 #include "scene.h"
 
+#include "common/program.h"
+
+#include <OpenImageIO/argparse.h>
+#include <OpenImageIO/strutil.h>
+
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
@@ -31,19 +36,10 @@ using namespace gardner::composite;
 
 namespace {
 
-const char* kUsage
-    = "usage: gardner-povray SCENE.json|--default-scene -o OUT.pov\n"
-      "         [--layer NAME]... [--sigma S] [--samples N] [--res WxH]\n"
-      "  Writes the ellipsoids of SCENE's ellipsoid layers (or of the named\n"
-      "  layers) as POV-Ray media: density S per world unit (default 0.006),\n"
-      "  N media samples per interval (default 10).\n";
-
-[[noreturn]] void
-fail(const std::string& why)
-{
-    std::cerr << "gardner-povray: " << why << "\n";
-    std::exit(1);
-}
+const char* kIntro
+    = "gardner-povray -- write the ellipsoids of a scene's ellipsoid layers "
+      "(or of the named layers) as POV-Ray 3.7 media: homogeneous, "
+      "isotropic, single scattering, the reference of docs/look.md";
 
 std::string
 vec(const glm::dvec3& v)
@@ -84,82 +80,114 @@ cholesky(const double S[3][3], double L[3][3])
 int
 main(int argc, char** argv)
 {
+    using tools::fatal;
+    using tools::usage_error;
+    tools::set_program_name("gardner-povray");
     std::string scene_path, out;
     std::set<std::string> only;
     double sigma = 0.006;
     int samples = 10, width = 0, height = 0;
     bool default_scene = false;
-    for (int k = 1; k < argc; ++k) {
-        std::string a = argv[k];
-        auto next     = [&]() -> std::string {
-            if (k + 1 >= argc)
-                fail(a + ": expected a value\n" + kUsage);
-            return argv[++k];
-        };
-        if (a == "-o")
-            out = next();
-        else if (a == "--layer")
-            only.insert(next());
-        else if (a == "--sigma") {
-            std::string v = next();
-            char* end     = nullptr;
-            sigma         = std::strtod(v.c_str(), &end);
-            if (*end || !(sigma > 0) || !std::isfinite(sigma))
-                fail("--sigma: '" + v
-                     + "'; expected a density > 0 per "
-                       "world unit");
-        } else if (a == "--samples") {
-            std::string v = next();
-            char* end     = nullptr;
-            long n        = std::strtol(v.c_str(), &end, 10);
-            if (*end || n < 1 || n > 10000)
-                fail("--samples: '" + v
-                     + "'; expected an integer in "
-                       "1..10000");
-            samples = int(n);
-        } else if (a == "--res") {
-            std::string v = next();
-            if (std::sscanf(v.c_str(), "%dx%d", &width, &height) != 2
+
+    // Each action checks its value at once; the first refusal stops the
+    // parse.
+    std::string error;
+    OIIO::ArgParse ap;
+    auto refuse = [&](const std::string& why) {
+        if (error.empty()) {
+            error = why;
+            ap.abort();
+        }
+    };
+    ap.intro(kIntro)
+        .usage("gardner-povray SCENE.json|--default-scene -o OUT.pov "
+               "[options]")
+        .prog("gardner-povray")
+        .add_version(tools::version())
+        .exit_on_error(false);
+    ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) {
+        if (!scene_path.empty())
+            refuse("more than one scene given");
+        scene_path = a[0];
+    });
+    ap.arg("-o %s:OUT.pov")
+        .help("the POV-Ray scene to write")
+        .action([&](OIIO::cspan<const char*> a) { out = a[1]; });
+    ap.arg("--default-scene")
+        .help("the compositor's built-in default scene")
+        .action([&](OIIO::cspan<const char*>) { default_scene = true; });
+    ap.arg("--layer %s:NAME")
+        .help("only this ellipsoid layer (repeatable; default: all)")
+        .action([&](OIIO::cspan<const char*> a) { only.insert(a[1]); });
+    ap.arg("--sigma %s:S")
+        .help("the media's density per world unit (default 0.006)")
+        .action([&](OIIO::cspan<const char*> a) {
+            std::string v = a[1];
+            double d      = OIIO::Strutil::stod(v);
+            if (!OIIO::Strutil::string_is_float(v) || !(d > 0)
+                || !std::isfinite(d))
+                refuse("--sigma: '" + v
+                       + "'; expected a density > 0 per world unit");
+            else
+                sigma = d;
+        });
+    ap.arg("--samples %s:N")
+        .help("media samples per interval, 1..10000 (default 10)")
+        .action([&](OIIO::cspan<const char*> a) {
+            std::string v = a[1];
+            int n         = OIIO::Strutil::stoi(v);
+            if (!OIIO::Strutil::string_is_int(v) || n < 1 || n > 10000)
+                refuse("--samples: '" + v
+                       + "'; expected an integer in 1..10000");
+            else
+                samples = n;
+        });
+    ap.arg("--res %s:WxH")
+        .help("the image size (default: the scene camera's)")
+        .action([&](OIIO::cspan<const char*> a) {
+            std::string v = a[1];
+            char tail     = 0;
+            if (std::sscanf(v.c_str(), "%dx%d%c", &width, &height, &tail) != 2
                 || width < 1 || height < 1 || width > 65536 || height > 65536)
-                fail("--res: '" + v + "'; expected WxH");
-        } else if (a == "--default-scene")
-            default_scene = true;
-        else if (a == "-h" || a == "--help") {
-            std::cout << kUsage;
-            return 0;
-        } else if (!a.empty() && a[0] == '-')
-            fail("unknown option '" + a + "'\n" + std::string(kUsage));
-        else if (scene_path.empty())
-            scene_path = a;
-        else
-            fail(std::string("more than one scene given\n") + kUsage);
-    }
+                refuse("--res: '" + v + "'; expected WxH");
+        });
+    ap.arg("-h")
+        .help("the same as --help")
+        .action([&ap](OIIO::cspan<const char*>) {
+            ap.print_help();
+            ap.abort();
+        });
+    if (ap.parse_args(argc, const_cast<const char**>(argv)) < 0)
+        usage_error(ap.geterror());
+    if (!error.empty())
+        usage_error(error);
+    if (ap.aborted())  // --help or --version, already answered
+        return 0;
     if (scene_path.empty() == !default_scene)
-        fail(std::string("expected one scene file or --default-scene\n")
-             + std::string(kUsage));
+        usage_error("expected one scene file or --default-scene");
     if (out.empty())
-        fail("expected -o OUT.pov\n" + std::string(kUsage));
+        usage_error("expected -o OUT.pov");
 
     Scene scene;
     std::string err = default_scene
                           ? parse_scene(default_scene_text(), "", scene)
                           : load_scene_file(scene_path, scene);
     if (!err.empty())
-        fail((default_scene ? std::string("default scene") : scene_path) + ": "
-             + err);
+        fatal((default_scene ? std::string("default scene") : scene_path) + ": "
+              + err);
     if (width > 0) {
         scene.camera.width  = width;
         scene.camera.height = height;
     }
     std::optional<Camera> camera = make_camera(scene.camera, &err);
     if (!camera)
-        fail("camera: " + err);
+        fatal("camera: " + err);
     for (const std::string& name : only) {
         bool found = false;
         for (const LayerDesc& l : scene.layers)
             found = found || l.name == name;
         if (!found)
-            fail("--layer " + name + ": the scene has no layer of that name");
+            fatal("--layer " + name + ": the scene has no layer of that name");
     }
 
     std::ostringstream pov;
@@ -203,7 +231,7 @@ main(int argc, char** argv)
                 for (int j = 0; j < 3; ++j)
                     S[i][j] = 0.5 * (Sg[j][i] + Sg[i][j]);
             if (!cholesky(S, L))
-                fail(e.path + ": not an ellipsoid POV-Ray can hold");
+                fatal(e.path + ": not an ellipsoid POV-Ray can hold");
             // POV-Ray's matrix maps row vectors: p' = [u 1]·M, so its
             // element (i, j) is L[j][i], and its last row the centre.
             char b[600];
@@ -229,8 +257,8 @@ main(int argc, char** argv)
              << sigma << " }\n  } }\n}\n";
     }
     if (count == 0)
-        fail("the scene has no ellipsoid layer to export"
-             + std::string(only.empty() ? "" : " among the named layers"));
+        fatal("the scene has no ellipsoid layer to export"
+              + std::string(only.empty() ? "" : " among the named layers"));
     // A parallel light from the sun's direction, placed beyond every
     // ellipsoid (its shadow rays end at its location's plane).
     glm::dvec3 centre = 0.5 * (lo + hi),
@@ -245,6 +273,6 @@ main(int argc, char** argv)
     f << pov.str();
     f.close();
     if (!f)
-        fail("-o " + out + ": cannot write the file");
+        fatal("-o " + out + ": cannot write the file");
     return 0;
 }
