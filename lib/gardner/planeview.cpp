@@ -32,57 +32,16 @@ namespace {
 
 }  // namespace
 
-// The kernel's vector width exceeds the baseline ABI's registers only
-// between always-inlined functions.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-namespace sse2 {
-#include "planeview_kernel.inc"
-}  // namespace sse2
-
-#if defined(__clang__)
-#    pragma clang attribute push(__attribute__((target("avx2"))), \
-                                 apply_to = function)
-#else
-#    pragma GCC push_options
-#    pragma GCC target("avx2")
-#endif
-namespace avx2 {
-#include "planeview_kernel.inc"
-}  // namespace avx2
-#if defined(__clang__)
-#    pragma clang attribute pop
-#else
-#    pragma GCC pop_options
-#endif
-
-#if defined(__clang__)
-#    pragma clang attribute push(__attribute__((target("avx512f"))), \
-                                 apply_to = function)
-#else
-#    pragma GCC push_options
-#    pragma GCC target("avx512f")
-#endif
-namespace avx512 {
-#include "planeview_kernel.inc"
-}  // namespace avx512
-#if defined(__clang__)
-#    pragma clang attribute pop
-#else
-#    pragma GCC pop_options
-#endif
+#define GARDNER_ISA_KERNEL "planeview_kernel.inc"
+#include "isa_builds.inc"
+#undef GARDNER_ISA_KERNEL
 
 namespace {
 
     /// The row kernel for `isa`, never one this CPU lacks.
     PlaneRowKernel row_kernel_of(PacketIsa isa)
     {
-        if (isa == PacketIsa::Best || !packet_isa_supported(isa)) {
-            isa = packet_isa_supported(PacketIsa::AVX512) ? PacketIsa::AVX512
-                  : packet_isa_supported(PacketIsa::AVX2) ? PacketIsa::AVX2
-                                                          : PacketIsa::SSE2;
-        }
-        switch (isa) {
+        switch (packet_isa_resolve(isa)) {
         case PacketIsa::AVX512: return avx512::plane_row;
         case PacketIsa::AVX2: return avx2::plane_row;
         default: return sse2::plane_row;

@@ -95,6 +95,11 @@ enum class PacketIsa { Best, SSE2, AVX2, AVX512 };
 bool
 packet_isa_supported(PacketIsa isa);
 
+/// The instruction set a kernel runs on when asked for `isa`: `isa` itself
+/// when this CPU runs it, else (and for Best) the widest it runs.
+PacketIsa
+packet_isa_resolve(PacketIsa isa);
+
 /// "sse2", "avx2", "avx512f"; for Best, the name of the one it stands for.
 const char*
 packet_isa_name(PacketIsa isa);

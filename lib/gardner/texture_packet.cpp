@@ -43,52 +43,9 @@ namespace {
 
 }  // namespace
 
-// The vector helpers pass vectors wider than the baseline ABI's registers
-// between always-inlined functions only (the warning comes at the end of
-// the file, so it stays off to the end).
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-namespace sse2 {
-#define GARDNER_VECTOR_BYTES 16
-#include "texture_packet_kernel.inc"
-#undef GARDNER_VECTOR_BYTES
-}  // namespace sse2
-
-#if defined(__clang__)
-#    pragma clang attribute push(__attribute__((target("avx2"))), \
-                                 apply_to = function)
-#else
-#    pragma GCC push_options
-#    pragma GCC target("avx2")
-#endif
-namespace avx2 {
-#define GARDNER_VECTOR_BYTES 32
-#include "texture_packet_kernel.inc"
-#undef GARDNER_VECTOR_BYTES
-}  // namespace avx2
-#if defined(__clang__)
-#    pragma clang attribute pop
-#else
-#    pragma GCC pop_options
-#endif
-
-#if defined(__clang__)
-#    pragma clang attribute push(__attribute__((target("avx512f"))), \
-                                 apply_to = function)
-#else
-#    pragma GCC push_options
-#    pragma GCC target("avx512f")
-#endif
-namespace avx512 {
-#define GARDNER_VECTOR_BYTES 64
-#include "texture_packet_kernel.inc"
-#undef GARDNER_VECTOR_BYTES
-}  // namespace avx512
-#if defined(__clang__)
-#    pragma clang attribute pop
-#else
-#    pragma GCC pop_options
-#endif
+#define GARDNER_ISA_KERNEL "texture_packet_kernel.inc"
+#include "isa_builds.inc"
+#undef GARDNER_ISA_KERNEL
 
 namespace {
 
@@ -107,11 +64,7 @@ namespace {
 
     PacketKernel kernel_of(PacketIsa isa)
     {
-        if (isa == PacketIsa::AVX512 && best_isa() != PacketIsa::AVX512)
-            isa = PacketIsa::Best;  // never an instruction this CPU lacks
-        if (isa == PacketIsa::AVX2 && best_isa() == PacketIsa::SSE2)
-            isa = PacketIsa::Best;
-        switch (isa == PacketIsa::Best ? best_isa() : isa) {
+        switch (packet_isa_resolve(isa)) {
         case PacketIsa::AVX512: return avx512::filtered_packet;
         case PacketIsa::AVX2: return avx2::filtered_packet;
         default: return sse2::filtered_packet;
@@ -138,6 +91,15 @@ packet_isa_supported(PacketIsa isa)
     case PacketIsa::AVX2: return best_isa() != PacketIsa::SSE2;
     default: return true;
     }
+}
+
+
+
+PacketIsa
+packet_isa_resolve(PacketIsa isa)
+{
+    return isa == PacketIsa::Best || !packet_isa_supported(isa) ? best_isa()
+                                                                : isa;
 }
 
 

@@ -45,13 +45,6 @@ namespace {
         int width() const override { return m_camera.width(); }
         int height() const override { return m_camera.height(); }
 
-        Sample sample(double px, double py, const Shader& shader) const override
-        {
-            Sample out;
-            sample_row(1, &px, &py, shader, &out);
-            return out;
-        }
-
         void sample_row(int n, const double* px, const double* py,
                         const Shader& shader, Sample* out) const override
         {
@@ -124,13 +117,6 @@ namespace {
         int width() const override { return m_W; }
         int height() const override { return m_H; }
 
-        Sample sample(double px, double py, const Shader& shader) const override
-        {
-            Sample out;
-            sample_row(1, &px, &py, shader, &out);
-            return out;
-        }
-
         void sample_row(int n, const double* px, const double* py,
                         const Shader& shader, Sample* out) const override
         {
@@ -188,13 +174,6 @@ namespace {
         }
         int width() const override { return m_camera.width(); }
         int height() const override { return m_camera.height(); }
-
-        Sample sample(double px, double py, const Shader& shader) const override
-        {
-            Sample out;
-            sample_row(1, &px, &py, shader, &out);
-            return out;
-        }
 
         void sample_row(int n, const double* px, const double* py,
                         const Shader& shader, Sample* out) const override

@@ -64,18 +64,19 @@ public:
     virtual ~View()            = default;
     virtual int width() const  = 0;
     virtual int height() const = 0;
-    /// The sample at continuous pixel position (px, py); pixel (i, j)'s
-    /// centre is (i + 0.5, j + 0.5).
-    virtual Sample sample(double px, double py, const Shader& shader) const = 0;
-    /// sample() at n positions (px[k], py[k]) into out[k], each equal to
-    /// sample() at that position alone whatever n: the scenes find the
+    /// The samples at n continuous pixel positions (px[k], py[k]) into
+    /// out[k]; pixel (i, j)'s centre is (i + 0.5, j + 0.5).  Each equals
+    /// the sample at that position alone whatever n: the scenes find the
     /// geometry of every sample, shade them in one Shader batch call, then
     /// light them.
     virtual void sample_row(int n, const double* px, const double* py,
-                            const Shader& shader, Sample* out) const
+                            const Shader& shader, Sample* out) const = 0;
+    /// The sample at (px, py): sample_row() of one.
+    Sample sample(double px, double py, const Shader& shader) const
     {
-        for (int k = 0; k < n; ++k)
-            out[k] = sample(px[k], py[k], shader);
+        Sample out;
+        sample_row(1, &px, &py, shader, &out);
+        return out;
     }
 };
 
