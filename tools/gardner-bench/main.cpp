@@ -55,6 +55,7 @@
 #endif
 
 #include <OpenImageIO/argparse.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/strutil.h>
 
@@ -64,6 +65,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -161,6 +163,25 @@ main(int argc, char** argv)
         std::string err = gardner::set_param(params, "terms", terms);
         if (!err.empty())
             usage_error("--terms: " + err);
+    }
+
+    // The compositor's scene, read before anything is timed.  The default
+    // is the source tree's bench500.json: where it is not there (an
+    // installed gardner-bench), its rows are left out, saying why.
+    namespace gc           = gardner::composite;
+    std::string scene_path = ap["scene"].get();
+    const bool scene_given = scene_path != GARDNER_BENCH_SCENE;
+    std::unique_ptr<gc::Renderer> renderer;
+    if (scene_given || OIIO::Filesystem::exists(scene_path)) {
+        gc::Scene scene;
+        std::string why = gc::load_scene_file(scene_path, scene);
+        if (!why.empty())
+            usage_error("--scene: " + scene_path + ": " + why);
+        scene.camera.width  = width;
+        scene.camera.height = height;
+        renderer = gc::Renderer::Create(scene, gc::Background(), &why);
+        if (!renderer)
+            usage_error("--scene: " + scene_path + ": " + why);
     }
 
     std::string err;
@@ -287,18 +308,6 @@ main(int argc, char** argv)
     checksum += buf[buf.size() / 3];
     report("skyplain", t_skyplain);
 
-    // The compositor: the whole scene's render at --res (no file written).
-    namespace gc           = gardner::composite;
-    std::string scene_path = ap["scene"].get();
-    gc::Scene scene;
-    std::string why = gc::load_scene_file(scene_path, scene);
-    if (!why.empty())
-        usage_error("--scene: " + scene_path + ": " + why);
-    scene.camera.width  = width;
-    scene.camera.height = height;
-    auto renderer       = gc::Renderer::Create(scene, gc::Background(), &why);
-    if (!renderer)
-        usage_error("--scene: " + scene_path + ": " + why);
     gc::PixelBuffer image;
     auto composite = [&](int threads, bool packets) {
         gc::RenderOptions ro;
@@ -308,9 +317,14 @@ main(int argc, char** argv)
         checksum += image[image.size() / 3];
         return t;
     };
-    report("composite1", composite(1, true));
-    report("composite2", composite(2, true));
-    report("compositeplain", composite(1, false));
+    if (renderer) {
+        report("composite1", composite(1, true));
+        report("composite2", composite(2, true));
+        report("compositeplain", composite(1, false));
+    } else {
+        std::printf("%-14s (not run: %s is not there; give --scene)\n",
+                    "composite", scene_path.c_str());
+    }
 
 #ifdef GARDNER_HAVE_LIBNOISE
     noise::module::Perlin perlin;
