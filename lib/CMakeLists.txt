@@ -1,11 +1,18 @@
-# The model (docs/model.md): no knowledge of plug-ins, files or command lines.
-#
-# Built once, as position-independent objects, into two libraries:
-#   gardner         static, which the plug-in and the programs link;
-#   gardner_shared  libgardner.so.MAJOR, for other programs.
-# Both are installed with the public headers, a CMake package
-# (find_package(gardner) gives gardner::gardner, the shared library, and
-# gardner::gardner_static) and a pkg-config file (gardner.pc).
+# Two libraries, each built once as position-independent objects into a
+# static and a shared library:
+#   the model (docs/model.md, gardner/*.h): no knowledge of plug-ins, files
+#     or command lines;
+#     gardner         static, which the plug-in and the programs link;
+#     gardner_shared  libgardner.so.MAJOR, for other programs;
+#   the scene (gardner/scene/*.h): the JSON scene, its cloud layers and
+#     keyframes, the renderer and the planning of a frame's parts, on the
+#     model and OpenImageIO (parallel_for, Filesystem);
+#     gardner_scene         static, which the programs link;
+#     gardner_scene_shared  libgardner_scene.so.MAJOR.
+# All are installed with the public headers, a CMake package
+# (find_package(gardner) gives gardner::gardner and gardner::scene, the
+# shared libraries, and gardner::gardner_static and gardner::scene_static)
+# and a pkg-config file (gardner.pc, gardner-scene.pc).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -52,12 +59,58 @@ foreach(_lib gardner gardner_shared)
     target_link_libraries(${_lib} PUBLIC glm::glm)
 endforeach()
 
-install(TARGETS gardner gardner_shared EXPORT gardnerTargets
+# The scene library.  nlohmann's JSON is its private business: no public
+# header includes it (json_reader.h, keyframes.h and cloud_layers.h are
+# not installed).
+find_package(nlohmann_json CONFIG REQUIRED)
+set(_default_scene ${PROJECT_SOURCE_DIR}/tools/scenes/default.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_default_scene})
+file(READ ${_default_scene} GARDNER_DEFAULT_SCENE_TEXT)
+configure_file(gardner/scene/default_scene.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
+add_library(gardner_scene_objects OBJECT
+    gardner/scene/cloud_layers.cpp
+    gardner/scene/geometry.cpp
+    gardner/scene/json_reader.cpp
+    gardner/scene/keyframes.cpp
+    gardner/scene/parts.cpp
+    gardner/scene/render.cpp
+    gardner/scene/render_rows.cpp
+    gardner/scene/scene.cpp
+    gardner/scene/sequence.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
+)
+target_link_libraries(gardner_scene_objects PUBLIC gardner_objects
+                      OpenImageIO::OpenImageIO PRIVATE nlohmann_json::nlohmann_json)
+set(GARDNER_SCENE_HEADERS
+    gardner/scene/geometry.h
+    gardner/scene/parts.h
+    gardner/scene/render.h
+    gardner/scene/scene.h
+    gardner/scene/sequence.h
+)
+add_library(gardner_scene STATIC $<TARGET_OBJECTS:gardner_scene_objects>)
+add_library(gardner_scene_shared SHARED $<TARGET_OBJECTS:gardner_scene_objects>)
+set_target_properties(gardner_scene PROPERTIES EXPORT_NAME scene_static)
+set_target_properties(gardner_scene_shared PROPERTIES
+    OUTPUT_NAME gardner_scene
+    EXPORT_NAME scene
+    VERSION ${PROJECT_VERSION}
+    SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(gardner_scene PUBLIC gardner OpenImageIO::OpenImageIO)
+target_link_libraries(gardner_scene_shared PUBLIC gardner_shared
+                      OpenImageIO::OpenImageIO)
+add_library(gardner::scene ALIAS gardner_scene)
+
+install(TARGETS gardner gardner_shared gardner_scene gardner_scene_shared
+        EXPORT gardnerTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY gardner DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.h")
+        FILES_MATCHING PATTERN "*.h" PATTERN scene EXCLUDE)
+install(FILES ${GARDNER_SCENE_HEADERS}
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gardner/scene)
 set(_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/gardner)
 install(EXPORT gardnerTargets NAMESPACE gardner:: DESTINATION ${_cmake_dir})
 configure_package_config_file(gardnerConfig.cmake.in
@@ -79,6 +132,9 @@ install(CODE "
     set(PROJECT_VERSION \"${PROJECT_VERSION}\")
     configure_file(${CMAKE_CURRENT_SOURCE_DIR}/gardner.pc.in
                    ${CMAKE_CURRENT_BINARY_DIR}/gardner.pc @ONLY)
+    configure_file(${CMAKE_CURRENT_SOURCE_DIR}/gardner-scene.pc.in
+                   ${CMAKE_CURRENT_BINARY_DIR}/gardner-scene.pc @ONLY)
 ")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/gardner.pc
+              ${CMAKE_CURRENT_BINARY_DIR}/gardner-scene.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

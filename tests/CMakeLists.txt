@@ -92,9 +92,14 @@ set(_env "OIIO_LIBRARY_PATH=${PROJECT_BINARY_DIR}/plugins"
          ${GARDNER_OWN_SANITIZER_ENV})
 set_tests_properties("client: texture_threads" PROPERTIES ENVIRONMENT "${_env}"
                      TIMEOUT 900)
-# The compositor's sources (tools/gardner-composite) for its unit tests.
-if(TARGET gardner_composite)
-    target_link_libraries(gardner_tests PRIVATE gardner_composite)
+# The scene library, and the compositor's own parts
+# (tools/gardner-composite) for its unit tests.
+# The library's own unit tests read its internal JSON helpers too.
+find_package(nlohmann_json CONFIG REQUIRED)
+target_link_libraries(gardner_tests PRIVATE gardner_scene
+                      nlohmann_json::nlohmann_json)
+if(TARGET gardner_composite_tool)
+    target_link_libraries(gardner_tests PRIVATE gardner_composite_tool)
 endif()
 # gardner-aa's sources (tools/gardner-aa) for its unit tests.
 if(TARGET gardner_aa_lib)

@@ -230,4 +230,10 @@ Ellipsoid::normal(const glm::dvec3& p) const
     return glm::normalize(m_quadric.gradient(p));
 }
 
+glm::dmat3
+Ellipsoid::shape() const
+{
+    return -m_quadric.eval(m_center) * glm::inverse(m_quadric.A());
+}
+
 }  // namespace gardner

@@ -68,6 +68,10 @@ public:
     /// homogeneous, so this is the same ellipsoid at any scale).
     const Quadric& quadric() const { return m_quadric; }
     glm::dvec3 center() const { return m_center; }
+    /// The shape matrix S of {p : (p - c)ᵀ S⁻¹ (p - c) <= 1}: S = -Q(c)·A⁻¹
+    /// (eq. 2 about the centre), R·diag(radii²)·Rᵀ for an ellipsoid of
+    /// from_center_radii().
+    glm::dmat3 shape() const;
     /// Half-extents of the axis-aligned bounding box.
     glm::dvec3 half_extent() const { return m_half_extent; }
 

@@ -8,7 +8,7 @@
 /// crash, a sanitizer report, an exception other than the parser's own
 /// escaping it, a leak or a timeout; a scene error is not one.
 
-#include "scene.h"
+#include "gardner/scene/scene.h"
 
 #include <cstdint>
 #include <string>
@@ -17,12 +17,12 @@ extern "C" int
 LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
     std::string text(reinterpret_cast<const char*>(data), size);
-    gardner::composite::Scene scene;
+    gardner::scene::Scene scene;
     // An empty base folder: relative plate names resolve to the current
     // folder, and parse_scene() only records them (plates are read later).
-    if (gardner::composite::parse_scene(text, "", scene).empty()) {
+    if (gardner::scene::parse_scene(text, "", scene).empty()) {
         std::string error;
-        (void)gardner::composite::make_camera(scene.camera, &error);
+        (void)gardner::scene::make_camera(scene.camera, &error);
     }
     return 0;
 }

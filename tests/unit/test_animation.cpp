@@ -5,14 +5,15 @@
 // and frame-number wildcards, and keyframed scene values checked against
 // the interpolation written out here.
 
-#include "animation.h"
+#include "gardner/scene/keyframes.h"
+#include "gardner/scene/sequence.h"
 
 #include <catch2/catch.hpp>
 
 #include <string>
 #include <vector>
 
-using namespace gardner::composite;
+using namespace gardner::scene;
 
 namespace {
 

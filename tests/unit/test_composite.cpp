@@ -6,9 +6,9 @@
 // (culled) render equals the plain one that tests every ellipsoid for every
 // ray, and the render does not depend on the thread count.
 
-#include "json_reader.h"
-#include "render.h"
-#include "scene.h"
+#include "gardner/scene/json_reader.h"
+#include "gardner/scene/render.h"
+#include "gardner/scene/scene.h"
 
 #include <catch2/catch.hpp>
 
@@ -24,7 +24,7 @@
 #include <vector>
 
 using namespace gardner;
-using namespace gardner::composite;
+using namespace gardner::scene;
 
 namespace {
 

@@ -22,6 +22,7 @@
 #include <unistd.h>
 #include <vector>
 
+using namespace gardner::scene;
 using namespace gardner::composite;
 using namespace gardner::tools;
 

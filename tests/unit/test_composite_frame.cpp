@@ -7,9 +7,9 @@
 // exactly its outputs.
 
 #include "frame.h"
-#include "json_reader.h"
+#include "gardner/scene/json_reader.h"
+#include "gardner/scene/scene.h"
 #include "run.h"
-#include "scene.h"
 
 #include <OpenImageIO/sysutil.h>
 
@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+using namespace gardner::scene;
 using namespace gardner::composite;
 namespace fs = std::filesystem;
 
@@ -65,10 +66,14 @@ default_scene(int W, int H, std::vector<std::string> outputs)
     return o;
 }
 
-const Json&
+const SceneDocument&
 default_document()
 {
-    static const Json document = parse_json(default_scene_text());
+    static const SceneDocument document = [] {
+        SceneDocument d;
+        d.parse(default_scene_text());
+        return d;
+    }();
     return document;
 }
 
@@ -232,11 +237,12 @@ TEST_CASE("a camera that sees nothing names the scene", "[frame]")
     o.default_scene = false;
     o.scene_file    = "down.json";
     o.res_w = o.res_h = 0;
-    const Json down   = parse_json(R"({
+    SceneDocument down;
+    down.parse(R"({
         "camera": {"position": [0, 0, 0], "heading": 0, "pitch": -60,
                    "vfov": 30, "resolution": [32, 18]},
         "layers": [{"name": "sky", "type": "plane", "altitude": 12}]})");
-    RunError e        = render_frame(o, down, "", { 0.0, -1, o.outputs });
+    RunError e = render_frame(o, down, "", { 0.0, -1, o.outputs });
     CHECK(e.status == 1);
     CHECK(e.message
           == "down.json: camera: sees nothing: every plane layer is out of "

@@ -6,8 +6,8 @@
 /// checks, against the input that causes it.  Messages checked elsewhere
 /// are named in the catalogue's last column.
 
+#include "gardner/scene/scene.h"
 #include "gardnername.h"
-#include "scene.h"
 
 #include <catch2/catch.hpp>
 
@@ -36,8 +36,8 @@ scene_error(const std::string& camera, const std::string& layer = "")
           + R"(}, "layers": [{"name": "s", "type": "plane",
                        "altitude": 100)"
           + layer + "}]}";
-    composite::Scene scene;
-    return composite::parse_scene(text, "", scene);
+    scene::Scene scene;
+    return scene::parse_scene(text, "", scene);
 }
 
 }  // namespace

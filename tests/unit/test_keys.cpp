@@ -7,9 +7,9 @@
 /// that reads it (set_param(), the plug-in's names, the scene reader), and
 /// a key read in two places is refused in the same words.
 
+#include "gardner/scene/json_reader.h"
+#include "gardner/scene/scene.h"
 #include "gardnername.h"
-#include "json_reader.h"
-#include "scene.h"
 
 #include "gardner/keys.h"
 #include "gardner/params.h"
@@ -80,9 +80,9 @@ scene_error(const KeyDesc& k, double v, std::string& path, std::string& json)
     // The shortest text of v, and the JSON value it reads as, shown as the
     // scene reader shows it.
     std::string text = format_number(v);
-    json             = composite::Json::parse(text).dump();
-    composite::Scene scene;
-    return composite::parse_scene(scene_with(k, text, path), "", scene);
+    json             = scene::Json::parse(text).dump();
+    scene::Scene scene;
+    return scene::parse_scene(scene_with(k, text, path), "", scene);
 }
 
 std::string
@@ -306,9 +306,9 @@ TEST_CASE("Keys: a cluster's count and a field's cover at and beyond their "
     // A seed is any unsigned 64-bit integer.
     const KeyDesc& seed = *find_key("cluster", "shape_seed");
     CHECK(scene_error(seed, 0, path, json) == "");
-    composite::Scene scene;
-    CHECK(composite::parse_scene(scene_with(seed, "18446744073709551615", path),
-                                 "", scene)
+    scene::Scene scene;
+    CHECK(scene::parse_scene(scene_with(seed, "18446744073709551615", path), "",
+                             scene)
           == "");
     CHECK(scene_error(seed, -1, path, json)
           == "layers[0].shape_seed: -1 is out of range; expected an integer "
@@ -379,31 +379,30 @@ TEST_CASE("Keys: a key read by the plug-in and the scene reader is refused "
           == tail(name_error(*find_key("model", "gain"), "1.5"),
                   "key 'gain': '1.5'"));
     // A word where a number belongs, and a mode that does not exist.
-    composite::Scene scene;
+    scene::Scene scene;
     std::string word = scene_with(*find_key("camera", "pitch"), "\"up\"", path);
-    CHECK(tail(composite::parse_scene(word, "", scene), "camera.pitch: \"up\"")
+    CHECK(tail(scene::parse_scene(word, "", scene), "camera.pitch: \"up\"")
           == tail(name_error(*find_key("view", "pitch"), "up"),
                   "key 'pitch': 'up'"));
     std::string mode = scene_with(*find_key("model", "aa"), "\"blur\"", path);
-    CHECK(
-        tail(composite::parse_scene(mode, "", scene), "layers[0].aa: \"blur\"")
-        == tail(name_error(*find_key("model", "aa"), "blur"),
-                "key 'aa': 'blur'"));
+    CHECK(tail(scene::parse_scene(mode, "", scene), "layers[0].aa: \"blur\"")
+          == tail(name_error(*find_key("model", "aa"), "blur"),
+                  "key 'aa': 'blur'"));
 }
 
 TEST_CASE("Keys: the scene's sections accept the table's keys", "[keys]")
 {
     // An unknown key lists the section's keys of the table.
-    composite::Scene scene;
-    std::string err = composite::parse_scene(
+    scene::Scene scene;
+    std::string err = scene::parse_scene(
         std::string(R"({"camera": {"position": [0, 0, 0], "look_at": [0, 1, 0],
             "fov": 40}, "layers": [{"name": "s", "type": "plane",
             "altitude": 5}]})"),
         "", scene);
     CHECK(err
           == "camera.fov: unknown key; expected one of "
-                 + composite::scene_key_list("camera"));
-    CHECK(composite::scene_key_list("sun")
+                 + scene::scene_key_list("camera"));
+    CHECK(scene::scene_key_list("sun")
           == "direction, azimuth, elevation, color, intensity");
     // A cluster's and a field's: the layer's, then the type's own.
     std::string model;
@@ -415,16 +414,16 @@ TEST_CASE("Keys: the scene's sections accept the table's keys", "[keys]")
         std::string path;
         std::string text = scene_with(k, "false", path);
         text.replace(text.find("\"anvil\""), 7, "\"anvl\"");
-        CHECK(composite::parse_scene(text, "", scene)
+        CHECK(scene::parse_scene(text, "", scene)
               == "layers[0].anvl: unknown key; expected one of "
-                     + composite::scene_key_list("layer") + ", "
-                     + composite::scene_key_list(type) + ", or a model key ("
+                     + scene::scene_key_list("layer") + ", "
+                     + scene::scene_key_list(type) + ", or a model key ("
                      + model + ")");
     }
-    CHECK(composite::scene_key_list("cluster")
+    CHECK(scene::scene_key_list("cluster")
           == "position, footprint, height, count, heading, anvil, "
              "shape_seed");
-    CHECK(composite::scene_key_list("field")
+    CHECK(scene::scene_key_list("field")
           == "region, cover, sizes, size_exponent, aspect, density, anvil, "
              "shape_seed");
 }

@@ -4,7 +4,7 @@
 // docs/look.md: the sun path through a cluster (shadow_density), the
 // texture rotation and the haze formula, against closed forms.
 
-#include "render.h"
+#include "gardner/scene/render.h"
 
 #include "gardner/cluster.h"
 
@@ -16,7 +16,7 @@
 #include <cmath>
 
 using namespace gardner;
-using namespace gardner::composite;
+using namespace gardner::scene;
 using Catch::Matchers::WithinAbs;
 
 namespace {

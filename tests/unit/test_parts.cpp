@@ -5,13 +5,13 @@
 // covers every pixel of the frame exactly once, as square as N allows, and
 // --region is read with the frame's bounds in its message.
 
-#include "parts.h"
+#include "gardner/scene/parts.h"
 
 #include <catch2/catch.hpp>
 
 #include <vector>
 
-using namespace gardner::composite;
+using namespace gardner::scene;
 
 TEST_CASE("parts: the tile grid is as square as N allows", "[parts]")
 {

@@ -16,7 +16,7 @@ add_library(gardner_aa_lib STATIC
     suite.cpp
 )
 target_include_directories(gardner_aa_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gardner_aa_lib PUBLIC gardner gardner_tools
+target_link_libraries(gardner_aa_lib PUBLIC gardner_scene gardner_tools
                       OpenImageIO::OpenImageIO)
 
 add_executable(gardner-aa main.cpp)

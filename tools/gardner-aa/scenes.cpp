@@ -6,6 +6,10 @@
 #include "gardner/keys.h"
 #include "gardner/shading.h"
 #include "gardner/util/hash.h"
+#include "gardner/util/text.h"
+
+#include "gardner/scene/render.h"
+#include "gardner/scene/scene.h"
 
 #include <glm/geometric.hpp>
 
@@ -31,73 +35,68 @@ namespace {
         return hash_to_unit(mix64(mix64(index + 0x9e3779b97f4a7c15ull) ^ slot));
     }
 
-    /// The sky plane through a pinhole camera (the plug-in's view=sky).
-    class SkyPlaneView final : public View {
+    /// The renderer's hook: every hit's T and TR from the row's Shader.
+    class ShaderHook final : public scene::SurfaceShader {
     public:
-        SkyPlaneView(const Camera& camera, double altitude,
-                     const Lighting& light)
-            : m_camera(camera)
-            , m_altitude(altitude)
-            , m_light(light)
-            , m_N(0.0, 0.0, camera.position().z < altitude ? -1.0 : 1.0)
+        explicit ShaderHook(const Shader& shader)
+            : m_shader(shader)
         {
         }
-        int width() const override { return m_camera.width(); }
-        int height() const override { return m_camera.height(); }
+        void shade(const scene::ShadeBatch& b) const override
+        {
+            if (b.three_d)
+                m_shader.ellipsoid_batch(b.n, b.P, b.dPdu, b.dPdv, b.g, b.T,
+                                         b.TR);
+            else
+                m_shader.plane_batch(b.n, b.P, b.dPdu, b.dPdv, b.T, b.TR);
+        }
+
+    private:
+        const Shader& m_shader;
+    };
+
+    /// A setup rendered by the scene library's renderer, the one
+    /// gardner-composite runs: its camera, hit finding, order, eq. 8 and
+    /// *over* (model.md §9) over a transparent black background, with the
+    /// row's Shader giving each hit its T and TR.
+    class RenderedView final : public View {
+    public:
+        RenderedView(std::unique_ptr<scene::Renderer> renderer,
+                     const Lighting& light)
+            : m_renderer(std::move(renderer))
+            , m_light(light)
+        {
+        }
+        int width() const override { return m_renderer->width(); }
+        int height() const override { return m_renderer->height(); }
 
         void sample_row(int n, const double* px, const double* py,
                         const Shader& shader, Sample* out) const override
         {
-            // The hits of the row, then one batch of plane(), then eq. 8.
-            thread_local std::vector<int> hit;
-            thread_local std::vector<glm::dvec3> P, dPdu, dPdv, V;
-            thread_local std::vector<double> T, TR;
-            hit.clear();
-            P.clear();
-            dPdu.clear();
-            dPdv.clear();
-            V.clear();
+            ShaderHook hook(shader);
+            scene::RenderOptions options;
+            options.shader = &hook;
+            thread_local std::vector<scene::SampleTrace> traces;
+            traces.resize(size_t(n));
+            m_renderer->trace(n, px, py, 1.0, options, traces.data());
             for (int k = 0; k < n; ++k) {
-                out[k]   = Sample();
-                Ray ray  = m_camera.generate_ray(px[k], py[k]);
-                double s = (m_altitude - ray.o.z)
-                           / ray.d.z;  // eq. 1: Z - A = 0
-                if (!(s > 0) || !std::isfinite(s))
-                    continue;  // at and below the horizon: nothing
-                glm::dvec3 u, v;
-                hit_differentials(ray, s, m_N, u, v);
-                hit.push_back(k);
-                P.push_back(ray.o + s * ray.d);
-                dPdu.push_back(u);
-                dPdv.push_back(v);
-                V.push_back(-glm::normalize(ray.d));
-                out[k].distance = s * glm::length(ray.d);
-            }
-            const int m = int(hit.size());
-            T.resize(size_t(m));
-            TR.resize(size_t(m));
-            shader.plane_batch(m, P.data(), dPdu.data(), dPdv.data(), T.data(),
-                               TR.data());
-            for (int h = 0; h < m; ++h) {
-                Sample& o    = out[hit[h]];
-                o.T          = T[h];
-                o.TR         = TR[h];
-                double alpha = 1 - o.TR;
-                o.S = shade_surface(m_light.shading, m_N, V[h], m_light.sun,
-                                    o.T)
-                      * m_light.shading.color.r
-                      * alpha;  // eq. 8, premultiplied
-                o.nu = base_periods(footprint_from_derivatives(dPdu[h], dPdv[h]),
-                                    m_light, false);
-                o.id = 0;
+                const scene::SampleTrace& t = traces[size_t(k)];
+                Sample& o                   = out[k];
+                o                           = Sample();
+                o.TR                        = 1 - t.rgba[3];
+                o.S                         = t.rgba[0];
+                if (t.surface < 0)
+                    continue;
+                o.T        = t.T;
+                o.nu       = base_periods(t.fp, m_light, t.three_d);
+                o.distance = t.distance;
+                o.id       = t.surface;
             }
         }
 
     private:
-        Camera m_camera;
-        double m_altitude;
+        std::unique_ptr<scene::Renderer> m_renderer;
         Lighting m_light;
-        glm::dvec3 m_N;  ///< the plane's normal, facing the camera
     };
 
     /// model.md §8's plane view over a window: the plane straight on from below.
@@ -156,130 +155,6 @@ namespace {
         Lighting m_light;
     };
 
-    /// Ellipsoids composited nearest first (model.md §9), eq. 11 with the limb
-    /// function of each (model.md §7.1).
-    class EllipsoidFieldView final : public View {
-    public:
-        struct Object {
-            Ellipsoid e;
-            LimbFunction limb;
-            double radius;  ///< bounding sphere about the centre
-        };
-        EllipsoidFieldView(const Camera& camera, std::vector<Object> objects,
-                           const Lighting& light)
-            : m_camera(camera)
-            , m_objects(std::move(objects))
-            , m_light(light)
-        {
-        }
-        int width() const override { return m_camera.width(); }
-        int height() const override { return m_camera.height(); }
-
-        void sample_row(int n, const double* px, const double* py,
-                        const Shader& shader, Sample* out) const override
-        {
-            // Each sample's hits nearest first; then in rounds, the h-th hit
-            // of every sample still not opaque in one ellipsoid() batch,
-            // composited over what is in front of it.
-            struct Pending {
-                Ray ray;
-                double dd;
-                int first, count;  ///< its hits in `hits`
-                double C, A;       ///< premultiplied composite so far
-            };
-            thread_local std::vector<Pending> pend;
-            thread_local std::vector<std::pair<double, int>> hits;
-            pend.resize(size_t(n));
-            hits.clear();
-            int rounds = 0;
-            for (int k = 0; k < n; ++k) {
-                Pending& q = pend[k];
-                q.ray      = m_camera.generate_ray(px[k], py[k]);
-                q.dd       = glm::dot(q.ray.d, q.ray.d);
-                q.first    = int(hits.size());
-                q.C = q.A = 0;
-                for (int j = 0; j < int(m_objects.size()); ++j) {
-                    const Object& o = m_objects[j];
-                    // The bounding sphere first: most rays miss most ellipsoids.
-                    glm::dvec3 oc = o.e.center() - q.ray.o;
-                    double along  = glm::dot(oc, q.ray.d);
-                    if (glm::dot(oc, oc) - along * along / q.dd
-                        > o.radius * o.radius)
-                        continue;
-                    if (auto e = o.e.intersect(q.ray.o, q.ray.d))
-                        hits.push_back({ e->s_entry, j });
-                }
-                q.count = int(hits.size()) - q.first;
-                std::sort(hits.begin() + q.first, hits.end());
-                rounds = std::max(rounds, q.count);
-                out[k] = Sample();
-            }
-            thread_local std::vector<int> who;
-            thread_local std::vector<glm::dvec3> P, N, dPdu, dPdv;
-            thread_local std::vector<double> g, T, TR;
-            for (int h = 0; h < rounds; ++h) {
-                who.clear();
-                P.clear();
-                N.clear();
-                dPdu.clear();
-                dPdv.clear();
-                g.clear();
-                for (int k = 0; k < n; ++k) {
-                    const Pending& q = pend[k];
-                    if (h >= q.count || !(q.A < 1))
-                        continue;
-                    const Object& o = m_objects[hits[q.first + h].second];
-                    double s        = hits[q.first + h].first;
-                    glm::dvec3 p    = q.ray.o + s * q.ray.d;
-                    glm::dvec3 nrm  = o.e.normal(p);
-                    glm::dvec3 u, v;
-                    hit_differentials(q.ray, s, nrm, u, v);
-                    who.push_back(k);
-                    P.push_back(p);
-                    N.push_back(nrm);
-                    dPdu.push_back(u);
-                    dPdv.push_back(v);
-                    g.push_back(o.limb.g(q.ray.o, q.ray.d));
-                }
-                const int m = int(who.size());
-                T.resize(size_t(m));
-                TR.resize(size_t(m));
-                shader.ellipsoid_batch(m, P.data(), dPdu.data(), dPdv.data(),
-                                       g.data(), T.data(), TR.data());
-                for (int w = 0; w < m; ++w) {
-                    const int k        = who[w];
-                    Pending& q         = pend[k];
-                    const glm::dvec3 V = -q.ray.d / std::sqrt(q.dd);
-                    double alpha       = 1 - TR[w];
-                    double I           = shade_surface(m_light.shading, N[w], V,
-                                                       m_light.sun,
-                                                       T[w])
-                               * m_light.shading.color.r;  // eq. 8
-                    q.C += (1 - q.A) * I * alpha;  // over, nearest first
-                    q.A += (1 - q.A) * alpha;
-                    if (h == 0) {
-                        Sample& o = out[k];
-                        o.T       = T[w];
-                        o.nu = base_periods(footprint_from_derivatives(dPdu[w],
-                                                                       dPdv[w]),
-                                            m_light, true);
-                        o.distance = hits[q.first].first * std::sqrt(q.dd);
-                        o.id       = hits[q.first].second;
-                    }
-                }
-            }
-            for (int k = 0; k < n; ++k) {
-                out[k].S  = pend[k].C;
-                out[k].TR = 1 - pend[k].A;
-            }
-        }
-
-    private:
-        Camera m_camera;
-        std::vector<Object> m_objects;
-        Lighting m_light;
-    };
-
 }  // namespace
 
 std::string
@@ -321,6 +196,95 @@ set_scene_param(SceneParams& p, const std::string& key,
     return {};
 }
 
+namespace {
+
+    /// A number as JSON writes it: the shortest text that reads back to it.
+    std::string json_number(double v) { return format_number(v); }
+
+    std::string json_vec3(const glm::dvec3& v)
+    {
+        return "[" + json_number(v.x) + ", " + json_number(v.y) + ", "
+               + json_number(v.z) + "]";
+    }
+
+    /// The model keys of a layer as JSON members: numbers as numbers,
+    /// "x,y,z" as arrays, the rest as strings (set_param() reads each back
+    /// to the same value).
+    std::string json_model_keys(const ModelParams& model)
+    {
+        std::string out;
+        for (const auto& [key, value] : param_strings(model)) {
+            double v;
+            std::string json;
+            if (value.find(',') != std::string::npos)
+                json = "[" + value + "]";
+            else if (parse_number(value, v).empty())
+                json = value;
+            else
+                json = "\"" + value + "\"";
+            out += ", \"" + key + "\": " + json;
+        }
+        return out;
+    }
+
+    /// The scene's camera, sun and background: a pinhole at `pos` with the
+    /// setup's heading, `pitch` and roll, the sun of `light`, and black
+    /// that adds nothing under the clouds.
+    std::string json_frame(const glm::dvec3& pos, const SceneParams& p,
+                           double pitch, double fov, const Lighting& light,
+                           int W, int H)
+    {
+        return "{\n  \"camera\": {\"position\": " + json_vec3(pos)
+               + ", \"heading\": " + json_number(p.heading) + ", \"pitch\": "
+               + json_number(pitch) + ", \"roll\": " + json_number(p.roll)
+               + ", \"vfov\": " + json_number(fov) + ", \"resolution\": ["
+               + std::to_string(W) + ", " + std::to_string(H)
+               + "]},\n  \"sun\": {\"direction\": " + json_vec3(light.sun)
+               + "},\n  \"background\": {\"color\": [0, 0, 0, 0]},\n";
+    }
+
+    /// The camera of frame `frame`: from (0, 0, camera_height), moved
+    /// forward along the view by frame·step·|altitude - camera_height|.
+    glm::dvec3 frame_position(const SceneParams& p, double pitch, int frame)
+    {
+        glm::dvec3 forward, up;
+        Camera::orientation(p.heading, pitch, p.roll, forward, up);
+        double h = std::fabs(p.altitude - p.camera_height);
+        return glm::dvec3(0.0, 0.0, p.camera_height)
+               + (frame * p.step * h) * forward;
+    }
+
+    /// The view of a setup's scene text, through the scene library.
+    std::unique_ptr<View> rendered_view(const std::string& json,
+                                        const Lighting& light,
+                                        std::string* error)
+    {
+        scene::Scene sc;
+        std::string why = scene::parse_scene(json, "", sc);
+        if (why.empty()) {
+            scene::Background black;  // transparent: composites add nothing
+            black.color = glm::dvec4(0.0);
+            if (auto r = scene::Renderer::Create(sc, black, &why))
+                return std::make_unique<RenderedView>(std::move(r), light);
+        }
+        if (error)
+            *error = why;
+        return nullptr;
+    }
+
+}  // namespace
+
+std::string
+sky_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
+               int frame)
+{
+    return json_frame(frame_position(p, p.pitch, frame), p, p.pitch, p.fov,
+                      light, W, H)
+           + "  \"layers\": [{\"name\": \"sky\", \"type\": \"plane\", "
+             "\"altitude\": "
+           + json_number(p.altitude) + json_model_keys(light.model) + "}]\n}\n";
+}
+
 std::unique_ptr<View>
 make_sky_view(const SceneParams& p, const Lighting& light, int W, int H,
               int frame, std::string* error)
@@ -333,14 +297,11 @@ make_sky_view(const SceneParams& p, const Lighting& light, int W, int H,
     }
     glm::dvec3 forward, up;
     Camera::orientation(p.heading, p.pitch, p.roll, forward, up);
-    double h       = std::fabs(p.altitude - p.camera_height);
-    glm::dvec3 pos = glm::dvec3(0.0, 0.0, p.camera_height)
-                     + (frame * p.step * h) * forward;
-    std::optional<Camera> camera = Camera::pinhole(pos, forward, up, p.fov, W,
-                                                   H, error);
+    std::optional<Camera> camera
+        = Camera::pinhole(frame_position(p, p.pitch, frame), forward, up, p.fov,
+                          W, H, error);
     if (!camera)
         return nullptr;
-    auto view = std::make_unique<SkyPlaneView>(*camera, p.altitude, light);
     // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a corner.
     bool sees = false;
     for (double py : { 0.5, H - 0.5 })
@@ -354,7 +315,7 @@ make_sky_view(const SceneParams& p, const Lighting& light, int W, int H,
                      "the plane, raise pitch or fov";
         return nullptr;
     }
-    return view;
+    return rendered_view(sky_scene_json(p, light, W, H, frame), light, error);
 }
 
 double
@@ -375,6 +336,43 @@ make_zoom_view(const SceneParams& p, const Lighting& light, int W, int H, int k,
                                       light);
 }
 
+std::string
+ellipsoid_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
+                     int frame)
+{
+    // The deck: 7 columns × 12 rows of flattened ellipsoids (radii about
+    // 0.9, 0.6, 0.3 times the deck's height above the camera), from 2 to
+    // 31 heights away along the heading, each jittered, resized and turned
+    // about Z by a fixed hash: a grazing view of many cloud undersides.
+    const double ah = std::fabs(p.altitude - p.camera_height);
+    glm::dvec3 fwd, up;
+    Camera::orientation(p.heading, 0, 0, fwd, up);
+    glm::dvec3 right = glm::normalize(glm::cross(fwd, glm::dvec3(0, 0, 1)));
+    std::string list;
+    for (int row = 0; row < 12; ++row)
+        for (int col = -3; col <= 3; ++col) {
+            uint64_t idx = uint64_t(row * 16 + col + 8);
+            double along = (2 + 2.6 * row + 0.8 * (unit_hash(idx, 1) - 0.5))
+                           * ah;
+            double side  = (2.2 * col + 0.8 * (unit_hash(idx, 2) - 0.5)) * ah;
+            double z     = p.altitude + 0.2 * (unit_hash(idx, 3) - 0.5) * ah;
+            double size  = 0.8 + 0.4 * unit_hash(idx, 4);
+            glm::dvec3 c = along * fwd + side * right;
+            c.z          = z;
+            glm::dvec3 radii(0.9 * size * ah, 0.6 * size * ah, 0.3 * size * ah);
+            glm::dvec3 rot(0.0, 0.0, 180 * unit_hash(idx, 5));
+            list += std::string(list.empty() ? "" : ",\n") + "    {\"center\": "
+                    + json_vec3(c) + ", \"radii\": " + json_vec3(radii)
+                    + ", \"rotation\": " + json_vec3(rot) + "}";
+        }
+    return json_frame(frame_position(p, p.field_pitch, frame), p, p.field_pitch,
+                      p.field_fov, light, W, H)
+           + "  \"layers\": [{\"name\": \"deck\", \"type\": "
+             "\"ellipsoids\""
+           + json_model_keys(light.model) + ", \"ellipsoids\": [\n" + list
+           + "]}]\n}\n";
+}
+
 std::unique_ptr<View>
 make_ellipsoid_view(const SceneParams& p, const Lighting& light, int W, int H,
                     int frame, std::string* error)
@@ -385,50 +383,8 @@ make_ellipsoid_view(const SceneParams& p, const Lighting& light, int W, int H,
                      "(altitude = camera_height)";
         return nullptr;
     }
-    glm::dvec3 view_dir, view_up;
-    Camera::orientation(p.heading, p.field_pitch, p.roll, view_dir, view_up);
-    glm::dvec3 pos = glm::dvec3(0.0, 0.0, p.camera_height)
-                     + (frame * p.step
-                        * std::fabs(p.altitude - p.camera_height))
-                           * view_dir;
-    std::optional<Camera> camera = Camera::pinhole(pos, view_dir, view_up,
-                                                   p.field_fov, W, H, error);
-    if (!camera)
-        return nullptr;
-    // The deck: 7 columns × 12 rows of flattened ellipsoids (radii about
-    // 0.9, 0.6, 0.3 times the deck's height above the camera), from 2 to
-    // 31 heights away along the heading, each jittered, resized and turned
-    // about Z by a fixed hash: a grazing view of many cloud undersides.
-    const double h  = p.altitude - p.camera_height;
-    const double ah = std::fabs(h);
-    glm::dvec3 fwd, up;
-    Camera::orientation(p.heading, 0, 0, fwd, up);
-    glm::dvec3 right = glm::normalize(glm::cross(fwd, glm::dvec3(0, 0, 1)));
-    std::vector<EllipsoidFieldView::Object> objects;
-    for (int row = 0; row < 12; ++row)
-        for (int col = -3; col <= 3; ++col) {
-            uint64_t idx = uint64_t(row * 16 + col + 8);
-            double along = (2 + 2.6 * row + 0.8 * (unit_hash(idx, 1) - 0.5))
-                           * ah;
-            double side  = (2.2 * col + 0.8 * (unit_hash(idx, 2) - 0.5)) * ah;
-            double z     = p.altitude + 0.2 * (unit_hash(idx, 3) - 0.5) * ah;
-            double size  = 0.8 + 0.4 * unit_hash(idx, 4);
-            glm::dvec3 c = glm::dvec3(0, 0, 0) + along * fwd + side * right;
-            c.z          = z;
-            glm::dvec3 radii(0.9 * size * ah, 0.6 * size * ah, 0.3 * size * ah);
-            glm::dvec3 rot(0.0, 0.0, 180 * unit_hash(idx, 5));
-            std::optional<Ellipsoid> e = Ellipsoid::from_center_radii(c, radii,
-                                                                      rot);
-            if (!e)
-                continue;
-            std::optional<LimbFunction> limb
-                = LimbFunction::for_camera(*e, *camera);
-            if (!limb)
-                continue;  // model.md §7.1: a camera inside sees it absent
-            objects.push_back({ *e, *limb, radii.x * 1.000001 });
-        }
-    return std::make_unique<EllipsoidFieldView>(*camera, std::move(objects),
-                                                light);
+    return rendered_view(ellipsoid_scene_json(p, light, W, H, frame), light,
+                         error);
 }
 
 }  // namespace gardner::aa

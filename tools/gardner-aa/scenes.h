@@ -55,6 +55,9 @@ struct Sample {
 /// base frequencies that turn footprints into base periods.
 struct Lighting {
     ShadingParams shading;
+    /// The model keys of the setups' scene layers (the renderer's
+    /// materials; each row's Shader gives the hits their T and TR).
+    ModelParams model;
     glm::dvec3 sun { 0.0, 0.0, 1.0 };  ///< unit, towards the sun
     double fx = 1, fy = 1;
 };
@@ -124,6 +127,19 @@ make_zoom_view(const SceneParams& p, const Lighting& light, int W, int H, int k,
 /// ν_k of zoom frame k of n.
 double
 zoom_footprint(const SceneParams& p, int k, int n);
+
+/// The scene (gardner-composite's JSON) that the sky view of frame `frame`
+/// renders: its camera, the sun, a transparent black background and one
+/// plane layer with the model keys of `light`.
+std::string
+sky_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
+               int frame);
+
+/// The scene that the ellipsoid view of frame `frame` renders: one layer
+/// of the deck's ellipsoids.
+std::string
+ellipsoid_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
+                     int frame);
 
 /// The ellipsoid field, W × H, seen from the camera of frame `frame`
 /// (moved forward as the sky's).

@@ -164,6 +164,7 @@ make_setup(const Options& o, Setup& setup, std::string* error)
 {
     setup.o             = &o;
     setup.light.shading = o.model.shading;
+    setup.light.model   = o.model;
     setup.light.fx      = o.model.texture.fx;
     setup.light.fy      = o.model.texture.fy;
     setup.tr.T1         = resolve_t1(o.model.texture, o.model.translucency);

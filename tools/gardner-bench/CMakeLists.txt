@@ -5,7 +5,7 @@ target_compile_definitions(gardner-bench PRIVATE
     GARDNER_BENCH_SCENE="${PROJECT_SOURCE_DIR}/tools/scenes/bench500.json")
 # The compositor's render (its library) for the composite rows, and the
 # tools' shared usage_error().
-target_link_libraries(gardner-bench PRIVATE gardner_composite gardner_tools)
+target_link_libraries(gardner-bench PRIVATE gardner_scene gardner_tools)
 # OpenImageIO proper: the plug-in rows read through ImageInput.
 target_link_libraries(gardner-bench PRIVATE gardner OpenImageIO::OpenImageIO
                       OpenImageIO::OpenImageIO_Util)

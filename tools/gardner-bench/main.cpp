@@ -47,8 +47,8 @@
 #include "gardner/texture.h"
 
 #include "common/program.h"
-#include "render.h"
-#include "scene.h"
+#include "gardner/scene/render.h"
+#include "gardner/scene/scene.h"
 
 #ifdef GARDNER_HAVE_LIBNOISE
 #    include <libnoise/noise.h>
@@ -168,7 +168,7 @@ main(int argc, char** argv)
     // The compositor's scene, read before anything is timed.  The default
     // is the source tree's bench500.json: where it is not there (an
     // installed gardner-bench), its rows are left out, saying why.
-    namespace gc           = gardner::composite;
+    namespace gc           = gardner::scene;
     std::string scene_path = ap["scene"].get();
     const bool scene_given = scene_path != GARDNER_BENCH_SCENE;
     std::unique_ptr<gc::Renderer> renderer;

@@ -10,13 +10,15 @@
 /// the one its metadata names.
 
 #include "color.h"
-#include "render.h"
-#include "scene.h"
+#include "gardner/scene/render.h"
+#include "gardner/scene/scene.h"
 
 #include <cstdint>
 #include <string>
 
 namespace gardner::composite {
+
+using namespace gardner::scene;  // the scene library, which the tool fronts
 
 /// Build the background for a `width` × `height` render.  A plate of
 /// another size is resized (OpenImageIO's default filter) to the frame.

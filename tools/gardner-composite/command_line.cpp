@@ -3,7 +3,7 @@
 
 #include "command_line.h"
 
-#include "animation.h"
+#include "gardner/scene/sequence.h"
 
 #include "common/program.h"
 #include "gardner/params.h"

@@ -11,7 +11,7 @@
 /// where touching fresh memory is dear, that copy and OpenImageIO's own
 /// conversion buffer cost as much as the compression.
 
-#include "render.h"
+#include "gardner/scene/render.h"
 
 #include <OpenImageIO/paramlist.h>
 
@@ -19,6 +19,8 @@
 #include <vector>
 
 namespace gardner::composite {
+
+using namespace gardner::scene;  // the scene library, which the tool fronts
 
 /// EXR compression names, as oiiotool spells them, optionally with a zlib
 /// level (`zip:4`); returns whether `name` is one.

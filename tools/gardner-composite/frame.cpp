@@ -6,7 +6,7 @@
 #include "background.h"
 #include "color.h"
 #include "exr.h"
-#include "parts.h"
+#include "gardner/scene/parts.h"
 
 #include "common/program.h"
 #include "common/progress.h"
@@ -247,7 +247,7 @@ scene_name(const Options& o)
 }
 
 RunError
-load_frame_scene(const Options& o, const Json& document,
+load_frame_scene(const Options& o, const SceneDocument& document,
                  const std::string& base_dir, double time, int frame,
                  Scene& scene)
 {
@@ -285,8 +285,8 @@ frame_region(const Options& o, int W, int H, PixelRect& part)
 }
 
 RunError
-plan_frame(const Options& o, const Json& document, const std::string& base_dir,
-           const FrameJob& job, FramePlan& plan)
+plan_frame(const Options& o, const SceneDocument& document,
+           const std::string& base_dir, const FrameJob& job, FramePlan& plan)
 {
     plan = FramePlan();
     if (RunError e = load_frame_scene(o, document, base_dir, job.time,
@@ -434,7 +434,7 @@ namespace {
 }  // namespace
 
 RunError
-render_frame(const Options& o, const Json& document,
+render_frame(const Options& o, const SceneDocument& document,
              const std::string& base_dir, const FrameJob& job)
 {
     using clock = std::chrono::steady_clock;

@@ -11,16 +11,17 @@
 /// wrong, with the exit status it calls for; only main() prints and exits.
 
 #include "command_line.h"
-#include "json_reader.h"
+#include "gardner/scene/render.h"
+#include "gardner/scene/scene.h"
 #include "output.h"
-#include "render.h"
-#include "scene.h"
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace gardner::composite {
+
+using namespace gardner::scene;  // the scene library, which the tool fronts
 
 /// What went wrong and the exit status it calls for: 2 for a bad command
 /// line, 1 for anything else; 0 (false) when nothing did.
@@ -71,7 +72,7 @@ scene_name(const Options& options);
 /// The scene of `document` at `time`, with --res applied; the error names
 /// the scene (and the frame, `frame` >= 0).
 RunError
-load_frame_scene(const Options& options, const Json& document,
+load_frame_scene(const Options& options, const SceneDocument& document,
                  const std::string& base_dir, double time, int frame,
                  Scene& scene);
 
@@ -84,14 +85,14 @@ frame_region(const Options& options, int W, int H, PixelRect& part);
 /// output checked (plan_output(), which probes its folder) and the memory
 /// estimate against --max-memory.
 RunError
-plan_frame(const Options& options, const Json& document,
+plan_frame(const Options& options, const SceneDocument& document,
            const std::string& base_dir, const FrameJob& job, FramePlan& plan);
 
 /// Plan, render and write `job`: every output to its temporary, then all
 /// renamed into place (output.h), or none.  -v (or a terminal) gets a
 /// summary line with the times.
 RunError
-render_frame(const Options& options, const Json& document,
+render_frame(const Options& options, const SceneDocument& document,
              const std::string& base_dir, const FrameJob& job);
 
 }  // namespace gardner::composite

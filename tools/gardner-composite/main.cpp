@@ -10,8 +10,8 @@
 ///   gardner-composite --default-scene -o out/clouds.exr -o out/clouds.png
 
 #include "command_line.h"
+#include "gardner/scene/scene.h"
 #include "run.h"
-#include "scene.h"
 
 #include "common/program.h"
 

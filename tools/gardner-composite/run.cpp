@@ -3,8 +3,8 @@
 
 #include "run.h"
 
-#include "animation.h"
 #include "frame.h"
+#include "gardner/scene/sequence.h"
 
 #include "common/progress.h"
 
@@ -24,7 +24,7 @@ namespace {
 
     /// The scene text, read and parsed once: each frame reads its scene from
     /// the document.  `seconds`: the time the parse took.
-    RunError read_document(const Options& o, Json& document,
+    RunError read_document(const Options& o, SceneDocument& document,
                            std::string& base_dir, double& seconds)
     {
         std::string text;
@@ -35,12 +35,10 @@ namespace {
             if (!err.empty())
                 return RunError::failure(o.scene_file + ": " + err);
         }
-        auto t0 = std::chrono::steady_clock::now();
-        try {
-            document = parse_json(text);
-        } catch (const SceneError& e) {
-            return RunError::failure(scene_name(o) + ": " + e.what());
-        }
+        auto t0         = std::chrono::steady_clock::now();
+        std::string why = document.parse(text);
+        if (!why.empty())
+            return RunError::failure(scene_name(o) + ": " + why);
         seconds = std::chrono::duration<double>(std::chrono::steady_clock::now()
                                                 - t0)
                       .count();
@@ -88,10 +86,11 @@ namespace {
     /// at the first and last of the rest (animation.h), so that a value that
     /// goes wrong late in the range stops the run before any file is written.
     /// A long check shows its progress.
-    RunError check_sequence_scenes(const Options& o, const Json& document,
+    RunError check_sequence_scenes(const Options& o,
+                                   const SceneDocument& document,
                                    const std::string& base_dir)
     {
-        std::vector<int> check = frames_to_check(document, o.frames, o.fps);
+        std::vector<int> check = document.frames_to_check(o.frames, o.fps);
         ProgressMode mode      = resolve_progress_mode(o.progress, o.quiet,
                                                        o.verbose,
                                                        isatty(fileno(stderr)));
@@ -124,7 +123,7 @@ namespace {
 RunError
 run(const Options& o)
 {
-    Json document;
+    SceneDocument document;
     std::string base_dir;
     double parse_seconds = 0;
     if (RunError e = read_document(o, document, base_dir, parse_seconds))

@@ -11,8 +11,8 @@
 /// horizontal `angle` never enter); the sun a parallel light whose light
 /// the media attenuate; the background black.  Plane layers are left out.
 
-#include "render.h"
-#include "scene.h"
+#include "gardner/scene/render.h"
+#include "gardner/scene/scene.h"
 
 #include "common/program.h"
 
@@ -32,7 +32,7 @@
 #include <string>
 
 using namespace gardner;
-using namespace gardner::composite;
+using namespace gardner::scene;
 
 namespace {
 
@@ -223,9 +223,8 @@ main(int argc, char** argv)
             continue;
         body << "// layer " << layer.name << "\nmerge {\n";
         for (const EllipsoidDesc& e : layer.ellipsoids) {
-            const Quadric& Q = e.ellipsoid.quadric();
-            glm::dvec3 c     = e.ellipsoid.center();
-            glm::dmat3 Sg    = -Q.eval(c) * glm::inverse(Q.A());
+            glm::dvec3 c  = e.ellipsoid.center();
+            glm::dmat3 Sg = e.ellipsoid.shape();
             double S[3][3], L[3][3];
             for (int i = 0; i < 3; ++i)
                 for (int j = 0; j < 3; ++j)

@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "json_reader.h"
+#include "gardner/scene/json_reader.h"
 
 #include "gardner/params.h"
 
@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 namespace {
 
@@ -356,4 +356,4 @@ model_value_text(const Json& v, const std::string& path)
     return v.dump();  // true, null, {...}: set_param() says what it expects
 }
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

@@ -8,11 +8,11 @@
 /// pixel's value depends only on its column and row (render.h), so parts
 /// rendered apart and pasted together equal the whole frame bit for bit.
 
-#include "render.h"
+#include "gardner/scene/render.h"
 
 #include <string>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 /// The grid of `--tile I/N`: rows × cols = N with rows the largest divisor
 /// of N not above √N (4: 2×2, 6: 2×3, 8: 2×4, a prime: 1×N).
@@ -31,4 +31,4 @@ tile_rect(int tile, int tiles, int width, int height, PixelRect& out);
 std::string
 parse_region(const std::string& text, int width, int height, PixelRect& out);
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

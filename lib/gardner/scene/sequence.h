@@ -5,44 +5,13 @@
 
 /// \file
 /// Sequences: frame ranges and frame-numbered file names as oiiotool spells
-/// them, and scene values that depend on the frame time.
-///
-/// A frame's time is `frame / fps` seconds.  Any number, or array of
-/// numbers, of a scene file may instead be a keyframed value,
-///
-///     "heading": { "keyframes": [[0, 10], [10, 40]], "interpolation": "smooth" }
-///
-/// pairs of [time in seconds, value] with increasing times, interpolated
-/// `linear` (the default), `smooth` (smoothstep ease between keys) or
-/// `step`, and held before the first key and after the last.
-/// resolve_keyframes() replaces each such object by its value at one time,
-/// before the scene is read, so every reader of the scene sees plain
-/// values and checks them as it always does.
-
-#include "json_reader.h"
+/// them.  A frame's time is `frame / fps` seconds; scene values that
+/// change with it are keyframed (docs/compositor.md, SceneDocument).
 
 #include <string>
 #include <vector>
 
-namespace gardner::composite {
-
-/// Replace every keyframed value in `root` by its value at `time`.  Throws
-/// SceneError naming the JSON path of a malformed one.
-void
-resolve_keyframes(Json& root, double time);
-
-/// The earliest and latest key time of all keyframed values of `root`
-/// (comments aside); false when it has none.
-bool
-keyframe_time_span(const Json& root, double& first, double& last);
-
-/// The frames whose scenes a sequence checks before it renders any: every
-/// frame within the keys' time span (where keyframed values change), and
-/// the first and last frame before and after it, where the scene differs
-/// only in its time (texture time, wind drift: largest at the ends).  The
-/// other frames are checked as they are rendered.  Sorted, each once.
-std::vector<int>
-frames_to_check(const Json& root, const std::vector<int>& frames, double fps);
+namespace gardner::scene {
 
 /// The frames of oiiotool's `--frames` syntax, in its order, by OpenImageIO's
 /// own Filesystem::enumerate_sequence: comma-separated `N`, `A-B` (A to B,
@@ -75,4 +44,4 @@ has_frame_pattern(const std::string& name);
 std::string
 frame_file_name(const std::string& name, int frame, int padding = 0);
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

@@ -1,14 +1,14 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "parts.h"
+#include "gardner/scene/parts.h"
 
 #include "gardner/params.h"
 
 #include <cmath>
 #include <cstdint>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 void
 tile_grid(int tiles, int& rows, int& cols)
@@ -59,4 +59,4 @@ parse_region(const std::string& text, int width, int height, PixelRect& out)
            + "x" + std::to_string(height) + ")";
 }
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

@@ -19,13 +19,12 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
-#include <nlohmann/json.hpp>
-
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 /// `camera`: where it is, where it looks, what it sees.
 struct CameraDesc {
@@ -145,10 +144,37 @@ std::string
 parse_scene(const std::string& text, const std::string& base_dir, Scene& scene,
             double time = 0);
 
-/// The same from a document parse_json() has read: a sequence parses its
-/// text once and reads the scene of each frame from the document.
+/// A scene file's text, parsed once: a sequence reads the scene of each
+/// frame from it.  What it holds (the JSON document) stays inside the
+/// library.
+class SceneDocument {
+public:
+    /// Parse `text` in time linear in its size; an empty string, or the
+    /// error naming the line and column or the JSON path.
+    std::string parse(const std::string& text);
+
+    /// The earliest and latest key time of all keyframed values (comments
+    /// aside); false when it has none.
+    bool keyframe_time_span(double& first, double& last) const;
+
+    /// The frames whose scenes a sequence checks before it renders any:
+    /// every frame within the keys' time span (where keyframed values
+    /// change), and the first and last frame before and after it, where the
+    /// scene differs only in its time.  Sorted, each once.
+    std::vector<int> frames_to_check(const std::vector<int>& frames,
+                                     double fps) const;
+
+    struct Impl;
+    /// The document itself, for the library's readers.
+    const Impl& impl() const { return *m_impl; }
+
+private:
+    std::shared_ptr<const Impl> m_impl;
+};
+
+/// The same from a parsed document.
 std::string
-parse_scene(const nlohmann::json& document, const std::string& base_dir,
+parse_scene(const SceneDocument& document, const std::string& base_dir,
             Scene& scene, double time = 0);
 
 /// Read the scene file `path` into `text` (and its folder into `base_dir`):
@@ -180,4 +206,4 @@ default_scene_text();
 bool
 is_valid_layer_name(const std::string& name);
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

@@ -1,11 +1,11 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "scene.h"
+#include "gardner/scene/scene.h"
 
-#include "animation.h"
-#include "cloud_layers.h"
-#include "json_reader.h"
+#include "gardner/scene/cloud_layers.h"
+#include "gardner/scene/json_reader.h"
+#include "gardner/scene/keyframes.h"
 
 #include "gardner/presets.h"
 #include "gardner/util/math.h"
@@ -25,7 +25,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 namespace {
 
@@ -572,69 +572,113 @@ make_camera(const CameraDesc& d, std::string* error)
                            error);
 }
 
+struct SceneDocument::Impl {
+    Json json;
+};
+
+namespace {
+    /// parse_scene() of a document's JSON.
+    std::string parse_scene_json(const Json& document,
+                                 const std::string& base_dir, Scene& scene,
+                                 double time);
+}  // namespace
+
+std::string
+SceneDocument::parse(const std::string& text)
+{
+    auto impl = std::make_shared<Impl>();
+    try {
+        impl->json = parse_json(text);
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    m_impl = std::move(impl);
+    return {};
+}
+
+bool
+SceneDocument::keyframe_time_span(double& first, double& last) const
+{
+    return scene::keyframe_time_span(m_impl->json, first, last);
+}
+
+std::vector<int>
+SceneDocument::frames_to_check(const std::vector<int>& frames, double fps) const
+{
+    return scene::frames_to_check(m_impl->json, frames, fps);
+}
+
 std::string
 parse_scene(const std::string& text, const std::string& base_dir, Scene& scene,
             double time)
 {
-    Json document;
-    try {
-        document = parse_json(text);
-    } catch (const SceneError& e) {
+    SceneDocument document;
+    std::string error = document.parse(text);
+    if (!error.empty()) {
         scene.time = time;
-        return e.what();
+        return error;
     }
     return parse_scene(document, base_dir, scene, time);
 }
 
 std::string
-parse_scene(const Json& document, const std::string& base_dir, Scene& scene,
+parse_scene(const SceneDocument& doc, const std::string& base_dir, Scene& scene,
             double time)
 {
-    scene.time = time;
-    try {
-        // A copy with the keyframed values resolved, only when there are
-        // any: a large scene is read in place.
-        double first, last;
-        Json resolved;
-        const bool keyed = keyframe_time_span(document, first, last);
-        if (keyed) {
-            resolved = document;
-            resolve_keyframes(resolved, time);
-        }
-        const Json& root = keyed ? resolved : document;
-        ObjectReader obj(root, "");
-        read_camera(obj.require("camera"), scene.camera);
-        if (const Json* v = obj.get("sun"))
-            read_sun(*v, scene.sun);
-        if (const Json* v = obj.get("background"))
-            read_background(*v, base_dir, scene.background);
-        if (const Json* v = obj.get("haze"))
-            read_haze(*v, scene.background, scene.haze);
-        if (const Json* v = obj.get("color"))
-            read_color(*v, scene.color);
-        const Json& layers = obj.require("layers");
-        if (!layers.is_array() || layers.empty())
-            throw SceneError("layers", "expected a non-empty array of "
-                                       "layers, got "
-                                           + describe(layers));
-        scene.layers.resize(layers.size());
-        std::set<std::string> names;
-        for (size_t i = 0; i < layers.size(); ++i) {
-            std::string path = child_path("layers", i);
-            read_layer(layers[i], path, time, scene.layers[i]);
-            if (!names.insert(scene.layers[i].name).second)
-                throw SceneError(child_path(path, "name"),
-                                 "layer name \"" + scene.layers[i].name
-                                     + "\" is used twice; names must be "
-                                       "unique (they prefix the EXR "
-                                       "channels)");
-        }
-        obj.finish("camera, sun, background, haze, color, layers");
-    } catch (const SceneError& e) {
-        return e.what();
-    }
-    return {};
+    return parse_scene_json(doc.impl().json, base_dir, scene, time);
 }
+
+namespace {
+    std::string parse_scene_json(const Json& document,
+                                 const std::string& base_dir, Scene& scene,
+                                 double time)
+    {
+        scene.time = time;
+        try {
+            // A copy with the keyframed values resolved, only when there are
+            // any: a large scene is read in place.
+            double first, last;
+            Json resolved;
+            const bool keyed = keyframe_time_span(document, first, last);
+            if (keyed) {
+                resolved = document;
+                resolve_keyframes(resolved, time);
+            }
+            const Json& root = keyed ? resolved : document;
+            ObjectReader obj(root, "");
+            read_camera(obj.require("camera"), scene.camera);
+            if (const Json* v = obj.get("sun"))
+                read_sun(*v, scene.sun);
+            if (const Json* v = obj.get("background"))
+                read_background(*v, base_dir, scene.background);
+            if (const Json* v = obj.get("haze"))
+                read_haze(*v, scene.background, scene.haze);
+            if (const Json* v = obj.get("color"))
+                read_color(*v, scene.color);
+            const Json& layers = obj.require("layers");
+            if (!layers.is_array() || layers.empty())
+                throw SceneError("layers", "expected a non-empty array of "
+                                           "layers, got "
+                                               + describe(layers));
+            scene.layers.resize(layers.size());
+            std::set<std::string> names;
+            for (size_t i = 0; i < layers.size(); ++i) {
+                std::string path = child_path("layers", i);
+                read_layer(layers[i], path, time, scene.layers[i]);
+                if (!names.insert(scene.layers[i].name).second)
+                    throw SceneError(child_path(path, "name"),
+                                     "layer name \"" + scene.layers[i].name
+                                         + "\" is used twice; names must be "
+                                           "unique (they prefix the EXR "
+                                           "channels)");
+            }
+            obj.finish("camera, sun, background, haze, color, layers");
+        } catch (const SceneError& e) {
+            return e.what();
+        }
+        return {};
+    }
+}  // namespace
 
 std::string
 read_scene_file(const std::string& path, std::string& text,
@@ -714,4 +758,4 @@ load_scene_file(const std::string& path, Scene& scene, double time)
     return parse_scene(text, base, scene, time);
 }
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

@@ -19,7 +19,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 using Json = nlohmann::json;
 
@@ -131,4 +131,4 @@ scene_key_list(const char* section);
 std::string
 model_value_text(const Json& v, const std::string& path);
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

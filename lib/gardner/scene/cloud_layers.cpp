@@ -1,14 +1,14 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "cloud_layers.h"
+#include "gardner/scene/cloud_layers.h"
 
 #include "gardner/cluster.h"
 
 #include <cmath>
 #include <optional>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 namespace {
 
@@ -227,4 +227,4 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
                                      "footprint");
 }
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

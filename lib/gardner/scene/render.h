@@ -4,7 +4,8 @@
 #pragma once
 
 /// \file
-/// The compositor's renderer (model.md §5-9): one ray per pixel (or N×N with
+/// The renderer of gardner's scenes (model.md §5-9), which gardner-composite
+/// runs and gardner-aa measures: one ray per pixel (or N×N with
 /// supersampling), every surface it meets in front of the camera shaded by
 /// eq. 8 and made translucent by eq. 9 (sky planes) or eq. 11 (ellipsoids),
 /// antialiased by series truncation against the footprint of the analytic
@@ -21,8 +22,13 @@
 /// sample's next hit that is not hidden behind an opaque composite has its
 /// geometry found and is queued by material, each queue goes through the
 /// packet evaluator at once, and the hits are composited in order.
+///
+/// A SurfaceShader in RenderOptions replaces what gives each hit its
+/// texture T and translucency TR (gardner-aa's experiment rows); the
+/// geometry, the order and the compositing stay the renderer's.
 
-#include "scene.h"
+#include "gardner/scene/geometry.h"
+#include "gardner/scene/scene.h"
 
 #include "gardner/camera.h"
 #include "gardner/limb.h"
@@ -36,7 +42,7 @@
 #include <string>
 #include <vector>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 /// A background in the working space, ready to sample.
 struct Background {
@@ -48,44 +54,6 @@ struct Background {
     std::vector<float> plate;
     int plate_width = 0, plate_height = 0;
 };
-
-/// A pixel rectangle [x0, x1) × [y0, y1).
-struct PixelRect {
-    int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
-    bool empty() const { return x0 >= x1 || y0 >= y1; }
-};
-
-/// The pixels whose rays can meet `e` (conservative by one pixel), from the
-/// planes through the eye tangent to the ellipsoid (pinhole) or its support
-/// along the image axes (orthographic); the whole image where the
-/// ellipsoid reaches behind the eye's plane, nothing where it lies wholly
-/// behind.
-PixelRect
-screen_bounds(const Ellipsoid& e, const Camera& camera);
-
-/// `shadow_density` (docs/look.md): the length of the ray P + t·L, t > 0
-/// (L unit, towards the sun), inside the union of `n` ellipsoids: the
-/// chords of the analytic ray-ellipsoid intersections, merged where they
-/// overlap, so a region two ellipsoids share counts once.
-double
-sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
-                const glm::dvec3& P, const glm::dvec3& L);
-
-/// `texture_rotation` (docs/look.md): the rotation of three angles in
-/// degrees about x, y and z, applied as Z·Y·X (x first), as an
-/// ellipsoid's `rotation`.  Texture space is turned by it about a pivot:
-/// the texture at world point P is the unturned texture at
-/// Rᵀ·(P - pivot) + pivot.
-glm::dmat3
-texture_rotation_matrix(const glm::dvec3& degrees);
-
-/// `haze` (docs/look.md): a surface's premultiplied colour `rgba` at
-/// distance `distance` along its ray, seen through haze of `visibility`
-/// and colour `color`: rgb·τ + color·α·(1 - τ), τ = exp(-distance /
-/// visibility) (Koschmieder); α unchanged.
-void
-apply_haze(double distance, double visibility, const glm::dvec3& color,
-           double* rgba);
 
 /// Uninitialised float storage for a whole image: every value is written
 /// by the render, so none is zeroed first, and the block is 2 MiB-aligned
@@ -106,6 +74,43 @@ private:
     };
     std::unique_ptr<float, Free> m_data;
     size_t m_size = 0;
+};
+
+/// Texture samples of one material and kind of surface, for a SurfaceShader:
+/// n hits at texture-space points P with their derivatives per sample step.
+struct ShadeBatch {
+    int n        = 0;
+    bool three_d = false;  ///< ellipsoids (eq. 7, 11) or planes (eq. 3, 9)
+    int material = 0;      ///< the renderer's index of the material
+    const glm::dvec3* P    = nullptr;
+    const glm::dvec3* dPdu = nullptr;
+    const glm::dvec3* dPdv = nullptr;
+    const double* g        = nullptr;  ///< ellipsoids: the limb value (§7.1)
+    double* T              = nullptr;  ///< out: eq. 3 / 7
+    double* TR             = nullptr;  ///< out: eq. 9 / 11
+};
+
+/// What gives a hit its T and TR in place of its material's texture and
+/// eq. 9 / 11 (the ground stays opaque whatever TR says).
+class SurfaceShader {
+public:
+    virtual ~SurfaceShader()                          = default;
+    virtual void shade(const ShadeBatch& batch) const = 0;
+};
+
+/// What one sample saw, for measurements (gardner-aa).
+struct SampleTrace {
+    /// The composite, premultiplied, over the background.
+    double rgba[4] = { 0, 0, 0, 0 };
+    // The nearest surface:
+    double T = 0;                ///< its T; 0 where there is none
+    Footprint fp;                ///< its footprint, per sample step
+    bool three_d    = false;     ///< an ellipsoid
+    double distance = HUGE_VAL;  ///< along the ray
+    /// Which surface: a plane layer's index, or the layer count plus the
+    /// ellipsoid's place among the scene's ellipsoids (the same in every
+    /// frame of one scene); -1 where there is none.
+    int surface = -1;
 };
 
 struct RenderOptions {
@@ -130,6 +135,8 @@ struct RenderOptions {
     /// one render thread at a time, and last from the calling thread with
     /// (rows, rows).
     std::function<void(int rows_done, int rows)> progress;
+    /// T and TR of every hit; null: each material's own (the model).
+    const SurfaceShader* shader = nullptr;
 };
 
 class Renderer {
@@ -166,7 +173,15 @@ public:
 
     /// One pixel's channels (what render() writes there with `packets`
     /// false).
-    void render_pixel(int i, int j, int samples, bool cull, float* out) const;
+    void render_pixel(int i, int j, int samples, bool cull, float* out,
+                      const SurfaceShader* shader = nullptr) const;
+
+    /// The samples at continuous pixel positions (px[k], py[k]) (pixel
+    /// (i, j)'s centre is (i + 0.5, j + 0.5)), their ray differentials
+    /// `scale` of a pixel step, each what render() computes for a sample
+    /// there: evaluated in packets across the n, with options.shader.
+    void trace(int n, const double* px, const double* py, double scale,
+               const RenderOptions& options, SampleTrace* out) const;
 
     /// How many ellipsoids are visible (non-empty screen bounds).
     size_t visible_ellipsoids() const { return m_objects.size(); }
@@ -190,6 +205,7 @@ private:
         int layer    = 0;
         int material = 0;
         PixelRect rect;
+        int surface  = 0;      ///< SampleTrace::surface
         bool rotated = false;  ///< texture_rotation: tex_rot is not I
         glm::dmat3 tex_rot { 1.0 };
         /// shadow_density: the ellipsoids that can lie on a sun ray from
@@ -206,9 +222,27 @@ private:
         bool rotated    = false;
         glm::dmat3 tex_rot { 1.0 };
     };
-    struct Hit;
-    struct Surface;
-    struct RowScratch;
+    /// One surface a ray meets, before shading: where along the ray and
+    /// what.
+    struct Hit {
+        double s;   ///< ray parameter
+        int order;  ///< ties in s: planes by layer, then ellipsoids by index
+        int layer;
+        int object;  ///< index into m_objects, or -1 for the layer's plane
+    };
+    /// A hit between the two halves of its shading: what its texture is
+    /// evaluated at, and what finishing it needs besides T and TR.
+    struct Surface {
+        glm::dvec3 N { 0.0 };   ///< the surface normal at the hit
+        glm::dvec3 Pt { 0.0 };  ///< the texture's point (planes: Pt.x, Pt.y)
+        glm::dvec3 dPdu { 0.0 }, dPdv { 0.0 };  ///< Pt's, per sample step
+        Footprint fp;
+        double g     = 1;  ///< ellipsoids: the limb value (model.md §7.1)
+        double sun   = 1;  ///< shadow_density's transmittance of the sunlight
+        int material = 0;
+        bool three_d = false;  ///< eval3d (ellipsoids) or eval2d (planes)
+    };
+    struct Scratch;
 
     // The steps of Create(); each that can fail returns false or -1 with
     // `error` naming the scene's JSON path.
@@ -228,8 +262,11 @@ private:
     /// visible ellipsoid's (object_of: desc's ellipsoid to m_objects, or -1).
     void add_shadow_groups(const LayerDesc& desc,
                            const std::vector<int>& object_of);
+    static constexpr int kTile = 16;  ///< bin size in pixels
     /// Bin the ellipsoids' screen rectangles into kTile-pixel tiles.
     void bin_tiles();
+    /// The tile of pixel (i, j).
+    int tile_of(int i, int j) const;
 
     /// The ray of the sample at (px, py), its differentials per sample
     /// step (`scale` of a pixel).
@@ -241,18 +278,31 @@ private:
     /// The geometry half of shading hit `h`: point, normal, footprint,
     /// texture point and sunlight; what the texture is evaluated at.
     void prepare_hit(const Ray& ray, const Hit& h, Surface& s) const;
-    /// The other half, from the texture's T and removed variance `s2`:
-    /// `h`'s premultiplied colour (eq. 8, eq. 9 or 11, haze) into `rgba`.
+    /// eq. 9 or 11 from the texture's T and removed variance `s2`: the
+    /// hit's translucency TR.
+    double translucency(const Hit& h, const Surface& s, double T,
+                        double s2) const;
+    /// The other half, from T and TR: `h`'s premultiplied colour (eq. 8,
+    /// its opacity, haze) into `rgba`.
     void finish_hit(const Ray& ray, const Hit& h, const Surface& s, double T,
-                    double s2, double* rgba) const;
+                    double TR, double* rgba) const;
     /// One sample: adds its composite and layers (premultiplied RGBA, in
     /// channel order without Z) to `acc`; its Z to `z`.
     void shade_sample(double px, double py, double scale, bool cull, int tile,
-                      std::vector<Hit>& hits, double* acc, float& z) const;
+                      const SurfaceShader* shader, std::vector<Hit>& hits,
+                      double* acc, float& z) const;
+    /// Adds sample (px, py)'s ray and hits to the scratch's samples.
+    void start_sample(double px, double py, double scale, bool cull,
+                      Scratch& scr) const;
+    /// Every started sample's hits shaded and composited in order, the
+    /// texture evaluated in packets, pass by pass over the samples; with
+    /// `first`, each sample's nearest surface is recorded there.
+    void shade_samples(const SurfaceShader* shader, Scratch& scr,
+                       SampleTrace* first) const;
     /// Pixels [x0, x1) of row j, as render_pixel() of each but with the
     /// texture evaluated in packets, pass by pass over the row's samples.
-    void render_row_packets(int j, int x0, int x1, int samples, bool cull,
-                            RowScratch& scratch, float* out) const;
+    void render_row_packets(int j, int x0, int x1, const RenderOptions& options,
+                            Scratch& scratch, float* out) const;
     /// eq. 8 for normal N and view ray d, premultiplied by alpha.
     /// `sun` (shadow_density): the transmittance of the sun's light to
     /// the point, which scales Id and Is (1: eq. 8 as it is).
@@ -266,6 +316,7 @@ private:
     std::vector<Material> m_materials;
     std::vector<Layer> m_layers;
     std::vector<Object> m_objects;
+    int m_scene_ellipsoids = 0;  ///< of the layers added so far, seen or not
     std::vector<Ellipsoid> m_occluders;  ///< every shadowing ellipsoid
     std::vector<int> m_occluder_lists;   ///< indices into m_occluders
     bool m_haze              = false;
@@ -275,4 +326,4 @@ private:
     std::vector<std::vector<int>> m_tile_objects;  ///< per tile, sorted
 };
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene

@@ -10,15 +10,15 @@
 /// ellipsoid of a scene follows.  Used by scene.cpp; errors are
 /// SceneError naming the JSON path.
 
-#include "json_reader.h"
-#include "scene.h"
+#include "gardner/scene/json_reader.h"
+#include "gardner/scene/scene.h"
 
 #include "gardner/presets.h"
 
 #include <cstddef>
 #include <string>
 
-namespace gardner::composite {
+namespace gardner::scene {
 
 /// Move an ellipsoid by its texture's wind·time (model.md §4 moves texture
 /// space by the same amount, so the texture rides on the cloud).
@@ -40,4 +40,4 @@ constexpr size_t kMaxFieldEllipsoids = 1000000;
 void
 read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer);
 
-}  // namespace gardner::composite
+}  // namespace gardner::scene
