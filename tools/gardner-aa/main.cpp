@@ -43,6 +43,11 @@ main(int argc, char** argv)
     case ParseStatus::Run: break;
     }
 
+    if (!o.print_scene.empty()) {
+        std::fputs(setup_scene_text(o, o.print_scene).c_str(), stdout);
+        return 0;
+    }
+
     // The size of OpenImageIO's thread pool, which parallel_for and
     // ImageBufAlgo use (0: every core, or $OPENIMAGEIO_THREADS).
     OIIO::attribute("threads", o.threads);

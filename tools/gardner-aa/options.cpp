@@ -273,6 +273,17 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
               o.out = v;
               return {};
           });
+    value("--print-scene %s:SETUP",
+          "print the scene of setup sky, sky_rotated or ellipsoids (its "
+          "first frame at --res, with the model keys), as gardner-composite "
+          "reads it, and exit: the same scene renders the same pixels there",
+          [](const std::string& v, Options& o) -> std::string {
+              if (v != "sky" && v != "sky_rotated" && v != "ellipsoids")
+                  return option_message("--print-scene", v,
+                                        "sky, sky_rotated or ellipsoids");
+              o.print_scene = v;
+              return {};
+          });
     flag("--quiet", "no progress on stderr", o.quiet, true);
     flag("-q", "the same as --quiet", o.quiet, true);
     ap.arg("-h")

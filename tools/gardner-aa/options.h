@@ -35,9 +35,10 @@ struct Options {
     int threads         = 0;      ///< 0: OpenImageIO's `threads` (every core)
     std::string out;              ///< empty: the table on stdout only
     bool quiet = false;
-    ModelParams model;    ///< key=value model keys (set_param())
-    SceneParams scene;    ///< key=value scene keys (set_scene_param())
-    std::string command;  ///< the command line, for the table's header
+    std::string print_scene;  ///< --print-scene: the setup whose scene to print
+    ModelParams model;        ///< key=value model keys (set_param())
+    SceneParams scene;        ///< key=value scene keys (set_scene_param())
+    std::string command;      ///< the command line, for the table's header
 };
 
 enum class ParseStatus {

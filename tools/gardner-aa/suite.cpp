@@ -228,6 +228,22 @@ make_setup(const Options& o, Setup& setup, std::string* error)
     return true;
 }
 
+std::string
+setup_scene_text(const Options& o, const std::string& name)
+{
+    Lighting light;
+    light.shading = o.model.shading;
+    light.model   = o.model;
+    SceneParams p = o.scene;
+    if (name == "sky_rotated") {
+        p.heading += kRotatedHeading;
+        p.roll += kRotatedRoll;
+    }
+    if (name == "ellipsoids")
+        return ellipsoid_scene_json(p, light, o.width, o.height, 0);
+    return sky_scene_json(p, light, o.width, o.height, 0);
+}
+
 std::unique_ptr<View>
 make_view(const Setup& setup, const std::string& scene, int frame, int W, int H,
           int nframes, std::string* error)

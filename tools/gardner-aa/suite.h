@@ -123,6 +123,12 @@ bool
 write_outputs(const Setup& setup, const Results& results, OutputDir& out,
               std::string* error);
 
+/// The scene text (gardner-composite's JSON) of setup `name` (sky,
+/// sky_rotated or ellipsoids), frame 0 at o.width × o.height with the
+/// model keys: what the setup renders through the scene library.
+std::string
+setup_scene_text(const Options& o, const std::string& name);
+
 /// The whole run: make the renders, check every camera, open --out (before
 /// anything is measured), bake for TextureSystem, measure every scene,
 /// print the table on `table_stream` (if not null) and write the outputs.
