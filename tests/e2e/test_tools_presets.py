@@ -8,6 +8,10 @@
   its `preset` line in `gardner:preset`;
 * its pixels read through the bindings equal those of the `gardner:` name
   made of the same lines (the file is no more than its keys);
+* a file named after a cloud type (the types the plug-in lists for an
+  unknown `preset`, presets.h's cloud_preset_names()) is that type: its
+  `gardner:preset` is the type and every model key the file does not give
+  itself resolves to the type's value, as `gardner:preset=TYPE` gives it;
 * cumulus.gardner is the preset block of docs/plugin.md, and bakes into a
   texture the way the docs say, `oiiotool tools/presets/cumulus.gardner
   -otex FILE.tx`: a tiled, MIP-mapped file whose level 0 holds the
@@ -82,11 +86,46 @@ for f in files:
                   t.guard("read " + f, ph.read_level, path),
                   t.guard("read " + name, ph.read_level, name))
 
-# docs/plugin.md's preset block, key for key.
-t.check("cumulus.gardner is docs/plugin.md's example preset",
-        keys_of(os.path.join(PRESETS, "cumulus.gardner"))
-        == [("res", "2048x1024"), ("seed", "4"), ("terms", "auto"),
-            ("coverage", "0.4"), ("tile", "64x64"), ("mip", "1")])
+# A file named after a cloud type is that type.  The types, as the plug-in
+# lists them when refusing one it does not know.
+r = e2e.iinfo("-v", "gardner:preset=?")
+m = re.search(r"expected one of (.*), or 'none'", r.err + r.out)
+types = m.group(1).split(", ") if m else []
+t.check("the plug-in lists the cloud types (%s)" % ", ".join(types),
+        "cumulus" in types and "cirrus" in types, r)
+IMAGE_KEYS = {"res", "window", "view", "camera_height", "heading", "pitch",
+              "roll", "fov", "altitude", "channels", "type", "tile", "mip",
+              "tileable", "sun", "sun_color"}
+for f in files:
+    kind = f[:-len(".gardner")]
+    if kind not in types:
+        continue
+    path = os.path.join(PRESETS, f)
+    own = dict(keys_of(path))
+    got = e2e.iinfo_attributes(e2e.iinfo("-v", path).out)
+    want = e2e.iinfo_attributes(e2e.iinfo("-v", "gardner:preset=" + kind).out)
+    t.check("%s is the %s cloud type (gardner:preset)" % (f, kind),
+            got.get("gardner:preset") == kind, got.get("gardner:preset"))
+    model = [k[len("gardner:"):] for k in want
+             if re.fullmatch(r"gardner:\w+", k) and k[len("gardner:"):] not in
+             IMAGE_KEYS | {"preset", "preset_file", "resolved_t1"}]
+    differ = [(k, got.get("gardner:" + k), want["gardner:" + k])
+              for k in model if k not in own
+              and got.get("gardner:" + k) != want["gardner:" + k]]
+    t.check("%s: the %d model keys it does not give are the %s type's"
+            % (f, len([k for k in model if k not in own]), kind),
+            len(model) > 20 and not differ, differ)
+
+# docs/plugin.md shows cumulus.gardner as it is.
+with open(os.path.join(SOURCE, "docs", "plugin.md"), encoding="utf-8") as f:
+    doc = f.read()
+block = re.search(r"`tools/presets/cumulus.gardner`[^\n]*\n+```text\n(.*?)```",
+                  doc, re.S)
+with open(os.path.join(PRESETS, "cumulus.gardner"), encoding="utf-8") as f:
+    text = f.read()
+t.check("docs/plugin.md's preset block is tools/presets/cumulus.gardner",
+        block is not None and block.group(1) == text,
+        block and block.group(1))
 
 # Baking: oiiotool NAME -otex FILE (maketx refuses generated names).
 cumulus = os.path.join(PRESETS, "cumulus.gardner")
