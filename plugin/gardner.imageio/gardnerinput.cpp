@@ -3,8 +3,8 @@
 
 /// \file
 /// gardner.imageio: an OpenImageIO input plug-in that serves Gardner cloud
-/// textures as pseudo-files (`gardner:res=512x256:seed=3`,
-/// `clouds.gardner?seed=3&res=512x256`, or a `.gardner` preset file).
+/// textures as pseudo-files (`gardner:res=512x256:seed=3`, or a `.gardner`
+/// preset file, `cumulus.gardner?seed=3` overriding its keys).
 ///
 /// The image is generated, never stored: each read renders the requested
 /// region straight into the caller's buffer, at the footprint of its MIP

@@ -200,6 +200,27 @@ namespace {
         return {};
     }
 
+    /// The preset file a `.gardner` name names, with the absolute path it
+    /// was looked for at when that is not the name itself (a relative name
+    /// means a file in the working directory).
+    std::string read_named_preset(const std::string& base,
+                                  std::vector<SourcedKey>& out)
+    {
+        std::string tried = base;
+        if (!OIIO::Filesystem::path_is_absolute(base))
+            tried = OIIO::Filesystem::current_path() + "/" + base;
+        const std::string at = "'" + base + "'"
+                               + (tried == base ? "" : " (" + tried + ")");
+        if (!OIIO::Filesystem::exists(base))
+            return "cannot read preset file " + at
+                   + ": no such file (a name ending in .gardner, with or "
+                     "without ?key=value pairs, names a preset file; a "
+                     "texture without a file is gardner:key=value:...)";
+        if (!OIIO::Filesystem::is_regular(base))
+            return "cannot read preset file " + at + ": not a regular file";
+        return read_preset_lines(base, out);
+    }
+
     /// Apply `keys` in order, except the cloud type: `preset` goes first,
     /// wherever it stands, so that every other key overrides its keys.
     std::string apply_keys(ImageRequest& r, const std::vector<SourcedKey>& keys)
@@ -622,31 +643,20 @@ parse_gardner_name(std::string_view name, ImageRequest& request)
         std::string base;
         std::vector<KeyValue> pairs;
         err = split_rest(name, base, pairs);
-        // A base that names a file is a preset file, whose lines the REST
-        // pairs follow; any other base of a REST name is only a label (the
-        // REST form of a texture that no file holds).  Without a `?` the
-        // name can only be a preset file: one that does not exist is an
-        // error, not the default texture.
+        // The part before `?` names a preset file, as any file name names a
+        // file, whose lines the REST pairs then override.  A missing one is
+        // an error naming the path tried, never the default texture: the
+        // same name must not mean two things in two folders.  A texture
+        // that no file holds is named `gardner:...`.
         std::vector<SourcedKey> keys;
-        bool rest = name.find('?') != std::string_view::npos;
-        bool file = err.empty() && (!rest || OIIO::Filesystem::exists(base));
-        if (file && !OIIO::Filesystem::exists(base))
-            err = "cannot read preset file '" + base
-                  + "': no such file (a name without '?' names a preset "
-                    "file; the REST form is NAME.gardner?key=value)";
-        else if (file) {
-            if (!OIIO::Filesystem::is_regular(base))
-                err = "cannot read preset file '" + base
-                      + "': not a regular file";
-            else
-                err = read_preset_lines(base, keys);
-        }
+        if (err.empty())
+            err = read_named_preset(base, keys);
         if (err.empty()) {
             for (SourcedKey& k : from_name(pairs))
                 keys.push_back(std::move(k));
             err = apply_keys(request, keys);
         }
-        if (err.empty() && file)
+        if (err.empty())
             request.preset_file = base;
     } else {
         return "'" + std::string(name)

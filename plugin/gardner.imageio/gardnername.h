@@ -4,13 +4,15 @@
 #pragma once
 
 /// \file
-/// What a Gardner name asks for.  Three forms name a texture, with the same
+/// What a Gardner name asks for.  Two forms name a texture, with the same
 /// keys:
-///   - `gardner:key=value:key=value...` (separators as in keyvalues.h);
-///   - OpenImageIO's REST form `anything.gardner?key=value&key=value`,
-///     reached through the `.gardner` extension;
+///   - `gardner:key=value:key=value...` (separators as in keyvalues.h),
+///     which names no file;
 ///   - a preset file on disk, `cumulus.gardner` (`key = value` lines, `#`
-///     comments), which the REST form extends: `cumulus.gardner?seed=4`.
+///     comments), reached through the `.gardner` extension, and extended
+///     by OpenImageIO's REST form: `cumulus.gardner?seed=4`.  The part
+///     before `?` always names the file, as any file name does; a missing
+///     one is an error naming the path tried.
 /// Model keys go to gardner::set_param(), the one parser of the model's
 /// parameters; the keys that belong to the image (resolution, view,
 /// channels, layout) are parsed here, once, for every form, and validated
@@ -105,7 +107,7 @@ struct ImageRequest {
 bool
 is_gardner_name(std::string_view name);
 
-/// Parse a name of any of the three forms, reading the preset file when
+/// Parse a name of any of the forms, reading the preset file when
 /// there is one, then check the request as a whole.  Returns an empty
 /// string on success, otherwise a message naming the key (or the preset
 /// file and line), the value and what is accepted.

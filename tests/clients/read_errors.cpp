@@ -44,7 +44,7 @@ main()
 {
     std::vector<float> buf(64 * 64 * 2);
 
-    auto flat = ImageInput::open("flat.gardner?res=64x32");
+    auto flat = ImageInput::open("gardner:res=64x32");
     check(bool(flat), "a scanline image opens");
     if (flat) {
         bool ok         = flat->read_native_tile(0, 0, 0, 0, 0, buf.data());
@@ -61,7 +61,7 @@ main()
               "the reader still reads after the errors");
     }
 
-    auto tiled = ImageInput::open("tiled.gardner?res=64x64&tile=16x16&mip=1");
+    auto tiled = ImageInput::open("gardner:res=64x64:tile=16x16:mip=1");
     check(bool(tiled), "a tiled MIP-mapped image opens");
     if (tiled) {
         bool ok         = tiled->read_native_tile(0, 0, 5, 0, 0, buf.data());

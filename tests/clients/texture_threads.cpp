@@ -70,8 +70,8 @@ struct Lcg {
 int
 main()
 {
-    const std::string name = "threads.gardner?res=512x256&tile=64x64&mip=1"
-                             "&seed=3&channels=T,TR";
+    const std::string name = "gardner:res=512x256:tile=64x64:mip=1"
+                             ":seed=3:channels=T,TR";
     std::vector<ImageSpec> specs;
     auto levels = read_levels(name, specs);
     check(levels.size() == 10, "the direct read sees 10 MIP levels (512x256 "

@@ -248,12 +248,15 @@ def sha(name):
     return info["attribs"].get("oiio:SHA-1") if info else None
 
 
+FP_PRESET = t.path("fp.gardner")  # empty: a preset file adds no key
+with open(FP_PRESET, "w"):
+    pass
 base_sha = sha(BASE)
 t.check("the same name twice: the same oiio:SHA-1", base_sha
         and sha(BASE) == base_sha)
 for same in ("gardner:seed=3:res=64x48", "gardner:res=64x48,seed=3",
              BASE + ":fx=1:sun=0,0,5:channels=T,TR",
-             "fp.gardner?res=64x48&seed=3"):
+             FP_PRESET + "?res=64x48&seed=3"):
     t.check("%s (same resolved keys) has the same oiio:SHA-1" % same,
             sha(same) == base_sha)
 CHANGES = ["seed=4", "fx=1.5", "fy=0.5", "gain=0.6", "t1=0.3", "d=0.3",

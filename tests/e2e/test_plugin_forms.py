@@ -3,10 +3,10 @@
 
 """End-to-end: the three forms of a name (gardnername.h) and preset files.
 
-* `gardner:res=96x64:seed=3:fx=1.5`, the REST form
-  `whatever.gardner?res=96x64&seed=3&fx=1.5` (a name that is no file) and
-  the preset file `p.gardner` (res, seed; comments, blank lines, spaces,
-  trailing comments) named `p.gardner?fx=1.5` give bit-identical pixels,
+* `gardner:res=96x64:seed=3:fx=1.5`, the REST form over an empty preset
+  file, `e.gardner?res=96x64&seed=3&fx=1.5`, and the preset file
+  `p.gardner` (res, seed; comments, blank lines, spaces, trailing
+  comments) named `p.gardner?fx=1.5` give bit-identical pixels,
   through oiiotool and through the bindings; a REST key overrides the
   same key of the preset;
 * the metadata: gardner:preset_file for preset files only (gardner:preset
@@ -15,11 +15,13 @@
 * preset errors: a malformed line and a bad value name the file and the
   line (and the key), a directory or an unreadable file is refused; each
   time oiiotool exits non-zero and writes nothing;
-* the edges of the forms: the bare `gardner` (OpenImageIO's format name),
-  `gardner:` and `label.gardner?` open the default texture; a `.gardner` name
-  without `?` that is no file, and a key given twice in a name or in a
-  preset file, are refused; a REST key overrides the file's; a preset file
-  may start with a UTF-8 byte-order mark.
+* the edges of the forms: the bare `gardner` (OpenImageIO's format name)
+  and `gardner:` open the default texture; a `.gardner` name, with `?` or
+  without, that is no file is refused naming the path tried (so
+  `cumulus.gardner?seed=4` reads the file in a folder that holds it and is
+  refused in one that does not, never the default texture), as is a key
+  given twice in a name or in a preset file; a REST key overrides the
+  file's; a preset file may start with a UTF-8 byte-order mark.
 """
 
 import os
@@ -32,6 +34,8 @@ import plugin_helpers as ph  # noqa: E402  (imports gardner_e2e first)
 import gardner_e2e as e2e  # noqa: E402
 
 t = e2e.Test("plugin_forms")
+SOURCE = os.environ.get("GARDNER_SOURCE_DIR") or os.path.abspath(
+    os.path.join(os.path.dirname(__file__), "..", ".."))
 START_DIR = os.getcwd()
 os.chdir(t.dir)  # preset names are relative, as a user types them
 
@@ -74,18 +78,17 @@ write("bad_key.gardner",
 write("no_key.gardner",
       "res = 96x64\n"
       "   = 3\n")
+write("e.gardner", "")  # the REST form's keys over no keys of a file
 os.mkdir(t.path("x.gardner"))
 write("ro.gardner", "res = 96x64\nseed = 3\n")
 os.chmod(t.path("ro.gardner"), 0)
 
 COLON = "gardner:res=96x64:seed=3:fx=1.5"
-REST = "whatever.gardner?res=96x64&seed=3&fx=1.5"
+REST = "e.gardner?res=96x64&seed=3&fx=1.5"
 PRESET = "p.gardner?fx=1.5"
 OVERRIDE = "q.gardner?seed=3&fx=1.5"
 FORMS = [("colon", COLON), ("rest", REST), ("preset", PRESET),
          ("override", OVERRIDE)]
-t.check("whatever.gardner is not a file (the REST name is only a label)",
-        not os.path.exists(t.path("whatever.gardner")))
 
 # --------------------------------------------------------------------------
 # 1. The same pixels from every form
@@ -137,7 +140,8 @@ for tag, name in FORMS:
     t.check("%s: gardner:seed is 3 and gardner:fx is 1.5" % name,
             a.get("gardner:seed") == 3 and a.get("gardner:fx") == 1.5,
             "seed %r fx %r" % (a.get("gardner:seed"), a.get("gardner:fx")))
-    want = {"preset": "p.gardner", "override": "q.gardner"}.get(tag)
+    want = {"rest": "e.gardner", "preset": "p.gardner",
+            "override": "q.gardner"}.get(tag)
     t.check("%s: gardner:preset_file is %r" % (name, want),
             a.get("gardner:preset_file") == want,
             "got %r" % a.get("gardner:preset_file"))
@@ -220,10 +224,8 @@ for name in (PRESET, OVERRIDE):
 # The bare `gardner` is OpenImageIO's format name: ImageInput::create()
 # hands the reader over without asking it, and oiiotool then read it as a
 # procedural image and crashed (SIGSEGV, rc 134); iinfo showed a 0x0 image
-# and exited 0.  It is the default texture, as `gardner:` is, and so are
-# the REST names with nothing after the `?` (label.gardner is no file).
-DEFAULT_NAMES = ["gardner", "gardner:", "gardner::", "label.gardner?",
-                 ".gardner?"]
+# and exited 0.  It is the default texture, as `gardner:` is.
+DEFAULT_NAMES = ["gardner", "gardner:", "gardner::"]
 args = []
 for k, name in enumerate(DEFAULT_NAMES):
     args += [name, "-o", t.path("default%d.exr" % k)]
@@ -261,8 +263,10 @@ for name in ("gardner", "gardner:"):
 bare = t.guard("bindings read gardner", ph.read_level, "gardner")
 ph.check_bits(t, "bindings: gardner equals oiiotool's gardner", bare, default)
 
-# A `.gardner` name without `?` names a preset file: when there is none,
-# that is an error naming the path, not the default texture (it was).
+# A `.gardner` name, with `?` or without, names a preset file: when there
+# is none, that is an error naming the path tried, not the default texture
+# (it was, for a name with `?`: `cumulus.gardner?seed=4` read the preset
+# file in tools/presets/ and the default texture anywhere else).
 write("dup_file.gardner", "res = 32x16\nseed = 3\nseed = 4\n")
 with open(t.path("bom.gardner"), "wb") as f:
     f.write(b"\xef\xbb\xbfres = 48x16\nseed = 3\n")  # UTF-8 BOM first
@@ -270,13 +274,19 @@ MISSING = [
     ("cumulus.gardner", ["cannot read preset file", "'cumulus.gardner'",
                          "no such file"]),
     (".gardner", ["cannot read preset file", "'.gardner'", "no such file"]),
+    ("cumulus.gardner?seed=4",
+     ["cannot read preset file 'cumulus.gardner' (%s)"
+      % t.path("cumulus.gardner"), "no such file", "gardner:key=value"]),
+    ("label.gardner?", ["'label.gardner' (%s)" % t.path("label.gardner"),
+                        "no such file"]),
+    (".gardner?", ["'.gardner'", "no such file"]),
     (t.path("nodir", "a.gardner"), ["cannot read preset file",
                                     "nodir/a.gardner'", "no such file"]),
     # The same key twice in one place is refused, as scene files refuse
     # it, naming the key and both values (the last one used to win).
     ("gardner:res=32x16:seed=3:seed=4",
      ["key 'seed' is given twice", "'3' and '4'", "once in a name"]),
-    ("whatever.gardner?seed=3&res=32x16&seed=4",
+    ("e.gardner?seed=3&res=32x16&seed=4",
      ["key 'seed' is given twice", "'3' and '4'", "once in a name"]),
     ("dup_file.gardner", ["dup_file.gardner:3: key 'seed' is given twice",
                           "once in a preset file"]),
@@ -294,6 +304,25 @@ for name, texts in MISSING:
 r = e2e.iinfo("cumulus.gardner", cwd=t.dir)
 t.check("iinfo cumulus.gardner (no such file) exits non-zero and names it",
         r.rc != 0 and "'cumulus.gardner'" in r.out + r.err, r)
+
+# The issue's name where the file is: the same name reads it (the bindings'
+# read against the `gardner:` name of its keys, iinfo shows the file).
+os.mkdir(t.path("presets"))
+with open(os.path.join(SOURCE, "tools", "presets", "cumulus.gardner")) as f:
+    write(os.path.join("presets", "cumulus.gardner"), f.read())
+r = e2e.iinfo("-v", "cumulus.gardner?seed=4", cwd=t.path("presets"))
+a = e2e.iinfo_attributes(r.out)
+t.check("iinfo -v cumulus.gardner?seed=4 where the file is: exit 0, "
+        "gardner:preset_file cumulus.gardner, gardner:preset cumulus, "
+        "gardner:seed 4",
+        r.rc == 0 and a.get("gardner:preset_file") == "cumulus.gardner"
+        and a.get("gardner:preset") == "cumulus"
+        and a.get("gardner:seed") == "4", r)
+r = e2e.iinfo("-v", "cumulus.gardner?seed=4", cwd=t.dir)
+t.check("iinfo -v cumulus.gardner?seed=4 where no file is: exit non-zero, "
+        "naming the path tried",
+        r.rc != 0 and "'cumulus.gardner' (%s)" % t.path("cumulus.gardner")
+        in r.out + r.err, r)
 
 # A REST key over the preset file's same key overrides it: not a duplicate.
 over = t.guard("bindings read p.gardner?seed=5",

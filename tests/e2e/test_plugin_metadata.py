@@ -42,7 +42,11 @@ import numpy as np  # noqa: E402
 
 oiio = e2e.oiio
 t = e2e.Test("plugin_metadata")
-os.chdir(t.dir)  # so that the REST names' bases are certainly no files
+os.chdir(t.dir)
+# The REST names' preset files, empty: the names' keys are all their keys.
+for base in ("dd.gardner", "sc.gardner"):
+    with open(base, "w"):
+        pass
 
 # --------------------------------------------------------------------------
 # 1. Typed metadata

@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: a small Python client of the plug-in through OpenImageIO's
-TextureSystem and ImageCache (python3-openimageio 2.4), on the REST name of
-a virtual MIP-mapped texture, `py.gardner?res=256x256&tile=64x64&mip=1&seed=5`
-(no such file: the plug-in generates it).
+TextureSystem and ImageCache (python3-openimageio 2.4), on the name of a
+virtual MIP-mapped texture, `gardner:res=256x256:tile=64x64:mip=1:seed=5`
+(no file: the plug-in generates it).
 
 * TextureSystem(shared=False).texture() with closest interpolation and
   MipMode.NoMIP at texel centres returns level 0's texels as ImageInput
@@ -34,12 +34,8 @@ import numpy as np  # noqa: E402
 
 oiio = e2e.oiio
 t = e2e.Test("plugin_python")
-START_DIR = os.getcwd()
-os.chdir(t.dir)  # so that py.gardner is certainly not a file here
-
-NAME = "py.gardner?res=256x256&tile=64x64&mip=1&seed=5"
+NAME = "gardner:res=256x256:tile=64x64:mip=1:seed=5"
 N = 256
-t.check("py.gardner is not a file", not os.path.exists("py.gardner"))
 
 levels = t.guard("ImageInput reads every level of %s" % NAME, ph.read_levels,
                  NAME) or []
@@ -145,5 +141,4 @@ for m, (x0, x1, y0, y1) in ((2, (10, 50, 5, 60)), (2, (0, 64, 0, 64)),
 err = ic.geterror()
 t.check("ImageCache reports no error", not err, err)
 
-os.chdir(START_DIR)
 t.finish()

@@ -75,6 +75,7 @@ def attribs(name):
 # --------------------------------------------------------------------------
 
 RGBA = ":channels=T,TR,A,I,R,G,B"
+write("clouds.gardner", "")  # the REST names' preset file, without keys
 window = "0,0,%d,%d" % (2 * CIRRUS_EXTENT, CIRRUS_EXTENT)
 JOBS = [
     ("plane_preset", "gardner:preset=cirrus:res=64x32" + RGBA),

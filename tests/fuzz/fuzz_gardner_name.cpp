@@ -56,11 +56,6 @@ LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
                  request);
     }
     {
-        gardner::ImageRequest request;
-        exercise(gardner::parse_gardner_name("fuzz.gardner?" + text, request),
-                 request);
-    }
-    {
         std::ofstream(preset_path(), std::ios::binary | std::ios::trunc)
             << text;
         gardner::ImageRequest request;
@@ -73,6 +68,10 @@ LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         exercise(gardner::parse_gardner_name(preset_path() + "?seed=4",
                                              extended),
                  extended);
+        // The input as REST pairs, over that file.
+        gardner::ImageRequest rest;
+        exercise(gardner::parse_gardner_name(preset_path() + "?" + text, rest),
+                 rest);
     }
     return 0;
 }

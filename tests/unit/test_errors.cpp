@@ -9,6 +9,8 @@
 #include "gardnername.h"
 #include "scene.h"
 
+#include <OpenImageIO/filesystem.h>
+
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -95,10 +97,9 @@ TEST_CASE("Errors: a key given twice in a name or a preset file",
     CHECK(name_error("gardner:seed=3:res=8x8:seed=4")
           == "key 'seed' is given twice ('3' and '4'); each key may appear "
              "once in a name");
-    CHECK(name_error("x.gardner?fx=2&fx=2")
-          == "key 'fx' is given twice ('2' and '2'); each key may appear "
-             "once in a name");
     std::string path = "gardner_errors_dup.gardner";
+    std::ofstream(path) << "";
+    std::string rest_twice = name_error(path + "?fx=2&fx=2");
     std::ofstream(path) << "res = 8x8\nseed = 3\n# again\nseed = 3\n";
     std::string twice = name_error(path);
     // A REST key over the file's overrides it: not a duplicate.
@@ -108,6 +109,9 @@ TEST_CASE("Errors: a key given twice in a name or a preset file",
     ImageRequest rest;
     std::string rest_error = parse_gardner_name(path + "?seed=9", rest);
     std::remove(path.c_str());
+    CHECK(rest_twice
+          == "key 'fx' is given twice ('2' and '2'); each key may appear "
+             "once in a name");
     CHECK(twice
           == path
                  + ":4: key 'seed' is given twice ('3' and '3'); each key "
@@ -118,17 +122,26 @@ TEST_CASE("Errors: a key given twice in a name or a preset file",
     CHECK(rest.width == 8);
 }
 
-TEST_CASE("Errors: a .gardner name without '?' must be a preset file",
+TEST_CASE("Errors: a .gardner name names a preset file, with '?' or without",
           "[errors][gardnername]")
 {
+    // One meaning in every folder: a missing file is an error naming the
+    // path looked for, never the default texture.
+    const std::string cwd = OIIO::Filesystem::current_path();
+    const std::string why
+        = ": no such file (a name ending in .gardner, with or without "
+          "?key=value pairs, names a preset file; a texture without a file "
+          "is gardner:key=value:...)";
     CHECK(name_error("no_such_preset.gardner")
-          == "cannot read preset file 'no_such_preset.gardner': no such "
-             "file (a name without '?' names a preset file; the REST form "
-             "is NAME.gardner?key=value)");
-    CHECK_THAT(name_error(".gardner"), Contains("'.gardner': no such file"));
-    // With a '?' a base that is no file is only a label.
-    CHECK(name_error("no_such_preset.gardner?seed=2").empty());
-    CHECK(name_error("no_such_preset.gardner?").empty());
+          == "cannot read preset file 'no_such_preset.gardner' (" + cwd
+                 + "/no_such_preset.gardner)" + why);
+    CHECK(name_error("no_such_preset.gardner?seed=2")
+          == "cannot read preset file 'no_such_preset.gardner' (" + cwd
+                 + "/no_such_preset.gardner)" + why);
+    CHECK(name_error("/no/such/dir/p.gardner?")
+          == "cannot read preset file '/no/such/dir/p.gardner'" + why);
+    CHECK_THAT(name_error(".gardner?seed=1"),
+               Contains("'.gardner' (" + cwd + "/.gardner): no such file"));
 }
 
 TEST_CASE("Names: the bare format name is the default texture",

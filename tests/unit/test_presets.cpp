@@ -211,8 +211,11 @@ TEST_CASE("GardnerName: preset goes first wherever it stands",
     REQUIRE(set_param(want, "fx", "2e-5") == "");
     CHECK(to_string(after.model) == to_string(want));
 
-    // The REST form, likewise.
-    ImageRequest rest = request("x.gardner?seed=3&fx=2e-5&preset=cirrus");
+    // The REST form over an empty preset file, likewise.
+    const std::string path = "gardner_presets_rest.gardner";
+    std::ofstream(path) << "";
+    ImageRequest rest = request(path + "?seed=3&fx=2e-5&preset=cirrus");
+    std::remove(path.c_str());
     CHECK(to_string(rest.model) == to_string(want));
 }
 
