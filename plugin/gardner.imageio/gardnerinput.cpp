@@ -575,9 +575,16 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     // (gardner:preset, the cloud type, is a resolved key.)
     if (!r.preset_file.empty())
         s.attribute("gardner:preset_file", r.preset_file);
-    if (r.has_channel(gardner::Channel::R) || r.has_channel(gardner::Channel::G)
-        || r.has_channel(gardner::Channel::B))
+    const bool colour = r.has_channel(gardner::Channel::R)
+                        || r.has_channel(gardner::Channel::G)
+                        || r.has_channel(gardner::Channel::B);
+    if (colour)
         s.attribute("oiio:ColorSpace", "Linear");
+    // Only R, G and B are premultiplied by A; T and I are not.  Without
+    // colour, say so, or PNG and TIFF writers take T for premultiplied and
+    // divide it by A (`channels=T,A` would be stored as min(1, T/A)).
+    if (s.alpha_channel >= 0 && !colour)
+        s.attribute("oiio:UnassociatedAlpha", 1);
     if (r.mip) {
         s.attribute("textureformat", "Plain Texture");
         s.attribute("wrapmodes",
