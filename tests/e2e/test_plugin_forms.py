@@ -1,7 +1,7 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: the three forms of a name (gardnername.h) and preset files.
+"""End-to-end: the forms of a name (gardnername.h) and preset files.
 
 * `gardner:res=96x64:seed=3:fx=1.5`, the REST form over an empty preset
   file, `e.gardner?res=96x64&seed=3&fx=1.5`, and the preset file
