@@ -206,18 +206,19 @@ namespace {
     std::string read_named_preset(const std::string& base,
                                   std::vector<SourcedKey>& out)
     {
-        std::string tried = base;
-        if (!OIIO::Filesystem::path_is_absolute(base))
-            tried = OIIO::Filesystem::current_path() + "/" + base;
-        const std::string at = "'" + base + "'"
-                               + (tried == base ? "" : " (" + tried + ")");
+        auto at = [&base]() {
+            if (OIIO::Filesystem::path_is_absolute(base))
+                return "'" + base + "'";
+            return "'" + base + "' (" + OIIO::Filesystem::current_path() + "/"
+                   + base + ")";
+        };
         if (!OIIO::Filesystem::exists(base))
-            return "cannot read preset file " + at
+            return "cannot read preset file " + at()
                    + ": no such file (a name ending in .gardner, with or "
                      "without ?key=value pairs, names a preset file; a "
                      "texture without a file is gardner:key=value:...)";
         if (!OIIO::Filesystem::is_regular(base))
-            return "cannot read preset file " + at + ": not a regular file";
+            return "cannot read preset file " + at() + ": not a regular file";
         return read_preset_lines(base, out);
     }
 
