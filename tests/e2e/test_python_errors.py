@@ -121,6 +121,7 @@ t.check("the table has a row for every call the test knows, and no other",
         sorted(r[0] for r in rows) == sorted(CALLS),
         sorted(set(r[0] for r in rows) ^ set(CALLS)))
 
+cells = []  # (call, name, the text the cell says)
 for row in rows:
     call = CALLS.get(row[0])
     if call is None or len(row) != len(names) + 1:
@@ -131,25 +132,32 @@ for row in rows:
         if not t.check("%s, %s: the cell is one quoted text" % (call, name),
                        m, cell):
             continue
-        want = m.group(1)
         terms = {"M": MESSAGE[name], "G": G.replace("NAME", name),
                  "NAME": name}
-        want = "" if want == "''" else re.sub(
-            r"\b(M|G|NAME)\b", lambda w: terms[w.group(1)], want)
-        r = ph.run_child(CHILD, call, name, cwd=t.dir)
-        got = [json.loads(ln[5:]) for ln in r.out.splitlines()
-               if ln.startswith("JSON ")]
-        if not t.check("%s on %s: the child ran" % (call, name),
-                       r.rc == 0 and got, r):
-            continue
-        got = got[0]
-        t.check("%s on %s fails as the row says" % (call, name),
-                got["failed"], got)
-        if call == "stderr":
-            text = "\n".join(ph.gardner_messages(r.err))
-        else:
-            text = got["text"]
-        t.check("%s on %s: %r" % (call, name, want), text == want,
-                "got %r" % (text,))
+        want = "" if m.group(1) == "''" else re.sub(
+            r"\b(M|G|NAME)\b", lambda w: terms[w.group(1)], m.group(1))
+        cells.append((call, name, want))
+
+# A fresh process per cell, a few at a time (each spends its second
+# loading OpenImageIO).
+PRELUDE = "import sys\nsys.dont_write_bytecode = True\n" \
+          "sys.path.insert(0, %r)\n" % ph.HERE
+results = e2e.run_many([[ph.PYTHON, "-c", PRELUDE + CHILD, call, name]
+                        for call, name, _ in cells], cwd=t.dir)
+for (call, name, want), r in zip(cells, results):
+    got = [json.loads(ln[5:]) for ln in r.out.splitlines()
+           if ln.startswith("JSON ")]
+    if not t.check("%s on %s: the child ran" % (call, name),
+                   r.rc == 0 and got, r):
+        continue
+    got = got[0]
+    t.check("%s on %s fails as the row says" % (call, name),
+            got["failed"], got)
+    if call == "stderr":
+        text = "\n".join(ph.gardner_messages(r.err))
+    else:
+        text = got["text"]
+    t.check("%s on %s: %r" % (call, name, want), text == want,
+            "got %r" % (text,))
 
 t.finish()
