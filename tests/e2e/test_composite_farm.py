@@ -104,7 +104,7 @@ for args, what, message in (
             and not os.path.exists(t.path("bad.png")))
 
 # Progress in a farm's log: stderr is not a terminal here, so -v gives plain
-# lines (a line each 10 %, with the time left, no carriage return) and the
+# lines (a line for each tenth, each once, with the time left, no carriage return) and the
 # summary; --progress none keeps the summary only; -q neither.
 
 line_form = re.compile(r"gardner-composite: ( [1-9]0%, \d+\.\d s, about "
@@ -118,9 +118,8 @@ t.check("-v off a terminal: progress lines, each 'gardner-composite: "
         and all(line_form.match(ln) for ln in progress)
         and progress[-1].startswith("gardner-composite: 100%, "), r)
 pct = [int(ln.split()[1].rstrip("%,")) for ln in progress]
-t.check("... in increasing tenths, at most ten (%s)" % pct,
-        pct == sorted(set(pct)) and len(pct) <= 10
-        and all(p % 10 == 0 for p in pct))
+t.check("... every tenth, each once, in order (%s)" % pct,
+        pct == list(range(10, 101, 10)))
 t.check("... and the summary line after them",
         r.err.splitlines()[-1].startswith("gardner-composite: 320x180, "), r)
 r = ce.composite("--default-scene", "-v", "--progress", "none", "--res",

@@ -250,9 +250,25 @@ TEST_CASE("progress: a bar on a terminal, lines in a log with -v", "[cli]")
         R"(gardner-composite: frame 3: ( [1-9]0%, \d+\.\d s, about \d+\.\d s left|100%, \d+\.\d s))");
     for (const std::string& l : lines)
         CHECK(std::regex_match(l, form));
-    // A jump straight to the end is one line.
-    CHECK(lines_of({ { 720, 2.0 } }, 720)
-          == "gardner-composite: frame 3: 100%, 2.0 s\n");
+    // Updates that pass several tenths at once (a fast frame, reported at
+    // most ten times a second): still a line for each tenth, each once.
+    CHECK(lines_of({ { 0, 0.0 },
+                     { 180, 0.1 },
+                     { 200, 0.1 },
+                     { 540, 0.3 },
+                     { 720, 0.4 },
+                     { 720, 0.4 } },
+                   720)
+          == "gardner-composite: frame 3:  10%, 0.1 s, about 0.3 s left\n"
+             "gardner-composite: frame 3:  20%, 0.1 s, about 0.3 s left\n"
+             "gardner-composite: frame 3:  30%, 0.3 s, about 0.1 s left\n"
+             "gardner-composite: frame 3:  40%, 0.3 s, about 0.1 s left\n"
+             "gardner-composite: frame 3:  50%, 0.3 s, about 0.1 s left\n"
+             "gardner-composite: frame 3:  60%, 0.3 s, about 0.1 s left\n"
+             "gardner-composite: frame 3:  70%, 0.3 s, about 0.1 s left\n"
+             "gardner-composite: frame 3:  80%, 0.4 s, about 0.0 s left\n"
+             "gardner-composite: frame 3:  90%, 0.4 s, about 0.0 s left\n"
+             "gardner-composite: frame 3: 100%, 0.4 s\n");
 }
 
 TEST_CASE("the EXR's Z is finite where nothing is hit", "[cli]")

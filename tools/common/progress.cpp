@@ -3,6 +3,7 @@
 
 #include "common/progress.h"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace gardner::tools {
@@ -50,19 +51,21 @@ Progress::update(int done, int total, double elapsed)
         return;
     const double f = double(done) / total;
     if (m_mode == ProgressMode::Lines) {
-        // A line each time a whole tenth is passed: ten lines per run at
-        // most, whatever the update rate.
-        const int tenths = int(int64_t(done) * 10 / total);
+        // A line for each whole tenth passed, each once, whatever the
+        // update rate: the renderer reports at most ten times a second, so
+        // one update of a fast frame can pass several tenths.
+        const int tenths = std::min(int(int64_t(done) * 10 / total), 10);
         if (tenths <= m_reported)
             return;
+        for (int t = m_reported + 1; t <= tenths; ++t)
+            if (t < 10)
+                std::fprintf(m_stream, "%s%3d%%, %.1f s, about %.1f s left\n",
+                             m_label.c_str(), t * 10, elapsed,
+                             elapsed * (1 - f) / f);
+            else
+                std::fprintf(m_stream, "%s100%%, %.1f s\n", m_label.c_str(),
+                             elapsed);
         m_reported = tenths;
-        if (done < total)
-            std::fprintf(m_stream, "%s%3d%%, %.1f s, about %.1f s left\n",
-                         m_label.c_str(), tenths * 10, elapsed,
-                         elapsed * (1 - f) / f);
-        else
-            std::fprintf(m_stream, "%s100%%, %.1f s\n", m_label.c_str(),
-                         elapsed);
         std::fflush(m_stream);
         return;
     }

@@ -47,9 +47,10 @@ public:
 
     /// False in mode None: nothing is ever printed.
     bool active() const { return m_mode != ProgressMode::None; }
-    /// `done` of `total` units finished.  Lines: a line each time a whole
-    /// tenth is passed ("label 30%, 2.1 s, about 4.9 s left", the last
-    /// "label100%, 7.0 s"); Bar: the bar redrawn.
+    /// `done` of `total` units finished.  Lines: a line for each whole
+    /// tenth passed, each once, even when one update passes several
+    /// ("label 30%, 2.1 s, about 4.9 s left", the last "label100%,
+    /// 7.0 s"); Bar: the bar redrawn.
     void update(int done, int total);
     /// Likewise, `elapsed` seconds after the start (for the tests).
     void update(int done, int total, double elapsed);

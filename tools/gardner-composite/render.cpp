@@ -870,20 +870,26 @@ Renderer::render(const RenderOptions& options, const RowSink& sink) const
     const PixelRect R = region_of(options);
     const int W = R.x1 - R.x0, H = R.y1 - R.y0, nch = nchannels();
     std::atomic<int> rows_done { 0 };
-    // Progress from whichever thread finishes a row, one at a time and at
-    // most ten times a second; a thread that finds it busy moves on.
+    // Progress from whichever thread finishes a row, one at a time, at
+    // most ten times a second but also as each tenth of the rows is done
+    // (progress lines report every tenth); a thread that finds it busy
+    // moves on.
     std::mutex progress_mutex;
     clock::time_point last_report = clock::now();
+    int last_tenth                = 0;
 
     auto report = [&]() {
         std::unique_lock<std::mutex> lock(progress_mutex, std::try_to_lock);
         if (!lock.owns_lock())
             return;
+        const int done        = rows_done.load();
+        const int tenth       = int(int64_t(done) * 10 / H);
         clock::time_point now = clock::now();
-        if (now - last_report < std::chrono::milliseconds(100))
+        if (now - last_report < std::chrono::milliseconds(100)
+            && tenth == last_tenth)
             return;
-        last_report = now;
-        options.progress(rows_done.load(), H);
+        last_report = now, last_tenth = tenth;
+        options.progress(done, H);
     };
     // One row per task, in a buffer that stays in cache.  A pixel depends
     // only on its column and row, so the split changes no bit.
