@@ -243,8 +243,16 @@ expect_error("--samples 0", GOOD, "--samples: '0' is not an integer",
 expect_error("--type double", GOOD, "--type: 'double'",
              args=("--type", "double"), rc=2)
 expect_error("an unsupported output type", GOOD,
-             "-o " + t.path("out", "x.bmp"), "unsupported output type '.bmp'",
-             args=("-o", t.path("out", "x.bmp")))
+             "-o " + t.path("out", "x.bmp") + ": unsupported output type "
+             "'.bmp'; expected .exr (scene-linear) or .png, .jpg, .tif "
+             "(display-referred)\n(see gardner-composite --help)",
+             args=("-o", t.path("out", "x.bmp")), rc=2)
+expect_error("a mistyped extension, whatever the scene", "not JSON",
+             "-o out.exrr: unsupported output type '.exrr'",
+             args=("-o", "out.exrr"), rc=2)
+expect_error("the same output twice", GOOD,
+             "-o %s: given twice\n(see gardner-composite --help)" % PNG,
+             args=("-o", PNG), rc=2)
 expect_error("an output in a missing folder", GOOD,
              "does not exist", args=("-o", t.path("nowhere", "x.exr")))
 r = ce.composite("-q", "-o", EXR)

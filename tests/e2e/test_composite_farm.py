@@ -10,7 +10,8 @@
 * `--region X0,Y0,X1,Y1` is the same pixels as that window of the whole
   frame;
 * errors: a region outside the frame, a display output for a part, a tile
-  index out of range; no file written.
+  index out of range: usage errors (exit 2), no file written;
+* progress off a terminal with -v: a line for every tenth, each once.
 """
 
 import os
@@ -97,8 +98,8 @@ for args, what, message in (
          "OpenEXR" % t.path("bad.png"))):
     r = run(*args, "-o", t.path("bad.exr")) if "-o" not in args else \
         run(*args)
-    t.check("%s: non-zero exit, the message names it" % what,
-            r.rc != 0 and message in r.err, r)
+    t.check("%s: a usage error (exit 2), the message names it" % what,
+            r.rc == 2 and message in r.err, r)
     t.check("%s: no file written" % what,
             not os.path.exists(t.path("bad.exr"))
             and not os.path.exists(t.path("bad.png")))

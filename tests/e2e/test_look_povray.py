@@ -58,9 +58,15 @@ if shutil.which("povray") and os.path.isfile(EXPORT):
             and "> 0" in r.err, r)
     r = e2e.run([EXPORT, "--default-scene", "--rez", "8x8", "-o",
                  t.path("x.pov")])
-    t.check("an unknown option: usage error, exit 2, naming it",
-            r.rc == 2 and "--rez" in r.err and "--help" in r.err
+    t.check("an unknown option: usage error, exit 2, in the tools' words",
+            r.rc == 2 and r.err.startswith(
+                "gardner-povray: unknown option '--rez'")
+            and "(see gardner-povray --help)" in r.err
             and not os.path.exists(t.path("x.pov")), r)
+    r = e2e.run([EXPORT, "--default-scene", "-o"])
+    t.check("an option without its value: exit 2, naming it",
+            r.rc == 2 and r.err.startswith("gardner-povray: -o needs a value"),
+            r)
     r = e2e.run([EXPORT, "--help"])
     t.check("--help lists every option",
             r.rc == 0 and all(o in r.out for o in (

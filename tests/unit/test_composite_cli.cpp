@@ -9,8 +9,10 @@
 #include "command_line.h"
 #include "exr.h"
 
+#include "common/program.h"
 #include "common/progress.h"
 
+#include <OpenImageIO/argparse.h>
 #include <OpenImageIO/imageio.h>
 
 #include <catch2/catch.hpp>
@@ -168,6 +170,15 @@ TEST_CASE("a bad command line names the option and what it expects", "[cli]")
     CHECK(with({ "--frames", "1-3" })
           == "-o x.exr: with several --frames every output needs a "
              "frame-number wildcard (# for 4 digits, @ for one, or %04d)");
+    // An output no writer takes, however the scene reads.
+    CHECK(with({ "-o", "out.exrr" })
+          == "-o out.exrr: unsupported output type '.exrr'; expected .exr "
+             "(scene-linear) or .png, .jpg, .tif (display-referred)");
+    CHECK(with({ "-o", "out/" })
+          == "-o out/: unsupported output type ''; expected .exr "
+             "(scene-linear) or .png, .jpg, .tif (display-referred)");
+    CHECK(with({ "-o", "out/.exr" }) == "-o out/.exr: the file name is empty");
+    CHECK(with({ "-o", "x.exr" }) == "-o x.exr: given twice");
     CHECK(error_of({ "-o", "x.exr" })
           == "no scene: give a scene file or --default-scene");
     CHECK(error_of({ "--default-scene" }) == "no output: give -o FILE");
@@ -183,6 +194,25 @@ TEST_CASE("a bad command line names the option and what it expects", "[cli]")
             == ParseStatus::Run);
     REQUIRE(o.warnings.size() == 1);
     CHECK(o.warnings[0].rfind("-o f.####.exr: '####' is 16 digits", 0) == 0);
+}
+
+TEST_CASE("ArgParse's refusals read in the tools' words", "[cli]")
+{
+    // ArgParse's own messages, from a real parse, as every tool prints them.
+    auto refusal = [](std::vector<const char*> argv) {
+        OIIO::ArgParse ap;
+        ap.arg("--res %s:WxH");
+        ap.exit_on_error(false);
+        argv.insert(argv.begin(), "tool");
+        REQUIRE(ap.parse_args(int(argv.size()), argv.data()) < 0);
+        return argparse_error(ap.geterror());
+    };
+    CHECK(refusal({ "--bogus" }) == "unknown option '--bogus'");
+    CHECK(refusal({ "--res" }) == "--res needs a value");
+    const std::string near = refusal({ "--rse", "4x4" });
+    CHECK(near.rfind("unknown option '--rse'", 0) == 0);
+    // Anything else is kept as ArgParse says it.
+    CHECK(argparse_error("something else") == "something else");
 }
 
 TEST_CASE("progress: notes carry the label and the seconds, clear a bar",

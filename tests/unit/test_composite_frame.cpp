@@ -170,15 +170,11 @@ TEST_CASE("an output that cannot be written is refused before the render",
           == "-o " + missing + ": the folder '" + dir.path
                  + "/nowhere' does not exist");
 
-    const std::string bmp = dir.path + "/a.bmp";
-    e                     = plan(default_scene(32, 18, { bmp }), p);
-    CHECK(e.status == 1);
-    CHECK(e.message.rfind("-o " + bmp + ": unsupported output type '.bmp'", 0)
-          == 0);
-
+    // Two names for one file (the command line refuses the same name
+    // twice; these differ only in the wildcard) are a usage error.
     const std::string twice = dir.path + "/a.exr";
     e                       = plan(default_scene(32, 18, { twice, twice }), p);
-    CHECK(e.status == 1);
+    CHECK(e.status == 2);
     CHECK(e.message == "-o " + twice + ": given twice");
     CHECK(dir.files().empty());
 }
@@ -191,7 +187,7 @@ TEST_CASE("a part of a frame is written only as OpenEXR", "[frame]")
     Options o             = default_scene(32, 18, { dir.path + "/a.exr", png });
     o.region_text         = "0,0,16,9";
     RunError e            = plan(o, p);
-    CHECK(e.status == 1);
+    CHECK(e.status == 2);
     CHECK(e.message
           == "-o " + png
                  + ": a part of a frame (--region, --tile) is written only "

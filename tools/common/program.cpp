@@ -48,6 +48,25 @@ usage_error(const std::string& why)
     exit_with(2, g_name + ": " + why + "\n(see " + g_name + " --help)\n");
 }
 
+std::string
+argparse_error(const std::string& e)
+{
+    const std::string invalid = "Invalid option \"", missing = "from option \"";
+    if (e.compare(0, invalid.size(), invalid) == 0) {
+        size_t end = e.find('"', invalid.size());
+        if (end != std::string::npos)
+            return "unknown option '"
+                   + e.substr(invalid.size(), end - invalid.size()) + "'"
+                   + e.substr(end + 1);
+    }
+    size_t m = e.find(missing);
+    if (e.compare(0, 7, "Missing") == 0 && m != std::string::npos
+        && e.back() == '"')
+        return e.substr(m + missing.size(), e.size() - m - missing.size() - 1)
+               + " needs a value";
+    return e;
+}
+
 const char*
 version()
 {

@@ -41,6 +41,13 @@ fatal(const std::string& why, int status = 1);
 [[noreturn]] void
 usage_error(const std::string& why);
 
+/// ArgParse's own refusals in the tools' words: `Invalid option "X"`
+/// becomes "unknown option 'X'" (with ArgParse's "(did you mean ...?)"
+/// when it has one), `Missing parameter N from option "X"` becomes
+/// "X needs a value"; anything else is kept.  For usage_error().
+std::string
+argparse_error(const std::string& e);
+
 /// The project's version ("0.1.0"), for `--version` and the outputs'
 /// `Software` attribute.
 const char*

@@ -127,7 +127,7 @@ main(int argc, char** argv)
     ap["scene"]  = GARDNER_BENCH_SCENE;
     ap["repeat"] = "3";
     if (ap.parse_args(argc, (const char**)argv) < 0)
-        usage_error(ap.geterror());
+        usage_error(gardner::tools::argparse_error(ap.geterror()));
     if (ap.aborted())  // --help or --version, already answered
         return 0;
 

@@ -4,6 +4,7 @@
 #include "command_line.h"
 
 #include "animation.h"
+#include "output.h"
 
 #include "common/program.h"
 #include "gardner/params.h"
@@ -55,24 +56,6 @@ namespace {
                      "optionally with K, M, G or T";
         out = uint64_t(v) * unit;
         return {};
-    }
-
-    /// ArgParse's own messages in this program's words.
-    std::string argparse_error(const std::string& e)
-    {
-        const std::string invalid = "Invalid option \"",
-                          missing = "from option \"";
-        if (e.compare(0, invalid.size(), invalid) == 0 && e.back() == '"')
-            return "unknown option '"
-                   + e.substr(invalid.size(), e.size() - invalid.size() - 1)
-                   + "'";
-        size_t m = e.find(missing);
-        if (e.compare(0, 7, "Missing") == 0 && m != std::string::npos
-            && e.back() == '"')
-            return e.substr(m + missing.size(),
-                            e.size() - m - missing.size() - 1)
-                   + " needs a value";
-        return e;
     }
 
     /// Option `a` with value `v` into `o`; empty, or what is wrong.
@@ -180,6 +163,15 @@ namespace {
             return "no scene: give a scene file or --default-scene";
         if (o.outputs.empty())
             return "no output: give -o FILE";
+        for (size_t k = 0; k < o.outputs.size(); ++k) {
+            OutputFile f;
+            std::string why = output_type(o.outputs[k], f);
+            if (!why.empty())
+                return "-o " + o.outputs[k] + ": " + why;
+            for (size_t m = 0; m < k; ++m)
+                if (o.outputs[m] == o.outputs[k])
+                    return "-o " + o.outputs[k] + ": given twice";
+        }
         if (!o.frames.empty() && o.time_given)
             return "give --frames or --time, not both";
         if (!o.region_text.empty() && o.tiles)
@@ -303,7 +295,7 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
         });
 
     if (ap.parse_args(argc, argv) < 0) {
-        error = argparse_error(ap.geterror());
+        error = tools::argparse_error(ap.geterror());
         return ParseStatus::Error;
     }
     if (ap.aborted())

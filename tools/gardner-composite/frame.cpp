@@ -305,9 +305,9 @@ plan_frame(const Options& o, const Json& document, const std::string& base_dir,
         if (!why.empty())
             return RunError::failure("-o " + path + ": " + why);
         if (!seen.insert(path).second)
-            return RunError::failure("-o " + path + ": given twice");
+            return RunError::usage("-o " + path + ": given twice");
         if (partial && !f.exr)
-            return RunError::failure(
+            return RunError::usage(
                 "-o " + path
                 + ": a part of a frame (--region, --tile) is "
                   "written only as OpenEXR, whose data window "

@@ -91,8 +91,13 @@ main(int argc, char** argv)
     add_plugin_paths();
     if (o.threads > 0)
         OIIO::attribute("threads", o.threads);
-    if (RunError e = run(o))
-        gardner::tools::fatal(e.message,
-                              e.status);  // 2: a bad --region, --tile
+    // Status 2: what the command line asked for is wrong (a --region
+    // outside the frame, a display output of a part), a usage error like
+    // those of parse_command_line().
+    if (RunError e = run(o)) {
+        if (e.status == 2)
+            gardner::tools::usage_error(e.message);
+        gardner::tools::fatal(e.message, e.status);
+    }
     return 0;
 }

@@ -135,18 +135,13 @@ namespace {
 }  // namespace
 
 std::string
-plan_output(const std::string& path, OutputFile& out, bool probe)
+output_type(const std::string& path, OutputFile& out)
 {
-    out              = OutputFile();
-    out.path         = path;
     size_t slash     = path.find_last_of('/');
-    std::string dir  = slash == std::string::npos ? "." : path.substr(0, slash);
     std::string base = slash == std::string::npos ? path
                                                   : path.substr(slash + 1);
-    if (dir.empty())
-        dir = "/";
-    size_t dot      = base.find_last_of('.');
-    std::string ext = dot == std::string::npos ? "" : lower(base.substr(dot));
+    size_t dot       = base.find_last_of('.');
+    std::string ext  = dot == std::string::npos ? "" : lower(base.substr(dot));
     if (ext == ".exr")
         out.exr = true, out.format = "openexr";
     else if (ext == ".png")
@@ -161,6 +156,22 @@ plan_output(const std::string& path, OutputFile& out, bool probe)
                  "(display-referred)";
     if (base.size() <= ext.size())
         return "the file name is empty";
+    return {};
+}
+
+std::string
+plan_output(const std::string& path, OutputFile& out, bool probe)
+{
+    out              = OutputFile();
+    out.path         = path;
+    size_t slash     = path.find_last_of('/');
+    std::string dir  = slash == std::string::npos ? "." : path.substr(0, slash);
+    std::string base = slash == std::string::npos ? path
+                                                  : path.substr(slash + 1);
+    if (dir.empty())
+        dir = "/";
+    if (std::string why = output_type(path, out); !why.empty())
+        return why;
     struct stat st;
     if (stat(dir.c_str(), &st) != 0)
         return "the folder '" + dir + "' does not exist";

@@ -31,9 +31,16 @@ struct OutputFile {
     std::string temp;    ///< the temporary file while it is being written
 };
 
-/// Check `path` before anything is rendered: a known extension (.exr, .png,
-/// .jpg/.jpeg, .tif/.tiff), an existing, writable folder, a name within
-/// the folder's length limit (the temporary's name is cut to fit it).
+/// The type of output `path` names by its extension (.exr, .png,
+/// .jpg/.jpeg, .tif/.tiff, in any case) into `out.exr` and `out.format`:
+/// empty, or why no writer takes it.  From the name alone, so that the
+/// command line is checked before any file is read.
+std::string
+output_type(const std::string& path, OutputFile& out);
+
+/// Check `path` before anything is rendered: its output_type(), an
+/// existing, writable folder, a name within the folder's length limit (the
+/// temporary's name is cut to fit it).
 /// With `probe`, the temporary is created and removed again (the folder
 /// really takes a new file), and the temporaries of this output that a
 /// killed run left (`.NAME.tmp-PID-N` whose process is gone) are removed.

@@ -158,7 +158,7 @@ main(int argc, char** argv)
             ap.abort();
         });
     if (ap.parse_args(argc, const_cast<const char**>(argv)) < 0)
-        usage_error(ap.geterror());
+        usage_error(gardner::tools::argparse_error(ap.geterror()));
     if (!error.empty())
         usage_error(error);
     if (ap.aborted())  // --help or --version, already answered
