@@ -224,10 +224,26 @@ expect_error("an unknown display from the command line", GOOD,
              "--display: 'P3' is not a display", args=("--display", "P3"))
 expect_error("an unknown look", mutate(set_(["color"], {"look": "Warm"})),
              "color.look: 'Warm' is not a look")
+# A missing plate is named by the path tried: its name in the scene
+# resolved against the scene file's folder (here the test's folder).
 expect_error("a missing background image",
-             mutate(set_(["background"], {"image": "nope.png",
+             mutate(set_(["background"], {"image": "plates/nope.png",
                                           "colorspace": "sRGB - Texture"})),
-             "background.image: cannot read", "nope.png")
+             "background.image: cannot read '%s': No such file or directory"
+             % t.path("plates", "nope.png"))
+# ... also when the scene is named relative to the current folder.
+scenes = t.path("scenes")
+os.makedirs(scenes, exist_ok=True)
+ce.write_scene(t, os.path.join("scenes", "plate.json"),
+               mutate(set_(["background"], {"image": "plates/nope.png",
+                                            "colorspace": "sRGB - Texture"})))
+r = e2e.run([ce.COMPOSITE, os.path.join("scenes", "plate.json"), "-q", "-o",
+             EXR], cwd=t.dir)
+t.check("a missing plate of a scene named relatively: exit 1, the absolute "
+        "path tried",
+        r.rc == 1 and r.err == "gardner-composite: scenes/plate.json: "
+        "background.image: cannot read '%s': No such file or directory\n"
+        % os.path.realpath(os.path.join(scenes, "plates", "nope.png")), r)
 expect_error("an unknown plate colour space",
              mutate(set_(["background"], {"image": "gardner:res=8x8",
                                           "colorspace": "Kodak"})),

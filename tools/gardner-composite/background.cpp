@@ -8,12 +8,48 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <filesystem>
 #include <memory>
 #include <new>
 
+#include <sys/stat.h>
+
 namespace gardner::composite {
+
+namespace {
+
+    /// The file `image` names, absolute, for messages: the scene reader
+    /// has put the scene file's folder before a relative name, and what is
+    /// still relative is the current folder's.  A `gardner:` name is
+    /// itself.
+    std::string tried_path(const std::string& image)
+    {
+        if (image.compare(0, 8, "gardner:") == 0)
+            return image;
+        std::error_code ec;
+        std::filesystem::path p = std::filesystem::absolute(image, ec);
+        return ec ? image : p.lexically_normal().string();
+    }
+
+    /// Why `image` could not be opened: the system's reason when no such
+    /// file is there (OpenImageIO would repeat the name as given), else
+    /// OpenImageIO's (a `gardner:` or REST name is no file).
+    std::string open_error(const std::string& image)
+    {
+        std::string oiio_error = OIIO::geterror();
+        struct stat st;
+        if (image.compare(0, 8, "gardner:") != 0
+            && image.find('?') == std::string::npos
+            && stat(image.c_str(), &st) != 0)
+            return std::strerror(errno);
+        return oiio_error;
+    }
+
+}  // namespace
 
 std::string
 prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
@@ -35,8 +71,8 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
     // ImageBuf::read() crashes when its own allocation fails.
     auto in = OIIO::ImageInput::open(desc.image);
     if (!in)
-        return "background.image: cannot read '" + desc.image
-               + "': " + OIIO::geterror();
+        return "background.image: cannot read '" + tried_path(desc.image)
+               + "': " + open_error(desc.image);
     OIIO::ImageSpec spec  = in->spec();
     const uint64_t values = uint64_t(std::max(spec.width, 0))
                             * uint64_t(std::max(spec.height, 0))
@@ -60,7 +96,7 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
                + std::to_string(values * sizeof(float) >> 20)
                + " MiB for its pixels";
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.get()))
-        return "background.image: cannot read '" + desc.image
+        return "background.image: cannot read '" + tried_path(desc.image)
                + "': " + in->geterror();
     in->close();
     spec.set_format(OIIO::TypeFloat);
