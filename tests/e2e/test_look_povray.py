@@ -67,6 +67,13 @@ if shutil.which("povray") and os.path.isfile(EXPORT):
     t.check("an option without its value: exit 2, naming it",
             r.rc == 2 and r.err.startswith("gardner-povray: -o needs a value"),
             r)
+    # The default media samples are look.md's "within about 1 %" (640),
+    # not the 10 it calls half the signal off.
+    r = e2e.run([EXPORT, "--default-scene", "--layer", "cumulus", "-o",
+                 t.path("default.pov")])
+    pov = open(t.path("default.pov")).read() if r.rc == 0 else ""
+    t.check("by default the media take 640 samples per interval",
+            re.search(r"\bsamples 640, 640\b", pov) is not None, r)
     r = e2e.run([EXPORT, "--help"])
     t.check("--help lists every option",
             r.rc == 0 and all(o in r.out for o in (

@@ -86,7 +86,7 @@ main(int argc, char** argv)
     std::string scene_path, out;
     std::set<std::string> only;
     double sigma = 0.006;
-    int samples = 10, width = 0, height = 0;
+    int samples = 640, width = 0, height = 0;
     bool default_scene = false;
 
     // Each action checks its value at once; the first refusal stops the
@@ -132,7 +132,7 @@ main(int argc, char** argv)
                 sigma = d;
         });
     ap.arg("--samples %s:N")
-        .help("media samples per interval, 1..10000 (default 10)")
+        .help("media samples per interval, 1..10000 (default 640)")
         .action([&](OIIO::cspan<const char*> a) {
             std::string v = a[1];
             int n         = OIIO::Strutil::stoi(v);
