@@ -11,7 +11,9 @@ clone and nothing in it points outside.
   docs/model.md (`## N. Title` or `### N Title`);
 * no text in the repository names a path outside it (the shared SPEC, the
   development machine's folders);
-* README.md is a front page: at most 300 lines.
+* no page states a count of tests (it goes stale as tests are added);
+* README.md is a front page: at most 300 lines, and no time in minutes
+  (the full gardner-aa run's is stated once, in docs/aa.md).
 """
 
 import os
@@ -144,8 +146,32 @@ for f in files:
             t.check("%s:%d names no path outside the repository" % (f, n),
                     False, line.strip()[:160])
 
+# ---- No counts that go stale -------------------------------------------------
+# The suite's size changes with every test added ("282 tests" stayed while
+# it grew to 329): the pages say what is tested, never how many.
+
+stale = re.compile(r"\b\d+ (?:tests|test cases|checks|bad scenes)\b")
+t.check("control: the count pattern finds '(282 tests)'",
+        stale.search("The whole suite (282 tests) takes"))
+for page in pages:
+    for n, line in enumerate((text_of(page) or "").splitlines(), 1):
+        m = stale.search(line)
+        if m:
+            t.check("%s:%d states no count of tests ('%s')"
+                    % (page, n, m.group(0)), False, line.strip()[:160])
+
 # ---- README.md is a front page -------------------------------------------------
 
 lines = (text_of("README.md") or "").count("\n")
 t.check("README.md has at most 300 lines", lines <= 300, "%d lines" % lines)
+# Figures live in docs/ and are stated once: the README states no time in
+# minutes (it said 2 for the full gardner-aa run while aa.md said 3).
+readme_minutes = re.findall(r"^.*\b\d+(?:\.\d+)? minutes?\b.*$",
+                            text_of("README.md") or "", re.M)
+t.check("README.md states no time in minutes (docs/ does, once)",
+        not readme_minutes, readme_minutes)
+aa_minutes = re.findall(r"gardner-aa --out out/aa\s+# about \d+ minutes",
+                        text_of("docs/aa.md") or "")
+t.check("docs/aa.md states the full gardner-aa run's time",
+        len(aa_minutes) == 1, aa_minutes)
 t.finish()
