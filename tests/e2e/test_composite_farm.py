@@ -9,6 +9,8 @@
   channel (composite, layers, Z), at an odd frame size;
 * `--region X0,Y0,X1,Y1` is the same pixels as that window of the whole
   frame;
+* docs/farm.md's assembly recipe, run as written: the assembled frame has
+  the whole-frame render's channel types (half, Z float) and pixels;
 * errors: a region outside the frame, a display output for a part, a tile
   index out of range: usage errors (exit 2), no file written;
 * progress off a terminal with -v: a line for every tenth, each once.
@@ -79,6 +81,48 @@ if full is not None and st is not None:
             and np.array_equal(st.pixels, full.pixels))
     r = e2e.idiff("-a", stitched, t.path("full.exr"))
     t.check("idiff agrees: PASS", r.rc == 0 and "PASS" in r.out, r)
+
+# docs/farm.md's recipe, run as written (bash -e) in a folder whose build/
+# and tools/ are this build's and this source tree's: the assembled frame
+# has the whole-frame render's channel types (half, Z float) and pixels.
+farm_md = open(os.path.join(e2e.SOURCE_DIR, "docs", "farm.md"),
+               encoding="utf-8").read()
+recipe = next((b for b in re.findall(r"^```sh\n(.*?)^```", farm_md,
+                                     re.S | re.M)
+               if "--paste" in b and "--tile" in b), "")
+scene = re.search(r"(tools/scenes/\S+\.json)", recipe)
+res = re.search(r"--res (\d+x\d+)", recipe)
+if t.check("docs/farm.md has the recipe that assembles tiles",
+           recipe and scene and res, recipe):
+    doc = t.path("doc")
+    os.makedirs(doc)
+    os.symlink(os.path.realpath(ce.BUILD_DIR), os.path.join(doc, "build"))
+    os.symlink(os.path.join(e2e.SOURCE_DIR, "tools"),
+               os.path.join(doc, "tools"))
+    r = e2e.run(["bash", "-e", "-o", "pipefail", "-c", recipe], cwd=doc,
+                timeout=600)
+    t.check("the recipe runs as written", r.rc == 0, r)
+    whole = os.path.join(doc, "whole.exr")
+    r = ce.composite(os.path.join(e2e.SOURCE_DIR, scene.group(1)), "--res",
+                     res.group(1), "-q", "-o", whole)
+    t.check("the whole frame of the recipe's scene renders", r.rc == 0, r)
+    frame = os.path.join(doc, "frame.exr")
+
+    def channel_types(path):
+        out = e2e.iinfo("-v", path).out
+        head = re.search(r"(\d+ channel, \S+) openexr", out)
+        chans = re.search(r"channel list: (.*)", out)
+        return (head.group(1) if head else None,
+                chans.group(1) if chans else None)
+
+    got, want = channel_types(frame), channel_types(whole)
+    t.check("the assembled frame has the whole frame's channel types "
+            "(%s)" % (want[0],), got == want and want[0] is not None
+            and "half" in want[0] and "Z (float)" in (want[1] or ""),
+            (got, want))
+    r = e2e.idiff("-fail", "0", "-warn", "0", frame, whole)
+    t.check("... and its pixels (idiff -fail 0: PASS)",
+            r.rc == 0 and "PASS" in r.out, r)
 
 r = run("--region", "10,5,60,40", "-o", t.path("region.exr"))
 t.check("--region 10,5,60,40 exits 0", r.rc == 0, r)
