@@ -9,7 +9,7 @@
   config: `oiiotool --colorconfig CONFIG out.exr --ch R,G,B,A --ociodisplay
   DISPLAY VIEW -o check.png`, compared by idiff with its default thresholds
   (`--ch` because oiiotool 2.4's --ociodisplay mixes channels beyond the
-  fourth into its transform);
+  fourth into its transform); from a half EXR, within one 8-bit step;
 * the config is chosen as OCIO tools do: --colorconfig, else $OCIO, else the
   shipped one;
 * a background plate is converted from its declared colour space, or the
@@ -74,6 +74,25 @@ def display_check(label, view, ext, extra_args=(), oiio_mods="",
 
 
 display_check("sdr_png", "ACES 1.0 - SDR Video", "png")
+
+# From a half EXR (the default type) oiiotool starts from rounded values:
+# compositor.md says some pixels then differ by one 8-bit step, never more.
+half_exr, half_png = t.path("half.exr"), t.path("half.png")
+r = ce.composite("--default-scene", "-q", "--res", RES, "-o", half_exr, "-o",
+                 half_png)
+if t.check("half EXR and PNG: render exits 0", r.rc == 0, r):
+    check = t.path("half_check.png")
+    r = e2e.oiiotool("--colorconfig", CFG, half_exr, "--ch", "R,G,B,A",
+                     "--ociodisplay", DISPLAY, "ACES 1.0 - SDR Video", "-o",
+                     check)
+    if t.check("half EXR: oiiotool --ociodisplay exits 0", r.rc == 0, r):
+        a = np.rint(e2e.read_image(half_png).pixels * 255)
+        b = np.rint(e2e.read_image(check).pixels * 255)
+        steps = np.abs(a - b)
+        t.check("half EXR: oiiotool's PNG is within one 8-bit step of ours "
+                "(%.2f %% of pixels differ)"
+                % (100.0 * np.mean(np.any(steps > 0, axis=2))),
+                a.shape == b.shape and steps.max() <= 1, steps.max())
 display_check("untonemapped_png", "Un-tone-mapped", "png",
               ("--view", "Un-tone-mapped"))
 display_check("sdr_tif", "ACES 1.0 - SDR Video", "tif",
