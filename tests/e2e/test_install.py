@@ -14,12 +14,22 @@ PREFIX/etc/profile.d/gardner.sh otherwise.
 * an install into a scratch prefix: in a clean environment (`env -i`),
   sourcing the installed script is all `iinfo -v gardner:res=64x64` needs;
   sourcing it twice adds the folder once; without it the name is not found;
+* the installed gardner-slurm --version prints the project's version;
+* docs/python.md and README's Installing, for the scratch prefix P: a
+  login shell does not read P/etc/profile.d, so Python finds the plug-in
+  only after `. P/etc/profile.d/gardner.sh` or with
+  OIIO_LIBRARY_PATH=P/lib/OpenImageIO-plugins;
 * with the default prefix, staged with DESTDIR: the plug-in lands in
   usr/local/lib/OpenImageIO-plugins and the script in etc/profile.d, naming
-  /usr/local/lib/OpenImageIO-plugins.
+  /usr/local/lib/OpenImageIO-plugins; and, with the staged tree bound over
+  /usr/local and /etc/profile.d in a private mount namespace (root only;
+  skipped otherwise), a login shell's Python and iinfo find the plug-in
+  with nothing set, a shell that is not a login shell only after
+  `. /etc/profile.d/gardner.sh`.
 """
 
 import os
+import re
 import subprocess
 
 import gardner_e2e
@@ -78,6 +88,35 @@ rc, out, err = sh("iinfo -v gardner:res=64x64")
 t.check("control: without the script the name is not found", rc != 0,
         out + err)
 
+version = re.search(r"project\(gardner VERSION ([0-9.]+)",
+                    open(os.path.join(gardner_e2e.SOURCE_DIR,
+                                      "CMakeLists.txt")).read()).group(1)
+rc, out, err = sh("'%s' --version" % os.path.join(prefix, "bin",
+                                                  "gardner-slurm"))
+t.check("the installed gardner-slurm --version prints %s" % version,
+        rc == 0 and out == version + "\n", out + err)
+
+# docs/python.md and README's Installing, for another prefix: no shell
+# reads PREFIX/etc/profile.d, not even a login shell; sourcing the script
+# or setting OIIO_LIBRARY_PATH is what to run.
+reader = t.path("read.py")
+with open(reader, "w") as f:
+    f.write("import OpenImageIO as oiio\n"
+            "spec = oiio.ImageBuf('gardner:res=512x256:seed=3').spec()\n"
+            "print(spec.width, spec.height, spec.channelnames)\n")
+PY = "/usr/bin/python3 '%s'" % reader
+PY_OUT = "512 256 ('T', 'TR')\n"
+plugins = os.path.dirname(plugin)
+rc, out, err = sh('bash -l -c "%s"' % PY)
+t.check("--prefix P: a login shell's Python does not find the plug-in by "
+        "itself", out != PY_OUT, out + err)
+rc, out, err = sh(". '%s' && %s" % (script, PY))
+t.check("--prefix P: after '. P/etc/profile.d/gardner.sh' Python reads a "
+        "gardner: name", rc == 0 and out == PY_OUT, out + err)
+rc, out, err = sh("OIIO_LIBRARY_PATH='%s' %s" % (plugins, PY))
+t.check("--prefix P: with OIIO_LIBRARY_PATH=P/lib/OpenImageIO-plugins "
+        "Python reads a gardner: name", rc == 0 and out == PY_OUT, out + err)
+
 # The default prefix, staged.
 stage = t.path("stage")
 cmake_install(env=dict(os.environ, DESTDIR=stage))
@@ -94,4 +133,39 @@ if os.path.isfile(staged_script):
             "/usr/local/lib/OpenImageIO-plugins",
             'OIIO_LIBRARY_PATH="/usr/local/lib/OpenImageIO-plugins' in text,
             text)
+
+# The default prefix as a machine has it, in a private mount namespace
+# (nothing outside this test sees it): the staged /usr/local and
+# /etc/profile.d bound over the real ones.  A login shell's Python finds
+# the plug-in with nothing set; a shell that is not a login shell does not
+# until it sources the script.  Needs root (mounts); skipped otherwise.
+def in_namespace(command):
+    script_text = ("mount --bind '%s' /usr/local && "
+                   "mount --bind '%s' /etc/profile.d && %s"
+                   % (os.path.join(stage, "usr", "local"),
+                      os.path.join(stage, "etc", "profile.d"), command))
+    r = subprocess.run(clean + ["unshare", "--mount", "--propagation",
+                                "private", "sh", "-c", script_text],
+                       capture_output=True, text=True)
+    return r.returncode, r.stdout, r.stderr
+
+
+rc, out, err = in_namespace("true")
+if os.geteuid() != 0 or rc != 0:
+    print("SKIP: the default prefix in a private mount namespace needs "
+          "root and unshare (%s)" % err.strip())
+else:
+    rc, out, err = in_namespace('bash -l -c "%s"' % PY)
+    t.check("default prefix: a login shell's Python reads a gardner: name "
+            "with nothing set", rc == 0 and out == PY_OUT, out + err)
+    rc, out, err = in_namespace('bash -l -c "iinfo -v gardner:res=64x64"')
+    t.check("default prefix: ... and so does its iinfo",
+            rc == 0 and "channel list: T, TR" in out, out + err)
+    rc, out, err = in_namespace('bash -c "%s"' % PY)
+    t.check("default prefix: a shell that is not a login shell does not "
+            "find it by itself", out != PY_OUT, out + err)
+    rc, out, err = in_namespace(
+        'bash -c ". /etc/profile.d/gardner.sh && %s"' % PY)
+    t.check("default prefix: ... until it runs '. /etc/profile.d/gardner.sh'",
+            rc == 0 and out == PY_OUT, out + err)
 t.finish()
