@@ -3,12 +3,9 @@
 
 #include "command_line.h"
 
-<<<<<<< HEAD
-#include "gardner/scene/sequence.h"
-=======
-#include "animation.h"
 #include "output.h"
->>>>>>> tools-docs
+
+#include "gardner/scene/sequence.h"
 
 #include "common/program.h"
 #include "gardner/params.h"
