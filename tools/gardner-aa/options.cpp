@@ -30,7 +30,18 @@ namespace {
         = "key=value: a model key (model names, as in the plug-in: seed=3, "
           "terms=8, t1=0.3, ...; not aa, which every row sets) or a scene key: "
           "altitude, camera_height, heading, pitch, roll, fov, step, "
-          "zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.";
+          "zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.\n"
+          "\n"
+          "Examples:\n"
+          "  A quick look (seconds; no timings): the zoom sweep, small:\n"
+          "    $ gardner-aa --scenes zoom --zoom-res 64x64 --zoom-frames 2 --ref 4 "
+          "--frames 0 --no-texture-system --time 0 -q --out aa-quick\n"
+          "  The sky at seed 3 with 8 terms, its table and images in aa-sky/:\n"
+          "    $ gardner-aa --scenes sky --res 96x48 --ref 4 --frames 0 "
+          "--no-texture-system --time 0 -q --out aa-sky seed=3 terms=8\n"
+          "  The full measurement of docs/aa.md is gardner-aa --out aa (about "
+          "2\n"
+          "  minutes on 2 cores).\n";
 
     const char* kSceneNames[] = { "sky", "sky_rotated", "zoom", "ellipsoids" };
 

@@ -107,6 +107,14 @@ main(int argc, char** argv)
              "user would otherwise take, measured in the same run")
         .usage("gardner-bench [--res WxH] [--terms N] [--repeat N] "
                "[--isa NAME] [--scene FILE]")
+        .epilog("\nExamples:\n"
+                "  A quick run: a small grid, each case once (with no "
+                "options,\n"
+                "  every case at docs/benchmarks.md's size: minutes):\n"
+                "    $ gardner-bench --res 256x128 --repeat 1\n"
+                "  The bulk and packet cases with SSE2 only, 16 terms:\n"
+                "    $ gardner-bench --res 256x128 --repeat 1 --isa sse2 "
+                "--terms 16\n")
         .add_version(GARDNER_VERSION)
         .exit_on_error(false);
     ap.arg("--res %s:WxH").help("the pixel grid (default 2048x1024)");

@@ -218,6 +218,25 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
         .usage("gardner-composite [options] SCENE.json -o FILE [-o FILE ...]\n"
                "       gardner-composite [options] --default-scene -o FILE "
                "[-o FILE ...]")
+        .epilog(
+            "\nExamples:\n"
+            "  The built-in default scene as a multi-layer OpenEXR and "
+            "a PNG:\n"
+            "    $ gardner-composite --default-scene --res 480x270 -o "
+            "clouds.exr -o clouds.png\n"
+            "  A scene file of your own, starting from the default "
+            "(docs/compositor.md):\n"
+            "    $ gardner-composite --print-default-scene > scene.json\n"
+            "    $ gardner-composite scene.json --res 320x180 --samples 2 "
+            "-o scene.png\n"
+            "  Frames 1 to 3 of a sequence, one EXR each (# is the "
+            "frame number):\n"
+            "    $ gardner-composite scene.json --frames 1-3 --res 160x90 -o "
+            "frame.#.exr\n"
+            "  Tile 1 of 4 of a frame, for a render farm "
+            "(docs/farm.md):\n"
+            "    $ gardner-composite scene.json --tile 1/4 --res 320x180 -o "
+            "tile1.exr\n")
         .add_version(tools::version())
         .exit_on_error(false);
     ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) {

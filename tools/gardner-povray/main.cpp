@@ -102,6 +102,19 @@ main(int argc, char** argv)
     ap.intro(kIntro)
         .usage("gardner-povray SCENE.json|--default-scene -o OUT.pov "
                "[options]")
+        .epilog(
+            "\nExamples:\n"
+            "  The default scene's ellipsoids as POV-Ray media, and "
+            "POV-Ray's\n"
+            "  render of them (docs/look.md compares the two):\n"
+            "    $ gardner-povray --default-scene --res 160x90 -o clouds.pov\n"
+            "    $ povray +Iclouds.pov +Oclouds-povray.png +W160 +H90 -D\n"
+            "  One layer of a scene file (here the default scene's), "
+            "denser, with\n"
+            "  more samples:\n"
+            "    $ gardner-composite --print-default-scene > scene.json\n"
+            "    $ gardner-povray scene.json --layer cumulus --sigma 0.01 "
+            "--samples 20 -o cumulus.pov\n")
         .prog("gardner-povray")
         .add_version(tools::version())
         .exit_on_error(false);
