@@ -11,3 +11,6 @@ add_subdirectory(keys-doc)
 
 # The Slurm front end: a script, installed beside the compositor it runs.
 install(PROGRAMS gardner-slurm DESTINATION bin)
+
+# The programs' man pages, from their --help.
+add_subdirectory(man)

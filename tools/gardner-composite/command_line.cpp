@@ -216,7 +216,7 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
              "and display-referred .png, .jpg or .tif images through the "
              "OpenColorIO display and view")
         .usage("gardner-composite [options] SCENE.json -o FILE [-o FILE ...]\n"
-               "       gardner-composite [options] --default-scene -o FILE "
+               "   or: gardner-composite [options] --default-scene -o FILE "
                "[-o FILE ...]")
         .epilog(
             "\nExamples:\n"
