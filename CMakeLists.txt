@@ -61,6 +61,17 @@ add_subdirectory(lib)
 add_subdirectory(plugin)
 add_subdirectory(tools)
 
+# The documents with their pictures, and the example preset files (the
+# example scenes are installed with the compositor, gardner-povray's with
+# it).
+include(GNUInstallDirs)
+file(GLOB GARDNER_DOCS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+install(FILES ${GARDNER_DOCS} DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/images DESTINATION ${CMAKE_INSTALL_DOCDIR})
+file(GLOB GARDNER_PRESETS CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/tools/presets/*.gardner)
+install(FILES ${GARDNER_PRESETS} DESTINATION share/gardner/presets)
+
 if(GARDNER_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

@@ -14,6 +14,10 @@ PREFIX/etc/profile.d/gardner.sh otherwise.
 * an install into a scratch prefix: in a clean environment (`env -i`),
   sourcing the installed script is all `iinfo -v gardner:res=64x64` needs;
   sourcing it twice adds the folder once; without it the name is not found;
+* the programs and their man pages, the documents (docs/*.md and
+  docs/images), the preset files, the example scenes and gardner-povray's
+  scenes are installed, each file as the source tree has it; an installed
+  preset file reads through the installed plug-in;
 * with the default prefix, staged with DESTDIR: the plug-in lands in
   usr/local/lib/OpenImageIO-plugins and the script in etc/profile.d, naming
   /usr/local/lib/OpenImageIO-plugins.
@@ -44,9 +48,37 @@ t.check("the plug-in is installed in PREFIX/lib/OpenImageIO-plugins",
         os.path.isfile(plugin))
 t.check("the profile script is installed in PREFIX/etc/profile.d",
         os.path.isfile(script))
-for prog in ("gardner-composite", "gardner-aa", "gardner-bench"):
+for prog in ("gardner-composite", "gardner-aa", "gardner-bench",
+             "gardner-povray", "gardner-slurm"):
     t.check("%s is installed in PREFIX/bin" % prog,
             os.access(os.path.join(prefix, "bin", prog), os.X_OK))
+    page = os.path.join(prefix, "share", "man", "man1", prog + ".1")
+    t.check("%s's man page is installed in PREFIX/share/man/man1" % prog,
+            os.path.isfile(page) and os.path.getsize(page) > 0)
+
+# The documents, presets and scenes of the source tree, each where the
+# install puts it.
+SRC = gardner_e2e.SOURCE_DIR
+for folder, pattern, dest in (
+        ("docs", ".md", "share/doc/gardner"),
+        ("docs/images", ".png", "share/doc/gardner/images"),
+        ("docs/images/gallery-scenes", ".json",
+         "share/doc/gardner/images/gallery-scenes"),
+        ("tools/presets", ".gardner", "share/gardner/presets"),
+        ("tools/scenes", ".json", "share/gardner/scenes"),
+        ("tools/gardner-povray/scenes", ".json",
+         "share/gardner/povray/scenes")):
+    names = sorted(f for f in os.listdir(os.path.join(SRC, folder))
+                   if f.endswith(pattern))
+    missing = []
+    for f in names:
+        got = os.path.join(prefix, dest, f)
+        if not os.path.isfile(got) or gardner_e2e.file_bytes(got) != \
+                gardner_e2e.file_bytes(os.path.join(SRC, folder, f)):
+            missing.append(f)
+    t.check("every %s*%s (%s) is installed, the same bytes, in PREFIX/%s"
+            % (folder + "/", pattern, ", ".join(names[:3]) + ", ...", dest),
+            names and not missing, "missing or different: %s" % missing)
 
 clean = ["env", "-i", "PATH=/usr/bin:/bin", "HOME=" + t.path()]
 # LD_PRELOAD etc. of a sanitizer build must survive env -i.
@@ -66,6 +98,12 @@ rc, out, err = sh(". '%s' && iinfo -v gardner:res=64x64" % script)
 t.check("after the profile script, iinfo -v gardner:res=64x64 reads a 64x64 "
         "gardner image", rc == 0 and "64 x   64, 2 channel" in out
         and "channel list: T, TR" in out, out + err)
+preset = os.path.join(prefix, "share", "gardner", "presets",
+                      "cumulus.gardner")
+rc, out, err = sh(". '%s' && iinfo '%s'" % (script, preset))
+t.check("the installed preset file PREFIX/share/gardner/presets/"
+        "cumulus.gardner reads through the installed plug-in",
+        rc == 0 and "cumulus.gardner" in out and "channel" in out, out + err)
 rc, out, err = sh(". '%s'; . '%s'; printf %%s \"$OIIO_LIBRARY_PATH\""
                   % (script, script))
 t.check("sourced twice, the script adds the plug-in folder once",

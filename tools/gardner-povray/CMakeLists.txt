@@ -5,3 +5,5 @@ add_executable(gardner-povray main.cpp)
 target_link_libraries(gardner-povray PRIVATE gardner_composite gardner_tools
                       OpenImageIO::OpenImageIO)
 install(TARGETS gardner-povray RUNTIME DESTINATION bin)
+install(DIRECTORY scenes/ DESTINATION share/gardner/povray/scenes
+        FILES_MATCHING PATTERN "*.json")
