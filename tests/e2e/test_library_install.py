@@ -8,10 +8,18 @@ the installed tree and gets the same texture as the plug-in.
 one-file program that evaluates T at a world point) is built three ways:
 with CMake's find_package(gardner) against gardner::gardner (the shared
 libgardner.so.0) and gardner::gardner_static, and with g++ and
-`pkg-config --cflags --libs gardner`.  Each build's T at a few plane-view
-pixel centres equals the plug-in's T of `gardner:res=8x8:seed=3:aa=none`
-there (float, so to 1e-6), and the shared build really loads the installed
-libgardner.so.0.
+`pkg-config --cflags --libs gardner`.  Each build does what docs/api.md
+shows (test_api_page holds the page's code to the client's):
+
+* T at a few plane-view pixel centres equals the plug-in's T of
+  `gardner:res=8x8:seed=3:aa=none` there (float, so to 1e-6);
+* T under the pixel's footprint (1/8 x 1/8) equals the plug-in's default
+  `aa=box` pixel of `gardner:res=8x8:seed=3` (which differs from aa=none:
+  the footprint matters);
+* a 16x8 plane view rendered into the client's buffers equals the
+  plug-in's `gardner:res=16x8:seed=3:terms=8`, T and TR, at every pixel;
+
+and the shared build really loads the installed libgardner.so.0.
 """
 
 import os
@@ -106,6 +114,43 @@ for name, exe in sorted(clients.items()):
         t.check_close("%s client: T(%g, %g) equals the plug-in's pixel "
                       "(%d, %d)" % (name, x, y, i, j), got, float(T[j, i]),
                       1e-6)
+# The footprint: a pixel of the 8x8 plane view is 1/8 wide, and the
+# plug-in's default aa=box filters each term against it.
+img = gardner_e2e.read_image("gardner:res=8x8:seed=3")
+T_box = img.channel("T")
+for name, exe in sorted(clients.items()):
+    for (i, j) in ((0, 0), (3, 5), (7, 2)):
+        x, y = (i + 0.5) / 8, (j + 0.5) / 8
+        r = subprocess.run([exe, "--footprint", "0.125,0.125", "seed=3",
+                            repr(x), repr(y)], capture_output=True, text=True)
+        got = float(r.stdout) if r.returncode == 0 else float("nan")
+        t.check_close("%s client: T(%g, %g) under a 1/8 x 1/8 footprint "
+                      "equals the plug-in's aa=box pixel (%d, %d)"
+                      % (name, x, y, i, j), got, float(T_box[j, i]), 1e-6)
+t.check("control: the footprint matters at 8x8 (aa=box differs from "
+        "aa=none by more than 0.01 somewhere)",
+        float(abs(T_box - T).max()) > 0.01, float(abs(T_box - T).max()))
+
+# The plane view into a buffer: every pixel's T and TR equal the plug-in's
+# gardner:res=16x8 (its default window 0,0,2,1, as the client's).
+img = gardner_e2e.read_image("gardner:res=16x8:seed=3:terms=8")
+for name, exe in sorted(clients.items()):
+    r = subprocess.run([exe, "--plane", "16x8", "seed=3", "terms=8"],
+                       capture_output=True, text=True)
+    lines = r.stdout.splitlines()
+    ok = r.returncode == 0 and lines and lines[0] == "16 8" \
+        and len(lines) == 1 + 16 * 8
+    t.check("%s client: --plane 16x8 prints its size and 128 pixels" % name,
+            ok, r.stdout[:200] + r.stderr)
+    if ok:
+        px = [[float(v) for v in l.split()] for l in lines[1:]]
+        T_px = [[px[j * 16 + i][0] for i in range(16)] for j in range(8)]
+        TR_px = [[px[j * 16 + i][1] for i in range(16)] for j in range(8)]
+        t.check_close("%s client: the plane view's T equals the plug-in's"
+                      % name, T_px, img.channel("T"), 1e-7)
+        t.check_close("%s client: the plane view's TR equals the plug-in's"
+                      % name, TR_px, img.channel("TR"), 1e-7)
+
 r = subprocess.run([clients["pkg-config"], "gain=2", "0", "0"],
                    capture_output=True, text=True)
 t.check("the client reports the library's own error for a bad key",
