@@ -8,13 +8,13 @@ accept.
 * the page equals the generator's output, line for line; on a difference
   the test prints the first differing lines and the command that
   regenerates the page;
-* the generator's rows say what the readers do: a few keys, with their
-  section, default and range as the plug-in and a scene refuse them
-  (their messages, which test_oiiotool_errors and test_composite_errors
-  hold against the docs, name the same range).
+* the generator's rows say what the readers do: a few keys' type,
+  default, range and accepted text, and the plug-in's and the scene
+  reader's refusals of bad values name the accepted text the page gives.
 """
 
 import difflib
+import json
 import os
 import subprocess
 
@@ -62,15 +62,37 @@ for section, key, want in (
         ("camera", "vfov", ["`vfov`", "number", "50", "(0, 180)",
                             "a number of degrees in (0, 180)"]),
         ("model", "aa", ["`aa`", "word", "box", "none, truncate, fade, box",
-                         "one of none, truncate, fade, box"])):
+                         "one of none, truncate, fade, box"]),
+        ("camera", "orthographic", ["`orthographic`", "boolean", "false",
+                                    "—", "true or false"]),
+        ("sun", "direction", ["`direction`", "3 numbers", "—", "—",
+                              "three numbers [x, y, z]"])):
     cells = row(section, key)
     t.check("section %s, key %s: %s" % (section, key, " | ".join(want)),
             cells is not None and cells[:5] == want, cells)
 
-# The messages the readers give for an out-of-range pitch name the range
-# the page gives.
+# The readers' messages say what the page says is accepted: the plug-in's
+# for an out-of-range pitch, the scene reader's for a number where a
+# boolean goes and a word where three numbers go.
 r = e2e.iinfo("gardner:view=sky:pitch=95")
 t.check("the plug-in refuses pitch=95 with the page's accepted text",
         r.rc != 0 and "expected a number of degrees in [-90, 90]"
         in r.out + r.err, r)
+COMPOSITE = os.path.join(BUILD_DIR, "tools", "gardner-composite",
+                         "gardner-composite")
+scene = json.loads(e2e.run([COMPOSITE, "--print-default-scene"]).out)
+orthographic = json.loads(json.dumps(scene))
+orthographic["camera"]["orthographic"] = 1
+direction = dict(scene, sun={"direction": "x"})  # alone: not with azimuth
+for what, bad, words in (
+        ("camera.orthographic = 1", orthographic,
+         "camera.orthographic: expected true or false"),
+        ('sun.direction = "x"', direction,
+         "sun.direction: expected three numbers [x, y, z]")):
+    f = t.path("bad.json")
+    with open(f, "w") as out:
+        json.dump(bad, out)
+    r = e2e.run([COMPOSITE, f, "-o", t.path("x.exr")])
+    t.check("the scene reader refuses %s with the page's accepted text"
+            % what, r.rc != 0 and words in r.err, r)
 t.finish()

@@ -10,6 +10,7 @@
 // does not know is listed under its own name.
 
 #include "gardner/keys.h"
+#include "gardner/presets.h"
 
 #include <cstdio>
 #include <string>
@@ -42,6 +43,37 @@ where(const std::string& section)
         return "a scene file: a layer of `\"type\": \"" + section
                + "\"` ([compositor.md](compositor.md))";
     return "a scene file: `" + section + "` ([compositor.md](compositor.md))";
+}
+
+/// True for the sections read from text (names, preset files, command
+/// lines); the others are read from a scene's JSON.
+bool
+read_from_text(const std::string& section)
+{
+    return section == "model" || section == "view" || section == "aa";
+}
+
+/// What a value may be, as it is written where the key is read: the text
+/// the messages give, or for a scene's arrays and booleans their JSON form.
+std::string
+accepted_text(const KeyDesc& k)
+{
+    // The one word list the table leaves to its owner: `preset`'s, the
+    // cloud types of presets.h.
+    if (k.type == KeyType::Enum && !k.choices)
+        return "one of none, " + gardner::cloud_preset_names();
+    if (read_from_text(k.section))
+        return k.expected_text();
+    std::string each = k.range.bounded_below() || k.range.bounded_above()
+                           ? ", each " + k.range.text()
+                           : "";
+    switch (k.type) {
+    case KeyType::Vec3: return "three numbers [x, y, z]" + each;
+    case KeyType::Bool: return "true or false";
+    case KeyType::Size:
+        return "an array [width, height] of integers in " + k.range_text();
+    default: return k.expected_text();
+    }
 }
 
 std::string
@@ -97,12 +129,12 @@ print_section(const std::string& section)
     for (const KeyDesc& k : gardner::key_table()) {
         if (section != k.section)
             continue;
-        std::string range = k.type == KeyType::Enum && k.choices
-                                ? std::string(k.choices)
+        std::string range = k.type == KeyType::Enum
+                                ? std::string(k.choices ? k.choices : "")
                                 : k.range_text();
         std::printf("| `%s` | %s | %s | %s | %s | %s |\n", k.name,
                     type_text(k).c_str(), cell(k.default_value).c_str(),
-                    cell(range).c_str(), cell(k.expected_text()).c_str(),
+                    cell(range).c_str(), cell(accepted_text(k)).c_str(),
                     cell(k.description).c_str());
     }
 }
@@ -119,11 +151,12 @@ main()
         "# Every key\n\n"
         "Every key the project reads, from the one table its readers "
         "validate\nwith (`lib/gardner/keys.h`): its type, default, range, "
-        "what a value\nmay be (the words of the error messages) and where "
-        "it is read.  A\nvalue outside the range is refused with the "
-        "accepted text, naming the\nkey (`key 'pitch'`) or, in a scene, "
-        "its JSON path (`camera.pitch`).\nWhat the keys do is in the "
-        "documents each section names.\n");
+        "what a value\nmay be and where it is read.  A value outside the "
+        "range is refused\nwith a message that names the key (`key "
+        "'pitch'`) or, in a scene, its\nJSON path (`camera.pitch`), and "
+        "says what is accepted.  In a scene a\nmodel key of three numbers "
+        "is an array too (`\"color\": [1, 1, 1]`).\nWhat the keys do is "
+        "in the documents each section names.\n");
     for (const std::string& s : sections())
         print_section(s);
     return 0;
