@@ -12,12 +12,21 @@ if(NOT GARDNER_HELP2MAN)
     return()
 endif()
 
+# A sanitizer build's programs answer --help here as under its tests: no
+# leak report, no ODR check (Debian's OpenImageIO and OpenColorIO carry
+# copies of the same globals; tests/CMakeLists.txt has the reasons).
+set(_run)
+if(GARDNER_SANITIZE)
+    set(_run ${CMAKE_COMMAND} -E env
+        "ASAN_OPTIONS=detect_leaks=0:detect_odr_violation=0:new_delete_type_mismatch=0")
+endif()
+
 # gardner_man_page(NAME WHAT PROGRAM [DEPENDS...]): NAME.1 from PROGRAM
 # --help, WHAT its one-line description.
 function(gardner_man_page name what program)
     set(_page ${CMAKE_CURRENT_BINARY_DIR}/${name}.1)
     add_custom_command(OUTPUT ${_page}
-        COMMAND ${GARDNER_HELP2MAN} --no-info --no-discard-stderr
+        COMMAND ${_run} ${GARDNER_HELP2MAN} --no-info --no-discard-stderr
                 --section=1 --version-string=${PROJECT_VERSION}
                 "--name=${what}" --output=${_page} ${program}
         COMMAND ${CMAKE_COMMAND} -DPAGE=${_page}
