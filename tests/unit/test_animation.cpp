@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// Sequences (tools/gardner-composite/animation.h): oiiotool's frame ranges
+// Sequences (lib/gardner/scene/sequence.h, keyframes.h): oiiotool's frame ranges
 // and frame-number wildcards, and keyframed scene values checked against
 // the interpolation written out here.
 

@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// Parts of a frame (tools/gardner-composite/parts.h): the --tile grid
+// Parts of a frame (lib/gardner/scene/parts.h): the --tile grid
 // covers every pixel of the frame exactly once, as square as N allows, and
 // --region is read with the frame's bounds in its message.
 
