@@ -77,6 +77,7 @@ add_library(gardner_scene_objects OBJECT
     gardner/scene/render.cpp
     gardner/scene/render_rows.cpp
     gardner/scene/scene.cpp
+    gardner/scene/scene_keys.cpp
     gardner/scene/sequence.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp
 )

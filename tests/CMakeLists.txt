@@ -112,3 +112,6 @@ target_link_libraries(gardner_read_errors PRIVATE OpenImageIO::OpenImageIO)
 add_test(NAME "client: read_errors" COMMAND gardner_read_errors)
 set_tests_properties("client: read_errors" PROPERTIES ENVIRONMENT "${_env}"
                      TIMEOUT 120)
+
+# docs/keys.md's generator (test_keys_doc).
+add_subdirectory(keys-doc)

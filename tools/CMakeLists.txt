@@ -7,7 +7,6 @@ add_subdirectory(gardner-composite)
 add_subdirectory(gardner-aa)
 add_subdirectory(gardner-povray)
 # Development tools: built, not installed.
-add_subdirectory(keys-doc)
 
 # The Slurm front end: a script, installed beside the compositor it runs.
 install(PROGRAMS gardner-slurm DESTINATION bin)

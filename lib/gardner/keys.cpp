@@ -5,309 +5,79 @@
 
 #include "gardner/util/text.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdlib>
+#include <mutex>
+#include <stdexcept>
 
 namespace gardner {
 
 namespace {
 
-    constexpr double kInf = HUGE_VAL;
+    using namespace key_ranges;
 
-    const Range kAny {};
-    const Range kPositive { 0, kInf, false, true };
-    const Range kNonNegative { 0, kInf, true, true };
-    const Range kUnit { 0, 1, true, true };
-    const Range kOpenUnit { 0, 1, false, false };
-    const Range kAboveOne { 1, kInf, false, true };
-    /// A camera's pitch (and the sun's elevation): straight down to straight up.
-    const Range kPitch { -90, 90, true, true };
-    /// A pinhole camera's vertical field of view.
-    const Range kFov { 0, 180, false, false };
-    /// The largest colour a scene may give: the largest half float, so that
-    /// the composite stays finite in a half EXR and through the display
-    /// transform.
-    const Range kSceneColor { 0, 65504, true, true };
-
-    constexpr const char* kDegrees = "a number of degrees";
-
-    KeyDesc real(const char* section, const char* name, Range range,
-                 const char* def, const char* noun, const char* description)
-    {
-        KeyDesc k { section, name, KeyType::Real, range, def };
-        k.noun        = noun;
-        k.description = description;
-        return k;
-    }
-
-    KeyDesc typed(const char* section, const char* name, KeyType type,
-                  Range range, const char* def, const char* expected,
-                  const char* description)
-    {
-        KeyDesc k { section, name, type, range, def };
-        k.expected    = expected;
-        k.description = description;
-        return k;
-    }
-
-    KeyDesc choice(const char* section, const char* name, const char* def,
-                   const char* choices, const char* description)
-    {
-        KeyDesc k { section, name, KeyType::Enum, kAny, def };
-        k.choices     = choices;
-        k.description = description;
-        return k;
-    }
-
-    KeyDesc with_expected(KeyDesc k, const char* expected)
-    {
-        k.expected = expected;
-        return k;
-    }
-
-    KeyDesc with_note(KeyDesc k, const char* note)
-    {
-        k.note = note;
-        return k;
-    }
-
-    std::vector<KeyDesc> build_table()
+    KeyTable model_keys()
     {
         using T       = KeyType;
         const char* m = "model";
-        const char* v = "view";
-        const char* c = "camera";
-        const char* a = "aa";
         return {
             // model.md §3-5: the texture function, its animation and filtering.
-            typed(m, "terms", T::Int, { 1, 16, true, true }, "6",
-                  "an integer from 1 to 16, or 'auto'",
-                  "n, sine terms per series; `auto` (§5.4)"),
-            real(m, "fx", kPositive, "1", nullptr,
-                 "base frequency of term 1, cycles per unit"),
-            real(m, "fy", kPositive, "1", nullptr,
-                 "base frequency of term 1, cycles per unit"),
-            real(m, "lacunarity", kAboveOne, "2", nullptr,
-                 "frequency ratio of consecutive terms (eq. 4)"),
-            real(m, "c1", kPositive, "1", nullptr,
-                 "amplitude C1 of term 1 (eq. 5)"),
-            real(m, "gain", kOpenUnit, "0.707", nullptr,
-                 "amplitude ratio C(i+1)/C(i) (eq. 5)"),
-            with_expected(real(m, "t0", kNonNegative, "auto", nullptr,
-                               "contrast offset T0; `auto` = ΣC_i"),
+            typed_key(m, "terms", T::Int, { 1, 16, true, true }, "6",
+                      "an integer from 1 to 16, or 'auto'",
+                      "n, sine terms per series; `auto` (§5.4)"),
+            real_key(m, "fx", kPositive, "1", nullptr,
+                     "base frequency of term 1, cycles per unit"),
+            real_key(m, "fy", kPositive, "1", nullptr,
+                     "base frequency of term 1, cycles per unit"),
+            real_key(m, "lacunarity", kAboveOne, "2", nullptr,
+                     "frequency ratio of consecutive terms (eq. 4)"),
+            real_key(m, "c1", kPositive, "1", nullptr,
+                     "amplitude C1 of term 1 (eq. 5)"),
+            real_key(m, "gain", kOpenUnit, "0.707", nullptr,
+                     "amplitude ratio C(i+1)/C(i) (eq. 5)"),
+            with_expected(real_key(m, "t0", kNonNegative, "auto", nullptr,
+                                   "contrast offset T0; `auto` = ΣC_i"),
                           "a number >= 0, or 'auto'"),
-            real(m, "phase", kNonNegative, "π/2", nullptr,
-                 "phase-shift amplitude (eq. 6)"),
-            real(m, "zphase", kNonNegative, "π", nullptr,
-                 "3-D phase-shift amplitude (eq. 7)"),
-            typed(m, "seed", T::Int, kAny, "0", "a 64-bit integer",
-                  "random phases; 0 is the paper's texture exactly"),
-            typed(m, "offset", T::Vec3, kAny, "0,0,0", nullptr,
-                  "translation of texture space"),
-            real(m, "time", kAny, "0", nullptr, "seconds (§4)"),
-            typed(m, "wind", T::Vec3, kAny, "0,0,0", nullptr,
-                  "units per second (§4)"),
-            real(m, "evolve", kAny, "0", nullptr, "radians per second (§4)"),
-            choice(m, "aa", "box", "none, truncate, fade, box",
-                   "weighting mode (§5.3)"),
-            real(m, "aa_cutoff", kPositive, "1", nullptr,
-                 "q, scales the cut-off (§5.3)"),
-            with_expected(choice(m, "aa_phase", "filter", "filter, carson",
-                                 "filtering of the phase modulation (§5.2)"),
+            real_key(m, "phase", kNonNegative, "π/2", nullptr,
+                     "phase-shift amplitude (eq. 6)"),
+            real_key(m, "zphase", kNonNegative, "π", nullptr,
+                     "3-D phase-shift amplitude (eq. 7)"),
+            typed_key(m, "seed", T::Int, kAny, "0", "a 64-bit integer",
+                      "random phases; 0 is the paper's texture exactly"),
+            typed_key(m, "offset", T::Vec3, kAny, "0,0,0", nullptr,
+                      "translation of texture space"),
+            real_key(m, "time", kAny, "0", nullptr, "seconds (§4)"),
+            typed_key(m, "wind", T::Vec3, kAny, "0,0,0", nullptr,
+                      "units per second (§4)"),
+            real_key(m, "evolve", kAny, "0", nullptr, "radians per second (§4)"),
+            choice_key(m, "aa", "box", "none, truncate, fade, box",
+                       "weighting mode (§5.3)"),
+            real_key(m, "aa_cutoff", kPositive, "1", nullptr,
+                     "q, scales the cut-off (§5.3)"),
+            with_expected(choice_key(m, "aa_phase", "filter", "filter, carson",
+                                     "filtering of the phase modulation (§5.2)"),
                           "filter or carson (model.md §5.2)"),
             // model.md §6: shading, eq. 8.
-            real(m, "ambient", kUnit, "0.5", nullptr, "ambient reflection"),
-            real(m, "texmix", kUnit, "0.4", nullptr,
-                 "fraction of texture shading"),
-            real(m, "specmix", kUnit, "0.25", nullptr,
-                 "fraction of specular reflection"),
-            real(m, "shininess", kNonNegative, "8", nullptr,
-                 "Phong exponent of Is"),
-            typed(m, "color", T::Vec3, kNonNegative, "1,1,1", nullptr,
-                  "linear RGB in the working colour space"),
+            real_key(m, "ambient", kUnit, "0.5", nullptr, "ambient reflection"),
+            real_key(m, "texmix", kUnit, "0.4", nullptr,
+                     "fraction of texture shading"),
+            real_key(m, "specmix", kUnit, "0.25", nullptr,
+                     "fraction of specular reflection"),
+            real_key(m, "shininess", kNonNegative, "8", nullptr,
+                     "Phong exponent of Is"),
+            typed_key(m, "color", T::Vec3, kNonNegative, "1,1,1", nullptr,
+                      "linear RGB in the working colour space"),
             // model.md §7: translucency, eq. 9 and 11.
-            real(m, "t1", kAny, "0.25", nullptr, "threshold T1"),
-            real(m, "t2", kAny, "0.45", nullptr, "threshold T2 at the limb"),
-            real(m, "d", kPositive, "0.25", nullptr,
-                 "range D of T over which TR goes from 1 to 0"),
-            real(m, "coverage", kUnit, "unset", nullptr,
-                 "fraction of the plane not fully transparent; `unset`"),
-            real(m, "aa_widen", kNonNegative, "12", nullptr,
-                 "widening of the translucency ramp (§5.5)"),
+            real_key(m, "t1", kAny, "0.25", nullptr, "threshold T1"),
+            real_key(m, "t2", kAny, "0.45", nullptr, "threshold T2 at the limb"),
+            real_key(m, "d", kPositive, "0.25", nullptr,
+                     "range D of T over which TR goes from 1 to 0"),
+            real_key(m, "coverage", kUnit, "unset", nullptr,
+                     "fraction of the plane not fully transparent; `unset`"),
+            real_key(m, "aa_widen", kNonNegative, "12", nullptr,
+                     "widening of the translucency ramp (§5.5)"),
 
-            // The plug-in's image and view keys (plugin.md), in the order the
-            // metadata lists them.
-            choice(v, "preset", "none", nullptr,
-                   "a cloud type (presets.h), or `none`"),
-            typed(v, "res", T::Size, { 1, 1 << 20, true, true }, "1024x1024",
-                  nullptr, "W × H"),
-            typed(v, "window", T::List, kAny, "0,0,W/H,1",
-                  "four numbers x0,y0,x1,y1 with x0 != x1, y0 != y1 and finite "
-                  "sides x1-x0, y1-y0",
-                  "plane view: the part of the plane"),
-            choice(v, "view", "plane", "plane, sky", "what the image shows"),
-            real(v, "camera_height", kAny, "0", nullptr,
-                 "sky view: the camera's Z"),
-            real(v, "heading", kAny, "0", kDegrees,
-                 "sky view: 0 looks along +Y, 90 along +X"),
-            real(v, "pitch", kPitch, "15", kDegrees,
-                 "sky view: degrees above the horizon"),
-            real(v, "roll", kAny, "0", kDegrees, "sky view: > 0 banks right"),
-            real(v, "fov", kFov, "60", kDegrees,
-                 "sky view: vertical field of view"),
-            real(v, "altitude", kAny, "10", nullptr,
-                 "sky view: the plane Z = A"),
-            typed(v, "channels", T::List, kAny, "T,TR",
-                  "a comma-separated list of distinct channels from T, TR, A, "
-                  "I, R, G, B, or 'rgba'",
-                  "the channels, in order"),
-            choice(v, "type", "float", "float, half, uint16, uint8",
-                   "the pixel type"),
-            typed(v, "tile", T::Size, { 1, 4096, true, true }, "none", nullptr,
-                  "`none` (scanlines) or the tile size"),
-            typed(v, "mip", T::Bool, kAny, "0", nullptr,
-                  "serve every MIP level"),
-            typed(v, "tileable", T::Bool, kAny, "0", nullptr,
-                  "wrap across the window"),
-            typed(
-                v, "sun", T::Vec3, kAny, "0,0,1",
-                "three numbers x,y,z, not all 0: the direction towards the sun",
-                "towards the light"),
-            typed(v, "sun_color", T::Vec3, kNonNegative, "1,1,1",
-                  "three numbers r,g,b, each >= 0", "the light's colour"),
-
-            // A scene's `camera` (compositor.md).
-            typed(c, "position", T::Vec3, kAny, "required", nullptr,
-                  "[x, y, z]"),
-            typed(c, "look_at", T::Vec3, kAny, "", nullptr,
-                  "the point looked at"),
-            typed(c, "up", T::Vec3, kAny, "[0, 0, 1]", nullptr,
-                  "with look_at: fixes the roll"),
-            real(c, "heading", kAny, "0", kDegrees, "0 looks along +Y (north)"),
-            real(c, "pitch", kPitch, "0", kDegrees, "> 0 looks up"),
-            real(c, "roll", kAny, "0", kDegrees, "> 0 banks right"),
-            real(c, "vfov", kFov, "50", kDegrees, "vertical field of view"),
-            typed(c, "orthographic", T::Bool, kAny, "false", nullptr,
-                  "true for parallel rays"),
-            with_note(real(c, "view_height", kPositive, "", nullptr,
-                           "orthographic only: the image's height"),
-                      "world units"),
-            typed(c, "resolution", T::Size, { 1, 65536, true, true },
-                  "[1280, 720]", nullptr, "[width, height]"),
-
-            // A scene's `sun`.
-            typed("sun", "direction", T::Vec3, kAny, "—", nullptr,
-                  "towards the sun, normalised"),
-            real("sun", "azimuth", kAny, "0", kDegrees,
-                 "as the camera's heading: 0 north = +Y, 90 east = +X"),
-            real("sun", "elevation", kPitch, "45", kDegrees,
-                 "above the horizon"),
-            typed("sun", "color", T::Vec3, kNonNegative, "[1, 1, 1]", nullptr,
-                  "[r, g, b], working space"),
-            real("sun", "intensity", kNonNegative, "1", nullptr,
-                 "multiplies color"),
-
-            // A scene's `haze`, `background` and `background.gradient`.
-            with_note(real("haze", "visibility", kPositive, "required",
-                           "a distance", "the e-folding distance of haze"),
-                      "world units; transmittance exp(-distance / visibility)"),
-            typed("haze", "color", T::Vec3, kSceneColor, "the horizon's",
-                  nullptr, "[r, g, b], working space"),
-            typed("background", "color", T::List, kSceneColor, "", nullptr,
-                  "[r, g, b] or [r, g, b, a]"),
-            typed(
-                "background", "gradient", T::List, kAny, "the default", nullptr,
-                "{\"zenith\": [r,g,b], \"horizon\": [r,g,b], \"exponent\": e}"),
-            typed("background", "image", T::String, kAny, "", nullptr,
-                  "a plate: a file or a `gardner:` name"),
-            typed("background", "colorspace", T::String, kAny, "", nullptr,
-                  "the plate's colour space"),
-            typed("background.gradient", "zenith", T::Vec3, kSceneColor,
-                  "[0.045, 0.12, 0.40]", nullptr, "[r, g, b], working space"),
-            typed("background.gradient", "horizon", T::Vec3, kSceneColor,
-                  "[0.42, 0.55, 0.75]", nullptr, "[r, g, b], working space"),
-            real("background.gradient", "exponent", kPositive, "0.5", nullptr,
-                 "mix by max(0, dz)^exponent"),
-
-            // A scene's `color`: the OpenColorIO names.
-            typed("color", "working_space", T::String, kAny,
-                  "Linear Rec.709 (sRGB)", nullptr, "the scene-linear space"),
-            typed("color", "display", T::String, kAny, "", nullptr,
-                  "for display-referred outputs"),
-            typed("color", "view", T::String, kAny, "", nullptr,
-                  "for display-referred outputs"),
-            typed("color", "look", T::String, kAny, "none", nullptr,
-                  "an OCIO look applied before the view"),
-
-            // A scene's layers (their model keys are the model's above).
-            typed("layer", "name", T::String, kAny, "required", nullptr,
-                  "letters, digits, _ and -: prefixes the EXR channels"),
-            choice("layer", "type", "",
-                   "plane, ellipsoids, cluster, field, ground",
-                   "what the layer is (a preset implies one)"),
-            typed("layer", "preset", T::String, kAny, "", nullptr,
-                  "a cloud type"),
-            real("layer", "altitude", kAny, "", nullptr,
-                 "plane: A of eq. 1; cluster, field: the cloud base"),
-            real("layer", "shadow_density", kNonNegative, "0",
-                 "an optical depth per world unit", "sun-ray optical depth"),
-            typed("layer", "texture_rotation", T::List, kAny, "0", nullptr,
-                  "degrees about Z, [x, y, z], or \"random\""),
-
-            // A `cluster` layer's shape (model.md §10.3); a heaped preset's
-            // shape replaces the defaults.
-            typed("cluster", "position", T::List, kAny, "required",
-                  "[x, y], the centre of the cloud's footprint",
-                  "the centre of the footprint"),
-            typed("cluster", "footprint", T::List, kPositive, "1000",
-                  "a diameter > 0 or two, [x, y] (world units)",
-                  "a diameter, or [x, y]"),
-            real("cluster", "height", kPositive, "800", nullptr,
-                 "from the base to the top"),
-            typed("cluster", "count", T::Int, { 1, 4096, true, true }, "12",
-                  nullptr, "ellipsoids"),
-            real("cluster", "heading", kAny, "0", kDegrees,
-                 "turns the footprint"),
-            typed("cluster", "anvil", T::Bool, kAny, "false", nullptr,
-                  "a flattened top, as a cumulonimbus has"),
-            typed("cluster", "shape_seed", T::Int, kNonNegative, "the seed",
-                  nullptr, "the layout's seed; default the texture's `seed`"),
-
-            // A `field` layer: clusters scattered over a region (model.md
-            // §10.4).
-            typed("field", "region", T::List, kAny, "required",
-                  "[x0, y0, x1, y1] with x0 < x1, y0 < y1 and coordinates "
-                  "within +-1e9",
-                  "the region the clusters cover"),
-            real("field", "cover", kOpenUnit, "required",
-                 "a fraction of the region",
-                 "the fraction of the region under footprints"),
-            typed("field", "sizes", T::List, kPositive, "[300, 3000]",
-                  "[min, max] footprint diameters", "footprint diameters"),
-            real("field", "size_exponent", kAny, "2", nullptr,
-                 "footprint density ∝ D^-size_exponent"),
-            real("field", "aspect", kPositive, "0.8", nullptr,
-                 "height / footprint diameter"),
-            real("field", "density", kPositive, "12", nullptr,
-                 "ellipsoids per 1000 m of footprint"),
-            typed("field", "anvil", T::Bool, kAny, "false", nullptr,
-                  "a flattened top on every cluster"),
-            typed("field", "shape_seed", T::Int, kNonNegative, "the seed",
-                  nullptr, "the layout's seed; default the texture's `seed`"),
-
-            // gardner-aa's scene keys (aa.md); the sky's are the plug-in's.
-            real(a, "altitude", kAny, "2", nullptr, "the sky plane Z = A"),
-            real(a, "camera_height", kAny, "0", nullptr, "the camera's Z"),
-            real(a, "heading", kAny, "0", kDegrees, "as the plug-in's"),
-            real(a, "pitch", kPitch, "10", kDegrees, "as the plug-in's"),
-            real(a, "roll", kAny, "0", kDegrees, "as the plug-in's"),
-            real(a, "fov", kFov, "40", kDegrees, "as the plug-in's"),
-            real(a, "field_pitch", kPitch, "6", kDegrees,
-                 "ellipsoids: the camera's pitch"),
-            real(a, "field_fov", kFov, "40", kDegrees,
-                 "ellipsoids: the field of view"),
-            real(a, "step", kNonNegative, "0.01", nullptr,
-                 "temporal frames: the camera's move per frame"),
         };
     }
 
@@ -377,19 +147,108 @@ KeyDesc::range_text() const
     return t;
 }
 
-const std::vector<KeyDesc>&
+KeyDesc
+real_key(const char* section, const char* name, Range range, const char* def,
+         const char* noun, const char* description)
+{
+    KeyDesc k { section, name, KeyType::Real, range, def };
+    k.noun        = noun;
+    k.description = description;
+    return k;
+}
+
+KeyDesc
+typed_key(const char* section, const char* name, KeyType type, Range range,
+          const char* def, const char* expected, const char* description)
+{
+    KeyDesc k { section, name, type, range, def };
+    k.expected    = expected;
+    k.description = description;
+    return k;
+}
+
+KeyDesc
+choice_key(const char* section, const char* name, const char* def,
+           const char* choices, const char* description)
+{
+    KeyDesc k { section, name, KeyType::Enum, key_ranges::kAny, def };
+    k.choices     = choices;
+    k.description = description;
+    return k;
+}
+
+KeyDesc
+with_expected(KeyDesc k, const char* expected)
+{
+    k.expected = expected;
+    return k;
+}
+
+KeyDesc
+with_note(KeyDesc k, const char* note)
+{
+    k.note = note;
+    return k;
+}
+
+namespace {
+    /// The tables registered so far, the model's first.
+    struct Registry {
+        std::mutex mutex;
+        std::vector<std::pair<int, const KeyTable*>> tables;  ///< by order
+    };
+    Registry& registry()
+    {
+        static Registry r;
+        return r;
+    }
+}  // namespace
+
+const KeyTable&
+register_key_table(const KeyTable& table, int order)
+{
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    std::pair<int, const KeyTable*> entry { order, &table };
+    if (std::find(r.tables.begin(), r.tables.end(), entry) == r.tables.end())
+        r.tables.insert(std::upper_bound(r.tables.begin(), r.tables.end(),
+                                         entry,
+                                         [](const auto& a, const auto& b) {
+                                             return a.first < b.first;
+                                         }),
+                        entry);
+    return table;
+}
+
+const KeyTable&
+model_key_table()
+{
+    static const KeyTable& table = register_key_table(
+        *new KeyTable(model_keys()), kModelKeys);
+    return table;
+}
+
+KeyTable
 key_table()
 {
-    static const std::vector<KeyDesc> table = build_table();
-    return table;
+    model_key_table();
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    KeyTable all;
+    for (const auto& [order, t] : r.tables)
+        all.insert(all.end(), t->begin(), t->end());
+    return all;
 }
 
 const KeyDesc*
 find_key(std::string_view section, std::string_view name)
 {
-    for (const KeyDesc& k : key_table())
-        if (section == k.section && name == k.name)
-            return &k;
+    model_key_table();
+    Registry& r = registry();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    for (const auto& [order, t] : r.tables)
+        if (const KeyDesc* k = find_key(*t, section, name))
+            return k;
     return nullptr;
 }
 
@@ -401,6 +260,36 @@ key_names(std::string_view section)
         if (section == k.section)
             names.emplace_back(k.name);
     return names;
+}
+
+const KeyDesc*
+find_key(const KeyTable& table, std::string_view section, std::string_view name)
+{
+    for (const KeyDesc& k : table)
+        if (section == k.section && name == k.name)
+            return &k;
+    return nullptr;
+}
+
+std::vector<std::string>
+key_names(const KeyTable& table, std::string_view section)
+{
+    std::vector<std::string> names;
+    for (const KeyDesc& k : table)
+        if (section == k.section)
+            names.emplace_back(k.name);
+    return names;
+}
+
+double
+key_default(const KeyDesc& key)
+{
+    double v = 0;
+    if (!parse_number(key.default_value, v).empty())
+        throw std::logic_error(std::string("key '") + key.name
+                               + "': its default '" + key.default_value
+                               + "' is not a number");
+    return v;
 }
 
 std::string

@@ -4,13 +4,19 @@
 #pragma once
 
 /// \file
-/// Every key the project reads, in one table: the model's (model.md §3-7),
-/// the plug-in's image and view keys, and the scene file's.  Each entry
-/// states the key's type, range, default and what is accepted, once; the
-/// readers (params.cpp for the model keys, the plug-in's name parser, the
-/// compositor's scene reader, gardner-aa) validate through it, so a value
-/// is refused with the same words wherever it is read, and the tables of
-/// the documents are checked against it (tests/unit/test_key_tables.cpp).
+/// The key tables' machinery, and the model's keys (model.md §3-7).  Each
+/// key is a KeyDesc that states its type, range, default and what is
+/// accepted, once; its reader validates through it, so a value is refused
+/// with the same words wherever it is read.  Each reader owns the table of
+/// the keys it reads, beside its code, and registers it here:
+///   model       model_key_table() (params.cpp reads it);
+///   view        the plug-in's image and view keys (plugin/gardner.imageio,
+///               view_key_table() in gardnername.h);
+///   camera, sun, haze, background, color, layer, cluster, field
+///               a scene's (lib/gardner/scene, scene::scene_key_table());
+///   aa          gardner-aa's setup keys (aa::aa_key_table()).
+/// key_table() is every registered key, which the documents' tables are
+/// checked against (tests/unit/test_key_tables.cpp, docs/keys.md).
 ///
 /// One message format, whoever reads the key:
 ///   WHERE: VALUE REASON; expected EXPECTED
@@ -77,17 +83,87 @@ struct KeyDesc {
     std::string range_text() const;
 };
 
-/// Every key, grouped by section in reading order.
-const std::vector<KeyDesc>&
+/// One reader's keys, grouped by section in reading order.
+using KeyTable = std::vector<KeyDesc>;
+
+/// The ranges that several readers share, stated once.
+namespace key_ranges {
+    inline const Range kAny {};
+    inline const Range kPositive { 0, HUGE_VAL, false, true };
+    inline const Range kNonNegative { 0, HUGE_VAL, true, true };
+    inline const Range kUnit { 0, 1, true, true };
+    inline const Range kOpenUnit { 0, 1, false, false };
+    inline const Range kAboveOne { 1, HUGE_VAL, false, true };
+    /// A camera's pitch (and the sun's elevation): straight down to up.
+    inline const Range kPitch { -90, 90, true, true };
+    /// A pinhole camera's vertical field of view.
+    inline const Range kFov { 0, 180, false, false };
+    inline constexpr const char* kDegrees = "a number of degrees";
+}  // namespace key_ranges
+
+/// \name Building a table's entries.
+/// @{
+KeyDesc
+real_key(const char* section, const char* name, Range range, const char* def,
+         const char* noun, const char* description);
+KeyDesc
+typed_key(const char* section, const char* name, KeyType type, Range range,
+          const char* def, const char* expected, const char* description);
+KeyDesc
+choice_key(const char* section, const char* name, const char* def,
+           const char* choices, const char* description);
+KeyDesc
+with_expected(KeyDesc k, const char* expected);
+KeyDesc
+with_note(KeyDesc k, const char* note);
+/// @}
+
+/// Where each reader's table comes in key_table() and the documents,
+/// whichever registers first.
+enum KeyTableOrder {
+    kModelKeys = 0,
+    kViewKeys  = 1,
+    kSceneKeys = 2,
+    kAAKeys    = 3
+};
+
+/// Adds a reader's table (which must live as long as the program) to
+/// key_table() at `order`, once however often it is called; returns it.
+const KeyTable&
+register_key_table(const KeyTable& table, int order);
+
+/// The model's keys (model.md §3-7), registered.
+const KeyTable&
+model_key_table();
+
+/// Every registered key: the model's, then each reader's whose table was
+/// made (a reader makes and registers its table the first time it is
+/// asked for it).
+KeyTable
 key_table();
 
-/// The key `name` of `section`, or null.
+/// The key `name` of `section` in any registered table, or null (for
+/// tests and documents; a reader looks in its own table).
 const KeyDesc*
 find_key(std::string_view section, std::string_view name);
 
-/// The names of the keys of `section`, in the table's order.
+/// The names of the keys of `section` in the registered tables.
 std::vector<std::string>
 key_names(std::string_view section);
+
+/// The key `name` of `section` in `table`, or null.
+const KeyDesc*
+find_key(const KeyTable& table, std::string_view section,
+         std::string_view name);
+
+/// The names of the keys of `section` in `table`, in the table's order.
+std::vector<std::string>
+key_names(const KeyTable& table, std::string_view section);
+
+/// A key's default as a number (the struct defaults of its reader come
+/// from here); throws std::logic_error for a default that is not one.
+double
+key_default(const KeyDesc& key);
 
 /// Why a value was refused, and what is accepted: the part of a message
 /// that is the same wherever the key is read.  An empty reason: accepted.

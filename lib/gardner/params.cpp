@@ -29,7 +29,7 @@ namespace {
     {
         // Every name below is in the key table; test_key_tables.cpp checks
         // that the two list the same keys.
-        return *find_key("model", name);
+        return *find_key(model_key_table(), "model", name);
     }
 
     Refusal vec3_into(const KeyDesc& key, std::string_view value,

@@ -20,6 +20,61 @@ namespace gardner {
 
 namespace {
 
+    using namespace key_ranges;
+
+    KeyTable view_keys()
+    {
+        using T       = KeyType;
+        const char* v = "view";
+        return {
+            // The plug-in's image and view keys (plugin.md), in the order the
+            // metadata lists them.
+            choice_key(v, "preset", "none", nullptr,
+                       "a cloud type (presets.h), or `none`"),
+            typed_key(v, "res", T::Size,
+                      { 1, double(kMaxResolution), true, true }, "1024x1024",
+                      nullptr, "W × H"),
+            typed_key(
+                v, "window", T::List, kAny, "0,0,W/H,1",
+                "four numbers x0,y0,x1,y1 with x0 != x1, y0 != y1 and finite "
+                "sides x1-x0, y1-y0",
+                "plane view: the part of the plane"),
+            choice_key(v, "view", "plane", "plane, sky", "what the image shows"),
+            real_key(v, "camera_height", kAny, "0", nullptr,
+                     "sky view: the camera's Z"),
+            real_key(v, "heading", kAny, "0", kDegrees,
+                     "sky view: 0 looks along +Y, 90 along +X"),
+            real_key(v, "pitch", kPitch, "15", kDegrees,
+                     "sky view: degrees above the horizon"),
+            real_key(v, "roll", kAny, "0", kDegrees,
+                     "sky view: > 0 banks right"),
+            real_key(v, "fov", kFov, "60", kDegrees,
+                     "sky view: vertical field of view"),
+            real_key(v, "altitude", kAny, "10", nullptr,
+                     "sky view: the plane Z = A"),
+            typed_key(
+                v, "channels", T::List, kAny, "T,TR",
+                "a comma-separated list of distinct channels from T, TR, A, "
+                "I, R, G, B, or 'rgba'",
+                "the channels, in order"),
+            choice_key(v, "type", "float", "float, half, uint16, uint8",
+                       "the pixel type"),
+            typed_key(v, "tile", T::Size,
+                      { 1, double(kMaxTileSide), true, true }, "none", nullptr,
+                      "`none` (scanlines) or the tile size"),
+            typed_key(v, "mip", T::Bool, kAny, "0", nullptr,
+                      "serve every MIP level"),
+            typed_key(v, "tileable", T::Bool, kAny, "0", nullptr,
+                      "wrap across the window"),
+            typed_key(
+                v, "sun", T::Vec3, kAny, "0,0,1",
+                "three numbers x,y,z, not all 0: the direction towards the sun",
+                "towards the light"),
+            typed_key(v, "sun_color", T::Vec3, kNonNegative, "1,1,1",
+                      "three numbers r,g,b, each >= 0", "the light's colour"),
+        };
+    }
+
     /// `WxH` with both sides in the key's range.
     std::string parse_size(const KeyDesc& key, std::string_view value, int& w,
                            int& h)
@@ -113,7 +168,7 @@ namespace {
                         + std::string(key) + "=" + std::string(value)
                         + "'); expected one of ";
         bool first = true;
-        for (const std::string& k : key_names("view")) {
+        for (const std::string& k : key_names(view_key_table(), "view")) {
             m += (first ? "" : ", ") + k;
             first = false;
         }
@@ -525,12 +580,26 @@ is_gardner_name(std::string_view name)
 
 
 
+const KeyTable&
+view_key_table()
+{
+    static const KeyTable& table
+        = register_key_table(*new KeyTable(view_keys()), kViewKeys);
+    return table;
+}
+
+double
+view_key_default(const char* name)
+{
+    return key_default(*find_key(view_key_table(), "view", name));
+}
+
 std::string
 apply_key(ImageRequest& r, std::string_view key, std::string_view value)
 {
     if (is_model_key(key))
         return set_param(r.model, key, value);
-    const KeyDesc* desc = find_key("view", key);
+    const KeyDesc* desc = find_key(view_key_table(), "view", key);
     for (const ViewKeyReader& reader : view_key_readers())
         if (desc && key == reader.name)
             return reader.set(r, *desc, value);

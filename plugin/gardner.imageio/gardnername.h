@@ -24,6 +24,7 @@
 /// of the preset file it extends.  A preset file may start with a UTF-8
 /// byte-order mark.
 
+#include "gardner/keys.h"
 #include "gardner/keyvalues.h"
 #include "gardner/params.h"
 #include "gardner/planeview.h"
@@ -60,14 +61,26 @@ enum class View { Plane, Sky };
 enum class Channel { T, TR, A, I, R, G, B };
 enum class PixelType { Float, Half, UInt16, UInt8 };
 
-/// `view=sky`: a pinhole camera on the ground looking at the sky plane.
+/// The plug-in's image and view keys (plugin.md), registered with the key
+/// table (keys.h): the `view` section, in the order the metadata lists them.
+const KeyTable&
+view_key_table();
+
+/// The default of view key `name` as a number, from view_key_table().
+double
+view_key_default(const char* name);
+
+/// `view=sky`: a pinhole camera on the ground looking at the sky plane;
+/// the defaults are the key table's.
 struct SkyCamera {
-    double camera_height = 0;   ///< camera Z
-    double heading       = 0;   ///< degrees; 0 looks along +Y, 90 along +X
-    double pitch         = 15;  ///< degrees above the horizon
-    double roll          = 0;   ///< degrees, > 0 banks right
-    double fov           = 60;  ///< vertical field of view, degrees
-    double altitude      = 10;  ///< the sky plane Z = A (eq. 1)
+    double camera_height = view_key_default("camera_height");  ///< camera Z
+    /// Degrees; 0 looks along +Y, 90 along +X.
+    double heading = view_key_default("heading");
+    double pitch   = view_key_default("pitch");  ///< degrees above the horizon
+    double roll    = view_key_default("roll");   ///< degrees, > 0 banks right
+    double fov = view_key_default("fov");  ///< vertical field of view, degrees
+    double altitude = view_key_default(
+        "altitude");  ///< the sky plane Z = A (eq. 1)
 };
 
 struct ImageRequest {

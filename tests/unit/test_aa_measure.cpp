@@ -198,7 +198,7 @@ TEST_CASE("aa run: a failure is returned, with its kind", "[aa]")
     Results r;
     Failure f;
     Options o     = small_options(1);
-    o.scene.pitch = -30;  // looks down: no sky plane
+    o.setup.pitch = -30;  // looks down: no sky plane
     CHECK_FALSE(run(
         o, [](const std::string&) {}, nullptr, r, f));
     CHECK(f.message.find("scene 'sky': ") == 0);

@@ -5,7 +5,7 @@
 // read into Options, and each refusal's exact text.
 
 #include "options.h"
-#include "scenes.h"
+#include "setups.h"
 
 #include "gardnername.h"
 
@@ -120,7 +120,7 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
     CHECK(o.out == "o/aa");
     CHECK(o.quiet);
     CHECK(o.model.texture.seed == 3);
-    CHECK(o.scene.pitch == 20);
+    CHECK(o.setup.pitch == 20);
     CHECK(o.command.rfind("gardner-aa --scenes zoom,sky --res 96x64", 0) == 0);
 
     REQUIRE(
@@ -200,12 +200,12 @@ TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
 TEST_CASE("aa options: a scene key is refused in the plug-in's words", "[aa]")
 {
     using gardner::find_key;
-    // set_scene_param's message for `key`=`value`, and whether it is a
+    // set_setup_param's message for `key`=`value`, and whether it is a
     // scene key.
     auto scene_error = [](const std::string& key, const std::string& value) {
-        SceneParams p;
+        SetupParams p;
         bool known      = false;
-        std::string err = set_scene_param(p, key, value, known);
+        std::string err = set_setup_param(p, key, value, known);
         CHECK(known);
         return err;
     };
@@ -234,12 +234,12 @@ TEST_CASE("aa options: a scene key is refused in the plug-in's words", "[aa]")
     CHECK(scene_error("step", "-1")
           == "key 'step': '-1' is out of range; expected a number >= 0");
     // Accepted values are stored.
-    SceneParams p;
+    SetupParams p;
     bool known = false;
-    CHECK(set_scene_param(p, "field_pitch", "-12.5", known).empty());
+    CHECK(set_setup_param(p, "field_pitch", "-12.5", known).empty());
     CHECK((known && p.field_pitch == -12.5));
-    CHECK(set_scene_param(p, "zoom", "0.5,2", known).empty());
+    CHECK(set_setup_param(p, "zoom", "0.5,2", known).empty());
     CHECK((p.zoom_from == 0.5 && p.zoom_to == 2));
-    CHECK(set_scene_param(p, "gain", "0.5", known).empty());
+    CHECK(set_setup_param(p, "gain", "0.5", known).empty());
     CHECK_FALSE(known);
 }

@@ -7,7 +7,7 @@
 // packet evaluator behind GardnerShader's batches stays within
 // kPacketTolerance of the sample-by-sample plane() and ellipsoid().
 
-#include "scenes.h"
+#include "setups.h"
 
 #include "gardner/texture.h"
 
@@ -58,7 +58,7 @@ same(const Sample& a, const Sample& b)
 std::vector<std::unique_ptr<View>>
 views(const Lighting& light)
 {
-    SceneParams p;
+    SetupParams p;
     std::string error;
     std::vector<std::unique_ptr<View>> v;
     v.push_back(make_sky_view(p, light, 40, 24, 1, &error));

@@ -11,7 +11,7 @@ add_library(gardner_aa_lib STATIC
     options.cpp
     report.cpp
     sampling.cpp
-    scenes.cpp
+    setups.cpp
     shaders.cpp
     suite.cpp
 )

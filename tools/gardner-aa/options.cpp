@@ -138,7 +138,7 @@ namespace {
             return "key 'aa': every row sets its own mode; use aa_cutoff for the "
                    "cutoff";
         bool known;
-        std::string err = set_scene_param(o.scene, key, v, known);
+        std::string err = set_setup_param(o.setup, key, v, known);
         if (known)
             return err;
         if (!is_model_key(key))

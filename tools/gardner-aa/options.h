@@ -8,7 +8,7 @@
 /// oiiotool and maketx read theirs): every option and key checked in one
 /// place, each refusal naming the option (or key) and what is expected.
 
-#include "scenes.h"
+#include "setups.h"
 
 #include "gardner/params.h"
 
@@ -37,7 +37,7 @@ struct Options {
     bool quiet = false;
     std::string print_scene;  ///< --print-scene: the setup whose scene to print
     ModelParams model;        ///< key=value model keys (set_param())
-    SceneParams scene;        ///< key=value scene keys (set_scene_param())
+    SetupParams setup;        ///< key=value setup keys (set_setup_param())
     std::string command;      ///< the command line, for the table's header
 };
 

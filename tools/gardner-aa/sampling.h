@@ -13,7 +13,7 @@
 /// most that many threads, 0 for the pool and the caller, OpenImageIO's
 /// `threads` attribute).
 
-#include "scenes.h"
+#include "setups.h"
 
 #include <OpenImageIO/parallel.h>
 

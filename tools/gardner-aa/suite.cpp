@@ -5,7 +5,7 @@
 
 #include "cleanup.h"
 #include "sampling.h"
-#include "scenes.h"
+#include "setups.h"
 
 #include "gardner/params.h"
 #include "gardner/shading.h"
@@ -125,8 +125,8 @@ namespace {
                    const Frame& ref, Bins& bins, std::string* error)
     {
         if (scene == "zoom") {
-            double nu0  = zoom_footprint(o.scene, 0, nframes);
-            double nu1  = zoom_footprint(o.scene, nframes - 1, nframes);
+            double nu0  = zoom_footprint(o.setup, 0, nframes);
+            double nu1  = zoom_footprint(o.setup, nframes - 1, nframes);
             double half = std::sqrt(std::pow(nu1 / nu0, 1.0 / (nframes - 1)));
             bins        = { "nu", nu0 / half, nu1 * half, nframes };
             return true;
@@ -234,7 +234,7 @@ setup_scene_text(const Options& o, const std::string& name)
     Lighting light;
     light.shading = o.model.shading;
     light.model   = o.model;
-    SceneParams p = o.scene;
+    SetupParams p = o.setup;
     if (name == "sky_rotated") {
         p.heading += kRotatedHeading;
         p.roll += kRotatedRoll;
@@ -251,16 +251,16 @@ make_view(const Setup& setup, const std::string& scene, int frame, int W, int H,
     std::string err;
     std::unique_ptr<View> v;
     if (scene == "sky") {
-        v = make_sky_view(setup.o->scene, setup.light, W, H, frame, &err);
+        v = make_sky_view(setup.o->setup, setup.light, W, H, frame, &err);
     } else if (scene == "sky_rotated") {
-        SceneParams p = setup.o->scene;
+        SetupParams p = setup.o->setup;
         p.heading += kRotatedHeading;
         p.roll += kRotatedRoll;
         v = make_sky_view(p, setup.light, W, H, frame, &err);
     } else if (scene == "zoom") {
-        v = make_zoom_view(setup.o->scene, setup.light, W, H, frame, nframes);
+        v = make_zoom_view(setup.o->setup, setup.light, W, H, frame, nframes);
     } else {
-        v = make_ellipsoid_view(setup.o->scene, setup.light, W, H, frame, &err);
+        v = make_ellipsoid_view(setup.o->setup, setup.light, W, H, frame, &err);
     }
     if (!v)
         *error = "scene '" + scene + "': " + err;
@@ -407,12 +407,12 @@ format_header(const Setup& setup)
         "footprint %g to %g base periods.  ellipsoids: %dx%d, pitch %g, "
         "fov %g.  reference %dx%d stratified aa=none; temporal: "
         "%d frames of %dx%d, step %g heights, reference %dx%d.\n",
-        setup.tr.T1, o.width, o.height, o.scene.altitude, o.scene.camera_height,
-        o.scene.heading, o.scene.pitch, o.scene.roll, o.scene.fov,
+        setup.tr.T1, o.width, o.height, o.setup.altitude, o.setup.camera_height,
+        o.setup.heading, o.setup.pitch, o.setup.roll, o.setup.fov,
         kRotatedHeading, kRotatedRoll, o.zoom_frames, o.zoom_width,
-        o.zoom_height, o.scene.zoom_from, o.scene.zoom_to, o.width, o.height,
-        o.scene.field_pitch, o.scene.field_fov, o.ref, o.ref, o.frames,
-        o.frame_width, o.frame_height, o.scene.step, o.frame_ref, o.frame_ref);
+        o.zoom_height, o.setup.zoom_from, o.setup.zoom_to, o.width, o.height,
+        o.setup.field_pitch, o.setup.field_fov, o.ref, o.ref, o.frames,
+        o.frame_width, o.frame_height, o.setup.step, o.frame_ref, o.frame_ref);
     return header + buf + setup.log + "\n";
 }
 

@@ -3,6 +3,8 @@
 
 #include "gardner/scene/json_reader.h"
 
+#include "gardner/scene/scene.h"
+
 #include "gardner/params.h"
 
 #include <cmath>
@@ -265,7 +267,7 @@ read_key_number(const Json& v, const std::string& path, const KeyDesc& key)
 const KeyDesc&
 scene_key(const char* section, const char* name)
 {
-    const KeyDesc* k = find_key(section, name);
+    const KeyDesc* k = find_key(scene_key_table(), section, name);
     if (!k)
         throw std::logic_error(std::string("no key '") + name + "' in section '"
                                + section + "' of the key table");
@@ -276,7 +278,7 @@ std::string
 scene_key_list(const char* section)
 {
     std::string s;
-    for (const std::string& k : key_names(section))
+    for (const std::string& k : key_names(scene_key_table(), section))
         s += (s.empty() ? "" : ", ") + k;
     return s;
 }

@@ -31,9 +31,11 @@ namespace {
 
 
     /// The largest colour a scene may give (background, sun light): the
-    /// largest half float, so that the composite stays finite in a half EXR
-    /// and through the display transform.
-    constexpr double kMaxSceneColor = 65504;
+    /// largest half float, the key table's range of the scene's colours.
+    double max_scene_color()
+    {
+        return scene_key("background.gradient", "zenith").range.hi;
+    }
 
     /// How many numbers model key `key` takes: 3 for a vector (`color`,
     /// `wind`, `offset`: the defaults print as `x,y,z`), else 1.
@@ -220,11 +222,11 @@ namespace {
         // it stays finite through shading and an EXR can hold it.
         double light = std::max({ sun.color.r, sun.color.g, sun.color.b })
                        * sun.intensity;
-        if (!(light <= kMaxSceneColor))
+        if (!(light <= max_scene_color()))
             throw SceneError(obj.has("intensity") ? obj.path_of("intensity")
                                                   : obj.path_of("color"),
                              "the sun's color × intensity is more than "
-                                 + format_number(kMaxSceneColor)
+                                 + format_number(max_scene_color())
                                  + " (the largest half float); lower one of "
                                    "them");
         obj.finish(scene_key_list("sun"));
@@ -233,10 +235,10 @@ namespace {
     glm::dvec3 read_rgb(const Json& v, const std::string& path)
     {
         const std::string expected = "three numbers [r, g, b] in [0, "
-                                     + format_number(kMaxSceneColor) + "]";
+                                     + format_number(max_scene_color()) + "]";
         glm::dvec3 c = read_vec3(v, path, expected);
         for (int k = 0; k < 3; ++k)
-            if (!(c[k] >= 0 && c[k] <= kMaxSceneColor))
+            if (!(c[k] >= 0 && c[k] <= max_scene_color()))
                 throw SceneError(path, "expected " + expected + ", got "
                                            + describe(v));
         return c;
@@ -256,12 +258,13 @@ namespace {
             bool ok = v->is_array() && (v->size() == 3 || v->size() == 4);
             for (size_t i = 0; ok && i < v->size(); ++i)
                 ok = (*v)[i].is_number() && (*v)[i].get<double>() >= 0
-                     && (*v)[i].get<double>() <= (i < 3 ? kMaxSceneColor : 1.0);
+                     && (*v)[i].get<double>()
+                            <= (i < 3 ? max_scene_color() : 1.0);
             if (!ok)
                 throw SceneError(path,
                                  "expected [r, g, b] or [r, g, b, a] with "
                                  "r, g, b in [0, "
-                                     + format_number(kMaxSceneColor)
+                                     + format_number(max_scene_color())
                                      + "] and a in [0, 1], got "
                                      + describe(*v));
             bg.kind  = BackgroundDesc::Kind::Color;

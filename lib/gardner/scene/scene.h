@@ -13,6 +13,7 @@
 /// (`layers[2].ellipsoids[5].radii: expected three numbers > 0`).
 
 #include "gardner/camera.h"
+#include "gardner/keys.h"
 #include "gardner/params.h"
 #include "gardner/quadric.h"
 
@@ -196,6 +197,11 @@ load_scene_file(const std::string& path, Scene& scene, double time = 0);
 /// failure returns nothing and sets `error` to the camera's reason.
 std::optional<Camera>
 make_camera(const CameraDesc& desc, std::string* error);
+
+/// The scene file's keys (every section but the model's, whose keys a
+/// layer takes too), registered with the key table (keys.h).
+const KeyTable&
+scene_key_table();
 
 /// The built-in default scene (tools/scenes/default.json, compiled in).
 const std::string&

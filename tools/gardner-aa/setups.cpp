@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "scenes.h"
+#include "setups.h"
 
 #include "gardner/keys.h"
 #include "gardner/shading.h"
@@ -20,6 +20,28 @@
 namespace gardner::aa {
 
 namespace {
+
+    using namespace key_ranges;
+
+    KeyTable aa_keys()
+    {
+        const char* a = "aa";
+        return {
+            // gardner-aa's scene keys (aa.md); the sky's are the plug-in's.
+            real_key(a, "altitude", kAny, "2", nullptr, "the sky plane Z = A"),
+            real_key(a, "camera_height", kAny, "0", nullptr, "the camera's Z"),
+            real_key(a, "heading", kAny, "0", kDegrees, "as the plug-in's"),
+            real_key(a, "pitch", kPitch, "10", kDegrees, "as the plug-in's"),
+            real_key(a, "roll", kAny, "0", kDegrees, "as the plug-in's"),
+            real_key(a, "fov", kFov, "40", kDegrees, "as the plug-in's"),
+            real_key(a, "field_pitch", kPitch, "6", kDegrees,
+                     "ellipsoids: the camera's pitch"),
+            real_key(a, "field_fov", kFov, "40", kDegrees,
+                     "ellipsoids: the field of view"),
+            real_key(a, "step", kNonNegative, "0.01", nullptr,
+                     "temporal frames: the camera's move per frame"),
+        };
+    }
 
     /// Footprint in base periods (Sample::nu).
     double base_periods(const Footprint& fp, const Lighting& light,
@@ -157,26 +179,41 @@ namespace {
 
 }  // namespace
 
+const KeyTable&
+aa_key_table()
+{
+    static const KeyTable& table = register_key_table(*new KeyTable(aa_keys()),
+                                                      kAAKeys);
+    return table;
+}
+
+double
+aa_key_default(const char* name)
+{
+    return key_default(*find_key(aa_key_table(), "aa", name));
+}
+
 std::string
-set_scene_param(SceneParams& p, const std::string& key,
+set_setup_param(SetupParams& p, const std::string& key,
                 const std::string& value, bool& known)
 {
     known = true;
     // The numbers: read and refused through the key table, in the words
     // of the plug-in's keys of the same name.
-    static const std::pair<const char*, double SceneParams::*> numbers[]
-        = { { "altitude", &SceneParams::altitude },
-            { "camera_height", &SceneParams::camera_height },
-            { "heading", &SceneParams::heading },
-            { "pitch", &SceneParams::pitch },
-            { "roll", &SceneParams::roll },
-            { "fov", &SceneParams::fov },
-            { "field_pitch", &SceneParams::field_pitch },
-            { "field_fov", &SceneParams::field_fov },
-            { "step", &SceneParams::step } };
+    static const std::pair<const char*, double SetupParams::*> numbers[]
+        = { { "altitude", &SetupParams::altitude },
+            { "camera_height", &SetupParams::camera_height },
+            { "heading", &SetupParams::heading },
+            { "pitch", &SetupParams::pitch },
+            { "roll", &SetupParams::roll },
+            { "fov", &SetupParams::fov },
+            { "field_pitch", &SetupParams::field_pitch },
+            { "field_fov", &SetupParams::field_fov },
+            { "step", &SetupParams::step } };
     for (const auto& [name, field] : numbers)
         if (key == name)
-            return set_number(*find_key("aa", name), value, p.*field);
+            return set_number(*find_key(aa_key_table(), "aa", name), value,
+                              p.*field);
     if (key == "zoom" || key == "zoom_center") {
         double v[2];
         std::string why = parse_numbers(value, 2, v);
@@ -230,7 +267,7 @@ namespace {
     /// The scene's camera, sun and background: a pinhole at `pos` with the
     /// setup's heading, `pitch` and roll, the sun of `light`, and black
     /// that adds nothing under the clouds.
-    std::string json_frame(const glm::dvec3& pos, const SceneParams& p,
+    std::string json_frame(const glm::dvec3& pos, const SetupParams& p,
                            double pitch, double fov, const Lighting& light,
                            int W, int H)
     {
@@ -245,7 +282,7 @@ namespace {
 
     /// The camera of frame `frame`: from (0, 0, camera_height), moved
     /// forward along the view by frame·step·|altitude - camera_height|.
-    glm::dvec3 frame_position(const SceneParams& p, double pitch, int frame)
+    glm::dvec3 frame_position(const SetupParams& p, double pitch, int frame)
     {
         glm::dvec3 forward, up;
         Camera::orientation(p.heading, pitch, p.roll, forward, up);
@@ -275,7 +312,7 @@ namespace {
 }  // namespace
 
 std::string
-sky_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
+sky_scene_json(const SetupParams& p, const Lighting& light, int W, int H,
                int frame)
 {
     return json_frame(frame_position(p, p.pitch, frame), p, p.pitch, p.fov,
@@ -286,7 +323,7 @@ sky_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
 }
 
 std::unique_ptr<View>
-make_sky_view(const SceneParams& p, const Lighting& light, int W, int H,
+make_sky_view(const SetupParams& p, const Lighting& light, int W, int H,
               int frame, std::string* error)
 {
     if (p.altitude == p.camera_height) {
@@ -319,14 +356,14 @@ make_sky_view(const SceneParams& p, const Lighting& light, int W, int H,
 }
 
 double
-zoom_footprint(const SceneParams& p, int k, int n)
+zoom_footprint(const SetupParams& p, int k, int n)
 {
     double f = n > 1 ? double(k) / (n - 1) : 0.0;
     return p.zoom_from * std::pow(p.zoom_to / p.zoom_from, f);
 }
 
 std::unique_ptr<View>
-make_zoom_view(const SceneParams& p, const Lighting& light, int W, int H, int k,
+make_zoom_view(const SetupParams& p, const Lighting& light, int W, int H, int k,
                int n)
 {
     double h = zoom_footprint(p, k, n) * H / std::max(light.fx, light.fy);
@@ -337,7 +374,7 @@ make_zoom_view(const SceneParams& p, const Lighting& light, int W, int H, int k,
 }
 
 std::string
-ellipsoid_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
+ellipsoid_scene_json(const SetupParams& p, const Lighting& light, int W, int H,
                      int frame)
 {
     // The deck: 7 columns × 12 rows of flattened ellipsoids (radii about
@@ -374,7 +411,7 @@ ellipsoid_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
 }
 
 std::unique_ptr<View>
-make_ellipsoid_view(const SceneParams& p, const Lighting& light, int W, int H,
+make_ellipsoid_view(const SetupParams& p, const Lighting& light, int W, int H,
                     int frame, std::string* error)
 {
     if (p.altitude == p.camera_height) {

@@ -27,6 +27,7 @@
 #include "shaders.h"
 
 #include "gardner/camera.h"
+#include "gardner/keys.h"
 #include "gardner/limb.h"
 #include "gardner/params.h"
 #include "gardner/quadric.h"
@@ -84,21 +85,35 @@ public:
 };
 
 /// The scenes' geometry, set by `key=value` arguments next to the model's.
-struct SceneParams {
+/// gardner-aa's setup keys (aa.md), registered with the key table (keys.h):
+/// the `aa` section, whose defaults SetupParams takes.
+const KeyTable&
+aa_key_table();
+
+/// The default of setup key `name` as a number, from aa_key_table().
+double
+aa_key_default(const char* name);
+
+struct SetupParams {
     // sky (and the ellipsoid deck's height): the plug-in's view=sky keys.
-    double altitude      = 2;  ///< the sky plane Z = A; two base periods
-    double camera_height = 0;
-    double heading = 0, pitch = 10, roll = 0, fov = 40;
+    /// The sky plane Z = A; two base periods.
+    double altitude      = aa_key_default("altitude");
+    double camera_height = aa_key_default("camera_height");
+    double heading       = aa_key_default("heading");
+    double pitch         = aa_key_default("pitch");
+    double roll          = aa_key_default("roll");
+    double fov           = aa_key_default("fov");
     /// Temporal frames: the sky and ellipsoid cameras move this far along
     /// their view direction per frame, as a fraction of
     /// |altitude - camera_height|.
-    double step = 0.01;
+    double step = aa_key_default("step");
     // zoom: the footprint in base periods (Sample::nu) of the first and
     // last frame; the window follows from it at any resolution.
     double zoom_from = 0.003, zoom_to = 4;  // not powers of two: see aa.md
     double zoom_x = 0.37, zoom_y = 0.61;    ///< the fixed centre
     // ellipsoids: camera pitch and field of view for the grazing view.
-    double field_pitch = 6, field_fov = 40;
+    double field_pitch = aa_key_default("field_pitch");
+    double field_fov   = aa_key_default("field_fov");
 };
 
 /// Set one scene key (altitude, camera_height, heading, pitch, roll, fov,
@@ -106,7 +121,7 @@ struct SceneParams {
 /// empty string, or the message in set_param()'s words; `known` tells
 /// whether `key` is a scene key at all.
 std::string
-set_scene_param(SceneParams& p, const std::string& key,
+set_setup_param(SetupParams& p, const std::string& key,
                 const std::string& value, bool& known);
 
 /// sky_rotated: the sky scene's heading and roll plus these (degrees).
@@ -115,36 +130,36 @@ constexpr double kRotatedHeading = 35, kRotatedRoll = 20;
 /// The sky frame `frame` (0: the table's), W × H; nothing and `error` for
 /// a camera that sees no plane.
 std::unique_ptr<View>
-make_sky_view(const SceneParams& p, const Lighting& light, int W, int H,
+make_sky_view(const SetupParams& p, const Lighting& light, int W, int H,
               int frame, std::string* error);
 
 /// Zoom frame k of n: footprint ν_k = zoom_from·(zoom_to/zoom_from)^(k/(n-1))
 /// base periods, i.e. a window ν_k·H/max(fx, fy) units high (square
 /// pixels) centred on zoom_center.
 std::unique_ptr<View>
-make_zoom_view(const SceneParams& p, const Lighting& light, int W, int H, int k,
+make_zoom_view(const SetupParams& p, const Lighting& light, int W, int H, int k,
                int n);
 /// ν_k of zoom frame k of n.
 double
-zoom_footprint(const SceneParams& p, int k, int n);
+zoom_footprint(const SetupParams& p, int k, int n);
 
 /// The scene (gardner-composite's JSON) that the sky view of frame `frame`
 /// renders: its camera, the sun, a transparent black background and one
 /// plane layer with the model keys of `light`.
 std::string
-sky_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
+sky_scene_json(const SetupParams& p, const Lighting& light, int W, int H,
                int frame);
 
 /// The scene that the ellipsoid view of frame `frame` renders: one layer
 /// of the deck's ellipsoids.
 std::string
-ellipsoid_scene_json(const SceneParams& p, const Lighting& light, int W, int H,
+ellipsoid_scene_json(const SetupParams& p, const Lighting& light, int W, int H,
                      int frame);
 
 /// The ellipsoid field, W × H, seen from the camera of frame `frame`
 /// (moved forward as the sky's).
 std::unique_ptr<View>
-make_ellipsoid_view(const SceneParams& p, const Lighting& light, int W, int H,
+make_ellipsoid_view(const SetupParams& p, const Lighting& light, int W, int H,
                     int frame, std::string* error);
 
 }  // namespace gardner::aa
