@@ -31,6 +31,11 @@ set(GARDNER_LIB_SOURCES
     gardner/texture.cpp
     gardner/texture_packet.cpp
 )
+# gardner::version() (version.h): CMake's project(VERSION), the one place
+# the version is written.
+configure_file(gardner/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+               @ONLY)
+list(APPEND GARDNER_LIB_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(gardner_objects OBJECT ${GARDNER_LIB_SOURCES})
 # The packet evaluator's and the plane view's AVX2 and AVX-512 builds may
 # have FMA, which g++ would contract a*b + c into in C++ (any -std): they

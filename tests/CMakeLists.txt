@@ -10,6 +10,9 @@ file(GLOB GARDNER_UNIT_SOURCES CONFIGURE_DEPENDS
 add_executable(gardner_tests ${GARDNER_UNIT_SOURCES})
 target_link_libraries(gardner_tests PRIVATE gardner_name gardner Catch2::Catch2
                       OpenImageIO::OpenImageIO)
+# test_version.cpp compares gardner::version() with CMake's own.
+target_compile_definitions(gardner_tests PRIVATE
+    GARDNER_TEST_PROJECT_VERSION="${PROJECT_VERSION}")
 catch_discover_tests(gardner_tests TEST_PREFIX "unit: "
                      PROPERTIES ENVIRONMENT "${GARDNER_OWN_SANITIZER_ENV}")
 

@@ -18,8 +18,6 @@ set_target_properties(gardner.imageio PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/plugins
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
-target_compile_definitions(gardner.imageio PRIVATE
-    GARDNER_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gardner.imageio PRIVATE gardner_name gardner
                       OpenImageIO::OpenImageIO)
 # The static libraries' symbols stay inside the module too, so a host that

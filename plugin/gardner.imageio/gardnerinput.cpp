@@ -28,6 +28,7 @@
 #include "gardner/shading.h"
 #include "gardner/skyview.h"
 #include "gardner/texture.h"
+#include "gardner/version.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/hash.h>
@@ -458,7 +459,8 @@ OIIO_EXPORT int gardner_imageio_version = OIIO_PLUGIN_VERSION;
 OIIO_EXPORT const char*
 gardner_imageio_library_version()
 {
-    return "gardner " GARDNER_VERSION;
+    static const std::string v = std::string("gardner ") + gardner::version();
+    return v.c_str();
 }
 
 OIIO_EXPORT ImageInput*
@@ -524,7 +526,7 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     // The fingerprint hashes every resolved key and the version: it changes
     // whenever a pixel could.
     std::vector<gardner::KeyValue> resolved = m_request.resolved();
-    std::string canonical                   = "gardner " GARDNER_VERSION "\n";
+    std::string canonical = std::string("gardner ") + gardner::version() + "\n";
     for (const auto& kv : resolved)
         canonical += kv.key + "=" + kv.value + "\n";
     std::string sha1 = SHA1::digest(canonical.data(), canonical.size());
@@ -557,8 +559,9 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     // tiles and a textureformat), and erases it otherwise (OpenImageIO
     // 2.4's check_texture_metadata_sanity()).  With it, two names of one
     // tiled, MIP-mapped texture share one set of tiles (deduplicate).
-    s.attribute("Software", "OpenImageIO " OIIO_VERSION_STRING
-                            " : gardner " GARDNER_VERSION);
+    s.attribute("Software",
+                std::string("OpenImageIO " OIIO_VERSION_STRING " : gardner ")
+                    + gardner::version());
     // Writers keep ImageDescription but drop "gardner:" attributes (a
     // format's own prefix), so the description also carries every key.
     std::string description = r.view == gardner::View::Sky

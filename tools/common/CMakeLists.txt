@@ -1,5 +1,5 @@
 # gardner_tools: what the programs share (progress, fatal errors, the
-# version), as a small static library.  Headers are included as
+# command-line kit), as a small static library.  Headers are included as
 # "common/progress.h".
 
 add_library(gardner_tools STATIC
@@ -7,5 +7,4 @@ add_library(gardner_tools STATIC
     program.cpp
 )
 target_include_directories(gardner_tools PUBLIC ${PROJECT_SOURCE_DIR}/tools)
-target_compile_definitions(gardner_tools PRIVATE
-    GARDNER_VERSION="${PROJECT_VERSION}")
+target_link_libraries(gardner_tools PUBLIC gardner)

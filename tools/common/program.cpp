@@ -67,10 +67,4 @@ argparse_error(const std::string& e)
     return e;
 }
 
-const char*
-version()
-{
-    return GARDNER_VERSION;
-}
-
 }  // namespace gardner::tools

@@ -5,7 +5,7 @@
 
 /// \file
 /// What every tool's main() shares: its name in messages, the two ways a
-/// run ends in error, and the project's version.  Library code returns
+/// run ends in error.  Library code returns
 /// its errors; only main() (or code it runs, never library functions)
 /// calls fatal() or usage_error().
 ///
@@ -47,10 +47,5 @@ usage_error(const std::string& why);
 /// "X needs a value"; anything else is kept.  For usage_error().
 std::string
 argparse_error(const std::string& e);
-
-/// The project's version ("0.1.0"), for `--version` and the outputs'
-/// `Software` attribute.
-const char*
-version();
 
 }  // namespace gardner::tools

@@ -4,6 +4,7 @@
 #include "options.h"
 
 #include "common/program.h"
+#include "gardner/version.h"
 
 #include <OpenImageIO/argparse.h>
 
@@ -187,7 +188,7 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
         .usage("gardner-aa [options] [key=value ...]")
         .epilog(kKeys)
         .prog("gardner-aa")
-        .add_version(tools::version())
+        .add_version(gardner::version())
         .exit_on_error(false);
     ap.arg("key=value").hidden().action([&](OIIO::cspan<const char*> a) {
         refuse(parse_key(a[0], o));

@@ -1,7 +1,6 @@
 # gardner-bench: the plane view's speed against libnoise, in the same run.
 add_executable(gardner-bench main.cpp)
 target_compile_definitions(gardner-bench PRIVATE
-    GARDNER_VERSION="${PROJECT_VERSION}"
     GARDNER_BENCH_SCENE="${PROJECT_SOURCE_DIR}/tools/scenes/bench500.json")
 # The compositor's render (its library) for the composite rows, and the
 # tools' shared usage_error().

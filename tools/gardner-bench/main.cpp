@@ -45,6 +45,7 @@
 #include "gardner/shading.h"
 #include "gardner/skyview.h"
 #include "gardner/texture.h"
+#include "gardner/version.h"
 
 #include "common/program.h"
 #include "gardner/scene/render.h"
@@ -115,7 +116,7 @@ main(int argc, char** argv)
                 "  The bulk and packet cases with SSE2 only, 16 terms:\n"
                 "    $ gardner-bench --res 256x128 --repeat 1 --isa sse2 "
                 "--terms 16\n")
-        .add_version(GARDNER_VERSION)
+        .add_version(gardner::version())
         .exit_on_error(false);
     ap.arg("--res %s:WxH").help("the pixel grid (default 2048x1024)");
     ap.arg("--terms %s:N")

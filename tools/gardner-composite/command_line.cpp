@@ -9,6 +9,7 @@
 
 #include "common/program.h"
 #include "gardner/params.h"
+#include "gardner/version.h"
 
 #include <OpenImageIO/argparse.h>
 
@@ -230,7 +231,7 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
             "(docs/farm.md):\n"
             "    $ gardner-composite scene.json --tile 1/4 --res 320x180 -o "
             "tile1.exr\n")
-        .add_version(tools::version())
+        .add_version(gardner::version())
         .exit_on_error(false);
     ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) {
         positional.emplace_back(a[0]);

@@ -12,6 +12,7 @@
 #include "common/progress.h"
 #include "gardner/params.h"
 #include "gardner/util/text.h"
+#include "gardner/version.h"
 
 #include <OpenImageIO/sysutil.h>
 
@@ -50,8 +51,8 @@ namespace {
                                   const ColorPipeline& color, const Options& o)
     {
         OIIO::ParamValueList m;
-        m.attribute("Software", std::string("gardner-composite ")
-                                    + gardner::tools::version());
+        m.attribute("Software",
+                    std::string("gardner-composite ") + gardner::version());
         m.attribute("composite:scene", scene.source);
         m.attribute("composite:colorconfig", color.config_description());
         m.attribute("composite:working_space", color.working_space());

@@ -13,6 +13,7 @@
 
 #include "gardner/scene/render.h"
 #include "gardner/scene/scene.h"
+#include "gardner/version.h"
 
 #include "common/program.h"
 
@@ -116,7 +117,7 @@ main(int argc, char** argv)
             "    $ gardner-povray scene.json --layer cumulus --sigma 0.01 "
             "--samples 20 -o cumulus.pov\n")
         .prog("gardner-povray")
-        .add_version(tools::version())
+        .add_version(gardner::version())
         .exit_on_error(false);
     ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) {
         if (!scene_path.empty())
