@@ -250,7 +250,7 @@ BAD = [
     (["--scenes", "sky,moon"], "option '--scenes'",
      "sky, sky_rotated, zoom, ellipsoids"),
     (["--bogus"], "unknown option '--bogus'", ""),
-    (["--out"], "option '--out' needs a value", ""),
+    (["--out"], "--out needs a value", ""),
     (["gain=1.5"], "key 'gain'", "expected a number in (0, 1)"),
     (["seeds=3"], "unknown key 'seeds'", "expected a model key"),
     (["aa=box"], "key 'aa'", "every row sets its own mode"),

@@ -143,11 +143,14 @@ TEST_CASE("aa options: --help and --version answer and stop", "[aa]")
 TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
 {
     CHECK(error_of({ "--res", "0x5" })
-          == "option '--res': '0x5' is not valid; expected WxH with W, H in "
-             "2..8192");
+          == "option '--res': '0x5' is out of range; expected WxH with W and "
+             "H integers from 2 to 8192");
     CHECK(error_of({ "--zoom-res", "64" })
-          == "option '--zoom-res': '64' is not valid; expected WxH with W, H "
-             "in 2..8192");
+          == "option '--zoom-res': '64' is not of the form WxH; expected WxH "
+             "with W and H integers from 2 to 8192");
+    CHECK(error_of({ "--frame-res", "8xa" })
+          == "option '--frame-res': '8xa' has a side that is not an integer; "
+             "expected WxH with W and H integers from 2 to 8192");
     CHECK(error_of({ "--ref", "6" })
           == "option '--ref': '6' is not valid; expected a multiple of 4 in "
              "4..64 (the spectrum's fine grid has 4 points per pixel)");
@@ -171,7 +174,7 @@ TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
              "once");
     CHECK(error_of({ "--out", "" })
           == "option '--out': expected a folder name");
-    CHECK(error_of({ "--out" }) == "option '--out' needs a value");
+    CHECK(error_of({ "--out" }) == "--out needs a value");
     CHECK(error_of({ "--bogus" }) == "unknown option '--bogus'");
     CHECK(error_of({ "--rez", "8x8" })
           == "unknown option '--rez' (did you mean --res?)");

@@ -146,7 +146,14 @@ TEST_CASE("a bad command line names the option and what it expects", "[cli]")
           == "--samples: '2.5' is not an integer in 1..64");
     CHECK(with({ "--threads", "0" })
           == "--threads: '0' is not an integer in 1..1024");
-    CHECK(with({ "--res", "64" }) == "--res: '64'; expected WxH");
+    CHECK(with({ "--res", "64" })
+          == "--res: '64' is not of the form WxH; expected WxH with W and H "
+             "integers from 1 to 65536");
+    // The sides' range is the key table's camera.resolution.
+    CHECK(with({ "--res", "65537x1" })
+          == "--res: '65537x1' is out of range; expected WxH with W and H "
+             "integers from 1 to 65536");
+    CHECK(with({ "--res", "65536x1" }) == "(none)");
     CHECK(with({ "--type", "double" })
           == "--type: 'double'; expected half or float");
     CHECK(with({ "--far-depth", "0" })

@@ -7,4 +7,4 @@ add_library(gardner_tools STATIC
     program.cpp
 )
 target_include_directories(gardner_tools PUBLIC ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(gardner_tools PUBLIC gardner)
+target_link_libraries(gardner_tools PUBLIC gardner OpenImageIO::OpenImageIO_Util)

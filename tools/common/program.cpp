@@ -48,6 +48,14 @@ usage_error(const std::string& why)
     exit_with(2, g_name + ": " + why + "\n(see " + g_name + " --help)\n");
 }
 
+void
+exit_with_error(const RunError& e)
+{
+    if (e.status == 2)
+        usage_error(e.message);
+    fatal(e.message, e.status);
+}
+
 std::string
 argparse_error(const std::string& e)
 {
@@ -65,6 +73,46 @@ argparse_error(const std::string& e)
         return e.substr(m + missing.size(), e.size() - m - missing.size() - 1)
                + " needs a value";
     return e;
+}
+
+void
+add_help_alias(OIIO::ArgParse& ap)
+{
+    ap.arg("-h")
+        .help("the same as --help")
+        .action([&ap](OIIO::cspan<const char*>) {
+            ap.print_help();
+            ap.abort();
+        });
+}
+
+const Range&
+resolution_range()
+{
+    return find_key("camera", "resolution")->range;
+}
+
+std::string
+parse_resolution(std::string_view text, int& width, int& height,
+                 const Range& sides)
+{
+    const KeyDesc size { "", "", KeyType::Size, sides, "" };
+    const size_t x = text.find('x');
+    int64_t w = 0, h = 0;
+    std::string why;
+    if (x == std::string_view::npos)
+        why = "is not of the form WxH";
+    else if (!parse_integer(text.substr(0, x), w).empty()
+             || !parse_integer(text.substr(x + 1), h).empty())
+        why = "has a side that is not an integer";
+    else if (!sides.contains(double(w)) || !sides.contains(double(h)))
+        why = "is out of range";
+    if (!why.empty())
+        return "'" + std::string(text) + "' " + why + "; expected "
+               + size.expected_text();
+    width  = int(w);
+    height = int(h);
+    return {};
 }
 
 }  // namespace gardner::tools

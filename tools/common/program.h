@@ -17,9 +17,32 @@
 ///             gardner::tools::usage_error("--res: expected WxH");
 ///     }
 
+#include "gardner/keys.h"
+
+#include <OpenImageIO/argparse.h>
+
 #include <string>
+#include <string_view>
 
 namespace gardner::tools {
+
+/// What a program's command-line parser found.
+enum class ParseStatus {
+    Run,    ///< run with the options
+    Done,   ///< --help or --version answered on stdout: exit 0
+    Error,  ///< a bad command line: exit 2 (usage_error())
+};
+
+/// What went wrong in a run and the exit status it calls for: 2 for a bad
+/// command line, 1 for anything else; 0 (false) when nothing did.
+struct RunError {
+    std::string message;  ///< without the program's name
+    int status = 0;
+    explicit operator bool() const { return status != 0; }
+
+    static RunError usage(const std::string& why) { return { why, 2 }; }
+    static RunError failure(const std::string& why) { return { why, 1 }; }
+};
 
 /// Set the name messages start with ("gardner-aa") and, optionally, a
 /// function fatal() and usage_error() call before they print (to remove
@@ -41,11 +64,33 @@ fatal(const std::string& why, int status = 1);
 [[noreturn]] void
 usage_error(const std::string& why);
 
+/// Exit as `e` asks: usage_error() for status 2, else fatal().
+[[noreturn]] void
+exit_with_error(const RunError& e);
+
 /// ArgParse's own refusals in the tools' words: `Invalid option "X"`
 /// becomes "unknown option 'X'" (with ArgParse's "(did you mean ...?)"
 /// when it has one), `Missing parameter N from option "X"` becomes
 /// "X needs a value"; anything else is kept.  For usage_error().
 std::string
 argparse_error(const std::string& e);
+
+/// `-h`, the same as --help: print the help and stop the parse (aborted(),
+/// so ParseStatus::Done).
+void
+add_help_alias(OIIO::ArgParse& ap);
+
+/// The sides an image may have: the range of a scene camera's
+/// `resolution` (keys.h), which --res overrides.
+const Range&
+resolution_range();
+
+/// `text` as WxH, both sides integers in `sides`, into `width` and
+/// `height` (unchanged on refusal).  Empty, or why not, after the option's
+/// name: "'0x5' is out of range; expected WxH with W and H integers from 1
+/// to 65536".
+std::string
+parse_resolution(std::string_view text, int& width, int& height,
+                 const Range& sides = resolution_range());
 
 }  // namespace gardner::tools

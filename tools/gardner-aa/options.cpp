@@ -79,18 +79,14 @@ namespace {
         return {};
     }
 
+    /// The sides of a measured image (--res, --zoom-res, --frame-res).
+    const Range kSides { 2, 8192, true, true };
+
     std::string parse_res(const std::string& opt, const std::string& v, int& w,
                           int& h)
     {
-        size_t x = v.find('x');
-        int64_t a, b;
-        if (x == std::string::npos || !parse_integer(v.substr(0, x), a).empty()
-            || !parse_integer(v.substr(x + 1), b).empty() || a < 2 || b < 2
-            || a > 8192 || b > 8192)
-            return option_message(opt, v, "WxH with W, H in 2..8192");
-        w = int(a);
-        h = int(b);
-        return {};
+        std::string why = tools::parse_resolution(v, w, h, kSides);
+        return why.empty() ? why : "option '" + opt + "': " + why;
     }
 
     std::string parse_scenes(const std::string& v,
@@ -148,21 +144,6 @@ namespace {
                      "altitude, camera_height, heading, pitch, roll, fov, step, "
                      "zoom, zoom_center, field_pitch, field_fov";
         return set_param(o.model, key, v);
-    }
-
-    /// ArgParse's own refusals (an unknown option, a missing value) in this
-    /// program's words; `arg` is the argument ArgParse stopped at.
-    std::string argparse_error(const std::string& e, const std::string& arg)
-    {
-        if (e.rfind("Missing parameter", 0) == 0)
-            return "option '" + arg + "' needs a value";
-        if (e.rfind("Invalid option", 0) == 0) {
-            // Keep ArgParse's suggestion: ' (did you mean --res?)'.
-            size_t hint = e.find(" (did you mean");
-            return "unknown option '" + arg + "'"
-                   + (hint == std::string::npos ? "" : e.substr(hint));
-        }
-        return e;
     }
 
 }  // namespace
@@ -298,16 +279,10 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
           });
     flag("--quiet", "no progress on stderr", o.quiet, true);
     flag("-q", "the same as --quiet", o.quiet, true);
-    ap.arg("-h")
-        .help("the same as --help")
-        .action([&ap](OIIO::cspan<const char*>) {
-            ap.print_help();
-            ap.abort();
-        });
+    tools::add_help_alias(ap);
 
     if (ap.parse_args(argc, const_cast<const char**>(argv)) < 0) {
-        int k = ap.current_arg();
-        error = argparse_error(ap.geterror(), k > 0 && k < argc ? argv[k] : "");
+        error = tools::argparse_error(ap.geterror());
         return ParseStatus::Error;
     }
     if (!error.empty())

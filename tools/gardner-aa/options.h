@@ -10,6 +10,7 @@
 
 #include "scenes.h"
 
+#include "common/program.h"
 #include "gardner/params.h"
 
 #include <string>
@@ -41,11 +42,7 @@ struct Options {
     std::string command;      ///< the command line, for the table's header
 };
 
-enum class ParseStatus {
-    Run,    ///< measure with the options
-    Done,   ///< --help or --version answered on stdout: exit 0
-    Error,  ///< a bad command line: exit 2
-};
+using tools::ParseStatus;
 
 /// Read `argv` into `options`.  On Error, `error` is the message without
 /// the program's name ("option '--ref': '6' is not valid; expected a

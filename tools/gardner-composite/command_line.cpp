@@ -83,13 +83,8 @@ namespace {
         } else if (a == "--threads") {
             return parse_int(a, v, 1, 1024, o.threads);
         } else if (a == "--res") {
-            size_t x = v.find('x');
-            if (x == std::string::npos)
-                return "--res: '" + v + "'; expected WxH";
-            std::string why = parse_int(a, v.substr(0, x), 1, 65536, o.res_w);
-            if (why.empty())
-                why = parse_int(a, v.substr(x + 1), 1, 65536, o.res_h);
-            return why;
+            std::string why = tools::parse_resolution(v, o.res_w, o.res_h);
+            return why.empty() ? why : "--res: " + why;
         } else if (a == "--far-depth") {
             double d;
             if (!gardner::parse_number(v, d).empty() || !(d > 0)
@@ -122,15 +117,17 @@ namespace {
         } else if (a == "--region") {
             o.region_text = v;
         } else if (a == "--tile") {
-            size_t slash = v.find('/');
+            // A prime N is a row of N tiles: at most one per column of the
+            // widest frame.
+            const int64_t most = int64_t(tools::resolution_range().hi);
+            size_t slash       = v.find('/');
             int64_t i, n;
             if (slash == std::string::npos
                 || !gardner::parse_integer(v.substr(0, slash), i).empty()
                 || !gardner::parse_integer(v.substr(slash + 1), n).empty()
-                || n < 1 || n > 65536 || i < 1 || i > n)
-                return "--tile: '" + v
-                       + "'; expected I/N with N in 1..65536 "
-                         "and I in 1..N (tile I of N)";
+                || n < 1 || n > most || i < 1 || i > n)
+                return "--tile: '" + v + "'; expected I/N with N in 1.."
+                       + std::to_string(most) + " and I in 1..N (tile I of N)";
             o.tile = int(i), o.tiles = int(n);
         } else if (a == "--max-memory") {
             return parse_size(a, v, o.max_memory);
@@ -308,12 +305,7 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
          "stderr is not a terminal, and progress lines there",
          o.verbose);
     flag("--verbose", "the same as -v", o.verbose);
-    ap.arg("-h")
-        .help("the same as --help")
-        .action([&ap](OIIO::cspan<const char*>) {
-            ap.print_help();
-            ap.abort();
-        });
+    tools::add_help_alias(ap);
 
     if (ap.parse_args(argc, argv) < 0) {
         error = tools::argparse_error(ap.geterror());

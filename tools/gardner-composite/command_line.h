@@ -11,6 +11,7 @@
 #include "color.h"
 #include "exr.h"
 
+#include "common/program.h"
 #include "common/progress.h"
 
 #include <OpenImageIO/typedesc.h>
@@ -21,6 +22,7 @@
 
 namespace gardner::composite {
 
+using tools::ParseStatus;
 using tools::ProgressMode;
 
 struct Options {
@@ -44,12 +46,6 @@ struct Options {
     int tile = 0, tiles = 0;               ///< --tile I/N
     ColorSettings color;
     std::vector<std::string> warnings;  ///< one stderr line each
-};
-
-enum class ParseStatus {
-    Run,    ///< render with the options
-    Done,   ///< --help or --version answered: exit 0
-    Error,  ///< a bad command line: exit 2
 };
 
 /// Read `argv`.  On Error, `error` is the message without the program's

@@ -23,16 +23,7 @@ namespace gardner::composite {
 
 using namespace gardner::scene;  // the scene library, which the tool fronts
 
-/// What went wrong and the exit status it calls for: 2 for a bad command
-/// line, 1 for anything else; 0 (false) when nothing did.
-struct RunError {
-    std::string message;  ///< without the program's name
-    int status = 0;
-    explicit operator bool() const { return status != 0; }
-
-    static RunError usage(const std::string& why) { return { why, 2 }; }
-    static RunError failure(const std::string& why) { return { why, 1 }; }
-};
+using tools::RunError;
 
 /// One frame to render.
 struct FrameJob {
