@@ -104,6 +104,12 @@ target_link_libraries(gardner_tests PRIVATE gardner_scene
 if(TARGET gardner_composite_tool)
     target_link_libraries(gardner_tests PRIVATE gardner_composite_tool)
 endif()
+# gardner-bench's and gardner-povray's command lines for their unit tests.
+foreach(_tool gardner_bench_tool gardner_povray_tool)
+    if(TARGET ${_tool})
+        target_link_libraries(gardner_tests PRIVATE ${_tool})
+    endif()
+endforeach()
 # gardner-aa's sources (tools/gardner-aa) for its unit tests.
 if(TARGET gardner_aa_lib)
     target_link_libraries(gardner_tests PRIVATE gardner_aa_lib)

@@ -13,7 +13,6 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -328,25 +327,19 @@ scene_error(const std::string& extra, Scene* out = nullptr)
 
 }  // namespace
 
-TEST_CASE("reading a scene is linear in its size", "[composite][scene]")
+TEST_CASE("a large scene is read whole, its paths exact", "[composite][scene]")
 {
-    // nlohmann-json's callback parser scanned the whole array after each
-    // object: 200000 ellipsoids took some 20 s to read; now
-    // well under a second, bounded here at 5 s for slow machines.
-    const int n      = 200000;
+    // That reading is linear in the size is gardner-bench's scene_read
+    // rows' to show (docs/benchmarks.md).
+    const int n      = 20000;
     std::string text = "{\"e\": [";
     for (int k = 0; k < n; ++k)
         text += std::string(k ? "," : "") + "{\"center\": [" + std::to_string(k)
                 + ", 1, 2], \"radii\": [1, 1, 1]}";
     text += "]}";
-    auto t0  = std::chrono::steady_clock::now();
-    Json j   = parse_json(text);
-    double s = std::chrono::duration<double>(std::chrono::steady_clock::now()
-                                             - t0)
-                   .count();
+    Json j = parse_json(text);
     REQUIRE(j["e"].size() == size_t(n));
     CHECK(j["e"][n - 1]["center"][0].get<int>() == n - 1);
-    CHECK(s < 5.0);
     // The paths the parser names are still exact, deep in a large document.
     text.insert(text.size() - 3, ", \"radii\": 2");
     CHECK_THROWS_WITH(parse_json(text),

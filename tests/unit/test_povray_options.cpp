@@ -1,0 +1,102 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+// gardner-povray's command line (tools/gardner-povray/command_line.h):
+// every option read into Options, each refusal's exact text and status;
+// and what its writer refuses.
+
+#include "gardner-povray/command_line.h"
+#include "gardner-povray/run.h"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+using namespace gardner::povray;
+
+namespace {
+
+/// parse_command_line() on `args` (the program's name is added).
+ParseStatus
+parse(std::vector<const char*> args, Options& o, std::string& error)
+{
+    args.insert(args.begin(), "gardner-povray");
+    o = Options();
+    return parse_command_line(int(args.size()), args.data(), o, error);
+}
+
+std::string
+error_of(std::vector<const char*> args)
+{
+    Options o;
+    std::string error;
+    return parse(std::move(args), o, error) == ParseStatus::Error ? error
+                                                                  : "(none)";
+}
+
+}  // namespace
+
+TEST_CASE("povray options: the defaults and every option read", "[povray]")
+{
+    Options o;
+    std::string error;
+    REQUIRE(parse({ "s.json", "-o", "s.pov" }, o, error) == ParseStatus::Run);
+    CHECK(o.scene_file == "s.json");
+    CHECK_FALSE(o.default_scene);
+    CHECK(o.out == "s.pov");
+    CHECK(o.sigma == 0.006);
+    CHECK(o.samples == 640);
+    CHECK(o.width == 0);
+    CHECK(o.only.empty());
+
+    REQUIRE(
+        parse({ "--default-scene", "-o", "d.pov", "--layer", "a", "--layer",
+                "b", "--sigma", "0.01", "--samples", "20", "--res", "160x90" },
+              o, error)
+        == ParseStatus::Run);
+    CHECK(o.default_scene);
+    CHECK(o.only == std::set<std::string> { "a", "b" });
+    CHECK(o.sigma == 0.01);
+    CHECK(o.samples == 20);
+    CHECK(o.width == 160);
+    CHECK(o.height == 90);
+
+    CHECK(parse({ "--help" }, o, error) == ParseStatus::Done);
+    CHECK(parse({ "-h" }, o, error) == ParseStatus::Done);
+    CHECK(parse({ "--version" }, o, error) == ParseStatus::Done);
+}
+
+TEST_CASE("povray options: a refusal names the option and what it expects",
+          "[povray]")
+{
+    CHECK(error_of({ "--default-scene", "-o", "x.pov", "--res", "70000x9" })
+          == "--res: '70000x9' is out of range; expected WxH with W and H "
+             "integers from 1 to 65536");
+    CHECK(error_of({ "--default-scene", "-o", "x.pov", "--sigma", "0" })
+          == "--sigma: '0'; expected a density > 0 per world unit");
+    CHECK(error_of({ "--default-scene", "-o", "x.pov", "--samples", "0" })
+          == "--samples: '0'; expected an integer in 1..10000");
+    CHECK(error_of({ "a.json", "b.json", "-o", "x.pov" })
+          == "more than one scene given");
+    CHECK(error_of({ "-o", "x.pov" })
+          == "expected one scene file or --default-scene");
+    CHECK(error_of({ "a.json", "--default-scene", "-o", "x.pov" })
+          == "expected one scene file or --default-scene");
+    CHECK(error_of({ "--default-scene" }) == "expected -o OUT.pov");
+    CHECK(error_of({ "--default-scene", "-o" }) == "-o needs a value");
+    CHECK(error_of({ "--rez", "8x8" }).rfind("unknown option '--rez'", 0) == 0);
+}
+
+TEST_CASE("povray: a layer that is not there is refused before writing",
+          "[povray]")
+{
+    Options o;
+    std::string error;
+    REQUIRE(parse({ "--default-scene", "-o", "never.pov", "--layer", "moon" },
+                  o, error)
+            == ParseStatus::Run);
+    RunError e = run(o);
+    CHECK(e.status == 1);
+    CHECK(e.message == "--layer moon: the scene has no layer of that name");
+}

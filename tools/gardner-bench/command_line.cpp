@@ -1,0 +1,101 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#include "command_line.h"
+
+#include "gardner/version.h"
+
+#include <OpenImageIO/argparse.h>
+#include <OpenImageIO/strutil.h>
+
+namespace gardner::bench {
+
+namespace {
+
+    /// --isa's NAME into `isa`; empty, or what is wrong.
+    std::string parse_isa(const std::string& name, PacketIsa& isa)
+    {
+        for (PacketIsa candidate :
+             { PacketIsa::SSE2, PacketIsa::AVX2, PacketIsa::AVX512 })
+            if (name == packet_isa_name(candidate)) {
+                if (!packet_isa_supported(candidate))
+                    return "--isa: this CPU does not run " + name;
+                isa = candidate;
+                return {};
+            }
+        return "--isa: '" + name + "'; expected sse2, avx2 or avx512f";
+    }
+
+    /// The values ArgParse stored, checked into `o`; empty, or what is
+    /// wrong.
+    std::string check_options(OIIO::ArgParse& ap, Options& o)
+    {
+        std::string why = tools::parse_resolution(ap["res"].get(), o.width,
+                                                  o.height);
+        if (!why.empty())
+            return "--res: " + why;
+        const std::string repeat = ap["repeat"].get();
+        o.repeat                 = OIIO::Strutil::stoi(repeat);
+        if (!OIIO::Strutil::string_is_int(repeat) || o.repeat < 1)
+            return "--repeat: '" + repeat + "'; expected an integer >= 1";
+        const std::string isa = ap["isa"].get();
+        if (!isa.empty() && !(why = parse_isa(isa, o.isa)).empty())
+            return why;
+        o.terms = ap["terms"].get();
+        if (!o.terms.empty()
+            && !(why = set_param(o.params, "terms", o.terms)).empty())
+            return "--terms: " + why;
+        o.scene       = ap["scene"].get();
+        o.scene_given = o.scene != GARDNER_BENCH_SCENE;
+        return {};
+    }
+
+}  // namespace
+
+ParseStatus
+parse_command_line(int argc, const char** argv, Options& o, std::string& error)
+{
+    OIIO::ArgParse ap;
+    ap.intro("gardner-bench -- the plane view's speed against the paths a "
+             "user would otherwise take, measured in the same run")
+        .usage("gardner-bench [--res WxH] [--terms N] [--repeat N] "
+               "[--isa NAME] [--scene FILE]")
+        .epilog("\nExamples:\n"
+                "  A quick run: a small grid, each case once (with no "
+                "options,\n"
+                "  every case at docs/benchmarks.md's size: minutes):\n"
+                "    $ gardner-bench --res 256x128 --repeat 1\n"
+                "  The bulk and packet cases with SSE2 only, 16 terms:\n"
+                "    $ gardner-bench --res 256x128 --repeat 1 --isa sse2 "
+                "--terms 16\n")
+        .add_version(gardner::version())
+        .exit_on_error(false);
+    ap.arg("--res %s:WxH").help("the pixel grid (default 2048x1024)");
+    ap.arg("--terms %s:N")
+        .help("terms of each series: 1..16 or auto "
+              "(default: the model's, 6)");
+    ap.arg("--repeat %s:N")
+        .help("runs of each case; the fastest is reported "
+              "(default 3)");
+    ap.arg("--isa %s:NAME")
+        .help("the bulk and packet cases' instruction set: "
+              "sse2, avx2 or avx512f (default: the best "
+              "this CPU runs)");
+    ap.arg("--scene %s:FILE")
+        .help("the compositor cases' scene, rendered at "
+              "--res (default tools/scenes/bench500.json)");
+    tools::add_help_alias(ap);
+    ap["res"]    = "2048x1024";
+    ap["scene"]  = GARDNER_BENCH_SCENE;
+    ap["repeat"] = "3";
+    if (ap.parse_args(argc, argv) < 0) {
+        error = tools::argparse_error(ap.geterror());
+        return ParseStatus::Error;
+    }
+    if (ap.aborted())
+        return ParseStatus::Done;
+    error = check_options(ap, o);
+    return error.empty() ? ParseStatus::Run : ParseStatus::Error;
+}
+
+}  // namespace gardner::bench

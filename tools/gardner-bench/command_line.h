@@ -1,0 +1,41 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+#pragma once
+
+/// \file
+/// gardner-bench's command line, read with OpenImageIO's ArgParse: every
+/// option checked, with the option's name and what it expects in the
+/// message.
+
+#include "common/program.h"
+#include "gardner/params.h"
+#include "gardner/texture.h"
+
+#include <string>
+
+namespace gardner::bench {
+
+using tools::ParseStatus;
+
+/// What the command line asks for, with the defaults of --help.
+struct Options {
+    int width = 2048, height = 1024;  ///< --res: the pixel grid
+    std::string terms;   ///< --terms as given; empty: the model's default
+    ModelParams params;  ///< the model, with --terms
+    int repeat    = 3;   ///< runs of each case; the fastest is reported
+    PacketIsa isa = PacketIsa::Best;  ///< --isa
+    std::string scene;                ///< --scene, or the default below
+    bool scene_given = false;         ///< false: `scene` is the source tree's
+        ///< bench500.json, whose rows are left out
+        ///< where it is not there
+};
+
+/// Read `argv`.  On Error, `error` is the message without the program's
+/// name ("--repeat: '0'; expected an integer >= 1").  --help and
+/// --version print to stdout.
+ParseStatus
+parse_command_line(int argc, const char** argv, Options& options,
+                   std::string& error);
+
+}  // namespace gardner::bench
