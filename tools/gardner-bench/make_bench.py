@@ -6,7 +6,7 @@
 of 10 ellipsoids each) spread over a field 4-40 km ahead.  Deterministic:
 the same file every run.
 
-    tools/scenes/make_bench.py [N_ELLIPSOIDS] > tools/scenes/bench500.json
+    tools/gardner-bench/make_bench.py [N_ELLIPSOIDS] > tools/scenes/bench500.json
 """
 
 import json

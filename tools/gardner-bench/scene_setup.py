@@ -10,7 +10,7 @@ the same file every run), rendered at 8x8 pixels so that the render itself
 is negligible; the run is timed with /usr/bin/time (wall seconds, peak
 resident memory) and its own summary line (-v) gives the setup time.
 
-    tools/bench/scene_setup.py [--composite PATH] [--keep DIR] [N ...]
+    tools/gardner-bench/scene_setup.py [--composite PATH] [--keep DIR] [N ...]
 
 N defaults to 100000 200000 400000 1000000.  PATH defaults to
 build/tools/gardner-composite/gardner-composite.  Prints one Markdown row
