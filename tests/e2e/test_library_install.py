@@ -23,6 +23,7 @@ and the shared build really loads the installed libgardner.so.0.
 """
 
 import os
+import re
 import subprocess
 
 import gardner_e2e
@@ -44,6 +45,7 @@ def run(args, what, env=None, cwd=None):
 run(["cmake", "--install", BUILD, "--prefix", prefix],
     "cmake --install into a scratch prefix")
 for f in ("include/gardner/texture.h", "include/gardner/util/math.h",
+          "include/gardner/version.h",
           "lib/libgardner.a", "lib/libgardner.so.0",
           "lib/cmake/gardner/gardnerConfig.cmake",
           "lib/cmake/gardner/gardnerConfigVersion.cmake",
@@ -90,6 +92,20 @@ run([compiler, os.path.join(CLIENT, "client.cpp"), "-o", exe] + flags
     + sanitize + ["-Wl,-rpath," + libdir],
     "the client builds with pkg-config's flags")
 clients["pkg-config"] = exe
+
+# gardner::version() is the installed package's version (CMake's
+# project(VERSION), written once).
+config_version = open(os.path.join(
+    libdir, "cmake", "gardner", "gardnerConfigVersion.cmake")).read()
+package_version = re.search(r'set\(PACKAGE_VERSION "([^"]+)"\)',
+                            config_version)
+for name, exe in sorted(clients.items()):
+    r = subprocess.run([exe, "--version"], capture_output=True, text=True)
+    t.check("%s client: gardner::version() is gardnerConfigVersion.cmake's "
+            "PACKAGE_VERSION" % name,
+            package_version and r.returncode == 0
+            and r.stdout == package_version.group(1) + "\n",
+            (r.stdout + r.stderr, package_version))
 
 r = subprocess.run(["ldd", clients["cmake, shared"]], capture_output=True,
                    text=True)

@@ -13,12 +13,15 @@
 //   client --plane WxH [key=value ...]
 //       a W x H plane view of the window 0,0,W/H,1 (model.md §8), as the
 //       plug-in's default: "W H", then "T TR" per pixel, row by row
+//   client --version
+//       the library's gardner::version()
 //
 // Every value is printed with 17 digits; the keys are model keys.
 #include <gardner/params.h>
 #include <gardner/planeview.h>
 #include <gardner/shading.h>
 #include <gardner/texture.h>
+#include <gardner/version.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -130,7 +133,11 @@ int
 main(int argc, char** argv)
 {
     std::string mode = argc > 1 ? argv[1] : "";
-    int first        = 1;
+    if (mode == "--version" && argc == 2) {
+        std::printf("%s\n", gardner::version());
+        return 0;
+    }
+    int first = 1;
     double dx = 0, dy = 0;
     int W = 0, H = 0;
     if (mode == "--footprint") {
