@@ -3,6 +3,7 @@
 
 #include "gardner/params.h"
 
+#include "gardner/util/suggest.h"
 #include "gardner/util/text.h"
 
 #include <charconv>
@@ -308,8 +309,13 @@ std::string
 set_param(ModelParams& params, std::string_view key, std::string_view value)
 {
     const ParamDesc* d = find_param(key);
-    if (!d)
-        return "unknown key '" + std::string(key) + "'";
+    if (!d) {
+        std::vector<std::string> names = model_keys();
+        std::string accepted;
+        for (const std::string& k : names)
+            accepted += (accepted.empty() ? "" : ", ") + k;
+        return unknown_key_text(key, "", names, accepted);
+    }
     Refusal r = d->set(params, *d->key, value);
     return r.refused() ? key_message(key, value, r) : std::string();
 }

@@ -3,6 +3,7 @@
 
 #include "gardnername.h"
 
+#include "gardner/util/suggest.h"
 #include "gardner/util/text.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -109,17 +110,16 @@ namespace {
     std::string unknown_key_message(std::string_view key,
                                     std::string_view value)
     {
-        std::string m = "unknown key '" + std::string(key) + "' (in '"
-                        + std::string(key) + "=" + std::string(value)
-                        + "'); expected one of ";
-        bool first = true;
-        for (const std::string& k : key_names("view")) {
-            m += (first ? "" : ", ") + k;
-            first = false;
-        }
+        std::vector<std::string> names = key_names("view");
         for (const std::string& k : model_keys())
-            m += ", " + k;
-        return m;
+            names.push_back(k);
+        std::string accepted;
+        for (const std::string& k : names)
+            accepted += (accepted.empty() ? "" : ", ") + k;
+        return unknown_key_text(key,
+                                " (in '" + std::string(key) + "="
+                                    + std::string(value) + "')",
+                                names, accepted);
     }
 
     /// Split the REST form: base, then `&`-separated pairs after the first `?`.

@@ -252,7 +252,8 @@ BAD = [
     (["--bogus"], "unknown option '--bogus'", ""),
     (["--out"], "option '--out' needs a value", ""),
     (["gain=1.5"], "key 'gain'", "expected a number in (0, 1)"),
-    (["seeds=3"], "unknown key 'seeds'", "expected a model key"),
+    (["seeds=3"], "unknown key 'seeds'",
+     "did you mean 'seed'? Expected one of the model keys"),
     (["aa=box"], "key 'aa'", "every row sets its own mode"),
     (["pitch=100"], "key 'pitch'", "a number of degrees in [-90, 90]"),
 ]

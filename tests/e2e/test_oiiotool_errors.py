@@ -22,7 +22,8 @@ t = e2e.Test("oiiotool_errors")
 # through oiiotool, one run each.
 CASES = [
     ("foo=1", "foo", "foo=1",
-     ["unknown key", "expected one of", "res", "window", "seed", "gain"]),
+     ["unknown key", "did you mean 'fov'? Expected one of", "res", "window",
+      "seed", "gain"]),
     ("fx=abc", "fx", "abc", ["not a number", "> 0"]),
     ("gain=1.5", "gain", "1.5", ["out of range", "(0, 1)"]),
     ("fx=-1", "fx", "-1", ["out of range", "> 0"]),
@@ -37,6 +38,12 @@ CASES = [
 # child process (oiiotool starts slowly); the plug-in prints the same
 # "gardner: " line there.
 BINDING_CASES = [
+    ("sede=3", "sede", "sede=3",
+     ["unknown key 'sede' (in 'sede=3'); did you mean 'seed'? Expected one "
+      "of preset, res, window"]),
+    ("nosuchkey=1", "nosuchkey", "nosuchkey=1",
+     ["unknown key 'nosuchkey' (in 'nosuchkey=1'); expected one of preset, "
+      "res, window"]),
     ("fx=", "fx", "", ["not a number", "> 0"]),
     ("window=0,0,1", "window", "0,0,1", ["3 components", "x0,y0,x1,y1"]),
     ("terms=0", "terms", "0", ["out of range", "1 to 16"]),

@@ -180,11 +180,20 @@ TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
     CHECK(error_of({ "aa=box" })
           == "key 'aa': every row sets its own mode; use aa_cutoff for the "
              "cutoff");
+    const std::string accepted
+        = "the model keys (model names) or the scene keys altitude, "
+          "camera_height, heading, pitch, roll, fov, field_pitch, field_fov, "
+          "step, zoom, zoom_center";
     CHECK(error_of({ "seeds=3" })
-          == "unknown key 'seeds' (in 'seeds=3'); expected a model key "
-             "(model names) or a scene key: altitude, camera_height, "
-             "heading, pitch, roll, fov, step, zoom, zoom_center, "
-             "field_pitch, field_fov");
+          == "unknown key 'seeds' (in 'seeds=3'); did you mean 'seed'? "
+             "Expected one of "
+                 + accepted);
+    CHECK(error_of({ "zoom_centre=1,2" })
+          == "unknown key 'zoom_centre' (in 'zoom_centre=1,2'); did you mean "
+             "'zoom_center'? Expected one of "
+                 + accepted);
+    CHECK(error_of({ "bogus=3" })
+          == "unknown key 'bogus' (in 'bogus=3'); expected one of " + accepted);
     CHECK(error_of({ "pitch=100" })
           == "key 'pitch': '100' is out of range; expected a number of "
              "degrees in [-90, 90]");

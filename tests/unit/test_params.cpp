@@ -458,8 +458,18 @@ TEST_CASE("Params: aa_phase accepts carson and filter", "[params]")
 TEST_CASE("Params: unknown keys are refused by name", "[params]")
 {
     ModelParams p;
-    CHECK(set_param(p, "gian", "0.5") == "unknown key 'gian'");
-    CHECK(set_param(p, "res", "5x5") == "unknown key 'res'");
+    std::string accepted;
+    for (const std::string& k : model_keys())
+        accepted += (accepted.empty() ? "" : ", ") + k;
+    CHECK(set_param(p, "gian", "0.5")
+          == "unknown key 'gian'; did you mean 'gain'? Expected one of "
+                 + accepted);
+    CHECK(set_param(p, "lacunarty", "2")
+          == "unknown key 'lacunarty'; did you mean 'lacunarity'? Expected "
+             "one of "
+                 + accepted);
+    CHECK(set_param(p, "res", "5x5")
+          == "unknown key 'res'; expected one of " + accepted);
 }
 
 
@@ -717,6 +727,29 @@ TEST_CASE("GardnerName: an unknown key is named, the accepted ones listed",
         CAPTURE(k);
         CHECK_THAT(error, Contains(k));
     }
+}
+
+
+
+TEST_CASE("GardnerName: a misspelt key is answered with the closest one",
+          "[params][gardnername][suggest]")
+{
+    std::string accepted;
+    for (const std::string& k : key_names("view"))
+        accepted += (accepted.empty() ? "" : ", ") + k;
+    for (const std::string& k : model_keys())
+        accepted += ", " + k;
+    ImageRequest r;
+    CHECK(parse_gardner_name("gardner:res=8x8:sede=3", r)
+          == "unknown key 'sede' (in 'sede=3'); did you mean 'seed'? "
+             "Expected one of "
+                 + accepted);
+    CHECK(parse_gardner_name("gardner:chanels=T", r)
+          == "unknown key 'chanels' (in 'chanels=T'); did you mean "
+             "'channels'? Expected one of "
+                 + accepted);
+    CHECK(parse_gardner_name("gardner:bogus=1", r)
+          == "unknown key 'bogus' (in 'bogus=1'); expected one of " + accepted);
 }
 
 

@@ -304,7 +304,8 @@ TEST_CASE("GardnerName: an unknown or repeated preset is refused by name",
     // The unknown-key message lists the key.
     ImageRequest u;
     CHECK_THAT(parse_gardner_name("gardner:presets=cirrus", u),
-               Contains("expected one of preset, res, window"));
+               Contains("did you mean 'preset'? Expected one of preset, res, "
+                        "window"));
 }
 
 

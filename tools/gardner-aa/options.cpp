@@ -5,6 +5,8 @@
 
 #include "common/program.h"
 
+#include "gardner/util/suggest.h"
+
 #include <OpenImageIO/argparse.h>
 
 #include <algorithm>
@@ -114,6 +116,24 @@ namespace {
         return err;
     }
 
+    /// The message for a key of argument `a` that is neither a scene key nor
+    /// a model key, with the closest of them.
+    std::string unknown_aa_key(const std::string& key, const std::string& a)
+    {
+        std::vector<std::string> names = key_names("aa");
+        names.push_back("zoom");
+        names.push_back("zoom_center");
+        std::string scene_keys;
+        for (const std::string& k : names)
+            scene_keys += (scene_keys.empty() ? "" : ", ") + k;
+        for (const std::string& k : model_keys())
+            names.push_back(k);
+        return unknown_key_text(key, " (in '" + a + "')", names,
+                                "the model keys (model names) or the scene "
+                                "keys "
+                                    + scene_keys);
+    }
+
     /// A `key=value` argument: a scene key, else a model key.
     std::string parse_key(const std::string& a, Options& o)
     {
@@ -131,10 +151,7 @@ namespace {
         if (known)
             return err;
         if (!is_model_key(key))
-            return "unknown key '" + key + "' (in '" + a
-                   + "'); expected a model key (model names) or a scene key: "
-                     "altitude, camera_height, heading, pitch, roll, fov, step, "
-                     "zoom, zoom_center, field_pitch, field_fov";
+            return unknown_aa_key(key, a);
         return set_param(o.model, key, v);
     }
 
