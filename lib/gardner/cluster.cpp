@@ -21,6 +21,14 @@ namespace {
     constexpr uint64_t kTextureSalt = 0x74657874757265ull;  // "texture"
     constexpr double kAnvilSpread   = 1.8;  // cluster.h: the anvil's ellipse
 
+    /// scatter_field()'s limits (cluster.h): tries per cluster placed, the
+    /// most clusters, a refused overlap (of the smaller radius), and the
+    /// mean of a footprint's other axis (0.7-1 of its diameter).
+    constexpr double kTriesPerCluster = 50;
+    constexpr size_t kMaxClusters     = 100000;
+    constexpr double kMaxOverlap      = 0.3;
+    constexpr double kMeanAspect      = 0.85;
+
     /// Value k of a stream is hash_to_unit(mix64(key + k·γ)): SplitMix64's own
     /// sequence, integer arithmetic only, so every platform draws the same.
     class Draws {
@@ -111,6 +119,24 @@ namespace {
                   ? lo * std::pow(hi / lo, u)
                   : lo * std::pow(1 + u * (std::pow(hi / lo, k) - 1), 1 / k);
         return std::clamp(D, lo, hi);  // rounding only
+    }
+
+    /// The ellipsoids of a field's cluster of diameter D: density × D / 1000
+    /// rounded, in 3..64.
+    int cluster_count(const FieldShape& field, double D)
+    {
+        return int(
+            std::clamp(std::floor(field.density * D / 1000 + 0.5), 3.0, 64.0));
+    }
+
+    /// The mean area of the disc of radius R about a point uniform over a
+    /// W × H rectangle that lies inside it: πR² less what the edges cut
+    /// off (exact for R <= min(W, H); R is clamped to that).
+    double area_inside(double R, double W, double H)
+    {
+        R = std::min(R, std::min(W, H));
+        return kPi * R * R - 4 * R * R * R * (W + H) / (3 * W * H)
+               + R * R * R * R / (2 * W * H);
     }
 
     std::string pair(const glm::dvec2& v)
@@ -398,7 +424,7 @@ scatter_field(const FieldShape& field)
                     glm::dvec2 d = p - glm::dvec2(out[i].base);
                     double ri    = out[i].footprint.x / 2;
                     if (r + ri - std::sqrt(d.x * d.x + d.y * d.y)
-                        > 0.3 * std::min(r, ri))
+                        > kMaxOverlap * std::min(r, ri))
                         return true;
                 }
             }
@@ -408,8 +434,8 @@ scatter_field(const FieldShape& field)
     // Until the cover is reached, 50 tries per cluster placed run out, or
     // 100000 clusters stand.
     double area = 0, tries = 0;
-    while (area < target && tries++ < 50 * double(out.size() + 1)
-           && out.size() < 100000) {
+    while (area < target && tries++ < kTriesPerCluster * double(out.size() + 1)
+           && out.size() < kMaxClusters) {
         glm::dvec2 p = field.min
                        + size * glm::dvec2(rnd.uniform(), rnd.uniform());
         double D      = power_law_diameter(rnd.uniform(), field.size_min,
@@ -422,16 +448,68 @@ scatter_field(const FieldShape& field)
         c.base      = { p.x, p.y, field.base };
         c.footprint = { D, aspect * D };
         c.height    = height;
-        c.count     = int(
-            std::clamp(std::floor(field.density * D / 1000 + 0.5), 3.0, 64.0));
-        c.seed    = mix64(seeds + out.size() * kGamma);
-        c.heading = heading;
-        c.anvil   = field.anvil;
+        c.count     = cluster_count(field, D);
+        c.seed      = mix64(seeds + out.size() * kGamma);
+        c.heading   = heading;
+        c.anvil     = field.anvil;
         grid[cell(p, 0, 0)].push_back(out.size());
         out.push_back(c);
         area += kPi / 4 * c.footprint.x * c.footprint.y;
     }
     return out;
+}
+
+double
+estimate_field_ellipsoids(const FieldShape& field)
+{
+    if (!validate(field).empty())
+        return 0;
+    const glm::dvec2 size = field.max - field.min;
+    const double W = size.x, H = size.y, target = field.cover * W * H;
+    // Bin k: the diameter at the middle of its probability, its footprint's
+    // mean area and its count per cluster.
+    constexpr int K = 32;
+    double D[K], area[K], count[K], placed[K] = {};
+    for (int k = 0; k < K; ++k) {
+        D[k] = power_law_diameter((k + 0.5) / K, field.size_min, field.size_max,
+                                  field.size_exponent);
+        area[k]  = kPi / 4 * kMeanAspect * D[k] * D[k];
+        count[k] = cluster_count(field, D[k]);
+    }
+    // A candidate of bin k is refused when a placed centre of bin j lies
+    // within r_k + r_j - 0.3·min(r_k, r_j): the mean fraction of the region
+    // that excludes it, per placed cluster of bin j.
+    double exclusion[K][K];
+    for (int k = 0; k < K; ++k)
+        for (int j = 0; j < K; ++j) {
+            double rk = D[k] / 2, rj = D[j] / 2;
+            double R        = rk + rj - kMaxOverlap * std::min(rk, rj);
+            exclusion[k][j] = area_inside(R, W, H) / (W * H);
+        }
+    // Candidates in batches of 2 % of the clusters placed, each accepted
+    // with probability exp(-Σ_j placed_j·exclusion_kj) (Poisson centres).
+    double covered = 0, clusters = 0, tries = 0;
+    while (covered < target && tries < kTriesPerCluster * (clusters + 1)
+           && clusters < double(kMaxClusters)) {
+        const double batch = std::max(1.0, 0.02 * (clusters + 1));
+        double accepted[K];
+        for (int k = 0; k < K; ++k) {
+            double e = 0;
+            for (int j = 0; j < K; ++j)
+                e += placed[j] * exclusion[k][j];
+            accepted[k] = batch / K * std::exp(-e);
+        }
+        for (int k = 0; k < K; ++k) {
+            placed[k] += accepted[k];
+            clusters += accepted[k];
+            covered += accepted[k] * area[k];
+        }
+        tries += batch;
+    }
+    double total = 0;
+    for (int k = 0; k < K; ++k)
+        total += placed[k] * count[k];
+    return total;
 }
 
 }  // namespace gardner

@@ -110,4 +110,21 @@ validate(const FieldShape& field);
 std::vector<ClusterShape>
 scatter_field(const FieldShape& field);
 
+/// About how many ellipsoids the clusters of scatter_field(field) hold,
+/// from the field's keys alone and in a millisecond or so, to refuse a
+/// field too large before it is placed (0 when it does not validate).
+/// Placement is followed in expectation, not drawn: diameters in 32 bins
+/// of equal probability, candidates in batches, each bin's candidates
+/// accepted with the probability that no placed footprint is within the
+/// refusal distance (placed centres taken as a Poisson process, the
+/// region's edges allowed for), until scatter_field()'s cover, tries or
+/// cluster limit is reached; then each bin's count per cluster.  The
+/// refusals matter: where the sizes span a wide range, large candidates
+/// are refused among many small clusters, and a field holds many times
+/// the clusters its cover over the mean footprint suggests.  On the fields
+/// tests/unit/test_cluster.cpp tries it is within a factor of 2 of the
+/// real count (closer, within 30 %, where clusters are many).
+double
+estimate_field_ellipsoids(const FieldShape& field);
+
 }  // namespace gardner

@@ -499,3 +499,48 @@ TEST_CASE("field: validate names the field and what it expects", "[cluster]")
     for (const auto& c : scatter_field(f))
         CHECK(c.footprint.x == 800);
 }
+
+TEST_CASE("Field: the ellipsoid estimate is within a factor of 2 of the count",
+          "[cluster]")
+{
+    // Regions several times the largest footprint, and sizes from one to a
+    // range of 300 that crowds large clusters out among small ones (where
+    // cover / mean footprint alone is 40 times too low).
+    struct Case {
+        double side, cover, lo, hi, alpha, density;
+    };
+    for (const Case& c : {
+             Case { 10000, 0.3, 300, 3000, 2, 12 },
+             Case { 20000, 0.05, 300, 3000, 2, 12 },
+             Case { 20000, 0.6, 300, 3000, 2, 12 },
+             Case { 20000, 0.9, 300, 3000, 2, 12 },  // crowded: tries end it
+             Case { 20000, 0.3, 500, 500, 0, 12 },
+             Case { 20000, 0.3, 200, 4000, 1, 30 },
+             Case { 20000, 0.3, 200, 4000, 3, 12 },
+             Case { 20000, 0.3, 200, 4000, -1, 12 },
+             Case { 20000, 0.3, 50, 3000, 2, 12 },
+             Case { 1000, 0.3, 4, 1200, 2, 12 },  // 4700 clusters
+         }) {
+        for (uint64_t seed : { 0, 1, 2 }) {
+            FieldShape f;
+            f.min           = { -c.side / 2, 0 };
+            f.max           = { c.side / 2, c.side };
+            f.cover         = c.cover;
+            f.size_min      = c.lo;
+            f.size_max      = c.hi;
+            f.size_exponent = c.alpha;
+            f.density       = c.density;
+            f.seed          = seed;
+            size_t n        = 0;
+            for (const ClusterShape& s : scatter_field(f))
+                n += size_t(s.count);
+            double e = estimate_field_ellipsoids(f);
+            CAPTURE(c.side, c.cover, c.lo, c.hi, c.alpha, seed, n, e);
+            CHECK(e >= double(n) / 2);
+            CHECK(e <= double(n) * 2);
+        }
+    }
+    FieldShape bad;
+    bad.cover = 1.5;
+    CHECK(estimate_field_ellipsoids(bad) == 0);
+}
