@@ -94,15 +94,18 @@ expect_error("not an object at the top", "[1, 2]", "expected an object")
 
 # Unknown keys, at every level.
 expect_error("unknown top-level key", mutate(set_(["lights"], [])),
-             "lights: unknown key; expected one of camera, sun")
+             "lights: unknown key 'lights'; expected one of camera, sun")
 expect_error("unknown camera key", mutate(set_(["camera", "fov"], 40)),
-             "camera.fov: unknown key")
+             "camera.fov: unknown key 'fov'; did you mean 'vfov'? Expected "
+             "one of position")
 expect_error("unknown layer key",
              mutate(set_(["layers", 0, "seeds"], 3)),
-             "layers[0].seeds: unknown key", "terms, fx")
+             "layers[0].seeds: unknown key 'seeds'; did you mean 'seed'?",
+             "terms, fx")
 expect_error("unknown ellipsoid key",
              mutate(set_(["layers", 1, "ellipsoids", 1, "radius"], 2)),
-             "layers[1].ellipsoids[1].radius: unknown key")
+             "layers[1].ellipsoids[1].radius: unknown key 'radius'; did you "
+             "mean 'radii'?")
 
 # Wrong types.
 expect_error("camera.vfov a string",

@@ -401,7 +401,8 @@ TEST_CASE("Keys: the scene's sections accept the table's keys", "[keys]")
             "altitude": 5}]})"),
         "", scene);
     CHECK(err
-          == "camera.fov: unknown key; expected one of "
+          == "camera.fov: unknown key 'fov'; did you mean 'vfov'? Expected "
+             "one of "
                  + composite::scene_key_list("camera"));
     CHECK(composite::scene_key_list("sun")
           == "direction, azimuth, elevation, color, intensity");
@@ -416,7 +417,8 @@ TEST_CASE("Keys: the scene's sections accept the table's keys", "[keys]")
         std::string text = scene_with(k, "false", path);
         text.replace(text.find("\"anvil\""), 7, "\"anvl\"");
         CHECK(composite::parse_scene(text, "", scene)
-              == "layers[0].anvl: unknown key; expected one of "
+              == "layers[0].anvl: unknown key 'anvl'; did you mean 'anvil'? "
+                 "Expected one of "
                      + composite::scene_key_list("layer") + ", "
                      + composite::scene_key_list(type) + ", or a model key ("
                      + model + ")");

@@ -5,12 +5,15 @@
 
 #include "gardner/cluster.h"
 
+#include <atomic>
 #include <cmath>
 #include <optional>
 
 namespace gardner::composite {
 
 namespace {
+
+    std::atomic<size_t> generated_ellipsoids { 0 };
 
     /// A number > 0 or two of them, [x, y]: a cluster's footprint.
     glm::dvec2 read_footprint(const Json& v, const std::string& path)
@@ -57,6 +60,7 @@ namespace {
             e.ellipsoid = *q;
             drift_with_wind(path, e);
             out.push_back(std::move(e));
+            ++generated_ellipsoids;
         }
     }
 
@@ -79,6 +83,12 @@ namespace {
     }
 
 }  // namespace
+
+size_t
+generated_ellipsoid_count()
+{
+    return generated_ellipsoids;
+}
 
 void
 drift_with_wind(const std::string& path, EllipsoidDesc& e)
@@ -140,7 +150,8 @@ read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     std::string why = validate(shape);
     if (!why.empty())
         throw SceneError(layer.path, why);
-    add_cluster(shape, layer, layer.path, layer.ellipsoids);
+    layer.estimated_ellipsoids = shape.count;  // exact: build_cluster()'s
+    layer.cluster              = shape;
 }
 
 void
@@ -204,9 +215,34 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     std::string why = validate(field);
     if (!why.empty())
         throw SceneError(layer.path, why);
+    // A typo in the sizes ([4, 1200] for [400, 1200]) must not spend
+    // minutes placing clusters: refused from the keys alone.
+    layer.estimated_ellipsoids = estimate_field_ellipsoids(field);
+    if (layer.estimated_ellipsoids > kMaxLayerEllipsoids)
+        throw SceneError(layer.path,
+                         "the field would hold about "
+                             + std::to_string(
+                                 int64_t(layer.estimated_ellipsoids + 0.5))
+                             + " ellipsoids (estimated from its region, "
+                               "cover, sizes and density), more than the "
+                               "limit of "
+                             + std::to_string(int64_t(kMaxLayerEllipsoids))
+                             + " a layer may hold; shrink the region, lower "
+                               "the cover or the density, or raise the "
+                               "smaller of the sizes");
+    layer.field = field;
+}
+
+void
+generate_cloud_layer(LayerDesc& layer)
+{
+    if (layer.cluster)
+        add_cluster(*layer.cluster, layer, layer.path, layer.ellipsoids);
+    if (!layer.field)
+        return;
     // A mistyped region (kilometres as metres) must not fill the memory:
     // the ellipsoids are counted before any is built.
-    std::vector<ClusterShape> clusters = scatter_field(field);
+    std::vector<ClusterShape> clusters = scatter_field(*layer.field);
     size_t total                       = 0;
     for (const ClusterShape& c : clusters)
         total += size_t(c.count);

@@ -4,6 +4,9 @@
 #include "json_reader.h"
 
 #include "gardner/params.h"
+#include "gardner/util/suggest.h"
+
+#include <algorithm>
 
 #include <cmath>
 #include <cstdint>
@@ -234,7 +237,51 @@ ObjectReader::finish(const std::string& accepted) const
     for (auto it = m_value.begin(); it != m_value.end(); ++it)
         if (!m_read.count(it.key()) && it.key() != "comment")
             throw SceneError(path_of(it.key()),
-                             "unknown key; expected one of " + accepted);
+                             unknown_key_text(it.key(), "",
+                                              accepted_key_names(accepted),
+                                              accepted));
+}
+
+std::vector<std::string>
+accepted_key_names(const std::string& accepted)
+{
+    static const char* const prose[] = { "or", "a", "model", "key" };
+    std::vector<std::string> names;
+    std::string word;
+    auto flush = [&] {
+        if (!word.empty()
+            && std::find(std::begin(prose), std::end(prose), word)
+                   == std::end(prose))
+            names.push_back(word);
+        word.clear();
+    };
+    for (char c : accepted) {
+        if (std::isalnum(static_cast<unsigned char>(c)) || c == '_')
+            word += c;
+        else
+            flush();
+    }
+    flush();
+    return names;
+}
+
+void
+check_key_names(const Json& value, const std::string& path,
+                const std::vector<std::string>& names,
+                const std::string& accepted,
+                const std::vector<std::string>& also)
+{
+    if (!value.is_object())
+        return;
+    auto known = [](const std::vector<std::string>& list,
+                    const std::string& k) {
+        return std::find(list.begin(), list.end(), k) != list.end();
+    };
+    for (auto it = value.begin(); it != value.end(); ++it)
+        if (it.key() != "comment" && !known(names, it.key())
+            && !known(also, it.key()))
+            throw SceneError(child_path(path, it.key()),
+                             unknown_key_text(it.key(), "", names, accepted));
 }
 
 double

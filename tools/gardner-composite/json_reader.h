@@ -82,8 +82,10 @@ public:
     /// Every key of the object, in document order of nlohmann (sorted).
     std::vector<std::string> keys() const;
 
-    /// Throws for the first key not read: "<path>.<key>: unknown key;
-    /// expected one of <accepted>".
+    /// Throws for the first key not read: "<path>.<key>: unknown key
+    /// '<key>'; did you mean '<name>'? Expected one of <accepted>" (the
+    /// suggestion from the names in `accepted`, when one is close; see
+    /// gardner/util/suggest.h).
     void finish(const std::string& accepted) const;
 
 private:
@@ -91,6 +93,22 @@ private:
     std::string m_path;
     std::set<std::string> m_read;
 };
+
+/// Check the key names of `value` alone (nothing when it is not an
+/// object): each key but `comment` is one of `names` or of `also` (keys
+/// whose reader refuses them in words of its own, e.g. a plane's
+/// `shadow_density`), else throws finish()'s message for the first other
+/// one, suggesting from `names`.
+void
+check_key_names(const Json& value, const std::string& path,
+                const std::vector<std::string>& names,
+                const std::string& accepted,
+                const std::vector<std::string>& also = {});
+
+/// The key names in a list of what is accepted ("q, center, or a model key
+/// (terms, fx)"): its words but the list's own (or, a, model, key).
+std::vector<std::string>
+accepted_key_names(const std::string& accepted);
 
 /// \name Typed reads; each throws SceneError("<path>: expected ...").
 /// @{

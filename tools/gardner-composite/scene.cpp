@@ -58,6 +58,130 @@ namespace {
         return s;
     }
 
+    /// `names` as a list for "expected one of", with the model keys after
+    /// them where `model` is set.
+    std::string accepted_text(const std::vector<std::string>& names, bool model)
+    {
+        std::string s;
+        for (const std::string& k : names)
+            s += (s.empty() ? "" : ", ") + k;
+        return model ? s + ", or a model key (" + model_key_list() + ")" : s;
+    }
+
+    /// The keys of the scene's top level.
+    const std::vector<std::string>& top_key_names()
+    {
+        static const std::vector<std::string> names
+            = { "camera", "sun", "background", "haze", "color", "layers" };
+        return names;
+    }
+
+    /// The keys of an ellipsoid of an `ellipsoids` layer, besides the model
+    /// keys.
+    const std::vector<std::string>& ellipsoid_key_names()
+    {
+        static const std::vector<std::string> names
+            = { "q", "center", "radii", "rotation", "texture_rotation" };
+        return names;
+    }
+
+    /// The keys a layer of `type` reads besides the model keys; for a type
+    /// that is none of the five, every layer key.
+    std::vector<std::string> layer_key_names(const std::string& type)
+    {
+        if (type == "ground")
+            return { "name", "type", "preset", "texture_rotation" };
+        if (type == "plane")
+            return { "name", "type", "preset", "altitude", "texture_rotation" };
+        if (type == "ellipsoids")
+            return { "name",       "type",           "preset",
+                     "ellipsoids", "shadow_density", "texture_rotation" };
+        std::vector<std::string> names = key_names("layer");
+        for (const char* section : { "cluster", "field" })
+            if (type.empty() || type == section)
+                for (const std::string& k : key_names(section))
+                    if (std::find(names.begin(), names.end(), k) == names.end())
+                        names.push_back(k);
+        if (type != "cluster" && type != "field")
+            names.push_back("ellipsoids");
+        return names;
+    }
+
+    /// The type a layer will be read as: its `type`, else its preset's;
+    /// empty when neither says (the reader refuses it).
+    std::string layer_type_of(const Json& layer)
+    {
+        auto type = layer.find("type");
+        if (type != layer.end())
+            return type->is_string() ? type->get<std::string>() : "";
+        auto name                 = layer.find("preset");
+        const CloudPreset* preset = name != layer.end() && name->is_string()
+                                        ? find_cloud_preset(
+                                            name->get<std::string>())
+                                        : nullptr;
+        if (!preset)
+            return "";
+        return preset->form == CloudForm::Sheet ? "plane" : "cluster";
+    }
+
+    /// The key names of a layer and of its ellipsoids.
+    void check_layer_keys(const Json& layer, const std::string& path)
+    {
+        if (!layer.is_object())
+            return;
+        std::string type = layer_type_of(layer);
+        if (type != "plane" && type != "ellipsoids" && type != "cluster"
+            && type != "field" && type != "ground")
+            type.clear();
+        std::vector<std::string> names = layer_key_names(type);
+        const std::string accepted     = accepted_text(names, true);
+        for (const std::string& k : model_keys())
+            names.push_back(k);
+        // Keys the reader refuses in words of its own for these types.
+        std::vector<std::string> also;
+        if (type == "ground")
+            also = { "altitude", "shadow_density" };
+        else if (type == "plane")
+            also = { "shadow_density" };
+        check_key_names(layer, path, names, accepted, also);
+        auto e = layer.find("ellipsoids");
+        if (type != "ellipsoids" || e == layer.end() || !e->is_array())
+            return;
+        std::vector<std::string> enames = ellipsoid_key_names();
+        const std::string eaccepted     = accepted_text(enames, true);
+        for (const std::string& k : model_keys())
+            enames.push_back(k);
+        const std::string epath = child_path(path, "ellipsoids");
+        for (size_t i = 0; i < e->size(); ++i)
+            check_key_names((*e)[i], child_path(epath, i), enames, eaccepted);
+    }
+
+    /// Every key name of the scene, of every section and layer, before any
+    /// value is read: a misspelt key anywhere is reported before a value of
+    /// the same object is missed for it, and before any layer generates its
+    /// ellipsoids (a field can take seconds).
+    void check_scene_keys(const Json& root)
+    {
+        check_key_names(root, "", top_key_names(),
+                        accepted_text(top_key_names(), false));
+        for (const char* section :
+             { "camera", "sun", "background", "haze", "color" }) {
+            auto it = root.find(section);
+            if (it != root.end())
+                check_key_names(*it, section, key_names(section),
+                                scene_key_list(section));
+        }
+        auto bg = root.find("background");
+        if (bg != root.end() && bg->is_object() && bg->contains("gradient"))
+            check_key_names((*bg)["gradient"], "background.gradient",
+                            key_names("background.gradient"),
+                            scene_key_list("background.gradient"));
+        auto layers = root.find("layers");
+        if (layers != root.end() && layers->is_array())
+            for (size_t i = 0; i < layers->size(); ++i)
+                check_layer_keys((*layers)[i], child_path("layers", i));
+    }
+
     /// Apply every model key of `obj` to `params` through set_param(), the one
     /// parser and validator of the model's parameters.  Returns whether any was
     /// given.
@@ -416,9 +540,7 @@ namespace {
                 throw SceneError(path, "not an ellipsoid: " + why);
         }
         out.ellipsoid = *e;
-        obj.finish("q, center, radii, rotation, texture_rotation, or a model "
-                   "key ("
-                   + model_key_list() + ")");
+        obj.finish(accepted_text(ellipsoid_key_names(), true));
         drift_with_wind(path, out);
     }
 
@@ -466,8 +588,6 @@ namespace {
                 throw SceneError(obj.path_of("preset"), err);
         }
         read_model_keys(obj, value, layer.params);
-        const std::string keys = "texture_rotation, or a model key ("
-                                 + model_key_list() + ")";
         const bool sheet = type == "plane" || type == "ground";
         if (const Json* v = obj.get("texture_rotation"))
             layer.texture_rotation
@@ -491,7 +611,7 @@ namespace {
                 throw SceneError(obj.path_of("altitude"),
                                  "the ground is the plane Z = 0; it has no "
                                  "altitude");
-            obj.finish("name, type, preset, " + keys);
+            obj.finish(accepted_text(layer_key_names(type), true));
             layer.params.texture.time += time;
         } else if (type == "plane") {
             layer.kind = LayerDesc::Kind::Plane;
@@ -501,7 +621,7 @@ namespace {
                 layer.altitude = preset->altitude;
             else
                 throw SceneError(path, "missing key 'altitude'");
-            obj.finish("name, type, preset, altitude, " + keys);
+            obj.finish(accepted_text(layer_key_names(type), true));
             layer.params.texture.time += time;
         } else if (type == "ellipsoids") {
             layer.kind        = LayerDesc::Kind::Ellipsoids;
@@ -515,21 +635,17 @@ namespace {
             for (size_t i = 0; i < e.size(); ++i)
                 read_ellipsoid(e[i], child_path(epath, i), layer, time,
                                layer.ellipsoids[i]);
-            obj.finish("name, type, preset, ellipsoids, shadow_density, "
-                       + keys);
+            obj.finish(accepted_text(layer_key_names(type), true));
             layer.params.texture.time += time;
         } else {
             // Generated ellipsoids share the layer's keys, time included.
             layer.kind = LayerDesc::Kind::Ellipsoids;
             layer.params.texture.time += time;
-            // Every key of the table's layer section, then the type's own.
-            const char* section = type == "cluster" ? "cluster" : "field";
             if (type == "cluster")
                 read_cluster(obj, preset, layer);
             else
                 read_field(obj, preset, layer);
-            obj.finish(scene_key_list("layer") + ", " + scene_key_list(section)
-                       + ", or a model key (" + model_key_list() + ")");
+            obj.finish(accepted_text(layer_key_names(type), true));
         }
     }
 
@@ -603,6 +719,7 @@ parse_scene(const Json& document, const std::string& base_dir, Scene& scene,
         }
         const Json& root = keyed ? resolved : document;
         ObjectReader obj(root, "");
+        check_scene_keys(root);
         read_camera(obj.require("camera"), scene.camera);
         if (const Json* v = obj.get("sun"))
             read_sun(*v, scene.sun);
@@ -629,7 +746,9 @@ parse_scene(const Json& document, const std::string& base_dir, Scene& scene,
                                        "unique (they prefix the EXR "
                                        "channels)");
         }
-        obj.finish("camera, sun, background, haze, color, layers");
+        obj.finish(accepted_text(top_key_names(), false));
+        for (LayerDesc& layer : scene.layers)
+            generate_cloud_layer(layer);
     } catch (const SceneError& e) {
         return e.what();
     }

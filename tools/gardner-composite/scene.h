@@ -13,6 +13,7 @@
 /// (`layers[2].ellipsoids[5].radii: expected three numbers > 0`).
 
 #include "gardner/camera.h"
+#include "gardner/cluster.h"
 #include "gardner/params.h"
 #include "gardner/quadric.h"
 
@@ -120,6 +121,12 @@ struct LayerDesc {
     glm::dvec3 texture_rotation { 0.0 };
     bool random_texture_rotation = false;
     std::vector<EllipsoidDesc> ellipsoids;
+    /// A cluster or field layer: its shape as read, which fills
+    /// `ellipsoids` once every layer of the scene is read (cloud_layers.h),
+    /// and its ellipsoids as estimated from its keys, printed with -v.
+    std::optional<ClusterShape> cluster;
+    std::optional<FieldShape> field;
+    double estimated_ellipsoids = 0;
     std::string path;  ///< `layers[1]`
 };
 
@@ -138,7 +145,9 @@ struct Scene {
 /// keyframed values are resolved at that time (animation.h), every layer's
 /// `time` key is an offset added to it (model.md §4), and every ellipsoid
 /// drifts by its `wind`·`time`, so the texture stays on the cloud as both
-/// move.  `base_dir` resolves relative image file names.  Returns an empty
+/// move.  Every key name of the scene is checked first, then every value;
+/// only then do cluster and field layers generate their ellipsoids.
+/// `base_dir` resolves relative image file names.  Returns an empty
 /// string, or the first error as
 /// "<JSON path>: <what is wrong and what is expected>".
 std::string
