@@ -11,15 +11,18 @@
   clusters, by default);
 * a `cluster` layer is deterministic per seed (bit-identical renders; a
   different `shape_seed` gives another cloud) and has the preset's count;
-* a `field` layer scatters clusters (several clusters' ellipsoids);
+* a `field` layer scatters clusters (several clusters' ellipsoids), and
+  `-v` prints its count, as generated (the EXR's count) and as estimated
+  from its keys (within a factor of 2);
 * errors name the JSON path: an unknown preset (listing the types), a
   cluster without a position, a field's cover outside (0, 1), a field
-  that would hold more than a million ellipsoids (a region in kilometres
-  typed as metres).
+  estimated to hold more than 100000 ellipsoids (a region in kilometres
+  typed as metres; sizes [4, 1200] for [400, 1200]).
 """
 
 import copy
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -125,13 +128,19 @@ if a is not None and b is not None and c is not None:
 # 4. A field of clusters seen from the ground.
 field = {"name": "cuf", "type": "field", "preset": "cumulus",
          "region": [-20000, 3000, 20000, 40000], "cover": 0.25, "seed": 3}
-r, f = ce.render(t, scene(field), "field.exr")
+r, f = ce.render(t, scene(field), "field.exr", "-v")
 t.check("a cumulus field renders", r.rc == 0, r)
 if f is not None:
     words = layer_keys(f, "cuf")
+    count = int(words.get("count", 0))
     t.check("the field holds many ellipsoids (several clusters)",
-            words.get("type") == "field" and int(words.get("count", 0)) > 40,
-            words)
+            words.get("type") == "field" and count > 40, words)
+    m = re.search(r'layers\[0\] \(field "cuf"\): about (\d+) ellipsoids '
+                  r'estimated, (\d+) generated', r.err)
+    t.check("-v prints the field's ellipsoids, generated as many as the EXR "
+            "holds (%d) and estimated within a factor of 2" % count,
+            m is not None and int(m.group(2)) == count
+            and count / 2 <= int(m.group(1)) <= count * 2, r.err)
 
 # 5. Errors.
 for lay, what, message in (
@@ -148,7 +157,13 @@ for lay, what, message in (
          "[1, 4096]"),
         (dict(field, region=[-4e5, 1000, 4e5, 8e5], cover=0.6,
               sizes=[2900, 3000]), "a field of millions of ellipsoids",
-         "layers[0]: the field would hold ")):
+         "layers[0]: the field would hold about "),
+        (dict(field, region=[-2500, -2500, 2500, 2500], cover=0.3,
+              sizes=[4, 1200]), "a field of sizes [4, 1200]",
+         "ellipsoids (estimated from its region, cover, sizes and density), "
+         "more than the limit of 100000 a layer may hold; shrink the region, "
+         "lower the cover or the density, or raise the smaller of the "
+         "sizes")):
     path = ce.write_scene(t, "bad.json", scene(lay))
     r = ce.composite(path, "-q", "-o", t.path("bad.exr"))
     t.check("%s: exit 1 and the message names the path" % what,

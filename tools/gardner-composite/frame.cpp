@@ -431,6 +431,21 @@ namespace {
         return {};
     }
 
+    /// -v: each cluster and field layer's ellipsoids, estimated from its
+    /// keys (what the limit is held against, cloud_layers.h) and generated.
+    void print_generated_layers(int frame, const Scene& scene)
+    {
+        for (const LayerDesc& layer : scene.layers)
+            if (layer.type == "cluster" || layer.type == "field")
+                std::fprintf(stderr,
+                             "gardner-composite: %s%s (%s \"%s\"): about "
+                             "%.0f ellipsoids estimated, %zu generated\n",
+                             frame_label(frame).c_str(), layer.path.c_str(),
+                             layer.type.c_str(), layer.name.c_str(),
+                             layer.estimated_ellipsoids,
+                             layer.ellipsoids.size());
+    }
+
 }  // namespace
 
 RunError
@@ -444,6 +459,8 @@ render_frame(const Options& o, const Json& document,
     std::unique_ptr<Renderer> renderer;
     if (RunError e = plan_frame(o, document, base_dir, job, plan))
         return e;
+    if (o.verbose)
+        print_generated_layers(job.frame, plan.scene);
     if (RunError e = make_color(o, plan, color))
         return e;
     if (RunError e = make_renderer(o, plan, *color, renderer))
