@@ -139,6 +139,30 @@ TEST_CASE("Scene keys: a misspelt keyframe key is named with the closest",
     CHECK(parse(j)
           == "layers[0].gain.interpolaton: unknown key 'interpolaton'; did you "
              "mean 'interpolation'? Expected one of keyframes, interpolation");
+    // Without its `keyframes` it is no keyframed value: the misspelt key is
+    // named, not the object as a value.
+    j["layers"][0]["gain"] = Json::parse(
+        R"({"keyframe": [[0, 0.5], [1, 0.6]]})");
+    CHECK(parse(j)
+          == "layers[0].gain.keyframe: unknown key 'keyframe'; did you mean "
+             "'keyframes'? Expected one of keyframes, interpolation");
+    Json k              = full_scene();
+    k["camera"]["vfov"] = Json::parse(R"({"keyframs": [[0, 40]]})");
+    CHECK(parse(k).rfind("camera.vfov.keyframs: unknown key 'keyframs'; did "
+                         "you mean 'keyframes'?",
+                         0)
+          == 0);
+    Json e                                   = full_scene();
+    e["layers"][1]["ellipsoids"][0]["radii"] = Json::parse(
+        R"({"keyfarmes": [[0, [1, 1, 1]]]})");
+    CHECK(parse(e).rfind("layers[1].ellipsoids[0].radii.keyfarmes: unknown "
+                         "key 'keyfarmes'; did you mean 'keyframes'?",
+                         0)
+          == 0);
+    // An object of other keys is left to the value's reader.
+    Json o                 = full_scene();
+    o["layers"][0]["gain"] = Json::parse(R"({"x": 1})");
+    CHECK(parse(o).rfind("layers[0].gain: {\"x\":1} is not a number", 0) == 0);
 }
 
 TEST_CASE("Scene keys: a typo in a late layer is found before an earlier "

@@ -9,6 +9,7 @@
 
 #include "gardner/presets.h"
 #include "gardner/util/math.h"
+#include "gardner/util/suggest.h"
 #include "gardner/util/text.h"
 
 #include <glm/geometric.hpp>
@@ -124,6 +125,30 @@ namespace {
         return preset->form == CloudForm::Sheet ? "plane" : "cluster";
     }
 
+    /// The values of `object` that are objects but a section (`gradient`):
+    /// keyframed values (animation.h), which resolve_keyframes() has
+    /// replaced when they have their `keyframes`.  One that is left with a
+    /// key close to `keyframes` or `interpolation` is that key misspelt;
+    /// any other is left to its reader, which expects a value there.
+    void check_keyframe_names(const Json& object, const std::string& path)
+    {
+        static const std::vector<std::string> names = { "keyframes",
+                                                        "interpolation" };
+        if (!object.is_object())
+            return;
+        for (auto it = object.begin(); it != object.end(); ++it) {
+            if (!it->is_object() || it.key() == "gradient")
+                continue;
+            for (auto k = it->begin(); k != it->end(); ++k)
+                if (!closest_name(k.key(), names).empty())
+                    throw SceneError(child_path(child_path(path, it.key()),
+                                                k.key()),
+                                     unknown_key_text(k.key(), "", names,
+                                                      "keyframes, "
+                                                      "interpolation"));
+        }
+    }
+
     /// The key names of a layer and of its ellipsoids.
     void check_layer_keys(const Json& layer, const std::string& path)
     {
@@ -144,6 +169,7 @@ namespace {
         else if (type == "plane")
             also = { "shadow_density" };
         check_key_names(layer, path, names, accepted, also);
+        check_keyframe_names(layer, path);
         auto e = layer.find("ellipsoids");
         if (type != "ellipsoids" || e == layer.end() || !e->is_array())
             return;
@@ -152,8 +178,10 @@ namespace {
         for (const std::string& k : model_keys())
             enames.push_back(k);
         const std::string epath = child_path(path, "ellipsoids");
-        for (size_t i = 0; i < e->size(); ++i)
+        for (size_t i = 0; i < e->size(); ++i) {
             check_key_names((*e)[i], child_path(epath, i), enames, eaccepted);
+            check_keyframe_names((*e)[i], child_path(epath, i));
+        }
     }
 
     /// Every key name of the scene, of every section and layer, before any
@@ -167,15 +195,19 @@ namespace {
         for (const char* section :
              { "camera", "sun", "background", "haze", "color" }) {
             auto it = root.find(section);
-            if (it != root.end())
-                check_key_names(*it, section, key_names(section),
-                                scene_key_list(section));
+            if (it == root.end())
+                continue;
+            check_key_names(*it, section, key_names(section),
+                            scene_key_list(section));
+            check_keyframe_names(*it, section);
         }
         auto bg = root.find("background");
-        if (bg != root.end() && bg->is_object() && bg->contains("gradient"))
+        if (bg != root.end() && bg->is_object() && bg->contains("gradient")) {
             check_key_names((*bg)["gradient"], "background.gradient",
                             key_names("background.gradient"),
                             scene_key_list("background.gradient"));
+            check_keyframe_names((*bg)["gradient"], "background.gradient");
+        }
         auto layers = root.find("layers");
         if (layers != root.end() && layers->is_array())
             for (size_t i = 0; i < layers->size(); ++i)
