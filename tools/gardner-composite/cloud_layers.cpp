@@ -215,8 +215,8 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
     std::string why = validate(field);
     if (!why.empty())
         throw SceneError(layer.path, why);
-    // A typo in the sizes ([4, 1200] for [400, 1200]) must not spend
-    // minutes placing clusters: refused from the keys alone.
+    // A typo in the sizes ([4, 1200] for [400, 1200]) must not spend half
+    // a minute placing clusters: refused from the keys alone.
     layer.estimated_ellipsoids = estimate_field_ellipsoids(field);
     if (layer.estimated_ellipsoids > kMaxLayerEllipsoids)
         throw SceneError(layer.path,
