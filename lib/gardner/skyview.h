@@ -33,6 +33,19 @@ std::optional<PlaneHit>
 intersect_sky_plane(const Camera& camera, double altitude, double px,
                     double py);
 
+/// `view=sky`'s camera, its defaults those of the plug-in's view keys
+/// (plugin.md, which takes them from here): on the ground, looking 15°
+/// above the horizon along +Y with a vertical field of view of 60°, at the
+/// sky plane Z = 10.
+struct SkyCamera {
+    double camera_height = 0;   ///< camera Z
+    double heading       = 0;   ///< degrees; 0 looks along +Y, 90 along +X
+    double pitch         = 15;  ///< degrees above the horizon
+    double roll          = 0;   ///< degrees, > 0 banks right
+    double fov           = 60;  ///< vertical field of view, degrees
+    double altitude      = 10;  ///< the sky plane Z = A (eq. 1)
+};
+
 class SkyView {
 public:
     /// `T1` is the resolved threshold (resolve_t1()), `D` the range of

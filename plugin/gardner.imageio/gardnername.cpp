@@ -3,6 +3,7 @@
 
 #include "gardnername.h"
 
+#include "gardner/util/suggest.h"
 #include "gardner/util/text.h"
 
 #include <OpenImageIO/filesystem.h>
@@ -13,6 +14,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <utility>
 
@@ -22,10 +24,18 @@ namespace {
 
     using namespace key_ranges;
 
+    /// `n` as the table's default text, kept for the program's life.
+    const char* default_text(double n)
+    {
+        static std::deque<std::string> texts;
+        return texts.emplace_back(format_number(n)).c_str();
+    }
+
     KeyTable view_keys()
     {
         using T       = KeyType;
         const char* v = "view";
+        const SkyCamera sky;  // view=sky's defaults (skyview.h)
         return {
             // The plug-in's image and view keys (plugin.md), in the order the
             // metadata lists them.
@@ -40,17 +50,17 @@ namespace {
                 "sides x1-x0, y1-y0",
                 "plane view: the part of the plane"),
             choice_key(v, "view", "plane", "plane, sky", "what the image shows"),
-            real_key(v, "camera_height", kAny, "0", nullptr,
-                     "sky view: the camera's Z"),
-            real_key(v, "heading", kAny, "0", kDegrees,
+            real_key(v, "camera_height", kAny, default_text(sky.camera_height),
+                     nullptr, "sky view: the camera's Z"),
+            real_key(v, "heading", kAny, default_text(sky.heading), kDegrees,
                      "sky view: 0 looks along +Y, 90 along +X"),
-            real_key(v, "pitch", kPitch, "15", kDegrees,
+            real_key(v, "pitch", kPitch, default_text(sky.pitch), kDegrees,
                      "sky view: degrees above the horizon"),
-            real_key(v, "roll", kAny, "0", kDegrees,
+            real_key(v, "roll", kAny, default_text(sky.roll), kDegrees,
                      "sky view: > 0 banks right"),
-            real_key(v, "fov", kFov, "60", kDegrees,
+            real_key(v, "fov", kFov, default_text(sky.fov), kDegrees,
                      "sky view: vertical field of view"),
-            real_key(v, "altitude", kAny, "10", nullptr,
+            real_key(v, "altitude", kAny, default_text(sky.altitude), nullptr,
                      "sky view: the plane Z = A"),
             typed_key(
                 v, "channels", T::List, kAny, "T,TR",
@@ -164,17 +174,16 @@ namespace {
     std::string unknown_key_message(std::string_view key,
                                     std::string_view value)
     {
-        std::string m = "unknown key '" + std::string(key) + "' (in '"
-                        + std::string(key) + "=" + std::string(value)
-                        + "'); expected one of ";
-        bool first = true;
-        for (const std::string& k : key_names(view_key_table(), "view")) {
-            m += (first ? "" : ", ") + k;
-            first = false;
-        }
+        std::vector<std::string> names = key_names(view_key_table(), "view");
         for (const std::string& k : model_keys())
-            m += ", " + k;
-        return m;
+            names.push_back(k);
+        std::string accepted;
+        for (const std::string& k : names)
+            accepted += (accepted.empty() ? "" : ", ") + k;
+        return unknown_key_text(key,
+                                " (in '" + std::string(key) + "="
+                                    + std::string(value) + "')",
+                                names, accepted);
     }
 
     /// Split the REST form: base, then `&`-separated pairs after the first `?`.
@@ -586,12 +595,6 @@ view_key_table()
     static const KeyTable& table
         = register_key_table(*new KeyTable(view_keys()), kViewKeys);
     return table;
-}
-
-double
-view_key_default(const char* name)
-{
-    return key_default(*find_key(view_key_table(), "view", name));
 }
 
 std::string

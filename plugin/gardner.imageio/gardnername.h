@@ -29,6 +29,7 @@
 #include "gardner/params.h"
 #include "gardner/planeview.h"
 #include "gardner/presets.h"
+#include "gardner/skyview.h"
 
 #include <glm/vec3.hpp>
 
@@ -66,22 +67,6 @@ enum class PixelType { Float, Half, UInt16, UInt8 };
 const KeyTable&
 view_key_table();
 
-/// The default of view key `name` as a number, from view_key_table().
-double
-view_key_default(const char* name);
-
-/// `view=sky`: a pinhole camera on the ground looking at the sky plane;
-/// the defaults are the key table's.
-struct SkyCamera {
-    double camera_height = view_key_default("camera_height");  ///< camera Z
-    /// Degrees; 0 looks along +Y, 90 along +X.
-    double heading = view_key_default("heading");
-    double pitch   = view_key_default("pitch");  ///< degrees above the horizon
-    double roll    = view_key_default("roll");   ///< degrees, > 0 banks right
-    double fov = view_key_default("fov");  ///< vertical field of view, degrees
-    double altitude = view_key_default(
-        "altitude");  ///< the sky plane Z = A (eq. 1)
-};
 
 struct ImageRequest {
     ModelParams model;

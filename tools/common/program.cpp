@@ -3,6 +3,8 @@
 
 #include "common/program.h"
 
+#include "gardner/scene/scene.h"
+
 #include <cstdio>
 #include <cstdlib>
 
@@ -89,7 +91,7 @@ add_help_alias(OIIO::ArgParse& ap)
 const Range&
 resolution_range()
 {
-    return find_key("camera", "resolution")->range;
+    return find_key(scene::scene_key_table(), "camera", "resolution")->range;
 }
 
 std::string

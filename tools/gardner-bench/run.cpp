@@ -189,18 +189,15 @@ namespace {
     /// `view=sky` by default (its keys' defaults, keys.h).
     void sky_rows(Bench& b, const GardnerTexture& tex)
     {
-        auto key = [](const char* name) {
-            return std::stod(find_key("view", name)->default_value);
-        };
+        const SkyCamera c;  // the plug-in's view keys' defaults
         glm::dvec3 forward, up;
-        Camera::orientation(key("heading"), key("pitch"), key("roll"), forward,
-                            up);
-        auto camera = Camera::pinhole(glm::dvec3(0, 0, key("camera_height")),
-                                      forward, up, key("fov"), b.o.width,
+        Camera::orientation(c.heading, c.pitch, c.roll, forward, up);
+        auto camera = Camera::pinhole(glm::dvec3(0, 0, c.camera_height),
+                                      forward, up, c.fov, b.o.width,
                                       b.o.height);
         const ModelParams& p = b.o.params;
         SkyView sky(tex, p.translucency.t1, p.translucency.d, *camera,
-                    key("altitude"), p.shading, glm::dvec3(0, 0, 1),
+                    c.altitude, p.shading, glm::dvec3(0, 0, 1),
                     p.translucency.aa_widen);
         for (bool plain : { false, true }) {
             double t = best_seconds(b.o.repeat, [&] {
