@@ -128,7 +128,7 @@ namespace {
     /// a model key, with the closest of them.
     std::string unknown_aa_key(const std::string& key, const std::string& a)
     {
-        std::vector<std::string> names = key_names("aa");
+        std::vector<std::string> names = key_names(aa_key_table(), "aa");
         names.push_back("zoom");
         names.push_back("zoom_center");
         std::string scene_keys;

@@ -99,10 +99,11 @@ namespace {
         if (type == "ellipsoids")
             return { "name",       "type",           "preset",
                      "ellipsoids", "shadow_density", "texture_rotation" };
-        std::vector<std::string> names = key_names("layer");
+        std::vector<std::string> names = key_names(scene_key_table(), "layer");
         for (const char* section : { "cluster", "field" })
             if (type.empty() || type == section)
-                for (const std::string& k : key_names(section))
+                for (const std::string& k :
+                     key_names(scene_key_table(), section))
                     if (std::find(names.begin(), names.end(), k) == names.end())
                         names.push_back(k);
         if (type != "cluster" && type != "field")
@@ -199,14 +200,14 @@ namespace {
             auto it = root.find(section);
             if (it == root.end())
                 continue;
-            check_key_names(*it, section, key_names(section),
+            check_key_names(*it, section, key_names(scene_key_table(), section),
                             scene_key_list(section));
             check_keyframe_names(*it, section);
         }
         auto bg = root.find("background");
         if (bg != root.end() && bg->is_object() && bg->contains("gradient")) {
             check_key_names((*bg)["gradient"], "background.gradient",
-                            key_names("background.gradient"),
+                            key_names(scene_key_table(), "background.gradient"),
                             scene_key_list("background.gradient"));
             check_keyframe_names((*bg)["gradient"], "background.gradient");
         }
