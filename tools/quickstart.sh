@@ -20,7 +20,8 @@ jobs="${GARDNER_JOBS:-2}"
 # OpenImageIO bindings and matplotlib (gardner-aa's plots) for the tools and
 # the end-to-end tests, time (the setup benchmark), and Slurm with munge
 # (tools/gardner-slurm, whose test starts a private single-node cluster),
-# POV-Ray (the physically based reference of tools/gardner-povray),
+# POV-Ray and Blender (Cycles) (the single- and multiple-scattering
+# references of tools/gardner-povray),
 # help2man (the build makes the programs' man pages from their --help,
 # tools/man/) and man-db (test_man_pages renders them with man -l).
 # tests/e2e/test_install_steps.py fails naming any
@@ -32,7 +33,7 @@ packages=(
     libopencolorio-dev opencolorio-tools libopenexr-dev libimath-dev
     libglm-dev catch2 nlohmann-json3-dev libnoise-dev
     python3 python3-numpy python3-openimageio python3-matplotlib time
-    munge slurmctld slurmd slurm-client povray help2man man-db
+    munge slurmctld slurmd slurm-client povray blender help2man man-db
 )
 
 usage() {

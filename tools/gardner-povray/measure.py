@@ -2,27 +2,31 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""Hold a gardner render against POV-Ray's physically based one (docs/look.md).
+"""Hold a gardner render against a physically based one (docs/look.md).
 
 Renders one ellipsoid layer of a scene with gardner-composite and, exported
-by gardner-povray as homogeneous single-scattering media, with POV-Ray, and
-prints the figures of docs/look.md:
+by gardner-povray as homogeneous media of density σ, with a reference:
+POV-Ray (`--reference povray`, the default: single scattering) or Blender's
+Cycles (`--reference cycles`: multiple scattering, cycles.py reading the same
+.pov), and prints the figures of docs/look.md:
 
 * iou: the ellipsoid outlines (gardner's layer with every ellipsoid made
-  opaque, t1 = t2 = -2) against POV-Ray's non-black pixels;
+  opaque, t1 = t2 = -2) against the reference's non-black pixels;
 * corr, corr_blur: Pearson correlation of luminance inside the silhouette
-  (gardner's layer alpha > 0.5 and POV-Ray non-black; gardner's colour
-  un-premultiplied), raw and after a Gaussian blur of 1/16 of the
+  (gardner's layer alpha > 0.5 and the reference non-black; gardner's
+  colour un-premultiplied), raw and after a Gaussian blur of 1/16 of the
   silhouette's width taken inside the mask (blur(x·m) / blur(m));
-* ratio_g, ratio_p: mean luminance of the sun-facing half of the
-  silhouette over the other half, split through its centroid by the
-  screen-projected sun direction, for gardner and for POV-Ray;
-* seconds_gardner, seconds_povray: both whole processes timed (NaN for
-  POV-Ray when --work already holds its render of the same .pov, which is
-  then reused).
+* ratio_g, ratio_ref (also ratio_p with POV-Ray): mean luminance of the
+  sun-facing half of the silhouette over the other half, split through its
+  centroid by the screen-projected sun direction, for gardner and for the
+  reference;
+* seconds_gardner, seconds_ref: both whole processes timed (NaN for the
+  reference when --work already holds its render of the same .pov and
+  options, which is then reused).
 
-    measure.py SCENE.json|default --layer NAME [--res 320x180] [--sigma 0.006]
-               [--samples 640] [--work DIR] [--figure OUT.png] [--json OUT]
+    measure.py SCENE.json|default --layer NAME [--reference povray|cycles]
+               [--res 320x180] [--sigma 0.006] [--samples N] [--bounces 64]
+               [--seed 0] [--work DIR] [--figure OUT.png] [--json OUT]
 """
 
 import argparse
@@ -40,6 +44,9 @@ import OpenImageIO as oiio
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 LUMA = np.array([0.2126, 0.7152, 0.0722])
+# Each reference's default samples: the noise within about 1 % (docs/look.md).
+POVRAY_SAMPLES = 640
+CYCLES_SAMPLES = 1024
 
 
 def tool(build, name):
@@ -97,6 +104,30 @@ def povray_render(build, scene_path, layer, res, sigma, samples, work,
     with open(done, "w") as f:
         f.write(text)
     return pov, png, time.monotonic() - t0
+
+
+def cycles_render(build, scene_path, layer, res, sigma, samples, bounces,
+                  seed, work, stem, segments=48):
+    """Cycles' render of gardner-povray's .pov (cycles.py), as a float EXR."""
+    pov = os.path.join(work, stem + ".pov")
+    exr = os.path.join(work, stem + ".exr")
+    t0 = time.monotonic()
+    run([tool(build, "gardner-povray"), scene_path, "--layer", layer,
+         "--res", res, "--sigma", str(sigma), "-o", pov])
+    args = ["--res", res, "--samples", str(samples), "--bounces",
+            str(bounces), "--seed", str(seed), "--segments", str(segments)]
+    done = pov + ".rendered"
+    with open(pov) as f:
+        text = f.read() + " ".join(args)
+    if os.path.isfile(exr) and os.path.isfile(done):
+        with open(done) as f:
+            if f.read() == text:
+                return pov, exr, float("nan")
+    run(["blender", "-b", "--factory-startup", "--python",
+         os.path.join(HERE, "cycles.py"), "--", pov, exr] + args, cwd=work)
+    with open(done, "w") as f:
+        f.write(text)
+    return pov, exr, time.monotonic() - t0
 
 
 def camera_of(pov_text):
@@ -176,8 +207,15 @@ def measure(args):
         gardner_render(build, o_path, args.res, o_exr)
     finally:
         os.unlink(o_path)
-    pov, png, t_p = povray_render(build, scene_path, args.layer, args.res,
-                                  args.sigma, args.samples, work, "povray")
+    if args.reference == "cycles":
+        pov, png, t_p = cycles_render(
+            build, scene_path, args.layer, args.res, args.sigma,
+            args.samples or CYCLES_SAMPLES, args.bounces, args.seed, work,
+            "cycles", args.segments)
+    else:
+        pov, png, t_p = povray_render(
+            build, scene_path, args.layer, args.res, args.sigma,
+            args.samples or POVRAY_SAMPLES, work, "povray")
     with open(pov) as f:
         pov_text = f.read()
 
@@ -197,7 +235,8 @@ def measure(args):
 
     m = (g_a > 0.5) & p_in
     res = {"scene": args.scene, "layer": args.layer, "res": args.res,
-           "sigma": args.sigma, "iou": iou, "pixels": int(m.sum())}
+           "reference": args.reference, "sigma": args.sigma, "iou": iou,
+           "pixels": int(m.sum())}
     if m.sum() < 10:
         res.update({"corr": float("nan"), "corr_blur": float("nan")})
     else:
@@ -242,10 +281,12 @@ def measure(args):
             return float(lum[lit].mean() / max(1e-12, lum[shadow].mean())) \
                 if lit.any() and shadow.any() else float("nan")
         res["ratio_g"] = ratio(g_lum)
-        res["ratio_p"] = ratio(p_lum)
+        res["ratio_ref"] = ratio(p_lum)
+        if args.reference == "povray":
+            res["ratio_p"] = res["ratio_ref"]
         res["sun_screen"] = [float(s2[0]), float(s2[1])]
     res["seconds_gardner"] = t_g
-    res["seconds_povray"] = t_p
+    res["seconds_ref"] = t_p
 
     if args.figure:
         # gardner's layer over black beside POV-Ray's, POV-Ray scaled to
@@ -270,9 +311,21 @@ def main():
     ap.add_argument("--layer", required=True)
     ap.add_argument("--res", default="320x180")
     ap.add_argument("--sigma", type=float, default=0.006)
-    ap.add_argument("--samples", type=int, default=640,
-                    help="media samples per interval (default 640: the "
-                    "luminance within ~1%% of converged, docs/look.md)")
+    ap.add_argument("--reference", choices=("povray", "cycles"),
+                    default="povray",
+                    help="POV-Ray's single scattering (the default) or "
+                    "Cycles' multiple scattering (blender)")
+    ap.add_argument("--samples", type=int,
+                    help="POV-Ray's media samples per interval (default "
+                    "%d) or Cycles' samples per pixel (default %d): each "
+                    "within ~1%% noise, docs/look.md"
+                    % (POVRAY_SAMPLES, CYCLES_SAMPLES))
+    ap.add_argument("--bounces", type=int, default=64,
+                    help="Cycles' volume bounces (default 64)")
+    ap.add_argument("--seed", type=int, default=0,
+                    help="Cycles' sampling seed (default 0)")
+    ap.add_argument("--segments", type=int, default=48,
+                    help="Cycles' UV spheres' segments (default 48)")
     ap.add_argument("--build", default=os.environ.get(
         "GARDNER_BUILD_DIR", os.path.join(SOURCE, "build")))
     ap.add_argument("--work")
