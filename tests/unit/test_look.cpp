@@ -110,3 +110,78 @@ TEST_CASE("build_cluster: texture rotations drawn from the seed, apart "
     s.seed = 18;
     CHECK(build_cluster(s)[0].texture_rotation != a[0].texture_rotation);
 }
+
+namespace {
+
+/// Every ellipsoid of each shadow group of `scene`'s ellipsoid layers: the
+/// sun path from points on its surface through its sun_candidates() equals
+/// the path through the whole group (the culling drops no occluder).
+void
+check_candidates_exact(const Scene& scene)
+{
+    glm::dvec3 L  = glm::normalize(scene.sun.direction);
+    size_t groups = 0, points = 0;
+    for (const LayerDesc& layer : scene.layers) {
+        for (size_t g0 = 0; g0 < layer.ellipsoids.size();) {
+            size_t g1 = g0;
+            while (g1 < layer.ellipsoids.size()
+                   && layer.ellipsoids[g1].group == layer.ellipsoids[g0].group)
+                ++g1;
+            std::vector<const Ellipsoid*> group;
+            for (size_t e = g0; e < g1; ++e)
+                group.push_back(&layer.ellipsoids[e].ellipsoid);
+            std::vector<std::vector<int>> cand = sun_candidates(group, L);
+            for (size_t i = 0; i < group.size(); ++i) {
+                std::vector<const Ellipsoid*> kept;
+                for (int j : cand[i])
+                    kept.push_back(group[size_t(j)]);
+                glm::dvec3 c    = group[i]->center();
+                glm::dmat3 Sinv = glm::inverse(group[i]->shape());
+                // Fibonacci directions n; c + n/sqrt(nᵀS⁻¹n) on the surface.
+                const int n = 2000;
+                for (int k = 0; k < n; ++k) {
+                    double z = 1 - (2 * k + 1) / double(n);
+                    double a = k * 2.399963229728653, s = std::sqrt(1 - z * z);
+                    glm::dvec3 d(s * std::cos(a), s * std::sin(a), z);
+                    glm::dvec3 P = c + d / std::sqrt(glm::dot(d, Sinv * d));
+                    double all = sun_path_length(group.data(), group.size(), P,
+                                                 L);
+                    double culled = sun_path_length(kept.data(), kept.size(), P,
+                                                    L);
+                    if (culled != all)
+                        FAIL_CHECK("group " << groups << " ellipsoid " << i
+                                            << " point " << k << ": culled "
+                                            << culled << ", all " << all);
+                    ++points;
+                }
+            }
+            ++groups;
+            g0 = g1;
+        }
+    }
+    CHECK(points > 0);
+}
+
+}  // namespace
+
+TEST_CASE("sun_candidates keeps every occluder a sun ray from the surface "
+          "meets (the default scene; a cluster lit from the side)",
+          "[look]")
+{
+    Scene scene;
+    REQUIRE(parse_scene(default_scene_text(), "", scene).empty());
+    check_candidates_exact(scene);
+    Scene side;
+    REQUIRE(parse_scene(
+                R"({"camera": {"position": [0, 0, 1200],
+                               "look_at": [0, 6000, 1900]},
+                    "sun": {"azimuth": 90, "elevation": 20},
+                    "layers": [{"name": "c", "preset": "cumulus",
+                                "position": [0, 6000], "altitude": 1500,
+                                "footprint": 2400, "height": 1400,
+                                "count": 18, "shape_seed": 5,
+                                "shadow_density": 0.006}]})",
+                "", side)
+                .empty());
+    check_candidates_exact(side);
+}
