@@ -34,7 +34,7 @@ from mathutils import Matrix, Vector
 
 
 # Each integer option: its default and its least value.
-OPTIONS = {"samples": (1024, 1), "bounces": (64, 0), "seed": (0, 0),
+OPTIONS = {"samples": (20000, 1), "bounces": (64, 0), "seed": (0, 0),
            "threads": (0, 0), "segments": (48, 3)}
 
 

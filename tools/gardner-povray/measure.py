@@ -46,7 +46,7 @@ SOURCE = os.path.dirname(os.path.dirname(HERE))
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 # Each reference's default samples: the noise within about 1 % (docs/look.md).
 POVRAY_SAMPLES = 640
-CYCLES_SAMPLES = 1024
+CYCLES_SAMPLES = 20000
 
 
 def tool(build, name):
