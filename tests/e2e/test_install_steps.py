@@ -44,6 +44,10 @@ break continue getopts hash umask ulimit alias
 # Programs a script calls only on a path that a new machine does not take:
 # sudo is used only when the quickstart does not run as root.
 NOT_REQUIRED = {"sudo": "used only when not root"}
+# Modules built into a program's own Python, not importable by Debian's:
+# their import is a use of the program (tools/gardner-povray/cycles.py runs
+# inside blender).
+EMBEDDED = {"bpy": "blender", "mathutils": "blender"}
 # Programs are looked up where a new Debian machine has them, not on this
 # session's PATH (which may put other installations first).
 SYSTEM_PATH = "/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin"
@@ -202,11 +206,18 @@ for f in py_files:
         continue
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
-            for a in node.names:
-                modules.setdefault(a.name.split(".")[0], f)
+            names = [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom) and node.level == 0:
-            modules.setdefault(node.module.split(".")[0], f)
-        elif isinstance(node, ast.Call):
+            names = [node.module]
+        else:
+            names = []
+        for name in names:
+            top = name.split(".")[0]
+            if top in EMBEDDED:
+                note_program(EMBEDDED[top], f)
+            else:
+                modules.setdefault(top, f)
+        if isinstance(node, ast.Call):
             fn = node.func
             fname = fn.attr if isinstance(fn, ast.Attribute) else getattr(
                 fn, "id", "")

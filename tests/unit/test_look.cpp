@@ -165,7 +165,7 @@ check_candidates_exact(const Scene& scene)
 }  // namespace
 
 TEST_CASE("sun_candidates keeps every occluder a sun ray from the surface "
-          "meets (the default scene; a cluster lit from the side)",
+          "meets: the default scene and a cluster lit from the side",
           "[look]")
 {
     Scene scene;
