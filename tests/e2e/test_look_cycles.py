@@ -8,7 +8,7 @@ group, Blender's Cycles renders it through tools/gardner-povray/cycles.py,
 and measure.py --reference cycles compares it with gardner-composite's
 render of the same scene and camera.  Cycles' silhouette (luminance above
 1e-3 of its 99th percentile) matches gardner's ellipsoid outline (alpha >
-0.5, every ellipsoid opaque) at IoU >= 0.9 (0.93 measured: the faceted
+0.5, every ellipsoid opaque) at IoU >= 0.9 (0.97 measured: the faceted
 spheres and the noise at the one-pixel rims), so the camera (position,
 orientation, vertical field of view, clip_end) and the union of the
 ellipsoids' matrices are right; the sun-facing half is the brighter;
