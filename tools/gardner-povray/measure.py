@@ -318,7 +318,7 @@ def main():
     ap.add_argument("--samples", type=int,
                     help="POV-Ray's media samples per interval (default "
                     "%d) or Cycles' samples per pixel (default %d): each "
-                    "within ~1%% noise, docs/look.md"
+                    "within ~1%%%% noise, docs/look.md"
                     % (POVRAY_SAMPLES, CYCLES_SAMPLES))
     ap.add_argument("--bounces", type=int, default=64,
                     help="Cycles' volume bounces (default 64)")
