@@ -58,13 +58,10 @@ main(int argc, char** argv)
                                      : tools::ProgressMode::Lines,
                              "gardner-aa: ");
     Results results;
-    Failure failure;
+    tools::RunError failure;
     if (!run(
             o, [&](const std::string& what) { progress.note(what); }, stdout,
-            results, failure)) {
-        if (failure.usage)
-            tools::usage_error(failure.message);
-        tools::fatal(failure.message);
-    }
+            results, failure))
+        tools::exit_with_error(failure);
     return 0;
 }

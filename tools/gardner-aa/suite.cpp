@@ -449,10 +449,10 @@ write_outputs(const Setup& setup, const Results& results, OutputDir& out,
 
 bool
 run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
-    Results& results, Failure& failure)
+    Results& results, tools::RunError& failure)
 {
     auto fail = [&](std::string why, bool usage) {
-        failure = { std::move(why), usage };
+        failure = { std::move(why), usage ? 2 : 1 };
         return false;
     };
     std::string err;

@@ -10,14 +10,16 @@
 ///
 ///     Options o;  ... parse_args() ...
 ///     Results results;
-///     Failure failure;
+///     tools::RunError failure;
 ///     if (!run(o, progress, stdout, results, failure))
-///         ... exit 2 if failure.usage, else 1 ...
+///         tools::exit_with_error(failure);  // exits failure.status
 
 #include "measure.h"
 #include "options.h"
 #include "report.h"
 #include "shaders.h"
+
+#include "common/program.h"
 
 #include <OpenImageIO/texture.h>
 
@@ -32,13 +34,6 @@ namespace gardner::aa {
 
 /// Reports what a run is doing ("sky: reference 16x16"), one line each.
 using ProgressFn = std::function<void(const std::string&)>;
-
-/// Why a run stopped: the message, and whether the command line asked for
-/// something that cannot be (main() exits 2) or the run failed (exits 1).
-struct Failure {
-    std::string message;
-    bool usage = false;
-};
 
 /// One render the table compares.
 struct Variant {
@@ -132,12 +127,14 @@ setup_scene_text(const Options& o, const std::string& name);
 /// The whole run: make the renders, check every camera, open --out (before
 /// anything is measured), bake for TextureSystem, measure every scene,
 /// print the table on `table_stream` (if not null) and write the outputs.
+/// A failure is the tools' RunError (common/program.h): status 2 where the
+/// command line asked for something that cannot be, 1 where the run failed.
 /// Rows run on at most o.threads threads of OpenImageIO's pool (0: all of
 /// it; main() sizes it with the `threads` attribute), with the same
 /// results on any number.  False and `failure` if anything fails; the
 /// output folder is then as it was.
 bool
 run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
-    Results& results, Failure& failure);
+    Results& results, tools::RunError& failure);
 
 }  // namespace gardner::aa
