@@ -112,9 +112,10 @@ namespace {
                    "weighting mode (§5.3)"),
             real(m, "aa_cutoff", kPositive, "1", nullptr,
                  "q, scales the cut-off (§5.3)"),
-            with_expected(choice(m, "aa_phase", "filter", "filter, carson",
+            with_expected(choice(m, "aa_phase", "filter",
+                                 "filter, carson, sidebands",
                                  "filtering of the phase modulation (§5.2)"),
-                          "filter or carson (model.md §5.2)"),
+                          "filter, carson or sidebands (model.md §5.2)"),
             // model.md §6: shading, eq. 8.
             real(m, "ambient", kUnit, "0.5", nullptr, "ambient reflection"),
             real(m, "texmix", kUnit, "0.4", nullptr,
@@ -134,6 +135,9 @@ namespace {
                  "fraction of the plane not fully transparent; `unset`"),
             real(m, "aa_widen", kNonNegative, "12", nullptr,
                  "widening of the translucency ramp (§5.5)"),
+            with_expected(choice(m, "aa_ramp", "widen", "expect, widen, none",
+                                 "translucency of the filtered T (§5.5)"),
+                          "expect, widen or none (model.md §5.5)"),
 
             // The plug-in's image and view keys (plugin.md), in the order the
             // metadata lists them.

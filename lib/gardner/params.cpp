@@ -198,6 +198,8 @@ namespace {
                       p.texture.aa_phase = AAPhase::Carson;
                   else if (t == "filter")
                       p.texture.aa_phase = AAPhase::Filter;
+                  else if (t == "sidebands")
+                      p.texture.aa_phase = AAPhase::Sidebands;
                   else
                       return Refusal { "is not a mode", k.expected_text() };
                   return Refusal();
@@ -258,6 +260,23 @@ namespace {
                          [](ModelParams& p) -> double& {
                              return p.translucency.aa_widen;
                          }),
+            { &model_key("aa_ramp"),
+              [](ModelParams& p, const KeyDesc& k, std::string_view v) {
+                  std::string_view t = trim(v);
+                  static const std::pair<const char*, AARamp> modes[]
+                      = { { "expect", AARamp::Expect },
+                          { "widen", AARamp::Widen },
+                          { "none", AARamp::None } };
+                  for (auto& m : modes)
+                      if (t == m.first) {
+                          p.translucency.aa_ramp = m.second;
+                          return Refusal();
+                      }
+                  return Refusal { "is not a mode", k.expected_text() };
+              },
+              [](const ModelParams& p) {
+                  return std::string(aa_ramp_name(p.translucency.aa_ramp));
+              } },
         };
         return table;
     }
@@ -277,7 +296,25 @@ namespace {
 const char*
 aa_phase_name(AAPhase mode)
 {
-    return mode == AAPhase::Filter ? "filter" : "carson";
+    switch (mode) {
+    case AAPhase::Carson: return "carson";
+    case AAPhase::Filter: return "filter";
+    case AAPhase::Sidebands: return "sidebands";
+    }
+    return "filter";
+}
+
+
+
+const char*
+aa_ramp_name(AARamp mode)
+{
+    switch (mode) {
+    case AARamp::Expect: return "expect";
+    case AARamp::Widen: return "widen";
+    case AARamp::None: return "none";
+    }
+    return "widen";
 }
 
 

@@ -32,8 +32,15 @@ enum class AAMode { None, Truncate, Fade, Box };
 /// frequency and filters only the modulation's sidebands, keeping the
 /// carrier J₀(β)·sin a.  `Carson` is the first revision: the modulation
 /// counts in the term's rate, so the whole term goes when it wobbles faster
-/// than Nyquist.
-enum class AAPhase { Carson, Filter };
+/// than Nyquist.  `Sidebands` (revision 3, texture.h) weights every
+/// Jacobi-Anger sideband of a term by its own wave vector.
+enum class AAPhase { Carson, Filter, Sidebands };
+
+/// model.md §5.5: how translucency (eq. 9, 11) follows from a filtered T.
+/// `Expect` is the ramp's expectation over the variance the filter removed,
+/// `Widen` (revision 2) the ramp widened by `aa_widen`, `None` eq. 9/11 on
+/// the filtered T.
+enum class AARamp { Expect, Widen, None };
 
 constexpr int kMaxTerms     = 16;  ///< largest explicit `terms`
 constexpr int kAutoMaxTerms = 24;  ///< model.md §5.4: `terms=auto` stops by then
@@ -79,6 +86,7 @@ struct TranslucencyParams {
     /// the antialiasing weights removed (shading.h, widen_ramp()); 0 is
     /// eq. 9 and 11 exactly.
     double aa_widen = 12;
+    AARamp aa_ramp  = AARamp::Widen;  ///< model.md §5.5: see AARamp
 };
 
 /// Every model parameter, grouped as the model groups them.
@@ -126,6 +134,9 @@ aa_mode_name(AAMode mode);
 
 const char*
 aa_phase_name(AAPhase mode);
+
+const char*
+aa_ramp_name(AARamp mode);
 
 }  // namespace gardner
 

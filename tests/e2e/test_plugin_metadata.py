@@ -62,7 +62,7 @@ TYPES = {k: "double" for k in DOUBLE_KEYS}
 TYPES.update({
     "preset": "string", "res": "string", "view": "string",
     "channels": "string", "type": "string", "tile": "string",
-    "aa": "string", "aa_phase": "string",
+    "aa": "string", "aa_phase": "string", "aa_ramp": "string",
     "mip": "int", "tileable": "int", "seed": "uint64",
     "window": "double[4]", "sun": "vectord", "offset": "vectord",
     "wind": "vectord", "sun_color": "colord", "color": "colord",

@@ -81,18 +81,21 @@ first_difference(const ModelParams& a, const ModelParams& b)
     GARDNER_CMP("d", a.translucency.d, b.translucency.d)
     GARDNER_CMP("coverage", a.translucency.coverage, b.translucency.coverage)
     GARDNER_CMP("aa_widen", a.translucency.aa_widen, b.translucency.aa_widen)
+    if (a.translucency.aa_ramp != b.translucency.aa_ramp)
+        return "aa_ramp";
 #undef GARDNER_CMP
     return "";
 }
 
 /// The the model's names, in the model's order (§3, §4, §5, §6, §7), with the two
-/// keys beyond it, aa_phase (by the other §5 keys) and aa_widen (last).
+/// keys beyond it, aa_phase (by the other §5 keys) and aa_widen and aa_ramp
+/// (last).
 const std::vector<std::string> kSpecNames
     = { "terms",  "fx",       "fy",        "lacunarity", "c1",       "gain",
         "t0",     "phase",    "zphase",    "seed",       "offset",   "time",
         "wind",   "evolve",   "aa",        "aa_cutoff",  "aa_phase", "ambient",
         "texmix", "specmix",  "shininess", "color",      "t1",       "t2",
-        "d",      "coverage", "aa_widen" };
+        "d",      "coverage", "aa_widen",  "aa_ramp" };
 
 /// A value that differs from every default, to see set_param() store.
 ModelParams
@@ -127,6 +130,7 @@ unusual_params()
     p.translucency.d        = 0.05;
     p.translucency.coverage = 0.6;
     p.translucency.aa_widen = 12.5;
+    p.translucency.aa_ramp  = AARamp::Expect;  // not the default widen
     return p;
 }
 
@@ -202,6 +206,7 @@ TEST_CASE("Params: param_strings of the defaults lists the model defaults",
     CHECK(value_of(p, "seed") == "0");
     CHECK(value_of(p, "aa") == "box");  // model.md §5.6, revision 2
     CHECK(value_of(p, "aa_phase") == "filter");
+    CHECK(value_of(p, "aa_ramp") == "widen");  // model.md §5.6: revision 2's
     CHECK(numbers(value_of(p, "offset")) == std::vector<double> { 0, 0, 0 });
     CHECK(numbers(value_of(p, "wind")) == std::vector<double> { 0, 0, 0 });
     CHECK(numbers(value_of(p, "color")) == std::vector<double> { 1, 1, 1 });
@@ -238,7 +243,8 @@ TEST_CASE("Params: every model name accepts its default", "[params]")
             { "t1", "0.25" },
             { "t2", "0.45" },
             { "d", "0.25" },
-            { "aa_widen", "12" } };
+            { "aa_widen", "12" },
+            { "aa_ramp", "widen" } };
     ModelParams p = unusual_params();
     for (auto& kv : defaults) {
         CAPTURE(kv.first, kv.second);
@@ -440,17 +446,37 @@ TEST_CASE("Params: aa accepts exactly the four modes", "[params]")
 
 
 
-TEST_CASE("Params: aa_phase accepts carson and filter", "[params]")
+TEST_CASE("Params: aa_phase accepts carson, filter and sidebands", "[params]")
 {
     ModelParams p;
     CHECK(set_param(p, "aa_phase", "filter") == "");
     CHECK(p.texture.aa_phase == AAPhase::Filter);
+    CHECK(set_param(p, "aa_phase", "sidebands") == "");
+    CHECK(p.texture.aa_phase == AAPhase::Sidebands);
     CHECK(set_param(p, "aa_phase", " carson ") == "");
     CHECK(p.texture.aa_phase == AAPhase::Carson);
     CHECK(set_param(p, "aa_phase", "Filter")
-          == "key 'aa_phase': 'Filter' is not a mode; expected filter or "
-             "carson (model.md §5.2)");
+          == "key 'aa_phase': 'Filter' is not a mode; expected filter, carson "
+             "or sidebands (model.md §5.2)");
     CHECK(p.texture.aa_phase == AAPhase::Carson);
+}
+
+
+
+TEST_CASE("Params: aa_ramp accepts expect, widen and none", "[params]")
+{
+    ModelParams p;
+    CHECK(p.translucency.aa_ramp == AARamp::Widen);  // the default, for now
+    CHECK(set_param(p, "aa_ramp", "expect") == "");
+    CHECK(p.translucency.aa_ramp == AARamp::Expect);
+    CHECK(set_param(p, "aa_ramp", " none") == "");
+    CHECK(p.translucency.aa_ramp == AARamp::None);
+    CHECK(set_param(p, "aa_ramp", "widen") == "");
+    CHECK(p.translucency.aa_ramp == AARamp::Widen);
+    CHECK(set_param(p, "aa_ramp", "erf")
+          == "key 'aa_ramp': 'erf' is not a mode; expected expect, widen or "
+             "none (model.md §5.5)");
+    CHECK(p.translucency.aa_ramp == AARamp::Widen);
 }
 
 
