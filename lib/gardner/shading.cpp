@@ -3,6 +3,8 @@
 
 #include "gardner/shading.h"
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace gardner {
@@ -35,6 +37,24 @@ solve_t1_for_coverage(const TextureParams& texture, double coverage)
     if (coverage >= 1)
         T1 = std::nextafter(samples[0], -HUGE_VAL);
     return T1;
+}
+
+
+
+double
+ramp_expectation(double T, double thr, double D, double s2)
+{
+    if (!(s2 > 0))
+        return std::clamp(1 - (T - thr) / D, 0.0, 1.0);  // eq. 9 / 11
+    const double s = std::sqrt(s2);
+    auto G         = [](double z) {  // z·Φ(z) + φ(z)
+        constexpr double kInvSqrt2   = 0.70710678118654752440;
+        constexpr double kInvSqrt2Pi = 0.39894228040143267794;
+        return z * 0.5 * std::erfc(-z * kInvSqrt2)
+               + kInvSqrt2Pi * std::exp(-0.5 * z * z);
+    };
+    double r = s / D * (G((T - thr) / s) - G((T - thr - D) / s));
+    return std::clamp(1 - r, 0.0, 1.0);
 }
 
 

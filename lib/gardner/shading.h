@@ -117,6 +117,24 @@ widen_ramp(const Ramp& r, double k, double sigma2)
     return Ramp { r.T1 + shift, r.T2 + shift, Dw };
 }
 
+/// `aa_ramp=expect` (model.md §5.5): eq. 9/11's TR = 1 - clamp((T - thr)/D,
+/// 0, 1) averaged over a normal distribution of T about the filtered `T`
+/// with variance `s2`:
+///     TR = 1 - (s/D)·(G((T - thr)/s) - G((T - thr - D)/s)),
+///     G(z) = z·Φ(z) + φ(z).
+/// s2 = 0 is eq. 9/11 exactly.
+double
+ramp_expectation(double T, double thr, double D, double s2);
+
+/// model.md §5.5, the variance of `aa_ramp=expect` on an ellipsoid: σ² and
+/// the threshold's variation across the footprint, (T2 - T1)²(g_u² + g_v²)/12,
+/// g_u and g_v the limb value's change per pixel step.
+inline double
+ramp_variance(double sigma2, double T1, double T2, double g_u, double g_v)
+{
+    return sigma2 + (T2 - T1) * (T2 - T1) * (g_u * g_u + g_v * g_v) / 12;
+}
+
 /// model.md §7 `coverage`: the T1 at which that fraction of the plane is not
 /// fully transparent, i.e. P(T > T1) = coverage.  Implementation-defined
 /// estimator: T is sampled without antialiasing (`aa=none`: the texture's

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 
 namespace gardner {
@@ -43,10 +44,8 @@ namespace {
 
     /// model.md §5.1, §5.3: the weight of the sinusoid of angular frequency k
     /// over the parallelogram spanned by a and b.
-    inline double weight(AAMode mode, double q, const glm::dvec3& k,
-                         const Footprint& fp)
+    inline double weight_of_omega(AAMode mode, double q, double wu, double wv)
     {
-        double wu = glm::dot(k, fp.a), wv = glm::dot(k, fp.b);
         double rho = std::max(std::fabs(wu), std::fabs(wv));
         if (mode != AAMode::Box)
             return weight(mode, q, rho);
@@ -54,6 +53,12 @@ namespace {
         // [-1/2, 1/2]: sinc(ω_u/2)·sinc(ω_v/2).  Past 2π·q it stops, as the
         // one-dimensional box does.
         return rho < kTwoPi * q ? sinc(wu / 2) * sinc(wv / 2) : 0.0;
+    }
+
+    inline double weight(AAMode mode, double q, const glm::dvec3& k,
+                         const Footprint& fp)
+    {
+        return weight_of_omega(mode, q, glm::dot(k, fp.a), glm::dot(k, fp.b));
     }
 
 }  // namespace
@@ -131,7 +136,21 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
     // aa_phase=filter's carriers (libstdc++'s C++17 special functions).
     tex.m_J0  = std::cyl_bessel_j(0.0, params.phase);
     tex.m_J0z = std::cyl_bessel_j(0.0, params.zphase);
-    tex.m_K   = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
+    // aa_phase=sidebands: J_n up to the last that is not negligible, and
+    // J_-n = (-1)^n J_n.
+    auto bessels = [](double beta, double* J, int& N) {
+        N = 0;
+        for (int k = 0; k <= kMaxSideband; ++k) {
+            double j            = std::cyl_bessel_j(double(k), beta);
+            J[kMaxSideband + k] = j;
+            J[kMaxSideband - k] = k % 2 ? -j : j;
+            if (std::fabs(j) >= kSidebandJ)
+                N = k;
+        }
+    };
+    bessels(params.phase, tex.m_Jn, tex.m_N);
+    bessels(params.zphase, tex.m_Jzn, tex.m_Nz);
+    tex.m_K = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
     // Each value is in range alone, but their products may not be: the
     // highest term's frequency fx·lacunarity^(n-1) and the amplitudes'
     // sum must stay finite, and K positive.
@@ -420,9 +439,138 @@ GardnerTexture::removed_variance_of(const double* kx, const double* ky) const
 
 
 
+namespace {
+
+    /// One sideband series' modulations (model.md §5.2): the carrier's
+    /// pixel-space frequency (u0, v0), each modulation's step per sideband
+    /// (du, dv), and the phasors e^{iθ} of the carrier and modulations.
+    struct Sidebands {
+        double u0, v0, du1, dv1, du2, dv2;
+        std::complex<double> ec, e1, e2;
+    };
+
+    /// r[N + n] = e0·e^n for n = -N..N, by rotation.
+    void rotations(std::complex<double> e0, std::complex<double> e, int N,
+                   std::complex<double>* r)
+    {
+        r[N] = e0;
+        for (int n = 1; n <= N; ++n) {
+            r[N + n] = r[N + n - 1] * e;
+            r[N - n] = r[N - n + 1] * std::conj(e);
+        }
+    }
+
+    /// Term i's Σ_n Σ_m J_n(β1)·J_m(β2)·w_(n,m)·sin(c + nθ1 + mθ2) (model.md
+    /// §5.2) and its kept power κ = Σ J_n²·J_m²·w² (§5.5); `any` becomes
+    /// whether some weight is not 0.
+    double sideband_sum(const GardnerTexture& tex, const Sidebands& sb, int N2,
+                        const double* J2, double& kappa, bool& any)
+    {
+        const AAMode mode = tex.params().aa;
+        const double q    = tex.params().aa_cutoff;
+        const int N1      = tex.sidebands();
+        const double* J1  = tex.Jn();
+        // e^{i(c + nθ1)} for n = -N1..N1 by rotation, then m likewise.
+        std::complex<double> rot1[2 * kMaxSideband + 1],
+            rot2[2 * kMaxSideband + 1];
+        rotations(sb.ec, sb.e1, N1, rot1);
+        rotations(1.0, sb.e2, N2, rot2);
+        double sum = 0, k2 = 0;
+        for (int m = -N2; m <= N2; ++m) {
+            const double jm = J2[m];
+            if (std::fabs(jm) < kSidebandJ)
+                continue;
+            const std::complex<double> em = rot2[N2 + m];
+            for (int n = -N1; n <= N1; ++n) {
+                const double j = J1[n] * jm;
+                if (std::fabs(j) < kSidebandJ)
+                    continue;
+                double w = weight_of_omega(mode, q,
+                                           sb.u0 + n * sb.du1 + m * sb.du2,
+                                           sb.v0 + n * sb.dv1 + m * sb.dv2);
+                if (w == 0)
+                    continue;
+                any = true;
+                sum += j * w * (rot1[N1 + n] * em).imag();
+                k2 += j * j * w * w;
+            }
+        }
+        kappa = std::min(k2, 1.0);
+        return sum;
+    }
+
+}  // namespace
+
+
+
+double
+GardnerTexture::eval_sidebands(const glm::dvec3& p, bool three_d,
+                               const Footprint& fp, double* removed) const
+{
+    auto phasor = [](double cycles) {
+        return std::complex<double>(cos2pi(cycles), sin2pi(cycles));
+    };
+    // In 2-D there is no second modulation: one sideband m = 0, J = 1.
+    static const double kOne = 1.0;
+    const int N2             = three_d ? m_Nz : 0;
+    const double* J2         = three_d ? Jzn() : &kOne;
+    const Term* t            = m_terms.data();
+    const int n              = int(m_terms.size());
+    double kx[kAutoMaxTerms] = {}, ky[kAutoMaxTerms] = {};
+    double Sx = 0, Sy = 0;
+    bool x_on = true, y_on = true;
+    for (int i = 0; i < n && (x_on || y_on); ++i) {
+        const double FX = kTwoPi * t[i].fx, FY = kTwoPi * t[i].fy;
+        // eq. 7's modulation θ2 = FX·z/2, k2 = (0, 0, FX/2), both series.
+        const glm::dvec3 k2(0.0, 0.0, FX / 2);
+        const std::complex<double> e2 = phasor(t[i].fx * (0.5 * p.z));
+        // Truncate's carrier past its cut-off stops the series (§5.3); every
+        // mode stops at a term whose weights are all 0.
+        auto series = [&](const glm::dvec3& kc, const glm::dvec3& k1, double c,
+                          double th1, double& kappa, bool& on) {
+            Sidebands sb {
+                glm::dot(kc, fp.a), glm::dot(kc, fp.b), glm::dot(k1, fp.a),
+                glm::dot(k1, fp.b), glm::dot(k2, fp.a), glm::dot(k2, fp.b),
+                phasor(c),          phasor(th1),        e2
+            };
+            if (m_params.aa == AAMode::Truncate
+                && weight_of_omega(m_params.aa, m_params.aa_cutoff, sb.u0, sb.v0)
+                       == 0) {
+                on = false;
+                return 0.0;
+            }
+            bool any = false;
+            double v = sideband_sum(*this, sb, N2, J2, kappa, any);
+            on       = any;
+            return v;
+        };
+        if (x_on)  // carrier along x, eq. 6's θ1 = FY·y/2 + φy along y
+            Sx += t[i].C
+                  * series({ FX, 0, 0 }, { 0, FY / 2, 0 },
+                           t[i].fx * p.x + t[i].psix,
+                           t[i].fy * (0.5 * p.y) + t[i].phiy, kx[i], x_on);
+        if (y_on)
+            Sy += t[i].C
+                  * series({ 0, FY, 0 }, { FX / 2, 0, 0 },
+                           t[i].fy * p.y + t[i].psiy,
+                           t[i].fx * (0.5 * p.x) + t[i].phix, ky[i], y_on);
+    }
+    if (removed)
+        *removed = removed_variance_of(kx, ky);
+    return clamp01(m_K * (Sx + m_T0) * (Sy + m_T0));  // eq. 3
+}
+
+
+
 double
 GardnerTexture::removed_variance(const Footprint& fp, bool three_d) const
 {
+    if (m_params.aa_phase == AAPhase::Sidebands
+        && m_params.aa != AAMode::None) {
+        double removed = 0;
+        eval_sidebands(glm::dvec3(0.0), three_d, fp, &removed);
+        return removed;
+    }
     if (m_params.aa_phase == AAPhase::Filter) {
         FilterWeights w;
         filter_weights(fp, three_d, w);
@@ -440,6 +588,9 @@ double
 GardnerTexture::eval_at(const glm::dvec3& p, bool three_d, const Footprint& fp,
                         double* removed) const
 {
+    // aa=none: every weight 1, the closed form of eq. 6/7 (below).
+    if (m_params.aa_phase == AAPhase::Sidebands && m_params.aa != AAMode::None)
+        return eval_sidebands(p, three_d, fp, removed);
     if (m_params.aa_phase == AAPhase::Filter) {
         FilterWeights w;
         filter_weights(fp, three_d, w);

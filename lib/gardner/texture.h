@@ -87,6 +87,12 @@ struct FilterWeights {
     int nx = 0, ny = 0;
 };
 
+/// `aa_phase=sidebands` (model.md §5.2, revision 3): the most sidebands
+/// per modulation and side, |n| <= kMaxSideband; J_n(β) below
+/// kSidebandJ is left out (far below 5.2's tolerance of 2e-4 in T).
+constexpr int kMaxSideband  = 30;
+constexpr double kSidebandJ = 1e-9;
+
 /// The instruction sets of the packet evaluator (GardnerTexture::eval2d_packet()),
 /// each a build of the same source: `Best` is the widest this CPU runs.
 enum class PacketIsa { Best, SSE2, AVX2, AVX512 };
@@ -157,6 +163,12 @@ public:
     /// `aa_phase=filter`: the carrier and modulation weights at `fp`.
     void filter_weights(const Footprint& fp, bool three_d,
                         FilterWeights& w) const;
+    /// `aa_phase=sidebands`: J_n(phase) for n in [-sidebands(), sidebands()],
+    /// at Jn()[n + kMaxSideband]; Jzn() likewise of zphase.
+    const double* Jn() const { return m_Jn + kMaxSideband; }
+    const double* Jzn() const { return m_Jzn + kMaxSideband; }
+    int sidebands() const { return m_N; }
+    int zsidebands() const { return m_Nz; }
     double J0() const { return m_J0; }    ///< J₀(phase), eq. 6's carrier
     double J0z() const { return m_J0z; }  ///< J₀(zphase), eq. 7's
 
@@ -183,7 +195,7 @@ public:
     /// eval2d(X[k], Y[k], fp[k], &removed[k]) (`removed` may be null).
     /// Equal to eval2d() bit for bit but under `aa=box` with `aa_phase=filter`,
     /// where it is within kPacketTolerance (`aa_phase=carson` takes the
-    /// plain path sample by sample).  A sample's value depends on the
+    /// plain path sample by sample, and so does `aa_phase=sidebands` for now).  A sample's value depends on the
     /// sample alone, not on n, its place in the arrays or the instruction
     /// set, so that tiles and threads cannot change a pixel.
     void eval2d_packet(const double* X, const double* Y, const Footprint* fp,
@@ -213,6 +225,9 @@ private:
     /// The same with `aa_phase=filter`'s weights.
     double eval_filtered(const glm::dvec3& p, bool three_d,
                          const FilterWeights& w) const;
+    /// `aa_phase=sidebands`: T and, with `removed`, σ² of model.md §5.5.
+    double eval_sidebands(const glm::dvec3& p, bool three_d,
+                          const Footprint& fp, double* removed) const;
     /// removed_variance() from weights already computed.
     double removed_variance_of(const FilterWeights& w, bool three_d) const;
     double removed_variance_of(const double* wx, int nx, const double* wy,
@@ -228,6 +243,9 @@ private:
     double m_K  = 1;
     double m_T0 = 0;
     double m_J0 = 1, m_J0z = 1;
+    double m_Jn[2 * kMaxSideband + 1]  = {};
+    double m_Jzn[2 * kMaxSideband + 1] = {};
+    int m_N = 0, m_Nz = 0;
 };
 
 }  // namespace gardner

@@ -130,7 +130,8 @@ TEST_CASE("Packet: equals the plain path under every aa mode and aa_phase",
           "[packet]")
 {
     TestRng rng(2024);
-    for (AAPhase phase : { AAPhase::Filter, AAPhase::Carson })
+    for (AAPhase phase :
+         { AAPhase::Filter, AAPhase::Carson, AAPhase::Sidebands })
         for (AAMode mode :
              { AAMode::None, AAMode::Truncate, AAMode::Fade, AAMode::Box })
             for (bool three_d : { false, true })
