@@ -54,7 +54,7 @@ namespace {
 
 PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
                      int width, int height, const Window& window,
-                     double aa_widen)
+                     double aa_widen, AARamp aa_ramp)
     : m_texture(texture)
     , m_T1(T1)
     , m_D(D)
@@ -81,6 +81,12 @@ PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
     } else {
         texture.weights(m_footprint, false, m_wx, &m_nx, m_wy, &m_ny);
     }
+    m_expect = aa_ramp == AARamp::Expect;
+    m_plain  = m_expect || texture.params().aa_phase == AAPhase::Sidebands;
+    if (m_expect)
+        m_s2 = texture.removed_variance(m_footprint, false);
+    if (aa_ramp != AARamp::Widen)
+        aa_widen = 0;
     Ramp ramp      = widen_ramp(Ramp { T1, T1, D }, aa_widen,
                            aa_widen > 0
                                     ? texture.removed_variance(m_footprint, false)
@@ -124,6 +130,8 @@ PlaneView::plain_T(int i, int j) const
 double
 PlaneView::plain_TR(int i, int j) const
 {
+    if (m_expect)
+        return ramp_expectation(plain_T(i, j), m_T1, m_D, m_s2);
     return translucency_plane(plain_T(i, j), m_T1, m_D);
 }
 
@@ -244,6 +252,10 @@ PlaneView::render(const PlaneColumns& cols, const PlaneRows& rows, int xbegin,
 {
     if (xend <= xbegin || yend <= ybegin)
         return;
+    if (m_plain) {
+        render_plain(xbegin, xend, ybegin, yend, T, TR, xstride, ystride);
+        return;
+    }
     const PlaneRowKernel row_kernel = row_kernel_of(m_isa);
     PlaneRowArgs r;
     r.sinA  = cols.sinA.data();
@@ -280,6 +292,24 @@ PlaneView::render(const PlaneColumns& cols, const PlaneRows& rows, int xbegin,
                        TR ? TR + at : nullptr, xstride);
         }
     }
+}
+
+void
+PlaneView::render_plain(int xbegin, int xend, int ybegin, int yend, float* T,
+                        float* TR, std::ptrdiff_t xstride,
+                        std::ptrdiff_t ystride) const
+{
+    for (int j = ybegin; j < yend; ++j)
+        for (int i = xbegin; i < xend; ++i) {
+            const std::ptrdiff_t at = std::ptrdiff_t(j - ybegin) * ystride
+                                      + std::ptrdiff_t(i - xbegin) * xstride;
+            const double t = plain_T(i, j);
+            if (T)
+                T[at] = float(t);
+            if (TR)
+                TR[at] = float(m_expect ? ramp_expectation(t, m_T1, m_D, m_s2)
+                                        : translucency_plane(t, m_T1, m_D));
+        }
 }
 
 }  // namespace gardner

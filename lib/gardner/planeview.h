@@ -60,9 +60,14 @@ class PlaneView {
 public:
     /// A `width` × `height` image of `window`.  `T1` is the resolved
     /// threshold (resolve_t1()) and `D` the range of eq. 9, widened by
-    /// `aa_widen` (shading.h, widen_ramp(); 0: eq. 9 as the model has it).
+    /// `aa_widen` (shading.h, widen_ramp(); 0: eq. 9 as the model has it)
+    /// under `aa_ramp=widen`; `aa_ramp=expect` is the ramp's expectation
+    /// (ramp_expectation(), model.md §5.5) and ignores `aa_widen`.
+    /// `aa_phase=sidebands` and `aa_ramp=expect` take the plain path at each
+    /// pixel for now.
     PlaneView(const GardnerTexture& texture, double T1, double D, int width,
-              int height, const Window& window, double aa_widen = 0);
+              int height, const Window& window, double aa_widen = 0,
+              AARamp aa_ramp = AARamp::Widen);
 
     /// model.md §8: x = x0 + (i + 0.5)·(x1 - x0)/W, y = y0 + (j + 0.5)·(y1 - y0)/H.
     double x_center(int i) const;
@@ -105,12 +110,20 @@ public:
     const GardnerTexture& texture() const { return m_texture; }
 
 private:
+    /// render() by the plain path, pixel by pixel.
+    void render_plain(int xbegin, int xend, int ybegin, int yend, float* T,
+                      float* TR, std::ptrdiff_t xstride,
+                      std::ptrdiff_t ystride) const;
+
     const GardnerTexture& m_texture;
     double m_T1, m_D;
     int m_width, m_height;
     Window m_window;
     Footprint m_footprint;
     bool m_filter = false;  ///< aa_phase=filter: m_wx, m_wy are carriers'
+    bool m_expect = false;  ///< aa_ramp=expect, with σ² = m_s2 (model.md §5.5)
+    bool m_plain = false;  ///< render() by plain_T() and plain_TR()
+    double m_s2  = 0;
     double m_gx[kAutoMaxTerms] = {}, m_gy[kAutoMaxTerms] = {};
     double m_wx[kAutoMaxTerms], m_wy[kAutoMaxTerms];
     int m_nx = 0, m_ny = 0;

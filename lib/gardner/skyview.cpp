@@ -58,11 +58,12 @@ intersect_sky_plane(const Camera& camera, double altitude, double px, double py)
 SkyView::SkyView(const GardnerTexture& texture, double T1, double D,
                  const Camera& camera, double altitude,
                  const ShadingParams& shading, const glm::dvec3& sun,
-                 double aa_widen)
+                 double aa_widen, AARamp aa_ramp)
     : m_texture(texture)
     , m_T1(T1)
     , m_D(D)
-    , m_aa_widen(aa_widen)
+    , m_aa_widen(aa_ramp == AARamp::Widen ? aa_widen : 0.0)
+    , m_expect(aa_ramp == AARamp::Expect)
     , m_camera(camera)
     , m_altitude(altitude)
     , m_shading(shading)
@@ -122,6 +123,8 @@ namespace {
 double
 SkyView::translucency_at(double t, double s2) const
 {
+    if (m_expect)
+        return ramp_expectation(t, m_T1, m_D, s2);  // model.md §5.5
     if (m_aa_widen > 0) {
         Ramp r = widen_ramp(Ramp { m_T1, m_T1, m_D }, m_aa_widen, s2);
         return translucency_plane(t, r.T1, r.D);
@@ -146,7 +149,8 @@ SkyView::render(int xbegin, int xend, int ybegin, int yend, float* T, float* TR,
         hits.find(m_altitude, xbegin, xend, j);
         m_texture.eval2d_packet(hits.X.data(), hits.Y.data(), hits.fp.data(),
                                 hits.n, t.data(),
-                                m_aa_widen > 0 ? s2.data() : nullptr);
+                                m_aa_widen > 0 || m_expect ? s2.data()
+                                                           : nullptr);
         const std::ptrdiff_t row = std::ptrdiff_t(j - ybegin) * ystride;
         // Pixels whose ray meets no plane: T = 0, TR = 1, I = 0.
         for (int i = 0; i < width; ++i) {
@@ -189,7 +193,8 @@ SkyView::render_plain(int xbegin, int xend, int ybegin, int yend, float* T,
                 // One evaluation of the weights for T and σ² (model.md §5.5).
                 double s2 = 0;
                 t         = m_texture.eval2d(hit->P.x, hit->P.y, hit->footprint,
-                                     m_aa_widen > 0 ? &s2 : nullptr);
+                                     m_aa_widen > 0 || m_expect ? &s2
+                                                                        : nullptr);
                 tr        = translucency_at(t, s2);
                 if (I)
                     in = shade_surface(m_shading, N, hit->V, m_sun, t);

@@ -37,13 +37,14 @@ class SkyView {
 public:
     /// `T1` is the resolved threshold (resolve_t1()), `D` the range of
     /// eq. 9, widened at each pixel's footprint by `aa_widen` (shading.h,
-    /// widen_ramp(); 0: eq. 9 as the model has it); `shading` and `sun`
-    /// (unit, towards the sun) give I.
+    /// widen_ramp(); 0: eq. 9 as the model has it) under `aa_ramp=widen`,
+    /// or TR the ramp's expectation under `aa_ramp=expect` (model.md §5.5);
+    /// `shading` and `sun` (unit, towards the sun) give I.
     SkyView(const GardnerTexture& texture, double T1, double D,
             const Camera& camera, double altitude,
             const ShadingParams& shading = ShadingParams(),
             const glm::dvec3& sun        = glm::dvec3(0.0, 0.0, 1.0),
-            double aa_widen              = 0);
+            double aa_widen = 0, AARamp aa_ramp = AARamp::Widen);
 
     /// T, TR and I (eq. 3, 9, 8) for pixels [xbegin, xend) × [ybegin,
     /// yend), strided as PlaneView::render(); any output may be null.
@@ -71,6 +72,7 @@ private:
 
     const GardnerTexture& m_texture;
     double m_T1, m_D, m_aa_widen;
+    bool m_expect;  ///< aa_ramp=expect
     Camera m_camera;
     double m_altitude;
     ShadingParams m_shading;

@@ -821,7 +821,8 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
         const gardner::PlaneView& view = m_tables.view(m, m_nlevels, [&] {
             return std::make_unique<gardner::PlaneView>(
                 *m_texture, m_T1, D, level_width(m), level_height(m),
-                r.resolved_window(), r.model.translucency.aa_widen);
+                r.resolved_window(), r.model.translucency.aa_widen,
+                r.model.translucency.aa_ramp);
         });
         constexpr int B                = gardner::PlaneView::kBlock;
         for (int y0 = ybegin; y0 < yend;) {
@@ -856,7 +857,8 @@ GardnerInput::render_band(int m, int xbegin, int xend, int ybegin, int yend,
                                                level_width(m), level_height(m));
         gardner::SkyView view(*m_texture, m_T1, D, *camera, r.sky.altitude,
                               r.model.shading, r.sun,
-                              r.model.translucency.aa_widen);
+                              r.model.translucency.aa_widen,
+                              r.model.translucency.aa_ramp);
         view.render(xbegin, xend, ybegin, yend, T.data(), TR.data(),
                     need_I ? I.data() : nullptr, 1, w);
     }

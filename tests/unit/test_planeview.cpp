@@ -252,7 +252,8 @@ TEST_CASE("PlaneView: render equals the plain path for every aa mode and "
           "seed",
           "[planeview]")
 {
-    for (AAPhase phase : { AAPhase::Carson, AAPhase::Filter })
+    for (AAPhase phase :
+         { AAPhase::Carson, AAPhase::Filter, AAPhase::Sidebands })
         for (AAMode mode :
              { AAMode::None, AAMode::Truncate, AAMode::Fade, AAMode::Box })
             for (uint64_t seed : { uint64_t(0), uint64_t(2), uint64_t(31337) })
@@ -583,5 +584,42 @@ TEST_CASE("PlaneView: every instruction set gives the same bits, in every "
             CAPTURE(packet_isa_name(isa));
             CHECK(same_bits(base, other));
         }
+    }
+}
+
+
+
+TEST_CASE("PlaneView: aa_ramp=expect is the ramp's expectation at the view's "
+          "sigma^2",
+          "[planeview]")
+{
+    // model.md §5.5 on the plane: s² = σ², the variance the weights removed
+    // at the view's footprint; aa_widen plays no part.
+    for (AAPhase phase : { AAPhase::Filter, AAPhase::Sidebands }) {
+        TextureParams p;
+        p.aa_phase         = phase;
+        p.seed             = 5;
+        GardnerTexture tex = *GardnerTexture::Create(p);
+        const int W = 23, H = 9;
+        PlaneView view(tex, 0.3, 0.25, W, H, Window { 0, 0, 12, 3 }, 12,
+                       AARamp::Expect);
+        std::vector<float> T(W * H), TR(W * H);
+        view.render(0, W, 0, H, T.data(), TR.data(), 1, W);
+        const double s2 = tex.removed_variance(view.footprint(), false);
+        REQUIRE(s2 > 1e-4);  // the footprint filters: the test can fail
+        double worst = 0, moved = 0;
+        for (int j = 0; j < H; ++j)
+            for (int i = 0; i < W; ++i) {
+                double t    = tex.eval2d(view.x_center(i), view.y_center(j),
+                                         view.footprint());
+                double want = ramp_expectation(t, 0.3, 0.25, s2);
+                worst       = std::max(worst, std::fabs(TR[j * W + i] - want));
+                moved       = std::max(moved,
+                                       std::fabs(want
+                                                 - translucency_plane(t, 0.3, 0.25)));
+            }
+        CAPTURE(aa_phase_name(phase));
+        CHECK(worst <= 1e-5);  // SPEC.md §5.7
+        CHECK(moved > 1e-3);
     }
 }

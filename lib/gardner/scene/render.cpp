@@ -82,7 +82,8 @@ Renderer::add_material(const ModelParams& p, const std::string& path,
     m.T1      = resolve_t1(p.texture, p.translucency);
     m.T2      = p.translucency.t2;
     m.D       = p.translucency.d;
-    m.widen   = p.translucency.aa_widen;
+    m.ramp    = p.translucency.aa_ramp;
+    m.widen   = m.ramp == AARamp::Widen ? p.translucency.aa_widen : 0.0;
     m_materials.push_back(std::move(m));
     return by_key[key] = int(m_materials.size()) - 1;
 }
@@ -378,6 +379,16 @@ Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
         if (o.rotated)
             turn_texture(o.tex_rot, o.ellipsoid.center(), P, dPdu, dPdv);
         s.g = o.limb.g(ray.o, ray.d);  // model.md §7.1
+        if (m_materials[s.material].ramp == AARamp::Expect) {
+            // model.md §5.5: g's change per pixel step, from the ray's
+            // differentials (central differences).
+            s.g_u = (o.limb.g(ray.o + ray.dodu, ray.d + ray.dddu)
+                     - o.limb.g(ray.o - ray.dodu, ray.d - ray.dddu))
+                    / 2;
+            s.g_v = (o.limb.g(ray.o + ray.dodv, ray.d + ray.dddv)
+                     - o.limb.g(ray.o - ray.dodv, ray.d - ray.dddv))
+                    / 2;
+        }
     }
     s.Pt   = P;
     s.dPdu = dPdu;
@@ -390,7 +401,13 @@ Renderer::translucency(const Hit& h, const Surface& s, double T,
                        double s2) const
 {
     const Material& m = m_materials[s.material];
-    Ramp ramp         = widen_ramp({ m.T1, m.T2, m.D }, m.widen, s2);
+    if (m.ramp == AARamp::Expect) {  // model.md §5.5
+        if (h.object < 0)
+            return ramp_expectation(T, m.T1, m.D, s2);
+        return ramp_expectation(T, m.T1 + (m.T2 - m.T1) * (1 - s.g), m.D,
+                                ramp_variance(s2, m.T1, m.T2, s.g_u, s.g_v));
+    }
+    Ramp ramp = widen_ramp({ m.T1, m.T2, m.D }, m.widen, s2);
     if (h.object < 0)
         return translucency_plane(T, ramp.T1, ramp.D);                // eq. 9
     return translucency_ellipsoid(T, s.g, ramp.T1, ramp.T2, ramp.D);  // eq. 11

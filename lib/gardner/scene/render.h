@@ -197,7 +197,13 @@ private:
         std::optional<GardnerTexture> texture;
         ShadingParams shading;
         double T1 = 0, T2 = 0, D = 1;
-        double widen = 0;  ///< aa_widen: k of widen_ramp()
+        double widen = 0;  ///< aa_widen: k of widen_ramp(), 0 unless Widen
+        AARamp ramp  = AARamp::Widen;  ///< model.md §5.5
+        /// Whether T's evaluation gives the removed variance σ².
+        bool wants_sigma2() const
+        {
+            return widen > 0 || ramp == AARamp::Expect;
+        }
     };
     struct Object {  ///< a visible ellipsoid
         Ellipsoid ellipsoid;
@@ -237,7 +243,8 @@ private:
         glm::dvec3 Pt { 0.0 };  ///< the texture's point (planes: Pt.x, Pt.y)
         glm::dvec3 dPdu { 0.0 }, dPdv { 0.0 };  ///< Pt's, per sample step
         Footprint fp;
-        double g     = 1;  ///< ellipsoids: the limb value (model.md §7.1)
+        double g   = 1;  ///< ellipsoids: the limb value (model.md §7.1)
+        double g_u = 0, g_v = 0;  ///< g per pixel step, for aa_ramp=expect
         double sun   = 1;  ///< shadow_density's transmittance of the sunlight
         int material = 0;
         bool three_d = false;  ///< eval3d (ellipsoids) or eval2d (planes)

@@ -80,7 +80,7 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
         } else {
             const Material& m = m_materials[sf.material];
             double s2 = 0;  // σ² from the same weights as T (model.md §5.5)
-            double* removed = m.widen > 0 ? &s2 : nullptr;
+            double* removed = m.wants_sigma2() ? &s2 : nullptr;
             T               = sf.three_d
                                   ? m.texture->eval3d(sf.Pt, sf.fp, removed)
                                   : m.texture->eval2d(sf.Pt.x, sf.Pt.y, sf.fp, removed);
@@ -224,7 +224,7 @@ Renderer::shade_samples(const SurfaceShader* shader, Scratch& scr,
                                 q.dPdu.data(), q.dPdv.data(), q.g.data(),
                                 q.T.data(), q.TR.data() });
             } else {
-                double* removed = m.widen > 0 ? q.s2.data() : nullptr;
+                double* removed = m.wants_sigma2() ? q.s2.data() : nullptr;
                 if (three_d)
                     m.texture->eval3d_packet(q.P.data(), q.fp.data(), count,
                                              q.T.data(), removed);
