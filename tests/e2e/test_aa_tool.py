@@ -46,7 +46,7 @@ SMALL = ["-q", "--res", "48x32", "--ref", "4", "--zoom-res", "24x24",
          "--zoom-frames", "3", "--frames", "3", "--frame-res", "24x16",
          "--frame-ref", "2", "--time", "0"]
 MODES = ["none", "truncate", "fade", "box", "truncate r1", "fade r1",
-         "box r1", "box+erf", "none 4x4"]
+         "box r1", "box r3", "box+erf", "none 4x4"]
 SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids")
 TS_MODES = ["ts trilinear", "ts aniso"]
 
@@ -130,12 +130,13 @@ t.check("the zoom frames are stacked top to bottom (24 x 3*24)",
 # What the plug-in serves
 # --------------------------------------------------------------------------
 # The model's rows take the defaults (revision 2); the r1 rows are revision
-# 1's keys (model.md §5.6).
+# 1's keys, box r3 revision 3's (model.md §5.6).
 PLUGIN_KEYS = {"none": "aa=none", "truncate": "aa=truncate", "fade": "aa=fade",
                "box": "aa=box",
                "truncate r1": "aa=truncate:aa_phase=carson:aa_widen=0",
                "fade r1": "aa=fade:aa_cutoff=0.5:aa_phase=carson:aa_widen=0",
-               "box r1": "aa=box:aa_phase=carson:aa_widen=0"}
+               "box r1": "aa=box:aa_phase=carson:aa_widen=0",
+               "box r3": "aa=box:aa_phase=sidebands:aa_ramp=expect"}
 for mode, keys in PLUGIN_KEYS.items():
     mine = channels(os.path.join(out1, "sky_%s.exr" % stem(mode)))
     name = ("gardner:res=48x32:view=sky:altitude=2:pitch=10:fov=40:seed=3:"

@@ -244,6 +244,10 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
          "no rows truncate r1, fade r1, box r1 (model.md §5's first "
          "revision: aa_phase=carson, aa_widen=0, fade over q*pi/2..q*pi)",
          o.revision1, false);
+    flag("--no-revision-3",
+         "no row box r3 (model.md §5's third revision, opt-in: "
+         "aa_phase=sidebands, aa_ramp=expect)",
+         o.revision3, false);
     flag("--no-erf",
          "no row box+erf (box with TR the expectation of eq. 9/11's ramp "
          "over a normal T of the removed variance, instead of aa_widen's "

@@ -21,17 +21,7 @@ namespace gardner::aa {
 double
 ramp_expectation(double mu, double thr, double D, double s2)
 {
-    if (!(s2 > 0))
-        return std::clamp(1 - (mu - thr) / D, 0.0, 1.0);  // eq. 9 / 11
-    const double s = std::sqrt(s2);
-    auto G         = [](double z) {
-        constexpr double kInvSqrt2   = 0.70710678118654752440;
-        constexpr double kInvSqrt2Pi = 0.39894228040143267794;
-        return z * 0.5 * std::erfc(-z * kInvSqrt2)
-               + kInvSqrt2Pi * std::exp(-0.5 * z * z);
-    };
-    double e = s / D * (G((thr + D - mu) / s) - G((thr - mu) / s));
-    return std::clamp(e, 0.0, 1.0);
+    return gardner::ramp_expectation(mu, thr, D, s2);  // model.md §5.5
 }
 
 double

@@ -213,6 +213,21 @@ make_setup(const Options& o, Setup& setup, std::string* error)
                                                 setup.tr, Widen { false, 0 }));
         }
     }
+    if (o.revision3) {
+        // model.md §5.6: revision 3 is aa_phase=sidebands with
+        // aa_ramp=expect.  Through the shader hook, which passes g but not
+        // its change per pixel step, so on ellipsoids s² is σ² alone.
+        TextureParams tp                = o.model.texture;
+        tp.aa                           = AAMode::Box;
+        tp.aa_phase                     = AAPhase::Sidebands;
+        std::optional<GardnerTexture> t = GardnerTexture::Create(tp, error);
+        if (!t)
+            return false;
+        setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
+        add("box r3",
+            std::make_unique<GardnerShader>(*setup.revision1.back(), setup.tr,
+                                            Widen { true, 1.0, true }));
+    }
     if (o.expect_row) {
         // The experiment of docs/aa.md: box with TR the expectation of
         // eq. 9/11's ramp over a normal T of the removed variance

@@ -60,7 +60,7 @@ struct Setup {
     std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> ts {
         nullptr, [](OIIO::TextureSystem* t) { OIIO::TextureSystem::destroy(t); }
     };
-    std::vector<std::unique_ptr<GardnerTexture>> revision1;  ///< r1 rows'
+    std::vector<std::unique_ptr<GardnerTexture>> revision1;  ///< r1, r3 rows'
     std::vector<std::unique_ptr<Shader>> shaders;
     std::vector<Variant> variants;  ///< the table's rows after the reference
     const Shader* none = nullptr;   ///< aa=none, for the references
