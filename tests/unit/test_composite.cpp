@@ -556,3 +556,30 @@ TEST_CASE("the packet render equals the per-sample render within "
         CHECK(shaded > plain.size() / 2);  // the scene is not empty
     }
 }
+
+TEST_CASE("revision 3's keys: the packet render equals the per-sample render, "
+          "and aa_ramp=expect changes the translucency",
+          "[composite]")
+{
+    // aa_phase=sidebands takes the per-sample path in packets, so the two
+    // renders agree bit for bit; aa_ramp=expect (model.md §5.5, with g's
+    // change per pixel step on the ellipsoids) is not aa_ramp=widen's.
+    const char* r3 = R"(, "aa_phase": "sidebands", "aa_ramp": "expect")";
+    auto r         = make_renderer(look_scene(48, 30, r3));
+    PixelBuffer packets, plain;
+    render_both(*r, 1, 2, packets, plain);
+    size_t differ = 0;
+    for (size_t k = 0; k < plain.size(); ++k)
+        differ += std::memcmp(&packets[k], &plain[k], sizeof(float)) != 0;
+    CHECK(differ == 0);
+    auto widen = make_renderer(
+        look_scene(48, 30, R"(, "aa_phase": "sidebands", "aa_ramp": "widen")"));
+    PixelBuffer other;
+    RenderOptions o;
+    widen->render(o, other);
+    REQUIRE(other.size() == plain.size());
+    double moved = 0;
+    for (size_t k = 0; k < plain.size(); ++k)
+        moved = std::max(moved, double(std::fabs(other[k] - plain[k])));
+    CHECK(moved > 1e-3);
+}
