@@ -619,7 +619,7 @@ TEST_CASE("PlaneView: aa_ramp=expect is the ramp's expectation at the view's "
                                                  - translucency_plane(t, 0.3, 0.25)));
             }
         CAPTURE(aa_phase_name(phase));
-        CHECK(worst <= 1e-5);  // SPEC.md §5.7
+        CHECK(worst <= 1e-5);  // revision 3: evaluators agree to 1e-5
         CHECK(moved > 1e-3);
     }
 }

@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// Revision 3 of model.md §5 (SPEC.md §5.2, 5.5, 5.6): `aa_phase=sidebands`
+// Revision 3 of model.md §5 (§5.2 and 5.5): `aa_phase=sidebands`
 // against an independent long-double evaluation of the sideband sum with
 // |n|, |m| <= 30 (its own Bessel series, its own weights and stopping
 // rule), on random samples with rotated and sheared parallelograms, 2-D
@@ -28,7 +28,7 @@ namespace {
 
 using LD              = long double;
 constexpr LD kPiL     = 3.141592653589793238462643383279502884L;
-constexpr int kRefMax = 30;  // SPEC.md §5.2: the tests' |n|, |m| <= 30
+constexpr int kRefMax = 30;  // model.md §5.2: the tests' |n|, |m| <= 30
 
 /// J_n(β) by its power series Σ_k (-1)^k (β/2)^(2k+n) / (k!(n+k)!), n >= 0.
 LD
@@ -66,7 +66,7 @@ sinc_l(LD v)
     return std::fabs(v) < 1e-12L ? 1.0L - v * v / 6 : std::sin(v) / v;
 }
 
-/// SPEC.md §5.3's weight of one sinusoid of pixel-space frequency (wu, wv).
+/// model.md §5.3's weight of one sinusoid of pixel-space frequency (wu, wv).
 LD
 weight_l(AAMode mode, LD q, LD wu, LD wv)
 {
@@ -88,7 +88,7 @@ struct Reference {
     LD T, sigma2;
 };
 
-/// T and σ² of SPEC.md §5.2 and 5.5 for aa_phase=sidebands, in long double.
+/// T and σ² of model.md §5.2 and 5.5 for aa_phase=sidebands, in long double.
 Reference
 reference(const GardnerTexture& tex, const glm::dvec3& P, const Footprint& fp,
           bool three_d)
@@ -224,7 +224,7 @@ TEST_CASE("Sidebands: T and sigma^2 match a long-double evaluation, 2-D and 3-D"
                     Reference r  = reference(tex, P, fp, three_d);
                     CAPTURE(aa_mode_name(mode), three_d, k, j, T, double(r.T),
                             s2, double(r.sigma2));
-                    // SPEC.md §5.2's tolerance; σ² to the same order.
+                    // model.md §5.2's tolerance; σ² to the same order.
                     CHECK(std::fabs(T - double(r.T)) <= 2e-4);
                     CHECK(std::fabs(s2 - double(r.sigma2)) <= 2e-4);
                     worst_T  = std::max(worst_T, std::fabs(T - double(r.T)));
@@ -311,7 +311,8 @@ TEST_CASE("Sidebands: the packet path equals the per-sample path",
                     double t  = three_d ? tex.eval3d(P[j], fp[j], &s2)
                                         : tex.eval2d(P[j].x, P[j].y, fp[j], &s2);
                     CAPTURE(three_d, k, j, packet_isa_name(isa));
-                    CHECK(std::fabs(T[j] - t) <= 1e-5);  // SPEC.md §5.7
+                    CHECK(std::fabs(T[j] - t)
+                          <= 1e-5);  // revision 3: evaluators agree to 1e-5
                     CHECK(std::fabs(R[j] - s2) <= 1e-5);
                 }
             }
@@ -323,7 +324,7 @@ TEST_CASE("Sidebands: the packet path equals the per-sample path",
 TEST_CASE("Ramp expectation: matches a numerical integral of the ramp",
           "[sidebands]")
 {
-    // SPEC.md §5.6: E[1 - clamp((X - τ)/D, 0, 1)], X ~ N(T, s²), by the
+    // model.md §5.5: E[1 - clamp((X - τ)/D, 0, 1)], X ~ N(T, s²), by the
     // midpoint rule over ±12 s.
     auto integral = [](double T, double thr, double D, double s2) {
         const double s = std::sqrt(s2);
