@@ -52,6 +52,7 @@ DEFAULTS = {
     "aa_cutoff": 1.0,
     "aa_widen": 12.0,
     "aa_phase": "filter",
+    "aa_ramp": "widen",
     # model.md §7
     "t1": 0.25,
     "d": 0.25,
@@ -225,6 +226,8 @@ class Model:
         shape = np.broadcast(x, y).shape
         Sx = np.zeros(shape)
         Sy = np.zeros(shape)
+        if self.p["aa_phase"] == "sidebands" and self.p["aa"] != "none":
+            return self.sideband_series(x, y, dx, dy, a, b)[:2]
         if self.p["aa_phase"] == "filter":
             # Jacobi-Anger: sin(a + b sin t) keeps its carrier J0(b) sin a
             # where the modulation is filtered: wc C [g sin(a + P) +
@@ -250,6 +253,43 @@ class Model:
             PY = phase * np.sin(t.FX * x / 2 + t.phix)          # eq. 6
             Sy = Sy + w * t.C * np.sin(t.FY * y + PY + t.psiy)
         return Sx, Sy
+
+    def sideband_series(self, x, y, dx, dy, a=None, b=None):
+        """aa_phase=sidebands (2-D, model.md §5.2): (Sx, Sy, kx, ky), each
+        term the sum over |n| <= 30 of J_n(phase) w(k_c + n k_1)
+        sin(c + n theta), and kappa = sum J_n^2 w^2 its kept power (§5.5);
+        a series stops at its first term whose weights are all 0
+        (truncate: whose carrier's is)."""
+        if a is None:
+            a, b = (dx, 0.0), (0.0, dy)
+        phase = self.p["phase"]
+        J = {n: bessel_j(n, phase) for n in range(-SIDEBANDS, SIDEBANDS + 1)}
+        shape = np.broadcast(x, y).shape
+        out = []
+        for axis in (0, 1):
+            S, kappas = np.zeros(shape), []
+            for t in self.terms:
+                if axis == 0:   # carrier (FX, 0), theta = FY y/2 + phiy
+                    kc, k1 = (t.FX, 0.0), (0.0, t.FY / 2)
+                    c, th = t.FX * x + t.psix, t.FY * y / 2 + t.phiy
+                else:
+                    kc, k1 = (0.0, t.FY), (t.FX / 2, 0.0)
+                    c, th = t.FY * y + t.psiy, t.FX * x / 2 + t.phix
+                if (self.p["aa"] == "truncate"
+                        and self.weight_of(kc, a, b) == 0):
+                    break
+                term, kappa = np.zeros(shape), 0.0
+                for n, j in J.items():
+                    w = self.weight_of((kc[0] + n * k1[0], kc[1] + n * k1[1]),
+                                       a, b)
+                    term = term + j * w * np.sin(c + n * th)
+                    kappa += j * j * w * w
+                if kappa == 0:
+                    break
+                S = S + t.C * term
+                kappas.append(kappa)
+            out.append((S, kappas))
+        return out[0][0], out[1][0], out[0][1], out[1][1]
 
     def filter_weights(self, dx, dy, a=None, b=None):
         """aa_phase=filter (2-D, model.md §5.2): per term (carrier weight,
@@ -283,7 +323,9 @@ class Model:
         Ry, and kept ones Vx = sum C^2 wx^2/2, Vy, the variance of
         K (Sx + T0)(Sy + T0)'s removed part is
         K^2 ((T0^2 + Vy) Rx + (T0^2 + Vx) Ry + Rx Ry)."""
-        if self.p["aa_phase"] == "filter":
+        if self.p["aa_phase"] == "sidebands" and self.p["aa"] != "none":
+            kx, ky = self.sideband_series(0.0, 0.0, dx, dy, a, b)[2:]
+        elif self.p["aa_phase"] == "filter":
             # The carrier keeps J0^2 of the power, the sidebands 1 - J0^2.
             J2 = bessel_j0(self.p["phase"]) ** 2
             fx, fy = self.filter_weights(dx, dy, a, b)
@@ -312,11 +354,46 @@ class Model:
         """eq. 9 with D widened by aa_widen (model.md §5.5) at the
         footprint: D' = sqrt(D^2 + k sigma^2) about the midpoint T1 + D/2."""
         D, k = self.p["d"], self.p["aa_widen"]
+        if self.p["aa_ramp"] == "expect":
+            return ramp_expectation(T, T1, D,
+                                    self.removed_variance(dx, dy, a, b))
+        if self.p["aa_ramp"] == "none":
+            return translucency(T, T1, D)
         if k > 0:
             Dw = math.sqrt(D * D + k * self.removed_variance(dx, dy, a, b))
             return np.clip(0.5 - (np.asarray(T, dtype=np.float64) - T1
                                   - D / 2) / Dw, 0.0, 1.0)
         return translucency(T, T1, D)
+
+
+SIDEBANDS = 30  # model.md §5.2: |n| <= 30
+
+
+def bessel_j(n, x):
+    """J_n(x) = sum_k (-1)^k (x/2)^(2k+|n|) / (k! (|n|+k)!), and
+    J_-n = (-1)^n J_n."""
+    m = abs(n)
+    term = (x / 2.0) ** m / math.factorial(m)
+    total = term
+    for k in range(1, 80):
+        term *= -(x / 2.0) ** 2 / (k * (m + k))
+        total += term
+    return -total if n < 0 and m % 2 else total
+
+
+def ramp_expectation(T, thr, D, s2):
+    """aa_ramp=expect (model.md §5.5): 1 - (s/D)(G((T - thr)/s) -
+    G((T - thr - D)/s)), G(z) = z Phi(z) + phi(z); s = 0 is eq. 9."""
+    if not s2 > 0:
+        return translucency(T, thr, D)
+    s = math.sqrt(s2)
+    erfc = np.frompyfunc(math.erfc, 1, 1)
+
+    def G(z):
+        Phi = 0.5 * erfc(-z / math.sqrt(2.0)).astype(np.float64)
+        return z * Phi + np.exp(-0.5 * z * z) / math.sqrt(2.0 * math.pi)
+    z = (np.asarray(T, dtype=np.float64) - thr) / s
+    return np.clip(1.0 - (s / D) * (G(z) - G(z - D / s)), 0.0, 1.0)
 
 
 def bessel_j0(x):
@@ -394,7 +471,7 @@ def parse_name(name):
             window = tuple(float(c) for c in v.split(","))
         elif k in ("offset", "wind"):
             params[k] = tuple(float(c) for c in v.split(","))
-        elif k in ("aa", "aa_phase"):
+        elif k in ("aa", "aa_phase", "aa_ramp"):
             params[k] = v
         elif k in ("terms", "t0") and v == "auto":
             params[k] = "auto"

@@ -188,6 +188,14 @@ more = [
     "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=carson:aa_widen=12",
     "gardner:res=128x64:window=0,0,24,12:aa=truncate:aa_phase=carson"
     ":aa_widen=0:seed=3",
+    # Revision 3 (opt-in): every sideband filtered by its own wave vector,
+    # and TR as the ramp's expectation (model.md §5.2, 5.5).
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=sidebands:seed=3"
+    ":aa_ramp=expect",
+    "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=sidebands"
+    ":phase=2.5:aa_ramp=none",
+    "gardner:res=96x48:window=0,0,40,20:aa=truncate:aa_phase=sidebands"
+    ":terms=auto:aa_ramp=expect:seed=5",
     # model.md §4: time with wind translates, evolve changes the psi phases.
     "gardner:res=256x128:time=2:wind=0.3,-0.1,0",
     "gardner:res=256x128:seed=7:time=2:evolve=0.7",
@@ -219,6 +227,13 @@ ev = spec.image_for_name("gardner:res=256x128:seed=7:time=2:evolve=0.7")[0]
 ev0 = spec.image_for_name("gardner:res=256x128:seed=7")[0]
 t.check("control: evolve changes the model model",
         e2e.max_abs(ev, ev0) > 10 * TOL)
+r3 = "gardner:res=128x64:window=0,0,24,12:aa=box:seed=3"
+sb = spec.image_for_name(r3 + ":aa_phase=sidebands:aa_ramp=expect")
+fl = spec.image_for_name(r3 + ":aa_phase=sidebands")
+t.check("control: aa_phase=sidebands's T is not aa_phase=filter's",
+        e2e.max_abs(sb[0], spec.image_for_name(r3)[0]) > 10 * TOL)
+t.check("control: aa_ramp=expect's TR is not aa_ramp=widen's",
+        e2e.max_abs(sb[1], fl[1]) > 10 * TOL)
 t.check("control: time alone changes nothing in the model model",
         e2e.max_abs(spec.image_for_name("gardner:res=256x128:time=4")[0],
                     ref0) == 0)
