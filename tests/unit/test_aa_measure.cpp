@@ -154,8 +154,8 @@ TEST_CASE("aa run: the figures do not depend on the thread count", "[aa]")
     auto quiet = [](const std::string&) {};
     REQUIRE(run(o1, quiet, nullptr, r1, f));
     REQUIRE(run(o2, quiet, nullptr, r2, f));
-    // Per scene: the reference, the four modes, box+erf and none 4x4.
-    REQUIRE(r1.rows.size() == 2 * 7);
+    // Per scene: the reference, the four modes, box r3, box+erf and none 4x4.
+    REQUIRE(r1.rows.size() == 2 * 8);
     REQUIRE(r2.rows.size() == r1.rows.size());
     for (size_t k = 0; k < r1.rows.size(); ++k) {
         const Row &a = r1.rows[k], &b = r2.rows[k];
