@@ -42,8 +42,8 @@ namespace {
         return 1.0;
     }
 
-    /// model.md §5.1, §5.3: the weight of the sinusoid of angular frequency k
-    /// over the parallelogram spanned by a and b.
+    /// model.md §5.3: the weight of a sinusoid of pixel-space frequency
+    /// (ω_u, ω_v).
     inline double weight_of_omega(AAMode mode, double q, double wu, double wv)
     {
         double rho = std::max(std::fabs(wu), std::fabs(wv));
@@ -55,6 +55,8 @@ namespace {
         return rho < kTwoPi * q ? sinc(wu / 2) * sinc(wv / 2) : 0.0;
     }
 
+    /// model.md §5.1, §5.3: the weight of the sinusoid of angular frequency k
+    /// over the parallelogram spanned by a and b.
     inline double weight(AAMode mode, double q, const glm::dvec3& k,
                          const Footprint& fp)
     {
@@ -136,6 +138,7 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
     // aa_phase=filter's carriers (libstdc++'s C++17 special functions).
     tex.m_J0  = std::cyl_bessel_j(0.0, params.phase);
     tex.m_J0z = std::cyl_bessel_j(0.0, params.zphase);
+    tex.m_K   = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
     // aa_phase=sidebands: J_n up to the last that is not negligible, and
     // J_-n = (-1)^n J_n.
     auto bessels = [](double beta, double* J, int& N) {
@@ -150,7 +153,6 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
     };
     bessels(params.phase, tex.m_Jn, tex.m_N);
     bessels(params.zphase, tex.m_Jzn, tex.m_Nz);
-    tex.m_K = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
     // Each value is in range alone, but their products may not be: the
     // highest term's frequency fx·lacunarity^(n-1) and the amplitudes'
     // sum must stay finite, and K positive.
