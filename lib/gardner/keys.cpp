@@ -55,9 +55,10 @@ namespace {
                        "weighting mode (§5.3)"),
             real_key(m, "aa_cutoff", kPositive, "1", nullptr,
                      "q, scales the cut-off (§5.3)"),
-            with_expected(choice_key(m, "aa_phase", "filter", "filter, carson",
+            with_expected(choice_key(m, "aa_phase", "filter",
+                                     "filter, carson, sidebands",
                                      "filtering of the phase modulation (§5.2)"),
-                          "filter or carson (model.md §5.2)"),
+                          "filter, carson or sidebands (model.md §5.2)"),
             // model.md §6: shading, eq. 8.
             real_key(m, "ambient", kUnit, "0.5", nullptr, "ambient reflection"),
             real_key(m, "texmix", kUnit, "0.4", nullptr,
@@ -77,6 +78,10 @@ namespace {
                      "fraction of the plane not fully transparent; `unset`"),
             real_key(m, "aa_widen", kNonNegative, "12", nullptr,
                      "widening of the translucency ramp (§5.5)"),
+            with_expected(choice_key(m, "aa_ramp", "widen",
+                                     "expect, widen, none",
+                                     "translucency of the filtered T (§5.5)"),
+                          "expect, widen or none (model.md §5.5)"),
 
         };
     }
@@ -223,8 +228,8 @@ register_key_table(const KeyTable& table, int order)
 const KeyTable&
 model_key_table()
 {
-    static const KeyTable& table = register_key_table(
-        *new KeyTable(model_keys()), kModelKeys);
+    static const KeyTable& table
+        = register_key_table(*new KeyTable(model_keys()), kModelKeys);
     return table;
 }
 
