@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-// gardner-aa's scenes (tools/gardner-aa/scenes.h): a row of samples
+// gardner-aa's setups (tools/gardner-aa/setups.h): a row of samples
 // (View::sample_row(), one Shader batch call) gives every sample what
 // sample() gives it alone, whatever the row's length and order, and the
 // packet evaluator behind GardnerShader's batches stays within
