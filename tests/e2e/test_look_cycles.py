@@ -76,8 +76,13 @@ if os.path.isfile(EXPORT):
              "--res 64x18: the .pov's camera has aspect 1.778"),
             ([bad, t.path("x.exr"), "--res", "32x18"],
              "not a scene gardner-povray wrote")):
-        r = e2e.run(["blender", "-b", "--factory-startup", "--python",
-                     CYCLES, "--"] + args, timeout=120)
+        saved = os.environ.pop("LD_PRELOAD", None)  # blender is not ours
+        try:
+            r = e2e.run(["blender", "-b", "--factory-startup", "--python",
+                         CYCLES, "--"] + args, timeout=120)
+        finally:
+            if saved is not None:
+                os.environ["LD_PRELOAD"] = saved
         t.check("cycles.py refuses %s: '%s'" % (" ".join(args[2:]), words),
                 r.rc != 0 and ("cycles.py: " + words) in r.err + r.out
                 and not os.path.exists(t.path("x.exr")), r)

@@ -123,8 +123,12 @@ def cycles_render(build, scene_path, layer, res, sigma, samples, bounces,
         with open(done) as f:
             if f.read() == text:
                 return pov, exr, float("nan")
+    # Blender is no program of ours: a sanitizer build's preloaded runtime
+    # (which our instrumented programs need) is kept out of it.
+    env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
     run(["blender", "-b", "--factory-startup", "--python",
-         os.path.join(HERE, "cycles.py"), "--", pov, exr] + args, cwd=work)
+         os.path.join(HERE, "cycles.py"), "--", pov, exr] + args, cwd=work,
+        env=env)
     with open(done, "w") as f:
         f.write(text)
     return pov, exr, time.monotonic() - t0
