@@ -22,6 +22,7 @@ shows (test_api_page holds the page's code to the client's):
 and the shared build really loads the installed libgardner.so.0.
 """
 
+import json
 import os
 import re
 import subprocess
@@ -78,15 +79,16 @@ for kind, static in (("shared", "OFF"), ("static", "ON")):
          "-DGARDNER_CLIENT_STATIC=" + static],
         "find_package(gardner) configures the client (%s)" % kind)
     run(["cmake", "--build", build], "the client builds against "
-        "gardner::%s" % ("gardner_static" if static == "ON" else "gardner"))
+        "gardner::%s" % ("scene_static" if static == "ON" else "scene"))
     clients["cmake, " + kind] = os.path.join(build, "client")
 
 env = dict(os.environ, PKG_CONFIG_PATH=os.path.join(libdir, "pkgconfig"))
-flags = run(["pkg-config", "--cflags", "--libs", "gardner"],
-            "pkg-config --cflags --libs gardner", env=env).stdout.split()
+flags = run(["pkg-config", "--cflags", "--libs", "gardner-scene"],
+            "pkg-config --cflags --libs gardner-scene", env=env).stdout.split()
 t.check("pkg-config names the installed include and lib folders",
         "-I" + os.path.join(prefix, "include") in flags
-        and "-L" + libdir in flags and "-lgardner" in flags, flags)
+        and "-L" + libdir in flags and "-lgardner" in flags
+        and "-lgardner_scene" in flags, flags)
 exe = t.path("client-pkgconfig")
 run([compiler, os.path.join(CLIENT, "client.cpp"), "-o", exe] + flags
     + sanitize + ["-Wl,-rpath," + libdir],
@@ -171,4 +173,45 @@ r = subprocess.run([clients["pkg-config"], "gain=2", "0", "0"],
                    capture_output=True, text=True)
 t.check("the client reports the library's own error for a bad key",
         r.returncode == 1 and "key 'gain'" in r.stderr, r.stderr)
+# A scene through the installed scene library: the client's pixels are
+# gardner-composite's (the same renderer, float EXR).
+scene = {
+    "camera": {"position": [0, 0, 0], "heading": 0, "pitch": 20,
+               "vfov": 50, "resolution": [24, 16]},
+    "sun": {"azimuth": 30, "elevation": 40},
+    "background": {"color": [0.1, 0.2, 0.3]},
+    "layers": [
+        {"name": "sky", "type": "plane", "altitude": 3, "seed": 2},
+        {"name": "cloud", "type": "ellipsoids", "seed": 5, "shadow_density": 0.5,
+         "ellipsoids": [{"center": [0, 6, 2], "radii": [1.5, 1, 0.8]},
+                        {"center": [1, 6.5, 2.3], "radii": [1, 1, 0.7]}]}]}
+scene_path = t.path("scene.json")
+with open(scene_path, "w") as f:
+    json.dump(scene, f)
+exr = t.path("scene.exr")
+run([os.path.join(BUILD, "tools", "gardner-composite", "gardner-composite"),
+     scene_path, "--type", "float", "-o", exr],
+    "gardner-composite renders the client's scene")
+img = gardner_e2e.read_image(exr)
+for name, exe in sorted(clients.items()):
+    got, want = [], []
+    for (i, j) in ((12, 8), (3, 2), (20, 13)):
+        r = subprocess.run([exe, "--scene", scene_path, str(i), str(j)],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            t.check("%s client: --scene runs" % name, False, r.stderr)
+            break
+        got.append([float(v) for v in r.stdout.split()])
+        want.append([float(img.channel(c)[j, i]) for c in "RGBA"])
+    else:
+        t.check_close("%s client: a scene's pixels equal gardner-composite's"
+                      % name, got, want, 1e-6)
+        t.check("%s client: the scene shows a cloud (A > 0 at the centre)"
+                % name, got[0][3] > 0, got)
+r = subprocess.run([clients["pkg-config"], "--scene", t.path("none.json"),
+                    "0", "0"], capture_output=True, text=True)
+t.check("the client reports the scene library's error for a missing file",
+        r.returncode == 1 and "none.json" in r.stderr
+        and "cannot read the scene file" in r.stderr, r.stderr)
+
 t.finish()

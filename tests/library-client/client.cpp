@@ -13,18 +13,24 @@
 //   client --plane WxH [key=value ...]
 //       a W x H plane view of the window 0,0,W/H,1 (model.md §8), as the
 //       plug-in's default: "W H", then "T TR" per pixel, row by row
+//   client --scene SCENE.json I J
+//       pixel (I, J) of a scene rendered by the scene library, as
+//       gardner-composite renders it: "R G B A"
 //   client --version
 //       the library's gardner::version()
 //
 // Every value is printed with 17 digits; the keys are model keys.
 #include <gardner/params.h>
 #include <gardner/planeview.h>
+#include <gardner/scene/render.h>
+#include <gardner/scene/scene.h>
 #include <gardner/shading.h>
 #include <gardner/texture.h>
 #include <gardner/version.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -114,8 +120,34 @@ print_plane(const gardner::GardnerTexture& tex,
 }
 
 // [api.md scene]
-// To come: a scene rendered through the scene library (lib/gardner/scene/),
-// as gardner-composite renders it.
+// A scene file rendered as gardner-composite renders it, by the scene
+// library (gardner::scene, headers gardner/scene/): one pixel's R, G, B, A.
+bool
+print_scene_pixel(const char* path, int i, int j)
+{
+    gardner::scene::Scene scene;
+    std::string error = gardner::scene::load_scene_file(path, scene);
+    std::unique_ptr<gardner::scene::Renderer> renderer;
+    if (error.empty()) {
+        // A colour background, premultiplied (a plate or a gradient in a
+        // colour space is the program's to convert).
+        gardner::scene::Background background;
+        const glm::dvec4& c = scene.background.color;
+        background.color    = glm::dvec4(glm::dvec3(c) * c.a, c.a);
+        renderer = gardner::scene::Renderer::Create(scene, background, &error);
+    }
+    if (!renderer) {
+        std::fprintf(stderr, "client: %s: %s\n", path, error.c_str());
+        return false;
+    }
+    gardner::scene::RenderOptions options;
+    options.region = { i, i + 1, j, j + 1 };  // just this pixel
+    gardner::scene::PixelBuffer pixels;       // R, G, B, A, each layer's, Z
+    renderer->render(options, pixels);
+    std::printf("%.9g %.9g %.9g %.9g\n", pixels[0], pixels[1], pixels[2],
+                pixels[3]);
+    return true;
+}
 // [api.md end]
 
 int
@@ -123,7 +155,8 @@ usage()
 {
     std::fprintf(stderr, "usage: client [key=value ...] X Y\n"
                          "       client --footprint DX,DY [key=value ...] X Y\n"
-                         "       client --plane WxH [key=value ...]\n");
+                         "       client --plane WxH [key=value ...]\n"
+                         "       client --scene SCENE.json I J\n");
     return 2;
 }
 
@@ -136,6 +169,14 @@ main(int argc, char** argv)
     if (mode == "--version" && argc == 2) {
         std::printf("%s\n", gardner::version());
         return 0;
+    }
+    if (mode == "--scene") {
+        if (argc != 5)
+            return usage();
+        return print_scene_pixel(argv[2], std::atoi(argv[3]),
+                                 std::atoi(argv[4]))
+                   ? 0
+                   : 1;
     }
     int first = 1;
     double dx = 0, dy = 0;
