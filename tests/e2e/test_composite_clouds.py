@@ -55,7 +55,7 @@ def layer_keys(img, name):
 
 def json_value(key, text):
     """A model value's text as the JSON a scene gives it."""
-    if text in ("auto", "unset") or key in ("aa", "aa_phase"):
+    if text in ("auto", "unset") or key in ("aa", "aa_phase", "aa_ramp"):
         return text
     if "," in text:
         return [float(v) for v in text.split(",")]
