@@ -27,8 +27,12 @@ t = e2e.Test("test_man_pages")
 MAN_DIR = os.path.join(help_e2e.BUILD_DIR, "tools", "man")
 # 80 columns in UTF-8, as a terminal shows the page: an example must still
 # be one line, with ASCII hyphens (not U+2010), to be copied from it.
+# man and troff are no programs of ours: a sanitizer build's preloaded
+# runtime (which our instrumented programs need) is kept out of them
+# (Debian's troff frees with the wrong operator, which ASan aborts on).
 env = dict(os.environ, MANWIDTH="80", LC_ALL="C.UTF-8", MANPAGER="cat",
            PAGER="cat")
+env.pop("LD_PRELOAD", None)
 
 
 def roff_text(line):
