@@ -126,6 +126,20 @@ rc, out, err = sh("iinfo -v gardner:res=64x64")
 t.check("control: without the script the name is not found", rc != 0,
         out + err)
 
+# The installed gardner-bench, with nothing set: the plug-in's rows find the
+# installed plug-in beside it, the compositor's rows the installed
+# bench500.json (docs/benchmarks.md's command sets nothing).
+rc, out, err = sh("'%s' --res 16x8 --repeat 1" % os.path.join(
+    prefix, "bin", "gardner-bench"))
+scene_file = os.path.realpath(os.path.join(prefix, "share", "gardner",
+                                           "scenes", "bench500.json"))
+t.check("the installed gardner-bench runs its plug-in rows with nothing set",
+        rc == 0 and re.search(r"^plugin1 +[0-9.]+ ", out, re.M)
+        and "not run" not in out, out + err)
+t.check("the installed gardner-bench renders the installed bench500.json",
+        "compositor scene " + scene_file in out
+        and re.search(r"^composite1 +[0-9.]+ ", out, re.M), out + err)
+
 version = re.search(r"project\(gardner VERSION ([0-9.]+)",
                     open(os.path.join(gardner_e2e.SOURCE_DIR,
                                       "CMakeLists.txt")).read()).group(1)

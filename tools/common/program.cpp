@@ -5,8 +5,14 @@
 
 #include "gardner/scene/scene.h"
 
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/sysutil.h>
+
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
 
 namespace gardner::tools {
 
@@ -115,6 +121,56 @@ parse_resolution(std::string_view text, int& width, int& height,
     width  = int(w);
     height = int(h);
     return {};
+}
+
+void
+add_plugin_paths()
+{
+    auto has_plugin = [](const std::string& dir) {
+        return !dir.empty()
+               && access((dir + "/gardner.imageio.so").c_str(), R_OK) == 0;
+    };
+    std::string path;
+    OIIO::getattribute("plugin_searchpath", path);
+    const char* env = std::getenv("OIIO_LIBRARY_PATH");
+    for (const std::string& list : { path, std::string(env ? env : "") }) {
+        size_t start = 0;
+        while (start <= list.size()) {
+            size_t end = list.find_first_of(":;", start);
+            if (end == std::string::npos)
+                end = list.size();
+            if (has_plugin(list.substr(start, end - start)))
+                return;
+            start = end + 1;
+        }
+    }
+    std::string dir = OIIO::Filesystem::parent_path(
+        OIIO::Sysutil::this_program_path());
+    if (dir.empty())
+        return;
+    for (const char* rel :
+         { "/../../plugins", "/../lib/OpenImageIO-plugins" }) {
+        char real[4096];
+        if (realpath((dir + rel).c_str(), real) && has_plugin(real)) {
+            OIIO::attribute("plugin_searchpath",
+                            path + (path.empty() ? "" : ":") + real);
+            return;
+        }
+    }
+}
+
+std::string
+installed_data_file(const std::string& relative, const std::string& fallback)
+{
+    std::string dir = OIIO::Filesystem::parent_path(
+        OIIO::Sysutil::this_program_path());
+    std::string installed = dir + "/../share/gardner/" + relative;
+    if (!dir.empty() && OIIO::Filesystem::is_regular(installed)) {
+        char real[4096];
+        if (realpath(installed.c_str(), real))
+            return real;
+    }
+    return fallback;
 }
 
 }  // namespace gardner::tools

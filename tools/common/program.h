@@ -93,4 +93,18 @@ std::string
 parse_resolution(std::string_view text, int& width, int& height,
                  const Range& sides = resolution_range());
 
+/// Let OpenImageIO find the gardner plug-in next to the running program,
+/// in the build tree or where it is installed, when the search path
+/// ($OIIO_LIBRARY_PATH, as the README sets it) does not already hold it:
+/// OpenImageIO compares plug-ins by path, and the same file under two
+/// spellings is reported as "gardner had multiple plugins".
+void
+add_plugin_paths();
+
+/// The installed share/gardner/`relative` beside the running program
+/// (PREFIX/bin/../share/gardner), if it is there, else `fallback` (the
+/// source tree's, for a program run from the build).
+std::string
+installed_data_file(const std::string& relative, const std::string& fallback);
+
 }  // namespace gardner::tools

@@ -12,6 +12,17 @@ namespace gardner::bench {
 
 namespace {
 
+    /// The compositor cases' scene: the installed one beside the program,
+    /// else the source tree's.
+    const std::string& default_scene()
+    {
+        static const std::string path
+            = tools::installed_data_file("scenes/bench500.json",
+                                         GARDNER_BENCH_SCENE);
+        return path;
+    }
+
+
     /// --isa's NAME into `isa`; empty, or what is wrong.
     std::string parse_isa(const std::string& name, PacketIsa& isa)
     {
@@ -46,7 +57,7 @@ namespace {
             && !(why = set_param(o.params, "terms", o.terms)).empty())
             return "--terms: " + why;
         o.scene       = ap["scene"].get();
-        o.scene_given = o.scene != GARDNER_BENCH_SCENE;
+        o.scene_given = o.scene != default_scene();
         return {};
     }
 
@@ -83,10 +94,11 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
               "this CPU runs)");
     ap.arg("--scene %s:FILE")
         .help("the compositor cases' scene, rendered at "
-              "--res (default tools/scenes/bench500.json)");
+              "--res (default bench500.json, installed in "
+              "share/gardner/scenes, or the source tree's tools/scenes)");
     tools::add_help_alias(ap);
     ap["res"]    = "2048x1024";
-    ap["scene"]  = GARDNER_BENCH_SCENE;
+    ap["scene"]  = default_scene();
     ap["repeat"] = "3";
     if (ap.parse_args(argc, argv) < 0) {
         error = tools::argparse_error(ap.geterror());

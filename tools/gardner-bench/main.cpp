@@ -65,6 +65,7 @@ main(int argc, char** argv)
     case ParseStatus::Error: gardner::tools::usage_error(why);
     case ParseStatus::Run: break;
     }
+    gardner::tools::add_plugin_paths();  // as gardner-composite finds it
     if (RunError e = run(o, stdout))
         gardner::tools::exit_with_error(e);
     return 0;

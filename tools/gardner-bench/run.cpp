@@ -121,8 +121,8 @@ namespace {
             const std::string label = "plugin" + std::to_string(nthreads);
             if (!OIIO::ImageInput::open(name)) {
                 OIIO::geterror();  // cleared: the row says why it is missing
-                b.not_run(label, "not run: OIIO_LIBRARY_PATH does not reach "
-                                 "gardner.imageio");
+                b.not_run(label, "not run: gardner.imageio is neither beside "
+                                 "the program nor on OIIO_LIBRARY_PATH");
                 return;
             }
             bool ok  = true;
@@ -337,6 +337,7 @@ run(const Options& o, std::FILE* out)
                      ? std::to_string(o.params.texture.terms).c_str()
                      : "auto",
                  o.repeat);
+    std::fprintf(out, "gardner-bench: compositor scene %s\n", o.scene.c_str());
     std::fprintf(out, "%-16s %10s %10s %10s %10s\n", "case", "ms", "ns/px",
                  "Mpix/s", "x bulk");
     bulk_rows(b, view);

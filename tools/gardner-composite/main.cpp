@@ -26,51 +26,6 @@
 
 using namespace gardner::composite;
 
-namespace {
-
-/// Let OpenImageIO find the gardner plug-in (for `gardner:` backgrounds)
-/// next to this program, in the build tree or where it is installed, when
-/// the search path ($OIIO_LIBRARY_PATH, as the README sets it) does not
-/// already hold it: OpenImageIO compares plug-ins by path, and the same
-/// file under two spellings is reported as "gardner had multiple plugins".
-void
-add_plugin_paths()
-{
-    auto has_plugin = [](const std::string& dir) {
-        return !dir.empty()
-               && access((dir + "/gardner.imageio.so").c_str(), R_OK) == 0;
-    };
-    std::string path;
-    OIIO::getattribute("plugin_searchpath", path);
-    const char* env = std::getenv("OIIO_LIBRARY_PATH");
-    for (const std::string& list : { path, std::string(env ? env : "") }) {
-        size_t start = 0;
-        while (start <= list.size()) {
-            size_t end = list.find_first_of(":;", start);
-            if (end == std::string::npos)
-                end = list.size();
-            if (has_plugin(list.substr(start, end - start)))
-                return;
-            start = end + 1;
-        }
-    }
-    std::string dir = OIIO::Filesystem::parent_path(
-        OIIO::Sysutil::this_program_path());
-    if (dir.empty())
-        return;
-    for (const char* rel :
-         { "/../../plugins", "/../lib/OpenImageIO-plugins" }) {
-        char real[4096];
-        if (realpath((dir + rel).c_str(), real) && has_plugin(real)) {
-            OIIO::attribute("plugin_searchpath",
-                            path + (path.empty() ? "" : ":") + real);
-            return;
-        }
-    }
-}
-
-}  // namespace
-
 int
 main(int argc, char** argv)
 {
@@ -88,7 +43,7 @@ main(int argc, char** argv)
     }
     for (const std::string& w : o.warnings)
         std::fprintf(stderr, "gardner-composite: warning: %s\n", w.c_str());
-    add_plugin_paths();
+    gardner::tools::add_plugin_paths();
     if (o.threads > 0)
         OIIO::attribute("threads", o.threads);
     // Status 2: what the command line asked for is wrong (a --region
