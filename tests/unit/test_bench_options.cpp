@@ -10,6 +10,8 @@
 
 #include "gardner/scene/scene.h"
 
+#include "cli_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -19,22 +21,18 @@ using namespace gardner::bench;
 
 namespace {
 
-/// parse_command_line() on `args` (the program's name is added).
 ParseStatus
 parse(std::vector<const char*> args, Options& o, std::string& error)
 {
-    args.insert(args.begin(), "gardner-bench");
-    o = Options();
-    return parse_command_line(int(args.size()), args.data(), o, error);
+    return gardner_test::parse_command("gardner-bench", std::move(args), o,
+                                       error);
 }
 
 std::string
 error_of(std::vector<const char*> args)
 {
-    Options o;
-    std::string error;
-    return parse(std::move(args), o, error) == ParseStatus::Error ? error
-                                                                  : "(none)";
+    return gardner_test::command_error<Options>("gardner-bench",
+                                                std::move(args));
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include "gardner-povray/command_line.h"
 #include "gardner-povray/run.h"
 
+#include "cli_support.h"
+
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -17,22 +19,18 @@ using namespace gardner::povray;
 
 namespace {
 
-/// parse_command_line() on `args` (the program's name is added).
 ParseStatus
 parse(std::vector<const char*> args, Options& o, std::string& error)
 {
-    args.insert(args.begin(), "gardner-povray");
-    o = Options();
-    return parse_command_line(int(args.size()), args.data(), o, error);
+    return gardner_test::parse_command("gardner-povray", std::move(args), o,
+                                       error);
 }
 
 std::string
 error_of(std::vector<const char*> args)
 {
-    Options o;
-    std::string error;
-    return parse(std::move(args), o, error) == ParseStatus::Error ? error
-                                                                  : "(none)";
+    return gardner_test::command_error<Options>("gardner-povray",
+                                                std::move(args));
 }
 
 }  // namespace
