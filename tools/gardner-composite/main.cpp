@@ -15,14 +15,10 @@
 
 #include "common/program.h"
 
-#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
-#include <OpenImageIO/sysutil.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <string>
-#include <unistd.h>
 
 using namespace gardner::composite;
 
