@@ -60,6 +60,27 @@ ramp_expectation(double T, double thr, double D, double s2)
 
 
 double
+filtered_translucency(double T, const Ramp& ramp, AARamp mode, double widen,
+                      double sigma2, const LimbSample* limb)
+{
+    if (mode == AARamp::Expect) {
+        if (!limb)
+            return ramp_expectation(T, ramp.T1, ramp.D, sigma2);
+        return ramp_expectation(
+            T, ramp.T1 + (ramp.T2 - ramp.T1) * (1 - limb->g), ramp.D,
+            ramp_variance(sigma2, ramp.T1, ramp.T2, limb->g_u, limb->g_v));
+    }
+    // aa_ramp=none is the unwidened ramp: widen_ramp() with k = 0.
+    const Ramp r = widen_ramp(ramp, mode == AARamp::Widen ? widen : 0.0,
+                              sigma2);
+    if (!limb)
+        return translucency_plane(T, r.T1, r.D);                 // eq. 9
+    return translucency_ellipsoid(T, limb->g, r.T1, r.T2, r.D);  // eq. 11
+}
+
+
+
+double
 resolve_t1(const TextureParams& texture, const TranslucencyParams& p)
 {
     return p.coverage ? solve_t1_for_coverage(texture, *p.coverage) : p.t1;

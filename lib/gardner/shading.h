@@ -135,6 +135,21 @@ ramp_variance(double sigma2, double T1, double T2, double g_u, double g_v)
     return sigma2 + (T2 - T1) * (T2 - T1) * (g_u * g_u + g_v * g_v) / 12;
 }
 
+/// The limb value g at a sample and its change per pixel step (g_u, g_v),
+/// which eq. 11's threshold follows across an ellipsoid's footprint.
+struct LimbSample {
+    double g = 1, g_u = 0, g_v = 0;
+};
+
+/// TR of a filtered texture value `T` under `mode` (model.md §5.5): eq. 9
+/// on the plane (`limb` null), eq. 11 on an ellipsoid, `sigma2` the
+/// variance the weights removed (GardnerTexture::removed_variance()) and
+/// `widen` aa_widen (used by AARamp::Widen only).  What the sky view, the
+/// plug-in and the scene renderer all make translucent.
+double
+filtered_translucency(double T, const Ramp& ramp, AARamp mode, double widen,
+                      double sigma2, const LimbSample* limb = nullptr);
+
 /// model.md §7 `coverage`: the T1 at which that fraction of the plane is not
 /// fully transparent, i.e. P(T > T1) = coverage.  Implementation-defined
 /// estimator: T is sampled without antialiasing (`aa=none`: the texture's

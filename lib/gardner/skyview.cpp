@@ -13,43 +13,61 @@
 
 namespace gardner {
 
-namespace {
+std::optional<double>
+sky_plane_distance(const Ray& ray, double altitude)
+{
+    double s = (altitude - ray.o.z) / ray.d.z;  // eq. 1: Z - A = 0
+    // Rays with d.z = 0 give ±inf or NaN and fail here, as do rays that
+    // leave the plane behind them.
+    if (!(s > 0) || !std::isfinite(s))
+        return std::nullopt;
+    return s;
+}
 
-    /// intersect_sky_plane() of `ray` without V and the distance, which
-    /// render() needs only for I, or not at all: false where the ray misses the
-    /// plane.
-    bool hit_sky_plane(const Ray& ray, double altitude, glm::dvec3& P,
-                       Footprint& footprint)
-    {
-        double s = (altitude - ray.o.z) / ray.d.z;  // eq. 1: Z - A = 0
-        // Rays with d.z = 0 give ±inf or NaN and fail here, as do rays that
-        // leave the plane behind them.
-        if (!(s > 0) || !std::isfinite(s))
-            return false;
-        P = ray.o + s * ray.d;
-        // The plane's normal faces the camera; its sign does not change the
-        // differentials.
-        glm::dvec3 N(0.0, 0.0, ray.o.z < altitude ? -1.0 : 1.0);
-        glm::dvec3 dPdu, dPdv;
-        hit_differentials(ray, s, N, dPdu, dPdv);
-        footprint = footprint_from_derivatives(dPdu, dPdv);
-        return true;
-    }
 
-}  // namespace
+
+PlaneSurface
+sky_plane_surface(const Ray& ray, double s)
+{
+    PlaneSurface p;
+    p.P = ray.o + s * ray.d;
+    p.N = glm::dvec3(0.0, 0.0, ray.d.z > 0 ? -1.0 : 1.0);
+    hit_differentials(ray, s, p.N, p.dPdu, p.dPdv);
+    return p;
+}
+
+
+
+bool
+camera_sees_plane(const Camera& camera, double altitude)
+{
+    // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a corner
+    // pixel: both factors are linear over the image.
+    const double W = camera.width(), H = camera.height();
+    for (double py : { 0.5, H - 0.5 })
+        for (double px : { 0.5, W - 0.5 }) {
+            Ray ray = camera.generate_ray(px, py);
+            if ((altitude - ray.o.z) * ray.d.z > 0)
+                return true;
+        }
+    return false;
+}
 
 
 
 std::optional<PlaneHit>
 intersect_sky_plane(const Camera& camera, double altitude, double px, double py)
 {
-    Ray ray = camera.generate_ray(px, py);
-    PlaneHit hit;
-    if (!hit_sky_plane(ray, altitude, hit.P, hit.footprint))
+    Ray ray                 = camera.generate_ray(px, py);
+    std::optional<double> s = sky_plane_distance(ray, altitude);
+    if (!s)
         return std::nullopt;
-    double s     = (altitude - ray.o.z) / ray.d.z;
-    hit.distance = s * glm::length(ray.d);
-    hit.V        = -glm::normalize(ray.d);
+    PlaneSurface surface = sky_plane_surface(ray, *s);
+    PlaneHit hit;
+    hit.P         = surface.P;
+    hit.footprint = footprint_from_derivatives(surface.dPdu, surface.dPdv);
+    hit.distance  = *s * glm::length(ray.d);
+    hit.V         = -glm::normalize(ray.d);
     return hit;
 }
 
@@ -102,15 +120,17 @@ namespace {
             n = 0;
             rays.set_row(j);
             for (int i = xbegin; i < xend; ++i) {
-                const Ray ray = rays.ray(i - xbegin);
-                glm::dvec3 P;
-                if (!hit_sky_plane(ray, altitude, P, fp[n]))
+                const Ray ray           = rays.ray(i - xbegin);
+                std::optional<double> s = sky_plane_distance(ray, altitude);
+                if (!s)
                     continue;
+                const PlaneSurface P = sky_plane_surface(ray, *s);
+                fp[n] = footprint_from_derivatives(P.dPdu, P.dPdv);
                 if (!V.empty())
                     V[n] = -glm::normalize(ray.d);  // as intersect_sky_plane()
                 column[n] = i;
-                X[n]      = P.x;
-                Y[n]      = P.y;
+                X[n]      = P.P.x;
+                Y[n]      = P.P.y;
                 ++n;
             }
         }
@@ -123,13 +143,10 @@ namespace {
 double
 SkyView::translucency_at(double t, double s2) const
 {
-    if (m_expect)
-        return ramp_expectation(t, m_T1, m_D, s2);  // model.md §5.5
-    if (m_aa_widen > 0) {
-        Ramp r = widen_ramp(Ramp { m_T1, m_T1, m_D }, m_aa_widen, s2);
-        return translucency_plane(t, r.T1, r.D);
-    }
-    return translucency_plane(t, m_T1, m_D);
+    // aa_widen is 0 unless aa_ramp=widen, which then leaves eq. 9 as it is.
+    return filtered_translucency(t, Ramp { m_T1, m_T1, m_D },
+                                 m_expect ? AARamp::Expect : AARamp::Widen,
+                                 m_aa_widen, s2);
 }
 
 

@@ -26,6 +26,33 @@ struct PlaneHit {
     double distance = 0;   ///< |P - eye|
 };
 
+/// The one sky-plane path of the project: the plug-in's sky view and the
+/// scene renderer (lib/gardner/scene) both find the plane and its footprint
+/// here, and make it translucent with filtered_translucency() (shading.h).
+/// @{
+
+/// The parameter s at which `ray` meets the plane Z = `altitude` (eq. 1)
+/// ahead of its origin, P = o + s·d; nothing when it runs parallel to the
+/// plane or leaves it behind.
+std::optional<double>
+sky_plane_distance(const Ray& ray, double altitude);
+
+/// The plane Z = const where `ray` meets it at parameter `s`.
+struct PlaneSurface {
+    glm::dvec3 P { 0.0 };
+    /// Facing the ray's origin: (0, 0, -1) seen from below (model.md §6).
+    glm::dvec3 N { 0.0 };
+    glm::dvec3 dPdu { 0.0 }, dPdv { 0.0 };  ///< per pixel step (model.md §5.1)
+};
+PlaneSurface
+sky_plane_surface(const Ray& ray, double s);
+
+/// Whether some ray of `camera` meets the plane Z = `altitude` ahead.
+bool
+camera_sees_plane(const Camera& camera, double altitude);
+
+/// @}
+
 /// Where the ray of pixel position (px, py) meets the plane Z = altitude in
 /// front of the camera; nothing when it runs parallel to the plane or away
 /// from it (at and below the horizon for a camera under the plane).

@@ -5,6 +5,7 @@
 
 #include "gardner/keys.h"
 #include "gardner/shading.h"
+#include "gardner/skyview.h"
 #include "gardner/util/hash.h"
 #include "gardner/util/text.h"
 
@@ -339,14 +340,7 @@ make_sky_view(const SetupParams& p, const Lighting& light, int W, int H,
                           W, H, error);
     if (!camera)
         return nullptr;
-    // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a corner.
-    bool sees = false;
-    for (double py : { 0.5, H - 0.5 })
-        for (double px : { 0.5, W - 0.5 }) {
-            Ray r = camera->generate_ray(px, py);
-            sees |= (p.altitude - r.o.z) * r.d.z > 0;
-        }
-    if (!sees) {
+    if (!camera_sees_plane(*camera, p.altitude)) {
         if (error)
             *error = "the sky camera sees no plane: with the camera below "
                      "the plane, raise pitch or fov";

@@ -3,6 +3,8 @@
 
 #include "gardner/scene/render.h"
 
+#include "gardner/skyview.h"
+
 #include "gardner/shading.h"
 
 #include <glm/geometric.hpp>
@@ -91,16 +93,7 @@ Renderer::add_material(const ModelParams& p, const std::string& path,
 bool
 Renderer::sees_plane(double altitude) const
 {
-    // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a corner
-    // pixel: both factors are linear over the image.
-    const int W = width(), H = height();
-    for (double py : { 0.5, H - 0.5 })
-        for (double px : { 0.5, W - 0.5 }) {
-            Ray ray = m_camera.generate_ray(px, py);
-            if ((altitude - ray.o.z) * ray.d.z > 0)
-                return true;
-        }
-    return false;
+    return camera_sees_plane(m_camera, altitude);
 }
 
 void
@@ -310,13 +303,13 @@ Renderer::find_hits(const Ray& ray, int i, int j, bool cull, int tile,
     const size_t first = hits.size();
     const int nl       = int(m_layers.size());
     for (int l = 0; l < nl; ++l) {
-        if (!(m_layers[l].plane || m_layers[l].ground) || ray.d.z == 0)
+        if (!(m_layers[l].plane || m_layers[l].ground))
             continue;
         if (m_layers[l].ground && !(ray.o.z > 0 && ray.d.z < 0))
             continue;  // the ground is seen from above only
-        double s = (m_layers[l].altitude - ray.o.z) / ray.d.z;
-        if (s > 0 && std::isfinite(s))
-            hits.push_back({ s, l, l, -1 });
+        if (std::optional<double> s = sky_plane_distance(ray,
+                                                         m_layers[l].altitude))
+            hits.push_back({ *s, l, l, -1 });
     }
     auto test = [&](int k) {
         const Object& o = m_objects[k];
@@ -344,12 +337,14 @@ Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
     glm::dvec3 P = ray.o + h.s * ray.d;
     glm::dvec3 dPdu, dPdv;
     if (h.object < 0) {
-        const Layer& layer = m_layers[h.layer];
-        s.material         = layer.material;
-        s.three_d          = false;
-        // model.md §6: seen from below N = (0,0,-1); from above, (0,0,1).
-        s.N = glm::dvec3(0.0, 0.0, ray.d.z > 0 ? -1.0 : 1.0);
-        hit_differentials(ray, h.s, s.N, dPdu, dPdv);
+        const Layer& layer       = m_layers[h.layer];
+        s.material               = layer.material;
+        s.three_d                = false;
+        const PlaneSurface plane = sky_plane_surface(ray, h.s);
+        P                        = plane.P;
+        s.N                      = plane.N;
+        dPdu                     = plane.dPdu;
+        dPdv                     = plane.dPdv;
         if (layer.rotated) {
             // About the texture's drift, wind·time: the turned texture
             // drifts with the wind as the unturned one does.
@@ -378,16 +373,16 @@ Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
         }
         if (o.rotated)
             turn_texture(o.tex_rot, o.ellipsoid.center(), P, dPdu, dPdv);
-        s.g = o.limb.g(ray.o, ray.d);  // model.md §7.1
+        s.limb.g = o.limb.g(ray.o, ray.d);  // model.md §7.1
         if (m_materials[s.material].ramp == AARamp::Expect) {
             // model.md §5.5: g's change per pixel step, from the ray's
             // differentials (central differences).
-            s.g_u = (o.limb.g(ray.o + ray.dodu, ray.d + ray.dddu)
-                     - o.limb.g(ray.o - ray.dodu, ray.d - ray.dddu))
-                    / 2;
-            s.g_v = (o.limb.g(ray.o + ray.dodv, ray.d + ray.dddv)
-                     - o.limb.g(ray.o - ray.dodv, ray.d - ray.dddv))
-                    / 2;
+            s.limb.g_u = (o.limb.g(ray.o + ray.dodu, ray.d + ray.dddu)
+                          - o.limb.g(ray.o - ray.dodu, ray.d - ray.dddu))
+                         / 2;
+            s.limb.g_v = (o.limb.g(ray.o + ray.dodv, ray.d + ray.dddv)
+                          - o.limb.g(ray.o - ray.dodv, ray.d - ray.dddv))
+                         / 2;
         }
     }
     s.Pt   = P;
@@ -401,16 +396,8 @@ Renderer::translucency(const Hit& h, const Surface& s, double T,
                        double s2) const
 {
     const Material& m = m_materials[s.material];
-    if (m.ramp == AARamp::Expect) {  // model.md §5.5
-        if (h.object < 0)
-            return ramp_expectation(T, m.T1, m.D, s2);
-        return ramp_expectation(T, m.T1 + (m.T2 - m.T1) * (1 - s.g), m.D,
-                                ramp_variance(s2, m.T1, m.T2, s.g_u, s.g_v));
-    }
-    Ramp ramp = widen_ramp({ m.T1, m.T2, m.D }, m.widen, s2);
-    if (h.object < 0)
-        return translucency_plane(T, ramp.T1, ramp.D);                // eq. 9
-    return translucency_ellipsoid(T, s.g, ramp.T1, ramp.T2, ramp.D);  // eq. 11
+    return filtered_translucency(T, { m.T1, m.T2, m.D }, m.ramp, m.widen, s2,
+                                 h.object < 0 ? nullptr : &s.limb);
 }
 
 void

@@ -243,8 +243,9 @@ private:
         glm::dvec3 Pt { 0.0 };  ///< the texture's point (planes: Pt.x, Pt.y)
         glm::dvec3 dPdu { 0.0 }, dPdv { 0.0 };  ///< Pt's, per sample step
         Footprint fp;
-        double g   = 1;  ///< ellipsoids: the limb value (model.md §7.1)
-        double g_u = 0, g_v = 0;  ///< g per pixel step, for aa_ramp=expect
+        /// Ellipsoids: the limb value (model.md §7.1), and its change per
+        /// pixel step for aa_ramp=expect.
+        LimbSample limb;
         double sun   = 1;  ///< shadow_density's transmittance of the sunlight
         int material = 0;
         bool three_d = false;  ///< eval3d (ellipsoids) or eval2d (planes)

@@ -76,7 +76,7 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
         double T, TR;
         if (shader) {
             shader->shade({ 1, sf.three_d, sf.material, &sf.Pt, &sf.dPdu,
-                            &sf.dPdv, &sf.g, &T, &TR });
+                            &sf.dPdv, &sf.limb.g, &T, &TR });
         } else {
             const Material& m = m_materials[sf.material];
             double s2 = 0;  // σ² from the same weights as T (model.md §5.5)
@@ -197,7 +197,7 @@ Renderer::shade_samples(const SurfaceShader* shader, Scratch& scr,
                 q.P.push_back(sf.Pt);
                 q.dPdu.push_back(sf.dPdu);
                 q.dPdv.push_back(sf.dPdv);
-                q.g.push_back(sf.g);
+                q.g.push_back(sf.limb.g);
             } else if (sf.three_d) {
                 q.P.push_back(sf.Pt);
             } else {
