@@ -16,6 +16,31 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# gardner_library(STATIC SHARED OBJECTS OUTPUT_NAME STATIC_EXPORT
+#                 SHARED_EXPORT STATIC_LINK <libs> SHARED_LINK <libs>):
+# the static and the shared library of one set of position-independent
+# objects, the shared one libOUTPUT_NAME.so.MAJOR, both exported under
+# their EXPORT names and finding the headers in the build and installed.
+function(gardner_library static shared objects output static_export
+         shared_export)
+    cmake_parse_arguments(ARG "" "" "STATIC_LINK;SHARED_LINK" ${ARGN})
+    add_library(${static} STATIC $<TARGET_OBJECTS:${objects}>)
+    add_library(${shared} SHARED $<TARGET_OBJECTS:${objects}>)
+    set_target_properties(${static} PROPERTIES EXPORT_NAME ${static_export})
+    set_target_properties(${shared} PROPERTIES
+        OUTPUT_NAME ${output}
+        EXPORT_NAME ${shared_export}
+        VERSION ${PROJECT_VERSION}
+        SOVERSION ${PROJECT_VERSION_MAJOR})
+    foreach(_lib ${static} ${shared})
+        target_include_directories(${_lib} PUBLIC
+            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    endforeach()
+    target_link_libraries(${static} PUBLIC ${ARG_STATIC_LINK})
+    target_link_libraries(${shared} PUBLIC ${ARG_SHARED_LINK})
+endfunction()
+
 set(GARDNER_LIB_SOURCES
     gardner/camera.cpp
     gardner/cluster.cpp
@@ -49,20 +74,8 @@ set_source_files_properties(gardner/camera.cpp gardner/planeview.cpp
 target_include_directories(gardner_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gardner_objects PUBLIC glm::glm)
 
-add_library(gardner STATIC $<TARGET_OBJECTS:gardner_objects>)
-add_library(gardner_shared SHARED $<TARGET_OBJECTS:gardner_objects>)
-set_target_properties(gardner PROPERTIES EXPORT_NAME gardner_static)
-set_target_properties(gardner_shared PROPERTIES
-    OUTPUT_NAME gardner
-    EXPORT_NAME gardner
-    VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR})
-foreach(_lib gardner gardner_shared)
-    target_include_directories(${_lib} PUBLIC
-        $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
-        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-    target_link_libraries(${_lib} PUBLIC glm::glm)
-endforeach()
+gardner_library(gardner gardner_shared gardner_objects gardner gardner_static
+                gardner STATIC_LINK glm::glm SHARED_LINK glm::glm)
 
 # The scene library.  nlohmann's JSON is its private business: no public
 # header includes it (json_reader.h, keyframes.h and cloud_layers.h are
@@ -95,17 +108,10 @@ set(GARDNER_SCENE_HEADERS
     gardner/scene/scene.h
     gardner/scene/sequence.h
 )
-add_library(gardner_scene STATIC $<TARGET_OBJECTS:gardner_scene_objects>)
-add_library(gardner_scene_shared SHARED $<TARGET_OBJECTS:gardner_scene_objects>)
-set_target_properties(gardner_scene PROPERTIES EXPORT_NAME scene_static)
-set_target_properties(gardner_scene_shared PROPERTIES
-    OUTPUT_NAME gardner_scene
-    EXPORT_NAME scene
-    VERSION ${PROJECT_VERSION}
-    SOVERSION ${PROJECT_VERSION_MAJOR})
-target_link_libraries(gardner_scene PUBLIC gardner OpenImageIO::OpenImageIO)
-target_link_libraries(gardner_scene_shared PUBLIC gardner_shared
-                      OpenImageIO::OpenImageIO)
+gardner_library(gardner_scene gardner_scene_shared gardner_scene_objects
+                gardner_scene scene_static scene
+                STATIC_LINK gardner OpenImageIO::OpenImageIO
+                SHARED_LINK gardner_shared OpenImageIO::OpenImageIO)
 add_library(gardner::scene ALIAS gardner_scene)
 
 install(TARGETS gardner gardner_shared gardner_scene gardner_scene_shared

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdlib>
+#include <map>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -197,10 +199,10 @@ with_note(KeyDesc k, const char* note)
 }
 
 namespace {
-    /// The tables registered so far, the model's first.
+    /// The tables registered so far, by order: the model's first.
     struct Registry {
         std::mutex mutex;
-        std::vector<std::pair<int, const KeyTable*>> tables;  ///< by order
+        std::map<int, std::unique_ptr<const KeyTable>> tables;
     };
     Registry& registry()
     {
@@ -210,27 +212,25 @@ namespace {
 }  // namespace
 
 const KeyTable&
-register_key_table(const KeyTable& table, int order)
+registered_key_table(KeyTableOrder order, KeyTable (*make)())
 {
     Registry& r = registry();
+    {
+        std::lock_guard<std::mutex> lock(r.mutex);
+        auto it = r.tables.find(order);
+        if (it != r.tables.end())
+            return *it->second;
+    }
+    // Built outside the lock, which `make` may need (key_default()).
+    auto table = std::make_unique<const KeyTable>(make());
     std::lock_guard<std::mutex> lock(r.mutex);
-    std::pair<int, const KeyTable*> entry { order, &table };
-    if (std::find(r.tables.begin(), r.tables.end(), entry) == r.tables.end())
-        r.tables.insert(std::upper_bound(r.tables.begin(), r.tables.end(),
-                                         entry,
-                                         [](const auto& a, const auto& b) {
-                                             return a.first < b.first;
-                                         }),
-                        entry);
-    return table;
+    return *r.tables.emplace(order, std::move(table)).first->second;
 }
 
 const KeyTable&
 model_key_table()
 {
-    static const KeyTable& table
-        = register_key_table(*new KeyTable(model_keys()), kModelKeys);
-    return table;
+    return registered_key_table(kModelKeys, model_keys);
 }
 
 KeyTable
@@ -240,8 +240,8 @@ key_table()
     Registry& r = registry();
     std::lock_guard<std::mutex> lock(r.mutex);
     KeyTable all;
-    for (const auto& [order, t] : r.tables)
-        all.insert(all.end(), t->begin(), t->end());
+    for (const auto& [order, table] : r.tables)
+        all.insert(all.end(), table->begin(), table->end());
     return all;
 }
 

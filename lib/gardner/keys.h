@@ -127,10 +127,10 @@ enum KeyTableOrder {
     kAAKeys    = 3
 };
 
-/// Adds a reader's table (which must live as long as the program) to
-/// key_table() at `order`, once however often it is called; returns it.
+/// The table of the reader at `order`: built by `make` when first asked
+/// for, kept for the program's life and part of key_table() from then on.
 const KeyTable&
-register_key_table(const KeyTable& table, int order);
+registered_key_table(KeyTableOrder order, KeyTable (*make)());
 
 /// The model's keys (model.md §3-7), registered.
 const KeyTable&

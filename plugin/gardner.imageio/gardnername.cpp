@@ -592,9 +592,7 @@ is_gardner_name(std::string_view name)
 const KeyTable&
 view_key_table()
 {
-    static const KeyTable& table
-        = register_key_table(*new KeyTable(view_keys()), kViewKeys);
-    return table;
+    return registered_key_table(kViewKeys, view_keys);
 }
 
 std::string

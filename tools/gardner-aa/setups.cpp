@@ -183,9 +183,7 @@ namespace {
 const KeyTable&
 aa_key_table()
 {
-    static const KeyTable& table = register_key_table(*new KeyTable(aa_keys()),
-                                                      kAAKeys);
-    return table;
+    return registered_key_table(kAAKeys, aa_keys);
 }
 
 double

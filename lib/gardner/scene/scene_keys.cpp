@@ -155,9 +155,7 @@ namespace {
 const KeyTable&
 scene_key_table()
 {
-    static const KeyTable& table
-        = register_key_table(*new KeyTable(scene_keys()), kSceneKeys);
-    return table;
+    return registered_key_table(kSceneKeys, scene_keys);
 }
 
 }  // namespace gardner::scene
