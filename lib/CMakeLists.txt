@@ -45,14 +45,14 @@ set(GARDNER_LIB_SOURCES
     gardner/camera.cpp
     gardner/cluster.cpp
     gardner/keys.cpp
-    gardner/keyvalues.cpp
+    gardner/key_values.cpp
     gardner/limb.cpp
     gardner/params.cpp
-    gardner/planeview.cpp
+    gardner/plane_view.cpp
     gardner/presets.cpp
     gardner/quadric.cpp
     gardner/shading.cpp
-    gardner/skyview.cpp
+    gardner/sky_view.cpp
     gardner/texture.cpp
     gardner/texture_packet.cpp
 )
@@ -67,8 +67,8 @@ add_library(gardner_objects OBJECT ${GARDNER_LIB_SOURCES})
 # must round as the plain path does, which keeps every product too (with
 # -march=native as well).  RayRows must round as Camera::generate_ray(),
 # whose sums it splits, and the sky view's packets as render_plain().
-set_source_files_properties(gardner/camera.cpp gardner/planeview.cpp
-                            gardner/skyview.cpp gardner/texture.cpp
+set_source_files_properties(gardner/camera.cpp gardner/plane_view.cpp
+                            gardner/sky_view.cpp gardner/texture.cpp
                             gardner/texture_packet.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(gardner_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -123,4 +123,4 @@ set_tests_properties("client: read_errors" PROPERTIES ENVIRONMENT "${_env}"
                      TIMEOUT 120)
 
 # docs/keys.md's generator (test_keys_doc).
-add_subdirectory(keys-doc)
+add_subdirectory(keys_doc)

@@ -11,7 +11,7 @@
 /// the keys it reads, beside its code, and registers it here:
 ///   model       model_key_table() (params.cpp reads it);
 ///   view        the plug-in's image and view keys (plugin/gardner.imageio,
-///               view_key_table() in gardnername.h);
+///               view_key_table() in gardner_name.h);
 ///   camera, sun, haze, background, color, layer, cluster, field
 ///               a scene's (lib/gardner/scene, scene::scene_key_table());
 ///   aa          gardner-aa's setup keys (aa::aa_key_table()).

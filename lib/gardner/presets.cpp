@@ -3,7 +3,7 @@
 
 #include "gardner/presets.h"
 
-#include "gardner/keyvalues.h"
+#include "gardner/key_values.h"
 
 namespace gardner {
 

@@ -33,7 +33,7 @@ struct CloudPreset {
     CloudForm form;
     double altitude;                    ///< metres: plane Z, or cluster base
     double altitude_min, altitude_max;  ///< the class's usual range, metres
-    /// Model keys, `key=value:key=value` (keyvalues.h), for ellipsoids and
+    /// Model keys, `key=value:key=value` (key_values.h), for ellipsoids and
     /// planes alike.
     std::string_view keys;
     /// Keys applied after `keys` when the type is drawn as a sky plane

@@ -1,7 +1,7 @@
-# The names' parser (gardnername.h), one static library for the plug-in,
+# The names' parser (gardner_name.h), one static library for the plug-in,
 # the unit tests and the fuzz target.  Position-independent, as the module
 # links it; hidden, as the module exports only OpenImageIO's entry points.
-add_library(gardner_name STATIC gardnername.cpp)
+add_library(gardner_name STATIC gardner_name.cpp)
 target_include_directories(gardner_name PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gardner_name PUBLIC gardner
                       PRIVATE OpenImageIO::OpenImageIO_Util)
@@ -11,7 +11,7 @@ set_target_properties(gardner_name PROPERTIES
     VISIBILITY_INLINES_HIDDEN ON)
 
 # gardner.imageio.so: found by OpenImageIO through OIIO_LIBRARY_PATH.
-add_library(gardner.imageio MODULE gardnerinput.cpp)
+add_library(gardner.imageio MODULE gardner_input.cpp)
 set_target_properties(gardner.imageio PROPERTIES
     PREFIX ""
     OUTPUT_NAME "gardner.imageio"

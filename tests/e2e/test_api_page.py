@@ -1,14 +1,14 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""docs/api.md's code is the library client's code (tests/library-client/),
+"""docs/api.md's code is the library client's code (tests/library_client/),
 so the page cannot drift from a program that builds and runs
 (test_library_install builds the client against the installed library
 and holds its numbers to the plug-in's).
 
 The client's files mark regions `// [api.md NAME]` (`#` in CMake) to
 `// [api.md end]`; the page quotes one with a line
-`<!-- tests/library-client/FILE [api.md NAME] -->` followed by a fenced
+`<!-- tests/library_client/FILE [api.md NAME] -->` followed by a fenced
 code block.  Each quoted block equals its region (dedented) line for line,
 every region is quoted exactly once, and every quote names a region.
 """
@@ -20,7 +20,7 @@ import gardner_e2e as e2e
 
 t = e2e.Test("test_api_page")
 SRC = e2e.SOURCE_DIR
-CLIENT = "tests/library-client"
+CLIENT = "tests/library_client"
 PAGE = os.path.join(SRC, "docs", "api.md")
 
 

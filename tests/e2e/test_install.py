@@ -72,8 +72,8 @@ SRC = gardner_e2e.SOURCE_DIR
 for folder, pattern, dest in (
         ("docs", ".md", "share/doc/gardner"),
         ("docs/images", ".png", "share/doc/gardner/images"),
-        ("docs/images/gallery-scenes", ".json",
-         "share/doc/gardner/images/gallery-scenes"),
+        ("docs/images/gallery_scenes", ".json",
+         "share/doc/gardner/images/gallery_scenes"),
         ("tools/presets", ".gardner", "share/gardner/presets"),
         ("tools/scenes", ".json", "share/gardner/scenes"),
         ("tools/gardner-povray/scenes", ".json",

@@ -1,7 +1,7 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""docs/keys.md is the key table as gardner-keys-doc (tests/keys-doc)
+"""docs/keys.md is the key table as gardner-keys-doc (tests/keys_doc)
 prints it, so the page of every key cannot drift from what the readers
 accept.
 
@@ -23,7 +23,7 @@ import gardner_e2e as e2e
 t = e2e.Test("test_keys_doc")
 BUILD_DIR = os.environ.get("GARDNER_BUILD_DIR",
                            os.path.join(e2e.SOURCE_DIR, "build"))
-GEN = os.path.join(BUILD_DIR, "tests", "keys-doc", "gardner-keys-doc")
+GEN = os.path.join(BUILD_DIR, "tests", "keys_doc", "gardner-keys-doc")
 PAGE = os.path.join(e2e.SOURCE_DIR, "docs", "keys.md")
 REGENERATE = "%s > %s" % (os.path.relpath(GEN, e2e.SOURCE_DIR),
                           os.path.relpath(PAGE, e2e.SOURCE_DIR))

@@ -6,7 +6,8 @@ plug-in builds on lib; each program in tools/ is a front end to the
 libraries and tools/common, and no program includes or links another
 program's code.  Checked on the sources: every quoted #include, and every
 target_link_libraries() of the tools' CMakeLists against the targets each
-folder defines."""
+folder defines.  And one naming convention (README, Layout): files and
+folders in snake_case, but for the names a program or a standard fixes."""
 
 import os
 import re
@@ -122,5 +123,27 @@ for h in public:
             bad.append("%s includes the internal %s" % (h, inc))
 t.check("no public scene header names nlohmann or an internal header",
         not bad, "\n".join(bad))
+
+# One file-naming convention: snake_case (lower case, digits, _), each
+# extension too.  The exceptions are names something else fixes: a folder or
+# script named after the program it is (tools/gardner-composite,
+# gardner-slurm), OpenImageIO's plug-in folder (gardner.imageio), CMake's
+# and pkg-config's file names, and the names tools look for.
+SNAKE = re.compile(r"^[a-z0-9_]+(\.[a-z0-9_]+)*$")
+FIXED = {"CMakeLists.txt", "CMakePresets.json", "README.md", ".clang-format",
+         ".gitignore", ".ci", "gardnerConfig.cmake.in", "gardner-scene.pc.in",
+         "gardner.imageio"}
+bad = []
+for top in ("lib", "plugin", "tools", "tests", "docs", ".ci"):
+    for root, dirs, files in os.walk(os.path.join(SRC, top)):
+        dirs[:] = [d for d in dirs if d != "__pycache__"]
+        for name in dirs + files:
+            path = os.path.join(root, name)
+            program = (os.path.dirname(path) == tools_dir
+                       and name.startswith("gardner-"))
+            if not (SNAKE.match(name) or name in FIXED or program):
+                bad.append(rel(path))
+t.check("every file and folder is named in snake_case (or as its program "
+        "or a standard fixes it)", not bad, "\n".join(bad))
 
 t.finish()

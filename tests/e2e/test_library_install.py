@@ -4,7 +4,7 @@
 """The library as a library: a program outside the project builds against
 the installed tree and gets the same texture as the plug-in.
 
-`cmake --install` into a scratch prefix, then tests/library-client/ (a
+`cmake --install` into a scratch prefix, then tests/library_client/ (a
 one-file program that evaluates T at a world point) is built three ways:
 with CMake's find_package(gardner) against gardner::gardner (the shared
 libgardner.so.0) and gardner::gardner_static, and with g++ and
@@ -31,7 +31,7 @@ import gardner_e2e
 
 t = gardner_e2e.Test("test_library_install")
 BUILD = os.path.dirname(gardner_e2e.PLUGIN_DIR)
-CLIENT = os.path.join(gardner_e2e.SOURCE_DIR, "tests", "library-client")
+CLIENT = os.path.join(gardner_e2e.SOURCE_DIR, "tests", "library_client")
 prefix = t.path("prefix")
 libdir = os.path.join(prefix, "lib")
 

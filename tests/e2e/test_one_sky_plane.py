@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """One sky plane in the project: the plug-in's `view=sky` and
 gardner-composite's plane layer find the plane, its footprint and its
-translucency by the same functions (lib/gardner/skyview.h,
+translucency by the same functions (lib/gardner/sky_view.h,
 filtered_translucency() in shading.h), so the same camera and model keys
 give the same pixels through either program.  Compared: the plug-in's TR
 against 1 - the composite's `sky.A` (over a transparent background, no

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: channels, pixel types, metadata and image-key errors of the
-plug-in (gardnername.h, gardnerinput.cpp; model.md §6, 7).
+plug-in (gardner_name.h, gardner_input.cpp; model.md §6, 7).
 
 * channels=T,TR,A,I,R,G,B: A = 1 - TR (model.md §7: opacity), I = eq. 8 for the
   plane view seen from below (N = V = (0,0,-1), Lambert Id, Phong Is,

@@ -1,7 +1,7 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: the forms of a name (gardnername.h) and preset files.
+"""End-to-end: the forms of a name (gardner_name.h) and preset files.
 
 * `gardner:res=96x64:seed=3:fx=1.5`, the REST form over an empty preset
   file, `e.gardner?res=96x64&seed=3&fx=1.5`, and the preset file
@@ -182,7 +182,7 @@ ERRORS = [
                    "not a regular file"]),
     # The REST form over a bad preset, and a bad REST value over a good
     # preset: names that are not files, so the message must reach stderr
-    # as for any such name (gardnerinput.cpp, report_dropped_error).
+    # as for any such name (gardner_input.cpp, report_dropped_error).
     ("bad_value.gardner?seed=1",
      ["bad_value.gardner:3", "key 'gain'", "'1.5'"]),
     ("x.gardner?seed=1", ["'x.gardner'", "not a regular file"]),

@@ -1,7 +1,7 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: image layout of the plug-in (gardnerinput.cpp, model.md §3, 8).
+"""End-to-end: image layout of the plug-in (gardner_input.cpp, model.md §3, 8).
 
 * tiles and scanlines give the same bits, for tile sizes that do not
   divide the image (100x70 in 32x32 and 48x20 tiles), through oiiotool

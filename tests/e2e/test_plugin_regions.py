@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: a region read in bands, in tiles and at once gives the same
-bits (gardnerinput.cpp, which renders from column and row tables made once
+bits (gardner_input.cpp, which renders from column and row tables made once
 per MIP level in blocks of 256 columns or rows and shared by every read);
 and the default tiling rule (docs/plugin.md: a level above 4096x4096
 pixels is served in 64x64 tiles unless the name gives `tile`).

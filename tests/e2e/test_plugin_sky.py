@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """End-to-end: `view=sky`, the sky plane Z = altitude seen from the ground
-through a pinhole camera (model.md §1, 2, 5.1, 8; camera.h, skyview.h).
+through a pinhole camera (model.md §1, 2, 5.1, 8; camera.h, sky_view.h).
 
 An independent numpy model of the camera, written from camera.h's
 documentation:
@@ -44,7 +44,7 @@ import numpy as np  # noqa: E402
 t = e2e.Test("plugin_sky")
 TOL = 2e-4
 
-# SkyCamera defaults (gardnername.h, documented keys).
+# SkyCamera defaults (gardner_name.h, documented keys).
 DEFAULT_CAMERA = dict(camera_height=0.0, heading=0.0, pitch=15.0, roll=0.0,
                       fov=60.0, altitude=10.0)
 

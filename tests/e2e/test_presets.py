@@ -1,7 +1,7 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: cloud types, `preset=NAME` (presets.h, gardnername.h),
+"""End-to-end: cloud types, `preset=NAME` (presets.h, gardner_name.h),
 through the real oiiotool, iinfo and idiff.
 
 * `gardner:preset=cirrus:res=64x32` is bit-identical to the same name with

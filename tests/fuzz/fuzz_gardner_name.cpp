@@ -9,7 +9,7 @@
 /// never throw into its host), a leak or a timeout; a parse error is not
 /// one.
 
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include <cstdint>
 #include <cstdio>

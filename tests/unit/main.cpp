@@ -7,7 +7,7 @@
 #include "gardner/keys.h"
 #include "gardner/scene/scene.h"
 
-#include "gardnername.h"
+#include "gardner_name.h"
 #include "setups.h"
 
 int

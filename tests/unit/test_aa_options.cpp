@@ -7,7 +7,7 @@
 #include "options.h"
 #include "setups.h"
 
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include "gardner/keys.h"
 

@@ -7,7 +7,7 @@
 /// are named in the catalogue's last column.
 
 #include "gardner/scene/scene.h"
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include <OpenImageIO/filesystem.h>
 

@@ -10,9 +10,9 @@
 /// bulk evaluator and pixel by pixel, and T, TR and I must all be finite.
 /// The seed is fixed: the same draws in every run.
 
-#include "gardnername.h"
+#include "gardner_name.h"
 
-#include "gardner/planeview.h"
+#include "gardner/plane_view.h"
 #include "gardner/shading.h"
 #include "gardner/texture.h"
 
@@ -158,7 +158,7 @@ TEST_CASE("Finite: accepted random values give finite T, TR and I, per "
 // The bulk evaluator (PlaneView::render) works in float: where an accepted
 // t0 = 1e76 or a ramp widened to D = 1e142 would overflow to inf and then
 // NaN, it scales the amplitudes and T0 by √K (eq. 3 is homogeneous in them)
-// and evaluates eq. 9 in double (planeview.h, m_scale and m_double_ramp).
+// and evaluates eq. 9 in double (plane_view.h, m_scale and m_double_ramp).
 TEST_CASE("Finite: accepted random values give finite T, TR and I, plane "
           "view bulk",
           "[finite]")

@@ -9,7 +9,7 @@
 
 #include "gardner/scene/json_reader.h"
 #include "gardner/scene/scene.h"
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include "gardner/keys.h"
 #include "gardner/params.h"

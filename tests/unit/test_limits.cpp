@@ -7,7 +7,7 @@
 /// findings kept as regression cases.
 
 #include "gardner/params.h"
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include <catch2/catch.hpp>
 

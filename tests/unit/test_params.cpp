@@ -2,12 +2,12 @@
 // SPDX-License-Identifier: Apache-2.0
 
 // The one parser and validator of parameters (params.h), the key=value
-// splitter (keyvalues.h) and the plug-in's `gardner:` names (gardnername.h).
+// splitter (key_values.h) and the plug-in's `gardner:` names (gardner_name.h).
 
-#include "gardner/keyvalues.h"
+#include "gardner/key_values.h"
 #include "gardner/params.h"
 
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include <catch2/catch.hpp>
 
@@ -607,7 +607,7 @@ TEST_CASE("Params: number parsers refuse what is not a finite number",
 
 
 
-// --- keyvalues.h ---------------------------------------------------------
+// --- key_values.h ---------------------------------------------------------
 
 TEST_CASE("KeyValues: ',' before name= starts a pair, else joins a vector",
           "[params][keyvalues]")
@@ -661,7 +661,7 @@ TEST_CASE("KeyValues: a pair without '=' is an error naming it",
 
 
 
-// --- gardnername.h ---------------------------------------------------------
+// --- gardner_name.h ---------------------------------------------------------
 
 TEST_CASE("GardnerName: res, model keys and the default window",
           "[params][gardnername]")

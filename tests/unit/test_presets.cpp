@@ -2,13 +2,13 @@
 // SPDX-License-Identifier: Apache-2.0
 
 // The cloud types (presets.h) and the plug-in's `preset=NAME` key
-// (gardnername.h): every type parses and validates, and a preset goes
+// (gardner_name.h): every type parses and validates, and a preset goes
 // first wherever it stands, so every other key overrides it.
 
 #include "gardner/params.h"
 #include "gardner/presets.h"
 
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include <catch2/catch.hpp>
 

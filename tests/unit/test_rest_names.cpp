@@ -2,7 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 
 /// \file
-/// The REST form's pairs (gardnername.h): where the plug-in's splitting
+/// The REST form's pairs (gardner_name.h): where the plug-in's splitting
 /// differs from OpenImageIO 2.4's Strutil::get_rest_arguments(), which it
 /// therefore does not use.  That function fills a std::map (a key given
 /// twice keeps its last value, silently, and the pairs come back sorted,
@@ -11,7 +11,7 @@
 /// %-escapes.  (A key given twice is refused: test_errors.cpp.)  The part
 /// before `?` always names a preset file, so each case names one.
 
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include <OpenImageIO/filesystem.h>
 

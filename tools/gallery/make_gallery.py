@@ -8,7 +8,7 @@ cumulus field from the ground and a contact sheet of an animation.
     /usr/bin/python3 tools/gallery/make_gallery.py [BUILD_DIR] [OUT_DIR]
 
 BUILD_DIR defaults to build/, OUT_DIR to docs/images/.  The scenes are
-written next to the pictures' folder in OUT_DIR/gallery-scenes/ so that
+written next to the pictures' folder in OUT_DIR/gallery_scenes/ so that
 each picture can be remade by hand with gardner-composite.
 
 Each picture is rendered into a scratch folder and replaces the one in
@@ -35,7 +35,7 @@ OUT = os.path.abspath(sys.argv[2] if len(sys.argv) > 2
                       else os.path.join(SOURCE, "docs", "images"))
 COMPOSITE = os.path.join(BUILD, "tools", "gardner-composite",
                          "gardner-composite")
-SCENES = os.path.join(OUT, "gallery-scenes")
+SCENES = os.path.join(OUT, "gallery_scenes")
 SCRATCH = None  # set by main(): a folder in OUT, removed at the end
 
 # The sun to the right of the view and a little behind it (the cameras

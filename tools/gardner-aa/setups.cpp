@@ -5,7 +5,7 @@
 
 #include "gardner/keys.h"
 #include "gardner/shading.h"
-#include "gardner/skyview.h"
+#include "gardner/sky_view.h"
 #include "gardner/util/hash.h"
 #include "gardner/util/text.h"
 

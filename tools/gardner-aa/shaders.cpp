@@ -3,7 +3,7 @@
 
 #include "shaders.h"
 
-#include "gardner/planeview.h"
+#include "gardner/plane_view.h"
 #include "gardner/shading.h"
 
 #include <OpenImageIO/imagebuf.h>

@@ -3,11 +3,11 @@
 
 #include "run.h"
 
-#include "gardner/planeview.h"
+#include "gardner/plane_view.h"
 #include "gardner/scene/render.h"
 #include "gardner/scene/scene.h"
 #include "gardner/shading.h"
-#include "gardner/skyview.h"
+#include "gardner/sky_view.h"
 
 #ifdef GARDNER_HAVE_LIBNOISE
 #    include <libnoise/noise.h>

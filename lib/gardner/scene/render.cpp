@@ -3,7 +3,7 @@
 
 #include "gardner/scene/render.h"
 
-#include "gardner/skyview.h"
+#include "gardner/sky_view.h"
 
 #include "gardner/shading.h"
 

@@ -6,7 +6,7 @@
 /// \file
 /// What a Gardner name asks for.  Two forms name a texture, with the same
 /// keys:
-///   - `gardner:key=value:key=value...` (separators as in keyvalues.h),
+///   - `gardner:key=value:key=value...` (separators as in key_values.h),
 ///     which names no file;
 ///   - a preset file on disk, `cumulus.gardner` (`key = value` lines, `#`
 ///     comments), reached through the `.gardner` extension, and extended
@@ -24,12 +24,12 @@
 /// of the preset file it extends.  A preset file may start with a UTF-8
 /// byte-order mark.
 
+#include "gardner/key_values.h"
 #include "gardner/keys.h"
-#include "gardner/keyvalues.h"
 #include "gardner/params.h"
-#include "gardner/planeview.h"
+#include "gardner/plane_view.h"
 #include "gardner/presets.h"
-#include "gardner/skyview.h"
+#include "gardner/sky_view.h"
 
 #include <glm/vec3.hpp>
 

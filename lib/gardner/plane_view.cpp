@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "gardner/planeview.h"
+#include "gardner/plane_view.h"
 
 #include "gardner/shading.h"
 #include "gardner/util/math.h"
@@ -14,7 +14,7 @@ namespace gardner {
 
 namespace {
 
-    /// What the row kernel (planeview_kernel.inc) needs of one row of a block.
+    /// What the row kernel (plane_view_kernel.inc) needs of one row of a block.
     struct PlaneRowArgs {
         const float *sinA, *cosA, *sinPY, *cosPY;  ///< PlaneColumns' tables
         size_t cw;                                 ///< their stride
@@ -32,7 +32,7 @@ namespace {
 
 }  // namespace
 
-#define GARDNER_ISA_KERNEL "planeview_kernel.inc"
+#define GARDNER_ISA_KERNEL "plane_view_kernel.inc"
 #include "isa_builds.inc"
 #undef GARDNER_ISA_KERNEL
 

@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "gardner/skyview.h"
+#include "gardner/sky_view.h"
 
 #include "gardner/shading.h"
 

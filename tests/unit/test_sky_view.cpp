@@ -5,7 +5,7 @@
 // each pixel's footprint from its ray's analytic differentials.
 
 #include "gardner/shading.h"
-#include "gardner/skyview.h"
+#include "gardner/sky_view.h"
 
 #include <catch2/catch.hpp>
 

@@ -4,7 +4,7 @@
 // The plane view (model.md §8) and its bulk evaluator: equal to the plain path,
 // and the same bits for every region, stride and thread count.
 
-#include "gardner/planeview.h"
+#include "gardner/plane_view.h"
 #include "gardner/shading.h"
 
 #include <catch2/catch.hpp>

@@ -2,13 +2,13 @@
 // SPDX-License-Identifier: Apache-2.0
 
 // The bulk plane view's row kernel (PlaneView::render()), included by
-// planeview.cpp once per instruction set inside `#pragma GCC target`, each
+// plane_view.cpp once per instruction set inside `#pragma GCC target`, each
 // time in its own namespace.  Every pixel takes the same IEEE float (or
 // double) operations in the same order whatever the instruction set, the
-// vector width or the chunk it falls in (planeview.cpp is built with
+// vector width or the chunk it falls in (plane_view.cpp is built with
 // -ffp-contract=off), so the instruction set changes no bit.
 
-/// Sx and Sy (model.md §3, separable form: planeview.h) of the N pixels
+/// Sx and Sy (model.md §3, separable form: plane_view.h) of the N pixels
 /// from column k0 of the tables, summed term by term in registers.
 template<int N>
 inline __attribute__((always_inline)) void

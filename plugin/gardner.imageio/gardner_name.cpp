@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include "gardner/util/suggest.h"
 #include "gardner/util/text.h"
@@ -35,7 +35,7 @@ namespace {
     {
         using T       = KeyType;
         const char* v = "view";
-        const SkyCamera sky;  // view=sky's defaults (skyview.h)
+        const SkyCamera sky;  // view=sky's defaults (sky_view.h)
         return {
             // The plug-in's image and view keys (plugin.md), in the order the
             // metadata lists them.
@@ -704,7 +704,7 @@ parse_gardner_name(std::string_view name, ImageRequest& request)
 {
     std::string err;
     if (name == kFormatName) {
-        // The default texture, as `gardner:` (gardnername.h, kFormatName).
+        // The default texture, as `gardner:` (gardner_name.h, kFormatName).
     } else if (name.substr(0, kNamePrefix.size()) == kNamePrefix) {
         std::vector<KeyValue> pairs;
         err = split_key_values(name.substr(kNamePrefix.size()), pairs);

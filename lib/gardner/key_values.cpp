@@ -1,7 +1,7 @@
 // Copyright Contributors to the gardner project.
 // SPDX-License-Identifier: Apache-2.0
 
-#include "gardner/keyvalues.h"
+#include "gardner/key_values.h"
 
 #include "gardner/util/text.h"
 

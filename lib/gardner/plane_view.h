@@ -13,7 +13,7 @@
 ///     sin(C_i + PY_i) = sin C_i · cos PY_i + cos C_i · sin PY_i.
 /// The sines and cosines of A_i and PY_i are tabulated once per column and
 /// those of C_i and PX_i once per row; each pixel is then a dot product of
-/// 4·n terms, which g++ vectorises at -O3: planeview.cpp builds that loop
+/// 4·n terms, which g++ vectorises at -O3: plane_view.cpp builds that loop
 /// for SSE2, AVX2 and AVX-512 and takes the best the CPU runs, with the
 /// same bits from each.
 /// A pixel's value depends only on its column and row, never on the region

@@ -21,12 +21,12 @@
 /// Levels above 4096×4096 pixels are tiled (64×64) unless the name gives
 /// `tile`, so that ImageCache and TextureSystem stream a large texture.
 
-#include "gardnername.h"
+#include "gardner_name.h"
 
 #include "gardner/camera.h"
-#include "gardner/planeview.h"
+#include "gardner/plane_view.h"
 #include "gardner/shading.h"
-#include "gardner/skyview.h"
+#include "gardner/sky_view.h"
 #include "gardner/texture.h"
 #include "gardner/version.h"
 
@@ -409,7 +409,7 @@ private:
     /// calling open() (a name without an extension is taken for a format
     /// name), so the host would see a 0×0 image or read one.  A reader
     /// used before any open() or close() therefore serves that bare name,
-    /// the default texture (gardnername.h, kFormatName).
+    /// the default texture (gardner_name.h, kFormatName).
     void serve_unopened() const
     {
         if (!m_unopened.load())

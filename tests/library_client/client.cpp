@@ -21,7 +21,7 @@
 //
 // Every value is printed with 17 digits; the keys are model keys.
 #include <gardner/params.h>
-#include <gardner/planeview.h>
+#include <gardner/plane_view.h>
 #include <gardner/scene/render.h>
 #include <gardner/scene/scene.h>
 #include <gardner/shading.h>
