@@ -14,56 +14,47 @@ namespace gardner {
 
 namespace {
 
-    bool make_basis(const glm::dvec3& forward, const glm::dvec3& up,
-                    glm::dvec3& f, glm::dvec3& r, glm::dvec3& u,
-                    std::string* error)
+    Status make_basis(const glm::dvec3& forward, const glm::dvec3& up,
+                      glm::dvec3& f, glm::dvec3& r, glm::dvec3& u)
     {
         double lf = glm::length(forward);
-        if (!(lf > 0) || !std::isfinite(lf)) {
-            if (error)
-                *error = "the view direction is zero or not finite";
-            return false;
-        }
+        if (!(lf > 0) || !std::isfinite(lf))
+            return Status::error("the view direction is zero or not finite");
         f            = forward / lf;
         glm::dvec3 x = glm::cross(f, up);
         double lx    = glm::length(x);
-        if (!(lx > 1e-9 * glm::length(up))) {
-            if (error)
-                *error
-                    = "the up vector is zero or parallel to the view direction";
-            return false;
-        }
+        if (!(lx > 1e-9 * glm::length(up)))
+            return Status::error(
+                "the up vector is zero or parallel to the view direction");
         r = x / lx;
         u = glm::cross(r, f);
-        return true;
+        return {};
     }
 
-    bool check_resolution(int width, int height, std::string* error)
+    Status check_resolution(int width, int height)
     {
         if (width >= 1 && height >= 1)
-            return true;
-        if (error)
-            *error = "the resolution must be at least 1x1";
-        return false;
+            return {};
+        return Status::error("the resolution must be at least 1x1");
     }
 
 }  // namespace
 
 
 
-std::optional<Camera>
+Expected<Camera>
 Camera::pinhole(const glm::dvec3& position, const glm::dvec3& forward,
-                const glm::dvec3& up, double vfov_deg, int width, int height,
-                std::string* error)
+                const glm::dvec3& up, double vfov_deg, int width, int height)
 {
     Camera c;
-    if (!make_basis(forward, up, c.m_forward, c.m_right, c.m_up, error)
-        || !check_resolution(width, height, error))
-        return std::nullopt;
+    if (Status s = make_basis(forward, up, c.m_forward, c.m_right, c.m_up);
+        !s.ok())
+        return s;
+    if (Status s = check_resolution(width, height); !s.ok())
+        return s;
     if (!(vfov_deg > 0 && vfov_deg < 180)) {
-        if (error)
-            *error = "the vertical field of view must be in (0, 180) degrees";
-        return std::nullopt;
+        return Status::error(
+            "the vertical field of view must be in (0, 180) degrees");
     }
     c.m_position = position;
     c.m_width    = width;
@@ -75,19 +66,19 @@ Camera::pinhole(const glm::dvec3& position, const glm::dvec3& forward,
 
 
 
-std::optional<Camera>
+Expected<Camera>
 Camera::orthographic(const glm::dvec3& position, const glm::dvec3& forward,
                      const glm::dvec3& up, double view_height, int width,
-                     int height, std::string* error)
+                     int height)
 {
     Camera c;
-    if (!make_basis(forward, up, c.m_forward, c.m_right, c.m_up, error)
-        || !check_resolution(width, height, error))
-        return std::nullopt;
+    if (Status s = make_basis(forward, up, c.m_forward, c.m_right, c.m_up);
+        !s.ok())
+        return s;
+    if (Status s = check_resolution(width, height); !s.ok())
+        return s;
     if (!(view_height > 0) || !std::isfinite(view_height)) {
-        if (error)
-            *error = "the orthographic view height must be > 0";
-        return std::nullopt;
+        return Status::error("the orthographic view height must be > 0");
     }
     c.m_orthographic = true;
     c.m_position     = position;

@@ -9,6 +9,8 @@
 /// pixel step in each image direction, and hit_differentials() carries them
 /// to the surface point the ray meets.
 
+#include "gardner/status.h"
+
 #include <glm/vec3.hpp>
 
 #include <optional>
@@ -33,18 +35,18 @@ public:
     /// Pinhole at `position` looking along `forward`, `up` fixing the roll
     /// (it need not be orthogonal to forward, only not parallel); vertical
     /// field of view in degrees, in (0, 180).
-    static std::optional<Camera> pinhole(const glm::dvec3& position,
-                                         const glm::dvec3& forward,
-                                         const glm::dvec3& up, double vfov_deg,
-                                         int width, int height,
-                                         std::string* error = nullptr);
+    static Expected<Camera> pinhole(const glm::dvec3& position,
+                                    const glm::dvec3& forward,
+                                    const glm::dvec3& up, double vfov_deg,
+                                    int width, int height);
 
     /// Orthographic: parallel rays along `forward`; the image is
     /// `view_height` world units high.
-    static std::optional<Camera>
-    orthographic(const glm::dvec3& position, const glm::dvec3& forward,
-                 const glm::dvec3& up, double view_height, int width,
-                 int height, std::string* error = nullptr);
+    static Expected<Camera> orthographic(const glm::dvec3& position,
+                                         const glm::dvec3& forward,
+                                         const glm::dvec3& up,
+                                         double view_height, int width,
+                                         int height);
 
     /// Heading, pitch and roll in degrees, for Z-up worlds: heading 0 looks
     /// along +Y and 90 along +X (a compass bearing with +Y north, +X east);

@@ -146,31 +146,33 @@ namespace {
 
 }  // namespace
 
-std::string
+Status
 validate(const ClusterShape& shape)
 {
     const glm::dvec3& o = shape.base;
     const glm::dvec2& f = shape.footprint;
     if (!(std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.z)))
-        return "base: expected three finite numbers, got " + format_vec3(o);
+        return Status::error("base: expected three finite numbers, got "
+                             + format_vec3(o));
     if (!(f.x > 0 && f.y > 0 && std::isfinite(f.x) && std::isfinite(f.y)))
-        return "footprint: expected two numbers > 0, got " + pair(f);
+        return Status::error("footprint: expected two numbers > 0, got "
+                             + pair(f));
     if (!(shape.height > 0 && std::isfinite(shape.height)))
-        return "height: expected a number > 0, got "
-               + format_number(shape.height);
+        return Status::error("height: expected a number > 0, got "
+                             + format_number(shape.height));
     if (shape.count < 1 || shape.count > 4096)
-        return "count: expected an integer in 1..4096, got "
-               + std::to_string(shape.count);
+        return Status::error("count: expected an integer in 1..4096, got "
+                             + std::to_string(shape.count));
     if (!std::isfinite(shape.heading))
-        return "heading: expected a finite number, got "
-               + format_number(shape.heading);
+        return Status::error("heading: expected a finite number, got "
+                             + format_number(shape.heading));
     return {};
 }
 
 std::vector<ClusterEllipsoid>
 build_cluster(const ClusterShape& shape)
 {
-    if (!validate(shape).empty())
+    if (!validate(shape).ok())
         return {};
     Builder B(shape);
     Draws& rnd     = B.rnd;
@@ -347,42 +349,45 @@ build_cluster(const ClusterShape& shape)
     return out;
 }
 
-std::string
+Status
 validate(const FieldShape& field)
 {
     const glm::dvec2 &lo = field.min, &hi = field.max;
     const glm::dvec2 size = hi - lo;  // finite: an area to cover
     if (!(std::isfinite(size.x * size.y) && lo.x < hi.x && lo.y < hi.y))
-        return "min/max: expected finite numbers with min < max on x and y, "
-               "got min "
-               + pair(lo) + " max " + pair(hi);
+        return Status::error(
+            "min/max: expected finite numbers with min < max on x and y, "
+            "got min "
+            + pair(lo) + " max " + pair(hi));
     // Far out, a cluster's ellipsoids lose their shape to double precision.
     if (!(std::fabs(lo.x) <= kMaxFieldCoordinate
           && std::fabs(lo.y) <= kMaxFieldCoordinate
           && std::fabs(hi.x) <= kMaxFieldCoordinate
           && std::fabs(hi.y) <= kMaxFieldCoordinate))
-        return "min/max: expected coordinates within +-1e9, got min " + pair(lo)
-               + " max " + pair(hi);
+        return Status::error(
+            "min/max: expected coordinates within +-1e9, got min " + pair(lo)
+            + " max " + pair(hi));
     if (!std::isfinite(field.base))
-        return "base: expected a finite number, got "
-               + format_number(field.base);
+        return Status::error("base: expected a finite number, got "
+                             + format_number(field.base));
     if (!(field.cover > 0 && field.cover < 1))
-        return "cover: expected a number in (0, 1), got "
-               + format_number(field.cover);
+        return Status::error("cover: expected a number in (0, 1), got "
+                             + format_number(field.cover));
     if (!(field.size_min > 0 && field.size_min <= field.size_max
           && std::isfinite(field.size_max)))
-        return "size_min/size_max: expected 0 < size_min <= size_max, got "
-               + format_number(field.size_min) + ", "
-               + format_number(field.size_max);
+        return Status::error(
+            "size_min/size_max: expected 0 < size_min <= size_max, got "
+            + format_number(field.size_min) + ", "
+            + format_number(field.size_max));
     if (!(field.size_exponent >= -10 && field.size_exponent <= 10))
-        return "size_exponent: expected a number in -10..10, got "
-               + format_number(field.size_exponent);
+        return Status::error("size_exponent: expected a number in -10..10, got "
+                             + format_number(field.size_exponent));
     if (!(field.aspect > 0 && std::isfinite(field.aspect)))
-        return "aspect: expected a number > 0, got "
-               + format_number(field.aspect);
+        return Status::error("aspect: expected a number > 0, got "
+                             + format_number(field.aspect));
     if (!(field.density > 0 && std::isfinite(field.density)))
-        return "density: expected a number > 0, got "
-               + format_number(field.density);
+        return Status::error("density: expected a number > 0, got "
+                             + format_number(field.density));
     return {};
 }
 
@@ -390,7 +395,7 @@ std::vector<ClusterShape>
 scatter_field(const FieldShape& field)
 {
     std::vector<ClusterShape> out;
-    if (!validate(field).empty())
+    if (!validate(field).ok())
         return out;
     Draws rnd(field.seed, kFieldSalt);
     const uint64_t seeds  = mix64(field.seed + kGamma);
@@ -462,7 +467,7 @@ scatter_field(const FieldShape& field)
 double
 estimate_field_ellipsoids(const FieldShape& field)
 {
-    if (!validate(field).empty())
+    if (!validate(field).ok())
         return 0;
     const glm::dvec2 size = field.max - field.min;
     const double W = size.x, H = size.y, target = field.cover * W * H;

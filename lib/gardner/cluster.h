@@ -14,6 +14,8 @@
 /// law needs std::pow, whose last bit a platform's library may round
 /// differently; a field is the same bit for bit from one build to the next.
 
+#include "gardner/status.h"
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -48,9 +50,9 @@ struct ClusterShape {
 };
 
 /// Check a shape: base and heading finite, footprint and height finite and
-/// > 0, count in 1..4096.  Returns an empty string or the reason, naming
-/// the field ("count: expected an integer in 1..4096, got 0").
-std::string
+/// > 0, count in 1..4096: OK, or the failure that says why, naming the
+/// field ("count: expected an integer in 1..4096, got 0").
+Status
 validate(const ClusterShape& shape);
 
 /// The ellipsoids of `shape`, exactly `count` of them (none when the shape
@@ -85,13 +87,13 @@ struct FieldShape {
 
 /// Check a field: region finite with min < max on x and y, base finite,
 /// cover in (0, 1), 0 < size_min <= size_max finite, size_exponent in
-/// -10..10, aspect and density finite and > 0.  Returns an empty string or
-/// the reason, naming the field.
+/// -10..10, aspect and density finite and > 0.  OK, or the failure
+/// that says why, naming the field.
 /// The largest |coordinate| of a field's region: beyond it a cluster's
 /// ellipsoids lose their shape to double precision.
 constexpr double kMaxFieldCoordinate = 1e9;
 
-std::string
+Status
 validate(const FieldShape& field);
 
 /// The clusters of `field` (none when it does not validate), in placement

@@ -290,42 +290,41 @@ double
 key_default(const KeyDesc& key)
 {
     double v = 0;
-    if (!parse_number(key.default_value, v).empty())
+    if (!parse_number(key.default_value, v).ok())
         throw std::logic_error(std::string("key '") + key.name
                                + "': its default '" + key.default_value
                                + "' is not a number");
     return v;
 }
 
-std::string
-refusal_text(std::string_view value, const Refusal& r)
+Status
+refusal(std::string_view reason, std::string_view expected)
 {
-    std::string m(value);
-    m += ' ';
-    m += r.reason;
-    m += "; expected ";
-    m += r.expected;
-    return m;
+    return Status::error(std::string(reason) + "; expected "
+                         + std::string(expected));
 }
 
 std::string
-key_message(std::string_view key, std::string_view value, const Refusal& r)
+refusal_text(std::string_view value, const Status& refused)
 {
-    std::string quoted = "'";
-    quoted += value;
-    quoted += "'";
-    return "key '" + std::string(key) + "': " + refusal_text(quoted, r);
+    return std::string(value) + ' ' + refused.message();
 }
 
-std::string
-bad_value_message(std::string_view key, std::string_view value,
-                  std::string_view reason, std::string_view expected)
+Status
+key_message(std::string_view key, std::string_view value, const Status& refused)
 {
-    return key_message(key, value,
-                       { std::string(reason), std::string(expected) });
+    return refused.prefixed("key '" + std::string(key) + "': '"
+                            + std::string(value) + "' ");
 }
 
-std::string
+Status
+bad_value(std::string_view key, std::string_view value, std::string_view reason,
+          std::string_view expected)
+{
+    return key_message(key, value, refusal(reason, expected));
+}
+
+Status
 parse_number(std::string_view text, double& out)
 {
     std::string_view t = trim(text);
@@ -337,18 +336,19 @@ parse_number(std::string_view text, double& out)
     // from_chars reports overflow and underflow alike: say which one (a
     // value like 1e-400 is not "too large").
     if (r.ec == std::errc::result_out_of_range)
-        return std::fabs(std::strtod(std::string(t).c_str(), nullptr)) < 1
-                   ? "is too small (below the smallest double)"
-                   : "is too large";
+        return Status::error(
+            std::fabs(std::strtod(std::string(t).c_str(), nullptr)) < 1
+                ? "is too small (below the smallest double)"
+                : "is too large");
     if (t.empty() || !full)
-        return "is not a number";
+        return Status::error("is not a number");
     if (!std::isfinite(v))
-        return "is not a finite number";
+        return Status::error("is not a finite number");
     out = v;
     return {};
 }
 
-std::string
+Status
 parse_integer(std::string_view text, int64_t& out)
 {
     std::string_view t = trim(text);
@@ -357,14 +357,14 @@ parse_integer(std::string_view text, int64_t& out)
     int64_t v = 0;
     auto r    = std::from_chars(t.data(), t.data() + t.size(), v);
     if (r.ec == std::errc::result_out_of_range)
-        return "is too large";
+        return Status::error("is too large");
     if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size())
-        return "is not an integer";
+        return Status::error("is not an integer");
     out = v;
     return {};
 }
 
-std::string
+Status
 parse_numbers(std::string_view text, int n, double* out)
 {
     int count             = 0;
@@ -373,9 +373,9 @@ parse_numbers(std::string_view text, int n, double* out)
         size_t comma          = rest.find(',');
         std::string_view item = rest.substr(0, comma);
         if (count < n) {
-            std::string why = parse_number(item, out[count]);
-            if (!why.empty())
-                return "has a component that " + why;
+            Status s = parse_number(item, out[count]);
+            if (!s.ok())
+                return s.prefixed("has a component that ");
         }
         ++count;
         if (comma == std::string_view::npos)
@@ -383,39 +383,37 @@ parse_numbers(std::string_view text, int n, double* out)
         rest.remove_prefix(comma + 1);
     }
     if (count != n)
-        return "has " + std::to_string(count) + " component"
-               + (count == 1 ? "" : "s");
+        return Status::error("has " + std::to_string(count) + " component"
+                             + (count == 1 ? "" : "s"));
     return {};
 }
 
-Refusal
+Status
 check_number(const KeyDesc& key, double v)
 {
     if (!std::isfinite(v))
-        return { "is not a finite number", key.expected_text() };
+        return refusal("is not a finite number", key.expected_text());
     if (!key.range.contains(v))
-        return { "is out of range", key.expected_text() };
+        return refusal("is out of range", key.expected_text());
     return {};
 }
 
-Refusal
+Status
 parse_number(const KeyDesc& key, std::string_view text, double& out)
 {
-    double v        = 0;
-    std::string why = parse_number(text, v);
-    if (!why.empty())
-        return { why, key.expected_text() };
-    Refusal r = check_number(key, v);
-    if (!r.refused())
+    double v = 0;
+    if (Status s = parse_number(text, v); !s.ok())
+        return refusal(s.message(), key.expected_text());
+    Status s = check_number(key, v);
+    if (s.ok())
         out = v;
-    return r;
+    return s;
 }
 
-std::string
+Status
 set_number(const KeyDesc& key, std::string_view text, double& out)
 {
-    Refusal r = parse_number(key, text, out);
-    return r.refused() ? key_message(key.name, text, r) : std::string();
+    return key_message(key.name, text, parse_number(key, text, out));
 }
 
 }  // namespace gardner

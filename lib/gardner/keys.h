@@ -24,6 +24,8 @@
 /// the JSON path (`camera.pitch`) in a scene; VALUE is the value as
 /// written there (`'95'` in text, `95` or `"wide"` in JSON).
 
+#include "gardner/status.h"
+
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -165,51 +167,55 @@ key_names(const KeyTable& table, std::string_view section);
 double
 key_default(const KeyDesc& key);
 
-/// Why a value was refused, and what is accepted: the part of a message
-/// that is the same wherever the key is read.  An empty reason: accepted.
-struct Refusal {
-    std::string reason;  ///< "is out of range", "is not a number", ...
-    std::string expected;
-    bool refused() const { return !reason.empty(); }
-};
+/// A refused value: the part of its message that is the same wherever the
+/// key is read, "REASON; expected EXPECTED" (REASON: "is out of range",
+/// "is not a number", ...).  Its reader puts WHERE: VALUE in front of it
+/// with prefixed() (status.h), or with refusal_text() or key_message().
+Status
+refusal(std::string_view reason, std::string_view expected);
 
-/// "VALUE REASON; expected EXPECTED".
+/// "VALUE REASON; expected EXPECTED": a refusal() after the value as its
+/// reader shows it (JSON in a scene).
 std::string
-refusal_text(std::string_view value, const Refusal& r);
+refusal_text(std::string_view value, const Status& refused);
 
-/// "key 'KEY': 'VALUE' REASON; expected EXPECTED": the message of a key
-/// read from text (a name, a preset file, a command line).
-std::string
-bad_value_message(std::string_view key, std::string_view value,
-                  std::string_view reason, std::string_view expected);
-std::string
-key_message(std::string_view key, std::string_view value, const Refusal& r);
+/// "key 'KEY': 'VALUE' REASON; expected EXPECTED": the failure of a key
+/// read from text (a name, a preset file, a command line); OK stays OK.
+Status
+key_message(std::string_view key, std::string_view value,
+            const Status& refused);
+/// The same from the reason and what is expected.
+Status
+bad_value(std::string_view key, std::string_view value, std::string_view reason,
+          std::string_view expected);
 
-/// \name Value parsers shared by every key.  Each returns an empty string
-/// or the reason ("is not a number").  Numbers are read in the C locale,
-/// and NaN and infinities are refused.
+/// \name Value parsers shared by every key.  Each is OK or fails with the
+/// reason alone ("is not a number"), for refusal() or bad_value() to
+/// complete.  Numbers are read in the C locale, and NaN and infinities are
+/// refused; `out` is unchanged on failure.
 /// @{
-std::string
+Status
 parse_number(std::string_view text, double& out);
-std::string
+Status
 parse_integer(std::string_view text, int64_t& out);
 /// Exactly `n` comma-separated numbers.
-std::string
+Status
 parse_numbers(std::string_view text, int n, double* out);
 /// @}
 
 /// \name Numbers checked against a key's range.
 /// @{
-/// `v` inside the range of `key`, or why not.
-Refusal
+/// `v` inside the range of `key`, or its refusal().
+Status
 check_number(const KeyDesc& key, double v);
-/// `text` read as a number of `key` into `out` (unchanged on refusal).
-Refusal
+/// `text` read as a number of `key` into `out` (unchanged on refusal), or
+/// its refusal().
+Status
 parse_number(const KeyDesc& key, std::string_view text, double& out);
-/// The same with the message of a key read from text: "" or
+/// The same with the message of a key read from text:
 /// "key 'pitch': '95' is out of range; expected a number of degrees in
 /// [-90, 90]".
-std::string
+Status
 set_number(const KeyDesc& key, std::string_view text, double& out);
 /// @}
 

@@ -31,7 +31,7 @@ namespace {
 
 
 
-std::string
+Status
 split_key_values(std::string_view text, std::vector<KeyValue>& out)
 {
     std::vector<std::string_view> pairs;
@@ -44,17 +44,15 @@ split_key_values(std::string_view text, std::vector<KeyValue>& out)
             start = i + 1;
         }
     }
-    for (std::string_view p : pairs) {
-        std::string err = append_key_value(p, out);
-        if (!err.empty())
-            return err;
-    }
+    for (std::string_view p : pairs)
+        if (Status s = append_key_value(p, out); !s.ok())
+            return s;
     return {};
 }
 
 
 
-std::string
+Status
 append_key_value(std::string_view piece, std::vector<KeyValue>& out)
 {
     piece = trim(piece);
@@ -62,7 +60,8 @@ append_key_value(std::string_view piece, std::vector<KeyValue>& out)
         return {};
     size_t eq = piece.find('=');
     if (eq == std::string_view::npos || eq == 0)
-        return "'" + std::string(piece) + "' is not of the form key=value";
+        return Status::error("'" + std::string(piece)
+                             + "' is not of the form key=value");
     out.push_back({ std::string(trim(piece.substr(0, eq))),
                     std::string(trim(piece.substr(eq + 1))) });
     return {};

@@ -11,6 +11,8 @@
 /// `name=` also starts a new pair, so `res=512x256,seed=3` is two pairs and
 /// `window=0,0,2,1` is one.
 
+#include "gardner/status.h"
+
 #include <string>
 #include <string_view>
 #include <vector>
@@ -22,17 +24,17 @@ struct KeyValue {
     std::string value;
 };
 
-/// Split `text` into pairs.  Returns an empty string on success, otherwise
-/// what is wrong ("'seed3' is not of the form key=value").  Empty pairs
+/// Split `text` into pairs, or say what is wrong ("'seed3' is not of the
+/// form key=value").  Empty pairs
 /// (`a=1::b=2`) are skipped; keys are not checked here.
-std::string
+Status
 split_key_values(std::string_view text, std::vector<KeyValue>& out);
 
 /// One pair's text, `key=value` (blanks around either trimmed), appended to
-/// `out`; an empty or blank `piece` is skipped.  Returns an empty string on
-/// success, otherwise what is wrong.  For readers with other separators
+/// `out`; an empty or blank `piece` is skipped; or what is wrong.  For
+/// readers with other separators
 /// (the REST form's `&`).
-std::string
+Status
 append_key_value(std::string_view piece, std::vector<KeyValue>& out);
 
 }  // namespace gardner

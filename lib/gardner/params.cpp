@@ -15,8 +15,8 @@ namespace gardner {
 
 namespace {
 
-    using Setter = std::function<Refusal(ModelParams&, const KeyDesc& key,
-                                         std::string_view value)>;
+    using Setter = std::function<Status(ModelParams&, const KeyDesc& key,
+                                        std::string_view value)>;
     using Getter = std::function<std::string(const ModelParams&)>;
 
     /// A model key: its entry in the key table, and how it is set and printed.
@@ -33,16 +33,15 @@ namespace {
         return *find_key(model_key_table(), "model", name);
     }
 
-    Refusal vec3_into(const KeyDesc& key, std::string_view value,
-                      glm::dvec3& out)
+    Status vec3_into(const KeyDesc& key, std::string_view value,
+                     glm::dvec3& out)
     {
         double v[3];
-        std::string why = parse_numbers(value, 3, v);
-        if (!why.empty())
-            return { why, key.expected_text() };
+        if (Status s = parse_numbers(value, 3, v); !s.ok())
+            return refusal(s.message(), key.expected_text());
         for (double c : v)
             if (!key.range.contains(c))
-                return { "is out of range", key.expected_text() };
+                return refusal("is out of range", key.expected_text());
         out = glm::dvec3(v[0], v[1], v[2]);
         return {};
     }
@@ -79,16 +78,15 @@ namespace {
               [](ModelParams& p, const KeyDesc& k, std::string_view v) {
                   if (trim(v) == "auto") {
                       p.texture.terms = 0;
-                      return Refusal();
+                      return Status();
                   }
                   int64_t n;
-                  std::string why = parse_integer(v, n);
-                  if (!why.empty())
-                      return Refusal { why, k.expected_text() };
+                  if (Status s = parse_integer(v, n); !s.ok())
+                      return refusal(s.message(), k.expected_text());
                   if (!k.range.contains(double(n)))
-                      return Refusal { "is out of range", k.expected_text() };
+                      return refusal("is out of range", k.expected_text());
                   p.texture.terms = int(n);
-                  return Refusal();
+                  return Status();
               },
               [](const ModelParams& p) {
                   return p.texture.terms == 0 ? std::string("auto")
@@ -112,11 +110,11 @@ namespace {
               [](ModelParams& p, const KeyDesc& k, std::string_view v) {
                   if (trim(v) == "auto") {
                       p.texture.t0.reset();
-                      return Refusal();
+                      return Status();
                   }
                   double t0 = 0;
-                  Refusal r = parse_number(k, v, t0);
-                  if (!r.refused())
+                  Status r  = parse_number(k, v, t0);
+                  if (r.ok())
                       p.texture.t0 = t0;
                   return r;
               },
@@ -142,14 +140,13 @@ namespace {
                   if (r.ec == std::errc() && r.ptr == t.data() + t.size()
                       && !t.empty()) {
                       p.texture.seed = u;
-                      return Refusal();
+                      return Status();
                   }
-                  int64_t s;
-                  std::string why = parse_integer(v, s);
-                  if (!why.empty())
-                      return Refusal { why, k.expected_text() };
-                  p.texture.seed = uint64_t(s);
-                  return Refusal();
+                  int64_t n;
+                  if (Status s = parse_integer(v, n); !s.ok())
+                      return refusal(s.message(), k.expected_text());
+                  p.texture.seed = uint64_t(n);
+                  return Status();
               },
               [](const ModelParams& p) {
                   return std::to_string(p.texture.seed);
@@ -181,9 +178,9 @@ namespace {
                   for (auto& m : modes)
                       if (t == m.first) {
                           p.texture.aa = m.second;
-                          return Refusal();
+                          return Status();
                       }
-                  return Refusal { "is not a mode", k.expected_text() };
+                  return refusal("is not a mode", k.expected_text());
               },
               [](const ModelParams& p) {
                   return std::string(aa_mode_name(p.texture.aa));
@@ -202,8 +199,8 @@ namespace {
                   else if (t == "sidebands")
                       p.texture.aa_phase = AAPhase::Sidebands;
                   else
-                      return Refusal { "is not a mode", k.expected_text() };
-                  return Refusal();
+                      return refusal("is not a mode", k.expected_text());
+                  return Status();
               },
               [](const ModelParams& p) {
                   return std::string(aa_phase_name(p.texture.aa_phase));
@@ -244,11 +241,11 @@ namespace {
               [](ModelParams& p, const KeyDesc& k, std::string_view v) {
                   if (trim(v) == "unset") {
                       p.translucency.coverage.reset();
-                      return Refusal();
+                      return Status();
                   }
-                  double c  = 0;
-                  Refusal r = parse_number(k, v, c);
-                  if (!r.refused())
+                  double c = 0;
+                  Status r = parse_number(k, v, c);
+                  if (r.ok())
                       p.translucency.coverage = c;
                   return r;
               },
@@ -271,9 +268,9 @@ namespace {
                   for (auto& m : modes)
                       if (t == m.first) {
                           p.translucency.aa_ramp = m.second;
-                          return Refusal();
+                          return Status();
                       }
-                  return Refusal { "is not a mode", k.expected_text() };
+                  return refusal("is not a mode", k.expected_text());
               },
               [](const ModelParams& p) {
                   return std::string(aa_ramp_name(p.translucency.aa_ramp));
@@ -342,7 +339,7 @@ is_model_key(std::string_view key)
 
 
 
-std::string
+Status
 set_param(ModelParams& params, std::string_view key, std::string_view value)
 {
     const ParamDesc* d = find_param(key);
@@ -351,15 +348,14 @@ set_param(ModelParams& params, std::string_view key, std::string_view value)
         std::string accepted;
         for (const std::string& k : names)
             accepted += (accepted.empty() ? "" : ", ") + k;
-        return unknown_key_text(key, "", names, accepted);
+        return Status::error(unknown_key_text(key, "", names, accepted));
     }
-    Refusal r = d->set(params, *d->key, value);
-    return r.refused() ? key_message(key, value, r) : std::string();
+    return key_message(key, value, d->set(params, *d->key, value));
 }
 
 
 
-Refusal
+Status
 set_param_checked(ModelParams& params, std::string_view key,
                   std::string_view value)
 {
@@ -368,7 +364,7 @@ set_param_checked(ModelParams& params, std::string_view key,
         std::string names;
         for (const ParamDesc& p : param_table())
             names += (names.empty() ? "" : ", ") + std::string(p.key->name);
-        return { "is not a model key", "one of " + names };
+        return refusal("is not a model key", "one of " + names);
     }
     return d->set(params, *d->key, value);
 }
@@ -413,15 +409,13 @@ to_string(const ModelParams& params)
 
 namespace gardner {
 
-std::string
+Status
 validate(const ModelParams& params)
 {
     ModelParams scratch;
-    for (auto& kv : param_strings(params)) {
-        std::string err = set_param(scratch, kv.first, kv.second);
-        if (!err.empty())
-            return err;
-    }
+    for (auto& kv : param_strings(params))
+        if (Status s = set_param(scratch, kv.first, kv.second); !s.ok())
+            return s;
     return {};
 }
 

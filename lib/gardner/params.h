@@ -100,18 +100,18 @@ struct ModelParams {
 bool
 is_model_key(std::string_view key);
 
-/// Parse `value` as parameter `key` and store it in `params`.  Returns an
-/// empty string on success, otherwise a message that names the key, quotes
-/// the value and says what is accepted, e.g.
+/// Parse `value` as parameter `key` and store it in `params`, or fail with
+/// a message that names the key, quotes the value and says what is
+/// accepted, e.g.
 /// "key 'gain': '1.5' is out of range; expected a number in (0, 1)".
-std::string
+Status
 set_param(ModelParams& params, std::string_view key, std::string_view value);
 
 /// As set_param(), for a reader that names the key and shows the value in
-/// its own way (a scene: the JSON path and the JSON value): why `value` is
-/// refused and what is accepted, for refusal_text() (keys.h).  Unknown keys
-/// are refused too.
-Refusal
+/// its own way (a scene: the JSON path and the JSON value): OK, or the
+/// refusal() (keys.h) that says why `value` is refused and what is
+/// accepted, for refusal_text().  Unknown keys are refused too.
+Status
 set_param_checked(ModelParams& params, std::string_view key,
                   std::string_view value);
 
@@ -143,9 +143,9 @@ aa_ramp_name(AARamp mode);
 namespace gardner {
 
 /// Check a parameter set built in code against the same ranges set_param()
-/// enforces (each value is printed and read back through set_param()).
-/// Returns an empty string, or the first message.
-std::string
+/// enforces (each value is printed and read back through set_param()):
+/// OK, or the first failure.
+Status
 validate(const ModelParams& params);
 
 }  // namespace gardner

@@ -83,13 +83,15 @@ namespace {
         return presets;
     }
 
-    std::string apply_keys(std::string_view text, ModelParams& params)
+    Status apply_keys(std::string_view text, ModelParams& params)
     {
         std::vector<KeyValue> pairs;
-        std::string err = split_key_values(text, pairs);
-        for (size_t i = 0; err.empty() && i < pairs.size(); ++i)
-            err = set_param(params, pairs[i].key, pairs[i].value);
-        return err;
+        if (Status s = split_key_values(text, pairs); !s.ok())
+            return s;
+        for (const KeyValue& kv : pairs)
+            if (Status s = set_param(params, kv.key, kv.value); !s.ok())
+                return s;
+        return {};
     }
 
 }  // namespace
@@ -129,14 +131,14 @@ cloud_preset_names()
 
 
 
-std::string
+Status
 apply_cloud_preset(const CloudPreset& preset, bool as_plane,
                    ModelParams& params)
 {
-    std::string err = apply_keys(preset.keys, params);
-    if (err.empty() && as_plane && preset.form == CloudForm::Heaped)
-        err = apply_keys(preset.plane_keys, params);
-    return err;
+    Status s = apply_keys(preset.keys, params);
+    if (s.ok() && as_plane && preset.form == CloudForm::Heaped)
+        return apply_keys(preset.plane_keys, params);
+    return s;
 }
 
 }  // namespace gardner

@@ -62,9 +62,9 @@ std::string
 cloud_preset_names();
 
 /// Apply `preset`'s keys to `params` (and its plane_keys when `as_plane`
-/// and the type is heaped).  Returns an empty string, or set_param()'s
-/// message (a preset that does not parse is a bug a test catches).
-std::string
+/// and the type is heaped): OK, or set_param()'s failure (a preset that
+/// does not parse is a bug a test catches).
+Status
 apply_cloud_preset(const CloudPreset& preset, bool as_plane,
                    ModelParams& params);
 

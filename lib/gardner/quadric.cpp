@@ -49,35 +49,20 @@ Quadric::gradient(const glm::dvec3& p) const
 
 
 
-namespace {
-
-    bool fail(std::string* error, const std::string& why)
-    {
-        if (error)
-            *error = why;
-        return false;
-    }
-
-}  // namespace
-
-
-
-std::optional<Ellipsoid>
-Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
-                             std::string* error)
+Expected<Ellipsoid>
+Ellipsoid::from_coefficients(const std::array<double, 10>& q_in)
 {
     for (double v : q_in)
         if (!std::isfinite(v)) {
-            fail(error, "a coefficient is not a finite number");
-            return std::nullopt;
+            return Status::error("a coefficient is not a finite number");
         }
     Quadric Q { q_in };
     double scale = 0;
     for (int i = 0; i < 6; ++i)
         scale = std::max(scale, std::fabs(Q.q[i]));
     if (scale == 0) {
-        fail(error, "the quadratic part is zero: a plane, not an ellipsoid");
-        return std::nullopt;
+        return Status::error(
+            "the quadratic part is zero: a plane, not an ellipsoid");
     }
     // eq. 2 is homogeneous: s·q is the same ellipsoid for any s != 0.  So q
     // is scaled by the power of two (exact) that brings the largest
@@ -90,10 +75,10 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
         v = std::scalbn(v, -exponent);
     for (double v : Q.q)
         if (!std::isfinite(v)) {
-            fail(error, "the linear and constant coefficients are too large "
-                        "for the quadratic ones (beyond 1.8e308 times the "
-                        "largest of Q1..Q6): no finite ellipsoid");
-            return std::nullopt;
+            return Status::error(
+                "the linear and constant coefficients are too large "
+                "for the quadratic ones (beyond 1.8e308 times the "
+                "largest of Q1..Q6): no finite ellipsoid");
         }
     // Sign normalisation: inside is where Q < 0, so a negative definite
     // quadratic part (the whole equation negated) is flipped.
@@ -115,12 +100,11 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
     if (!(p1 > eps && p2 > eps && p3 > eps)) {
         bool degenerate = std::fabs(p1) <= eps || std::fabs(p2) <= eps
                           || std::fabs(p3) <= eps;
-        fail(error, degenerate
-                        ? "the quadratic part is singular: a cylinder, "
-                          "paraboloid or pair of planes, not an ellipsoid"
-                        : "the quadratic part is not positive definite: a "
-                          "hyperboloid or cone, not an ellipsoid");
-        return std::nullopt;
+        return Status::error(
+            degenerate ? "the quadratic part is singular: a cylinder, "
+                         "paraboloid or pair of planes, not an ellipsoid"
+                       : "the quadratic part is not positive definite: a "
+                         "hyperboloid or cone, not an ellipsoid");
     }
     Ellipsoid e;
     e.m_quadric = Q;
@@ -135,10 +119,10 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
     double terms = std::fabs(Q.c()) + std::fabs(glm::dot(Q.b(), c))
                    + std::fabs(glm::dot(c, Q.A() * c));
     if (!(qc < -1e-14 * terms)) {
-        fail(error, qc > 1e-14 * terms
-                        ? "empty: Q is positive everywhere (no real points)"
-                        : "empty: the quadric is a single point");
-        return std::nullopt;
+        return Status::error(
+            qc > 1e-14 * terms
+                ? "empty: Q is positive everywhere (no real points)"
+                : "empty: the quadric is a single point");
     }
     // Points satisfy (p-c)ᵀ A (p-c) = -Q(c); the box half-extent along axis
     // k is sqrt(-Q(c)·(A⁻¹)_kk).
@@ -149,19 +133,18 @@ Ellipsoid::from_coefficients(const std::array<double, 10>& q_in,
 
 
 
-std::optional<Ellipsoid>
+Expected<Ellipsoid>
 Ellipsoid::from_center_radii(const glm::dvec3& center, const glm::dvec3& radii,
-                             const glm::dvec3& rotation_deg, std::string* error)
+                             const glm::dvec3& rotation_deg)
 {
     for (int k = 0; k < 3; ++k) {
         if (!std::isfinite(center[k]) || !std::isfinite(rotation_deg[k])
             || !std::isfinite(radii[k])) {
-            fail(error, "centre, radii and rotation must be finite numbers");
-            return std::nullopt;
+            return Status::error(
+                "centre, radii and rotation must be finite numbers");
         }
         if (!(radii[k] > 0)) {
-            fail(error, "every radius must be > 0");
-            return std::nullopt;
+            return Status::error("every radius must be > 0");
         }
     }
     glm::dvec3 r = glm::radians(rotation_deg);
@@ -180,20 +163,20 @@ Ellipsoid::from_center_radii(const glm::dvec3& center, const glm::dvec3& radii,
     std::array<double, 10> q
         = { A[0][0],     A[1][1], A[2][2], 2 * A[1][0], 2 * A[2][1],
             2 * A[2][0], b.x,     b.y,     b.z,         c };
-    return from_coefficients(q, error);
+    return from_coefficients(q);
 }
 
 
 
-std::optional<Ellipsoid>
-Ellipsoid::translated(const glm::dvec3& t, std::string* error) const
+Expected<Ellipsoid>
+Ellipsoid::translated(const glm::dvec3& t) const
 {
     glm::dmat3 A = m_quadric.A();
     glm::dvec3 b = m_quadric.b() - 2.0 * (A * t);
     double c = m_quadric.c() - glm::dot(m_quadric.b(), t) + glm::dot(t, A * t);
     std::array<double, 10> q = m_quadric.q;
     q[6] = b.x, q[7] = b.y, q[8] = b.z, q[9] = c;
-    return from_coefficients(q, error);
+    return from_coefficients(q);
 }
 
 

@@ -7,6 +7,8 @@
 /// Ellipsoids as quadric surfaces (model.md §2, eq. 2), with validation, ray
 /// intersection and normals.
 
+#include "gardner/status.h"
+
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
@@ -41,26 +43,23 @@ class Ellipsoid {
 public:
     /// From the ten coefficients (Q1..Q9, Q0).  The sign is normalised so
     /// that the quadratic part is positive definite; anything that is then
-    /// not a real, non-empty ellipsoid is refused, `error` saying why: the
+    /// not a real, non-empty ellipsoid is refused, the Status saying why: the
     /// quadratic part is zero (a plane), singular (a cylinder, paraboloid or
     /// pair of planes) or not positive definite (a hyperboloid or cone), or
     /// the quadric is empty (no real points, or a single point).
-    static std::optional<Ellipsoid>
-    from_coefficients(const std::array<double, 10>& q,
-                      std::string* error = nullptr);
+    static Expected<Ellipsoid>
+    from_coefficients(const std::array<double, 10>& q);
 
     /// From centre, radii (all > 0) and rotation in degrees, applied as
     /// Z·Y·X Euler angles (X first): p = center + Rz·Ry·Rx·diag(radii)·u
     /// for unit vectors u.
-    static std::optional<Ellipsoid>
+    static Expected<Ellipsoid>
     from_center_radii(const glm::dvec3& center, const glm::dvec3& radii,
-                      const glm::dvec3& rotation_deg,
-                      std::string* error = nullptr);
+                      const glm::dvec3& rotation_deg);
 
     /// The same ellipsoid moved by `t`: Q'(p) = Q(p - t), so A is kept,
     /// b' = b - 2At and Q0' = Q0 - bᵀt + tᵀAt.
-    std::optional<Ellipsoid> translated(const glm::dvec3& t,
-                                        std::string* error = nullptr) const;
+    Expected<Ellipsoid> translated(const glm::dvec3& t) const;
 
     /// The coefficients as used: those given, times the positive or
     /// negative power of two that makes the quadratic part positive

@@ -83,17 +83,13 @@ aa_weight(AAMode mode, double q, const glm::dvec3& k, const Footprint& fp)
 
 
 
-std::optional<GardnerTexture>
-GardnerTexture::Create(const TextureParams& params, std::string* error)
+Expected<GardnerTexture>
+GardnerTexture::Create(const TextureParams& params)
 {
     ModelParams mp;
-    mp.texture      = params;
-    std::string err = validate(mp);
-    if (!err.empty()) {
-        if (error)
-            *error = err;
-        return std::nullopt;
-    }
+    mp.texture = params;
+    if (Status s = validate(mp); !s.ok())
+        return s;
 
     GardnerTexture tex;
     tex.m_params = params;
@@ -159,13 +155,12 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
     for (size_t i = 0; i < tex.m_terms.size(); ++i) {
         const Term& t = tex.m_terms[i];
         if (!std::isfinite(t.fx) || !std::isfinite(t.fy)) {
-            if (error)
-                *error = "key 'lacunarity': term " + std::to_string(i + 1)
-                         + "'s frequency fx·lacunarity^" + std::to_string(i)
-                         + " (or fy's) is not a finite number; expected "
-                           "fx, fy and lacunarity whose products stay "
-                           "below 1.8e308";
-            return std::nullopt;
+            return Status::error(
+                "key 'lacunarity': term " + std::to_string(i + 1)
+                + "'s frequency fx·lacunarity^" + std::to_string(i)
+                + " (or fy's) is not a finite number; expected "
+                  "fx, fy and lacunarity whose products stay "
+                  "below 1.8e308");
         }
     }
     // The rule: an accepted value never yields a non-finite pixel.  The
@@ -195,18 +190,12 @@ GardnerTexture::Create(const TextureParams& params, std::string* error)
                       "fx·lacunarity^(n-1) are not finite; expected a "
                       "product below 1.8e308";
     }
-    if (!derived.empty()) {
-        if (error)
-            *error = derived;
-        return std::nullopt;
-    }
-    if (!(tex.m_K > 0) || !std::isfinite(tex.m_K)) {
-        if (error)
-            *error = "key 'c1': the amplitudes' sum ΣC_i + T0 is not a "
-                     "positive finite number; expected c1 and t0 whose sum "
-                     "over the terms stays finite";
-        return std::nullopt;
-    }
+    if (!derived.empty())
+        return Status::error(derived);
+    if (!(tex.m_K > 0) || !std::isfinite(tex.m_K))
+        return Status::error("key 'c1': the amplitudes' sum ΣC_i + T0 is not "
+                             "a positive finite number; expected c1 and t0 "
+                             "whose sum over the terms stays finite");
     return tex;
 }
 

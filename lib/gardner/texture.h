@@ -139,9 +139,8 @@ public:
     };
 
     /// Validate `params` (the ranges of set_param()) and build the texture;
-    /// on failure returns nothing and sets `error`.
-    static std::optional<GardnerTexture> Create(const TextureParams& params,
-                                                std::string* error = nullptr);
+    /// or say why not.
+    static Expected<GardnerTexture> Create(const TextureParams& params);
 
     /// The terms the series may use: n, or 24 for `terms=auto`.
     const std::vector<Term>& terms() const { return m_terms; }

@@ -143,8 +143,7 @@ add_key_attribute(ImageSpec& spec, const gardner::KeyValue& kv)
         }
     } else if (kv.key == "terms" || kv.key == "mip" || kv.key == "tileable") {
         int64_t n = 0;
-        if (gardner::parse_integer(v, n).empty() && n >= INT_MIN
-            && n <= INT_MAX) {
+        if (gardner::parse_integer(v, n).ok() && n >= INT_MIN && n <= INT_MAX) {
             spec.attribute(name, int(n));
             return;
         }
@@ -152,7 +151,7 @@ add_key_attribute(ImageSpec& spec, const gardner::KeyValue& kv)
         const int count = 1 + int(std::count(v.begin(), v.end(), ','));
         double d[4];
         if ((count == 1 || count == 3 || count == 4)
-            && gardner::parse_numbers(v, count, d).empty()) {
+            && gardner::parse_numbers(v, count, d).ok()) {
             const bool colour = kv.key == "color" || kv.key == "sun_color";
             TypeDesc type     = count == 1 ? TypeDesc(TypeDesc::DOUBLE)
                                 : count == 4
@@ -484,10 +483,10 @@ GardnerInput::valid_file(const std::string& filename) const
     if (!gardner::is_gardner_name(filename))
         return false;
     gardner::ImageRequest request;
-    std::string err = gardner::parse_gardner_name(filename, request);
-    if (!err.empty())
-        report_dropped_error(filename, "gardner: " + err);
-    return err.empty();
+    gardner::Status s = gardner::parse_gardner_name(filename, request);
+    if (!s.ok())
+        report_dropped_error(filename, "gardner: " + s.message());
+    return s.ok();
 }
 
 
@@ -501,21 +500,21 @@ GardnerInput::open(const std::string& name, ImageSpec& newspec,
     init();
     // -1: no `tile` key; parse_gardner_name() keeps what it is not given.
     m_request.tile_width = m_request.tile_height = -1;
-    std::string err = gardner::parse_gardner_name(name, m_request);
-    if (err.empty() && m_request.tile_width < 0) {
+    gardner::Status err = gardner::parse_gardner_name(name, m_request);
+    if (err.ok() && m_request.tile_width < 0) {
         // Tiled by default above kMaxUntiledPixels (docs/plugin.md).
         const bool big = int64_t(m_request.width) * m_request.height
                          > kMaxUntiledPixels;
         m_request.tile_width = m_request.tile_height = big ? kDefaultTile : 0;
     }
-    if (err.empty()) {
-        std::string texture_err;
-        m_texture = gardner::GardnerTexture::Create(m_request.model.texture,
-                                                    &texture_err);
-        err       = texture_err;
+    if (err.ok()) {
+        auto texture = gardner::GardnerTexture::Create(m_request.model.texture);
+        if (texture)
+            m_texture = std::move(*texture);
+        err = texture.status();
     }
-    if (!err.empty()) {
-        std::string message = "gardner: " + err;
+    if (!err.ok()) {
+        std::string message = "gardner: " + err.message();
         errorfmt("{}", message);
         if (gardner::is_gardner_name(name))
             report_dropped_error(name, message);

@@ -86,43 +86,40 @@ namespace {
     }
 
     /// `WxH` with both sides in the key's range.
-    std::string parse_size(const KeyDesc& key, std::string_view value, int& w,
-                           int& h)
+    Status parse_size(const KeyDesc& key, std::string_view value, int& w,
+                      int& h)
     {
         const std::string expected = key.expected_text();
         size_t x                   = value.find('x');
         if (x == std::string_view::npos)
-            return bad_value_message(key.name, value, "is not of the form WxH",
-                                     expected);
+            return bad_value(key.name, value, "is not of the form WxH",
+                             expected);
         int64_t iw = 0, ih = 0;
-        std::string why = parse_integer(value.substr(0, x), iw);
-        if (why.empty())
+        Status why = parse_integer(value.substr(0, x), iw);
+        if (why.ok())
             why = parse_integer(value.substr(x + 1), ih);
-        if (!why.empty())
-            return bad_value_message(key.name, value, "has a side that " + why,
-                                     expected);
+        if (!why.ok())
+            return bad_value(key.name, value,
+                             "has a side that " + why.message(), expected);
         if (!key.range.contains(double(iw)) || !key.range.contains(double(ih)))
-            return bad_value_message(key.name, value, "is out of range",
-                                     expected);
+            return bad_value(key.name, value, "is out of range", expected);
         w = int(iw);
         h = int(ih);
         return {};
     }
 
-    std::string parse_flag(const KeyDesc& key, std::string_view value,
-                           bool& out)
+    Status parse_flag(const KeyDesc& key, std::string_view value, bool& out)
     {
         std::string_view t = trim(value);
         if (t == "0" || t == "1") {
             out = t == "1";
             return {};
         }
-        return bad_value_message(key.name, value, "is not 0 or 1",
-                                 key.expected_text());
+        return bad_value(key.name, value, "is not 0 or 1", key.expected_text());
     }
 
-    std::string parse_channels(const KeyDesc& key, std::string_view value,
-                               std::vector<Channel>& out)
+    Status parse_channels(const KeyDesc& key, std::string_view value,
+                          std::vector<Channel>& out)
     {
         const std::string expected = key.expected_text();
         std::string_view t         = trim(value);
@@ -140,29 +137,27 @@ namespace {
             size_t comma          = t.find(',', start);
             std::string_view item = trim(t.substr(start, comma - start));
             if (item.empty())
-                return bad_value_message(key.name, value,
-                                         t.empty()
-                                             ? "is empty"
-                                             : "has an empty channel name",
-                                         expected);
+                return bad_value(key.name, value,
+                                 t.empty() ? "is empty"
+                                           : "has an empty channel name",
+                                 expected);
             bool found = false;
             for (auto& n : names)
                 if (item == n.first) {
                     for (Channel c : list)
                         if (c == n.second)
-                            return bad_value_message(key.name, value,
-                                                     "repeats '"
-                                                         + std::string(item)
-                                                         + "'",
-                                                     expected);
+                            return bad_value(key.name, value,
+                                             "repeats '" + std::string(item)
+                                                 + "'",
+                                             expected);
                     list.push_back(n.second);
                     found = true;
                 }
             if (!found)
-                return bad_value_message(key.name, value,
-                                         "has the unknown channel '"
-                                             + std::string(item) + "'",
-                                         expected);
+                return bad_value(key.name, value,
+                                 "has the unknown channel '" + std::string(item)
+                                     + "'",
+                                 expected);
             if (comma == std::string_view::npos)
                 break;
             start = comma + 1;
@@ -193,8 +188,8 @@ namespace {
     /// apply_keys() refuses a repeated key and reports the first bad pair as
     /// written), empty pairs are skipped as `::` is in the colon form, and
     /// keys and values are trimmed.  Neither decodes %-escapes.
-    std::string split_rest(std::string_view name, std::string& base,
-                           std::vector<KeyValue>& pairs)
+    Status split_rest(std::string_view name, std::string& base,
+                      std::vector<KeyValue>& pairs)
     {
         size_t q = name.find('?');
         base     = std::string(name.substr(0, q));
@@ -202,9 +197,8 @@ namespace {
             return {};
         for (std::string_view p :
              OIIO::Strutil::splitsv(name.substr(q + 1), "&")) {
-            std::string err = append_key_value(p, pairs);
-            if (!err.empty())
-                return err;
+            if (Status s = append_key_value(p, pairs); !s.ok())
+                return s;
         }
         return {};
     }
@@ -229,13 +223,14 @@ namespace {
     constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 
     /// The `key = value` lines of a preset file, appended to `out`.
-    std::string read_preset_lines(const std::string& path,
-                                  std::vector<SourcedKey>& out)
+    Status read_preset_lines(const std::string& path,
+                             std::vector<SourcedKey>& out)
     {
         std::ifstream in(path);
         if (!in) {
             std::string why = errno ? std::strerror(errno) : "cannot be opened";
-            return "cannot read preset file '" + path + "': " + why;
+            return Status::error("cannot read preset file '" + path
+                                 + "': " + why);
         }
         std::string line;
         int number = 0;
@@ -252,23 +247,23 @@ namespace {
             size_t eq      = l.find('=');
             std::string at = path + ":" + std::to_string(number) + ": ";
             if (eq == std::string_view::npos || trim(l.substr(0, eq)).empty())
-                return at + "'" + std::string(l)
-                       + "' is not of the form key = value";
+                return Status::error(at + "'" + std::string(l)
+                                     + "' is not of the form key = value");
             out.push_back({ { std::string(trim(l.substr(0, eq))),
                               std::string(trim(l.substr(eq + 1))) },
                             at,
                             path });
         }
         if (in.bad())
-            return "cannot read preset file '" + path + "'";
+            return Status::error("cannot read preset file '" + path + "'");
         return {};
     }
 
     /// The preset file a `.gardner` name names, with the absolute path it
     /// was looked for at when that is not the name itself (a relative name
     /// means a file in the working directory).
-    std::string read_named_preset(const std::string& base,
-                                  std::vector<SourcedKey>& out)
+    Status read_named_preset(const std::string& base,
+                             std::vector<SourcedKey>& out)
     {
         auto at = [&base]() {
             if (OIIO::Filesystem::path_is_absolute(base))
@@ -277,18 +272,20 @@ namespace {
                    + base + ")";
         };
         if (!OIIO::Filesystem::exists(base))
-            return "cannot read preset file " + at()
-                   + ": no such file (a name ending in .gardner, with or "
-                     "without ?key=value pairs, names a preset file; a "
-                     "texture without a file is gardner:key=value:...)";
+            return Status::error(
+                "cannot read preset file " + at()
+                + ": no such file (a name ending in .gardner, with or "
+                  "without ?key=value pairs, names a preset file; a "
+                  "texture without a file is gardner:key=value:...)");
         if (!OIIO::Filesystem::is_regular(base))
-            return "cannot read preset file " + at() + ": not a regular file";
+            return Status::error("cannot read preset file " + at()
+                                 + ": not a regular file");
         return read_preset_lines(base, out);
     }
 
     /// Apply `keys` in order, except the cloud type: `preset` goes first,
     /// wherever it stands, so that every other key overrides its keys.
-    std::string apply_keys(ImageRequest& r, const std::vector<SourcedKey>& keys)
+    Status apply_keys(ImageRequest& r, const std::vector<SourcedKey>& keys)
     {
         // One rule for names, preset files and scenes: a key given twice in
         // one place is refused, as it would silently keep one of two values.
@@ -299,36 +296,36 @@ namespace {
                 if (keys[j].pair.key == keys[i].pair.key
                     && keys[j].file == keys[i].file
                     && keys[i].pair.key != "preset")
-                    return keys[i].at + "key '" + keys[i].pair.key
-                           + "' is given twice ('" + keys[j].pair.value
-                           + "' and '" + keys[i].pair.value
-                           + "'); each key may appear once in "
-                           + (keys[i].file.empty() ? "a name"
-                                                   : "a preset file");
+                    return Status::error(
+                        keys[i].at + "key '" + keys[i].pair.key
+                        + "' is given twice ('" + keys[j].pair.value + "' and '"
+                        + keys[i].pair.value
+                        + "'); each key may appear once in "
+                        + (keys[i].file.empty() ? "a name" : "a preset file"));
         const SourcedKey* preset = nullptr;
         for (const SourcedKey& k : keys) {
             if (k.pair.key != "preset")
                 continue;
             if (preset)
-                return k.at
-                       + bad_value_message("preset", k.pair.value,
-                                           "is a second cloud type (the name "
-                                           "already gives '"
-                                               + preset->pair.value + "')",
-                                           "one preset per name");
+                return bad_value("preset", k.pair.value,
+                                 "is a second cloud type (the name "
+                                 "already gives '"
+                                     + preset->pair.value + "')",
+                                 "one preset per name")
+                    .prefixed(k.at);
             preset = &k;
         }
         if (preset) {
-            std::string err = apply_key(r, "preset", preset->pair.value);
-            if (!err.empty())
-                return preset->at + err;
+            Status err = apply_key(r, "preset", preset->pair.value);
+            if (!err.ok())
+                return err.prefixed(preset->at);
         }
         for (const SourcedKey& k : keys) {
             if (&k == preset)
                 continue;
-            std::string err = apply_key(r, k.pair.key, k.pair.value);
-            if (!err.empty())
-                return k.at + err;
+            Status err = apply_key(r, k.pair.key, k.pair.value);
+            if (!err.ok())
+                return err.prefixed(k.at);
         }
         return {};
     }
@@ -337,12 +334,12 @@ namespace {
     /// and what it accepts are its entry's.
     struct ViewKeyReader {
         const char* name;
-        std::string (*set)(ImageRequest& r, const KeyDesc& key,
-                           std::string_view value);
+        Status (*set)(ImageRequest& r, const KeyDesc& key,
+                      std::string_view value);
     };
 
-    std::string set_preset(ImageRequest& r, const KeyDesc& key,
-                           std::string_view value)
+    Status set_preset(ImageRequest& r, const KeyDesc& key,
+                      std::string_view value)
     {
         std::string_view t = trim(value);
         if (t == "none") {
@@ -351,50 +348,45 @@ namespace {
         }
         const CloudPreset* p = find_cloud_preset(t);
         if (!p)
-            return bad_value_message(key.name, value, "is not a cloud type",
-                                     "one of " + cloud_preset_names()
-                                         + ", or 'none'");
-        std::string err = apply_cloud_preset(*p, true, r.model);
-        if (!err.empty())  // a table entry that does not parse: a bug
-            return "key 'preset': cloud type '" + std::string(p->name)
-                   + "': " + err;
+            return bad_value(key.name, value, "is not a cloud type",
+                             "one of " + cloud_preset_names() + ", or 'none'");
+        Status err = apply_cloud_preset(*p, true, r.model);
+        if (!err.ok())  // a table entry that does not parse: a bug
+            return err.prefixed("key 'preset': cloud type '"
+                                + std::string(p->name) + "': ");
         r.preset       = p;
         r.sky.altitude = p->altitude;
         return {};
     }
 
-    std::string set_window(ImageRequest& r, const KeyDesc& key,
-                           std::string_view value)
+    Status set_window(ImageRequest& r, const KeyDesc& key,
+                      std::string_view value)
     {
         const std::string expected = key.expected_text();
         double v[4];
-        std::string why = parse_numbers(value, 4, v);
-        if (!why.empty())
-            return bad_value_message(key.name, value, why, expected);
+        if (Status why = parse_numbers(value, 4, v); !why.ok())
+            return bad_value(key.name, value, why.message(), expected);
         if (v[0] == v[2] || v[1] == v[3])
-            return bad_value_message(key.name, value, "is empty", expected);
+            return bad_value(key.name, value, "is empty", expected);
         // Each corner is finite, but a side like 1e308 - -1e308 is not: the
         // footprint |x1-x0|/W would be inf and every pixel NaN.
         if (!std::isfinite(v[2] - v[0]) || !std::isfinite(v[3] - v[1]))
-            return bad_value_message(key.name, value, "is too large", expected);
+            return bad_value(key.name, value, "is too large", expected);
         r.window = Window { v[0], v[1], v[2], v[3] };
         return {};
     }
 
-    std::string set_view(ImageRequest& r, const KeyDesc& key,
-                         std::string_view value)
+    Status set_view(ImageRequest& r, const KeyDesc& key, std::string_view value)
     {
         std::string_view t = trim(value);
         if (t == "plane" || t == "sky") {
             r.view = t == "sky" ? View::Sky : View::Plane;
             return {};
         }
-        return bad_value_message(key.name, value, "is not a view",
-                                 key.expected_text());
+        return bad_value(key.name, value, "is not a view", key.expected_text());
     }
 
-    std::string set_type(ImageRequest& r, const KeyDesc& key,
-                         std::string_view value)
+    Status set_type(ImageRequest& r, const KeyDesc& key, std::string_view value)
     {
         static const std::pair<const char*, PixelType> types[]
             = { { "float", PixelType::Float },
@@ -406,12 +398,11 @@ namespace {
                 r.type = t.second;
                 return {};
             }
-        return bad_value_message(key.name, value, "is not a supported type",
-                                 key.expected_text());
+        return bad_value(key.name, value, "is not a supported type",
+                         key.expected_text());
     }
 
-    std::string set_tile(ImageRequest& r, const KeyDesc& key,
-                         std::string_view value)
+    Status set_tile(ImageRequest& r, const KeyDesc& key, std::string_view value)
     {
         // `none`, as resolved() writes scanlines, so its keys read back.
         if (trim(value) == "none") {
@@ -421,33 +412,29 @@ namespace {
         return parse_size(key, value, r.tile_width, r.tile_height);
     }
 
-    std::string set_sun(ImageRequest& r, const KeyDesc& key,
-                        std::string_view value)
+    Status set_sun(ImageRequest& r, const KeyDesc& key, std::string_view value)
     {
         const std::string expected = key.expected_text();
         double v[3];
-        std::string why = parse_numbers(value, 3, v);
-        if (!why.empty())
-            return bad_value_message(key.name, value, why, expected);
+        if (Status why = parse_numbers(value, 3, v); !why.ok())
+            return bad_value(key.name, value, why.message(), expected);
         glm::dvec3 s(v[0], v[1], v[2]);
         if (!(glm::length(s) > 0))
-            return bad_value_message(key.name, value, "is zero", expected);
+            return bad_value(key.name, value, "is zero", expected);
         r.sun = glm::normalize(s);
         return {};
     }
 
-    std::string set_sun_color(ImageRequest& r, const KeyDesc& key,
-                              std::string_view value)
+    Status set_sun_color(ImageRequest& r, const KeyDesc& key,
+                         std::string_view value)
     {
         const std::string expected = key.expected_text();
         double v[3];
-        std::string why = parse_numbers(value, 3, v);
-        if (!why.empty())
-            return bad_value_message(key.name, value, why, expected);
+        if (Status why = parse_numbers(value, 3, v); !why.ok())
+            return bad_value(key.name, value, why.message(), expected);
         for (double c : v)
             if (!key.range.contains(c))
-                return bad_value_message(key.name, value, "is out of range",
-                                         expected);
+                return bad_value(key.name, value, "is out of range", expected);
         r.sun_color = glm::dvec3(v[0], v[1], v[2]);
         return {};
     }
@@ -597,7 +584,7 @@ view_key_table()
     return table;
 }
 
-std::string
+Status
 apply_key(ImageRequest& r, std::string_view key, std::string_view value)
 {
     if (is_model_key(key))
@@ -606,26 +593,26 @@ apply_key(ImageRequest& r, std::string_view key, std::string_view value)
     for (const ViewKeyReader& reader : view_key_readers())
         if (desc && key == reader.name)
             return reader.set(r, *desc, value);
-    return unknown_key_message(key, value);
+    return Status::error(unknown_key_message(key, value));
 }
 
 
 
-std::string
+Status
 read_preset_file(const std::string& path, ImageRequest& request)
 {
     std::vector<SourcedKey> keys;
-    std::string err = read_preset_lines(path, keys);
-    if (err.empty())
+    Status err = read_preset_lines(path, keys);
+    if (err.ok())
         err = apply_keys(request, keys);
-    if (err.empty())
+    if (err.ok())
         request.preset_file = path;
     return err;
 }
 
 
 
-std::string
+Status
 finish_request(ImageRequest& r)
 {
     bool colour = r.has_channel(Channel::R) || r.has_channel(Channel::G)
@@ -634,21 +621,23 @@ finish_request(ImageRequest& r)
         std::string list;
         for (Channel c : r.channels)
             list += (list.empty() ? "" : ",") + std::string(channel_name(c));
-        return bad_value_message("channels", list, "has colour without 'A'",
-                                 "'A' in the list too: R, G and B are "
-                                 "premultiplied by opacity");
+        return bad_value("channels", list, "has colour without 'A'",
+                         "'A' in the list too: R, G and B are "
+                         "premultiplied by opacity");
     }
     if (r.view == View::Sky && r.sky.camera_height == r.sky.altitude)
-        return "key 'camera_height': the camera lies in the sky plane "
-               "(camera_height = altitude); expected a height other than "
-               + format_number(r.sky.altitude);
+        return Status::error(
+            "key 'camera_height': the camera lies in the sky plane "
+            "(camera_height = altitude); expected a height other than "
+            + format_number(r.sky.altitude));
     // The ray parameter to the plane is (altitude - camera_height) / d.z: a
     // difference that overflows would make every hit inf.
     if (r.view == View::Sky
         && !std::isfinite(r.sky.altitude - r.sky.camera_height))
-        return "key 'camera_height': the distance to the sky plane "
-               "(altitude - camera_height) is not finite; expected heights "
-               "closer than 1.7e308";
+        return Status::error(
+            "key 'camera_height': the distance to the sky plane "
+            "(altitude - camera_height) is not finite; expected heights "
+            "closer than 1.7e308");
     // An accepted value never yields a non-finite pixel: the plane view's
     // texture coordinates (the window's corners, offset and wind·time
     // added) times the highest frequency fx·lacunarity^(n-1) must stay
@@ -665,16 +654,18 @@ finish_request(ImageRequest& r)
         reach += std::max(std::fabs(s.x), std::fabs(s.y));
         if (std::isfinite(f_max) && std::isfinite(reach)
             && !std::isfinite(reach * f_max))
-            return "key 'window': the texture coordinates (window, offset "
-                   "and wind·time, up to "
-                   + format_number(reach)
-                   + ") times the highest frequency fx·lacunarity^(n-1) ("
-                   + format_number(f_max)
-                   + ") are not finite; expected a product below 1.8e308";
+            return Status::error(
+                "key 'window': the texture coordinates (window, offset "
+                "and wind·time, up to "
+                + format_number(reach)
+                + ") times the highest frequency fx·lacunarity^(n-1) ("
+                + format_number(f_max)
+                + ") are not finite; expected a product below 1.8e308");
     }
     if (r.tileable) {
         if (r.view != View::Plane)
-            return "key 'tileable': a tileable texture needs view=plane";
+            return Status::error(
+                "key 'tileable': a tileable texture needs view=plane");
         // Every sinusoid of eq. 3-6 must complete whole cycles across the
         // window, the half-frequency phase terms PX_i, PY_i included:
         // fx·|x1-x0|/2 a whole number >= 1, and a whole lacunarity.
@@ -689,9 +680,10 @@ finish_request(ImageRequest& r)
         // A window far narrower than a cycle rounds the base frequency up
         // to 2/span, which overflows for spans below about 1e-308.
         if (!std::isfinite(fx) || !std::isfinite(fy))
-            return "key 'tileable': the window is too small to tile (a "
-                   "whole cycle across it needs an infinite frequency); "
-                   "expected a wider window";
+            return Status::error(
+                "key 'tileable': the window is too small to tile (a "
+                "whole cycle across it needs an infinite frequency); "
+                "expected a wider window");
         tp.fx         = fx;
         tp.fy         = fy;
         tp.lacunarity = std::max(2.0, std::round(tp.lacunarity));
@@ -701,16 +693,16 @@ finish_request(ImageRequest& r)
 
 
 
-std::string
+Status
 parse_gardner_name(std::string_view name, ImageRequest& request)
 {
-    std::string err;
+    Status err;
     if (name == kFormatName) {
         // The default texture, as `gardner:` (gardnername.h, kFormatName).
     } else if (name.substr(0, kNamePrefix.size()) == kNamePrefix) {
         std::vector<KeyValue> pairs;
         err = split_key_values(name.substr(kNamePrefix.size()), pairs);
-        if (err.empty())
+        if (err.ok())
             err = apply_keys(request, from_name(pairs));
     } else if (is_gardner_name(name)) {
         std::string base;
@@ -722,21 +714,22 @@ parse_gardner_name(std::string_view name, ImageRequest& request)
         // same name must not mean two things in two folders.  A texture
         // that no file holds is named `gardner:...`.
         std::vector<SourcedKey> keys;
-        if (err.empty())
+        if (err.ok())
             err = read_named_preset(base, keys);
-        if (err.empty()) {
+        if (err.ok()) {
             for (SourcedKey& k : from_name(pairs))
                 keys.push_back(std::move(k));
             err = apply_keys(request, keys);
         }
-        if (err.empty())
+        if (err.ok())
             request.preset_file = base;
     } else {
-        return "'" + std::string(name)
-               + "' is not a Gardner name (gardner, gardner:... or "
-                 "*.gardner)";
+        return Status::error(
+            "'" + std::string(name)
+            + "' is not a Gardner name (gardner, gardner:... or "
+              "*.gardner)");
     }
-    if (err.empty())
+    if (err.ok())
         err = finish_request(request);
     return err;
 }

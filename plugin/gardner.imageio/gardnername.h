@@ -106,28 +106,28 @@ bool
 is_gardner_name(std::string_view name);
 
 /// Parse a name of any of the forms, reading the preset file when
-/// there is one, then check the request as a whole.  Returns an empty
-/// string on success, otherwise a message naming the key (or the preset
-/// file and line), the value and what is accepted.
-std::string
+/// there is one, then check the request as a whole: OK, or a message
+/// naming the key (or the preset file and line), the value and what is
+/// accepted.
+Status
 parse_gardner_name(std::string_view name, ImageRequest& request);
 
 /// Set one key, image key or model key.  The one place a key's text is
 /// read, for every name form and preset files.  `preset` sets the cloud
 /// type's model keys and sky-view altitude over what is already set, so
 /// callers give it first (parse_gardner_name() and read_preset_file() do).
-std::string
+Status
 apply_key(ImageRequest& request, std::string_view key, std::string_view value);
 
 /// Read `key = value` lines from a preset file into `request`, a `preset`
 /// line first.
-std::string
+Status
 read_preset_file(const std::string& path, ImageRequest& request);
 
 /// The checks that span keys (R, G, B need A; tileable needs the plane
 /// view), and the `tileable` rounding of frequencies.  parse_gardner_name()
 /// calls it last.
-std::string
+Status
 finish_request(ImageRequest& request);
 
 const char*

@@ -30,11 +30,11 @@ preset_path()
 }
 
 void
-exercise(const std::string& error, const gardner::ImageRequest& request)
+exercise(const gardner::Status& status, const gardner::ImageRequest& request)
 {
     // A request that parsed must also describe itself: that is what the
     // plug-in's metadata and fingerprint do right after open().
-    if (error.empty()) {
+    if (status.ok()) {
         (void)request.resolved();
         (void)request.resolved_window();
     }
@@ -59,10 +59,11 @@ LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
         std::ofstream(preset_path(), std::ios::binary | std::ios::trunc)
             << text;
         gardner::ImageRequest request;
-        std::string error = gardner::read_preset_file(preset_path(), request);
-        if (error.empty())
-            error = gardner::finish_request(request);
-        exercise(error, request);
+        gardner::Status status = gardner::read_preset_file(preset_path(),
+                                                           request);
+        if (status.ok())
+            status = gardner::finish_request(request);
+        exercise(status, request);
         // The preset file extended by REST pairs, as `cumulus.gardner?seed=4`.
         gardner::ImageRequest extended;
         exercise(gardner::parse_gardner_name(preset_path() + "?seed=4",

@@ -20,9 +20,7 @@ LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     gardner::scene::Scene scene;
     // An empty base folder: relative plate names resolve to the current
     // folder, and parse_scene() only records them (plates are read later).
-    if (gardner::scene::parse_scene(text, "", scene).empty()) {
-        std::string error;
-        (void)gardner::scene::make_camera(scene.camera, &error);
-    }
+    if (gardner::scene::parse_scene(text, "", scene).ok())
+        (void)gardner::scene::make_camera(scene.camera);
     return 0;
 }

@@ -50,9 +50,9 @@ read_keys(int argc, char** argv, gardner::ModelParams& params)
         // [api.md keys]
         // A key as the plug-in and a scene read it; the message names it:
         // "key 'gain': '2' is out of range; expected a number in (0, 1)".
-        std::string err = gardner::set_param(params, key, value);
-        if (!err.empty()) {
-            std::fprintf(stderr, "client: %s\n", err.c_str());
+        gardner::Status s = gardner::set_param(params, key, value);
+        if (!s.ok()) {
+            std::fprintf(stderr, "client: %s\n", s.message().c_str());
             return false;
         }
         // [api.md end]
@@ -65,13 +65,14 @@ std::optional<gardner::GardnerTexture>
 make_texture(const gardner::ModelParams& params)
 {
     // [api.md texture]
-    std::string err;
-    std::optional<gardner::GardnerTexture> tex
-        = gardner::GardnerTexture::Create(params.texture, &err);
-    if (!tex)
-        std::fprintf(stderr, "client: %s\n", err.c_str());
+    gardner::Expected<gardner::GardnerTexture> tex
+        = gardner::GardnerTexture::Create(params.texture);
+    if (!tex) {
+        std::fprintf(stderr, "client: %s\n", tex.status().message().c_str());
+        return std::nullopt;
+    }
     // [api.md end]
-    return tex;
+    return std::move(*tex);
 }
 
 void
@@ -126,18 +127,21 @@ bool
 print_scene_pixel(const char* path, int i, int j)
 {
     gardner::scene::Scene scene;
-    std::string error = gardner::scene::load_scene_file(path, scene);
+    gardner::Status s = gardner::scene::load_scene_file(path, scene);
     std::unique_ptr<gardner::scene::Renderer> renderer;
-    if (error.empty()) {
+    if (s.ok()) {
         // A colour background, premultiplied (a plate or a gradient in a
         // colour space is the program's to convert).
         gardner::scene::Background background;
         const glm::dvec4& c = scene.background.color;
         background.color    = glm::dvec4(glm::dvec3(c) * c.a, c.a);
-        renderer = gardner::scene::Renderer::Create(scene, background, &error);
+        auto made = gardner::scene::Renderer::Create(scene, background);
+        if (made)
+            renderer = std::move(*made);
+        s = made.status();
     }
     if (!renderer) {
-        std::fprintf(stderr, "client: %s: %s\n", path, error.c_str());
+        std::fprintf(stderr, "client: %s: %s\n", path, s.message().c_str());
         return false;
     }
     gardner::scene::RenderOptions options;

@@ -149,7 +149,7 @@ TEST_CASE("aa dft2d: the same result on 1 and 2 threads", "[aa]")
 TEST_CASE("aa run: the figures do not depend on the thread count", "[aa]")
 {
     Results r1, r2;
-    gardner::tools::RunError f;
+    gardner::Status f;
     Options o1 = small_options(1), o2 = small_options(2);
     auto quiet = [](const std::string&) {};
     REQUIRE(run(o1, quiet, nullptr, r1, f));
@@ -179,7 +179,7 @@ TEST_CASE("aa run: the figures do not depend on the thread count", "[aa]")
 TEST_CASE("aa run: filtering removes aliased energy", "[aa]")
 {
     Results r;
-    gardner::tools::RunError f;
+    gardner::Status f;
     REQUIRE(run(
         small_options(0), [](const std::string&) {}, nullptr, r, f));
     for (const char* scene : { "sky", "zoom" })
@@ -196,13 +196,13 @@ TEST_CASE("aa run: filtering removes aliased energy", "[aa]")
 TEST_CASE("aa run: a failure is returned, with its kind", "[aa]")
 {
     Results r;
-    gardner::tools::RunError f;
+    gardner::Status f;
     Options o     = small_options(1);
     o.setup.pitch = -30;  // looks down: no sky plane
     CHECK_FALSE(run(
         o, [](const std::string&) {}, nullptr, r, f));
-    CHECK(f.message.find("scene 'sky': ") == 0);
-    CHECK(f.message.find("sees no plane") != std::string::npos);
-    CHECK(f.status == 1);
+    CHECK(f.message().find("scene 'sky': ") == 0);
+    CHECK(f.message().find("sees no plane") != std::string::npos);
+    CHECK(f.exit_status() == 1);
     CHECK(r.rows.empty());
 }

@@ -217,14 +217,14 @@ TEST_CASE("aa options: a scene key is refused in the plug-in's words", "[aa]")
     auto scene_error = [](const std::string& key, const std::string& value) {
         SetupParams p;
         bool known      = false;
-        std::string err = set_setup_param(p, key, value, known);
+        std::string err = set_setup_param(p, key, value, known).message();
         CHECK(known);
         return err;
     };
     // The plug-in's name parser on its key of the same name.
     auto plugin_error = [](const char* key, const std::string& value) {
         gardner::ImageRequest r;
-        return gardner::apply_key(r, key, value);
+        return gardner::apply_key(r, key, value).message();
     };
     CHECK(scene_error("pitch", "95") == plugin_error("pitch", "95"));
     CHECK(scene_error("pitch", "95")
@@ -248,10 +248,10 @@ TEST_CASE("aa options: a scene key is refused in the plug-in's words", "[aa]")
     // Accepted values are stored.
     SetupParams p;
     bool known = false;
-    CHECK(set_setup_param(p, "field_pitch", "-12.5", known).empty());
+    CHECK(set_setup_param(p, "field_pitch", "-12.5", known).message().empty());
     CHECK((known && p.field_pitch == -12.5));
-    CHECK(set_setup_param(p, "zoom", "0.5,2", known).empty());
+    CHECK(set_setup_param(p, "zoom", "0.5,2", known).message().empty());
     CHECK((p.zoom_from == 0.5 && p.zoom_to == 2));
-    CHECK(set_setup_param(p, "gain", "0.5", known).empty());
+    CHECK(set_setup_param(p, "gain", "0.5", known).message().empty());
     CHECK_FALSE(known);
 }

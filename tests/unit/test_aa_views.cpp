@@ -78,8 +78,8 @@ TEST_CASE("aa views: a row of samples is each sample alone", "[aa]")
     for (AAMode mode : modes)
         for (bool widen : { false, true }) {
             TextureParams tp;
-            tp.aa                           = mode;
-            std::optional<GardnerTexture> t = GardnerTexture::Create(tp);
+            tp.aa  = mode;
+            auto t = GardnerTexture::Create(tp);
             REQUIRE(t);
             GardnerShader shader(*t, Translucency(), Widen { widen, 12 });
             OneByOne one(shader);

@@ -21,7 +21,7 @@ std::string
 frames_error(const std::string& text)
 {
     std::vector<int> f;
-    return parse_frames(text, f);
+    return parse_frames(text, f).message();
 }
 
 /// The value of `value` (JSON text) at `time`, as JSON text.
@@ -54,27 +54,28 @@ TEST_CASE("frame ranges read as oiiotool's --frames", "[animation]")
     // step starts from B; negative frames; comma-separated, in order.
     using V = std::vector<int>;
     std::vector<int> f;
-    REQUIRE(parse_frames("1-5", f).empty());
+    REQUIRE(parse_frames("1-5", f).message().empty());
     CHECK(f == V { 1, 2, 3, 4, 5 });
-    REQUIRE(parse_frames("1-9x4,20,30-31", f).empty());
+    REQUIRE(parse_frames("1-9x4,20,30-31", f).message().empty());
     CHECK(f == V { 1, 5, 9, 20, 30, 31 });
-    REQUIRE(parse_frames("7", f).empty());
+    REQUIRE(parse_frames("7", f).message().empty());
     CHECK(f == V { 7 });
-    REQUIRE(parse_frames("10-1", f).empty());
+    REQUIRE(parse_frames("10-1", f).message().empty());
     CHECK(f == V { 10, 9, 8, 7, 6, 5, 4, 3, 2, 1 });
-    REQUIRE(parse_frames("1-10x3", f).empty());
+    REQUIRE(parse_frames("1-10x3", f).message().empty());
     CHECK(f == V { 1, 4, 7, 10 });
-    REQUIRE(parse_frames("1-10y3", f).empty());
+    REQUIRE(parse_frames("1-10y3", f).message().empty());
     CHECK(f == V { 2, 3, 5, 6, 8, 9 });
-    REQUIRE(parse_frames("10-1x3", f).empty());
+    REQUIRE(parse_frames("10-1x3", f).message().empty());
     CHECK(f == V { 10, 7, 4, 1 });
-    REQUIRE(parse_frames("1-10x-3", f).empty());
+    REQUIRE(parse_frames("1-10x-3", f).message().empty());
     CHECK(f == V { 10, 7, 4, 1 });
-    REQUIRE(parse_frames("-3--1", f).empty());
+    REQUIRE(parse_frames("-3--1", f).message().empty());
     CHECK(f == V { -3, -2, -1 });
-    REQUIRE(parse_frames("-2-2x2,-7", f).empty());
+    REQUIRE(parse_frames("-2-2x2,-7", f).message().empty());
     CHECK(f == V { -2, 0, 2, -7 });
-    REQUIRE(parse_frames("1-3,2", f).empty());  // as given, repeats kept
+    REQUIRE(
+        parse_frames("1-3,2", f).message().empty());  // as given, repeats kept
     CHECK(f == V { 1, 2, 3, 2 });
     const std::string expected
         = "expected frames as oiiotool's --frames gives them: N, A-B, A-BxS "
@@ -246,7 +247,7 @@ TEST_CASE("a sequence checks every frame within the keys and the ends",
           "[animation]")
 {
     std::vector<int> frames;
-    REQUIRE(parse_frames("0-999999", frames).empty());
+    REQUIRE(parse_frames("0-999999", frames).message().empty());
     Json still = parse_json("{\"a\": 1}");
     CHECK(frames_to_check(still, frames, 24) == std::vector<int> { 0, 999999 });
     // Keys from 1 s to 2 s at 24 fps: frames 24..48, and the ends.

@@ -92,6 +92,7 @@ TEST_CASE("bench: the scene_read rows' scene is read whole", "[bench]")
 {
     gardner::scene::Scene scene;
     REQUIRE(gardner::scene::parse_scene(ellipsoid_scene_text(1000), "", scene)
+                .message()
                 .empty());
     REQUIRE(scene.layers.size() == 1);
     REQUIRE(scene.layers[0].ellipsoids.size() == 1000);

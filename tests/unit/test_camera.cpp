@@ -6,6 +6,7 @@
 // real rays and real ray/surface intersections computed here.
 
 #include "gardner/camera.h"
+#include "test_support.h"
 
 #include <catch2/catch.hpp>
 
@@ -62,7 +63,8 @@ pinhole(const dvec3& pos, const dvec3& fwd, const dvec3& up, double vfov, int w,
         int h)
 {
     std::string err;
-    auto cam = Camera::pinhole(pos, fwd, up, vfov, w, h, &err);
+    auto cam = gardner_test::take(Camera::pinhole(pos, fwd, up, vfov, w, h),
+                                  &err);
     INFO(err);
     REQUIRE(cam);
     return *cam;
@@ -73,7 +75,8 @@ ortho(const dvec3& pos, const dvec3& fwd, const dvec3& up, double vh, int w,
       int h)
 {
     std::string err;
-    auto cam = Camera::orthographic(pos, fwd, up, vh, w, h, &err);
+    auto cam = gardner_test::take(Camera::orthographic(pos, fwd, up, vh, w, h),
+                                  &err);
     INFO(err);
     REQUIRE(cam);
     return *cam;
@@ -518,8 +521,10 @@ TEST_CASE("Camera refuses a field of view outside (0, 180)", "[camera]")
     for (double vfov : { 0.0, 180.0, -10.0, 200.0, nan }) {
         std::string err;
         INFO("vfov " << vfov);
-        CHECK_FALSE(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, vfov,
-                                    10, 10, &err));
+        CHECK_FALSE(
+            gardner_test::take(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 },
+                                               { 0, 0, 1 }, vfov, 10, 10),
+                               &err));
         CHECK_THAT(err, Contains("field of view", Catch::CaseSensitive::No));
         CHECK_FALSE(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, vfov,
                                     10, 10));
@@ -532,12 +537,15 @@ TEST_CASE("Camera refuses a zero or non-finite view direction", "[camera]")
     const double inf = std::numeric_limits<double>::infinity();
     for (dvec3 fwd : { dvec3(0, 0, 0), dvec3(nan, 1, 0), dvec3(inf, 0, 0) }) {
         std::string err;
-        CHECK_FALSE(
-            Camera::pinhole({ 0, 0, 0 }, fwd, { 0, 0, 1 }, 60, 10, 10, &err));
+        CHECK_FALSE(gardner_test::take(Camera::pinhole({ 0, 0, 0 }, fwd,
+                                                       { 0, 0, 1 }, 60, 10, 10),
+                                       &err));
         CHECK_THAT(err, Contains("view direction", Catch::CaseSensitive::No));
         err.clear();
-        CHECK_FALSE(Camera::orthographic({ 0, 0, 0 }, fwd, { 0, 0, 1 }, 1, 10,
-                                         10, &err));
+        CHECK_FALSE(
+            gardner_test::take(Camera::orthographic({ 0, 0, 0 }, fwd,
+                                                    { 0, 0, 1 }, 1, 10, 10),
+                               &err));
         CHECK_THAT(err, Contains("view direction", Catch::CaseSensitive::No));
     }
 }
@@ -546,13 +554,16 @@ TEST_CASE("Camera refuses an up vector parallel to forward or zero", "[camera]")
 {
     for (dvec3 up : { dvec3(0, 2, 0), dvec3(0, -1, 0), dvec3(0, 0, 0) }) {
         std::string err;
-        CHECK_FALSE(
-            Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, up, 60, 10, 10, &err));
+        CHECK_FALSE(gardner_test::take(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 },
+                                                       up, 60, 10, 10),
+                                       &err));
         CHECK_THAT(err, Contains("up", Catch::CaseSensitive::No));
         CHECK_THAT(err, Contains("parallel", Catch::CaseSensitive::No));
         err.clear();
-        CHECK_FALSE(Camera::orthographic({ 0, 0, 0 }, { 0, 1, 0 }, up, 1, 10,
-                                         10, &err));
+        CHECK_FALSE(
+            gardner_test::take(Camera::orthographic({ 0, 0, 0 }, { 0, 1, 0 },
+                                                    up, 1, 10, 10),
+                               &err));
         CHECK_THAT(err, Contains("up", Catch::CaseSensitive::No));
     }
     // Straight up with the default up: refused, not a NaN camera.
@@ -565,12 +576,17 @@ TEST_CASE("Camera refuses a resolution below 1x1", "[camera]")
     for (auto wh :
          { std::pair<int, int>(0, 10), { 10, 0 }, { -1, 10 }, { 0, 0 } }) {
         std::string err;
-        CHECK_FALSE(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, 60,
-                                    wh.first, wh.second, &err));
+        CHECK_FALSE(gardner_test::take(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 },
+                                                       { 0, 0, 1 }, 60,
+                                                       wh.first, wh.second),
+                                       &err));
         CHECK_THAT(err, Contains("resolution", Catch::CaseSensitive::No));
         err.clear();
-        CHECK_FALSE(Camera::orthographic({ 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
-                                         1, wh.first, wh.second, &err));
+        CHECK_FALSE(
+            gardner_test::take(Camera::orthographic({ 0, 0, 0 }, { 0, 1, 0 },
+                                                    { 0, 0, 1 }, 1, wh.first,
+                                                    wh.second),
+                               &err));
         CHECK_THAT(err, Contains("resolution", Catch::CaseSensitive::No));
     }
     CHECK(Camera::pinhole({ 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, 60, 1, 1));
@@ -583,8 +599,10 @@ TEST_CASE("Orthographic camera refuses a view height <= 0 or non-finite",
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (double vh : { 0.0, -1.0, inf, nan }) {
         std::string err;
-        CHECK_FALSE(Camera::orthographic({ 0, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
-                                         vh, 10, 10, &err));
+        CHECK_FALSE(
+            gardner_test::take(Camera::orthographic({ 0, 0, 0 }, { 0, 1, 0 },
+                                                    { 0, 0, 1 }, vh, 10, 10),
+                               &err));
         CHECK_THAT(err, Contains("view height", Catch::CaseSensitive::No));
     }
 }

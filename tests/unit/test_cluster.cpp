@@ -304,28 +304,34 @@ TEST_CASE("cluster: an anvil is a wide flat top on a column", "[cluster]")
 TEST_CASE("cluster: validate names the field and what it expects", "[cluster]")
 {
     ClusterShape s;
-    CHECK(validate(s).empty());
+    CHECK(validate(s).message().empty());
     CHECK(build_cluster(s).size() == 12);
     s.footprint = { 0, 100 };
-    CHECK(validate(s) == "footprint: expected two numbers > 0, got 0,100");
+    CHECK(validate(s).message()
+          == "footprint: expected two numbers > 0, got 0,100");
     CHECK(build_cluster(s).empty());
     s             = {};
     s.footprint.y = HUGE_VAL;
-    CHECK(validate(s) == "footprint: expected two numbers > 0, got 1000,inf");
+    CHECK(validate(s).message()
+          == "footprint: expected two numbers > 0, got 1000,inf");
     s        = {};
     s.height = -5;
-    CHECK(validate(s) == "height: expected a number > 0, got -5");
+    CHECK(validate(s).message() == "height: expected a number > 0, got -5");
     s       = {};
     s.count = 0;
-    CHECK(validate(s) == "count: expected an integer in 1..4096, got 0");
+    CHECK(validate(s).message()
+          == "count: expected an integer in 1..4096, got 0");
     s.count = 4097;
-    CHECK(validate(s) == "count: expected an integer in 1..4096, got 4097");
+    CHECK(validate(s).message()
+          == "count: expected an integer in 1..4096, got 4097");
     s        = {};
     s.base.z = NAN;
-    CHECK(validate(s) == "base: expected three finite numbers, got 0,0,nan");
+    CHECK(validate(s).message()
+          == "base: expected three finite numbers, got 0,0,nan");
     s         = {};
     s.heading = HUGE_VAL;
-    CHECK(validate(s) == "heading: expected a finite number, got inf");
+    CHECK(validate(s).message()
+          == "heading: expected a finite number, got inf");
 }
 
 TEST_CASE("field: cover reached, clusters inside the region", "[cluster]")
@@ -346,7 +352,7 @@ TEST_CASE("field: cover reached, clusters inside the region", "[cluster]")
                 CHECK((c.base.x >= f.min.x && c.base.x <= f.max.x));
                 CHECK((c.base.y >= f.min.y && c.base.y <= f.max.y));
                 CHECK(c.base.z == f.base);
-                CHECK(validate(c).empty());
+                CHECK(validate(c).message().empty());
             }
             double target = cover * 12000 * 7000;
             INFO("cover " << cover << " seed " << seed);
@@ -454,45 +460,47 @@ TEST_CASE("field: diameters follow the power law's CDF", "[cluster]")
 TEST_CASE("field: validate names the field and what it expects", "[cluster]")
 {
     FieldShape f;
-    CHECK(validate(f).empty());
+    CHECK(validate(f).message().empty());
     f.max.y = 0;
-    CHECK(validate(f)
+    CHECK(validate(f).message()
           == "min/max: expected finite numbers with min < max on x and y, "
              "got min 0,0 max 10000,0");
     CHECK(scatter_field(f).empty());
     f       = {};
     f.max.x = 3e53;  // found by fuzzing: once a quadratic search
-    CHECK(validate(f)
+    CHECK(validate(f).message()
           == "min/max: expected coordinates within +-1e9, got min 0,0 max "
              "3e+53,10000");
     CHECK(scatter_field(f).empty());
     f      = {};
     f.base = NAN;
-    CHECK(validate(f) == "base: expected a finite number, got nan");
+    CHECK(validate(f).message() == "base: expected a finite number, got nan");
     f       = {};
     f.cover = 1.5;
-    CHECK(validate(f) == "cover: expected a number in (0, 1), got 1.5");
+    CHECK(validate(f).message()
+          == "cover: expected a number in (0, 1), got 1.5");
     f.cover = 0;
-    CHECK(validate(f) == "cover: expected a number in (0, 1), got 0");
+    CHECK(validate(f).message() == "cover: expected a number in (0, 1), got 0");
     f          = {};
     f.size_min = 400;
     f.size_max = 300;
-    CHECK(validate(f)
+    CHECK(validate(f).message()
           == "size_min/size_max: expected 0 < size_min <= size_max, got "
              "400, 300");
     f.size_min = 0;
-    CHECK(validate(f)
+    CHECK(validate(f).message()
           == "size_min/size_max: expected 0 < size_min <= size_max, got "
              "0, 300");
     f               = {};
     f.size_exponent = 11;
-    CHECK(validate(f) == "size_exponent: expected a number in -10..10, got 11");
+    CHECK(validate(f).message()
+          == "size_exponent: expected a number in -10..10, got 11");
     f        = {};
     f.aspect = 0;
-    CHECK(validate(f) == "aspect: expected a number > 0, got 0");
+    CHECK(validate(f).message() == "aspect: expected a number > 0, got 0");
     f         = {};
     f.density = -1;
-    CHECK(validate(f) == "density: expected a number > 0, got -1");
+    CHECK(validate(f).message() == "density: expected a number > 0, got -1");
     // One size only is a valid law: every diameter is that size.
     f          = {};
     f.size_min = f.size_max = 800;

@@ -9,6 +9,7 @@
 #include "gardner/scene/json_reader.h"
 #include "gardner/scene/render.h"
 #include "gardner/scene/scene.h"
+#include "test_support.h"
 
 #include <catch2/catch.hpp>
 
@@ -174,7 +175,7 @@ busy_scene(int W, int H)
              "ellipsoids": [)"
                        + ellipsoids + "]}]}";
     Scene scene;
-    std::string err = parse_scene(text, "", scene);
+    std::string err = parse_scene(text, "", scene).message();
     INFO(err);
     REQUIRE(err.empty());
     return scene;
@@ -188,7 +189,7 @@ make_renderer(const Scene& scene)
     bg.zenith  = { 0.1, 0.2, 0.5 };
     bg.horizon = { 0.5, 0.6, 0.8 };
     std::string err;
-    auto r = Renderer::Create(scene, bg, &err);
+    auto r = gardner_test::take(Renderer::Create(scene, bg), &err);
     INFO(err);
     REQUIRE(r);
     return r;
@@ -266,13 +267,13 @@ TEST_CASE("scene model keys go through set_param, named by JSON path",
             "altitude": 5)" + layer_keys
                            + "}]}";
         Scene s;
-        return parse_scene(text, "", s);
+        return parse_scene(text, "", s).message();
     };
     CHECK(error_of("").empty());
     CHECK(error_of(R"(, "comment": "anything")").empty());
-    // set_param()'s own words after the path, the value as JSON.
+    // set_param().message()'s own words after the path, the value as JSON.
     ModelParams p;
-    std::string direct = set_param(p, "gain", "1.5");
+    std::string direct = set_param(p, "gain", "1.5").message();
     REQUIRE(direct.rfind("key 'gain': '1.5' ", 0) == 0);
     CHECK(error_of(R"(, "gain": 1.5)")
           == "layers[0].gain: 1.5 " + direct.substr(18));
@@ -296,7 +297,7 @@ TEST_CASE("ellipsoids inherit the layer's keys and override them",
                        {"center": [0,6,0], "radii": [1,2,1], "gain": 0.25},
                        {"q": [1,1,1,0,0,0,0,-14,0,48]}]}]})";
     Scene s;
-    REQUIRE(parse_scene(text, "", s).empty());
+    REQUIRE(parse_scene(text, "", s).message().empty());
     const LayerDesc& l = s.layers[0];
     REQUIRE(l.ellipsoids.size() == 3);
     CHECK(!l.ellipsoids[0].has_overrides);
@@ -311,7 +312,7 @@ TEST_CASE("ellipsoids inherit the layer's keys and override them",
 
 namespace {
 
-/// parse_scene() of a minimal scene with `extra` top-level keys.
+/// parse_scene().message() of a minimal scene with `extra` top-level keys.
 std::string
 scene_error(const std::string& extra, Scene* out = nullptr)
 {
@@ -319,7 +320,7 @@ scene_error(const std::string& extra, Scene* out = nullptr)
         "layers": [{"name": "a", "type": "plane", "altitude": 5}])"
                        + extra + "}";
     Scene s;
-    std::string err = parse_scene(text, "", s);
+    std::string err = parse_scene(text, "", s).message();
     if (out)
         *out = s;
     return err;
@@ -405,7 +406,7 @@ TEST_CASE("model keys take their JSON type", "[composite][scene]")
             "altitude": 5)" + keys
                            + "}]}";
         Scene s;
-        return parse_scene(text, "", s);
+        return parse_scene(text, "", s).message();
     };
     CHECK(layer_error(R"(, "fx": [1])")
           == "layers[0].fx: expected a single value, not an array, got [1]");
@@ -428,11 +429,11 @@ TEST_CASE("a scene file is read only when it can be, with the reason",
           "[composite][scene]")
 {
     std::string text, base;
-    CHECK(read_scene_file("/nonexistent/scene.json", text, base)
+    CHECK(read_scene_file("/nonexistent/scene.json", text, base).message()
           == "cannot read the scene file: No such file or directory");
-    CHECK(read_scene_file("/", text, base)
+    CHECK(read_scene_file("/", text, base).message()
           == "is a folder; expected a JSON scene file");
-    CHECK(read_scene_file("/dev/zero", text, base)
+    CHECK(read_scene_file("/dev/zero", text, base).message()
           == "is not a regular file (a device or socket); expected a JSON "
              "scene file, a FIFO or - for standard input");
 }
@@ -480,7 +481,7 @@ look_scene(int W, int H, const std::string& aa)
              "shadow_density": 0.4)"
                        + aa + R"(, "ellipsoids": [)" + ellipsoids + "]}]}";
     Scene scene;
-    std::string err = parse_scene(text, "", scene);
+    std::string err = parse_scene(text, "", scene).message();
     INFO(err);
     REQUIRE(err.empty());
     return scene;

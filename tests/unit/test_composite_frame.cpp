@@ -24,6 +24,7 @@
 
 using namespace gardner::scene;
 using namespace gardner::composite;
+using gardner::Status;
 namespace fs = std::filesystem;
 
 namespace {
@@ -71,14 +72,14 @@ default_document()
 {
     static const SceneDocument document = [] {
         SceneDocument d;
-        d.parse(default_scene_text());
+        d.parse(default_scene_text()).message();
         return d;
     }();
     return document;
 }
 
 /// plan_frame() of `o` for one frame at time 0.
-RunError
+Status
 plan(const Options& o, FramePlan& p)
 {
     return plan_frame(o, default_document(), "", { 0.0, -1, o.outputs }, p);
@@ -94,7 +95,7 @@ TEST_CASE("the memory estimate counts each large buffer once", "[frame]")
     TempDir dir;
     FramePlan p;
     Options o = default_scene(1000, 500, { dir.path + "/a.exr" });
-    REQUIRE(!plan(o, p));
+    REQUIRE(plan(o, p).ok());
     REQUIRE(p.scene.layers.size() == 3);
     // half RGBA of the composite and of each of 3 layers, float Z.
     const uint64_t pixels = 1000 * 500;
@@ -103,12 +104,12 @@ TEST_CASE("the memory estimate counts each large buffer once", "[frame]")
           == pixels * ((4 + 4 * 3) * 4 + 4));
     // A display output adds float RGBA and the writer's copy.
     o.outputs.push_back(dir.path + "/a.png");
-    REQUIRE(!plan(o, p));
+    REQUIRE(plan(o, p).ok());
     CHECK(p.need == pixels * ((4 + 4 * 3) * 2 + 4) + pixels * 4 * (4 + 4));
     // A region counts only its own pixels.
     o.outputs.pop_back();
     o.region_text = "0,0,100,50";
-    REQUIRE(!plan(o, p));
+    REQUIRE(plan(o, p).ok());
     CHECK(p.need == 100 * 50 * ((4 + 4 * 3) * 2 + 4));
     CHECK(dir.files().empty());
 }
@@ -121,20 +122,19 @@ TEST_CASE("a frame larger than --max-memory is refused before any file is "
     FramePlan p;
     Options o    = default_scene(1000, 1000, { dir.path + "/a.exr" });
     o.max_memory = uint64_t(1) << 20;
-    RunError e   = plan(o, p);
+    Status e     = plan(o, p);
     // 10⁶ pixels × 36 bytes = 34.33 MiB.
-    CHECK(e.status == 1);
-    CHECK(e.message
+    CHECK(e.exit_status() == 1);
+    CHECK(e.message()
           == std::string("default scene: the render needs about 34.3 MiB "
                          "(1000x1000, 3 layer(s)), more than the limit of "
                          "1.0 MiB")
                  + kMemoryAdvice);
     CHECK(dir.files().empty());
     // render_frame() stops at the same check, with the same error.
-    RunError r = render_frame(o, default_document(), "",
-                              { 0.0, -1, o.outputs });
-    CHECK(r.status == 1);
-    CHECK(r.message == e.message);
+    Status r = render_frame(o, default_document(), "", { 0.0, -1, o.outputs });
+    CHECK(r.exit_status() == 1);
+    CHECK(r.message() == e.message());
     CHECK(dir.files().empty());
 }
 
@@ -151,16 +151,16 @@ TEST_CASE("without --max-memory the limit is half of the physical memory",
         WARN("this machine has the memory for a 65536x65536 frame");
         return;
     }
-    RunError e = plan(o, p);
-    CHECK(e.status == 1);
+    Status e = plan(o, p);
+    CHECK(e.exit_status() == 1);
     const std::string head
         = "default scene: the render needs about 144.0 GiB (65536x65536, 3 "
           "layer(s)), more than the limit of ";
     const std::string tail = std::string(" (half of the physical memory)")
                              + kMemoryAdvice;
-    CHECK(e.message.rfind(head, 0) == 0);
-    REQUIRE(e.message.size() > tail.size());
-    CHECK(e.message.substr(e.message.size() - tail.size()) == tail);
+    CHECK(e.message().rfind(head, 0) == 0);
+    REQUIRE(e.message().size() > tail.size());
+    CHECK(e.message().substr(e.message().size() - tail.size()) == tail);
 }
 
 TEST_CASE("an output that cannot be written is refused before the render",
@@ -169,9 +169,9 @@ TEST_CASE("an output that cannot be written is refused before the render",
     TempDir dir;
     FramePlan p;
     const std::string missing = dir.path + "/nowhere/a.exr";
-    RunError e                = plan(default_scene(32, 18, { missing }), p);
-    CHECK(e.status == 1);
-    CHECK(e.message
+    Status e                  = plan(default_scene(32, 18, { missing }), p);
+    CHECK(e.exit_status() == 1);
+    CHECK(e.message()
           == "-o " + missing + ": the folder '" + dir.path
                  + "/nowhere' does not exist");
 
@@ -179,8 +179,8 @@ TEST_CASE("an output that cannot be written is refused before the render",
     // twice; these differ only in the wildcard) are a usage error.
     const std::string twice = dir.path + "/a.exr";
     e                       = plan(default_scene(32, 18, { twice, twice }), p);
-    CHECK(e.status == 2);
-    CHECK(e.message == "-o " + twice + ": given twice");
+    CHECK(e.exit_status() == 2);
+    CHECK(e.message() == "-o " + twice + ": given twice");
     CHECK(dir.files().empty());
 }
 
@@ -191,9 +191,9 @@ TEST_CASE("a part of a frame is written only as OpenEXR", "[frame]")
     const std::string png = dir.path + "/a.png";
     Options o             = default_scene(32, 18, { dir.path + "/a.exr", png });
     o.region_text         = "0,0,16,9";
-    RunError e            = plan(o, p);
-    CHECK(e.status == 2);
-    CHECK(e.message
+    Status e              = plan(o, p);
+    CHECK(e.exit_status() == 2);
+    CHECK(e.message()
           == "-o " + png
                  + ": a part of a frame (--region, --tile) is written only "
                    "as OpenEXR, whose data window keeps its place in the "
@@ -205,9 +205,9 @@ TEST_CASE("a bad --region or --tile is a usage error", "[frame]")
     Options o = default_scene(32, 18, {});
     PixelRect r;
     o.region_text = "0,0,40,9";
-    RunError e    = frame_region(o, 32, 18, r);
-    CHECK(e.status == 2);
-    CHECK(e.message
+    Status e      = frame_region(o, 32, 18, r);
+    CHECK(e.exit_status() == 2);
+    CHECK(e.message()
           == "--region: '0,0,40,9'; expected X0,Y0,X1,Y1, whole pixels with "
              "0 <= X0 < X1 <= 32 and 0 <= Y0 < Y1 <= 18 (the frame is "
              "32x18)");
@@ -215,11 +215,11 @@ TEST_CASE("a bad --region or --tile is a usage error", "[frame]")
     o.tile        = 3;
     o.tiles       = 64;
     e             = frame_region(o, 4, 4, r);
-    CHECK(e.status == 2);
-    CHECK(e.message.rfind("--tile 3/64: the ", 0) == 0);
+    CHECK(e.exit_status() == 2);
+    CHECK(e.message().rfind("--tile 3/64: the ", 0) == 0);
     o.tile  = 2;
     o.tiles = 4;
-    CHECK(!frame_region(o, 32, 18, r));
+    CHECK(frame_region(o, 32, 18, r).ok());
     CHECK(r.x0 == 16);
     CHECK(r.x1 == 32);
     CHECK(r.y0 == 0);
@@ -238,9 +238,9 @@ TEST_CASE("a camera that sees nothing names the scene", "[frame]")
         "camera": {"position": [0, 0, 0], "heading": 0, "pitch": -60,
                    "vfov": 30, "resolution": [32, 18]},
         "layers": [{"name": "sky", "type": "plane", "altitude": 12}]})");
-    RunError e = render_frame(o, down, "", { 0.0, -1, o.outputs });
-    CHECK(e.status == 1);
-    CHECK(e.message
+    Status e = render_frame(o, down, "", { 0.0, -1, o.outputs });
+    CHECK(e.exit_status() == 1);
+    CHECK(e.message()
           == "down.json: camera: sees nothing: every plane layer is out of "
              "view and every ellipsoid is outside the frame, behind the "
              "camera or around it");
@@ -250,12 +250,11 @@ TEST_CASE("a camera that sees nothing names the scene", "[frame]")
 TEST_CASE("a frame leaves exactly its outputs", "[frame]")
 {
     TempDir dir;
-    Options o  = default_scene(32, 18,
-                               { dir.path + "/a.exr", dir.path + "/a.png" });
-    RunError e = render_frame(o, default_document(), "",
-                              { 0.0, -1, o.outputs });
-    INFO(e.message);
-    CHECK(!e);
+    Options o = default_scene(32, 18,
+                              { dir.path + "/a.exr", dir.path + "/a.png" });
+    Status e  = render_frame(o, default_document(), "", { 0.0, -1, o.outputs });
+    INFO(e.message());
+    CHECK(e.ok());
     CHECK(dir.files() == std::set<std::string> { "a.exr", "a.png" });
 }
 
@@ -265,19 +264,19 @@ TEST_CASE("a sequence checks every frame's outputs before the first render",
     TempDir dir;
     // The folder holds the frame number: frame 2's does not exist.
     fs::create_directory(dir.path + "/f1");
-    Options o  = default_scene(32, 18, { dir.path + "/f@/a.exr" });
-    o.frames   = { 1, 2 };
-    RunError e = run(o);
-    CHECK(e.status == 1);
-    CHECK(e.message
+    Options o = default_scene(32, 18, { dir.path + "/f@/a.exr" });
+    o.frames  = { 1, 2 };
+    Status e  = run(o);
+    CHECK(e.exit_status() == 1);
+    CHECK(e.message()
           == "-o " + dir.path + "/f2/a.exr: the folder '" + dir.path
                  + "/f2' does not exist");
     CHECK(fs::is_empty(dir.path + "/f1"));
 
     fs::create_directory(dir.path + "/f2");
     e = run(o);
-    INFO(e.message);
-    CHECK(!e);
+    INFO(e.message());
+    CHECK(e.ok());
     CHECK(fs::exists(dir.path + "/f1/a.exr"));
     CHECK(fs::exists(dir.path + "/f2/a.exr"));
 }

@@ -26,7 +26,7 @@ std::string
 name_error(const std::string& name)
 {
     ImageRequest r;
-    return parse_gardner_name(name, r);
+    return parse_gardner_name(name, r).message();
 }
 
 /// A scene that parses, with `camera` and `layer` spliced in.
@@ -39,7 +39,7 @@ scene_error(const std::string& camera, const std::string& layer = "")
                        "altitude": 100)"
           + layer + "}]}";
     scene::Scene scene;
-    return scene::parse_scene(text, "", scene);
+    return scene::parse_scene(text, "", scene).message();
 }
 
 }  // namespace
@@ -71,7 +71,7 @@ TEST_CASE("Errors: the scene's numbers beyond a double and its resolution",
           "[errors][composite]")
 {
     // nlohmann-json refuses 1e999 with an exception of its own, which used
-    // to escape parse_scene() and terminate the compositor.
+    // to escape parse_scene().message() and terminate the compositor.
     CHECK(scene_error(", \"vfov\": 1e999")
           == "camera.vfov: number overflow parsing '1e999'; expected a "
              "finite number (within 1.8e308)");
@@ -104,10 +104,12 @@ TEST_CASE("Errors: a key given twice in a name or a preset file",
     std::string twice = name_error(path);
     // A REST key over the file's overrides it: not a duplicate.
     ImageRequest over;
-    std::string over_error = parse_gardner_name(path + "?res=16x4", over);
+    std::string over_error
+        = parse_gardner_name(path + "?res=16x4", over).message();
     std::ofstream(path) << "res = 8x8\nseed = 3\n";
     ImageRequest rest;
-    std::string rest_error = parse_gardner_name(path + "?seed=9", rest);
+    std::string rest_error
+        = parse_gardner_name(path + "?seed=9", rest).message();
     std::remove(path.c_str());
     CHECK(rest_twice
           == "key 'fx' is given twice ('2' and '2'); each key may appear "
@@ -151,8 +153,8 @@ TEST_CASE("Names: the bare format name is the default texture",
     // the name must then open, to the texture `gardner:` names.
     CHECK(is_gardner_name("gardner"));
     ImageRequest bare, prefix;
-    CHECK(parse_gardner_name("gardner", bare).empty());
-    CHECK(parse_gardner_name("gardner:", prefix).empty());
+    CHECK(parse_gardner_name("gardner", bare).message().empty());
+    CHECK(parse_gardner_name("gardner:", prefix).message().empty());
     auto text = [](const ImageRequest& r) {
         std::string s;
         for (const KeyValue& kv : r.resolved())
@@ -175,7 +177,7 @@ TEST_CASE("Names: a preset file may start with a UTF-8 byte-order mark",
     std::string path = "gardner_errors_bom.gardner";
     std::ofstream(path, std::ios::binary) << "\xEF\xBB\xBFres = 48x16\n";
     ImageRequest r;
-    std::string error = parse_gardner_name(path, r);
+    std::string error = parse_gardner_name(path, r).message();
     // Only at the very start: a BOM inside a later line is part of a key.
     std::ofstream(path, std::ios::binary)
         << "seed = 1\n\xEF\xBB\xBFres = 48x16\n";

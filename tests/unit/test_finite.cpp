@@ -97,7 +97,7 @@ non_finite_names(bool bulk, int& accepted, int& tried)
         }
         ++tried;
         ImageRequest r;
-        if (!parse_gardner_name(name, r).empty())
+        if (!parse_gardner_name(name, r).message().empty())
             continue;
         auto tex = GardnerTexture::Create(r.model.texture);
         if (!tex)

@@ -4,7 +4,7 @@
 /// \file
 /// The key table (keys.h): every bounded key is accepted at its closed
 /// ends and refused just outside with the table's message, by the reader
-/// that reads it (set_param(), the plug-in's names, the scene reader), and
+/// that reads it (set_param().message(), the plug-in's names, the scene reader), and
 /// a key read in two places is refused in the same words.
 
 #include "gardner/scene/json_reader.h"
@@ -82,14 +82,14 @@ scene_error(const KeyDesc& k, double v, std::string& path, std::string& json)
     std::string text = format_number(v);
     json             = scene::Json::parse(text).dump();
     scene::Scene scene;
-    return scene::parse_scene(scene_with(k, text, path), "", scene);
+    return scene::parse_scene(scene_with(k, text, path), "", scene).message();
 }
 
 std::string
 name_error(const KeyDesc& k, const std::string& text)
 {
     ImageRequest r;
-    return apply_key(r, k.name, text);
+    return apply_key(r, k.name, text).message();
 }
 
 bool
@@ -179,7 +179,8 @@ TEST_CASE("Keys: the model keys are the table's model section", "[keys]")
             CHECK(text == format_number(1.57079632679489661923));
         else if (def == "π")
             CHECK(text == format_number(3.14159265358979323846));
-        else if (k->type == KeyType::Real && parse_number(def, want).empty())
+        else if (k->type == KeyType::Real
+                 && parse_number(def, want).message().empty())
             CHECK(text == format_number(want));
         else
             CHECK(text == def);
@@ -195,7 +196,7 @@ TEST_CASE("Keys: the plug-in's keys and limits are the table's", "[keys]")
             names.push_back(kv.key);
     // resolved() lists the sky camera only for view=sky.
     ImageRequest sky;
-    REQUIRE(apply_key(sky, "view", "sky") == "");
+    REQUIRE(apply_key(sky, "view", "sky").message() == "");
     std::vector<std::string> sky_names;
     for (const KeyValue& kv : sky.resolved())
         if (!is_model_key(kv.key))
@@ -309,6 +310,7 @@ TEST_CASE("Keys: a cluster's count and a field's cover at and beyond their "
     scene::Scene scene;
     CHECK(scene::parse_scene(scene_with(seed, "18446744073709551615", path), "",
                              scene)
+              .message()
           == "");
     CHECK(scene_error(seed, -1, path, json)
           == "layers[0].shape_seed: -1 is out of range; expected an integer "
@@ -326,12 +328,14 @@ TEST_CASE("Keys: sizes are accepted at their ends and refused outside",
         INFO(name);
         CHECK(name_error(k, lo + "x" + hi) == "");
         CHECK(name_error(k, hi + "x" + lo) == "");
-        CHECK(name_error(k, "0x" + lo)
-              == bad_value_message(name, "0x" + lo, "is out of range",
-                                   k.expected_text()));
+        CHECK(
+            name_error(k, "0x" + lo)
+            == bad_value(name, "0x" + lo, "is out of range", k.expected_text())
+                   .message());
         CHECK(name_error(k, lo + "x" + over)
-              == bad_value_message(name, lo + "x" + over, "is out of range",
-                                   k.expected_text()));
+              == bad_value(name, lo + "x" + over, "is out of range",
+                           k.expected_text())
+                     .message());
     }
     CHECK(find_key("view", "res")->expected_text()
           == "WxH with W and H integers from 1 to 1048576");
@@ -381,11 +385,13 @@ TEST_CASE("Keys: a key read by the plug-in and the scene reader is refused "
     // A word where a number belongs, and a mode that does not exist.
     scene::Scene scene;
     std::string word = scene_with(*find_key("camera", "pitch"), "\"up\"", path);
-    CHECK(tail(scene::parse_scene(word, "", scene), "camera.pitch: \"up\"")
+    CHECK(tail(scene::parse_scene(word, "", scene).message(),
+               "camera.pitch: \"up\"")
           == tail(name_error(*find_key("view", "pitch"), "up"),
                   "key 'pitch': 'up'"));
     std::string mode = scene_with(*find_key("model", "aa"), "\"blur\"", path);
-    CHECK(tail(scene::parse_scene(mode, "", scene), "layers[0].aa: \"blur\"")
+    CHECK(tail(scene::parse_scene(mode, "", scene).message(),
+               "layers[0].aa: \"blur\"")
           == tail(name_error(*find_key("model", "aa"), "blur"),
                   "key 'aa': 'blur'"));
 }
@@ -394,11 +400,14 @@ TEST_CASE("Keys: the scene's sections accept the table's keys", "[keys]")
 {
     // An unknown key lists the section's keys of the table.
     scene::Scene scene;
-    std::string err = scene::parse_scene(
-        std::string(R"({"camera": {"position": [0, 0, 0], "look_at": [0, 1, 0],
+    std::string err
+        = scene::parse_scene(
+              std::string(
+                  R"({"camera": {"position": [0, 0, 0], "look_at": [0, 1, 0],
             "fov": 40}, "layers": [{"name": "s", "type": "plane",
             "altitude": 5}]})"),
-        "", scene);
+              "", scene)
+              .message();
     CHECK(err
           == "camera.fov: unknown key 'fov'; did you mean 'vfov'? Expected "
              "one of "
@@ -415,7 +424,7 @@ TEST_CASE("Keys: the scene's sections accept the table's keys", "[keys]")
         std::string path;
         std::string text = scene_with(k, "false", path);
         text.replace(text.find("\"anvil\""), 7, "\"anvl\"");
-        CHECK(scene::parse_scene(text, "", scene)
+        CHECK(scene::parse_scene(text, "", scene).message()
               == "layers[0].anvl: unknown key 'anvl'; did you mean 'anvil'? "
                  "Expected one of "
                      + scene::scene_key_list("layer") + ", "

@@ -12,6 +12,7 @@
 #include "gardner/limb.h"
 #include "gardner/quadric.h"
 #include "gardner/util/math.h"
+#include "test_support.h"
 
 #include "test_matrix.h"
 
@@ -156,7 +157,8 @@ struct TestEllipsoid {
     Ellipsoid ellipsoid() const
     {
         std::string err;
-        auto e = Ellipsoid::from_coefficients(coefficients(), &err);
+        auto e = gardner_test::take(Ellipsoid::from_coefficients(coefficients()),
+                                    &err);
         INFO(err);
         REQUIRE(e);
         return *e;

@@ -8,6 +8,7 @@
 
 #include "gardner/params.h"
 #include "gardnername.h"
+#include "test_support.h"
 
 #include <catch2/catch.hpp>
 
@@ -21,15 +22,15 @@ TEST_CASE("Limits: underflow is 'too small', overflow 'too large'",
           "[limits][params]")
 {
     double v = 7;
-    CHECK(parse_number("1e-400", v)
+    CHECK(parse_number("1e-400", v).message()
           == "is too small (below the smallest double)");
-    CHECK(parse_number("-1e-400", v)
+    CHECK(parse_number("-1e-400", v).message()
           == "is too small (below the smallest double)");
-    CHECK(parse_number("1e400", v) == "is too large");
-    CHECK(parse_number("-1e400", v) == "is too large");
+    CHECK(parse_number("1e400", v).message() == "is too large");
+    CHECK(parse_number("-1e400", v).message() == "is too large");
     CHECK(v == 7);
     ModelParams p;
-    CHECK_THAT(set_param(p, "fx", "1e-400"),
+    CHECK_THAT(set_param(p, "fx", "1e-400").message(),
                Contains("key 'fx': '1e-400' is too small"));
 }
 
@@ -40,7 +41,8 @@ TEST_CASE("Limits: a window whose side overflows is refused",
         CAPTURE(bad);
         ImageRequest r;
         std::string error
-            = parse_gardner_name(std::string("gardner:window=") + bad, r);
+            = parse_gardner_name(std::string("gardner:window=") + bad, r)
+                  .message();
         CHECK_THAT(error, Contains("key 'window': '"));
         CHECK_THAT(error, Contains("is too large"));
         CHECK_THAT(error, Contains("finite sides"));
@@ -48,11 +50,12 @@ TEST_CASE("Limits: a window whose side overflows is refused",
     // Sides of 2e306 are finite, and so is every texture coordinate times
     // the highest frequency fx·lacunarity^(n-1) = 32: accepted.
     ImageRequest r;
-    CHECK(parse_gardner_name("gardner:window=-1e306,0,1e306,1", r) == "");
+    CHECK(parse_gardner_name("gardner:window=-1e306,0,1e306,1", r).message()
+          == "");
     // Sides of 2e307 are finite too, but 1e307 · 32 is not: eq. 4's sines
-    // would be of inf, so the window is refused (finish_request()).
+    // would be of inf, so the window is refused (finish_request().message()).
     ImageRequest far;
-    CHECK(parse_gardner_name("gardner:window=-1e307,0,1e307,1", far)
+    CHECK(parse_gardner_name("gardner:window=-1e307,0,1e307,1", far).message()
           == "key 'window': the texture coordinates (window, offset and "
              "wind·time, up to 1e+307) times the highest frequency "
              "fx·lacunarity^(n-1) (32) are not finite; expected a product "
@@ -63,24 +66,30 @@ TEST_CASE("Limits: a sky plane at an infinite distance is refused",
           "[limits][gardnername]")
 {
     ImageRequest r;
-    std::string error = parse_gardner_name(
-        "gardner:view=sky:altitude=1.5e308:camera_height=-1.5e308", r);
+    std::string error
+        = parse_gardner_name(
+              "gardner:view=sky:altitude=1.5e308:camera_height=-1.5e308", r)
+              .message();
     CHECK_THAT(error, Contains("key 'camera_height'"));
     CHECK_THAT(error, Contains("is not finite"));
     ImageRequest ok;
-    CHECK(parse_gardner_name("gardner:view=sky:altitude=1e300", ok) == "");
+    CHECK(parse_gardner_name("gardner:view=sky:altitude=1e300", ok).message()
+          == "");
 }
 
 TEST_CASE("Limits: tileable over a window too small to tile is refused",
           "[limits][gardnername]")
 {
     ImageRequest r;
-    std::string error = parse_gardner_name(
-        "gardner:tileable=1:window=1e-308,1e-308,2e-308,2e-308", r);
+    std::string error
+        = parse_gardner_name(
+              "gardner:tileable=1:window=1e-308,1e-308,2e-308,2e-308", r)
+              .message();
     CHECK_THAT(error, Contains("key 'tileable'"));
     CHECK_THAT(error, Contains("too small to tile"));
     ImageRequest ok;
     CHECK(parse_gardner_name("gardner:tileable=1:window=0,0,1e-6,1e-6", ok)
+              .message()
           == "");
     CHECK(std::isfinite(ok.model.texture.fx));
 }
@@ -93,19 +102,22 @@ TEST_CASE("Limits: res is range-checked before any byte count is formed",
     ImageRequest r;
     CHECK(parse_gardner_name(
               "gardner:res=1048576x1048576:channels=T,TR,A,I,R,G,B", r)
+              .message()
           == "");
     for (const char* bad : { "1048577x1", "1x1048577", "0x1", "-1x1",
                              "4294967297x1", "99999999999999999999x1" }) {
         CAPTURE(bad);
         ImageRequest b;
-        CHECK_THAT(parse_gardner_name(std::string("gardner:res=") + bad, b),
-                   Contains("key 'res'"));
+        CHECK_THAT(
+            parse_gardner_name(std::string("gardner:res=") + bad, b).message(),
+            Contains("key 'res'"));
     }
     for (const char* bad : { "4097x64", "0x0", "64x-64" }) {
         CAPTURE(bad);
         ImageRequest b;
-        CHECK_THAT(parse_gardner_name(std::string("gardner:tile=") + bad, b),
-                   Contains("key 'tile'"));
+        CHECK_THAT(
+            parse_gardner_name(std::string("gardner:tile=") + bad, b).message(),
+            Contains("key 'tile'"));
     }
 }
 
@@ -121,19 +133,19 @@ TEST_CASE("Limits: products of in-range values that overflow are refused",
     p.lacunarity = 1e10;
     p.terms      = 16;
     std::string err;
-    CHECK_FALSE(gardner::GardnerTexture::Create(p, &err));
+    CHECK_FALSE(gardner_test::take(gardner::GardnerTexture::Create(p), &err));
     CHECK(err.find("key 'lacunarity'") != std::string::npos);
     CHECK(err.find("term 2's frequency") != std::string::npos);
     // The amplitudes' sum overflowing leaves no finite K.
     gardner::TextureParams q;
     q.c1 = 1e308;
     q.t0 = 1e308;
-    CHECK_FALSE(gardner::GardnerTexture::Create(q, &err));
+    CHECK_FALSE(gardner_test::take(gardner::GardnerTexture::Create(q), &err));
     CHECK(err.find("key 'c1'") != std::string::npos);
     // The largest products that stay finite are accepted.
     gardner::TextureParams r;
     r.fx         = 1e200;
     r.lacunarity = 1e6;
     r.terms      = 16;  // 1e200·1e90 = 1e290
-    CHECK(gardner::GardnerTexture::Create(r, &err));
+    CHECK(gardner_test::take(gardner::GardnerTexture::Create(r), &err));
 }

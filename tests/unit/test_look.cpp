@@ -169,7 +169,7 @@ TEST_CASE("sun_candidates keeps every occluder a sun ray from the surface "
           "[look]")
 {
     Scene scene;
-    REQUIRE(parse_scene(default_scene_text(), "", scene).empty());
+    REQUIRE(parse_scene(default_scene_text(), "", scene).message().empty());
     check_candidates_exact(scene);
     Scene side;
     REQUIRE(parse_scene(
@@ -182,6 +182,7 @@ TEST_CASE("sun_candidates keeps every occluder a sun ray from the surface "
                                 "count": 18, "shape_seed": 5,
                                 "shadow_density": 0.006}]})",
                 "", side)
+                .message()
                 .empty());
     check_candidates_exact(side);
 }

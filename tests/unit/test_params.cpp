@@ -97,7 +97,7 @@ const std::vector<std::string> kSpecNames
         "texmix", "specmix",  "shininess", "color",      "t1",       "t2",
         "d",      "coverage", "aa_widen",  "aa_ramp" };
 
-/// A value that differs from every default, to see set_param() store.
+/// A value that differs from every default, to see set_param().message() store.
 ModelParams
 unusual_params()
 {
@@ -248,12 +248,12 @@ TEST_CASE("Params: every model name accepts its default", "[params]")
     ModelParams p = unusual_params();
     for (auto& kv : defaults) {
         CAPTURE(kv.first, kv.second);
-        CHECK(set_param(p, kv.first, kv.second) == "");
+        CHECK(set_param(p, kv.first, kv.second).message() == "");
     }
     ModelParams want;
     want.translucency.coverage = p.translucency.coverage;  // no default
     CHECK(first_difference(p, want) == "");
-    CHECK(set_param(p, "coverage", "0.5") == "");
+    CHECK(set_param(p, "coverage", "0.5").message() == "");
     REQUIRE(p.translucency.coverage);
     CHECK(*p.translucency.coverage == 0.5);
 }
@@ -294,14 +294,14 @@ TEST_CASE("Params: out-of-range values are refused with key, value, range",
     for (const Bad& b : cases) {
         CAPTURE(b.key, b.value);
         ModelParams p     = unusual_params();
-        std::string error = set_param(p, b.key, b.value);
+        std::string error = set_param(p, b.key, b.value).message();
         CHECK(error
               == std::string("key '") + b.key + "': '" + b.value
                      + "' is out of range; expected " + b.expected);
         CHECK(first_difference(p, unusual_params()) == "");  // unchanged
     }
     ModelParams p;
-    CHECK(set_param(p, "gain", "1.5")
+    CHECK(set_param(p, "gain", "1.5").message()
           == "key 'gain': '1.5' is out of range; expected a number in (0, 1)");
 }
 
@@ -321,18 +321,18 @@ TEST_CASE("Params: NaN, infinities and non-numbers are refused", "[params]")
         for (const char* value : bad) {
             CAPTURE(key, value);
             ModelParams p     = unusual_params();
-            std::string error = set_param(p, key, value);
+            std::string error = set_param(p, key, value).message();
             CHECK_THAT(error, Contains(std::string("key '") + key + "'"));
             CHECK_THAT(error, Contains(std::string("'") + value + "'"));
             CHECK_THAT(error, Contains("expected"));
             CHECK(first_difference(p, unusual_params()) == "");
         }
     ModelParams p;
-    CHECK(set_param(p, "fx", "abc")
+    CHECK(set_param(p, "fx", "abc").message()
           == "key 'fx': 'abc' is not a number; expected a number > 0");
-    CHECK(set_param(p, "fx", "nan")
+    CHECK(set_param(p, "fx", "nan").message()
           == "key 'fx': 'nan' is not a finite number; expected a number > 0");
-    CHECK(set_param(p, "terms", "6.5")
+    CHECK(set_param(p, "terms", "6.5").message()
           == "key 'terms': '6.5' is not an integer; expected an integer from "
              "1 to 16, or 'auto'");
 }
@@ -343,14 +343,14 @@ TEST_CASE("Params: terms accepts 1..16 and auto", "[params]")
 {
     ModelParams p;
     for (int n = 1; n <= 16; ++n) {
-        CHECK(set_param(p, "terms", std::to_string(n)) == "");
+        CHECK(set_param(p, "terms", std::to_string(n)).message() == "");
         CHECK(p.texture.terms == n);
     }
-    CHECK(set_param(p, "terms", "auto") == "");
+    CHECK(set_param(p, "terms", "auto").message() == "");
     CHECK(p.texture.terms == 0);
     CHECK(value_of(p, "terms") == "auto");
-    CHECK(set_param(p, "terms", "0") != "");
-    CHECK(set_param(p, "terms", "17") != "");
+    CHECK(set_param(p, "terms", "0").message() != "");
+    CHECK(set_param(p, "terms", "17").message() != "");
     CHECK(p.texture.terms == 0);
 }
 
@@ -359,12 +359,12 @@ TEST_CASE("Params: terms accepts 1..16 and auto", "[params]")
 TEST_CASE("Params: t0 accepts numbers >= 0 and auto", "[params]")
 {
     ModelParams p;
-    CHECK(set_param(p, "t0", "0") == "");
+    CHECK(set_param(p, "t0", "0").message() == "");
     REQUIRE(p.texture.t0);
     CHECK(*p.texture.t0 == 0.0);
-    CHECK(set_param(p, "t0", "2.5") == "");
+    CHECK(set_param(p, "t0", "2.5").message() == "");
     CHECK(*p.texture.t0 == 2.5);
-    CHECK(set_param(p, "t0", "auto") == "");
+    CHECK(set_param(p, "t0", "auto").message() == "");
     CHECK_FALSE(p.texture.t0);
 }
 
@@ -373,21 +373,21 @@ TEST_CASE("Params: t0 accepts numbers >= 0 and auto", "[params]")
 TEST_CASE("Params: seed takes any 64-bit integer, -1 == 2^64-1", "[params]")
 {
     ModelParams a, b;
-    CHECK(set_param(a, "seed", "-1") == "");
-    CHECK(set_param(b, "seed", "18446744073709551615") == "");
+    CHECK(set_param(a, "seed", "-1").message() == "");
+    CHECK(set_param(b, "seed", "18446744073709551615").message() == "");
     CHECK(a.texture.seed == ~uint64_t(0));
     CHECK(b.texture.seed == ~uint64_t(0));
-    CHECK(set_param(a, "seed", "-9223372036854775808") == "");
+    CHECK(set_param(a, "seed", "-9223372036854775808").message() == "");
     CHECK(a.texture.seed == uint64_t(1) << 63);
-    CHECK(set_param(a, "seed", "9223372036854775808") == "");
+    CHECK(set_param(a, "seed", "9223372036854775808").message() == "");
     CHECK(a.texture.seed == uint64_t(1) << 63);
-    CHECK(set_param(a, "seed", "12345") == "");
+    CHECK(set_param(a, "seed", "12345").message() == "");
     CHECK(a.texture.seed == 12345u);
-    CHECK(set_param(a, "seed", "0") == "");
+    CHECK(set_param(a, "seed", "0").message() == "");
     CHECK(a.texture.seed == 0u);
-    CHECK(set_param(a, "seed", "18446744073709551616") != "");
-    CHECK(set_param(a, "seed", "1.5") != "");
-    CHECK(set_param(a, "seed", "abc")
+    CHECK(set_param(a, "seed", "18446744073709551616").message() != "");
+    CHECK(set_param(a, "seed", "1.5").message() != "");
+    CHECK(set_param(a, "seed", "abc").message()
           == "key 'seed': 'abc' is not an integer; expected a 64-bit integer");
     CHECK(a.texture.seed == 0u);
 }
@@ -399,11 +399,11 @@ TEST_CASE("Params: vectors need exactly 3 components", "[params]")
     for (const char* key : { "offset", "wind", "color" }) {
         CAPTURE(key);
         ModelParams p;
-        CHECK(set_param(p, key, "0.5,2,3") == "");
+        CHECK(set_param(p, key, "0.5,2,3").message() == "");
         for (const char* bad : { "1", "1,2", "1,2,3,4", "1,,3", "1,2,", ",1,2",
                                  "a,b,c", "1,nan,2", "1,2,inf", "" }) {
             CAPTURE(bad);
-            std::string error = set_param(p, key, bad);
+            std::string error = set_param(p, key, bad).message();
             CHECK_THAT(error, Contains(std::string("key '") + key + "'"));
             CHECK_THAT(error, Contains(std::string("'") + bad + "'"));
             CHECK_THAT(error,
@@ -411,9 +411,9 @@ TEST_CASE("Params: vectors need exactly 3 components", "[params]")
         }
     }
     ModelParams p;
-    CHECK(set_param(p, "offset", "-1e5, 2.5 ,3") == "");
+    CHECK(set_param(p, "offset", "-1e5, 2.5 ,3").message() == "");
     CHECK(p.texture.offset == glm::dvec3(-1e5, 2.5, 3));
-    CHECK(set_param(p, "wind", "1,2")
+    CHECK(set_param(p, "wind", "1,2").message()
           == "key 'wind': '1,2' has 2 components; expected three "
              "comma-separated numbers x,y,z");
 }
@@ -429,13 +429,13 @@ TEST_CASE("Params: aa accepts exactly the four modes", "[params]")
             { "fade", AAMode::Fade },
             { "box", AAMode::Box } };
     for (auto& m : modes) {
-        CHECK(set_param(p, "aa", m.first) == "");
+        CHECK(set_param(p, "aa", m.first).message() == "");
         CHECK(p.texture.aa == m.second);
         CHECK(std::string(aa_mode_name(m.second)) == m.first);
     }
     for (const char* bad : { "Fade", "gauss", "", "0", "nonee", "box2" }) {
         CAPTURE(bad);
-        std::string error = set_param(p, "aa", bad);
+        std::string error = set_param(p, "aa", bad).message();
         CHECK(error
               == std::string("key 'aa': '") + bad
                      + "' is not a mode; expected one of none, truncate, "
@@ -449,13 +449,13 @@ TEST_CASE("Params: aa accepts exactly the four modes", "[params]")
 TEST_CASE("Params: aa_phase accepts carson, filter and sidebands", "[params]")
 {
     ModelParams p;
-    CHECK(set_param(p, "aa_phase", "filter") == "");
+    CHECK(set_param(p, "aa_phase", "filter").message() == "");
     CHECK(p.texture.aa_phase == AAPhase::Filter);
-    CHECK(set_param(p, "aa_phase", "sidebands") == "");
+    CHECK(set_param(p, "aa_phase", "sidebands").message() == "");
     CHECK(p.texture.aa_phase == AAPhase::Sidebands);
-    CHECK(set_param(p, "aa_phase", " carson ") == "");
+    CHECK(set_param(p, "aa_phase", " carson ").message() == "");
     CHECK(p.texture.aa_phase == AAPhase::Carson);
-    CHECK(set_param(p, "aa_phase", "Filter")
+    CHECK(set_param(p, "aa_phase", "Filter").message()
           == "key 'aa_phase': 'Filter' is not a mode; expected filter, carson "
              "or sidebands (model.md §5.2)");
     CHECK(p.texture.aa_phase == AAPhase::Carson);
@@ -467,13 +467,13 @@ TEST_CASE("Params: aa_ramp accepts expect, widen and none", "[params]")
 {
     ModelParams p;
     CHECK(p.translucency.aa_ramp == AARamp::Widen);  // the default, for now
-    CHECK(set_param(p, "aa_ramp", "expect") == "");
+    CHECK(set_param(p, "aa_ramp", "expect").message() == "");
     CHECK(p.translucency.aa_ramp == AARamp::Expect);
-    CHECK(set_param(p, "aa_ramp", " none") == "");
+    CHECK(set_param(p, "aa_ramp", " none").message() == "");
     CHECK(p.translucency.aa_ramp == AARamp::None);
-    CHECK(set_param(p, "aa_ramp", "widen") == "");
+    CHECK(set_param(p, "aa_ramp", "widen").message() == "");
     CHECK(p.translucency.aa_ramp == AARamp::Widen);
-    CHECK(set_param(p, "aa_ramp", "erf")
+    CHECK(set_param(p, "aa_ramp", "erf").message()
           == "key 'aa_ramp': 'erf' is not a mode; expected expect, widen or "
              "none (model.md §5.5)");
     CHECK(p.translucency.aa_ramp == AARamp::Widen);
@@ -487,14 +487,14 @@ TEST_CASE("Params: unknown keys are refused by name", "[params]")
     std::string accepted;
     for (const std::string& k : model_keys())
         accepted += (accepted.empty() ? "" : ", ") + k;
-    CHECK(set_param(p, "gian", "0.5")
+    CHECK(set_param(p, "gian", "0.5").message()
           == "unknown key 'gian'; did you mean 'gain'? Expected one of "
                  + accepted);
-    CHECK(set_param(p, "lacunarty", "2")
+    CHECK(set_param(p, "lacunarty", "2").message()
           == "unknown key 'lacunarty'; did you mean 'lacunarity'? Expected "
              "one of "
                  + accepted);
-    CHECK(set_param(p, "res", "5x5")
+    CHECK(set_param(p, "res", "5x5").message()
           == "unknown key 'res'; expected one of " + accepted);
 }
 
@@ -508,7 +508,7 @@ TEST_CASE("Params: param_strings -> set_param round-trips every value",
     REQUIRE(first_difference(a, b) == "terms");
     for (auto& kv : param_strings(a)) {
         CAPTURE(kv.first, kv.second);
-        CHECK(set_param(b, kv.first, kv.second) == "");
+        CHECK(set_param(b, kv.first, kv.second).message() == "");
     }
     CHECK(first_difference(a, b) == "");
     CHECK(to_string(a) == to_string(b));
@@ -522,7 +522,7 @@ TEST_CASE("Params: param_strings -> set_param round-trips every value",
     ModelParams c  = unusual_params();
     for (auto& kv : param_strings(a)) {
         CAPTURE(kv.first, kv.second);
-        CHECK(set_param(c, kv.first, kv.second) == "");
+        CHECK(set_param(c, kv.first, kv.second).message() == "");
     }
     CHECK(first_difference(a, c) == "");
 }
@@ -531,13 +531,13 @@ TEST_CASE("Params: param_strings -> set_param round-trips every value",
 
 TEST_CASE("Params: param_strings of an unset coverage reads back", "[params]")
 {
-    // params.h: "set_param() reads each one back to the same value" -- also
+    // params.h: "set_param().message() reads each one back to the same value" -- also
     // for the defaults, whose coverage is unset.
     ModelParams a;
     ModelParams b = unusual_params();
     for (auto& kv : param_strings(a)) {
         CAPTURE(kv.first, kv.second);
-        CHECK(set_param(b, kv.first, kv.second) == "");
+        CHECK(set_param(b, kv.first, kv.second).message() == "");
     }
     CHECK(first_difference(a, b) == "");
 }
@@ -546,8 +546,8 @@ TEST_CASE("Params: param_strings of an unset coverage reads back", "[params]")
 
 TEST_CASE("Params: validate names the bad field of a struct", "[params]")
 {
-    CHECK(validate(ModelParams()) == "");
-    CHECK(validate(unusual_params()) == "");
+    CHECK(validate(ModelParams()).message() == "");
+    CHECK(validate(unusual_params()).message() == "");
 
     struct Case {
         const char* key;
@@ -572,7 +572,7 @@ TEST_CASE("Params: validate names the bad field of a struct", "[params]")
     for (const Case& c : cases) {
         ModelParams p = unusual_params();
         c.spoil(p);
-        std::string error = validate(p);
+        std::string error = validate(p).message();
         CAPTURE(c.key, error);
         CHECK_THAT(error, Contains(std::string("key '") + c.key + "'"));
     }
@@ -584,25 +584,25 @@ TEST_CASE("Params: number parsers refuse what is not a finite number",
           "[params]")
 {
     double v = 7;
-    CHECK(parse_number("2.5", v) == "");
+    CHECK(parse_number("2.5", v).message() == "");
     CHECK(v == 2.5);
-    CHECK(parse_number(" +3 ", v) == "");
+    CHECK(parse_number(" +3 ", v).message() == "");
     CHECK(v == 3);
-    CHECK(parse_number("nan", v) != "");
-    CHECK(parse_number("inf", v) != "");
-    CHECK(parse_number("1e400", v) != "");
-    CHECK(parse_number("", v) != "");
+    CHECK(parse_number("nan", v).message() != "");
+    CHECK(parse_number("inf", v).message() != "");
+    CHECK(parse_number("1e400", v).message() != "");
+    CHECK(parse_number("", v).message() != "");
     CHECK(v == 3);
     int64_t n = 0;
-    CHECK(parse_integer("-42", n) == "");
+    CHECK(parse_integer("-42", n).message() == "");
     CHECK(n == -42);
-    CHECK(parse_integer("4.2", n) != "");
-    CHECK(parse_integer("99999999999999999999", n) != "");
+    CHECK(parse_integer("4.2", n).message() != "");
+    CHECK(parse_integer("99999999999999999999", n).message() != "");
     double xyz[3];
-    CHECK(parse_numbers("1,2,3", 3, xyz) == "");
+    CHECK(parse_numbers("1,2,3", 3, xyz).message() == "");
     CHECK((xyz[0] == 1 && xyz[1] == 2 && xyz[2] == 3));
-    CHECK(parse_numbers("1,2", 3, xyz) == "has 2 components");
-    CHECK(parse_numbers("1,2,3,4", 3, xyz) == "has 4 components");
+    CHECK(parse_numbers("1,2", 3, xyz).message() == "has 2 components");
+    CHECK(parse_numbers("1,2,3,4", 3, xyz).message() == "has 4 components");
 }
 
 
@@ -613,7 +613,8 @@ TEST_CASE("KeyValues: ',' before name= starts a pair, else joins a vector",
           "[params][keyvalues]")
 {
     std::vector<KeyValue> kv;
-    REQUIRE(split_key_values("res=512x256,seed=3:window=0,0,2,1", kv) == "");
+    REQUIRE(split_key_values("res=512x256,seed=3:window=0,0,2,1", kv).message()
+            == "");
     REQUIRE(kv.size() == 3);
     CHECK(kv[0].key == "res");
     CHECK(kv[0].value == "512x256");
@@ -623,7 +624,7 @@ TEST_CASE("KeyValues: ',' before name= starts a pair, else joins a vector",
     CHECK(kv[2].value == "0,0,2,1");
 
     kv.clear();
-    REQUIRE(split_key_values("window=0,0,2,1,seed=3", kv) == "");
+    REQUIRE(split_key_values("window=0,0,2,1,seed=3", kv).message() == "");
     REQUIRE(kv.size() == 2);
     CHECK(kv[0].value == "0,0,2,1");
     CHECK(kv[1].key == "seed");
@@ -634,16 +635,16 @@ TEST_CASE("KeyValues: ',' before name= starts a pair, else joins a vector",
 TEST_CASE("KeyValues: empty pairs are skipped", "[params][keyvalues]")
 {
     std::vector<KeyValue> kv;
-    REQUIRE(split_key_values("a=1::b=2", kv) == "");
+    REQUIRE(split_key_values("a=1::b=2", kv).message() == "");
     REQUIRE(kv.size() == 2);
     CHECK(kv[0].key == "a");
     CHECK(kv[0].value == "1");
     CHECK(kv[1].key == "b");
     CHECK(kv[1].value == "2");
     kv.clear();
-    CHECK(split_key_values("", kv) == "");
+    CHECK(split_key_values("", kv).message() == "");
     CHECK(kv.empty());
-    CHECK(split_key_values(":::", kv) == "");
+    CHECK(split_key_values(":::", kv).message() == "");
     CHECK(kv.empty());
 }
 
@@ -653,10 +654,10 @@ TEST_CASE("KeyValues: a pair without '=' is an error naming it",
           "[params][keyvalues]")
 {
     std::vector<KeyValue> kv;
-    std::string error = split_key_values("res=4x4:seed3", kv);
+    std::string error = split_key_values("res=4x4:seed3", kv).message();
     CHECK(error == "'seed3' is not of the form key=value");
     kv.clear();
-    CHECK_THAT(split_key_values("=5", kv), Contains("'=5'"));
+    CHECK_THAT(split_key_values("=5", kv).message(), Contains("'=5'"));
 }
 
 
@@ -667,7 +668,8 @@ TEST_CASE("GardnerName: res, model keys and the default window",
           "[params][gardnername]")
 {
     ImageRequest r;
-    REQUIRE(parse_gardner_name("gardner:res=512x256,seed=3", r) == "");
+    REQUIRE(parse_gardner_name("gardner:res=512x256,seed=3", r).message()
+            == "");
     CHECK(r.width == 512);
     CHECK(r.height == 256);
     CHECK(r.model.texture.seed == 3u);
@@ -683,7 +685,9 @@ TEST_CASE("GardnerName: res, model keys and the default window",
     CHECK(first_difference(r.model, want) == "");
 
     ImageRequest s;
-    REQUIRE(parse_gardner_name("gardner:res=300x700:gain=0.5:aa=box", s) == "");
+    REQUIRE(
+        parse_gardner_name("gardner:res=300x700:gain=0.5:aa=box", s).message()
+        == "");
     CHECK(s.model.texture.gain == 0.5);
     CHECK(s.model.texture.aa == AAMode::Box);
     w = s.resolved_window();
@@ -697,8 +701,9 @@ TEST_CASE("GardnerName: an explicit window, including flipped ones",
           "[params][gardnername]")
 {
     ImageRequest r;
-    REQUIRE(parse_gardner_name("gardner:res=64x32,window=-1,2.5,-3,0.5", r)
-            == "");
+    REQUIRE(
+        parse_gardner_name("gardner:res=64x32,window=-1,2.5,-3,0.5", r).message()
+        == "");
     REQUIRE(r.window);
     Window w = r.resolved_window();
     CHECK(w.x0 == -1.0);
@@ -717,7 +722,7 @@ TEST_CASE("GardnerName: bad res values name res and the value",
         CAPTURE(bad);
         ImageRequest r;
         std::string error
-            = parse_gardner_name(std::string("gardner:res=") + bad, r);
+            = parse_gardner_name(std::string("gardner:res=") + bad, r).message();
         CHECK_THAT(error, Contains("'res'"));
         CHECK_THAT(error, Contains(std::string("'") + bad + "'"));
         CHECK_THAT(error, Contains("expected"));
@@ -733,7 +738,8 @@ TEST_CASE("GardnerName: bad windows are refused", "[params][gardnername]")
         CAPTURE(bad);
         ImageRequest r;
         std::string error
-            = parse_gardner_name(std::string("gardner:window=") + bad, r);
+            = parse_gardner_name(std::string("gardner:window=") + bad, r)
+                  .message();
         CHECK_THAT(error, Contains("'window'"));
         CHECK_THAT(error, Contains(std::string("'") + bad + "'"));
     }
@@ -745,7 +751,8 @@ TEST_CASE("GardnerName: an unknown key is named, the accepted ones listed",
           "[params][gardnername]")
 {
     ImageRequest r;
-    std::string error = parse_gardner_name("gardner:res=8x8:colour=1,0,0", r);
+    std::string error
+        = parse_gardner_name("gardner:res=8x8:colour=1,0,0", r).message();
     CHECK_THAT(error, Contains("'colour'"));
     CHECK_THAT(error, Contains("res"));
     CHECK_THAT(error, Contains("window"));
@@ -766,15 +773,15 @@ TEST_CASE("GardnerName: a misspelt key is answered with the closest one",
     for (const std::string& k : model_keys())
         accepted += ", " + k;
     ImageRequest r;
-    CHECK(parse_gardner_name("gardner:res=8x8:sede=3", r)
+    CHECK(parse_gardner_name("gardner:res=8x8:sede=3", r).message()
           == "unknown key 'sede' (in 'sede=3'); did you mean 'seed'? "
              "Expected one of "
                  + accepted);
-    CHECK(parse_gardner_name("gardner:chanels=T", r)
+    CHECK(parse_gardner_name("gardner:chanels=T", r).message()
           == "unknown key 'chanels' (in 'chanels=T'); did you mean "
              "'channels'? Expected one of "
                  + accepted);
-    CHECK(parse_gardner_name("gardner:bogus=1", r)
+    CHECK(parse_gardner_name("gardner:bogus=1", r).message()
           == "unknown key 'bogus' (in 'bogus=1'); expected one of " + accepted);
 }
 
@@ -784,14 +791,15 @@ TEST_CASE("GardnerName: model errors are set_param's, other names refused",
           "[params][gardnername]")
 {
     ImageRequest r;
-    CHECK(parse_gardner_name("gardner:gain=1.5", r)
+    CHECK(parse_gardner_name("gardner:gain=1.5", r).message()
           == "key 'gain': '1.5' is out of range; expected a number in (0, 1)");
-    CHECK_THAT(parse_gardner_name("gardner:seed3", r), Contains("seed3"));
-    CHECK(parse_gardner_name("cloud:res=4x4", r) != "");
+    CHECK_THAT(parse_gardner_name("gardner:seed3", r).message(),
+               Contains("seed3"));
+    CHECK(parse_gardner_name("cloud:res=4x4", r).message() != "");
     CHECK(is_gardner_name("gardner:"));
     CHECK_FALSE(is_gardner_name("gardner.exr"));
     ImageRequest d;
-    CHECK(parse_gardner_name("gardner:", d) == "");
+    CHECK(parse_gardner_name("gardner:", d).message() == "");
     CHECK(d.width == 1024);
     CHECK(d.height == 1024);
     CHECK(first_difference(d.model, ModelParams()) == "");

@@ -36,7 +36,7 @@ TEST_CASE("parts: the tiles cover the frame once", "[parts]")
                 bool any_empty = false;
                 for (int i = 1; i <= N; ++i) {
                     PixelRect r;
-                    if (!tile_rect(i, N, W, H, r).empty()) {
+                    if (!tile_rect(i, N, W, H, r).message().empty()) {
                         any_empty = true;
                         continue;
                     }
@@ -56,9 +56,9 @@ TEST_CASE("parts: the tiles cover the frame once", "[parts]")
                 CHECK(once);
             }
     PixelRect r;
-    CHECK(tile_rect(2, 4, 101, 57, r).empty());
+    CHECK(tile_rect(2, 4, 101, 57, r).message().empty());
     CHECK((r.x0 == 50 && r.x1 == 101 && r.y0 == 0 && r.y1 == 28));
-    CHECK(tile_rect(1, 3, 2, 2, r)
+    CHECK(tile_rect(1, 3, 2, 2, r).message()
           == "the 1x3 grid of a 2x2 frame leaves this tile empty; use fewer "
              "tiles");
 }
@@ -66,15 +66,15 @@ TEST_CASE("parts: the tiles cover the frame once", "[parts]")
 TEST_CASE("parts: --region is whole pixels inside the frame", "[parts]")
 {
     PixelRect r;
-    REQUIRE(parse_region("10,5,60,40", 101, 57, r).empty());
+    REQUIRE(parse_region("10,5,60,40", 101, 57, r).message().empty());
     CHECK((r.x0 == 10 && r.y0 == 5 && r.x1 == 60 && r.y1 == 40));
-    REQUIRE(parse_region("0,0,101,57", 101, 57, r).empty());
+    REQUIRE(parse_region("0,0,101,57", 101, 57, r).message().empty());
     const std::string expected
         = "expected X0,Y0,X1,Y1, whole pixels with 0 <= X0 < X1 <= 101 and "
           "0 <= Y0 < Y1 <= 57 (the frame is 101x57)";
     for (const char* bad : { "0,0,102,10", "5,5,5,9", "-1,0,4,4", "1.5,0,4,4",
                              "1,2,3", "a,b,c,d", "0,0,1e9,4" }) {
         CAPTURE(bad);
-        CHECK(parse_region(bad, 101, 57, r) == expected);
+        CHECK(parse_region(bad, 101, 57, r).message() == expected);
     }
 }

@@ -6,6 +6,7 @@
 
 #include "gardner/planeview.h"
 #include "gardner/shading.h"
+#include "test_support.h"
 
 #include <catch2/catch.hpp>
 
@@ -38,7 +39,7 @@ Built
 build(const ViewCase& c)
 {
     std::string err;
-    auto tex = GardnerTexture::Create(c.params, &err);
+    auto tex = gardner_test::take(GardnerTexture::Create(c.params), &err);
     INFO(c.name << ": " << err);
     REQUIRE(tex);
     Built b;

@@ -16,6 +16,7 @@
 #include <vector>
 
 using namespace gardner::povray;
+using gardner::Status;
 
 namespace {
 
@@ -94,7 +95,7 @@ TEST_CASE("povray: a layer that is not there is refused before writing",
     REQUIRE(parse({ "--default-scene", "-o", "never.pov", "--layer", "moon" },
                   o, error)
             == ParseStatus::Run);
-    RunError e = run(o);
-    CHECK(e.status == 1);
-    CHECK(e.message == "--layer moon: the scene has no layer of that name");
+    Status e = run(o);
+    CHECK(e.exit_status() == 1);
+    CHECK(e.message() == "--layer moon: the scene has no layer of that name");
 }

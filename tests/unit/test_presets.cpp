@@ -36,7 +36,7 @@ ImageRequest
 request(const std::string& name)
 {
     ImageRequest r;
-    std::string err = parse_gardner_name(name, r);
+    std::string err = parse_gardner_name(name, r).message();
     INFO(name);
     INFO(err);
     REQUIRE(err.empty());
@@ -67,8 +67,8 @@ TEST_CASE("Presets: every type applies, as ellipsoids and as a plane, and "
         for (bool as_plane : { false, true }) {
             CAPTURE(as_plane);
             ModelParams m;
-            CHECK(apply_cloud_preset(p, as_plane, m) == "");
-            CHECK(validate(m) == "");
+            CHECK(apply_cloud_preset(p, as_plane, m).message() == "");
+            CHECK(validate(m).message() == "");
             // The keys are applied, not just parsed: every type chooses
             // its own cell size and texture.
             CHECK(m.texture.fx != ModelParams().texture.fx);
@@ -136,8 +136,8 @@ TEST_CASE("Presets: heaped types have a cluster and a plane fallback",
             CHECK_FALSE(p.plane_keys.empty());
             // The fallback is another texture than the ellipsoids'.
             ModelParams solid, plane;
-            REQUIRE(apply_cloud_preset(p, false, solid) == "");
-            REQUIRE(apply_cloud_preset(p, true, plane) == "");
+            REQUIRE(apply_cloud_preset(p, false, solid).message() == "");
+            REQUIRE(apply_cloud_preset(p, true, plane).message() == "");
             CHECK(to_string(solid) != to_string(plane));
         } else {
             CHECK(p.plane_keys.empty());
@@ -166,12 +166,12 @@ TEST_CASE("Presets: cirrus is streaky (its frequencies differ by 2x or "
           "[presets]")
 {
     ModelParams ci;
-    REQUIRE(apply_cloud_preset(preset("cirrus"), true, ci) == "");
+    REQUIRE(apply_cloud_preset(preset("cirrus"), true, ci).message() == "");
     double ratio = std::max(ci.texture.fx, ci.texture.fy)
                    / std::min(ci.texture.fx, ci.texture.fy);
     CHECK(ratio >= 2);
     ModelParams st;
-    REQUIRE(apply_cloud_preset(preset("stratus"), true, st) == "");
+    REQUIRE(apply_cloud_preset(preset("stratus"), true, st).message() == "");
     CHECK(st.texture.terms >= 1);
     CHECK(st.texture.terms <= 4);
     // Nearly opaque: the threshold lies below every value of T.
@@ -183,10 +183,10 @@ TEST_CASE("Presets: cirrus is streaky (its frequencies differ by 2x or "
 TEST_CASE("Presets: a key set after the preset overrides it", "[presets]")
 {
     ModelParams m;
-    REQUIRE(apply_cloud_preset(preset("cirrus"), true, m) == "");
+    REQUIRE(apply_cloud_preset(preset("cirrus"), true, m).message() == "");
     double fy = m.texture.fy;
-    REQUIRE(set_param(m, "fx", "0.5") == "");
-    REQUIRE(set_param(m, "seed", "3") == "");
+    REQUIRE(set_param(m, "fx", "0.5").message() == "");
+    REQUIRE(set_param(m, "seed", "3").message() == "");
     CHECK(m.texture.fx == 0.5);
     CHECK(m.texture.seed == 3);
     CHECK(m.texture.fy == fy);  // the keys not given stay the preset's
@@ -206,9 +206,9 @@ TEST_CASE("GardnerName: preset goes first wherever it stands",
 
     // Every other key of the preset is the preset's.
     ModelParams want;
-    REQUIRE(apply_cloud_preset(preset("cirrus"), true, want) == "");
-    REQUIRE(set_param(want, "seed", "3") == "");
-    REQUIRE(set_param(want, "fx", "2e-5") == "");
+    REQUIRE(apply_cloud_preset(preset("cirrus"), true, want).message() == "");
+    REQUIRE(set_param(want, "seed", "3").message() == "");
+    REQUIRE(set_param(want, "fx", "2e-5").message() == "");
     CHECK(to_string(after.model) == to_string(want));
 
     // The REST form over an empty preset file, likewise.
@@ -226,7 +226,7 @@ TEST_CASE("GardnerName: a heaped preset draws its plane fallback",
 {
     ImageRequest r = request("gardner:preset=cumulus");
     ModelParams want;
-    REQUIRE(apply_cloud_preset(preset("cumulus"), true, want) == "");
+    REQUIRE(apply_cloud_preset(preset("cumulus"), true, want).message() == "");
     CHECK(to_string(r.model) == to_string(want));
     CHECK(r.model.texture.fx == 3e-4);
 }
@@ -292,21 +292,23 @@ TEST_CASE("GardnerName: an unknown or repeated preset is refused by name",
           "[presets][gardnername]")
 {
     ImageRequest r;
-    CHECK(parse_gardner_name("gardner:preset=nope", r)
+    CHECK(parse_gardner_name("gardner:preset=nope", r).message()
           == "key 'preset': 'nope' is not a cloud type; expected one of "
              "cirrus, cirrostratus, altostratus, stratus, stratocumulus, "
              "cumulus, cumulonimbus, or 'none'");
     ImageRequest twice;
     CHECK(
         parse_gardner_name("gardner:preset=cirrus:seed=1:preset=stratus", twice)
+            .message()
         == "key 'preset': 'stratus' is a second cloud type (the name "
            "already gives 'cirrus'); expected one preset per name");
     ImageRequest same;
-    CHECK_THAT(parse_gardner_name("gardner:preset=cirrus:preset=cirrus", same),
+    CHECK_THAT(parse_gardner_name("gardner:preset=cirrus:preset=cirrus", same)
+                   .message(),
                Contains("second cloud type"));
     // The unknown-key message lists the key.
     ImageRequest u;
-    CHECK_THAT(parse_gardner_name("gardner:presets=cirrus", u),
+    CHECK_THAT(parse_gardner_name("gardner:presets=cirrus", u).message(),
                Contains("did you mean 'preset'? Expected one of preset, res, "
                         "window"));
 }
@@ -320,13 +322,14 @@ TEST_CASE("GardnerName: a preset file's `preset` line goes first",
     std::ofstream(path) << "# stratus, darker\ncolor = 0.3,0.3,0.3\n"
                            "preset = stratus\nres = 16x8\n";
     ImageRequest r;
-    std::string err = parse_gardner_name(path + "?seed=12", r);
+    std::string err = parse_gardner_name(path + "?seed=12", r).message();
     ImageRequest bad;
     std::ofstream(path) << "res = 16x8\npreset = stratos\n";
-    std::string bad_err = parse_gardner_name(path, bad);
+    std::string bad_err = parse_gardner_name(path, bad).message();
     ImageRequest twice;
     std::ofstream(path) << "preset = stratus\n";
-    std::string twice_err = parse_gardner_name(path + "?preset=cirrus", twice);
+    std::string twice_err
+        = parse_gardner_name(path + "?preset=cirrus", twice).message();
     std::remove(path.c_str());
 
     REQUIRE(err == "");
@@ -335,7 +338,7 @@ TEST_CASE("GardnerName: a preset file's `preset` line goes first",
     CHECK(r.model.shading.color.x == 0.3);  // the file's line wins
     CHECK(r.model.texture.seed == 12);      // and the REST pair
     ModelParams st;
-    REQUIRE(apply_cloud_preset(preset("stratus"), true, st) == "");
+    REQUIRE(apply_cloud_preset(preset("stratus"), true, st).message() == "");
     CHECK(r.model.texture.fx == st.texture.fx);
     CHECK(r.model.translucency.t1 == st.translucency.t1);
 

@@ -9,6 +9,7 @@
 #include "gardner/limb.h"
 #include "gardner/quadric.h"
 #include "gardner/util/math.h"
+#include "test_support.h"
 
 #include "test_matrix.h"
 
@@ -175,7 +176,8 @@ Ellipsoid
 make(const TestEllipsoid& t)
 {
     std::string err;
-    auto e = Ellipsoid::from_center_radii(t.c, t.r, t.rot, &err);
+    auto e = gardner_test::take(Ellipsoid::from_center_radii(t.c, t.r, t.rot),
+                                &err);
     INFO(err);
     REQUIRE(e);
     return *e;
@@ -186,7 +188,7 @@ void
 check_rejected(const std::array<double, 10>& q, const std::string& reason)
 {
     std::string err;
-    auto e = Ellipsoid::from_coefficients(q, &err);
+    auto e = gardner_test::take(Ellipsoid::from_coefficients(q), &err);
     CHECK_FALSE(e);
     CHECK_THAT(err, Contains(reason, Catch::CaseSensitive::No));
     // And without an error string, no crash and still nothing.
@@ -413,7 +415,9 @@ TEST_CASE("from_coefficients accepts the test's own coefficients", "[quadric]")
 {
     for (const auto& t : test_ellipsoids()) {
         std::string err;
-        auto e = Ellipsoid::from_coefficients(t.coefficients(), &err);
+        auto e
+            = gardner_test::take(Ellipsoid::from_coefficients(t.coefficients()),
+                                 &err);
         INFO(err);
         REQUIRE(e);
         for (int k = 0; k < 3; ++k)
@@ -436,7 +440,7 @@ TEST_CASE("A negated sphere is accepted and equals the positive one up to sign",
     for (int i = 0; i < 10; ++i)
         neg[i] = -pos[i];
     std::string err;
-    auto e = Ellipsoid::from_coefficients(neg, &err);
+    auto e = gardner_test::take(Ellipsoid::from_coefficients(neg), &err);
     INFO(err);
     REQUIRE(e);
     for (int i = 0; i < 10; ++i)
@@ -460,7 +464,7 @@ TEST_CASE("from_coefficients is scale-free", "[quadric]")
     for (double k : { 1e-12, 1e-6, 1.0, 1e6, 1e12 }) {
         std::array<double, 10> q = { k, k, k, 0, 0, 0, 0, 0, 0, -k };
         std::string err;
-        auto e = Ellipsoid::from_coefficients(q, &err);
+        auto e = gardner_test::take(Ellipsoid::from_coefficients(q), &err);
         INFO("factor " << k << ": " << err);
         REQUIRE(e);
         CHECK(e->half_extent().x == Approx(1).epsilon(1e-12));
@@ -487,8 +491,8 @@ TEST_CASE("from_coefficients refuses a cylinder (singular: z missing)",
           "[quadric]")
 {
     std::string err;
-    CHECK_FALSE(
-        Ellipsoid::from_coefficients({ 1, 1, 0, 0, 0, 0, 0, 0, 0, -1 }, &err));
+    CHECK_FALSE(gardner_test::take(
+        Ellipsoid::from_coefficients({ 1, 1, 0, 0, 0, 0, 0, 0, 0, -1 }), &err));
     CHECK_THAT(err, Contains("cylinder", Catch::CaseSensitive::No));
     CHECK_THAT(err, Contains("singular", Catch::CaseSensitive::No));
     // A tilted cylinder: (x - y)² + z² - 1, singular through the cross term.
@@ -573,8 +577,8 @@ TEST_CASE("from_center_radii refuses radii <= 0", "[quadric]")
     for (dvec3 r : { dvec3(0, 1, 1), dvec3(1, 0, 1), dvec3(1, 1, 0),
                      dvec3(-1, 1, 1), dvec3(1, 1, -0.5) }) {
         std::string err;
-        CHECK_FALSE(
-            Ellipsoid::from_center_radii({ 0, 0, 0 }, r, { 0, 0, 0 }, &err));
+        CHECK_FALSE(gardner_test::take(
+            Ellipsoid::from_center_radii({ 0, 0, 0 }, r, { 0, 0, 0 }), &err));
         CHECK_THAT(err, Contains("radi", Catch::CaseSensitive::No));
     }
 }
@@ -589,7 +593,9 @@ TEST_CASE("from_center_radii refuses a non-finite centre, radius or rotation",
             dvec3 c(1, 2, 3), r(1, 1, 1), rot(0, 0, 0);
             std::string err;
             c[k] = bad;
-            CHECK_FALSE(Ellipsoid::from_center_radii(c, r, rot, &err));
+            CHECK_FALSE(
+                gardner_test::take(Ellipsoid::from_center_radii(c, r, rot),
+                                   &err));
             CHECK_THAT(err, Contains("finite", Catch::CaseSensitive::No));
             c    = dvec3(1, 2, 3);
             r[k] = bad;
@@ -604,8 +610,10 @@ TEST_CASE("from_center_radii refuses a non-finite centre, radius or rotation",
 TEST_CASE("Very elongated but valid ellipsoids are accepted", "[quadric]")
 {
     std::string err;
-    auto e = Ellipsoid::from_center_radii({ 0, 0, 0 }, { 1000, 1, 1 },
-                                          { 0, 0, 0 }, &err);
+    auto e = gardner_test::take(Ellipsoid::from_center_radii({ 0, 0, 0 },
+                                                             { 1000, 1, 1 },
+                                                             { 0, 0, 0 }),
+                                &err);
     INFO(err);
     REQUIRE(e);
     CHECK(e->half_extent().x == Approx(1000).epsilon(1e-12));
@@ -636,8 +644,9 @@ TEST_CASE("A small ellipsoid far from the origin is accepted", "[quadric]")
             { { 1e5, 2e5, 1e4 }, 0.3 }, { { 0, 0, 1e4 }, 0.01 } };
     for (const Case& k : cases) {
         std::string err;
-        auto e = Ellipsoid::from_center_radii(k.c, { k.r, k.r, k.r },
-                                              { 0, 0, 0 }, &err);
+        auto e = gardner_test::take(
+            Ellipsoid::from_center_radii(k.c, { k.r, k.r, k.r }, { 0, 0, 0 }),
+            &err);
         INFO("radius " << k.r << " at " << k.c.x << "," << k.c.y << "," << k.c.z
                        << ": " << err);
         CHECK(e);
@@ -819,7 +828,7 @@ TEST_CASE("from_coefficients is scale-invariant from 1e-300 to 1e300",
             for (int i = 0; i < 10; ++i)
                 q[i] = q1[i] * s;
             std::string err;
-            auto e = Ellipsoid::from_coefficients(q, &err);
+            auto e = gardner_test::take(Ellipsoid::from_coefficients(q), &err);
             INFO("centre " << t.c.x << "," << t.c.y << "," << t.c.z << " scale "
                            << s << ": " << err);
             REQUIRE(e);

@@ -30,7 +30,7 @@ std::string
 name_error(const std::string& name)
 {
     ImageRequest r;
-    return parse_gardner_name(name, r);
+    return parse_gardner_name(name, r).message();
 }
 
 /// A preset file in the working directory for the life of the object.
@@ -53,7 +53,7 @@ TEST_CASE("REST names: the part before '?' is the preset file it extends",
 {
     PresetFile file("gardner_rest_cumulus.gardner", "res = 8x4\nseed = 7\n");
     ImageRequest r;
-    CHECK(parse_gardner_name(file.path + "?seed=4", r) == "");
+    CHECK(parse_gardner_name(file.path + "?seed=4", r).message() == "");
     CHECK(r.width == 8);  // the file's
     CHECK(r.height == 4);
     CHECK(r.model.texture.seed == 4);  // the REST pair's, over the file's
@@ -78,7 +78,7 @@ TEST_CASE("REST names: a missing preset file is an error naming the path",
     // The same name where the file exists reads it.
     PresetFile file(name, "seed = 7\n");
     ImageRequest r;
-    CHECK(parse_gardner_name(name + "?res=8x4", r) == "");
+    CHECK(parse_gardner_name(name + "?res=8x4", r).message() == "");
     CHECK(r.model.texture.seed == 7);
 }
 
@@ -100,8 +100,12 @@ TEST_CASE("REST names: empty pairs are skipped, as in the colon form",
 {
     PresetFile x("gardner_rest_x.gardner");
     ImageRequest rest, colon;
-    CHECK(parse_gardner_name(x.path + "?&seed=3&&res=8x4&", rest).empty());
-    CHECK(parse_gardner_name("gardner::seed=3::res=8x4:", colon).empty());
+    CHECK(parse_gardner_name(x.path + "?&seed=3&&res=8x4&", rest)
+              .message()
+              .empty());
+    CHECK(parse_gardner_name("gardner::seed=3::res=8x4:", colon)
+              .message()
+              .empty());
     CHECK(rest.model.texture.seed == 3);
     CHECK(rest.width == 8);
     CHECK(rest.height == 4);
@@ -115,7 +119,9 @@ TEST_CASE("REST names: spaces around keys and values are trimmed",
 {
     PresetFile x("gardner_rest_x.gardner");
     ImageRequest r;
-    CHECK(parse_gardner_name(x.path + "?seed = 3 & res= 8x4", r).empty());
+    CHECK(parse_gardner_name(x.path + "?seed = 3 & res= 8x4", r)
+              .message()
+              .empty());
     CHECK(r.model.texture.seed == 3);
     CHECK(r.width == 8);
 }
@@ -136,6 +142,6 @@ TEST_CASE("REST names: %-escapes are not decoded", "[gardnername][rest]")
     CHECK_THAT(name_error(x.path + "?channels=T%2CTR"),
                Contains("key 'channels': 'T%2CTR'"));
     ImageRequest r;
-    CHECK(parse_gardner_name(x.path + "?channels=T,TR,A", r).empty());
+    CHECK(parse_gardner_name(x.path + "?channels=T,TR,A", r).message().empty());
     CHECK(r.channels.size() == 3);
 }

@@ -48,12 +48,12 @@ full_scene()
     })");
 }
 
-/// parse_scene() of `j`.
+/// parse_scene().message() of `j`.
 std::string
 parse(const Json& j)
 {
     Scene scene;
-    return parse_scene(j.dump(), "", scene);
+    return parse_scene(j.dump(), "", scene).message();
 }
 
 /// `object[from]` renamed `to`.
@@ -182,7 +182,7 @@ TEST_CASE("Scene keys: a typo in a late layer is found before an earlier "
     // The witness: without the typo the field is generated.
     rename_key(j["layers"][4], "texture_rotaton", "texture_rotation");
     Scene scene;
-    REQUIRE(parse_scene(j.dump(), "", scene) == "");
+    REQUIRE(parse_scene(j.dump(), "", scene).message() == "");
     const size_t generated = scene.layers[2].ellipsoids.size()
                              + scene.layers[3].ellipsoids.size();
     CHECK(scene.layers[3].ellipsoids.size() > 20000);
@@ -233,7 +233,7 @@ TEST_CASE("Scene fields: a value refused in a late layer is refused before "
 TEST_CASE("Scene fields: a layer's estimate is kept for -v", "[scene][cluster]")
 {
     Scene scene;
-    REQUIRE(parse_scene(full_scene().dump(), "", scene) == "");
+    REQUIRE(parse_scene(full_scene().dump(), "", scene).message() == "");
     // A cluster's is its count, exactly.
     CHECK(scene.layers[2].estimated_ellipsoids
           == double(scene.layers[2].ellipsoids.size()));

@@ -14,6 +14,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 
 namespace gardner_test {
@@ -51,11 +53,33 @@ struct TestRng {
 inline gardner::GardnerTexture
 make(const gardner::TextureParams& p)
 {
-    std::string err;
-    auto tex = gardner::GardnerTexture::Create(p, &err);
-    INFO(err);
+    auto tex = gardner::GardnerTexture::Create(p);
+    INFO(tex.status().message());
     REQUIRE(tex);
     return *tex;
+}
+
+/// The value of `e` as an optional, its message into `*error` (when
+/// given): for tests that check a failure's words.
+template<class T>
+std::optional<T>
+take(gardner::Expected<T>&& e, std::string* error = nullptr)
+{
+    if (error)
+        *error = e.status().message();
+    if (!e)
+        return std::nullopt;
+    return std::move(*e);
+}
+
+/// The same for a factory of unique_ptr: null on failure.
+template<class T>
+std::unique_ptr<T>
+take(gardner::Expected<std::unique_ptr<T>>&& e, std::string* error = nullptr)
+{
+    if (error)
+        *error = e.status().message();
+    return e ? std::move(*e) : nullptr;
 }
 
 }  // namespace gardner_test

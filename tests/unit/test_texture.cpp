@@ -766,17 +766,17 @@ TEST_CASE("Texture: Create refuses invalid parameters and names them",
     TextureParams p;
     p.gain = 1.5;
     std::string err;
-    CHECK_FALSE(GardnerTexture::Create(p, &err));
+    CHECK_FALSE(gardner_test::take(GardnerTexture::Create(p), &err));
     CHECK_THAT(err, Catch::Matchers::Contains("gain"));
     p       = TextureParams();
     p.terms = 17;
     err.clear();
-    CHECK_FALSE(GardnerTexture::Create(p, &err));
+    CHECK_FALSE(gardner_test::take(GardnerTexture::Create(p), &err));
     CHECK_THAT(err, Catch::Matchers::Contains("terms"));
     p    = TextureParams();
     p.fx = std::nan("");
     err.clear();
-    CHECK_FALSE(GardnerTexture::Create(p, &err));
+    CHECK_FALSE(gardner_test::take(GardnerTexture::Create(p), &err));
     CHECK_THAT(err, Catch::Matchers::Contains("fx"));
 }
 

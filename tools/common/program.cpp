@@ -57,11 +57,11 @@ usage_error(const std::string& why)
 }
 
 void
-exit_with_error(const RunError& e)
+exit_with_error(const Status& status)
 {
-    if (e.status == 2)
-        usage_error(e.message);
-    fatal(e.message, e.status);
+    if (status.exit_status() == 2)
+        usage_error(status.message());
+    fatal(status.message(), status.exit_status());
 }
 
 std::string
@@ -100,7 +100,7 @@ resolution_range()
     return find_key(scene::scene_key_table(), "camera", "resolution")->range;
 }
 
-std::string
+Status
 parse_resolution(std::string_view text, int& width, int& height,
                  const Range& sides)
 {
@@ -110,14 +110,14 @@ parse_resolution(std::string_view text, int& width, int& height,
     std::string why;
     if (x == std::string_view::npos)
         why = "is not of the form WxH";
-    else if (!parse_integer(text.substr(0, x), w).empty()
-             || !parse_integer(text.substr(x + 1), h).empty())
+    else if (!parse_integer(text.substr(0, x), w).ok()
+             || !parse_integer(text.substr(x + 1), h).ok())
         why = "has a side that is not an integer";
     else if (!sides.contains(double(w)) || !sides.contains(double(h)))
         why = "is out of range";
     if (!why.empty())
-        return "'" + std::string(text) + "' " + why + "; expected "
-               + size.expected_text();
+        return Status::error(refusal_text("'" + std::string(text) + "'",
+                                          refusal(why, size.expected_text())));
     width  = int(w);
     height = int(h);
     return {};

@@ -5,9 +5,10 @@
 
 /// \file
 /// What every tool's main() shares: its name in messages, the two ways a
-/// run ends in error.  Library code returns
-/// its errors; only main() (or code it runs, never library functions)
-/// calls fatal() or usage_error().
+/// run ends in error.  Tool code returns its errors as gardner::Status
+/// (gardner/status.h: the message and the exit status, 2 for a bad
+/// command line, 1 for anything else), as the libraries do; only main()
+/// calls fatal(), usage_error() or exit_with_error().
 ///
 ///     int main(int argc, char** argv)
 ///     {
@@ -18,6 +19,7 @@
 ///     }
 
 #include "gardner/keys.h"
+#include "gardner/status.h"
 
 #include <OpenImageIO/argparse.h>
 
@@ -31,17 +33,6 @@ enum class ParseStatus {
     Run,    ///< run with the options
     Done,   ///< --help or --version answered on stdout: exit 0
     Error,  ///< a bad command line: exit 2 (usage_error())
-};
-
-/// What went wrong in a run and the exit status it calls for: 2 for a bad
-/// command line, 1 for anything else; 0 (false) when nothing did.
-struct RunError {
-    std::string message;  ///< without the program's name
-    int status = 0;
-    explicit operator bool() const { return status != 0; }
-
-    static RunError usage(const std::string& why) { return { why, 2 }; }
-    static RunError failure(const std::string& why) { return { why, 1 }; }
 };
 
 /// Set the name messages start with ("gardner-aa") and, optionally, a
@@ -64,9 +55,11 @@ fatal(const std::string& why, int status = 1);
 [[noreturn]] void
 usage_error(const std::string& why);
 
-/// Exit as `e` asks: usage_error() for status 2, else fatal().
+/// Exit as the failed `status` asks: usage_error() for exit status 2, else
+/// fatal() with its exit status.  The message is without the program's
+/// name.
 [[noreturn]] void
-exit_with_error(const RunError& e);
+exit_with_error(const Status& status);
 
 /// ArgParse's own refusals in the tools' words: `Invalid option "X"`
 /// becomes "unknown option 'X'" (with ArgParse's "(did you mean ...?)"
@@ -86,10 +79,10 @@ const Range&
 resolution_range();
 
 /// `text` as WxH, both sides integers in `sides`, into `width` and
-/// `height` (unchanged on refusal).  Empty, or why not, after the option's
+/// `height` (unchanged on refusal); or why not, for after the option's
 /// name: "'0x5' is out of range; expected WxH with W and H integers from 1
 /// to 65536".
-std::string
+Status
 parse_resolution(std::string_view text, int& width, int& height,
                  const Range& sides = resolution_range());
 

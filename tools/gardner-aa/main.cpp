@@ -58,7 +58,7 @@ main(int argc, char** argv)
                                      : tools::ProgressMode::Lines,
                              "gardner-aa: ");
     Results results;
-    tools::RunError failure;
+    Status failure;
     if (!run(
             o, [&](const std::string& what) { progress.note(what); }, stdout,
             results, failure))

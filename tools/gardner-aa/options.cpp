@@ -60,7 +60,7 @@ namespace {
                           int hi, int& x)
     {
         int64_t n;
-        if (!parse_integer(v, n).empty() || n < lo || n > hi)
+        if (!parse_integer(v, n).ok() || n < lo || n > hi)
             return option_message(opt, v,
                                   "an integer in " + std::to_string(lo) + ".."
                                       + std::to_string(hi));
@@ -72,7 +72,7 @@ namespace {
                            double lo, double hi, double& x)
     {
         double d;
-        if (!parse_number(v, d).empty() || d < lo || d > hi) {
+        if (!parse_number(v, d).ok() || d < lo || d > hi) {
             char buf[96];
             std::snprintf(buf, sizeof(buf), "a number in [%g, %g]", lo, hi);
             return option_message(opt, v, buf);
@@ -87,8 +87,8 @@ namespace {
     std::string parse_res(const std::string& opt, const std::string& v, int& w,
                           int& h)
     {
-        std::string why = tools::parse_resolution(v, w, h, kSides);
-        return why.empty() ? why : "option '" + opt + "': " + why;
+        Status s = tools::parse_resolution(v, w, h, kSides);
+        return s.ok() ? std::string() : "option '" + opt + "': " + s.message();
     }
 
     std::string parse_scenes(const std::string& v,
@@ -155,12 +155,12 @@ namespace {
             return "key 'aa': every row sets its own mode; use aa_cutoff for the "
                    "cutoff";
         bool known;
-        std::string err = set_setup_param(o.setup, key, v, known);
+        Status s = set_setup_param(o.setup, key, v, known);
         if (known)
-            return err;
+            return s.message();
         if (!is_model_key(key))
             return unknown_aa_key(key, a);
-        return set_param(o.model, key, v);
+        return set_param(o.model, key, v).message();
     }
 
 }  // namespace

@@ -193,7 +193,7 @@ aa_key_default(const char* name)
     return key_default(*find_key(aa_key_table(), "aa", name));
 }
 
-std::string
+Status
 set_setup_param(SetupParams& p, const std::string& key,
                 const std::string& value, bool& known)
 {
@@ -216,15 +216,15 @@ set_setup_param(SetupParams& p, const std::string& key,
                               p.*field);
     if (key == "zoom" || key == "zoom_center") {
         double v[2];
-        std::string why = parse_numbers(value, 2, v);
-        bool zoom       = key == "zoom";
+        Status why = parse_numbers(value, 2, v);
+        bool zoom  = key == "zoom";
         const char* expected
             = zoom ? "NU0,NU1: two footprints in base periods > 0"
                    : "X,Y: two numbers";
-        if (!why.empty())
-            return bad_value_message(key, value, why, expected);
+        if (!why.ok())
+            return bad_value(key, value, why.message(), expected);
         if (zoom && !(v[0] > 0 && v[1] > 0))
-            return bad_value_message(key, value, "is out of range", expected);
+            return bad_value(key, value, "is out of range", expected);
         (zoom ? p.zoom_from : p.zoom_x) = v[0];
         (zoom ? p.zoom_to : p.zoom_y)   = v[1];
         return {};
@@ -255,7 +255,7 @@ namespace {
             std::string json;
             if (value.find(',') != std::string::npos)
                 json = "[" + value + "]";
-            else if (parse_number(value, v).empty())
+            else if (parse_number(value, v).ok())
                 json = value;
             else
                 json = "\"" + value + "\"";
@@ -297,15 +297,16 @@ namespace {
                                         std::string* error)
     {
         scene::Scene sc;
-        std::string why = scene::parse_scene(json, "", sc);
-        if (why.empty()) {
+        Status why = scene::parse_scene(json, "", sc);
+        if (why.ok()) {
             scene::Background black;  // transparent: composites add nothing
             black.color = glm::dvec4(0.0);
-            if (auto r = scene::Renderer::Create(sc, black, &why))
-                return std::make_unique<RenderedView>(std::move(r), light);
+            auto r      = scene::Renderer::Create(sc, black);
+            if (r)
+                return std::make_unique<RenderedView>(std::move(*r), light);
+            why = r.status();
         }
-        if (error)
-            *error = why;
+        report_failure(why, error);
         return nullptr;
     }
 
@@ -334,11 +335,12 @@ make_sky_view(const SetupParams& p, const Lighting& light, int W, int H,
     }
     glm::dvec3 forward, up;
     Camera::orientation(p.heading, p.pitch, p.roll, forward, up);
-    std::optional<Camera> camera
-        = Camera::pinhole(frame_position(p, p.pitch, frame), forward, up, p.fov,
-                          W, H, error);
-    if (!camera)
+    Expected<Camera> camera = Camera::pinhole(frame_position(p, p.pitch, frame),
+                                              forward, up, p.fov, W, H);
+    if (!camera) {
+        report_failure(camera.status(), error);
         return nullptr;
+    }
     // Some ray meets the plane ahead iff (A - o.z)·d.z > 0 at a corner.
     bool sees = false;
     for (double py : { 0.5, H - 0.5 })

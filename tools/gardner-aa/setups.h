@@ -39,6 +39,17 @@
 
 namespace gardner::aa {
 
+/// gardner-aa's functions still report through a `std::string* error`
+/// (issue 21: not yet converted to Status): `failed`'s message into
+/// `error` (when given), and false, to return.
+inline bool
+report_failure(const Status& failed, std::string* error)
+{
+    if (error)
+        *error = failed.message();
+    return false;
+}
+
 /// What one sample sees.
 struct Sample {
     double T  = 0;  ///< It of the nearest surface; 0 where there is none
@@ -117,10 +128,10 @@ struct SetupParams {
 };
 
 /// Set one scene key (altitude, camera_height, heading, pitch, roll, fov,
-/// step, zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov): an
-/// empty string, or the message in set_param()'s words; `known` tells
-/// whether `key` is a scene key at all.
-std::string
+/// step, zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov): OK, or
+/// the failure in set_param()'s words; `known` tells whether `key` is a
+/// scene key at all.
+Status
 set_setup_param(SetupParams& p, const std::string& key,
                 const std::string& value, bool& known);
 

@@ -175,11 +175,11 @@ make_setup(const Options& o, Setup& setup, std::string* error)
     const AAMode modes[4] = { AAMode::None, AAMode::Truncate, AAMode::Fade,
                               AAMode::Box };
     for (AAMode m : modes) {
-        TextureParams tp                = o.model.texture;
-        tp.aa                           = m;
-        std::optional<GardnerTexture> t = GardnerTexture::Create(tp, error);
+        TextureParams tp = o.model.texture;
+        tp.aa            = m;
+        auto t           = GardnerTexture::Create(tp);
         if (!t)
-            return false;
+            return report_failure(t.status(), error);
         setup.textures.push_back(*t);
     }
     auto add = [&](std::string name, std::unique_ptr<Shader> shader) {
@@ -204,9 +204,9 @@ make_setup(const Options& o, Setup& setup, std::string* error)
             tp.aa_phase      = AAPhase::Carson;
             if (m == AAMode::Fade)
                 tp.aa_cutoff /= 2;
-            std::optional<GardnerTexture> t = GardnerTexture::Create(tp, error);
+            auto t = GardnerTexture::Create(tp);
             if (!t)
-                return false;
+                return report_failure(t.status(), error);
             setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
             add(std::string(aa_mode_name(m)) + " r1",
                 std::make_unique<GardnerShader>(*setup.revision1.back(),
@@ -217,12 +217,12 @@ make_setup(const Options& o, Setup& setup, std::string* error)
         // model.md §5.6: revision 3 is aa_phase=sidebands with
         // aa_ramp=expect.  Through the shader hook, which passes g but not
         // its change per pixel step, so on ellipsoids s² is σ² alone.
-        TextureParams tp                = o.model.texture;
-        tp.aa                           = AAMode::Box;
-        tp.aa_phase                     = AAPhase::Sidebands;
-        std::optional<GardnerTexture> t = GardnerTexture::Create(tp, error);
+        TextureParams tp = o.model.texture;
+        tp.aa            = AAMode::Box;
+        tp.aa_phase      = AAPhase::Sidebands;
+        auto t           = GardnerTexture::Create(tp);
         if (!t)
-            return false;
+            return report_failure(t.status(), error);
         setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
         add("box r3",
             std::make_unique<GardnerShader>(*setup.revision1.back(), setup.tr,
@@ -464,10 +464,10 @@ write_outputs(const Setup& setup, const Results& results, OutputDir& out,
 
 bool
 run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
-    Results& results, tools::RunError& failure)
+    Results& results, Status& failure)
 {
     auto fail = [&](std::string why, bool usage) {
-        failure = { std::move(why), usage ? 2 : 1 };
+        failure = Status::error(std::move(why), usage ? 2 : 1);
         return false;
     };
     std::string err;

@@ -10,9 +10,9 @@
 ///
 ///     Options o;  ... parse_args() ...
 ///     Results results;
-///     tools::RunError failure;
+///     Status failure;
 ///     if (!run(o, progress, stdout, results, failure))
-///         tools::exit_with_error(failure);  // exits failure.status
+///         tools::exit_with_error(failure);  // exits failure.exit_status()
 
 #include "measure.h"
 #include "options.h"
@@ -127,7 +127,7 @@ setup_scene_text(const Options& o, const std::string& name);
 /// The whole run: make the renders, check every camera, open --out (before
 /// anything is measured), bake for TextureSystem, measure every scene,
 /// print the table on `table_stream` (if not null) and write the outputs.
-/// A failure is the tools' RunError (common/program.h): status 2 where the
+/// A failure is the tools' Status (common/program.h): status 2 where the
 /// command line asked for something that cannot be, 1 where the run failed.
 /// Rows run on at most o.threads threads of OpenImageIO's pool (0: all of
 /// it; main() sizes it with the `threads` attribute), with the same
@@ -135,6 +135,6 @@ setup_scene_text(const Options& o, const std::string& name);
 /// output folder is then as it was.
 bool
 run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
-    Results& results, tools::RunError& failure);
+    Results& results, Status& failure);
 
 }  // namespace gardner::aa

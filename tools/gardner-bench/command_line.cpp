@@ -41,21 +41,21 @@ namespace {
     /// wrong.
     std::string check_options(OIIO::ArgParse& ap, Options& o)
     {
-        std::string why = tools::parse_resolution(ap["res"].get(), o.width,
-                                                  o.height);
-        if (!why.empty())
-            return "--res: " + why;
+        Status s = tools::parse_resolution(ap["res"].get(), o.width, o.height);
+        if (!s.ok())
+            return "--res: " + s.message();
         const std::string repeat = ap["repeat"].get();
         o.repeat                 = OIIO::Strutil::stoi(repeat);
         if (!OIIO::Strutil::string_is_int(repeat) || o.repeat < 1)
             return "--repeat: '" + repeat + "'; expected an integer >= 1";
         const std::string isa = ap["isa"].get();
+        std::string why;
         if (!isa.empty() && !(why = parse_isa(isa, o.isa)).empty())
             return why;
         o.terms = ap["terms"].get();
-        if (!o.terms.empty()
-            && !(why = set_param(o.params, "terms", o.terms)).empty())
-            return "--terms: " + why;
+        if (!o.terms.empty())
+            if (Status t = set_param(o.params, "terms", o.terms); !t.ok())
+                return "--terms: " + t.message();
         o.scene       = ap["scene"].get();
         o.scene_given = o.scene != default_scene();
         return {};

@@ -66,7 +66,7 @@ main(int argc, char** argv)
     case ParseStatus::Run: break;
     }
     gardner::tools::add_plugin_paths();  // as gardner-composite finds it
-    if (RunError e = run(o, stdout))
+    if (gardner::Status e = run(o, stdout); !e.ok())
         gardner::tools::exit_with_error(e);
     return 0;
 }

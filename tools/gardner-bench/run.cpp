@@ -73,20 +73,23 @@ namespace {
     /// The compositor's scene, read and set up before anything is timed;
     /// null, with no error, when the default scene is not there (an
     /// installed gardner-bench).
-    RunError load_renderer(const Options& o,
-                           std::unique_ptr<gs::Renderer>& renderer)
+    Status load_renderer(const Options& o,
+                         std::unique_ptr<gs::Renderer>& renderer)
     {
         if (!o.scene_given && !OIIO::Filesystem::exists(o.scene))
             return {};
         gs::Scene scene;
-        std::string why = gs::load_scene_file(o.scene, scene);
-        if (why.empty()) {
+        Status why = gs::load_scene_file(o.scene, scene);
+        if (why.ok()) {
             scene.camera.width  = o.width;
             scene.camera.height = o.height;
-            renderer = gs::Renderer::Create(scene, gs::Background(), &why);
+            auto made           = gs::Renderer::Create(scene, gs::Background());
+            if (made)
+                renderer = std::move(*made);
+            why = made.status();
         }
-        if (!why.empty())
-            return RunError::usage("--scene: " + o.scene + ": " + why);
+        if (!why.ok())
+            return Status::usage("--scene: " + o.scene + ": " + why.message());
         return {};
     }
 
@@ -264,7 +267,7 @@ namespace {
     /// scene_read-N: parse_scene() (reading and checking, in memory) of a
     /// scene of N ellipsoids at two sizes, with the time per ellipsoid of
     /// each against the smaller's: 1 when reading is linear in the size.
-    RunError scene_read_rows(Bench& b)
+    Status scene_read_rows(Bench& b)
     {
         const int n0 = kSceneReadSizes[0];
         std::fprintf(b.out, "%-16s %10s %10s %10s %10s\n", "case", "ms",
@@ -273,14 +276,14 @@ namespace {
         double per0 = 0;
         for (int n : kSceneReadSizes) {
             const std::string text = ellipsoid_scene_text(n);
-            std::string why;
+            Status why;
             double t = best_seconds(b.o.repeat, [&] {
                 gs::Scene scene;
                 why = gs::parse_scene(text, "", scene);
                 b.checksum += double(scene.layers.size());
             });
-            if (!why.empty())
-                return RunError::failure("scene_read: " + why);
+            if (!why.ok())
+                return why.prefixed("scene_read: ");
             const double per = t / n;
             per0             = per0 ? per0 : per;
             std::fprintf(b.out, "%-16s %10.1f %10.2f %10.2f %10.2f\n",
@@ -316,16 +319,15 @@ ellipsoid_scene_text(int n)
     return text + "]}]}\n";
 }
 
-RunError
+Status
 run(const Options& o, std::FILE* out)
 {
     std::unique_ptr<gs::Renderer> renderer;
-    if (RunError e = load_renderer(o, renderer))
+    if (Status e = load_renderer(o, renderer); !e.ok())
         return e;
-    std::string why;
-    auto tex = GardnerTexture::Create(o.params.texture, &why);
+    auto tex = GardnerTexture::Create(o.params.texture);
     if (!tex)
-        return RunError::usage(why);
+        return Status::usage(tex.status().message());
     Window window { 0, 0, double(o.width) / o.height, 1 };
     PlaneView view(*tex, o.params.translucency.t1, o.params.translucency.d,
                    o.width, o.height, window);
@@ -346,7 +348,7 @@ run(const Options& o, std::FILE* out)
     sky_rows(b, *tex);
     composite_rows(b, renderer.get());
     libnoise_row(b, view);
-    if (RunError e = scene_read_rows(b))
+    if (Status e = scene_read_rows(b); !e.ok())
         return e;
     std::fprintf(out, "checksum %.6f\n", b.checksum);
     return {};

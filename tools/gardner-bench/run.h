@@ -13,12 +13,11 @@
 
 namespace gardner::bench {
 
-using tools::RunError;
 
 /// Time every case `options` asks for and print the table to `out`.  A
 /// --scene that cannot be read or rendered is a usage error, found before
 /// anything is timed.
-RunError
+Status
 run(const Options& options, std::FILE* out);
 
 /// The text of a scene of one `ellipsoids` layer of `n` small ellipsoids

@@ -26,7 +26,7 @@ namespace {
                           int lo, int hi, int& out)
     {
         int64_t v;
-        if (!gardner::parse_integer(text, v).empty() || v < lo || v > hi)
+        if (!gardner::parse_integer(text, v).ok() || v < lo || v > hi)
             return opt + ": '" + text + "' is not an integer in "
                    + std::to_string(lo) + ".." + std::to_string(hi);
         out = int(v);
@@ -51,7 +51,7 @@ namespace {
             }
         }
         int64_t v;
-        if (!gardner::parse_integer(digits, v).empty() || v < 1
+        if (!gardner::parse_integer(digits, v).ok() || v < 1
             || uint64_t(v) > UINT64_MAX / unit)
             return opt + ": '" + text
                    + "' is not a size; expected a whole number of bytes >= 1, "
@@ -83,12 +83,11 @@ namespace {
         } else if (a == "--threads") {
             return parse_int(a, v, 1, 1024, o.threads);
         } else if (a == "--res") {
-            std::string why = tools::parse_resolution(v, o.res_w, o.res_h);
-            return why.empty() ? why : "--res: " + why;
+            Status s = tools::parse_resolution(v, o.res_w, o.res_h);
+            return s.ok() ? std::string() : "--res: " + s.message();
         } else if (a == "--far-depth") {
             double d;
-            if (!gardner::parse_number(v, d).empty() || !(d > 0)
-                || !(d <= 3.4e38))
+            if (!gardner::parse_number(v, d).ok() || !(d > 0) || !(d <= 3.4e38))
                 return "--far-depth: '" + v
                        + "' is not a number in (0, 3.4e38]";
             o.far_depth = float(d);
@@ -102,16 +101,15 @@ namespace {
             else
                 return "--progress: '" + v + "'; expected bar, lines or none";
         } else if (a == "--frames") {
-            std::string why = parse_frames(v, o.frames);
-            if (!why.empty())
-                return "--frames: " + why;
+            if (Status s = parse_frames(v, o.frames); !s.ok())
+                return "--frames: " + s.message();
         } else if (a == "--fps") {
-            if (!gardner::parse_number(v, o.fps).empty() || !(o.fps > 0))
+            if (!gardner::parse_number(v, o.fps).ok() || !(o.fps > 0))
                 return "--fps: '" + v + "' is not a number > 0";
         } else if (a == "--framepadding") {
             return parse_int(a, v, 1, 20, o.frame_padding);
         } else if (a == "--time") {
-            if (!gardner::parse_number(v, o.time).empty())
+            if (!gardner::parse_number(v, o.time).ok())
                 return "--time: '" + v + "' is not a number of seconds";
             o.time_given = true;
         } else if (a == "--region") {
@@ -123,9 +121,9 @@ namespace {
             size_t slash       = v.find('/');
             int64_t i, n;
             if (slash == std::string::npos
-                || !gardner::parse_integer(v.substr(0, slash), i).empty()
-                || !gardner::parse_integer(v.substr(slash + 1), n).empty()
-                || n < 1 || n > most || i < 1 || i > n)
+                || !gardner::parse_integer(v.substr(0, slash), i).ok()
+                || !gardner::parse_integer(v.substr(slash + 1), n).ok() || n < 1
+                || n > most || i < 1 || i > n)
                 return "--tile: '" + v + "'; expected I/N with N in 1.."
                        + std::to_string(most) + " and I in 1..N (tile I of N)";
             o.tile = int(i), o.tiles = int(n);

@@ -103,8 +103,8 @@ namespace {
     }
 
     /// The colour settings: the command line's, else the scene's.
-    RunError make_color(const Options& o, const FramePlan& plan,
-                        std::unique_ptr<ColorPipeline>& color)
+    Status make_color(const Options& o, const FramePlan& plan,
+                      std::unique_ptr<ColorPipeline>& color)
     {
         ColorSettings cs = o.color;
         auto pick        = [](std::string& value, std::string& from,
@@ -124,14 +124,14 @@ namespace {
         std::string err;
         color = ColorPipeline::Create(cs, &err);
         if (!color)
-            return RunError::failure(scene_name(o) + ": " + err);
+            return Status::error(scene_name(o) + ": " + err);
         return {};
     }
 
     /// The background plate and the renderer.
-    RunError make_renderer(const Options& o, const FramePlan& plan,
-                           const ColorPipeline& color,
-                           std::unique_ptr<Renderer>& renderer)
+    Status make_renderer(const Options& o, const FramePlan& plan,
+                         const ColorPipeline& color,
+                         std::unique_ptr<Renderer>& renderer)
     {
         // The estimate counted a plate's source as one frame of float RGBA;
         // its real size is known only from its header: what the limit leaves.
@@ -146,10 +146,11 @@ namespace {
                                  scene.camera.height,
                                  plan.limit - plan.need + plate_source, bg);
         if (!err.empty())
-            return RunError::failure(scene_name(o) + ": " + err);
-        renderer = Renderer::Create(scene, std::move(bg), &err);
-        if (!renderer)
-            return RunError::failure(scene_name(o) + ": " + err);
+            return Status::error(scene_name(o) + ": " + err);
+        auto made = Renderer::Create(scene, std::move(bg));
+        if (!made)
+            return made.status().prefixed(scene_name(o) + ": ");
+        renderer = std::move(*made);
         return {};
     }
 
@@ -247,19 +248,18 @@ scene_name(const Options& o)
     return o.default_scene ? "default scene" : o.scene_file;
 }
 
-RunError
+Status
 load_frame_scene(const Options& o, const SceneDocument& document,
                  const std::string& base_dir, double time, int frame,
                  Scene& scene)
 {
-    scene.source    = o.default_scene ? "built-in default scene" : o.scene_file;
-    std::string err = parse_scene(document, base_dir, scene, time);
-    if (!err.empty())
-        return RunError::failure(scene_name(o)
-                                 + (frame >= 0
-                                        ? " at frame " + std::to_string(frame)
+    scene.source = o.default_scene ? "built-in default scene" : o.scene_file;
+    Status s     = parse_scene(document, base_dir, scene, time);
+    if (!s.ok())
+        return s.prefixed(scene_name(o)
+                          + (frame >= 0 ? " at frame " + std::to_string(frame)
                                         : std::string())
-                                 + ": " + err);
+                          + ": ");
     if (o.res_w > 0) {
         scene.camera.width  = o.res_w;
         scene.camera.height = o.res_h;
@@ -267,34 +267,36 @@ load_frame_scene(const Options& o, const SceneDocument& document,
     return {};
 }
 
-RunError
+Status
 frame_region(const Options& o, int W, int H, PixelRect& part)
 {
     part = { 0, W, 0, H };
-    std::string why;
     if (o.tiles) {
-        why = tile_rect(o.tile, o.tiles, W, H, part);
-        if (!why.empty())
-            return RunError::usage("--tile " + std::to_string(o.tile) + "/"
-                                   + std::to_string(o.tiles) + ": " + why);
+        Status why = tile_rect(o.tile, o.tiles, W, H, part);
+        if (!why.ok())
+            return Status::usage("--tile " + std::to_string(o.tile) + "/"
+                                 + std::to_string(o.tiles) + ": "
+                                 + why.message());
     } else if (!o.region_text.empty()) {
-        why = parse_region(o.region_text, W, H, part);
-        if (!why.empty())
-            return RunError::usage("--region: '" + o.region_text + "'; " + why);
+        Status why = parse_region(o.region_text, W, H, part);
+        if (!why.ok())
+            return Status::usage("--region: '" + o.region_text + "'; "
+                                 + why.message());
     }
     return {};
 }
 
-RunError
+Status
 plan_frame(const Options& o, const SceneDocument& document,
            const std::string& base_dir, const FrameJob& job, FramePlan& plan)
 {
     plan = FramePlan();
-    if (RunError e = load_frame_scene(o, document, base_dir, job.time,
-                                      job.frame, plan.scene))
+    if (Status e = load_frame_scene(o, document, base_dir, job.time, job.frame,
+                                    plan.scene);
+        !e.ok())
         return e;
     const CameraDesc& cam = plan.scene.camera;
-    if (RunError e = frame_region(o, cam.width, cam.height, plan.region))
+    if (Status e = frame_region(o, cam.width, cam.height, plan.region); !e.ok())
         return e;
     const PixelRect& r = plan.region;
     const bool partial = r.x0 != 0 || r.y0 != 0 || r.x1 != cam.width
@@ -304,11 +306,11 @@ plan_frame(const Options& o, const SceneDocument& document,
         OutputFile f;
         std::string why = plan_output(path, f);
         if (!why.empty())
-            return RunError::failure("-o " + path + ": " + why);
+            return Status::error("-o " + path + ": " + why);
         if (!seen.insert(path).second)
-            return RunError::usage("-o " + path + ": given twice");
+            return Status::usage("-o " + path + ": given twice");
         if (partial && !f.exr)
-            return RunError::usage(
+            return Status::usage(
                 "-o " + path
                 + ": a part of a frame (--region, --tile) is "
                   "written only as OpenEXR, whose data window "
@@ -321,7 +323,7 @@ plan_frame(const Options& o, const SceneDocument& document,
                                  o.type == OIIO::TypeDesc::HALF);
     plan.limit = o.max_memory ? o.max_memory : default_memory_limit();
     if (plan.need > plan.limit)
-        return RunError::failure(
+        return Status::error(
             scene_name(o) + ": the render needs about " + size_text(plan.need)
             + " (" + std::to_string(r.x1 - r.x0) + "x"
             + std::to_string(r.y1 - r.y0) + ", "
@@ -389,9 +391,9 @@ namespace {
 
     /// Every output to its temporary, then all renamed into place; on failure
     /// none is (OutputSet removes the temporaries).
-    RunError write_outputs(const Options& o, FramePlan& plan,
-                           const ColorPipeline& color, const Renderer& renderer,
-                           const FrameJob& job, FramePixels& px)
+    Status write_outputs(const Options& o, FramePlan& plan,
+                         const ColorPipeline& color, const Renderer& renderer,
+                         const FrameJob& job, FramePixels& px)
     {
         OIIO::ParamValueList meta = metadata(plan.scene, color, o);
         if (job.frame >= 0)
@@ -424,11 +426,11 @@ namespace {
                 why = outputs.write_display(f, px.display.data(), W, H, m);
             }
             if (!why.empty())
-                return RunError::failure("-o " + f.path + ": " + why);
+                return Status::error("-o " + f.path + ": " + why);
         }
         std::string why = outputs.commit();
         if (!why.empty())
-            return RunError::failure(why);
+            return Status::error(why);
         return {};
     }
 
@@ -449,7 +451,7 @@ namespace {
 
 }  // namespace
 
-RunError
+Status
 render_frame(const Options& o, const SceneDocument& document,
              const std::string& base_dir, const FrameJob& job)
 {
@@ -458,13 +460,13 @@ render_frame(const Options& o, const SceneDocument& document,
     FramePlan plan;
     std::unique_ptr<ColorPipeline> color;
     std::unique_ptr<Renderer> renderer;
-    if (RunError e = plan_frame(o, document, base_dir, job, plan))
+    if (Status e = plan_frame(o, document, base_dir, job, plan); !e.ok())
         return e;
     if (o.verbose)
         print_generated_layers(job.frame, plan.scene);
-    if (RunError e = make_color(o, plan, color))
+    if (Status e = make_color(o, plan, color); !e.ok())
         return e;
-    if (RunError e = make_renderer(o, plan, *color, renderer))
+    if (Status e = make_renderer(o, plan, *color, renderer); !e.ok())
         return e;
 
     auto t_setup = clock::now();
@@ -475,7 +477,8 @@ render_frame(const Options& o, const SceneDocument& document,
     const size_t layers = plan.scene.layers.size();
     const int W         = plan.region.x1 - plan.region.x0;
     const int H         = plan.region.y1 - plan.region.y0;
-    if (RunError e = write_outputs(o, plan, *color, *renderer, job, pixels))
+    if (Status e = write_outputs(o, plan, *color, *renderer, job, pixels);
+        !e.ok())
         return e;
     auto t_write = clock::now();
     auto seconds = [](clock::duration d) {

@@ -23,7 +23,6 @@ namespace gardner::composite {
 
 using namespace gardner::scene;  // the scene library, which the tool fronts
 
-using tools::RunError;
 
 /// One frame to render.
 struct FrameJob {
@@ -62,27 +61,27 @@ scene_name(const Options& options);
 
 /// The scene of `document` at `time`, with --res applied; the error names
 /// the scene (and the frame, `frame` >= 0).
-RunError
+Status
 load_frame_scene(const Options& options, const SceneDocument& document,
                  const std::string& base_dir, double time, int frame,
                  Scene& scene);
 
 /// The pixels to render: --region, tile I of --tile's grid, or the whole
 /// W×H frame; a bad --region or --tile is a usage error.
-RunError
+Status
 frame_region(const Options& options, int W, int H, PixelRect& part);
 
 /// Plan `job` into `plan` (reset first): the scene, the region, each
 /// output checked (plan_output(), which probes its folder) and the memory
 /// estimate against --max-memory.
-RunError
+Status
 plan_frame(const Options& options, const SceneDocument& document,
            const std::string& base_dir, const FrameJob& job, FramePlan& plan);
 
 /// Plan, render and write `job`: every output to its temporary, then all
 /// renamed into place (output.h), or none.  -v (or a terminal) gets a
 /// summary line with the times.
-RunError
+Status
 render_frame(const Options& options, const SceneDocument& document,
              const std::string& base_dir, const FrameJob& job);
 

@@ -45,10 +45,10 @@ main(int argc, char** argv)
     // Status 2: what the command line asked for is wrong (a --region
     // outside the frame, a display output of a part), a usage error like
     // those of parse_command_line().
-    if (RunError e = run(o)) {
-        if (e.status == 2)
-            gardner::tools::usage_error(e.message);
-        gardner::tools::fatal(e.message, e.status);
+    if (gardner::Status e = run(o); !e.ok()) {
+        if (e.exit_status() == 2)
+            gardner::tools::usage_error(e.message());
+        gardner::tools::fatal(e.message(), e.exit_status());
     }
     return 0;
 }

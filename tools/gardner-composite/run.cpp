@@ -24,21 +24,21 @@ namespace {
 
     /// The scene text, read and parsed once: each frame reads its scene from
     /// the document.  `seconds`: the time the parse took.
-    RunError read_document(const Options& o, SceneDocument& document,
-                           std::string& base_dir, double& seconds)
+    Status read_document(const Options& o, SceneDocument& document,
+                         std::string& base_dir, double& seconds)
     {
         std::string text;
         if (o.default_scene) {
             text = default_scene_text();
         } else {
-            std::string err = read_scene_file(o.scene_file, text, base_dir);
-            if (!err.empty())
-                return RunError::failure(o.scene_file + ": " + err);
+            Status s = read_scene_file(o.scene_file, text, base_dir);
+            if (!s.ok())
+                return s.prefixed(o.scene_file + ": ");
         }
-        auto t0         = std::chrono::steady_clock::now();
-        std::string why = document.parse(text);
-        if (!why.empty())
-            return RunError::failure(scene_name(o) + ": " + why);
+        auto t0  = std::chrono::steady_clock::now();
+        Status s = document.parse(text);
+        if (!s.ok())
+            return s.prefixed(scene_name(o) + ": ");
         seconds = std::chrono::duration<double>(std::chrono::steady_clock::now()
                                                 - t0)
                       .count();
@@ -57,7 +57,7 @@ namespace {
     /// A sequence's outputs, before the first frame is rendered: every
     /// output's folder and name at the first and the last frame (whose number
     /// is the longest), and at every frame where the folder holds the number.
-    RunError check_sequence_outputs(const Options& o)
+    Status check_sequence_outputs(const Options& o)
     {
         auto folder = [](const std::string& p) {
             return p.substr(0, p.find_last_of('/') + 1);
@@ -76,7 +76,7 @@ namespace {
                 OutputFile plan;
                 std::string why = plan_output(path, plan);
                 if (!why.empty())
-                    return RunError::failure("-o " + path + ": " + why);
+                    return Status::error("-o " + path + ": " + why);
             }
         }
         return {};
@@ -86,9 +86,9 @@ namespace {
     /// at the first and last of the rest (animation.h), so that a value that
     /// goes wrong late in the range stops the run before any file is written.
     /// A long check shows its progress.
-    RunError check_sequence_scenes(const Options& o,
-                                   const SceneDocument& document,
-                                   const std::string& base_dir)
+    Status check_sequence_scenes(const Options& o,
+                                 const SceneDocument& document,
+                                 const std::string& base_dir)
     {
         std::vector<int> check = document.frames_to_check(o.frames, o.fps);
         ProgressMode mode      = resolve_progress_mode(o.progress, o.quiet,
@@ -104,9 +104,9 @@ namespace {
                          check.size());
         for (size_t k = 0; k < check.size(); ++k) {
             Scene scene;
-            if (RunError e = load_frame_scene(o, document, base_dir,
-                                              check[k] / o.fps, check[k],
-                                              scene)) {
+            if (Status e = load_frame_scene(o, document, base_dir,
+                                            check[k] / o.fps, check[k], scene);
+                !e.ok()) {
                 progress.finish();
                 return e;
             }
@@ -120,26 +120,27 @@ namespace {
 
 }  // namespace
 
-RunError
+Status
 run(const Options& o)
 {
     SceneDocument document;
     std::string base_dir;
     double parse_seconds = 0;
-    if (RunError e = read_document(o, document, base_dir, parse_seconds))
+    if (Status e = read_document(o, document, base_dir, parse_seconds); !e.ok())
         return e;
     if (o.frames.empty())
         return render_frame(o, document, base_dir,
                             { o.time, -1, o.outputs, parse_seconds });
-    if (RunError e = check_sequence_outputs(o))
+    if (Status e = check_sequence_outputs(o); !e.ok())
         return e;
-    if (RunError e = check_sequence_scenes(o, document, base_dir))
+    if (Status e = check_sequence_scenes(o, document, base_dir); !e.ok())
         return e;
     for (int f : o.frames) {
         // The parse is counted in the first frame's setup time.
-        if (RunError e
+        if (Status e
             = render_frame(o, document, base_dir,
-                           { f / o.fps, f, frame_paths(o, f), parse_seconds }))
+                           { f / o.fps, f, frame_paths(o, f), parse_seconds });
+            !e.ok())
             return e;
         parse_seconds = 0;
     }

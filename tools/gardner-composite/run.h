@@ -15,7 +15,7 @@ namespace gardner::composite {
 
 /// Render what `options` ask for; the error has the exit status it calls
 /// for (frame.h), and nothing is printed but progress and the -v summary.
-RunError
+Status
 run(const Options& options);
 
 }  // namespace gardner::composite

@@ -112,8 +112,8 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
     ap.arg("--res %s:WxH")
         .help("the image size (default: the scene camera's)")
         .action([&](OIIO::cspan<const char*> a) {
-            std::string why = tools::parse_resolution(a[1], o.width, o.height);
-            refuse(why.empty() ? why : "--res: " + why);
+            Status s = tools::parse_resolution(a[1], o.width, o.height);
+            refuse(s.ok() ? std::string() : "--res: " + s.message());
         });
     tools::add_help_alias(ap);
     if (ap.parse_args(argc, argv) < 0) {

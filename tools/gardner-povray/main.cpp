@@ -31,7 +31,7 @@ main(int argc, char** argv)
     case ParseStatus::Error: gardner::tools::usage_error(why);
     case ParseStatus::Run: break;
     }
-    if (RunError e = run(o))
+    if (gardner::Status e = run(o); !e.ok())
         gardner::tools::exit_with_error(e);
     return 0;
 }

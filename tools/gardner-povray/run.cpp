@@ -72,8 +72,8 @@ namespace {
 
     /// One ellipsoid as a unit sphere under its matrix, widening the box
     /// [lo, hi] that holds every ellipsoid.
-    RunError ellipsoid_text(const EllipsoidDesc& e, std::ostream& body,
-                            glm::dvec3& lo, glm::dvec3& hi)
+    Status ellipsoid_text(const EllipsoidDesc& e, std::ostream& body,
+                          glm::dvec3& lo, glm::dvec3& hi)
     {
         glm::dvec3 c  = e.ellipsoid.center();
         glm::dmat3 Sg = e.ellipsoid.shape();
@@ -82,8 +82,8 @@ namespace {
             for (int j = 0; j < 3; ++j)
                 S[i][j] = 0.5 * (Sg[j][i] + Sg[i][j]);
         if (!cholesky(S, L))
-            return RunError::failure(e.path
-                                     + ": not an ellipsoid POV-Ray can hold");
+            return Status::error(e.path
+                                 + ": not an ellipsoid POV-Ray can hold");
         // POV-Ray's matrix maps row vectors: p' = [u 1]·M, so its element
         // (i, j) is L[j][i], and its last row the centre.
         char b[600];
@@ -119,21 +119,20 @@ namespace {
 
 }  // namespace
 
-RunError
+Status
 povray_scene(const Scene& scene, const std::string& name, const Options& o,
              std::string& text)
 {
-    std::string err;
-    std::optional<Camera> camera = make_camera(scene.camera, &err);
+    Expected<Camera> camera = make_camera(scene.camera);
     if (!camera)
-        return RunError::failure("camera: " + err);
+        return camera.status().prefixed("camera: ");
     for (const std::string& layer : o.only) {
         bool found = false;
         for (const LayerDesc& l : scene.layers)
             found = found || l.name == layer;
         if (!found)
-            return RunError::failure("--layer " + layer
-                                     + ": the scene has no layer of that name");
+            return Status::error("--layer " + layer
+                                 + ": the scene has no layer of that name");
     }
 
     glm::dvec3 lo(HUGE_VAL), hi(-HUGE_VAL);
@@ -145,7 +144,7 @@ povray_scene(const Scene& scene, const std::string& name, const Options& o,
             continue;
         body << "// layer " << layer.name << "\nmerge {\n";
         for (const EllipsoidDesc& e : layer.ellipsoids) {
-            if (RunError why = ellipsoid_text(e, body, lo, hi))
+            if (Status why = ellipsoid_text(e, body, lo, hi); !why.ok())
                 return why;
             ++count;
         }
@@ -157,7 +156,7 @@ povray_scene(const Scene& scene, const std::string& name, const Options& o,
              << o.sigma << " }\n  } }\n}\n";
     }
     if (count == 0)
-        return RunError::failure(
+        return Status::error(
             "the scene has no ellipsoid layer to export"
             + std::string(o.only.empty() ? "" : " among the named layers"));
 
@@ -174,31 +173,30 @@ povray_scene(const Scene& scene, const std::string& name, const Options& o,
     return {};
 }
 
-RunError
+Status
 run(const Options& o)
 {
     Scene scene;
-    std::string err        = o.default_scene
-                                 ? parse_scene(default_scene_text(), "", scene)
+    Status err = o.default_scene ? parse_scene(default_scene_text(), "", scene)
                                  : load_scene_file(o.scene_file, scene);
     const std::string name = o.default_scene ? "the default scene"
                                              : o.scene_file;
-    if (!err.empty())
-        return RunError::failure(
+    if (!err.ok())
+        return err.prefixed(
             (o.default_scene ? std::string("default scene") : o.scene_file)
-            + ": " + err);
+            + ": ");
     if (o.width > 0) {
         scene.camera.width  = o.width;
         scene.camera.height = o.height;
     }
     std::string pov;
-    if (RunError e = povray_scene(scene, name, o, pov))
+    if (Status e = povray_scene(scene, name, o, pov); !e.ok())
         return e;
     std::ofstream f(o.out);
     f << pov;
     f.close();
     if (!f)
-        return RunError::failure("-o " + o.out + ": cannot write the file");
+        return Status::error("-o " + o.out + ": cannot write the file");
     return {};
 }
 

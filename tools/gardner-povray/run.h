@@ -15,18 +15,17 @@
 
 namespace gardner::povray {
 
-using tools::RunError;
 
 /// The POV-Ray scene of `scene`'s ellipsoid layers (those of
 /// `options.only`, if any) into `pov`; `name` names the scene in its first
 /// line.  Nothing is written to a file.
-RunError
+Status
 povray_scene(const scene::Scene& scene, const std::string& name,
              const Options& options, std::string& pov);
 
 /// Read the scene `options` name and write its POV-Ray scene to
 /// `options.out`; nothing is written if anything fails.
-RunError
+Status
 run(const Options& options);
 
 }  // namespace gardner::povray

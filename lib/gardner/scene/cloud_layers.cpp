@@ -48,13 +48,12 @@ namespace {
                                      : layer.texture_rotation;
             e.path             = child_path(path, "ellipsoids") + "["
                      + std::to_string(out.size()) + "] (generated)";
-            std::string why;
-            std::optional<Ellipsoid> q
-                = Ellipsoid::from_center_radii(c.center, c.radii, c.rotation,
-                                               &why);
+            Expected<Ellipsoid> q
+                = Ellipsoid::from_center_radii(c.center, c.radii, c.rotation);
             if (!q)
                 throw SceneError(path,
-                                 "a generated ellipsoid is not one (" + why
+                                 "a generated ellipsoid is not one ("
+                                     + q.status().message()
                                      + "): the cluster is too small or "
                                        "too far out for double precision");
             e.ellipsoid = *q;
@@ -76,10 +75,11 @@ namespace {
             return v->get<uint64_t>();
         const KeyDesc& key = scene_key(section, "shape_seed");
         throw SceneError(obj.path_of("shape_seed"),
-                         refusal_text(describe(*v), { v->is_number_integer()
-                                                          ? "is out of range"
-                                                          : "is not an integer",
-                                                      key.expected_text() }));
+                         refusal_text(describe(*v),
+                                      refusal(v->is_number_integer()
+                                                  ? "is out of range"
+                                                  : "is not an integer",
+                                              key.expected_text())));
     }
 
 }  // namespace
@@ -97,12 +97,11 @@ drift_with_wind(const std::string& path, EllipsoidDesc& e)
     glm::dvec3 shift        = tp.wind * tp.time;
     if (shift == glm::dvec3(0.0))
         return;
-    std::string why;
-    std::optional<Ellipsoid> moved = e.ellipsoid.translated(shift, &why);
+    Expected<Ellipsoid> moved = e.ellipsoid.translated(shift);
     if (!moved)
         throw SceneError(path, "drifted by wind x time, it is no longer an "
                                "ellipsoid ("
-                                   + why + ")");
+                                   + moved.status().message() + ")");
     e.ellipsoid = *moved;
 }
 
@@ -146,10 +145,9 @@ read_cluster(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
                                         scene_key("cluster", "heading"));
     if (const Json* v = obj.get("anvil"))
         shape.anvil = read_bool(*v, obj.path_of("anvil"));
-    shape.seed      = read_shape_seed(obj, "cluster", layer);
-    std::string why = validate(shape);
-    if (!why.empty())
-        throw SceneError(layer.path, why);
+    shape.seed = read_shape_seed(obj, "cluster", layer);
+    if (Status s = validate(shape); !s.ok())
+        throw SceneError(layer.path, s.message());
     layer.estimated_ellipsoids = shape.count;  // exact: build_cluster()'s
     layer.cluster              = shape;
 }
@@ -211,10 +209,9 @@ read_field(ObjectReader& obj, const CloudPreset* preset, LayerDesc& layer)
                                         scene_key("field", "density"));
     if (const Json* v = obj.get("anvil"))
         field.anvil = read_bool(*v, obj.path_of("anvil"));
-    field.seed      = read_shape_seed(obj, "field", layer);
-    std::string why = validate(field);
-    if (!why.empty())
-        throw SceneError(layer.path, why);
+    field.seed = read_shape_seed(obj, "field", layer);
+    if (Status s = validate(field); !s.ok())
+        throw SceneError(layer.path, s.message());
     // A typo in the sizes ([4, 1200] for [400, 1200]) must not spend half
     // a minute placing clusters: refused from the keys alone.
     layer.estimated_ellipsoids = estimate_field_ellipsoids(field);

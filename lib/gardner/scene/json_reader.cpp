@@ -301,13 +301,12 @@ double
 read_key_number(const Json& v, const std::string& path, const KeyDesc& key)
 {
     if (!v.is_number())
-        throw SceneError(path,
-                         refusal_text(describe(v), { "is not a number",
-                                                     key.expected_text() }));
-    double d  = v.get<double>();
-    Refusal r = check_number(key, d);
-    if (r.refused())
-        throw SceneError(path, refusal_text(describe(v), r));
+        throw SceneError(path, refusal_text(describe(v),
+                                            refusal("is not a number",
+                                                    key.expected_text())));
+    double d = v.get<double>();
+    if (Status s = check_number(key, d); !s.ok())
+        throw SceneError(path, refusal_text(describe(v), s));
     return d;
 }
 
@@ -336,17 +335,16 @@ read_key_integer(const Json& v, const std::string& path, const KeyDesc& key)
     // An integer beyond int64 (a large unsigned) is out of every range of
     // the table's integers.
     if (!v.is_number_integer())
-        throw SceneError(path,
-                         refusal_text(describe(v), { "is not an integer",
-                                                     key.expected_text() }));
+        throw SceneError(path, refusal_text(describe(v),
+                                            refusal("is not an integer",
+                                                    key.expected_text())));
     if (v.is_number_unsigned() && v.get<uint64_t>() > uint64_t(INT64_MAX))
-        throw SceneError(path,
-                         refusal_text(describe(v), { "is out of range",
-                                                     key.expected_text() }));
+        throw SceneError(path, refusal_text(describe(v),
+                                            refusal("is out of range",
+                                                    key.expected_text())));
     int64_t i = v.get<int64_t>();
-    Refusal r = check_number(key, double(i));
-    if (r.refused())
-        throw SceneError(path, refusal_text(describe(v), r));
+    if (Status s = check_number(key, double(i)); !s.ok())
+        throw SceneError(path, refusal_text(describe(v), s));
     return i;
 }
 
@@ -397,7 +395,7 @@ model_value_text(const Json& v, const std::string& path)
     if (v.is_string()) {
         std::string s = v.get<std::string>();
         double ignored;
-        if (gardner::parse_number(s, ignored).empty())
+        if (gardner::parse_number(s, ignored).ok())
             throw SceneError(path, "expected a JSON number, not the string "
                                        + describe(v));
         return s;

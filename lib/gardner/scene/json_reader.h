@@ -8,6 +8,14 @@
 /// that each error names where it is (`layers[2].ellipsoids[5].radii`) and
 /// what is expected.  Errors are thrown as SceneError and caught where the
 /// scene is parsed; nothing here prints.
+///
+/// SceneError is the one exception of the libraries, and it stays inside
+/// the scene reader: the reader is recursive (a layer's ellipsoid's
+/// keyframed key is several calls deep), and each of its many typed reads
+/// would otherwise carry a Status up by hand.  This header is not
+/// installed; SceneDocument::parse() and parse_scene() (scene.h) catch it
+/// and return its message as a Status (status.h), so no public function
+/// throws.
 
 #include "gardner/keys.h"
 

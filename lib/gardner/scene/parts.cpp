@@ -20,7 +20,7 @@ tile_grid(int tiles, int& rows, int& cols)
     cols = tiles / rows;
 }
 
-std::string
+Status
 tile_rect(int tile, int tiles, int width, int height, PixelRect& out)
 {
     int rows, cols;
@@ -32,18 +32,20 @@ tile_rect(int tile, int tiles, int width, int height, PixelRect& out)
     out = { edge(width, c, cols), edge(width, c + 1, cols),
             edge(height, r, rows), edge(height, r + 1, rows) };
     if (out.empty())
-        return "the " + std::to_string(rows) + "x" + std::to_string(cols)
-               + " grid of a " + std::to_string(width) + "x"
-               + std::to_string(height)
-               + " frame leaves this tile empty; use fewer tiles";
+        return Status::error("the " + std::to_string(rows) + "x"
+                             + std::to_string(cols) + " grid of a "
+                             + std::to_string(width) + "x"
+                             + std::to_string(height)
+                             + " frame leaves this tile empty; use fewer "
+                               "tiles");
     return {};
 }
 
-std::string
+Status
 parse_region(const std::string& text, int width, int height, PixelRect& out)
 {
     double v[4];
-    bool ok = gardner::parse_numbers(text, 4, v).empty();
+    bool ok = gardner::parse_numbers(text, 4, v).ok();
     for (int k = 0; ok && k < 4; ++k)
         ok = v[k] == std::floor(v[k]) && std::fabs(v[k]) <= 65536;
     if (ok) {
@@ -53,10 +55,12 @@ parse_region(const std::string& text, int width, int height, PixelRect& out)
     }
     if (ok)
         return {};
-    return "expected X0,Y0,X1,Y1, whole pixels with 0 <= X0 < X1 <= "
-           + std::to_string(width) + " and 0 <= Y0 < Y1 <= "
-           + std::to_string(height) + " (the frame is " + std::to_string(width)
-           + "x" + std::to_string(height) + ")";
+    return Status::error("expected X0,Y0,X1,Y1, whole pixels with 0 <= X0 < "
+                         "X1 <= "
+                         + std::to_string(width)
+                         + " and 0 <= Y0 < Y1 <= " + std::to_string(height)
+                         + " (the frame is " + std::to_string(width) + "x"
+                         + std::to_string(height) + ")");
 }
 
 }  // namespace gardner::scene

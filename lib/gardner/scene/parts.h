@@ -21,14 +21,14 @@ tile_grid(int tiles, int& rows, int& cols);
 
 /// Tile `tile` (1..tiles, row by row from the top left) of a `width` ×
 /// `height` frame: columns from floor(W·c/cols) to floor(W·(c+1)/cols),
-/// rows likewise.  Returns an empty string, or the reason the tile is
-/// empty (more tiles than pixels along a side).
-std::string
+/// rows likewise; or the reason the tile is empty (more tiles than pixels
+/// along a side).
+Status
 tile_rect(int tile, int tiles, int width, int height, PixelRect& out);
 
 /// `--region X0,Y0,X1,Y1`: whole pixels with 0 <= X0 < X1 <= width and
-/// 0 <= Y0 < Y1 <= height.  Returns an empty string or what is expected.
-std::string
+/// 0 <= Y0 < Y1 <= height; or what is expected.
+Status
 parse_region(const std::string& text, int width, int height, PixelRect& out);
 
 }  // namespace gardner::scene

@@ -63,21 +63,19 @@ PixelBuffer::allocate(size_t count)
 
 Renderer::~Renderer() = default;
 
-int
+Expected<int>
 Renderer::add_material(const ModelParams& p, const std::string& path,
-                       std::map<std::string, int>& by_key, std::string* error)
+                       std::map<std::string, int>& by_key)
 {
     std::string key = to_string(p);
     auto found      = by_key.find(key);
     if (found != by_key.end())
         return found->second;
+    Expected<GardnerTexture> texture = GardnerTexture::Create(p.texture);
+    if (!texture)
+        return texture.status().prefixed(path + ": ");
     Material m;
-    std::string why;
-    m.texture = GardnerTexture::Create(p.texture, &why);
-    if (!m.texture) {
-        *error = path + ": " + why;
-        return -1;
-    }
+    m.texture = std::move(*texture);
     m.shading = p.shading;
     m.T1      = resolve_t1(p.texture, p.translucency);
     m.T2      = p.translucency.t2;
@@ -136,19 +134,19 @@ Renderer::add_shadow_groups(const LayerDesc& desc,
     }
 }
 
-bool
+Status
 Renderer::add_layer(const LayerDesc& desc, int index,
-                    std::map<std::string, int>& materials, bool& sees_something,
-                    std::string* error)
+                    std::map<std::string, int>& materials, bool& sees_something)
 {
     Layer layer;
-    layer.name     = desc.name;
-    layer.plane    = desc.kind == LayerDesc::Kind::Plane;
-    layer.ground   = desc.kind == LayerDesc::Kind::Ground;
-    layer.altitude = layer.ground ? 0.0 : desc.altitude;
-    layer.material = add_material(desc.params, desc.path, materials, error);
-    if (layer.material < 0)
-        return false;
+    layer.name             = desc.name;
+    layer.plane            = desc.kind == LayerDesc::Kind::Plane;
+    layer.ground           = desc.kind == LayerDesc::Kind::Ground;
+    layer.altitude         = layer.ground ? 0.0 : desc.altitude;
+    Expected<int> material = add_material(desc.params, desc.path, materials);
+    if (!material)
+        return material.status();
+    layer.material = *material;
     if (desc.texture_rotation != glm::dvec3(0.0)) {
         layer.rotated = true;
         layer.tex_rot = texture_rotation_matrix(desc.texture_rotation);
@@ -169,9 +167,10 @@ Renderer::add_layer(const LayerDesc& desc, int index,
         Object o { ed.ellipsoid, *limb, index, layer.material, rect };
         o.surface = m_scene_ellipsoids + int(e);  // + the layer count, later
         if (ed.has_overrides) {
-            o.material = add_material(ed.params, ed.path, materials, error);
-            if (o.material < 0)
-                return false;
+            Expected<int> own = add_material(ed.params, ed.path, materials);
+            if (!own)
+                return own.status();
+            o.material = *own;
         }
         if (ed.texture_rotation != glm::dvec3(0.0)) {
             o.rotated = true;
@@ -185,7 +184,7 @@ Renderer::add_layer(const LayerDesc& desc, int index,
         add_shadow_groups(desc, object_of);
     m_scene_ellipsoids += int(desc.ellipsoids.size());
     m_layers.push_back(std::move(layer));
-    return true;
+    return {};
 }
 
 void
@@ -202,18 +201,12 @@ Renderer::bin_tiles()
     }
 }
 
-std::unique_ptr<Renderer>
-Renderer::Create(const Scene& scene, Background background, std::string* error)
+Expected<std::unique_ptr<Renderer>>
+Renderer::Create(const Scene& scene, Background background)
 {
-    std::string why;
-    auto fail = [error, &why](const std::string& prefix) {
-        if (error)
-            *error = prefix + why;
-        return nullptr;
-    };
-    std::optional<Camera> camera = make_camera(scene.camera, &why);
+    Expected<Camera> camera = make_camera(scene.camera);
     if (!camera)
-        return fail("camera: ");
+        return camera.status().prefixed("camera: ");
     std::unique_ptr<Renderer> r(new Renderer(*camera));
     r->m_sun_dir         = glm::normalize(scene.sun.direction);
     r->m_sun_rgb         = scene.sun.color * scene.sun.intensity;
@@ -227,15 +220,15 @@ Renderer::Create(const Scene& scene, Background background, std::string* error)
     std::map<std::string, int> materials;
     bool sees_something = false;
     for (size_t l = 0; l < scene.layers.size(); ++l)
-        if (!r->add_layer(scene.layers[l], int(l), materials, sees_something,
-                          &why))
-            return fail("");
-    if (!sees_something) {
-        why = "camera: sees nothing: every plane layer is out of view and "
-              "every ellipsoid is outside the frame, behind the camera or "
-              "around it";
-        return fail("");
-    }
+        if (Status s = r->add_layer(scene.layers[l], int(l), materials,
+                                    sees_something);
+            !s.ok())
+            return s;
+    if (!sees_something)
+        return Status::error(
+            "camera: sees nothing: every plane layer is out of view and "
+            "every ellipsoid is outside the frame, behind the camera or "
+            "around it");
     for (Object& o : r->m_objects)
         o.surface += int(r->m_layers.size());
     r->bin_tiles();

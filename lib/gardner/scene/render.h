@@ -144,8 +144,8 @@ public:
     /// Everything the render needs, built once: camera, textures, resolved
     /// T1, limb functions, screen bounds and tile bins.  Fails (naming the
     /// JSON path) for a camera that sees nothing.
-    static std::unique_ptr<Renderer>
-    Create(const Scene& scene, Background background, std::string* error);
+    static Expected<std::unique_ptr<Renderer>> Create(const Scene& scene,
+                                                      Background background);
     ~Renderer();
 
     /// Channel names in pixel order: R,G,B,A, then <layer>.R,G,B,A for each
@@ -251,18 +251,18 @@ private:
     };
     struct Scratch;
 
-    // The steps of Create(); each that can fail returns false or -1 with
-    // `error` naming the scene's JSON path.
+    // The steps of Create(); each that can fail says why, naming the
+    // scene's JSON path.
 
-    /// The material of `p` (shared with any earlier one of equal
-    /// parameters, `by_key`), or -1.
-    int add_material(const ModelParams& p, const std::string& path,
-                     std::map<std::string, int>& by_key, std::string* error);
+    /// The index of the material of `p` (shared with any earlier one of
+    /// equal parameters, `by_key`).
+    Expected<int> add_material(const ModelParams& p, const std::string& path,
+                               std::map<std::string, int>& by_key);
     /// Layer `index` with its visible ellipsoids; `sees_something` becomes
     /// true if the camera sees any of it.
-    bool add_layer(const LayerDesc& desc, int index,
-                   std::map<std::string, int>& materials, bool& sees_something,
-                   std::string* error);
+    Status add_layer(const LayerDesc& desc, int index,
+                     std::map<std::string, int>& materials,
+                     bool& sees_something);
     /// Whether some ray of the camera meets the plane Z = `altitude` ahead.
     bool sees_plane(double altitude) const;
     /// shadow_density: the occluders of the layer's groups, and each

@@ -242,9 +242,9 @@ namespace {
                                        "got "
                                            + describe(v));
             // The path names the key, and the value is shown as JSON.
-            Refusal r = set_param_checked(params, key,
-                                          model_value_text(v, path));
-            if (r.refused())
+            Status r = set_param_checked(params, key,
+                                         model_value_text(v, path));
+            if (!r.ok())
                 throw SceneError(path, refusal_text(describe(v), r));
             any = true;
         }
@@ -321,9 +321,8 @@ namespace {
             cam.height = (*v)[1].get<int>();
         }
         obj.finish(scene_key_list("camera"));
-        std::string why;
-        if (!make_camera(cam, &why))
-            throw SceneError("camera", why);
+        if (Expected<Camera> camera = make_camera(cam); !camera)
+            throw SceneError("camera", camera.status().message());
     }
 
     void read_sun(const Json& value, SunDesc& sun)
@@ -531,7 +530,6 @@ namespace {
                                         true, false, nullptr);
         out.has_overrides = read_model_keys(obj, value, out.params);
         out.params.texture.time += time;
-        std::string why;
         std::optional<Ellipsoid> e;
         if (const Json* v = obj.get("q")) {
             if (obj.has("center") || obj.has("radii") || obj.has("rotation"))
@@ -550,9 +548,11 @@ namespace {
             std::array<double, 10> q;
             for (size_t i = 0; i < 10; ++i)
                 q[i] = (*v)[i].get<double>();
-            e = Ellipsoid::from_coefficients(q, &why);
-            if (!e)
-                throw SceneError(qpath, "not an ellipsoid: " + why);
+            Expected<Ellipsoid> made = Ellipsoid::from_coefficients(q);
+            if (!made)
+                throw SceneError(qpath, "not an ellipsoid: "
+                                            + made.status().message());
+            e = *made;
         } else {
             if (!obj.has("center") && !obj.has("radii"))
                 throw SceneError(path,
@@ -571,9 +571,12 @@ namespace {
             if (const Json* v = obj.get("rotation"))
                 rotation = read_vec3(*v, obj.path_of("rotation"),
                                      "three angles [x, y, z] in degrees");
-            e = Ellipsoid::from_center_radii(center, radii, rotation, &why);
-            if (!e)
-                throw SceneError(path, "not an ellipsoid: " + why);
+            Expected<Ellipsoid> made
+                = Ellipsoid::from_center_radii(center, radii, rotation);
+            if (!made)
+                throw SceneError(path, "not an ellipsoid: "
+                                           + made.status().message());
+            e = *made;
         }
         out.ellipsoid = *e;
         obj.finish(accepted_text(ellipsoid_key_names(), true));
@@ -618,10 +621,10 @@ namespace {
                              "\"field\" or \"ground\", got "
                                  + describe(value["type"]));
         if (preset) {
-            std::string err = apply_cloud_preset(*preset, type == "plane",
-                                                 layer.params);
-            if (!err.empty())
-                throw SceneError(obj.path_of("preset"), err);
+            Status s = apply_cloud_preset(*preset, type == "plane",
+                                          layer.params);
+            if (!s.ok())
+                throw SceneError(obj.path_of("preset"), s.message());
         }
         read_model_keys(obj, value, layer.params);
         const bool sheet = type == "plane" || type == "ground";
@@ -703,25 +706,22 @@ is_valid_layer_name(const std::string& name)
     return true;
 }
 
-std::optional<Camera>
-make_camera(const CameraDesc& d, std::string* error)
+Expected<Camera>
+make_camera(const CameraDesc& d)
 {
     glm::dvec3 forward, up = d.up;
     if (d.look_at) {
         forward = *d.look_at - d.position;
-        if (!(glm::length(forward) > 0)) {
-            if (error)
-                *error = "look_at equals position: the camera looks nowhere";
-            return std::nullopt;
-        }
+        if (!(glm::length(forward) > 0))
+            return Status::error(
+                "look_at equals position: the camera looks nowhere");
     } else {
         Camera::orientation(d.heading, d.pitch, d.roll, forward, up);
     }
     if (d.orthographic)
         return Camera::orthographic(d.position, forward, up, d.view_height,
-                                    d.width, d.height, error);
-    return Camera::pinhole(d.position, forward, up, d.vfov, d.width, d.height,
-                           error);
+                                    d.width, d.height);
+    return Camera::pinhole(d.position, forward, up, d.vfov, d.width, d.height);
 }
 
 struct SceneDocument::Impl {
@@ -730,19 +730,19 @@ struct SceneDocument::Impl {
 
 namespace {
     /// parse_scene() of a document's JSON.
-    std::string parse_scene_json(const Json& document,
-                                 const std::string& base_dir, Scene& scene,
-                                 double time);
+    Status parse_scene_json(const Json& document, const std::string& base_dir,
+                            Scene& scene, double time);
 }  // namespace
 
-std::string
+Status
 SceneDocument::parse(const std::string& text)
 {
     auto impl = std::make_shared<Impl>();
+    // The reader's SceneError ends here (json_reader.h).
     try {
         impl->json = parse_json(text);
     } catch (const SceneError& e) {
-        return e.what();
+        return Status::error(e.what());
     }
     m_impl = std::move(impl);
     return {};
@@ -760,20 +760,19 @@ SceneDocument::frames_to_check(const std::vector<int>& frames, double fps) const
     return scene::frames_to_check(m_impl->json, frames, fps);
 }
 
-std::string
+Status
 parse_scene(const std::string& text, const std::string& base_dir, Scene& scene,
             double time)
 {
     SceneDocument document;
-    std::string error = document.parse(text);
-    if (!error.empty()) {
+    if (Status s = document.parse(text); !s.ok()) {
         scene.time = time;
-        return error;
+        return s;
     }
     return parse_scene(document, base_dir, scene, time);
 }
 
-std::string
+Status
 parse_scene(const SceneDocument& doc, const std::string& base_dir, Scene& scene,
             double time)
 {
@@ -781,11 +780,11 @@ parse_scene(const SceneDocument& doc, const std::string& base_dir, Scene& scene,
 }
 
 namespace {
-    std::string parse_scene_json(const Json& document,
-                                 const std::string& base_dir, Scene& scene,
-                                 double time)
+    Status parse_scene_json(const Json& document, const std::string& base_dir,
+                            Scene& scene, double time)
     {
         scene.time = time;
+        // The reader's SceneError ends here (json_reader.h).
         try {
             // A copy with the keyframed values resolved, only when there are
             // any: a large scene is read in place.
@@ -829,13 +828,13 @@ namespace {
             for (LayerDesc& layer : scene.layers)
                 generate_cloud_layer(layer);
         } catch (const SceneError& e) {
-            return e.what();
+            return Status::error(e.what());
         }
         return {};
     }
 }  // namespace
 
-std::string
+Status
 read_scene_file(const std::string& path, std::string& text,
                 std::string& base_dir)
 {
@@ -857,16 +856,16 @@ read_scene_file(const std::string& path, std::string& text,
     struct stat st;
     if (!stdin_scene) {
         if (stat(path.c_str(), &st) != 0)
-            return std::string("cannot read the scene file: ")
-                   + std::strerror(errno);
+            return Status::error(std::string("cannot read the scene file: ")
+                                 + std::strerror(errno));
         std::string why = kind_error(st);
         if (!why.empty())
-            return why;
+            return Status::error(why);
     }
     int fd = stdin_scene ? 0 : open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0)
-        return std::string("cannot read the scene file: ")
-               + std::strerror(errno);
+        return Status::error(std::string("cannot read the scene file: ")
+                             + std::strerror(errno));
     std::string why;
     if (fstat(fd, &st) != 0)
         why = std::string("cannot read the scene file: ")
@@ -895,20 +894,19 @@ read_scene_file(const std::string& path, std::string& text,
     if (!stdin_scene)
         close(fd);
     if (!why.empty())
-        return why;
+        return Status::error(why);
     text         = std::move(data);
     size_t slash = stdin_scene ? std::string::npos : path.find_last_of('/');
     base_dir     = slash == std::string::npos ? "" : path.substr(0, slash);
     return {};
 }
 
-std::string
+Status
 load_scene_file(const std::string& path, Scene& scene, double time)
 {
     std::string text, base;
-    std::string err = read_scene_file(path, text, base);
-    if (!err.empty())
-        return err;
+    if (Status s = read_scene_file(path, text, base); !s.ok())
+        return s;
     scene.source = path;
     return parse_scene(text, base, scene, time);
 }

@@ -147,10 +147,9 @@ struct Scene {
 /// drifts by its `wind`·`time`, so the texture stays on the cloud as both
 /// move.  Every key name of the scene is checked first, then every value;
 /// only then do cluster and field layers generate their ellipsoids.
-/// `base_dir` resolves relative image file names.  Returns an empty
-/// string, or the first error as
-/// "<JSON path>: <what is wrong and what is expected>".
-std::string
+/// `base_dir` resolves relative image file names.  OK, or the first error
+/// as "<JSON path>: <what is wrong and what is expected>".
+Status
 parse_scene(const std::string& text, const std::string& base_dir, Scene& scene,
             double time = 0);
 
@@ -159,9 +158,9 @@ parse_scene(const std::string& text, const std::string& base_dir, Scene& scene,
 /// library.
 class SceneDocument {
 public:
-    /// Parse `text` in time linear in its size; an empty string, or the
-    /// error naming the line and column or the JSON path.
-    std::string parse(const std::string& text);
+    /// Parse `text` in time linear in its size; OK, or the error naming
+    /// the line and column or the JSON path.
+    Status parse(const std::string& text);
 
     /// The earliest and latest key time of all keyframed values (comments
     /// aside); false when it has none.
@@ -183,29 +182,29 @@ private:
 };
 
 /// The same from a parsed document.
-std::string
+Status
 parse_scene(const SceneDocument& document, const std::string& base_dir,
             Scene& scene, double time = 0);
 
 /// Read the scene file `path` into `text` (and its folder into `base_dir`):
 /// a regular file, a FIFO, or `-` for standard input (then `base_dir` is
 /// empty: image names are relative to the working folder), of at most
-/// kMaxSceneBytes (json_reader.h).  Returns an empty string or the reason,
-/// with the system's for a file that cannot be opened ("cannot read the
-/// scene file: No such file or directory").
-std::string
+/// kMaxSceneBytes (json_reader.h); or the reason, with the system's for a
+/// file that cannot be opened ("cannot read the scene file: No such file
+/// or directory").
+Status
 read_scene_file(const std::string& path, std::string& text,
                 std::string& base_dir);
 
 /// Read `path` and parse it; errors are prefixed with nothing (the caller
 /// names the file).
-std::string
+Status
 load_scene_file(const std::string& path, Scene& scene, double time = 0);
 
-/// The camera of `desc` (Camera::pinhole or Camera::orthographic); on
-/// failure returns nothing and sets `error` to the camera's reason.
-std::optional<Camera>
-make_camera(const CameraDesc& desc, std::string* error);
+/// The camera of `desc` (Camera::pinhole or Camera::orthographic), or the
+/// camera's reason.
+Expected<Camera>
+make_camera(const CameraDesc& desc);
 
 /// The scene file's keys (every section but the model's, whose keys a
 /// layer takes too), registered with the key table (keys.h).

@@ -33,7 +33,7 @@ namespace {
 
 }  // namespace
 
-std::string
+Status
 parse_frames(const std::string& text, std::vector<int>& frames)
 {
     frames.clear();
@@ -66,22 +66,24 @@ parse_frames(const std::string& text, std::vector<int>& frames)
             }
         }
         if (!ok)
-            return "'" + part + "' in '" + text + "': " + expected;
+            return Status::error("'" + part + "' in '" + text
+                                 + "': " + expected);
         const int64_t span = std::llabs(b - a), s = std::llabs(step);
         const int64_t stepped = span / s + 1;
         count += kind == 'x' ? stepped : span + 1 - stepped;
         if (count > 1000000)
-            return "'" + text + "': more than a million frames";
+            return Status::error("'" + text + "': more than a million frames");
         if (comma == std::string::npos)
             break;
         start = comma + 1;
     }
     if (count == 0)
-        return "'" + text + "': no frames (a y step of 1 leaves none)";
+        return Status::error("'" + text
+                             + "': no frames (a y step of 1 leaves none)");
     if (!OIIO::Filesystem::enumerate_sequence(text, frames)
         || int64_t(frames.size()) != count) {
         frames.clear();
-        return "'" + text + "': " + expected;
+        return Status::error("'" + text + "': " + expected);
     }
     return {};
 }

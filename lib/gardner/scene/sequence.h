@@ -8,6 +8,8 @@
 /// them.  A frame's time is `frame / fps` seconds; scene values that
 /// change with it are keyframed (docs/compositor.md, SceneDocument).
 
+#include "gardner/status.h"
+
 #include <string>
 #include <vector>
 
@@ -18,14 +20,14 @@ namespace gardner::scene {
 /// descending when B < A), `A-BxS` (every S-th frame from A towards B; a
 /// negative S counts from B towards A) and `A-ByS` (the frames of A-B that
 /// A-BxS leaves out); frames may be negative (`-5--1`), |frame| <=
-/// 99999999, at most a million in all.  Returns an empty string or the
-/// reason.
-std::string
+/// 99999999, at most a million in all; or the reason.
+Status
 parse_frames(const std::string& text, std::vector<int>& frames);
 
 /// A warning for an output name whose `#` run is longer than one when no
 /// --framepadding is given (`####` is 16 digits in oiiotool's convention,
-/// which frame_file_name() follows, but 4 in Nuke's), else empty.
+/// which frame_file_name() follows, but 4 in Nuke's), else empty (a
+/// warning, not an error: the run goes on).
 std::string
 frame_pattern_warning(const std::string& name, int padding);
 
