@@ -406,6 +406,16 @@ def bessel_j0(x):
     return total
 
 
+def shade(Id, Is, It, a, t, s, sun=1.0, terms="all"):
+    """eq. 8 under the sun's transmittance `sun` (SPEC §6.1):
+    terms "all" (revision 2): I = (1-a)·S·((1-t)·((1-s)·Id + s·Is) + t·It) + a;
+    terms "direct" (revision 1): S on Id and Is only."""
+    if terms == "direct":
+        return (1 - a) * ((1 - t) * ((1 - s) * Id * sun + s * Is * sun)
+                          + t * It) + a
+    return (1 - a) * sun * ((1 - t) * ((1 - s) * Id + s * Is) + t * It) + a
+
+
 def translucency(T, T1, D):
     """eq. 9: TR = clamp(1 - (T - T1)/D, 0, 1)."""
     return np.clip(1.0 - (np.asarray(T, dtype=np.float64) - T1) / D, 0.0, 1.0)

@@ -15,6 +15,18 @@ the ellipsoids are opaque, so eq. 8 is the only thing under test:
 Also: shadow_density 0 (and no key) is eq. 8 exactly; the flat ellipsoid's
 own top, facing the sun, is unshadowed; the key is refused on a plane and
 below 0.
+
+`shadow_terms` (SPEC §6.1): with texmix t > 0 the texture term It = 1/4
+is dimmed too under `all` (revision 2, the default),
+
+    I = (1 - a)·exp(-σ·chord)·((1 - t)·max(0, N·L) + t/4) + a,
+
+chord now the sphere's own too where N·L < 0, and left lit under `direct`
+(revision 1),
+
+    I = (1 - a)·((1 - t)·max(0, N·L)·exp(-σ·chord) + t/4) + a;
+
+a value other than the two is refused in the key table's words.
 """
 
 import os
@@ -26,6 +38,7 @@ import numpy as np  # noqa: E402
 
 import gardner_e2e as e2e  # noqa: E402
 import composite_e2e as ce  # noqa: E402
+import gardner_spec as spec  # noqa: E402
 
 t = e2e.Test("look_shadow")
 
@@ -35,17 +48,19 @@ TOP_C, TOP_R = (0.0, 0.0, 250.0), (400.0, 400.0, 80.0)
 SIGMA, AMB = 0.01, 0.2
 
 
-def scene(density):
+def scene(density, texmix=0.0, terms=None):
     layer = {
         "name": "cloud", "type": "ellipsoids",
         "terms": 1, "fx": 1e6, "fy": 1e6, "aa_widen": 0,
-        "t1": -2, "t2": -2, "d": 1, "ambient": AMB, "texmix": 0,
+        "t1": -2, "t2": -2, "d": 1, "ambient": AMB, "texmix": texmix,
         "specmix": 0,
         "ellipsoids": [{"center": [0, 0, 0], "radii": [R, R, R]},
                        {"center": list(TOP_C), "radii": list(TOP_R)}],
     }
     if density is not None:
         layer["shadow_density"] = density
+    if terms is not None:
+        layer["shadow_terms"] = terms
     return {
         "camera": {"position": [0, -1000, 125], "heading": 0, "pitch": 0,
                    "orthographic": True, "view_height": 500,
@@ -99,6 +114,46 @@ for density, label in ((None, "no key"), (0, "0"), (SIGMA, str(SIGMA))):
         t.check("the flat ellipsoid's upper half is not darkened (its sun "
                 "rays leave the cluster)",
                 np.all(got[rows] > AMB + 1e-3) and rows.sum() > 10)
+
+# Under `all` the texture term is dimmed where N·L < 0 as well, and there the
+# sun ray first crosses the sphere itself, a chord 2|Z| long (the flat
+# ellipsoid's starts above the sphere's top, so the two add).
+TEX, IT = 0.4, 0.25
+sun = np.exp(-SIGMA * (chord + np.maximum(0.0, -2 * Z)))
+for terms in (None, "all", "direct"):
+    label = terms or "no key"
+    expected = spec.shade(NdotL, 0, IT, AMB, TEX, 0, sun, terms or "all")
+    r, img = ce.render(t, scene(SIGMA, TEX, terms),
+                       "terms_%s.exr" % label.replace(" ", ""), "--type",
+                       "float")
+    t.check("renders with shadow_terms %s" % label, r.rc == 0, r)
+    if img is None:
+        continue
+    got = img.channel("cloud.R")
+    t.check_close("shadow_terms %s: texmix %g, the sphere's shading is SPEC "
+                  "6.1's formula" % (label, TEX),
+                  got[on_sphere], expected[on_sphere], 2e-5)
+    deep = on_sphere & (chord > 50)
+    other = spec.shade(NdotL, 0, IT, AMB, TEX, 0, sun,
+                       "all" if terms == "direct" else "direct")
+    t.check("shadow_terms %s: the two revisions differ in the shadow (by "
+            "%.3f)" % (label, np.abs(other - expected)[deep].min()),
+            np.abs(other - expected)[deep].min() > 1e-2)
+
+for value, reason in (("texture", '"texture" is not a choice'),
+                      (1, "1 is not a word")):
+    r, _ = ce.render(t, scene(SIGMA, TEX, value), "bad_terms.exr")
+    t.check("shadow_terms %r is refused, naming the key and the choices"
+            % value,
+            r.rc != 0 and "layers[0].shadow_terms: %s; expected one of all, "
+            "direct" % reason in r.err, r)
+plane = scene(None)
+plane["layers"][0] = {"name": "p", "type": "plane", "altitude": 900,
+                      "shadow_terms": "direct"}
+r, _ = ce.render(t, plane, "plane_terms.exr")
+t.check("shadow_terms on a plane is refused",
+        r.rc != 0 and "layers[0].shadow_terms" in r.err
+        and "only ellipsoids" in r.err, r)
 
 bad = scene(-1)
 r, _ = ce.render(t, bad, "neg.exr")

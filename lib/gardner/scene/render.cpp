@@ -127,6 +127,7 @@ Renderer::add_shadow_groups(const LayerDesc& desc,
                 continue;
             Object& o        = m_objects[size_t(object_of[e])];
             o.shadow_density = desc.shadow_density;
+            o.shadow_terms   = desc.shadow_terms;
             o.shadow_begin   = int(m_occluder_lists.size());
             for (int j : cand[e - g0])
                 m_occluder_lists.push_back(base + j);
@@ -274,15 +275,16 @@ Renderer::background(int i, int j, const glm::dvec3& d) const
 
 void
 Renderer::color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
-                   double T, double alpha, double* rgba, double sun) const
+                   double T, double alpha, double* rgba, double sun,
+                   ShadowTerms terms) const
 {
     const glm::dvec3& L = m_sun_dir;
     glm::dvec3 V        = -glm::normalize(d);  // towards the eye
-    // shadow_density: the light reaching the point is sun × the sun's; the
-    // ambient and texture terms stay (docs/look.md).
-    double Id    = lambert(N, L) * sun;
-    double Is    = phong(N, L, V, m.shading.shininess) * sun;
-    double I     = shade(m.shading, Id, Is, T);  // eq. 8, It = T
+    // shadow_density: the light reaching the point is sun × the sun's; it
+    // dims the sun's share of eq. 8 (SPEC §6.1, model.md §10.9).
+    double Id    = lambert(N, L);
+    double Is    = phong(N, L, V, m.shading.shininess);
+    double I     = shade_shadowed(m.shading, Id, Is, T, sun, terms);  // eq. 8
     glm::dvec3 c = I * m.shading.color * m_sun_rgb;
     for (int k = 0; k < 3; ++k)
         rgba[k] = c[k] * alpha;  // premultiplied (model.md §9)
@@ -365,7 +367,8 @@ Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
         hit_differentials(ray, h.s, s.N, dPdu, dPdv);
         // shadow_density: exp(-density × the sun ray's length inside the
         // cluster), from the surface point before any texture rotation.
-        s.sun = 1;
+        s.sun          = 1;
+        s.shadow_terms = o.shadow_terms;
         if (o.shadow_density > 0) {
             thread_local std::vector<const Ellipsoid*> occ;
             occ.clear();
@@ -420,8 +423,8 @@ Renderer::finish_hit(const Ray& ray, const Hit& h, const Surface& s, double T,
     // The ground is opaque (Gardner 1984's textured plane).
     const bool ground = h.object < 0 && m_layers[h.layer].ground;
     double alpha      = ground ? 1.0 : 1 - TR;
-    color_of(m_materials[s.material], s.N, ray.d, T, alpha, rgba,
-             s.sun);  // eq. 8
+    color_of(m_materials[s.material], s.N, ray.d, T, alpha, rgba, s.sun,
+             s.shadow_terms);  // eq. 8
     if (m_haze)
         apply_haze(h.s * glm::length(ray.d), m_haze_visibility, m_haze_color,
                    rgba);

@@ -216,7 +216,8 @@ private:
         glm::dmat3 tex_rot { 1.0 };
         /// shadow_density: the ellipsoids that can lie on a sun ray from
         /// its surface, m_occluder_lists[shadow_begin, shadow_end).
-        double shadow_density = 0;
+        double shadow_density    = 0;
+        ShadowTerms shadow_terms = ShadowTerms::DirectTexture;
         int shadow_begin = 0, shadow_end = 0;
     };
     struct Layer {
@@ -248,6 +249,8 @@ private:
         double sun   = 1;  ///< shadow_density's transmittance of the sunlight
         int material = 0;
         bool three_d = false;  ///< eval3d (ellipsoids) or eval2d (planes)
+        /// shadow_terms: which of eq. 8's terms `sun` dims (SPEC §6.1)
+        ShadowTerms shadow_terms = ShadowTerms::DirectTexture;
     };
     struct Scratch;
 
@@ -312,9 +315,11 @@ private:
                             Scratch& scratch, float* out) const;
     /// eq. 8 for normal N and view ray d, premultiplied by alpha.
     /// `sun` (shadow_density): the transmittance of the sun's light to
-    /// the point, which scales Id and Is (1: eq. 8 as it is).
+    /// the point, which scales the terms `terms` names (SPEC §6.1; 1: eq. 8
+    /// as it is).
     void color_of(const Material& m, const glm::dvec3& N, const glm::dvec3& d,
-                  double T, double alpha, double* rgba, double sun = 1) const;
+                  double T, double alpha, double* rgba, double sun = 1,
+                  ShadowTerms terms = ShadowTerms::DirectTexture) const;
     glm::dvec4 background(int i, int j, const glm::dvec3& d) const;
 
     Camera m_camera;

@@ -97,8 +97,13 @@ namespace {
         if (type == "plane")
             return { "name", "type", "preset", "altitude", "texture_rotation" };
         if (type == "ellipsoids")
-            return { "name",       "type",           "preset",
-                     "ellipsoids", "shadow_density", "texture_rotation" };
+            return { "name",
+                     "type",
+                     "preset",
+                     "ellipsoids",
+                     "shadow_density",
+                     "shadow_terms",
+                     "texture_rotation" };
         std::vector<std::string> names = key_names(scene_key_table(), "layer");
         for (const char* section : { "cluster", "field" })
             if (type.empty() || type == section)
@@ -168,9 +173,9 @@ namespace {
         // Keys the reader refuses in words of its own for these types.
         std::vector<std::string> also;
         if (type == "ground")
-            also = { "altitude", "shadow_density" };
+            also = { "altitude", "shadow_density", "shadow_terms" };
         else if (type == "plane")
-            also = { "shadow_density" };
+            also = { "shadow_density", "shadow_terms" };
         check_key_names(layer, path, names, accepted, also);
         check_keyframe_names(layer, path);
         auto e = layer.find("ellipsoids");
@@ -493,6 +498,21 @@ namespace {
         obj.finish(scene_key_list("haze"));
     }
 
+    /// `shadow_terms` (SPEC §6.1): `all` (revision 2) or `direct` (revision
+    /// 1), refused in the key table's words.
+    ShadowTerms read_shadow_terms(const Json& v, const std::string& path)
+    {
+        const KeyDesc& key = scene_key("layer", "shadow_terms");
+        if (v.is_string() && v.get<std::string>() == "all")
+            return ShadowTerms::DirectTexture;
+        if (v.is_string() && v.get<std::string>() == "direct")
+            return ShadowTerms::Direct;
+        throw SceneError(path, refusal_text(describe(v),
+                                            { v.is_string() ? "is not a choice"
+                                                            : "is not a word",
+                                              key.expected_text() }));
+    }
+
     /// `texture_rotation`: a number of degrees about Z, or (when `three`) three
     /// angles [x, y, z]; "random" where `random` is allowed.
     glm::dvec3 read_texture_rotation(const Json& v, const std::string& path,
@@ -639,6 +659,14 @@ namespace {
             layer.shadow_density
                 = read_key_number(*v, obj.path_of("shadow_density"),
                                   scene_key("layer", "shadow_density"));
+        }
+        if (const Json* v = obj.get("shadow_terms")) {
+            if (sheet)
+                throw SceneError(obj.path_of("shadow_terms"),
+                                 "only ellipsoids shadow each other; a " + type
+                                     + " layer has no shadow_terms");
+            layer.shadow_terms = read_shadow_terms(*v,
+                                                   obj.path_of("shadow_terms"));
         }
         if (type == "ground") {
             // model.md §10: the plane Z = 0, opaque, seen from above.

@@ -17,6 +17,7 @@
 #include "gardner/keys.h"
 #include "gardner/params.h"
 #include "gardner/quadric.h"
+#include "gardner/shading.h"
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -110,9 +111,13 @@ struct LayerDesc {
     ModelParams params;   ///< the layer's model keys
     /// `shadow_density` (docs/look.md, beyond the paper): the optical depth
     /// per world unit of the sun ray's path through the layer's ellipsoids
-    /// (of the same cluster), which darkens eq. 8's diffuse and specular
-    /// terms by exp(-density·length).  0: off.
+    /// (of the same cluster), whose transmittance exp(-density·length)
+    /// dims eq. 8's sun share (`shadow_terms`).  0: off.
     double shadow_density = 0;
+    /// `shadow_terms` (SPEC §6.1): what the sun's transmittance dims, all
+    /// of eq. 8's sun share (`all`, revision 2, the default) or Id and Is
+    /// only (`direct`, revision 1).
+    ShadowTerms shadow_terms = ShadowTerms::DirectTexture;
     /// `texture_rotation` (docs/look.md, beyond the paper): a number (degrees
     /// about Z) or, for ellipsoid layers, three angles [x, y, z]; for
     /// cluster and field layers also "random": each ellipsoid its own,

@@ -102,6 +102,9 @@ namespace {
             real_key("layer", "shadow_density", kNonNegative, "0",
                      "an optical depth per world unit",
                      "sun-ray optical depth"),
+            choice_key("layer", "shadow_terms", "all", "all, direct",
+                       "what the sun's transmittance dims: all of eq. 8's "
+                       "sun share, or Id and Is only"),
             typed_key("layer", "texture_rotation", T::List, kAny, "0", nullptr,
                       "degrees about Z, [x, y, z], or \"random\""),
 
