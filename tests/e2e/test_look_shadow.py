@@ -29,6 +29,7 @@ chord now the sphere's own too where N·L < 0, and left lit under `direct`
 a value other than the two is refused in the key table's words.
 """
 
+import json
 import os
 import sys
 
@@ -48,7 +49,7 @@ TOP_C, TOP_R = (0.0, 0.0, 250.0), (400.0, 400.0, 80.0)
 SIGMA, AMB = 0.01, 0.2
 
 
-def scene(density, texmix=0.0, terms=None):
+def scene(density, texmix=0.0, terms=None, sampling="surface"):
     layer = {
         "name": "cloud", "type": "ellipsoids",
         "terms": 1, "fx": 1e6, "fy": 1e6, "aa_widen": 0,
@@ -61,6 +62,8 @@ def scene(density, texmix=0.0, terms=None):
         layer["shadow_density"] = density
     if terms is not None:
         layer["shadow_terms"] = terms
+    if sampling is not None:
+        layer["shadow_sampling"] = sampling
     return {
         "camera": {"position": [0, -1000, 125], "heading": 0, "pitch": 0,
                    "orthographic": True, "view_height": 500,
@@ -154,6 +157,61 @@ r, _ = ce.render(t, plane, "plane_terms.exr")
 t.check("shadow_terms on a plane is refused",
         r.rc != 0 and "layers[0].shadow_terms" in r.err
         and "only ellipsoids" in r.err, r)
+
+# shadow_sampling = depth (the default, model.md §10.9): the neighbours'
+# path is averaged over the depth behind the surface.  A point of the
+# sphere whose sun ray misses the flat ellipsoid still has depths behind it
+# whose rays cross it, so it is darker than at the surface, never lighter.
+r, img = ce.render(t, scene(SIGMA, TEX, None, None), "depth.exr", "--type",
+                   "float")
+t.check("renders with shadow_sampling depth (no key)", r.rc == 0, r)
+if img is not None:
+    got = img.channel("cloud.R")
+    at_surface = spec.shade(NdotL, 0, IT, AMB, TEX, 0, sun)
+    t.check("shadow_sampling depth: no point lighter than at the surface",
+            np.all(got[on_sphere] <= at_surface[on_sphere] + 2e-5))
+    t.check("shadow_sampling depth: the depths behind the surface are "
+            "shadowed more (by %.4f at most)"
+            % (at_surface - got)[on_sphere].max(),
+            np.any(got[on_sphere] < at_surface[on_sphere] - 1e-3))
+for value in ("volume", 2):
+    r, _ = ce.render(t, scene(SIGMA, TEX, None, value), "bad_sampling.exr")
+    t.check("shadow_sampling %r is refused, naming the key and the choices"
+            % value, r.rc != 0 and "layers[0].shadow_sampling: " in r.err
+            and "expected one of depth, surface" in r.err, r)
+
+# The default scene's vertical edge (docs/look.md): at 640x360, rows
+# 174-191, the sun ray from the surface starts to clip a neighbour between
+# columns 297 and 298, and its path grows as the square root of the
+# distance from the tangent, so at the surface the shadow steps in one
+# pixel.  At depth it is 16 steps of 1/16 its height.
+def edge_step(sampling):
+    sc = json.loads(ce.composite("--print-default-scene").out)
+    for layer in sc["layers"]:
+        if layer["type"] == "ellipsoids":
+            layer["shadow_sampling"] = sampling
+    sc["camera"]["resolution"] = [640, 360]
+    sc["layers"] = [l for l in sc["layers"] if l["type"] == "ellipsoids"]
+    sc["background"] = {"color": [0, 0, 0, 0]}
+    sc.pop("haze", None)
+    r, img = ce.render(t, sc, "edge_%s.exr" % sampling, "--type", "float")
+    t.check("renders the default scene's cumulus, %s" % sampling, r.rc == 0, r)
+    if img is None:
+        return None
+    R = img.channel("R")[174:192]
+    steps = np.abs(np.diff(R, axis=1)).mean(axis=0)
+    return steps[297], float(np.median(steps[277:318]))
+
+
+for sampling, edge in (("surface", True), ("depth", False)):
+    got = edge_step(sampling)
+    if got is None:
+        continue
+    step, typical = got
+    t.check("shadow_sampling %s: the default scene's cumulus %s at "
+            "columns 297|298 (%.4f against a median %.4f nearby)"
+            % (sampling, "steps" if edge else "does not step", step, typical),
+            (step > 4 * typical) if edge else (step < 2 * typical))
 
 bad = scene(-1)
 r, _ = ce.render(t, bad, "neg.exr")

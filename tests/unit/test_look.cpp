@@ -56,6 +56,42 @@ TEST_CASE("sun_path_length: chords of two ellipsoids, merged where they "
     CHECK_THAT(sun_path_length(dd, 1, P, L), WithinAbs(8.0, 1e-9));
 }
 
+TEST_CASE("sun_transmittance: the neighbours' path averaged over the depth "
+          "behind the surface, the own ellipsoid's taken at it",
+          "[look]")
+{
+    // The eye looks up (+Z) at the bottom P of a unit sphere at the origin
+    // (chord 2); the sun is along +X, where a unit sphere at x = 5 lies.
+    // At depth s the point X = (0, 0, s - 1) sends its sun ray through the
+    // own sphere (not counted) and then through the neighbour along a
+    // chord 2·sqrt(1 - z²); P's own chord is 0 (the ray is tangent).
+    const glm::dvec3 L(1, 0, 0), d(0, 0, 1), P(0, 0, -1);
+    Ellipsoid own = sphere({ 0, 0, 0 }, 1), next = sphere({ 5, 0, 0 }, 1);
+    const Ellipsoid* both[] = { &own, &next };
+    const double sigma      = 0.7;
+    const int K             = 16;
+    double expected         = 0;
+    for (int k = 0; k < K; ++k) {
+        double u = (k + 0.5) / K;
+        double s = -std::log(1 - u * (1 - std::exp(-2 * sigma))) / sigma;
+        double z = s - 1;
+        expected += std::exp(-sigma * 2 * std::sqrt(1 - z * z)) / K;
+    }
+    CHECK_THAT(sun_transmittance(both, 2, own, P, L, d, 2, sigma, K),
+               WithinAbs(expected, 1e-12));
+    // A chord of 0 is the SPEC's S at the surface point.
+    for (glm::dvec3 Q : { glm::dvec3(0, 0, -1), glm::dvec3(-1, 0, 0),
+                          glm::dvec3(0, 0.6, -0.8) })
+        CHECK_THAT(sun_transmittance(both, 2, own, Q, L, d, 0, sigma, K),
+                   WithinAbs(std::exp(-sigma * sun_path_length(both, 2, Q, L)),
+                             1e-12));
+    // Alone, the own ellipsoid's path is the surface point's.
+    glm::dvec3 W(-1, 0, 0);  // the far side: the sun ray crosses the sphere
+    CHECK_THAT(sun_transmittance(both, 1, own, W, L, glm::dvec3(1, 0, 0), 2,
+                                 sigma, K),
+               WithinAbs(std::exp(-2 * sigma), 1e-12));
+}
+
 TEST_CASE("texture_rotation_matrix: the ellipsoid's Z·Y·X convention, "
           "orthonormal, inverted by its transpose",
           "[look]")

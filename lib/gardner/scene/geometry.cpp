@@ -94,6 +94,40 @@ screen_bounds(const Ellipsoid& e, const Camera& camera)
     return r.empty() ? PixelRect {} : r;
 }
 
+namespace {
+
+    /// The part t > 0 of the line P + t·L inside `e`, [lo, hi]; false
+    /// where there is none.  The line's two crossings, Q(P + t·L) = α t² +
+    /// 2β t + γ = 0, wherever P is (Ellipsoid::intersect() wants P outside,
+    /// and a point of a cluster is often inside a neighbour, or on its own
+    /// surface).
+    bool sun_chord(const Ellipsoid& e, const glm::dvec3& P, const glm::dvec3& L,
+                   double& lo, double& hi)
+    {
+        const Quadric& Q = e.quadric();
+        glm::dvec3 AL    = Q.A() * L;
+        double alpha     = glm::dot(L, AL);
+        double beta      = glm::dot(P, AL) + 0.5 * glm::dot(Q.b(), L);
+        double gamma     = Q.eval(P);
+        double disc      = beta * beta - alpha * gamma;
+        if (!(disc > 0 && alpha > 0))
+            return false;
+        double root = std::sqrt(disc);
+        lo          = std::max(0.0, (-beta - root) / alpha);
+        hi          = (-beta + root) / alpha;
+        return hi > lo;
+    }
+
+    /// The length of P + t·L, t > 0, inside `e`.
+    double sun_chord_length(const Ellipsoid& e, const glm::dvec3& P,
+                            const glm::dvec3& L)
+    {
+        double lo = 0, hi = 0;
+        return sun_chord(e, P, L, lo, hi) ? hi - lo : 0.0;
+    }
+
+}  // namespace
+
 double
 sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
                 const glm::dvec3& P, const glm::dvec3& L)
@@ -103,22 +137,8 @@ sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
     thread_local std::vector<std::pair<double, double>> chords;
     chords.clear();
     for (size_t k = 0; k < n; ++k) {
-        // The line's two crossings, Q(P + t·L) = α t² + 2β t + γ = 0,
-        // wherever P is (Ellipsoid::intersect() wants P outside, and a
-        // point of a cluster is often inside a neighbour, or on its own
-        // surface).
-        const Quadric& Q = ellipsoids[k]->quadric();
-        glm::dvec3 AL    = Q.A() * L;
-        double alpha     = glm::dot(L, AL);
-        double beta      = glm::dot(P, AL) + 0.5 * glm::dot(Q.b(), L);
-        double gamma     = Q.eval(P);
-        double disc      = beta * beta - alpha * gamma;
-        if (!(disc > 0 && alpha > 0))
-            continue;
-        double root = std::sqrt(disc);
-        double lo   = std::max(0.0, (-beta - root) / alpha),
-               hi   = (-beta + root) / alpha;
-        if (hi > lo)
+        double lo = 0, hi = 0;
+        if (sun_chord(*ellipsoids[k], P, L, lo, hi))
             chords.emplace_back(lo, hi);
     }
     std::sort(chords.begin(), chords.end());
@@ -130,6 +150,29 @@ sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
         end = hi;
     }
     return length;
+}
+
+double
+sun_transmittance(const Ellipsoid* const* ellipsoids, size_t n,
+                  const Ellipsoid& own, const glm::dvec3& P,
+                  const glm::dvec3& L, const glm::dvec3& d, double chord,
+                  double sigma, int samples)
+{
+    // The depths s_k = -ln(1 - u_k·(1 - e^(-σc)))/σ, u_k = (k + 1/2)/K: the
+    // light the eye receives from behind P comes from depth s with weight
+    // σe^(-σs) (model.md §10.9), here within the eye's chord c through own.
+    const double keep = -std::expm1(-sigma * std::max(0.0, chord));
+    double sum        = 0;
+    for (int k = 0; k < samples; ++k) {
+        double u     = (k + 0.5) / samples;
+        double s     = keep > 0 ? -std::log1p(-u * keep) / sigma : 0.0;
+        glm::dvec3 X = P + s * d;
+        // The union's path outside own: own lies inside the union.
+        double others = sun_path_length(ellipsoids, n, X, L)
+                        - sun_chord_length(own, X, L);
+        sum += std::exp(-sigma * std::max(0.0, others));
+    }
+    return std::exp(-sigma * sun_chord_length(own, P, L)) * sum / samples;
 }
 
 glm::dmat3

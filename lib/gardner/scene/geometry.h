@@ -41,6 +41,23 @@ double
 sun_path_length(const Ellipsoid* const* ellipsoids, size_t n,
                 const glm::dvec3& P, const glm::dvec3& L);
 
+/// `shadow_sampling = depth` (model.md §10.9): the sun's transmittance of
+/// a surface point P of ellipsoid `own` (one of the `n` occluders) seen
+/// along the unit eye direction `d`, the eye's chord through `own` being
+/// `chord` long.  `own`'s path from P is taken at the surface, as the
+/// SPEC's S (Lambert's Id stands for the light's way inside its own
+/// ellipsoid); the other ellipsoids' path, outside `own`, is averaged
+/// over `samples` depths s_k behind P, quantiles of the exponential
+/// distribution of mean 1/`sigma` truncated to [0, chord]:
+///     S = e^(-σ·ℓ_own(P)) · (1/K)·Σ_k e^(-σ·(ℓ(P + s_k·d) - ℓ_own(P + s_k·d))),
+/// ℓ the path inside the union (sun_path_length()).  At chord 0 it is the
+/// SPEC's S = e^(-σ·ℓ(P)).
+double
+sun_transmittance(const Ellipsoid* const* ellipsoids, size_t n,
+                  const Ellipsoid& own, const glm::dvec3& P,
+                  const glm::dvec3& L, const glm::dvec3& d, double chord,
+                  double sigma, int samples);
+
 /// `texture_rotation` (docs/look.md): the rotation of three angles in
 /// degrees about x, y and z, applied as Z·Y·X (x first), as an
 /// ellipsoid's `rotation`.  Texture space is turned by it about a pivot:

@@ -125,10 +125,11 @@ Renderer::add_shadow_groups(const LayerDesc& desc,
         for (size_t e = g0; e < g1; ++e) {
             if (object_of[e] < 0)
                 continue;
-            Object& o        = m_objects[size_t(object_of[e])];
-            o.shadow_density = desc.shadow_density;
-            o.shadow_terms   = desc.shadow_terms;
-            o.shadow_begin   = int(m_occluder_lists.size());
+            Object& o         = m_objects[size_t(object_of[e])];
+            o.shadow_density  = desc.shadow_density;
+            o.shadow_terms    = desc.shadow_terms;
+            o.shadow_at_depth = desc.shadow_at_depth;
+            o.shadow_begin    = int(m_occluder_lists.size());
             for (int j : cand[e - g0])
                 m_occluder_lists.push_back(base + j);
             o.shadow_end = int(m_occluder_lists.size());
@@ -340,6 +341,22 @@ Renderer::find_hits(const Ray& ray, int i, int j, bool cull, int tile,
     });
 }
 
+double
+Renderer::sun_at_depth(const Object& o,
+                       const std::vector<const Ellipsoid*>& occluders,
+                       const Ray& ray, const glm::dvec3& P) const
+{
+    // model.md §10.9: the eye's chord through the ellipsoid bounds the
+    // depths the surface point stands for.
+    double len   = glm::length(ray.d);
+    double chord = 0;
+    if (std::optional<QuadricHit> q = o.ellipsoid.intersect(ray.o, ray.d))
+        chord = (q->s_exit - q->s_entry) * len;
+    return sun_transmittance(occluders.data(), occluders.size(), o.ellipsoid, P,
+                             m_sun_dir, ray.d / len, chord, o.shadow_density,
+                             kShadowDepths);
+}
+
 void
 Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
 {
@@ -375,9 +392,11 @@ Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
             for (int k = o.shadow_begin; k < o.shadow_end; ++k)
                 occ.push_back(
                     &m_occluders[size_t(m_occluder_lists[size_t(k)])]);
-            s.sun = std::exp(
-                -o.shadow_density
-                * sun_path_length(occ.data(), occ.size(), P, m_sun_dir));
+            s.sun = o.shadow_at_depth
+                        ? sun_at_depth(o, occ, ray, P)
+                        : std::exp(-o.shadow_density
+                                   * sun_path_length(occ.data(), occ.size(), P,
+                                                     m_sun_dir));
         }
         if (o.rotated)
             turn_texture(o.tex_rot, o.ellipsoid.center(), P, dPdu, dPdv);

@@ -218,6 +218,7 @@ private:
         /// its surface, m_occluder_lists[shadow_begin, shadow_end).
         double shadow_density    = 0;
         ShadowTerms shadow_terms = ShadowTerms::DirectTexture;
+        bool shadow_at_depth     = true;  ///< shadow_sampling = depth
         int shadow_begin = 0, shadow_end = 0;
     };
     struct Layer {
@@ -313,6 +314,15 @@ private:
     /// texture evaluated in packets, pass by pass over the row's samples.
     void render_row_packets(int j, int x0, int x1, const RenderOptions& options,
                             Scratch& scratch, float* out) const;
+    /// shadow_sampling = depth (model.md §10.9): the sun's transmittance
+    /// of the hit P of `o` on `ray`, sun_transmittance() at kShadowDepths
+    /// depths.
+    double sun_at_depth(const Object& o,
+                        const std::vector<const Ellipsoid*>& occluders,
+                        const Ray& ray, const glm::dvec3& P) const;
+    /// The depths sun_at_depth() averages over: each shadow edge becomes
+    /// this many steps of 1/kShadowDepths of its height.
+    static constexpr int kShadowDepths = 16;
     /// eq. 8 for normal N and view ray d, premultiplied by alpha.
     /// `sun` (shadow_density): the transmittance of the sun's light to
     /// the point, which scales the terms `terms` names (SPEC §6.1; 1: eq. 8

@@ -103,6 +103,7 @@ namespace {
                      "ellipsoids",
                      "shadow_density",
                      "shadow_terms",
+                     "shadow_sampling",
                      "texture_rotation" };
         std::vector<std::string> names = key_names(scene_key_table(), "layer");
         for (const char* section : { "cluster", "field" })
@@ -173,9 +174,10 @@ namespace {
         // Keys the reader refuses in words of its own for these types.
         std::vector<std::string> also;
         if (type == "ground")
-            also = { "altitude", "shadow_density", "shadow_terms" };
+            also = { "altitude", "shadow_density", "shadow_terms",
+                     "shadow_sampling" };
         else if (type == "plane")
-            also = { "shadow_density", "shadow_terms" };
+            also = { "shadow_density", "shadow_terms", "shadow_sampling" };
         check_key_names(layer, path, names, accepted, also);
         check_keyframe_names(layer, path);
         auto e = layer.find("ellipsoids");
@@ -513,6 +515,21 @@ namespace {
                                               key.expected_text() }));
     }
 
+    /// `shadow_sampling` (model.md §10.9): `depth` or `surface`, refused in
+    /// the key table's words; true for `depth`.
+    bool read_shadow_sampling(const Json& v, const std::string& path)
+    {
+        const KeyDesc& key = scene_key("layer", "shadow_sampling");
+        if (v.is_string() && v.get<std::string>() == "depth")
+            return true;
+        if (v.is_string() && v.get<std::string>() == "surface")
+            return false;
+        throw SceneError(path, refusal_text(describe(v),
+                                            { v.is_string() ? "is not a choice"
+                                                            : "is not a word",
+                                              key.expected_text() }));
+    }
+
     /// `texture_rotation`: a number of degrees about Z, or (when `three`) three
     /// angles [x, y, z]; "random" where `random` is allowed.
     glm::dvec3 read_texture_rotation(const Json& v, const std::string& path,
@@ -667,6 +684,14 @@ namespace {
                                      + " layer has no shadow_terms");
             layer.shadow_terms = read_shadow_terms(*v,
                                                    obj.path_of("shadow_terms"));
+        }
+        if (const Json* v = obj.get("shadow_sampling")) {
+            if (sheet)
+                throw SceneError(obj.path_of("shadow_sampling"),
+                                 "only ellipsoids shadow each other; a " + type
+                                     + " layer has no shadow_sampling");
+            layer.shadow_at_depth
+                = read_shadow_sampling(*v, obj.path_of("shadow_sampling"));
         }
         if (type == "ground") {
             // model.md §10: the plane Z = 0, opaque, seen from above.

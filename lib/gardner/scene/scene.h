@@ -118,6 +118,10 @@ struct LayerDesc {
     /// of eq. 8's sun share (`all`, revision 2, the default) or Id and Is
     /// only (`direct`, revision 1).
     ShadowTerms shadow_terms = ShadowTerms::DirectTexture;
+    /// `shadow_sampling` (model.md §10.9): the other ellipsoids' path taken
+    /// from depths behind the surface point (`depth`, the default) or from
+    /// the point itself (`surface`, SPEC §6.1 read literally).
+    bool shadow_at_depth = true;
     /// `texture_rotation` (docs/look.md, beyond the paper): a number (degrees
     /// about Z) or, for ellipsoid layers, three angles [x, y, z]; for
     /// cluster and field layers also "random": each ellipsoid its own,
