@@ -47,6 +47,9 @@ struct CloudPreset {
     double footprint = 0, height = 0;
     int count  = 0;
     bool anvil = false;  ///< cumulonimbus: a flattened top
+    /// Heaped types: the layer's `shadow_density` when it gives none
+    /// (model.md §10.9), per metre.
+    double shadow_density = 0;
 };
 
 /// Every cloud type, in the order the README lists them.

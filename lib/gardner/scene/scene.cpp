@@ -668,6 +668,10 @@ namespace {
                                         !sheet,
                                         type == "cluster" || type == "field",
                                         &layer.random_texture_rotation);
+        // A heaped preset shadows unless the layer says otherwise (model.md
+        // §10.2).
+        if (preset && !sheet)
+            layer.shadow_density = preset->shadow_density;
         if (const Json* v = obj.get("shadow_density")) {
             if (sheet)
                 throw SceneError(obj.path_of("shadow_density"),
