@@ -213,6 +213,31 @@ for sampling, edge in (("surface", True), ("depth", False)):
             % (sampling, "steps" if edge else "does not step", step, typical),
             (step > 4 * typical) if edge else (step < 2 * typical))
 
+# A heaped preset shadows unless the layer says otherwise (model.md §10.2).
+def preset_cluster(**keys):
+    layer = {"name": "c", "preset": "cumulus", "position": [0, 6000]}
+    layer.update(keys)
+    return {"camera": {"position": [0, 0, 1200], "look_at": [0, 6000, 1900],
+                       "vfov": 30, "resolution": [64, 36]},
+            "sun": {"azimuth": 90, "elevation": 20},
+            "background": {"color": [0, 0, 0, 0]}, "layers": [layer]}
+
+
+imgs = {}
+for label, keys in (("no key", {}), ("0.006", {"shadow_density": 0.006}),
+                    ("0", {"shadow_density": 0})):
+    r, img = ce.render(t, preset_cluster(**keys),
+                       "preset_%s.exr" % label.replace(" ", ""), "--type",
+                       "float")
+    t.check("a cumulus preset cluster renders with shadow_density %s" % label,
+            r.rc == 0, r)
+    imgs[label] = None if img is None else img.channel("c.R")
+if all(v is not None for v in imgs.values()):
+    t.check("the cumulus preset's shadow_density is 0.006 by default",
+            np.array_equal(imgs["no key"], imgs["0.006"]))
+    t.check("shadow_density 0 turns a preset's shadows off",
+            np.abs(imgs["no key"] - imgs["0"]).max() > 1e-2)
+
 bad = scene(-1)
 r, _ = ce.render(t, bad, "neg.exr")
 t.check("shadow_density -1 is refused, naming the key",
