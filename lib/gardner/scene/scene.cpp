@@ -97,8 +97,14 @@ namespace {
         if (type == "plane")
             return { "name", "type", "preset", "altitude", "texture_rotation" };
         if (type == "ellipsoids")
-            return { "name",       "type",           "preset",
-                     "ellipsoids", "shadow_density", "texture_rotation" };
+            return { "name",
+                     "type",
+                     "preset",
+                     "ellipsoids",
+                     "shadow_density",
+                     "shadow_terms",
+                     "shadow_sampling",
+                     "texture_rotation" };
         std::vector<std::string> names = key_names(scene_key_table(), "layer");
         for (const char* section : { "cluster", "field" })
             if (type.empty() || type == section)
@@ -168,9 +174,10 @@ namespace {
         // Keys the reader refuses in words of its own for these types.
         std::vector<std::string> also;
         if (type == "ground")
-            also = { "altitude", "shadow_density" };
+            also = { "altitude", "shadow_density", "shadow_terms",
+                     "shadow_sampling" };
         else if (type == "plane")
-            also = { "shadow_density" };
+            also = { "shadow_density", "shadow_terms", "shadow_sampling" };
         check_key_names(layer, path, names, accepted, also);
         check_keyframe_names(layer, path);
         auto e = layer.find("ellipsoids");
@@ -492,6 +499,36 @@ namespace {
         obj.finish(scene_key_list("haze"));
     }
 
+    /// `shadow_terms` (SPEC §6.1): `all` (revision 2) or `direct` (revision
+    /// 1), refused in the key table's words.
+    ShadowTerms read_shadow_terms(const Json& v, const std::string& path)
+    {
+        const KeyDesc& key = scene_key("layer", "shadow_terms");
+        if (v.is_string() && v.get<std::string>() == "all")
+            return ShadowTerms::DirectTexture;
+        if (v.is_string() && v.get<std::string>() == "direct")
+            return ShadowTerms::Direct;
+        throw SceneError(path, refusal_text(describe(v),
+                                            { v.is_string() ? "is not a choice"
+                                                            : "is not a word",
+                                              key.expected_text() }));
+    }
+
+    /// `shadow_sampling` (model.md §10.9): `depth` or `surface`, refused in
+    /// the key table's words; true for `depth`.
+    bool read_shadow_sampling(const Json& v, const std::string& path)
+    {
+        const KeyDesc& key = scene_key("layer", "shadow_sampling");
+        if (v.is_string() && v.get<std::string>() == "depth")
+            return true;
+        if (v.is_string() && v.get<std::string>() == "surface")
+            return false;
+        throw SceneError(path, refusal_text(describe(v),
+                                            { v.is_string() ? "is not a choice"
+                                                            : "is not a word",
+                                              key.expected_text() }));
+    }
+
     /// `texture_rotation`: a number of degrees about Z, or (when `three`) three
     /// angles [x, y, z]; "random" where `random` is allowed.
     glm::dvec3 read_texture_rotation(const Json& v, const std::string& path,
@@ -634,6 +671,10 @@ namespace {
                                         !sheet,
                                         type == "cluster" || type == "field",
                                         &layer.random_texture_rotation);
+        // A heaped preset shadows unless the layer says otherwise (model.md
+        // §10.2).
+        if (preset && !sheet)
+            layer.shadow_density = preset->shadow_density;
         if (const Json* v = obj.get("shadow_density")) {
             if (sheet)
                 throw SceneError(obj.path_of("shadow_density"),
@@ -642,6 +683,22 @@ namespace {
             layer.shadow_density
                 = read_key_number(*v, obj.path_of("shadow_density"),
                                   scene_key("layer", "shadow_density"));
+        }
+        if (const Json* v = obj.get("shadow_terms")) {
+            if (sheet)
+                throw SceneError(obj.path_of("shadow_terms"),
+                                 "only ellipsoids shadow each other; a " + type
+                                     + " layer has no shadow_terms");
+            layer.shadow_terms = read_shadow_terms(*v,
+                                                   obj.path_of("shadow_terms"));
+        }
+        if (const Json* v = obj.get("shadow_sampling")) {
+            if (sheet)
+                throw SceneError(obj.path_of("shadow_sampling"),
+                                 "only ellipsoids shadow each other; a " + type
+                                     + " layer has no shadow_sampling");
+            layer.shadow_at_depth
+                = read_shadow_sampling(*v, obj.path_of("shadow_sampling"));
         }
         if (type == "ground") {
             // model.md §10: the plane Z = 0, opaque, seen from above.

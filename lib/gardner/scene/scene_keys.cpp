@@ -99,9 +99,16 @@ namespace {
                       "a cloud type"),
             real_key("layer", "altitude", kAny, "", nullptr,
                      "plane: A of eq. 1; cluster, field: the cloud base"),
-            real_key("layer", "shadow_density", kNonNegative, "0",
+            real_key("layer", "shadow_density", kNonNegative,
+                     "0; a heaped preset's 0.006",
                      "an optical depth per world unit",
                      "sun-ray optical depth"),
+            choice_key("layer", "shadow_terms", "all", "all, direct",
+                       "what the sun's transmittance dims: all of eq. 8's "
+                       "sun share, or Id and Is only"),
+            choice_key("layer", "shadow_sampling", "depth", "depth, surface",
+                       "where the sun's path starts: over the mean free path "
+                       "behind the surface, or at it"),
             typed_key("layer", "texture_rotation", T::List, kAny, "0", nullptr,
                       "degrees about Z, [x, y, z], or \"random\""),
 
