@@ -158,13 +158,14 @@ t.check("shadow_terms on a plane is refused",
         r.rc != 0 and "layers[0].shadow_terms" in r.err
         and "only ellipsoids" in r.err, r)
 
-# shadow_sampling = depth (the default, model.md §10.9): the neighbours'
-# path is averaged over the depth behind the surface.  A point of the
-# sphere whose sun ray misses the flat ellipsoid still has depths behind it
-# whose rays cross it, so it is darker than at the surface, never lighter.
-r, img = ce.render(t, scene(SIGMA, TEX, None, None), "depth.exr", "--type",
-                   "float")
-t.check("renders with shadow_sampling depth (no key)", r.rc == 0, r)
+# shadow_sampling = depth (beyond the SPEC, the default scene's; model.md
+# §10.9): the neighbours' path is averaged over the depth behind the
+# surface.  A point of the sphere whose sun ray misses the flat ellipsoid
+# still has depths behind it whose rays cross it, so it is darker than at
+# the surface, never lighter.
+r, img = ce.render(t, scene(SIGMA, TEX, None, "depth"), "depth.exr",
+                   "--type", "float")
+t.check("renders with shadow_sampling depth", r.rc == 0, r)
 if img is not None:
     got = img.channel("cloud.R")
     at_surface = spec.shade(NdotL, 0, IT, AMB, TEX, 0, sun)
@@ -174,11 +175,20 @@ if img is not None:
             "shadowed more (by %.4f at most)"
             % (at_surface - got)[on_sphere].max(),
             np.any(got[on_sphere] < at_surface[on_sphere] - 1e-3))
+# Without the key a layer is the SPEC's (§6.1: the path from the sample).
+r1, plain = ce.render(t, scene(SIGMA, TEX, None, None), "no_key.exr",
+                      "--type", "float")
+r2, surface = ce.render(t, scene(SIGMA, TEX, None, "surface"), "surface.exr",
+                        "--type", "float")
+if plain is not None and surface is not None:
+    t.check("no shadow_sampling key is shadow_sampling surface, bit for bit",
+            np.array_equal(plain.channel("cloud.R"),
+                           surface.channel("cloud.R")))
 for value in ("volume", 2):
     r, _ = ce.render(t, scene(SIGMA, TEX, None, value), "bad_sampling.exr")
     t.check("shadow_sampling %r is refused, naming the key and the choices"
             % value, r.rc != 0 and "layers[0].shadow_sampling: " in r.err
-            and "expected one of depth, surface" in r.err, r)
+            and "expected one of surface, depth" in r.err, r)
 
 # The default scene's vertical edge (docs/look.md): at 640x360, rows
 # 174-191, the sun ray from the surface starts to clip a neighbour between

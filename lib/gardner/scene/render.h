@@ -218,7 +218,7 @@ private:
         /// its surface, m_occluder_lists[shadow_begin, shadow_end).
         double shadow_density    = 0;
         ShadowTerms shadow_terms = ShadowTerms::DirectTexture;
-        bool shadow_at_depth     = true;  ///< shadow_sampling = depth
+        bool shadow_at_depth     = false;  ///< shadow_sampling = depth
         int shadow_begin = 0, shadow_end = 0;
     };
     struct Layer {

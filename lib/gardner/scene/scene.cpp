@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <map>
 #include <set>
 
@@ -499,34 +500,27 @@ namespace {
         obj.finish(scene_key_list("haze"));
     }
 
-    /// `shadow_terms` (SPEC §6.1): `all` (revision 2) or `direct` (revision
-    /// 1), refused in the key table's words.
-    ShadowTerms read_shadow_terms(const Json& v, const std::string& path)
+    /// The word of the layer key `name` that `v` is, as its index in
+    /// `words`; anything else refused in the key table's words.
+    size_t read_layer_word(const Json& v, const std::string& path,
+                           const char* name,
+                           std::initializer_list<const char*> words)
     {
-        const KeyDesc& key = scene_key("layer", "shadow_terms");
-        if (v.is_string() && v.get<std::string>() == "all")
-            return ShadowTerms::DirectTexture;
-        if (v.is_string() && v.get<std::string>() == "direct")
-            return ShadowTerms::Direct;
-        throw SceneError(path, refusal_text(describe(v),
-                                            { v.is_string() ? "is not a choice"
-                                                            : "is not a word",
-                                              key.expected_text() }));
-    }
-
-    /// `shadow_sampling` (model.md §10.9): `depth` or `surface`, refused in
-    /// the key table's words; true for `depth`.
-    bool read_shadow_sampling(const Json& v, const std::string& path)
-    {
-        const KeyDesc& key = scene_key("layer", "shadow_sampling");
-        if (v.is_string() && v.get<std::string>() == "depth")
-            return true;
-        if (v.is_string() && v.get<std::string>() == "surface")
-            return false;
-        throw SceneError(path, refusal_text(describe(v),
-                                            { v.is_string() ? "is not a choice"
-                                                            : "is not a word",
-                                              key.expected_text() }));
+        if (v.is_string()) {
+            const std::string word = v.get<std::string>();
+            size_t k               = 0;
+            for (const char* w : words) {
+                if (word == w)
+                    return k;
+                ++k;
+            }
+        }
+        throw SceneError(
+            path,
+            refusal_text(describe(v),
+                         refusal(v.is_string() ? "is not a choice"
+                                               : "is not a word",
+                                 scene_key("layer", name).expected_text())));
     }
 
     /// `texture_rotation`: a number of degrees about Z, or (when `three`) three
@@ -684,21 +678,27 @@ namespace {
                 = read_key_number(*v, obj.path_of("shadow_density"),
                                   scene_key("layer", "shadow_density"));
         }
-        if (const Json* v = obj.get("shadow_terms")) {
+        // shadow_terms (SPEC §6.1): `all` (revision 2) or `direct` (revision
+        // 1); shadow_sampling (model.md §10.9): `surface` or `depth`.
+        for (const char* key : { "shadow_terms", "shadow_sampling" }) {
+            const Json* v = obj.get(key);
+            if (!v)
+                continue;
             if (sheet)
-                throw SceneError(obj.path_of("shadow_terms"),
+                throw SceneError(obj.path_of(key),
                                  "only ellipsoids shadow each other; a " + type
-                                     + " layer has no shadow_terms");
-            layer.shadow_terms = read_shadow_terms(*v,
-                                                   obj.path_of("shadow_terms"));
-        }
-        if (const Json* v = obj.get("shadow_sampling")) {
-            if (sheet)
-                throw SceneError(obj.path_of("shadow_sampling"),
-                                 "only ellipsoids shadow each other; a " + type
-                                     + " layer has no shadow_sampling");
-            layer.shadow_at_depth
-                = read_shadow_sampling(*v, obj.path_of("shadow_sampling"));
+                                     + " layer has no " + key);
+            if (key == std::string_view("shadow_terms"))
+                layer.shadow_terms = read_layer_word(*v, obj.path_of(key), key,
+                                                     { "all", "direct" })
+                                             == 0
+                                         ? ShadowTerms::DirectTexture
+                                         : ShadowTerms::Direct;
+            else
+                layer.shadow_at_depth = read_layer_word(*v, obj.path_of(key),
+                                                        key,
+                                                        { "surface", "depth" })
+                                        == 1;
         }
         if (type == "ground") {
             // model.md §10: the plane Z = 0, opaque, seen from above.

@@ -119,9 +119,9 @@ struct LayerDesc {
     /// only (`direct`, revision 1).
     ShadowTerms shadow_terms = ShadowTerms::DirectTexture;
     /// `shadow_sampling` (model.md §10.9): the other ellipsoids' path taken
-    /// from depths behind the surface point (`depth`, the default) or from
-    /// the point itself (`surface`, SPEC §6.1 read literally).
-    bool shadow_at_depth = true;
+    /// from the point itself (`surface`, SPEC §6.1, the default) or from
+    /// depths behind it (`depth`, beyond the SPEC: the default scene's).
+    bool shadow_at_depth = false;
     /// `texture_rotation` (docs/look.md, beyond the paper): a number (degrees
     /// about Z) or, for ellipsoid layers, three angles [x, y, z]; for
     /// cluster and field layers also "random": each ellipsoid its own,

@@ -106,7 +106,7 @@ namespace {
             choice_key("layer", "shadow_terms", "all", "all, direct",
                        "what the sun's transmittance dims: all of eq. 8's "
                        "sun share, or Id and Is only"),
-            choice_key("layer", "shadow_sampling", "depth", "depth, surface",
+            choice_key("layer", "shadow_sampling", "surface", "surface, depth",
                        "where the sun's path starts: over the mean free path "
                        "behind the surface, or at it"),
             typed_key("layer", "texture_rotation", T::List, kAny, "0", nullptr,
