@@ -55,6 +55,7 @@ set(GARDNER_LIB_SOURCES
     gardner/sky_view.cpp
     gardner/texture.cpp
     gardner/texture_packet.cpp
+    gardner/texture_sidebands.cpp
 )
 # gardner::version() (version.h): CMake's project(VERSION), the one place
 # the version is written.
@@ -70,6 +71,7 @@ add_library(gardner_objects OBJECT ${GARDNER_LIB_SOURCES})
 set_source_files_properties(gardner/camera.cpp gardner/plane_view.cpp
                             gardner/sky_view.cpp gardner/texture.cpp
                             gardner/texture_packet.cpp
+                            gardner/texture_sidebands.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(gardner_objects PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gardner_objects PUBLIC glm::glm)

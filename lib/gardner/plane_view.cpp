@@ -48,6 +48,29 @@ namespace {
         }
     }
 
+    /// One row by `kernel`, its TR then the ramp's expectation over
+    /// N(T, s2) (model.md §5.6, aa_ramp=expect): the kernel's eq. 9 is that
+    /// to 1e-18 where T is 9 s or more from both ends of the ramp, and
+    /// ramp_expectation() is taken elsewhere.
+    void expect_row(const PlaneRowArgs& r, PlaneRowKernel kernel, double T1,
+                    double D, double s2, int w, float* sx, float* sy, float* T,
+                    float* TR, std::ptrdiff_t xstride)
+    {
+        alignas(64) float t[PlaneView::kBlock], tr[PlaneView::kBlock];
+        kernel(r, w, sx, sy, t, tr, 1);
+        const double band = 9 * std::sqrt(s2);
+        for (int k = 0; k < w; ++k) {
+            const double tk = t[k];
+            if (s2 > 0
+                && (std::fabs(tk - T1) < band || std::fabs(tk - T1 - D) < band))
+                tr[k] = float(ramp_expectation(tk, T1, D, s2));
+            if (T)
+                T[k * xstride] = t[k];
+            if (TR)
+                TR[k * xstride] = tr[k];
+        }
+    }
+
 }  // namespace
 
 
@@ -81,8 +104,11 @@ PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
     } else {
         texture.weights(m_footprint, false, m_wx, &m_nx, m_wy, &m_ny);
     }
+    m_sidebands = texture.params().aa_phase == AAPhase::Sidebands
+                  && texture.params().aa != AAMode::None;
+    if (m_sidebands)
+        sideband_weights();
     m_expect = aa_ramp == AARamp::Expect;
-    m_plain  = m_expect || texture.params().aa_phase == AAPhase::Sidebands;
     if (m_expect)
         m_s2 = texture.removed_variance(m_footprint, false);
     if (aa_ramp != AARamp::Widen)
@@ -99,6 +125,75 @@ PlaneView::PlaneView(const GardnerTexture& texture, double T1, double D,
     const double aT1 = std::fabs(m_T1), aD = std::fabs(m_D);
     m_double_ramp = !(aT1 <= 1e30) || (aT1 != 0 && aT1 < 1e-30)
                     || !(aD >= 1e-30 && aD <= 1e30);
+}
+
+
+
+void
+PlaneView::sideband_weights()
+{
+    // model.md §5.2 with a = (Δx, 0, 0), b = (0, Δy, 0): a sideband's weight
+    // depends on the term and n alone, the same at every pixel.
+    const GardnerTexture& tex = m_texture;
+    const TextureParams& prm  = tex.params();
+    const int N = tex.sidebands(), n = int(tex.terms().size());
+    m_sb_stride = 2 * N + 1;
+    m_wsx.assign(size_t(n) * m_sb_stride, 0.0);
+    m_wsy.assign(size_t(n) * m_sb_stride, 0.0);
+    m_nx = m_ny = n;
+    bool x_on = true, y_on = true;
+    for (int i = 0; i < n && (x_on || y_on); ++i) {
+        const double FX = kTwoPi * tex.terms()[i].fx;
+        const double FY = kTwoPi * tex.terms()[i].fy;
+        // One series' weights; false where the series stops (§5.3).
+        auto series = [&](const glm::dvec3& kc, const glm::dvec3& k1,
+                          double* w) {
+            if (prm.aa == AAMode::Truncate
+                && aa_weight(prm.aa, prm.aa_cutoff, kc, m_footprint) == 0)
+                return false;
+            bool any = false;
+            for (int k = -N; k <= N; ++k) {
+                if (std::fabs(tex.Jn()[k]) < kSidebandJ)
+                    continue;
+                w[N + k] = aa_weight(prm.aa, prm.aa_cutoff, kc + double(k) * k1,
+                                     m_footprint);
+                any      = any || w[N + k] != 0;
+            }
+            return any;
+        };
+        double* wx = &m_wsx[size_t(i) * m_sb_stride];
+        double* wy = &m_wsy[size_t(i) * m_sb_stride];
+        if (x_on && !(x_on = series({ FX, 0, 0 }, { 0, FY / 2, 0 }, wx)))
+            m_nx = i;
+        if (y_on && !(y_on = series({ 0, FY, 0 }, { FX / 2, 0, 0 }, wy)))
+            m_ny = i;
+    }
+}
+
+
+
+void
+PlaneView::sideband_phasor(int i, bool y, double theta, double& re,
+                           double& im) const
+{
+    // Σ_n J_n·w_n·e^{inθ} (model.md §5.2): with every w_n 1 it is
+    // e^{iβ sin θ}, eq. 6's cos PX + i sin PX.
+    const int N     = m_texture.sidebands();
+    const double* J = m_texture.Jn();
+    const double* w = &(y ? m_wsy : m_wsx)[size_t(i) * m_sb_stride + N];
+    const double c1 = cos2pi(theta), s1 = sin2pi(theta);
+    double cr = 1, ci = 0;  // e^{inθ}
+    re = J[0] * w[0];
+    im = 0;
+    for (int k = 1; k <= N; ++k) {
+        const double r = cr * c1 - ci * s1;
+        ci             = cr * s1 + ci * c1;
+        cr             = r;
+        // n = k and n = -k: J_-k·w_-k·e^{-ikθ}.
+        const double jp = J[k] * w[k], jm = J[-k] * w[-k];
+        re += (jp + jm) * cr;
+        im += (jp - jm) * ci;
+    }
 }
 
 
@@ -178,7 +273,12 @@ PlaneView::columns(int begin, int end, PlaneColumns& out) const
                 out.sinA[size_t(i) * w + k] = float(sin2pi_reduced(a));
                 out.cosA[size_t(i) * w + k] = float(cos2pi(a));
             }
-            if (i < ny) {
+            if (i < ny && m_sidebands) {
+                double re, im;
+                sideband_phasor(i, true, t.fx * x / 2 + t.phix, re, im);
+                out.sinPY[size_t(i) * w + k] = float(im);
+                out.cosPY[size_t(i) * w + k] = float(re);
+            } else if (i < ny) {
                 double PY = phase * sin2pi(t.fx * x / 2 + t.phix);  // eq. 6
                 out.sinPY[size_t(i) * w + k] = float(std::sin(PY));
                 out.cosPY[size_t(i) * w + k] = float(std::cos(PY));
@@ -213,7 +313,13 @@ PlaneView::rows(int begin, int end, PlaneRows& out) const
         double sy0 = 0;
         for (int i = 0; i < std::max(nx, ny); ++i) {
             const auto& t = terms[i];
-            if (i < nx) {
+            if (i < nx && m_sidebands) {
+                // C·Σ_n J_n·w_n·(cos nθ, sin nθ), θ = FY·y/2 + φy.
+                double re, im;
+                sideband_phasor(i, false, t.fy * y / 2 + t.phiy, re, im);
+                a[i] = float(m_scale * t.C * re);
+                b[i] = float(m_scale * t.C * im);
+            } else if (i < nx) {
                 double PX = phase * sin2pi(t.fy * y / 2 + t.phiy);  // eq. 6
                 if (m_filter) {
                     // wc·C·[g·sin(A + PX) + (1 - g)·J₀·sin A] (texture.h).
@@ -228,7 +334,10 @@ PlaneView::rows(int begin, int end, PlaneRows& out) const
             }
             if (i < ny) {
                 double cy = reduce_cycles(t.fy * y + t.psiy);
-                if (m_filter) {
+                if (m_sidebands) {  // the weights are in the columns'
+                    c[i] = float(m_scale * t.C * sin2pi_reduced(cy));
+                    d[i] = float(m_scale * t.C * cos2pi(cy));
+                } else if (m_filter) {
                     double g = m_gy[i], wc = m_wy[i] * t.C;
                     c[i] = float(m_scale * wc * g * sin2pi_reduced(cy));
                     d[i] = float(m_scale * wc * g * cos2pi(cy));
@@ -252,10 +361,6 @@ PlaneView::render(const PlaneColumns& cols, const PlaneRows& rows, int xbegin,
 {
     if (xend <= xbegin || yend <= ybegin)
         return;
-    if (m_plain) {
-        render_plain(xbegin, xend, ybegin, yend, T, TR, xstride, ystride);
-        return;
-    }
     const PlaneRowKernel row_kernel = row_kernel_of(m_isa);
     PlaneRowArgs r;
     r.sinA  = cols.sinA.data();
@@ -288,8 +393,13 @@ PlaneView::render(const PlaneColumns& cols, const PlaneRows& rows, int xbegin,
             r.sy0 = r.a[4 * kAutoMaxTerms];
             const std::ptrdiff_t at = std::ptrdiff_t(j - ybegin) * ystride
                                       + std::ptrdiff_t(x0 - xbegin) * xstride;
-            row_kernel(r, w, sx, sy, T ? T + at : nullptr,
-                       TR ? TR + at : nullptr, xstride);
+            if (m_expect)
+                expect_row(r, row_kernel, m_T1, m_D, m_s2, w, sx, sy,
+                           T ? T + at : nullptr, TR ? TR + at : nullptr,
+                           xstride);
+            else
+                row_kernel(r, w, sx, sy, T ? T + at : nullptr,
+                           TR ? TR + at : nullptr, xstride);
         }
     }
 }

@@ -63,8 +63,9 @@ public:
     /// `aa_widen` (shading.h, widen_ramp(); 0: eq. 9 as the model has it)
     /// under `aa_ramp=widen`; `aa_ramp=expect` is the ramp's expectation
     /// (ramp_expectation(), model.md §5.5) and ignores `aa_widen`.
-    /// `aa_phase=sidebands` and `aa_ramp=expect` take the plain path at each
-    /// pixel for now.
+    /// Under `aa_phase=sidebands` the sideband sums are separable: per row
+    /// and per column, Σ_n J_n·w_n·(cos nθ, sin nθ) stand where eq. 6's
+    /// cos PX, sin PX (and PY's) were.
     PlaneView(const GardnerTexture& texture, double T1, double D, int width,
               int height, const Window& window, double aa_widen = 0,
               AARamp aa_ramp = AARamp::Widen);
@@ -110,6 +111,11 @@ public:
     const GardnerTexture& texture() const { return m_texture; }
 
 private:
+    /// m_wsx, m_wsy, m_nx and m_ny under aa_phase=sidebands.
+    void sideband_weights();
+    /// Σ_n J_n·w_n·e^{inθ} of term i's x (or y) series at θ (cycles).
+    void sideband_phasor(int i, bool y, double theta, double& re,
+                         double& im) const;
     /// render() by the plain path, pixel by pixel.
     void render_plain(int xbegin, int xend, int ybegin, int yend, float* T,
                       float* TR, std::ptrdiff_t xstride,
@@ -122,8 +128,12 @@ private:
     Footprint m_footprint;
     bool m_filter = false;  ///< aa_phase=filter: m_wx, m_wy are carriers'
     bool m_expect = false;  ///< aa_ramp=expect, with σ² = m_s2 (model.md §5.5)
-    bool m_plain = false;  ///< render() by plain_T() and plain_TR()
-    double m_s2  = 0;
+    bool m_sidebands = false;  ///< aa_phase=sidebands (model.md §5.2)
+    /// Under aa_phase=sidebands, term i's weight of sideband n at
+    /// m_wsx[i·m_sb_stride + N + n] (x series) and m_wsy (y series).
+    std::vector<double> m_wsx, m_wsy;
+    int m_sb_stride            = 0;
+    double m_s2                = 0;
     double m_gx[kAutoMaxTerms] = {}, m_gy[kAutoMaxTerms] = {};
     double m_wx[kAutoMaxTerms], m_wy[kAutoMaxTerms];
     int m_nx = 0, m_ny = 0;

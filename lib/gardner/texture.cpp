@@ -149,6 +149,16 @@ GardnerTexture::Create(const TextureParams& params)
     };
     bessels(params.phase, tex.m_Jn, tex.m_N);
     bessels(params.zphase, tex.m_Jzn, tex.m_Nz);
+    // The last n whose J_n the small-footprint sum must fit (texture_sidebands.cpp).
+    auto significant = [](const double* J) {
+        int Ns = 0;
+        for (int k = 0; k <= kMaxSideband; ++k)
+            if (std::fabs(J[kMaxSideband + k]) >= 1e-6)
+                Ns = k;
+        return Ns;
+    };
+    tex.m_Ns  = significant(tex.m_Jn);
+    tex.m_Nzs = significant(tex.m_Jzn);
     // Each value is in range alone, but their products may not be: the
     // highest term's frequency fx·lacunarity^(n-1) and the amplitudes'
     // sum must stay finite, and K positive.
@@ -426,129 +436,6 @@ GardnerTexture::removed_variance_of(const double* kx, const double* ky) const
     }
     double T02 = m_T0 * m_T0;
     return m_K * m_K * ((T02 + Vy) * Rx + (T02 + Vx) * Ry + Rx * Ry);
-}
-
-
-
-namespace {
-
-    /// One sideband series' modulations (model.md §5.2): the carrier's
-    /// pixel-space frequency (u0, v0), each modulation's step per sideband
-    /// (du, dv), and the phasors e^{iθ} of the carrier and modulations.
-    struct Sidebands {
-        double u0, v0, du1, dv1, du2, dv2;
-        std::complex<double> ec, e1, e2;
-    };
-
-    /// r[N + n] = e0·e^n for n = -N..N, by rotation.
-    void rotations(std::complex<double> e0, std::complex<double> e, int N,
-                   std::complex<double>* r)
-    {
-        r[N] = e0;
-        for (int n = 1; n <= N; ++n) {
-            r[N + n] = r[N + n - 1] * e;
-            r[N - n] = r[N - n + 1] * std::conj(e);
-        }
-    }
-
-    /// Term i's Σ_n Σ_m J_n(β1)·J_m(β2)·w_(n,m)·sin(c + nθ1 + mθ2) (model.md
-    /// §5.2) and its kept power κ = Σ J_n²·J_m²·w² (§5.5); `any` becomes
-    /// whether some weight is not 0.
-    double sideband_sum(const GardnerTexture& tex, const Sidebands& sb, int N2,
-                        const double* J2, double& kappa, bool& any)
-    {
-        const AAMode mode = tex.params().aa;
-        const double q    = tex.params().aa_cutoff;
-        const int N1      = tex.sidebands();
-        const double* J1  = tex.Jn();
-        // e^{i(c + nθ1)} for n = -N1..N1 by rotation, then m likewise.
-        std::complex<double> rot1[2 * kMaxSideband + 1],
-            rot2[2 * kMaxSideband + 1];
-        rotations(sb.ec, sb.e1, N1, rot1);
-        rotations(1.0, sb.e2, N2, rot2);
-        double sum = 0, k2 = 0;
-        for (int m = -N2; m <= N2; ++m) {
-            const double jm = J2[m];
-            if (std::fabs(jm) < kSidebandJ)
-                continue;
-            const std::complex<double> em = rot2[N2 + m];
-            for (int n = -N1; n <= N1; ++n) {
-                const double j = J1[n] * jm;
-                if (std::fabs(j) < kSidebandJ)
-                    continue;
-                double w = weight_of_omega(mode, q,
-                                           sb.u0 + n * sb.du1 + m * sb.du2,
-                                           sb.v0 + n * sb.dv1 + m * sb.dv2);
-                if (w == 0)
-                    continue;
-                any = true;
-                sum += j * w * (rot1[N1 + n] * em).imag();
-                k2 += j * j * w * w;
-            }
-        }
-        kappa = std::min(k2, 1.0);
-        return sum;
-    }
-
-}  // namespace
-
-
-
-double
-GardnerTexture::eval_sidebands(const glm::dvec3& p, bool three_d,
-                               const Footprint& fp, double* removed) const
-{
-    auto phasor = [](double cycles) {
-        return std::complex<double>(cos2pi(cycles), sin2pi(cycles));
-    };
-    // In 2-D there is no second modulation: one sideband m = 0, J = 1.
-    static const double kOne = 1.0;
-    const int N2             = three_d ? m_Nz : 0;
-    const double* J2         = three_d ? Jzn() : &kOne;
-    const Term* t            = m_terms.data();
-    const int n              = int(m_terms.size());
-    double kx[kAutoMaxTerms] = {}, ky[kAutoMaxTerms] = {};
-    double Sx = 0, Sy = 0;
-    bool x_on = true, y_on = true;
-    for (int i = 0; i < n && (x_on || y_on); ++i) {
-        const double FX = kTwoPi * t[i].fx, FY = kTwoPi * t[i].fy;
-        // eq. 7's modulation θ2 = FX·z/2, k2 = (0, 0, FX/2), both series.
-        const glm::dvec3 k2(0.0, 0.0, FX / 2);
-        const std::complex<double> e2 = phasor(t[i].fx * (0.5 * p.z));
-        // Truncate's carrier past its cut-off stops the series (§5.3); every
-        // mode stops at a term whose weights are all 0.
-        auto series = [&](const glm::dvec3& kc, const glm::dvec3& k1, double c,
-                          double th1, double& kappa, bool& on) {
-            Sidebands sb {
-                glm::dot(kc, fp.a), glm::dot(kc, fp.b), glm::dot(k1, fp.a),
-                glm::dot(k1, fp.b), glm::dot(k2, fp.a), glm::dot(k2, fp.b),
-                phasor(c),          phasor(th1),        e2
-            };
-            if (m_params.aa == AAMode::Truncate
-                && weight_of_omega(m_params.aa, m_params.aa_cutoff, sb.u0, sb.v0)
-                       == 0) {
-                on = false;
-                return 0.0;
-            }
-            bool any = false;
-            double v = sideband_sum(*this, sb, N2, J2, kappa, any);
-            on       = any;
-            return v;
-        };
-        if (x_on)  // carrier along x, eq. 6's θ1 = FY·y/2 + φy along y
-            Sx += t[i].C
-                  * series({ FX, 0, 0 }, { 0, FY / 2, 0 },
-                           t[i].fx * p.x + t[i].psix,
-                           t[i].fy * (0.5 * p.y) + t[i].phiy, kx[i], x_on);
-        if (y_on)
-            Sy += t[i].C
-                  * series({ 0, FY, 0 }, { FX / 2, 0, 0 },
-                           t[i].fy * p.y + t[i].psiy,
-                           t[i].fx * (0.5 * p.x) + t[i].phix, ky[i], y_on);
-    }
-    if (removed)
-        *removed = removed_variance_of(kx, ky);
-    return clamp01(m_K * (Sx + m_T0) * (Sy + m_T0));  // eq. 3
 }
 
 

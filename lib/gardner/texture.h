@@ -224,7 +224,8 @@ private:
     /// The same with `aa_phase=filter`'s weights.
     double eval_filtered(const glm::dvec3& p, bool three_d,
                          const FilterWeights& w) const;
-    /// `aa_phase=sidebands`: T and, with `removed`, σ² of model.md §5.5.
+    /// `aa_phase=sidebands`: T and, with `removed`, σ² of model.md §5.5
+    /// (texture_sidebands.cpp).
     double eval_sidebands(const glm::dvec3& p, bool three_d,
                           const Footprint& fp, double* removed) const;
     /// removed_variance() from weights already computed.
@@ -245,6 +246,7 @@ private:
     double m_Jn[2 * kMaxSideband + 1]  = {};
     double m_Jzn[2 * kMaxSideband + 1] = {};
     int m_N = 0, m_Nz = 0;
+    int m_Ns = 0, m_Nzs = 0;  ///< the last n with |J_n| >= 1e-6
 };
 
 }  // namespace gardner

@@ -1,0 +1,341 @@
+// Copyright Contributors to the gardner project.
+// SPDX-License-Identifier: Apache-2.0
+
+/// \file
+/// `aa_phase=sidebands` (model.md §5.2, revision 3) per sample: each term's
+/// Jacobi-Anger sidebands, each weighted by its own wave vector, summed
+/// within §5.2's tolerance by the cheapest of three ways:
+///
+/// * every significant sideband's weight 1 (`truncate`, `fade` below qπ):
+///   eq. 6/7 itself, sin(c + β1 sin θ1 + β2 sin θ2);
+/// * a small footprint (`box`, every significant sideband's |ω| below
+///   kSmallOmega): the weight's Taylor polynomial in (n, m) to degree 4,
+///   whose sums against J_n·e^{inθ} are the derivatives of e^{iβ sin θ}
+///   (moment_phasors()), and the kept power κ from Σ n^k J_n² likewise;
+/// * otherwise the sum itself, over the sidebands below the cutoff only
+///   (an interval of n per m), each weight's sines by rotation along n.
+
+#include "gardner/texture.h"
+
+#include "gardner/util/math.h"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+namespace gardner {
+
+namespace {
+
+    using cplx = std::complex<double>;
+
+    /// Below this |ω| (radians per pixel) of every significant sideband the
+    /// box weight's degree-4 Taylor polynomial is used: sinc(ω/2)'s first
+    /// left-out term ω⁶/322560 is below 1e-5 there.
+    constexpr double kSmallOmega = 1.2;
+
+    /// |J_n| below this counts as insignificant for choosing the way: the
+    /// polynomial's error on those sidebands stays below ~1e-6.
+    constexpr double kSignificantJ = 1e-6;
+
+    /// e^{2πi·t}, t in cycles.
+    inline cplx phasor(double t)
+    {
+        const double r = reduce_cycles(t);
+        return { sin2pi_reduced(reduce_cycles(r + 0.25)), sin2pi_reduced(r) };
+    }
+
+    /// One modulation of a term: its step (du, dv) in pixel-space frequency
+    /// per sideband, θ (cycles), β, J_n at J[n] for |n| <= N, and the last
+    /// significant n.
+    struct Modulation {
+        double du = 0, dv = 0, theta = 0, beta = 0;
+        const double* J = nullptr;
+        int N = 0, Ns = 0;
+    };
+
+    /// A term of one series: carrier (u0, v0) and phase c (cycles), two
+    /// modulations (the second with N = 0, J = {1} in 2-D).
+    struct SeriesTerm {
+        double u0, v0, c;
+        Modulation m1, m2;
+    };
+
+    /// Polynomials in (n, m) of total degree <= 4: p[a][b] is n^a·m^b's.
+    struct Poly {
+        double p[5][5] = {};
+    };
+
+    /// The degree-2 square of u0 + du·n + dv·m.
+    Poly square_linear(double u0, double du, double dv)
+    {
+        Poly s;
+        s.p[0][0] = u0 * u0;
+        s.p[1][0] = 2 * u0 * du;
+        s.p[0][1] = 2 * u0 * dv;
+        s.p[2][0] = du * du;
+        s.p[1][1] = 2 * du * dv;
+        s.p[0][2] = dv * dv;
+        return s;
+    }
+
+    /// The product of two polynomials of degree <= 2.
+    Poly multiply2(const Poly& x, const Poly& y)
+    {
+        Poly r;
+        for (int a = 0; a <= 2; ++a)
+            for (int b = 0; a + b <= 2; ++b)
+                for (int c = 0; c <= 2; ++c)
+                    for (int d = 0; c + d <= 2; ++d)
+                        r.p[a + c][b + d] += x.p[a][b] * y.p[c][d];
+        return r;
+    }
+
+    /// P_k(θ) with Σ_n n^k·J_n(β)·e^{inθ} = P_k·e^{iβ sin θ}, k = 0..4:
+    /// P_(k+1) = f'·P_k - i·P_k', f = β sin θ (the k-th derivative of the
+    /// generating function e^{iβ sin θ} = Σ J_n e^{inθ}, times (-i)^k).
+    void moment_phasors(double beta, const cplx& e, cplx* P)
+    {
+        const double s = e.imag(), c = e.real();
+        const double f1 = beta * c, f2 = -beta * s, f3 = -beta * c,
+                     f4 = beta * s;
+        P[0]            = 1.0;
+        P[1]            = f1;
+        P[2]            = cplx(f1 * f1, -f2);
+        P[3]            = cplx(f1 * f1 * f1 - f3, -3 * f1 * f2);
+        P[4]            = cplx(f1 * f1 * f1 * f1 - 4 * f1 * f3 - 3 * f2 * f2,
+                               -(6 * f1 * f1 * f2 - f4));
+    }
+
+    /// Σ_n n^k·J_n(β)² for k = 0..4: 1, 0, β²/2, 0, 3β⁴/8 + β²/2.
+    void power_moments(double beta, double* mu)
+    {
+        const double b2 = beta * beta;
+        mu[0]           = 1;
+        mu[1]           = 0;
+        mu[2]           = b2 / 2;
+        mu[3]           = 0;
+        mu[4]           = 3 * b2 * b2 / 8 + b2 / 2;
+    }
+
+    /// The small-footprint way: w(n, m) = sinc(u/2)·sinc(v/2) to degree 4,
+    /// 1 - (u² + v²)/24 + (u⁴ + v⁴)/1920 + u²v²/576, and
+    /// w² = 1 - (u² + v²)/12 + (u⁴ + v⁴)/360 + u²v²/144.
+    double small_sum(const SeriesTerm& s, bool three_d, double& kappa)
+    {
+        const Poly U2 = square_linear(s.u0, s.m1.du, s.m2.du);
+        const Poly V2 = square_linear(s.v0, s.m1.dv, s.m2.dv);
+        const Poly U4 = multiply2(U2, U2), V4 = multiply2(V2, V2);
+        const Poly UV = multiply2(U2, V2);
+        Poly W, W2;
+        for (int a = 0; a <= 4; ++a)
+            for (int b = 0; a + b <= 4; ++b) {
+                const double d2 = U2.p[a][b] + V2.p[a][b];
+                const double d4 = U4.p[a][b] + V4.p[a][b];
+                W.p[a][b]       = -d2 / 24 + d4 / 1920 + UV.p[a][b] / 576;
+                W2.p[a][b]      = -d2 / 12 + d4 / 360 + UV.p[a][b] / 144;
+            }
+        W.p[0][0] += 1;
+        W2.p[0][0] += 1;
+        const cplx e1 = phasor(s.m1.theta);
+        cplx P1[5], P2[5]     = { 1.0, 0.0, 0.0, 0.0, 0.0 };
+        double mu1[5], mu2[5] = { 1, 0, 0, 0, 0 };
+        moment_phasors(s.m1.beta, e1, P1);
+        power_moments(s.m1.beta, mu1);
+        double mod  = s.m1.beta * e1.imag();
+        const int B = three_d ? 4 : 0;
+        if (three_d) {
+            const cplx e2 = phasor(s.m2.theta);
+            moment_phasors(s.m2.beta, e2, P2);
+            power_moments(s.m2.beta, mu2);
+            mod += s.m2.beta * e2.imag();
+        }
+        cplx sum  = 0.0;
+        double k2 = 0;
+        for (int a = 0; a <= 4; ++a)
+            for (int b = 0; b <= B && a + b <= 4; ++b) {
+                sum += W.p[a][b] * (P1[a] * P2[b]);
+                k2 += W2.p[a][b] * mu1[a] * mu2[b];
+            }
+        kappa = std::clamp(k2, 0.0, 1.0);
+        // e^{i(c + β1 sin θ1 + β2 sin θ2)}, whose imaginary part is eq. 6/7.
+        return (phasor(s.c + mod / kTwoPi) * sum).imag();
+    }
+
+    /// The n with |a + n·d| < L (d may be 0), widened by one each side and
+    /// clipped to [-N, N]; the caller checks each n exactly.
+    bool band(double a, double d, double L, int N, int& lo, int& hi)
+    {
+        if (d == 0) {
+            lo = -N, hi = N;
+            return std::fabs(a) < L;
+        }
+        double x0 = (-L - a) / d, x1 = (L - a) / d;
+        if (x0 > x1)
+            std::swap(x0, x1);
+        lo = int(std::max(double(-N), std::floor(x0)));
+        hi = int(std::min(double(N), std::ceil(x1)));
+        return lo <= hi;
+    }
+
+    /// sin(x)/x from sin x, with its Taylor limit near 0.
+    inline double sinc_of(double s, double x)
+    {
+        return std::fabs(x) < 1e-4 ? 1.0 - x * x / 6 : s / x;
+    }
+
+    /// Term i's Σ_n Σ_m J_n(β1)·J_m(β2)·w_(n,m)·sin(c + nθ1 + mθ2) (model.md
+    /// §5.2) and its kept power κ = Σ J_n²·J_m²·w² (§5.5); `any` becomes
+    /// whether some significant sideband's weight is not 0.
+    double term_sum(AAMode mode, double q, const SeriesTerm& s, bool three_d,
+                    double& kappa, bool& any)
+    {
+        // Every significant sideband's largest |ω_u|, |ω_v|.
+        const double umax = std::fabs(s.u0) + s.m1.Ns * std::fabs(s.m1.du)
+                            + s.m2.Ns * std::fabs(s.m2.du);
+        const double vmax = std::fabs(s.v0) + s.m1.Ns * std::fabs(s.m1.dv)
+                            + s.m2.Ns * std::fabs(s.m2.dv);
+        if (mode == AAMode::Box
+            && umax * umax + vmax * vmax <= kSmallOmega * kSmallOmega
+            && std::max(umax, vmax) < kTwoPi * q) {
+            any = true;
+            return small_sum(s, three_d, kappa);
+        }
+        if (mode != AAMode::Box && std::max(umax, vmax) <= q * kPi) {
+            // Every weight 1: eq. 6/7 itself.
+            any        = true;
+            kappa      = 1;
+            double mod = s.m1.beta * sin2pi(s.m1.theta);
+            if (three_d)
+                mod += s.m2.beta * sin2pi(s.m2.theta);
+            return sin2pi(s.c + mod / kTwoPi);
+        }
+        // The sum itself, over the sidebands with ρ below the mode's cutoff.
+        const double cut = mode == AAMode::Truncate
+                               ? q * kPi
+                               : (mode == AAMode::Fade ? 2 * q * kPi
+                                                       : kTwoPi * q);
+        const double c   = reduce_cycles(s.c);
+        const double t1  = reduce_cycles(s.m1.theta);
+        const double t2  = reduce_cycles(s.m2.theta);
+        const cplx e1    = phasor(t1);
+        // Half the step of ω per sideband, in cycles, for the box's sines.
+        const double hu = s.m1.du / (2 * kTwoPi), hv = s.m1.dv / (2 * kTwoPi);
+        const cplx eu = phasor(hu), ev = phasor(hv);
+        double sum = 0, k2 = 0;
+        const int N1 = s.m1.N, N2 = s.m2.N;
+        for (int m = -N2; m <= N2; ++m) {
+            const double jm = s.m2.J[m];
+            if (std::fabs(jm) < kSidebandJ)
+                continue;
+            const double U = s.u0 + m * s.m2.du, V = s.v0 + m * s.m2.dv;
+            int lo_u, hi_u, lo_v, hi_v;
+            if (!band(U, s.m1.du, cut, N1, lo_u, hi_u)
+                || !band(V, s.m1.dv, cut, N1, lo_v, hi_v))
+                continue;
+            const int lo = std::max(lo_u, lo_v), hi = std::min(hi_u, hi_v);
+            if (lo > hi)
+                continue;
+            // At n = lo: the sideband's phasor, and e^{iu/2}, e^{iv/2}.
+            cplx ph = phasor(c + lo * t1 + m * t2);
+            cplx pu = phasor((U + lo * s.m1.du) / (2 * kTwoPi));
+            cplx pv = phasor((V + lo * s.m1.dv) / (2 * kTwoPi));
+            for (int n = lo; n <= hi; ++n, ph *= e1, pu *= eu, pv *= ev) {
+                const double j = s.m1.J[n] * jm;
+                if (std::fabs(j) < kSidebandJ)
+                    continue;
+                const double u = U + n * s.m1.du, v = V + n * s.m1.dv;
+                const double rho = std::max(std::fabs(u), std::fabs(v));
+                double w;
+                if (mode == AAMode::Box)
+                    w = rho < cut ? sinc_of(pu.imag(), u / 2)
+                                        * sinc_of(pv.imag(), v / 2)
+                                  : 0.0;
+                else if (mode == AAMode::Fade)
+                    w = 1.0 - smoothstep(q * kPi, 2 * q * kPi, rho);
+                else
+                    w = rho <= cut ? 1.0 : 0.0;
+                if (w == 0)
+                    continue;
+                any = true;
+                sum += j * w * ph.imag();
+                k2 += j * j * w * w;
+            }
+        }
+        kappa = std::min(k2, 1.0);
+        return sum;
+    }
+
+}  // namespace
+
+
+
+double
+GardnerTexture::eval_sidebands(const glm::dvec3& p, bool three_d,
+                               const Footprint& fp, double* removed) const
+{
+    // In 2-D there is no second modulation: one sideband m = 0, J = 1.
+    static const double kOne = 1.0;
+    const Term* t            = m_terms.data();
+    const int n              = int(m_terms.size());
+    double kx[kAutoMaxTerms] = {}, ky[kAutoMaxTerms] = {};
+    double Sx = 0, Sy = 0;
+    bool x_on = true, y_on = true;
+    const double phase = m_params.phase, zphase = m_params.zphase;
+    for (int i = 0; i < n && (x_on || y_on); ++i) {
+        const double FX = kTwoPi * t[i].fx, FY = kTwoPi * t[i].fy;
+        // eq. 7's modulation θ2 = FX·z/2, k2 = (0, 0, FX/2), both series.
+        Modulation m2;
+        m2.J = &kOne;
+        if (three_d) {
+            m2.du    = (FX / 2) * fp.a.z;
+            m2.dv    = (FX / 2) * fp.b.z;
+            m2.theta = t[i].fx * (0.5 * p.z);
+            m2.beta  = zphase;
+            m2.J     = Jzn();
+            m2.N     = m_Nz;
+            m2.Ns    = m_Nzs;
+        }
+        // Truncate's carrier past its cut-off stops the series (§5.3); every
+        // mode stops at a term whose weights are all 0.
+        auto series = [&](double u0, double v0, double c, double du, double dv,
+                          double th, double& kappa, bool& on) {
+            if (m_params.aa == AAMode::Truncate
+                && std::max(std::fabs(u0), std::fabs(v0))
+                       > m_params.aa_cutoff * kPi) {
+                on = false;
+                return 0.0;
+            }
+            SeriesTerm s { u0, v0, c, Modulation(), m2 };
+            s.m1.du    = du;
+            s.m1.dv    = dv;
+            s.m1.theta = th;
+            s.m1.beta  = phase;
+            s.m1.J     = Jn();
+            s.m1.N     = m_N;
+            s.m1.Ns    = m_Ns;
+            bool any   = false;
+            double v   = term_sum(m_params.aa, m_params.aa_cutoff, s, three_d,
+                                  kappa, any);
+            on         = any;
+            return v;
+        };
+        if (x_on)  // carrier (FX, 0, 0), eq. 6's θ1 = FY·y/2 + φy along y
+            Sx += t[i].C
+                  * series(FX * fp.a.x, FX * fp.b.x, t[i].fx * p.x + t[i].psix,
+                           (FY / 2) * fp.a.y, (FY / 2) * fp.b.y,
+                           t[i].fy * (0.5 * p.y) + t[i].phiy, kx[i], x_on);
+        if (y_on)
+            Sy += t[i].C
+                  * series(FY * fp.a.y, FY * fp.b.y, t[i].fy * p.y + t[i].psiy,
+                           (FX / 2) * fp.a.x, (FX / 2) * fp.b.x,
+                           t[i].fx * (0.5 * p.x) + t[i].phix, ky[i], y_on);
+    }
+    if (removed)
+        *removed = removed_variance_of(kx, ky);
+    return clamp01(m_K * (Sx + m_T0) * (Sy + m_T0));  // eq. 3
+}
+
+}  // namespace gardner
