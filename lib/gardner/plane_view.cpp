@@ -181,7 +181,10 @@ PlaneView::sideband_phasor(int i, bool y, double theta, double& re,
     const int N     = m_texture.sidebands();
     const double* J = m_texture.Jn();
     const double* w = &(y ? m_wsy : m_wsx)[size_t(i) * m_sb_stride + N];
-    const double c1 = cos2pi(theta), s1 = sin2pi(theta);
+    // Past |θ| = 2⁵¹ cycles no fraction is left (reduce_cycles()): θ = 0.
+    double r0       = reduce_cycles(theta);
+    r0              = std::fabs(r0) <= 0.5 ? r0 : 0.0;
+    const double c1 = cos2pi(r0), s1 = sin2pi_reduced(r0);
     double cr = 1, ci = 0;  // e^{inθ}
     re = J[0] * w[0];
     im = 0;

@@ -40,10 +40,13 @@ namespace {
     /// polynomial's error on those sidebands stays below ~1e-6.
     constexpr double kSignificantJ = 1e-6;
 
-    /// e^{2πi·t}, t in cycles.
+    /// e^{2πi·t}, t in cycles.  Past |t| = 2⁵¹ a double holds no fraction
+    /// of a cycle and reduce_cycles() none either: the angle is then 0, so
+    /// that the rotations below stay on the unit circle.
     inline cplx phasor(double t)
     {
-        const double r = reduce_cycles(t);
+        double r = reduce_cycles(t);
+        r        = std::fabs(r) <= 0.5 ? r : 0.0;
         return { sin2pi_reduced(reduce_cycles(r + 0.25)), sin2pi_reduced(r) };
     }
 
@@ -192,11 +195,14 @@ namespace {
     double term_sum(AAMode mode, double q, const SeriesTerm& s, bool three_d,
                     double& kappa, bool& any)
     {
-        // Every significant sideband's largest |ω_u|, |ω_v|.
-        const double umax = std::fabs(s.u0) + s.m1.Ns * std::fabs(s.m1.du)
-                            + s.m2.Ns * std::fabs(s.m2.du);
-        const double vmax = std::fabs(s.v0) + s.m1.Ns * std::fabs(s.m1.dv)
-                            + s.m2.Ns * std::fabs(s.m2.dv);
+        // Every significant sideband's largest |ω_u|, |ω_v|, and at least
+        // the first's: the polynomial's coefficients must stay finite.
+        const int N1s     = std::max(s.m1.Ns, 1);
+        const int N2s     = three_d ? std::max(s.m2.Ns, 1) : 0;
+        const double umax = std::fabs(s.u0) + N1s * std::fabs(s.m1.du)
+                            + N2s * std::fabs(s.m2.du);
+        const double vmax = std::fabs(s.v0) + N1s * std::fabs(s.m1.dv)
+                            + N2s * std::fabs(s.m2.dv);
         if (mode == AAMode::Box
             && umax * umax + vmax * vmax <= kSmallOmega * kSmallOmega
             && std::max(umax, vmax) < kTwoPi * q) {

@@ -7,6 +7,7 @@
 // rule), on random samples with rotated and sheared parallelograms, 2-D
 // and 3-D; and `aa_ramp=expect` against a numerical integral of the ramp.
 
+#include "gardner/plane_view.h"
 #include "gardner/shading.h"
 #include "gardner/texture.h"
 
@@ -291,32 +292,125 @@ TEST_CASE("Sidebands: the packet path equals the per-sample path",
           "[sidebands]")
 {
     TestRng rng(12);
-    for (bool three_d : { false, true })
-        for (int k = 0; k < 4; ++k) {
-            GardnerTexture tex = make(sideband_params(rng, AAMode::Box, k));
-            std::vector<glm::dvec3> P;
-            std::vector<Footprint> fp;
-            for (int j = 0; j < 37; ++j) {
-                P.emplace_back(rng.uniform(-50, 50), rng.uniform(-50, 50),
-                               three_d ? rng.uniform(-50, 50) : 0.0);
-                fp.push_back(parallelogram(rng, three_d));
-            }
-            for (PacketIsa isa : { PacketIsa::SSE2, PacketIsa::AVX2,
-                                   PacketIsa::AVX512, PacketIsa::Best }) {
-                std::vector<double> T(P.size()), R(P.size());
-                tex.eval_packet(isa, three_d, P.data(), fp.data(),
-                                int(P.size()), T.data(), R.data());
-                for (size_t j = 0; j < P.size(); ++j) {
-                    double s2 = 0;
-                    double t  = three_d ? tex.eval3d(P[j], fp[j], &s2)
+    for (AAMode mode :
+         { AAMode::Box, AAMode::Fade, AAMode::Truncate, AAMode::None })
+        for (bool three_d : { false, true })
+            for (int k = 0; k < 4; ++k) {
+                GardnerTexture tex = make(sideband_params(rng, mode, k));
+                std::vector<glm::dvec3> P;
+                std::vector<Footprint> fp;
+                for (int j = 0; j < 37; ++j) {
+                    P.emplace_back(rng.uniform(-50, 50), rng.uniform(-50, 50),
+                                   three_d ? rng.uniform(-50, 50) : 0.0);
+                    fp.push_back(parallelogram(rng, three_d));
+                }
+                for (PacketIsa isa : { PacketIsa::SSE2, PacketIsa::AVX2,
+                                       PacketIsa::AVX512, PacketIsa::Best }) {
+                    std::vector<double> T(P.size()), R(P.size());
+                    tex.eval_packet(isa, three_d, P.data(), fp.data(),
+                                    int(P.size()), T.data(), R.data());
+                    for (size_t j = 0; j < P.size(); ++j) {
+                        double s2 = 0;
+                        double t  = three_d
+                                        ? tex.eval3d(P[j], fp[j], &s2)
                                         : tex.eval2d(P[j].x, P[j].y, fp[j], &s2);
-                    CAPTURE(three_d, k, j, packet_isa_name(isa));
-                    CHECK(std::fabs(T[j] - t)
-                          <= 1e-5);  // revision 3: evaluators agree to 1e-5
-                    CHECK(std::fabs(R[j] - s2) <= 1e-5);
+                        CAPTURE(aa_mode_name(mode), three_d, k, j,
+                                packet_isa_name(isa));
+                        CHECK(std::fabs(
+                                  T[j]
+                                  - double(
+                                      reference(tex, P[j], fp[j], three_d).T))
+                              <= 2e-4);
+                        CHECK(std::fabs(T[j] - t)
+                              <= 1e-5);  // revision 3: evaluators agree to 1e-5
+                        CHECK(std::fabs(R[j] - s2) <= 1e-5);
+                    }
                 }
             }
-        }
+}
+
+
+
+TEST_CASE("Sidebands: each way of summing a term is within 2e-4 of the "
+          "exact sum",
+          "[sidebands]")
+{
+    // texture_sidebands.cpp's three ways, each by the footprints that take
+    // it: tiny (every weight 1 under truncate and fade, the polynomial under
+    // box), about a pixel per finest period (the sum below the cutoff) and
+    // long and thin (most sidebands past the cutoff).
+    TestRng rng(31);
+    double worst = 0;
+    for (AAMode mode : { AAMode::Box, AAMode::Fade, AAMode::Truncate })
+        for (bool three_d : { false, true })
+            for (double len : { 1e-4, 3e-3, 0.03, 0.3 }) {
+                GardnerTexture tex = make(sideband_params(rng, mode, 1));
+                for (int j = 0; j < 25; ++j) {
+                    glm::dvec3 P(rng.uniform(-50, 50), rng.uniform(-50, 50),
+                                 three_d ? rng.uniform(-50, 50) : 0.0);
+                    glm::dvec3 a
+                        = len
+                          * glm::dvec3(rng.uniform(-1, 1), rng.uniform(-1, 1),
+                                       three_d ? rng.uniform(-1, 1) : 0.0);
+                    glm::dvec3 b
+                        = (j % 2 ? 10 * len : len)
+                          * glm::dvec3(rng.uniform(-1, 1), rng.uniform(-1, 1),
+                                       three_d ? rng.uniform(-1, 1) : 0.0);
+                    Footprint fp = footprint_from_derivatives(a, b);
+                    double s2    = 0;
+                    double T     = three_d ? tex.eval3d(P, fp, &s2)
+                                           : tex.eval2d(P.x, P.y, fp, &s2);
+                    Reference r  = reference(tex, P, fp, three_d);
+                    CAPTURE(aa_mode_name(mode), three_d, len, j);
+                    CHECK(std::fabs(T - double(r.T)) <= 2e-4);
+                    CHECK(std::fabs(s2 - double(r.sigma2)) <= 2e-4);
+                    worst = std::max(worst, std::fabs(T - double(r.T)));
+                }
+            }
+    INFO("largest |dT| " << worst);
+    CHECK(worst <= 2e-4);
+}
+
+
+
+TEST_CASE("Sidebands: the plane view's bulk path matches the exact sum and "
+          "the per-sample path",
+          "[sidebands]")
+{
+    // model.md §5.7: the bulk path's separable sums against the
+    // long-double reference (2e-4) and eval2d() (1e-5), T and TR, every
+    // mode and ramp, footprints from far below to above a base period.
+    TestRng rng(44);
+    for (AAMode mode :
+         { AAMode::Box, AAMode::Fade, AAMode::Truncate, AAMode::None })
+        for (AARamp ramp : { AARamp::Expect, AARamp::Widen, AARamp::None })
+            for (int k = 0; k < 3; ++k) {
+                GardnerTexture tex = make(sideband_params(rng, mode, k));
+                const int W = 37, H = 11;
+                const double span = std::exp(rng.uniform(-1, 4));
+                const Window win { rng.uniform(-9, 9), rng.uniform(-9, 9),
+                                   rng.uniform(-9, 9) + span,
+                                   rng.uniform(-9, 9) + span * 0.4 };
+                PlaneView view(tex, 0.3, 0.25, W, H, win, 12, ramp);
+                std::vector<float> T(W * H), TR(W * H);
+                view.render(0, W, 0, H, T.data(), TR.data(), 1, W);
+                for (int j = 0; j < H; ++j)
+                    for (int i = 0; i < W; i += 3) {
+                        glm::dvec3 P(view.x_center(i), view.y_center(j), 0.0);
+                        CAPTURE(aa_mode_name(mode), aa_ramp_name(ramp), k, i, j,
+                                span);
+                        CHECK(std::fabs(
+                                  T[j * W + i]
+                                  - double(
+                                      reference(tex, P, view.footprint(), false)
+                                          .T))
+                              <= 2e-4);
+                        CHECK(std::fabs(T[j * W + i] - view.plain_T(i, j))
+                              <= 1e-5);
+                        CHECK(std::fabs(TR[j * W + i] - view.plain_TR(i, j))
+                              <= 1e-5);
+                    }
+            }
 }
 
 

@@ -3,6 +3,7 @@
 
 #include "command_line.h"
 
+
 #include "gardner/version.h"
 
 #include <OpenImageIO/argparse.h>
@@ -56,6 +57,12 @@ namespace {
         if (!o.terms.empty())
             if (Status t = set_param(o.params, "terms", o.terms); !t.ok())
                 return "--terms: " + t.message();
+        o.keys = ap["keys"].get();
+        if (Status k = split_key_values(o.keys, o.key_values); !k.ok())
+            return "--keys: " + k.message();
+        for (const KeyValue& kv : o.key_values)
+            if (Status k = set_param(o.params, kv.key, kv.value); !k.ok())
+                return "--keys: " + k.message();
         o.scene       = ap["scene"].get();
         o.scene_given = o.scene != default_scene();
         return {};
@@ -70,7 +77,7 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
     ap.intro("gardner-bench -- the plane view's speed against the paths a "
              "user would otherwise take, measured in the same run")
         .usage("gardner-bench [--res WxH] [--terms N] [--repeat N] "
-               "[--isa NAME] [--scene FILE]")
+               "[--isa NAME] [--keys K=V:...] [--scene FILE]")
         .epilog("\nExamples:\n"
                 "  A quick run: a small grid, each case once (with no "
                 "options,\n"
@@ -92,6 +99,10 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
         .help("the bulk and packet cases' instruction set: "
               "sse2, avx2 or avx512f (default: the best "
               "this CPU runs)");
+    ap.arg("--keys %s:K=V:...")
+        .help("model keys (as in a gardner: name) for every case, the "
+              "scene's layers too: aa_phase=filter:aa_ramp=widen times "
+              "revision 2 of model.md §5");
     ap.arg("--scene %s:FILE")
         .help("the compositor cases' scene, rendered at "
               "--res (default bench500.json, installed in "

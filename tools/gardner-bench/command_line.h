@@ -9,10 +9,12 @@
 /// message.
 
 #include "common/program.h"
+#include "gardner/key_values.h"
 #include "gardner/params.h"
 #include "gardner/texture.h"
 
 #include <string>
+#include <vector>
 
 namespace gardner::bench {
 
@@ -21,9 +23,11 @@ using tools::ParseStatus;
 /// What the command line asks for, with the defaults of --help.
 struct Options {
     int width = 2048, height = 1024;  ///< --res: the pixel grid
-    std::string terms;   ///< --terms as given; empty: the model's default
-    ModelParams params;  ///< the model, with --terms
-    int repeat    = 3;   ///< runs of each case; the fastest is reported
+    std::string terms;  ///< --terms as given; empty: the model's default
+    std::string keys;   ///< --keys as given
+    std::vector<KeyValue> key_values;  ///< --keys, split
+    ModelParams params;                ///< the model, with --terms and --keys
+    int repeat    = 3;  ///< runs of each case; the fastest is reported
     PacketIsa isa = PacketIsa::Best;  ///< --isa
     std::string scene;                ///< --scene, or the default below
     bool scene_given = false;         ///< false: `scene` is the source tree's

@@ -15,6 +15,7 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <chrono>
@@ -80,6 +81,15 @@ namespace {
             return {};
         gs::Scene scene;
         Status why = gs::load_scene_file(o.scene, scene);
+        // --keys on every layer and ellipsoid, as if each had them last.
+        for (const KeyValue& kv : o.key_values)
+            for (gs::LayerDesc& layer : scene.layers) {
+                if (why.ok())
+                    why = set_param(layer.params, kv.key, kv.value);
+                for (gs::EllipsoidDesc& e : layer.ellipsoids)
+                    if (why.ok())
+                        why = set_param(e.params, kv.key, kv.value);
+            }
         if (why.ok()) {
             scene.camera.width  = o.width;
             scene.camera.height = o.height;
@@ -201,7 +211,7 @@ namespace {
         const ModelParams& p = b.o.params;
         SkyView sky(tex, p.translucency.t1, p.translucency.d, *camera,
                     c.altitude, p.shading, glm::dvec3(0, 0, 1),
-                    p.translucency.aa_widen);
+                    p.translucency.aa_widen, p.translucency.aa_ramp);
         for (bool plain : { false, true }) {
             double t = best_seconds(b.o.repeat, [&] {
                 auto render = plain ? &SkyView::render_plain : &SkyView::render;
@@ -329,8 +339,9 @@ run(const Options& o, std::FILE* out)
     if (!tex)
         return Status::usage(tex.status().message());
     Window window { 0, 0, double(o.width) / o.height, 1 };
-    PlaneView view(*tex, o.params.translucency.t1, o.params.translucency.d,
-                   o.width, o.height, window);
+    const TranslucencyParams& tr = o.params.translucency;
+    PlaneView view(*tex, tr.t1, tr.d, o.width, o.height, window, tr.aa_widen,
+                   tr.aa_ramp);
 
     Bench b { o, out, std::vector<float>(size_t(o.width) * o.height * 2) };
     std::fprintf(out, "gardner-bench: %dx%d pixels, terms=%s, best of %d\n",
