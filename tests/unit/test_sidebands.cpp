@@ -377,7 +377,7 @@ TEST_CASE("Sidebands: the plane view's bulk path matches the exact sum and "
           "the per-sample path",
           "[sidebands]")
 {
-    // model.md §5.7: the bulk path's separable sums against the
+    // model.md §5.6 (SPEC 5.7): the bulk path's separable sums against the
     // long-double reference (2e-4) and eval2d() (1e-5), T and TR, every
     // mode and ramp, footprints from far below to above a base period.
     TestRng rng(44);
