@@ -35,7 +35,7 @@ for setup in ("sky", "sky_rotated", "ellipsoids"):
         continue
 
     out = t.path("aa-" + setup)
-    r = aa_e2e.run_tool(["--scenes", setup, "--res", "%dx%d" % (W, H),
+    r = aa_e2e.run_tool(["--setups", setup, "--res", "%dx%d" % (W, H),
                          "--ref", "4", "--frames", "0",
                          "--no-texture-system", "--no-revision-1",
                          "--time", "0", "-q", "--out", out])

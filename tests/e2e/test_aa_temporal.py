@@ -38,7 +38,7 @@ import aa_table  # noqa: E402
 
 t = e2e.Test("aa_temporal")
 
-ARGS = ["-q", "--scenes", "sky,sky_rotated,ellipsoids", "--res", "48x32",
+ARGS = ["-q", "--setups", "sky,sky_rotated,ellipsoids", "--res", "48x32",
         "--ref", "4", "--frames", "8", "--frame-res", "96x64", "--frame-ref",
         "8", "--time", "0.002", "step=0.01"]
 SCENES = ("sky", "sky_rotated", "ellipsoids")

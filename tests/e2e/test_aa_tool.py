@@ -185,7 +185,7 @@ t.check("... and the same table, but for the timings",
 # The tool's evaluators against the library's
 # --------------------------------------------------------------------------
 out3 = t.path("run3")
-r3 = run_tool(SMALL + ["--scenes", "sky,ellipsoids", "--no-texture-system",
+r3 = run_tool(SMALL + ["--setups", "sky,ellipsoids", "--no-texture-system",
                        "--out", out3, "aa_cutoff=1e9", "seed=5"])
 t.check("a run with aa_cutoff=1e9 succeeds", r3.rc == 0, r3)
 for scene in ("sky", "ellipsoids"):
@@ -203,7 +203,7 @@ for scene in ("sky", "ellipsoids"):
 # up to the sidebands it leaves out past |n| = 8 (J_9(pi/2) = 2e-7 for the
 # sky's phase; J_9(pi) = 1.3e-4 for eq. 7's zphase, whence 2e-5 there).
 out4 = t.path("run4")
-r4 = run_tool(SMALL + ["--scenes", "sky,ellipsoids", "--no-texture-system",
+r4 = run_tool(SMALL + ["--setups", "sky,ellipsoids", "--no-texture-system",
                        "--no-revision-1", "--no-erf", "--sidebands",
                        "--frames", "0", "--out", out4, "fx=1e-5", "fy=1e-5",
                        "seed=5"])
@@ -225,7 +225,7 @@ for scene, tol in (("sky", 1e-6), ("ellipsoids", 2e-5)):
 # --------------------------------------------------------------------------
 # --help and --version
 # --------------------------------------------------------------------------
-OPTIONS = ["--scenes", "--res", "--zoom-res", "--zoom-frames", "--ref",
+OPTIONS = ["--setups", "--res", "--zoom-res", "--zoom-frames", "--ref",
            "--frames", "--frame-res", "--frame-ref", "--no-revision-1",
            "--no-erf", "--sidebands", "--no-texture-system", "--bake-max",
            "--time", "--threads", "--out", "--quiet", "-q", "-h", "--help",
@@ -248,7 +248,7 @@ before = snapshot(out1)
 BAD = [
     (["--res", "0x5"], "option '--res'", "expected WxH"),
     (["--ref", "6"], "option '--ref'", "a multiple of 4"),
-    (["--scenes", "sky,moon"], "option '--scenes'",
+    (["--setups", "sky,moon"], "option '--setups'",
      "sky, sky_rotated, zoom, ellipsoids"),
     (["--bogus"], "unknown option '--bogus'", ""),
     (["--out"], "--out needs a value", ""),

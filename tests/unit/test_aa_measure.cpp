@@ -28,9 +28,8 @@ std::vector<std::complex<float>>
 transform(const std::vector<float>& x, int W, int H, int threads = 0)
 {
     std::vector<std::complex<float>> X;
-    std::string error;
-    REQUIRE(dft2d(x, W, H, X, threads, &error));
-    CHECK(error.empty());
+    gardner::Status s = dft2d(x, W, H, X, threads);
+    REQUIRE(s.ok());
     REQUIRE(X.size() == x.size());
     return X;
 }
@@ -40,7 +39,7 @@ Options
 small_options(int threads)
 {
     Options o;
-    o.scenes         = { "sky", "zoom" };
+    o.setups         = { "sky", "zoom" };
     o.width          = 32;
     o.height         = 24;
     o.zoom_width     = 16;
@@ -60,13 +59,13 @@ small_options(int threads)
 }
 
 const ChannelStats&
-stats_of(const Results& r, const std::string& scene, const std::string& mode,
+stats_of(const Results& r, const std::string& name, const std::string& mode,
          int channel)
 {
     for (const Row& row : r.rows)
-        if (row.scene == scene && row.mode == mode)
+        if (row.setup == name && row.mode == mode)
             return row.stats[channel];
-    FAIL("no row " << scene << " " << mode);
+    FAIL("no row " << name << " " << mode);
     return r.rows[0].stats[0];
 }
 
@@ -149,20 +148,19 @@ TEST_CASE("aa dft2d: the same result on 1 and 2 threads", "[aa]")
 TEST_CASE("aa run: the figures do not depend on the thread count", "[aa]")
 {
     Results r1, r2;
-    gardner::Status f;
     Options o1 = small_options(1), o2 = small_options(2);
     auto quiet = [](const std::string&) {};
-    REQUIRE(run(o1, quiet, nullptr, r1, f));
-    REQUIRE(run(o2, quiet, nullptr, r2, f));
-    // Per scene: the reference, the four modes, box r3, box+erf and none 4x4.
+    REQUIRE(run(o1, quiet, nullptr, r1).ok());
+    REQUIRE(run(o2, quiet, nullptr, r2).ok());
+    // Per setup: the reference, the four modes, box r3, box+erf and none 4x4.
     REQUIRE(r1.rows.size() == 2 * 8);
     REQUIRE(r2.rows.size() == r1.rows.size());
     for (size_t k = 0; k < r1.rows.size(); ++k) {
         const Row &a = r1.rows[k], &b = r2.rows[k];
-        CHECK(a.scene == b.scene);
+        CHECK(a.setup == b.setup);
         CHECK(a.mode == b.mode);
         for (int c = 0; c < kChannels; ++c) {
-            INFO(a.scene << " " << a.mode << " " << kChannelNames[c]);
+            INFO(a.setup << " " << a.mode << " " << kChannelNames[c]);
             CHECK(a.stats[c].sum2 == b.stats[c].sum2);
             CHECK(a.stats[c].max == b.stats[c].max);
             CHECK(a.stats[c].alias_power == b.stats[c].alias_power);
@@ -179,16 +177,16 @@ TEST_CASE("aa run: the figures do not depend on the thread count", "[aa]")
 TEST_CASE("aa run: filtering removes aliased energy", "[aa]")
 {
     Results r;
-    gardner::Status f;
     REQUIRE(run(
-        small_options(0), [](const std::string&) {}, nullptr, r, f));
-    for (const char* scene : { "sky", "zoom" })
+                small_options(0), [](const std::string&) {}, nullptr, r)
+                .ok());
+    for (const char* name : { "sky", "zoom" })
         for (int c = 0; c < kChannels; ++c) {
-            INFO(scene << " " << kChannelNames[c]);
-            double none = stats_of(r, scene, "none", c).alias_rms();
+            INFO(name << " " << kChannelNames[c]);
+            double none = stats_of(r, name, "none", c).alias_rms();
             REQUIRE(none > 0);
             for (const char* mode : { "truncate", "box" })
-                CHECK(stats_of(r, scene, mode, c).alias_rms() < 0.8 * none);
+                CHECK(stats_of(r, name, mode, c).alias_rms() < 0.8 * none);
         }
     CHECK(r.table.find("gardner-aa (unit test)") == 0);
 }
@@ -196,12 +194,12 @@ TEST_CASE("aa run: filtering removes aliased energy", "[aa]")
 TEST_CASE("aa run: a failure is returned, with its kind", "[aa]")
 {
     Results r;
-    gardner::Status f;
-    Options o     = small_options(1);
-    o.setup.pitch = -30;  // looks down: no sky plane
-    CHECK_FALSE(run(
-        o, [](const std::string&) {}, nullptr, r, f));
-    CHECK(f.message().find("scene 'sky': ") == 0);
+    Options o         = small_options(1);
+    o.setup.pitch     = -30;  // looks down: no sky plane
+    gardner::Status f = run(
+        o, [](const std::string&) {}, nullptr, r);
+    CHECK_FALSE(f.ok());
+    CHECK(f.message().find("setup 'sky': ") == 0);
     CHECK(f.message().find("sees no plane") != std::string::npos);
     CHECK(f.exit_status() == 1);
     CHECK(r.rows.empty());

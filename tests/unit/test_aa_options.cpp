@@ -7,6 +7,7 @@
 #include "options.h"
 #include "setups.h"
 
+#include "cli_support.h"
 #include "gardner_name.h"
 
 #include "gardner/keys.h"
@@ -18,10 +19,12 @@
 
 using namespace gardner::aa;
 
+using gardner_test::Parsed;
+
 namespace {
 
 /// parse_args() on `args` (the program's name is added).
-ParseStatus
+Parsed
 parse(std::vector<std::string> args, Options& o, std::string& error)
 {
     args.insert(args.begin(), "gardner-aa");
@@ -29,7 +32,8 @@ parse(std::vector<std::string> args, Options& o, std::string& error)
     for (const std::string& a : args)
         argv.push_back(a.c_str());
     o = Options();
-    return parse_args(int(argv.size()), argv.data(), o, error);
+    return gardner_test::outcome(parse_args(int(argv.size()), argv.data(), o),
+                                 error);
 }
 
 std::string
@@ -37,8 +41,7 @@ error_of(std::vector<std::string> args)
 {
     Options o;
     std::string error;
-    return parse(std::move(args), o, error) == ParseStatus::Error ? error
-                                                                  : "(none)";
+    return parse(std::move(args), o, error) == Parsed::Error ? error : "(none)";
 }
 
 }  // namespace
@@ -47,9 +50,9 @@ TEST_CASE("aa options: the defaults of --help", "[aa]")
 {
     Options o;
     std::string error;
-    REQUIRE(parse({}, o, error) == ParseStatus::Run);
+    REQUIRE(parse({}, o, error) == Parsed::Run);
     CHECK(error.empty());
-    CHECK(o.scenes
+    CHECK(o.setups
           == std::vector<std::string> { "sky", "sky_rotated", "zoom",
                                         "ellipsoids" });
     CHECK((o.width == 512 && o.height == 256));
@@ -73,7 +76,7 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
 {
     Options o;
     std::string error;
-    REQUIRE(parse({ "--scenes",
+    REQUIRE(parse({ "--setups",
                     "zoom,sky",
                     "--res",
                     "96x64",
@@ -103,9 +106,9 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
                     "seed=3",
                     "pitch=20" },
                   o, error)
-            == ParseStatus::Run);
+            == Parsed::Run);
     CHECK(error.empty());
-    CHECK(o.scenes == std::vector<std::string> { "zoom", "sky" });
+    CHECK(o.setups == std::vector<std::string> { "zoom", "sky" });
     CHECK((o.width == 96 && o.height == 64));
     CHECK((o.zoom_width == 48 && o.zoom_height == 40));
     CHECK(o.zoom_frames == 6);
@@ -121,11 +124,11 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
     CHECK(o.quiet);
     CHECK(o.model.texture.seed == 3);
     CHECK(o.setup.pitch == 20);
-    CHECK(o.command.rfind("gardner-aa --scenes zoom,sky --res 96x64", 0) == 0);
+    CHECK(o.command.rfind("gardner-aa --setups zoom,sky --res 96x64", 0) == 0);
 
     REQUIRE(
         parse({ "--frame-res", "30x20", "--res", "96x64", "--quiet" }, o, error)
-        == ParseStatus::Run);
+        == Parsed::Run);
     CHECK((o.frame_width == 30 && o.frame_height == 20));
     CHECK(o.quiet);
 }
@@ -134,9 +137,9 @@ TEST_CASE("aa options: --help and --version answer and stop", "[aa]")
 {
     Options o;
     std::string error;
-    CHECK(parse({ "--version" }, o, error) == ParseStatus::Done);
-    CHECK(parse({ "--res", "96x64", "--help" }, o, error) == ParseStatus::Done);
-    CHECK(parse({ "-h" }, o, error) == ParseStatus::Done);
+    CHECK(parse({ "--version" }, o, error) == Parsed::Done);
+    CHECK(parse({ "--res", "96x64", "--help" }, o, error) == Parsed::Done);
+    CHECK(parse({ "-h" }, o, error) == Parsed::Done);
     CHECK(error.empty());
 }
 
@@ -166,11 +169,11 @@ TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
     CHECK(error_of({ "--time", "-1" })
           == "option '--time': '-1' is not valid; expected a number in [0, "
              "60]");
-    CHECK(error_of({ "--scenes", "sky,moon" })
-          == "option '--scenes': 'sky,moon' is not valid; expected a "
+    CHECK(error_of({ "--setups", "sky,moon" })
+          == "option '--setups': 'sky,moon' is not valid; expected a "
              "comma-separated list of sky, sky_rotated, zoom, ellipsoids");
-    CHECK(error_of({ "--scenes", "sky,sky" })
-          == "option '--scenes': 'sky,sky' is not valid; expected each scene "
+    CHECK(error_of({ "--setups", "sky,sky" })
+          == "option '--setups': 'sky,sky' is not valid; expected each setup "
              "once");
     CHECK(error_of({ "--out", "" })
           == "option '--out': expected a folder name");
@@ -184,7 +187,7 @@ TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
           == "key 'aa': every row sets its own mode; use aa_cutoff for the "
              "cutoff");
     const std::string accepted
-        = "the model keys (model names) or the scene keys altitude, "
+        = "the model keys (model names) or the setup keys altitude, "
           "camera_height, heading, pitch, roll, fov, field_pitch, field_fov, "
           "step, zoom, zoom_center";
     CHECK(error_of({ "seeds=3" })
@@ -209,12 +212,12 @@ TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
              "4..64 (the spectrum's fine grid has 4 points per pixel)");
 }
 
-TEST_CASE("aa options: a scene key is refused in the plug-in's words", "[aa]")
+TEST_CASE("aa options: a setup key is refused in the plug-in's words", "[aa]")
 {
     using gardner::find_key;
     // set_setup_param's message for `key`=`value`, and whether it is a
-    // scene key.
-    auto scene_error = [](const std::string& key, const std::string& value) {
+    // setup key.
+    auto setup_error = [](const std::string& key, const std::string& value) {
         SetupParams p;
         bool known      = false;
         std::string err = set_setup_param(p, key, value, known).message();
@@ -226,24 +229,24 @@ TEST_CASE("aa options: a scene key is refused in the plug-in's words", "[aa]")
         gardner::ImageRequest r;
         return gardner::apply_key(r, key, value).message();
     };
-    CHECK(scene_error("pitch", "95") == plugin_error("pitch", "95"));
-    CHECK(scene_error("pitch", "95")
+    CHECK(setup_error("pitch", "95") == plugin_error("pitch", "95"));
+    CHECK(setup_error("pitch", "95")
           == "key 'pitch': '95' is out of range; expected a number of "
              "degrees in [-90, 90]");
-    CHECK(scene_error("pitch", "up") == plugin_error("pitch", "up"));
-    CHECK(scene_error("fov", "180") == plugin_error("fov", "180"));
-    CHECK(scene_error("fov", "180")
+    CHECK(setup_error("pitch", "up") == plugin_error("pitch", "up"));
+    CHECK(setup_error("fov", "180") == plugin_error("fov", "180"));
+    CHECK(setup_error("fov", "180")
           == "key 'fov': '180' is out of range; expected a number of "
              "degrees in (0, 180)");
-    CHECK(scene_error("heading", "north") == plugin_error("heading", "north"));
-    CHECK(scene_error("altitude", "nan") == plugin_error("altitude", "nan"));
+    CHECK(setup_error("heading", "north") == plugin_error("heading", "north"));
+    CHECK(setup_error("altitude", "nan") == plugin_error("altitude", "nan"));
     // field_pitch and field_fov have the ranges of pitch and fov.
     CHECK(find_key("aa", "field_pitch")->range_text()
           == find_key("view", "pitch")->range_text());
-    CHECK(scene_error("field_fov", "0")
+    CHECK(setup_error("field_fov", "0")
           == "key 'field_fov': '0' is out of range; expected a number of "
              "degrees in (0, 180)");
-    CHECK(scene_error("step", "-1")
+    CHECK(setup_error("step", "-1")
           == "key 'step': '-1' is out of range; expected a number >= 0");
     // Accepted values are stored.
     SetupParams p;

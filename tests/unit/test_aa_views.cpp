@@ -59,11 +59,14 @@ std::vector<std::unique_ptr<View>>
 views(const Lighting& light)
 {
     SetupParams p;
-    std::string error;
+    auto sky       = make_sky_view(p, light, 40, 24, 1);
+    auto ellipsoid = make_ellipsoid_view(p, light, 40, 24, 1);
+    REQUIRE(sky);
+    REQUIRE(ellipsoid);
     std::vector<std::unique_ptr<View>> v;
-    v.push_back(make_sky_view(p, light, 40, 24, 1, &error));
+    v.push_back(std::move(*sky));
     v.push_back(make_zoom_view(p, light, 24, 24, 1, 3));
-    v.push_back(make_ellipsoid_view(p, light, 40, 24, 1, &error));
+    v.push_back(std::move(*ellipsoid));
     for (const auto& view : v)
         REQUIRE(view);
     return v;

@@ -19,9 +19,11 @@
 
 using namespace gardner::bench;
 
+using gardner_test::Parsed;
+
 namespace {
 
-ParseStatus
+Parsed
 parse(std::vector<const char*> args, Options& o, std::string& error)
 {
     return gardner_test::parse_command("gardner-bench", std::move(args), o,
@@ -41,7 +43,7 @@ TEST_CASE("bench options: the defaults and every option read", "[bench]")
 {
     Options o;
     std::string error;
-    REQUIRE(parse({}, o, error) == ParseStatus::Run);
+    REQUIRE(parse({}, o, error) == Parsed::Run);
     CHECK(o.width == 2048);
     CHECK(o.height == 1024);
     CHECK(o.repeat == 3);
@@ -54,7 +56,7 @@ TEST_CASE("bench options: the defaults and every option read", "[bench]")
     REQUIRE(parse({ "--res", "64x32", "--repeat", "2", "--isa", "sse2",
                     "--terms", "4", "--scene", "s.json" },
                   o, error)
-            == ParseStatus::Run);
+            == Parsed::Run);
     CHECK(o.width == 64);
     CHECK(o.height == 32);
     CHECK(o.repeat == 2);
@@ -64,9 +66,9 @@ TEST_CASE("bench options: the defaults and every option read", "[bench]")
     CHECK(o.scene == "s.json");
     CHECK(o.scene_given);
 
-    CHECK(parse({ "--help" }, o, error) == ParseStatus::Done);
-    CHECK(parse({ "-h" }, o, error) == ParseStatus::Done);
-    CHECK(parse({ "--version" }, o, error) == ParseStatus::Done);
+    CHECK(parse({ "--help" }, o, error) == Parsed::Done);
+    CHECK(parse({ "-h" }, o, error) == Parsed::Done);
+    CHECK(parse({ "--version" }, o, error) == Parsed::Done);
 }
 
 TEST_CASE("bench options: a refusal names the option and what it expects",

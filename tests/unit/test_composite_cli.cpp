@@ -9,6 +9,7 @@
 #include "command_line.h"
 #include "exr.h"
 
+#include "cli_support.h"
 #include "common/program.h"
 #include "common/progress.h"
 
@@ -28,10 +29,12 @@ using namespace gardner::scene;
 using namespace gardner::composite;
 using namespace gardner::tools;
 
+using gardner_test::Parsed;
+
 namespace {
 
 /// parse_command_line() on `args` (the program's name is added).
-ParseStatus
+Parsed
 parse(std::vector<std::string> args, Options& o, std::string& error)
 {
     args.insert(args.begin(), "gardner-composite");
@@ -39,7 +42,9 @@ parse(std::vector<std::string> args, Options& o, std::string& error)
     for (const std::string& a : args)
         argv.push_back(a.c_str());
     o = Options();
-    return parse_command_line(int(argv.size()), argv.data(), o, error);
+    return gardner_test::outcome(parse_command_line(int(argv.size()),
+                                                    argv.data(), o),
+                                 error);
 }
 
 std::string
@@ -47,8 +52,7 @@ error_of(std::vector<std::string> args)
 {
     Options o;
     std::string error;
-    return parse(std::move(args), o, error) == ParseStatus::Error ? error
-                                                                  : "(none)";
+    return parse(std::move(args), o, error) == Parsed::Error ? error : "(none)";
 }
 
 /// What `update` calls write in Lines mode.
@@ -94,7 +98,7 @@ TEST_CASE("the command line keeps every option and its meaning", "[cli]")
                     "ACEScg",  "--view",
                     "Raw",     "-v" },
                   o, e)
-            == ParseStatus::Run);
+            == Parsed::Run);
     CHECK(e.empty());
     CHECK(o.scene_file == "s.json");
     CHECK(o.outputs == std::vector<std::string> { "a.#.exr", "b.@.png" });
@@ -117,7 +121,7 @@ TEST_CASE("the command line keeps every option and its meaning", "[cli]")
     CHECK(!o.quiet);
 
     REQUIRE(parse({ "--default-scene", "-q", "-o", "x.exr" }, o, e)
-            == ParseStatus::Run);
+            == Parsed::Run);
     CHECK(o.default_scene);
     CHECK(o.quiet);
     CHECK(o.far_depth == kDefaultFarDepth);
@@ -125,10 +129,10 @@ TEST_CASE("the command line keeps every option and its meaning", "[cli]")
     CHECK(o.frames.empty());
     // A scene from standard input, and values that start with '-'.
     REQUIRE(parse({ "-", "-o", "x.#.exr", "--frames", "-5--3" }, o, e)
-            == ParseStatus::Run);
+            == Parsed::Run);
     CHECK(o.scene_file == "-");
     CHECK(o.frames == std::vector<int> { -5, -4, -3 });
-    CHECK(parse({ "--print-default-scene" }, o, e) == ParseStatus::Run);
+    CHECK(parse({ "--print-default-scene" }, o, e) == Parsed::Run);
     CHECK(o.print_default_scene);
 }
 
@@ -199,7 +203,7 @@ TEST_CASE("a bad command line names the option and what it expects", "[cli]")
     std::string e;
     REQUIRE(parse({ "--default-scene", "-o", "f.####.exr", "--frames", "1-2" },
                   o, e)
-            == ParseStatus::Run);
+            == Parsed::Run);
     REQUIRE(o.warnings.size() == 1);
     CHECK(o.warnings[0].rfind("-o f.####.exr: '####' is 16 digits", 0) == 0);
 }

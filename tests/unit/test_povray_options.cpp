@@ -18,9 +18,11 @@
 using namespace gardner::povray;
 using gardner::Status;
 
+using gardner_test::Parsed;
+
 namespace {
 
-ParseStatus
+Parsed
 parse(std::vector<const char*> args, Options& o, std::string& error)
 {
     return gardner_test::parse_command("gardner-povray", std::move(args), o,
@@ -40,7 +42,7 @@ TEST_CASE("povray options: the defaults and every option read", "[povray]")
 {
     Options o;
     std::string error;
-    REQUIRE(parse({ "s.json", "-o", "s.pov" }, o, error) == ParseStatus::Run);
+    REQUIRE(parse({ "s.json", "-o", "s.pov" }, o, error) == Parsed::Run);
     CHECK(o.scene_file == "s.json");
     CHECK_FALSE(o.default_scene);
     CHECK(o.out == "s.pov");
@@ -53,7 +55,7 @@ TEST_CASE("povray options: the defaults and every option read", "[povray]")
         parse({ "--default-scene", "-o", "d.pov", "--layer", "a", "--layer",
                 "b", "--sigma", "0.01", "--samples", "20", "--res", "160x90" },
               o, error)
-        == ParseStatus::Run);
+        == Parsed::Run);
     CHECK(o.default_scene);
     CHECK(o.only == std::set<std::string> { "a", "b" });
     CHECK(o.sigma == 0.01);
@@ -61,9 +63,9 @@ TEST_CASE("povray options: the defaults and every option read", "[povray]")
     CHECK(o.width == 160);
     CHECK(o.height == 90);
 
-    CHECK(parse({ "--help" }, o, error) == ParseStatus::Done);
-    CHECK(parse({ "-h" }, o, error) == ParseStatus::Done);
-    CHECK(parse({ "--version" }, o, error) == ParseStatus::Done);
+    CHECK(parse({ "--help" }, o, error) == Parsed::Done);
+    CHECK(parse({ "-h" }, o, error) == Parsed::Done);
+    CHECK(parse({ "--version" }, o, error) == Parsed::Done);
 }
 
 TEST_CASE("povray options: a refusal names the option and what it expects",
@@ -94,7 +96,7 @@ TEST_CASE("povray: a layer that is not there is refused before writing",
     std::string error;
     REQUIRE(parse({ "--default-scene", "-o", "never.pov", "--layer", "moon" },
                   o, error)
-            == ParseStatus::Run);
+            == Parsed::Run);
     Status e = run(o);
     CHECK(e.exit_status() == 1);
     CHECK(e.message() == "--layer moon: the scene has no layer of that name");

@@ -94,6 +94,27 @@ add_help_alias(OIIO::ArgParse& ap)
         });
 }
 
+void
+ArgChecks::refuse(const Status& why)
+{
+    if (!why.ok() && m_first.ok()) {
+        m_first = Status::usage(why.message());
+        m_ap.abort();
+    }
+}
+
+Expected<ParseStatus>
+ArgChecks::parse(int argc, const char* const* argv)
+{
+    if (m_ap.parse_args(argc, const_cast<const char**>(argv)) < 0)
+        return Status::usage(argparse_error(m_ap.geterror()));
+    if (!m_first.ok())
+        return m_first;
+    if (m_ap.aborted())  // --help or --version, already answered
+        return ParseStatus::Done;
+    return ParseStatus::Run;
+}
+
 const Range&
 resolution_range()
 {

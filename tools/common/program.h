@@ -8,14 +8,14 @@
 /// run ends in error.  Tool code returns its errors as gardner::Status
 /// (gardner/status.h: the message and the exit status, 2 for a bad
 /// command line, 1 for anything else), as the libraries do; only main()
-/// calls fatal(), usage_error() or exit_with_error().
+/// calls fatal(), usage_error() or exit_with_error(), and a main() is
+/// run_program():
 ///
 ///     int main(int argc, char** argv)
 ///     {
-///         gardner::tools::set_program_name("gardner-aa", cleanup_now);
-///         ...
-///         if (!ok)
-///             gardner::tools::usage_error("--res: expected WxH");
+///         return gardner::tools::run_program<Options>(
+///             "gardner-povray", argc, argv, parse_command_line,
+///             [](const Options& o) { return run(o); });
 ///     }
 
 #include "gardner/keys.h"
@@ -28,11 +28,12 @@
 
 namespace gardner::tools {
 
-/// What a program's command-line parser found.
+/// What a program's command-line parser found, when the command line is
+/// good; a bad one is its failure instead, a Status::usage() (exit 2), in
+/// an Expected<ParseStatus>.
 enum class ParseStatus {
-    Run,    ///< run with the options
-    Done,   ///< --help or --version answered on stdout: exit 0
-    Error,  ///< a bad command line: exit 2 (usage_error())
+    Run,   ///< run with the options
+    Done,  ///< --help or --version answered on stdout: exit 0
 };
 
 /// Set the name messages start with ("gardner-aa") and, optionally, a
@@ -73,6 +74,33 @@ argparse_error(const std::string& e);
 void
 add_help_alias(OIIO::ArgParse& ap);
 
+/// The refusals of an ArgParse's actions: each action checks its value at
+/// once, and the first refusal stops the parse, as ArgParse's own do.
+///
+///     tools::ArgChecks checks(ap);
+///     ap.arg("--ref %s:N").action([&](OIIO::cspan<const char*> a) {
+///         checks.refuse(parse_ref(a[1], o.ref));
+///     });
+///     Expected<ParseStatus> parsed = checks.parse(argc, argv);
+class ArgChecks {
+public:
+    explicit ArgChecks(OIIO::ArgParse& ap)
+        : m_ap(ap)
+    {
+    }
+    /// Keep `why` if it is the first failure, as a usage failure, and stop
+    /// the parse; OK does nothing.
+    void refuse(const Status& why);
+    /// ap.parse_args(): ArgParse's own refusal in the tools' words
+    /// (argparse_error()) or the first refusal, both usage failures; Done
+    /// after --help or --version; else Run.
+    Expected<ParseStatus> parse(int argc, const char* const* argv);
+
+private:
+    OIIO::ArgParse& m_ap;
+    Status m_first;
+};
+
 /// The sides an image may have: the range of a scene camera's
 /// `resolution` (keys.h), which --res overrides.
 const Range&
@@ -93,6 +121,29 @@ parse_resolution(std::string_view text, int& width, int& height,
 /// spellings is reported as "gardner had multiple plugins".
 void
 add_plugin_paths();
+
+/// A program's main(): set_program_name(`name`, `before_exit`), then
+/// `parse(argc, argv, options)` into fresh Options, then `run(options)`
+/// (a Status).  0 after --help or --version or a run that succeeds; a
+/// failed parse is a bad command line (usage_error()), a failed run exits
+/// as it asks (exit_with_error()).
+template<class Options, class Parse, class Run>
+int
+run_program(const char* name, int argc, char** argv, Parse parse, Run run,
+            void (*before_exit)() = nullptr)
+{
+    set_program_name(name, before_exit);
+    Options options;
+    Expected<ParseStatus> parsed = parse(argc, const_cast<const char**>(argv),
+                                         options);
+    if (!parsed)
+        usage_error(parsed.status().message());
+    if (*parsed == ParseStatus::Done)
+        return 0;
+    if (Status s = run(options); !s.ok())
+        exit_with_error(s);
+    return 0;
+}
 
 /// The installed share/gardner/`relative` beside the running program
 /// (PREFIX/bin/../share/gardner), if it is there, else `fallback` (the

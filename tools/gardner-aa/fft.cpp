@@ -8,28 +8,22 @@
 
 namespace gardner::aa {
 
-bool
+Status
 dft2d(const std::vector<float>& x, int width, int height,
-      std::vector<std::complex<float>>& X, int threads, std::string* error)
+      std::vector<std::complex<float>>& X, int threads)
 {
     OIIO::ImageSpec spec(width, height, 1, OIIO::TypeDesc::FLOAT);
     // Wraps `x` without a copy; ImageBufAlgo::fft reads it only.
     OIIO::ImageBuf src(spec, const_cast<float*>(x.data()));
     OIIO::ImageBuf dst;
-    if (!OIIO::ImageBufAlgo::fft(dst, src, {}, threads)) {
-        if (error)
-            *error = "ImageBufAlgo::fft: " + dst.geterror();
-        return false;
-    }
+    if (!OIIO::ImageBufAlgo::fft(dst, src, {}, threads))
+        return Status::error("ImageBufAlgo::fft: " + dst.geterror());
     // Two float channels, real and imaginary: std::complex<float>'s layout.
     X.resize(size_t(width) * height);
     if (!dst.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, 2),
-                        OIIO::TypeDesc::FLOAT, X.data())) {
-        if (error)
-            *error = "ImageBufAlgo::fft: " + dst.geterror();
-        return false;
-    }
-    return true;
+                        OIIO::TypeDesc::FLOAT, X.data()))
+        return Status::error("ImageBufAlgo::fft: " + dst.geterror());
+    return {};
 }
 
 }  // namespace gardner::aa

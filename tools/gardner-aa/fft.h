@@ -8,6 +8,8 @@
 /// needs, by OpenImageIO's ImageBufAlgo::fft: any width and height (mixed
 /// radix, a plain DFT for a large prime factor), in float.
 
+#include "gardner/status.h"
+
 #include <complex>
 #include <string>
 #include <vector>
@@ -20,9 +22,9 @@ namespace gardner::aa {
 /// so that Σ|X|² = Σ|x|² (Parseval).  Row-major like `x`; frequency index
 /// p is p - width for p > width/2, likewise q.  Rows and columns run on at
 /// most `threads` threads (0: OpenImageIO's pool); the result does not
-/// depend on it.  False and `error` if OpenImageIO fails.
-bool
+/// depend on it.  OpenImageIO's error if it fails.
+Status
 dft2d(const std::vector<float>& x, int width, int height,
-      std::vector<std::complex<float>>& X, int threads, std::string* error);
+      std::vector<std::complex<float>>& X, int threads);
 
 }  // namespace gardner::aa

@@ -3,7 +3,7 @@
 
 /// \file
 /// gardner-aa: is the series filtered against the footprint (model.md §5) an
-/// antialiasing filter?  Renders four scenes in every `aa` mode at one
+/// antialiasing filter?  Renders four setups in every `aa` mode at one
 /// sample per pixel, with the model's keys (revision 2 by default) and as
 /// revision 1 had them, and measures them against a brute-force
 /// supersampled aa=none reference, next to a 4×4-supersampled aa=none
@@ -30,22 +30,15 @@
 using namespace gardner;
 using namespace gardner::aa;
 
-int
-main(int argc, char** argv)
-{
-    // fatal() and usage_error() remove anything staged first (cleanup.h).
-    tools::set_program_name("gardner-aa", cleanup_now);
-    Options o;
-    std::string err;
-    switch (parse_args(argc, argv, o, err)) {
-    case ParseStatus::Done: return 0;
-    case ParseStatus::Error: tools::usage_error(err);
-    case ParseStatus::Run: break;
-    }
+namespace {
 
+/// --print-scene's text, or the measurement with progress on stderr.
+Status
+run_command(const Options& o)
+{
     if (!o.print_scene.empty()) {
         std::fputs(setup_scene_text(o, o.print_scene).c_str(), stdout);
-        return 0;
+        return {};
     }
 
     // The size of OpenImageIO's thread pool, which parallel_for and
@@ -58,10 +51,17 @@ main(int argc, char** argv)
                                      : tools::ProgressMode::Lines,
                              "gardner-aa: ");
     Results results;
-    Status failure;
-    if (!run(
-            o, [&](const std::string& what) { progress.note(what); }, stdout,
-            results, failure))
-        tools::exit_with_error(failure);
-    return 0;
+    return run(
+        o, [&](const std::string& what) { progress.note(what); }, stdout,
+        results);
+}
+
+}  // namespace
+
+int
+main(int argc, char** argv)
+{
+    // fatal() and usage_error() remove anything staged first (cleanup.h).
+    return tools::run_program<Options>("gardner-aa", argc, argv, parse_args,
+                                       run_command, cleanup_now);
 }

@@ -117,9 +117,8 @@ add_errors(Stats& st, const Frame& img, const Frame& ref, const Bins& bins)
     }
 }
 
-bool
-add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
-          std::string* error)
+Status
+add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads)
 {
     const int W = m.width, H = m.height, s = m.s;
     const double inv = 1.0 / (double(ref.n) * ref.n);
@@ -146,7 +145,7 @@ add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
             }
         }
     if (p1 - p0 < 2 || q1 - q0 < 2)
-        return true;
+        return {};
     // The transform covers the valid points' bounding box, under a Hann
     // window: for the planes that box is all valid (the sky's ends at the
     // horizon), so no edge of the mask leaks power across frequencies.
@@ -183,8 +182,8 @@ add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
                         r += blk[size_t(q + q0 + b) * ref.bw + (p + p0 + a)];
                 x[j] = float((m.v[c][k] - r * inv) * wx[p] * wy[q]);
             }
-        if (!dft2d(x, Wb, Hb, X, threads, error))
-            return false;
+        if (Status s = dft2d(x, Wb, Hb, X, threads); !s.ok())
+            return s;
         double high = 0;
         for (int q = 0; q < Hb; ++q) {
             int kq    = q <= Hb / 2 ? q : q - Hb;   // signed frequency index
@@ -204,7 +203,7 @@ add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
         st[c].alias_weight += weight;
         st[c].has_alias = true;
     }
-    return true;
+    return {};
 }
 
 void

@@ -11,6 +11,8 @@
 
 #include "sampling.h"
 
+#include "gardner/status.h"
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -78,10 +80,9 @@ add_errors(Stats& st, const Frame& img, const Frame& ref, const Bins& bins);
 /// (|f| > 1/2 cycle per pixel on either axis), as a mean square over the
 /// valid points.  That is the part of the 1-spp error the sampler folds
 /// down from above Nyquist; alias_rms() is its square root.  The FFT is
-/// dft2d()'s, on at most `threads` threads; false and `error` if it fails.
-bool
-add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads,
-          std::string* error);
+/// dft2d()'s, on at most `threads` threads; its failure if it fails.
+Status
+add_alias(Stats& st, const Fine& m, const Supersampled& ref, int threads);
 
 /// Flicker of a frame sequence, fed one frame (and its reference) at a
 /// time.  With Δ = this frame - the previous one per pixel:

@@ -20,7 +20,7 @@ namespace {
 
     const char* kIntro
         = "gardner-aa -- measure the Gardner texture's antialiasing (the series "
-          "filtered against the footprint, model.md §5) in the scenes sky, "
+          "filtered against the footprint, model.md §5) in the setups sky, "
           "sky_rotated, zoom and ellipsoids: each aa mode at one sample per "
           "pixel (with the model's keys: revision 2's aa_phase=filter and "
           "aa_widen=12 unless given), and revision 1's modes, against a "
@@ -31,51 +31,51 @@ namespace {
 
     const char* kKeys
         = "key=value: a model key (model names, as in the plug-in: seed=3, "
-          "terms=8, t1=0.3, ...; not aa, which every row sets) or a scene key: "
+          "terms=8, t1=0.3, ...; not aa, which every row sets) or a setup key: "
           "altitude, camera_height, heading, pitch, roll, fov, step, "
           "zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.\n"
           "\n"
           "Examples:\n"
           "  A quick look (seconds; no timings): the zoom sweep, small:\n"
-          "    $ gardner-aa --scenes zoom --zoom-res 64x64 --zoom-frames 2 --ref 4 "
+          "    $ gardner-aa --setups zoom --zoom-res 64x64 --zoom-frames 2 --ref 4 "
           "--frames 0 --no-texture-system --time 0 -q --out aa-quick\n"
           "  The sky at seed 3 with 8 terms, its table and images in aa-sky/:\n"
-          "    $ gardner-aa --scenes sky --res 96x48 --ref 4 --frames 0 "
+          "    $ gardner-aa --setups sky --res 96x48 --ref 4 --frames 0 "
           "--no-texture-system --time 0 -q --out aa-sky seed=3 terms=8\n"
           "  The full measurement of docs/aa.md is gardner-aa --out aa (about "
           "2\n"
           "  minutes on 2 cores).\n";
 
-    const char* kSceneNames[] = { "sky", "sky_rotated", "zoom", "ellipsoids" };
+    const char* kSetupNames[] = { "sky", "sky_rotated", "zoom", "ellipsoids" };
 
-    std::string option_message(const std::string& opt, const std::string& value,
-                               const std::string& expected)
+    Status option_refusal(const std::string& opt, const std::string& value,
+                          const std::string& expected)
     {
-        return "option '" + opt + "': '" + value + "' is not valid; expected "
-               + expected;
+        return Status::usage("option '" + opt + "': '" + value
+                             + "' is not valid; expected " + expected);
     }
 
-    /// The checks of the option values: each returns "" or the message.
-    std::string parse_int(const std::string& opt, const std::string& v, int lo,
-                          int hi, int& x)
+    /// The checks of the option values: each returns OK or the refusal.
+    Status parse_int(const std::string& opt, const std::string& v, int lo,
+                     int hi, int& x)
     {
         int64_t n;
         if (!parse_integer(v, n).ok() || n < lo || n > hi)
-            return option_message(opt, v,
+            return option_refusal(opt, v,
                                   "an integer in " + std::to_string(lo) + ".."
                                       + std::to_string(hi));
         x = int(n);
         return {};
     }
 
-    std::string parse_real(const std::string& opt, const std::string& v,
-                           double lo, double hi, double& x)
+    Status parse_real(const std::string& opt, const std::string& v, double lo,
+                      double hi, double& x)
     {
         double d;
         if (!parse_number(v, d).ok() || d < lo || d > hi) {
             char buf[96];
             std::snprintf(buf, sizeof(buf), "a number in [%g, %g]", lo, hi);
-            return option_message(opt, v, buf);
+            return option_refusal(opt, v, buf);
         }
         x = d;
         return {};
@@ -84,104 +84,99 @@ namespace {
     /// The sides of a measured image (--res, --zoom-res, --frame-res).
     const Range kSides { 2, 8192, true, true };
 
-    std::string parse_res(const std::string& opt, const std::string& v, int& w,
-                          int& h)
+    Status parse_res(const std::string& opt, const std::string& v, int& w,
+                     int& h)
     {
         Status s = tools::parse_resolution(v, w, h, kSides);
-        return s.ok() ? std::string() : "option '" + opt + "': " + s.message();
+        if (s.ok())
+            return s;
+        return Status::usage("option '" + opt + "': " + s.message());
     }
 
-    std::string parse_scenes(const std::string& v,
-                             std::vector<std::string>& scenes)
+    Status parse_setups(const std::string& v, std::vector<std::string>& setups)
     {
         std::vector<std::string> list;
         for (size_t start = 0;;) {
             size_t comma  = v.find(',', start);
             std::string s = v.substr(start, comma - start);
-            if (std::find(std::begin(kSceneNames), std::end(kSceneNames), s)
-                == std::end(kSceneNames))
-                return option_message("--scenes", v,
+            if (std::find(std::begin(kSetupNames), std::end(kSetupNames), s)
+                == std::end(kSetupNames))
+                return option_refusal("--setups", v,
                                       "a comma-separated list of sky, "
                                       "sky_rotated, zoom, ellipsoids");
             if (std::find(list.begin(), list.end(), s) != list.end())
-                return option_message("--scenes", v, "each scene once");
+                return option_refusal("--setups", v, "each setup once");
             list.push_back(s);
             if (comma == std::string::npos)
                 break;
             start = comma + 1;
         }
-        scenes = std::move(list);
+        setups = std::move(list);
         return {};
     }
 
-    std::string parse_ref(const std::string& v, int& ref)
+    Status parse_ref(const std::string& v, int& ref)
     {
-        std::string err = parse_int("--ref", v, 4, 64, ref);
-        if (err.empty() && ref % 4)
-            err = option_message("--ref", v,
-                                 "a multiple of 4 in 4..64 (the spectrum's fine "
-                                 "grid has 4 points per pixel)");
-        return err;
+        Status s = parse_int("--ref", v, 4, 64, ref);
+        if (s.ok() && ref % 4)
+            return option_refusal("--ref", v,
+                                  "a multiple of 4 in 4..64 (the spectrum's "
+                                  "fine grid has 4 points per pixel)");
+        return s;
     }
 
-    /// The message for a key of argument `a` that is neither a scene key nor
+    /// The refusal of a key of argument `a` that is neither a setup key nor
     /// a model key, with the closest of them.
-    std::string unknown_aa_key(const std::string& key, const std::string& a)
+    Status unknown_aa_key(const std::string& key, const std::string& a)
     {
         std::vector<std::string> names = key_names(aa_key_table(), "aa");
         names.push_back("zoom");
         names.push_back("zoom_center");
-        std::string scene_keys;
+        std::string setup_keys;
         for (const std::string& k : names)
-            scene_keys += (scene_keys.empty() ? "" : ", ") + k;
+            setup_keys += (setup_keys.empty() ? "" : ", ") + k;
         for (const std::string& k : model_keys())
             names.push_back(k);
-        return unknown_key_text(key, " (in '" + a + "')", names,
-                                "the model keys (model names) or the scene "
-                                "keys "
-                                    + scene_keys);
+        return Status::usage(unknown_key_text(key, " (in '" + a + "')", names,
+                                              "the model keys (model names) "
+                                              "or the setup keys "
+                                                  + setup_keys));
     }
 
-    /// A `key=value` argument: a scene key, else a model key.
-    std::string parse_key(const std::string& a, Options& o)
+    /// A `key=value` argument: a setup key, else a model key.
+    Status parse_key(const std::string& a, Options& o)
     {
         if (!a.empty() && a[0] == '-')
-            return "unknown option '" + a + "'";
+            return Status::usage("unknown option '" + a + "'");
         size_t eq = a.find('=');
         if (eq == std::string::npos || eq == 0)
-            return "'" + a + "' is neither an option nor key=value";
+            return Status::usage("'" + a
+                                 + "' is neither an option nor "
+                                   "key=value");
         std::string key = a.substr(0, eq), v = a.substr(eq + 1);
         if (key == "aa")
-            return "key 'aa': every row sets its own mode; use aa_cutoff for the "
-                   "cutoff";
+            return Status::usage("key 'aa': every row sets its own mode; use "
+                                 "aa_cutoff for the cutoff");
         bool known;
         Status s = set_setup_param(o.setup, key, v, known);
         if (known)
-            return s.message();
+            return s;
         if (!is_model_key(key))
             return unknown_aa_key(key, a);
-        return set_param(o.model, key, v).message();
+        return set_param(o.model, key, v);
     }
 
 }  // namespace
 
-ParseStatus
-parse_args(int argc, const char* const* argv, Options& o, std::string& error)
+Expected<ParseStatus>
+parse_args(int argc, const char* const* argv, Options& o)
 {
     o.command = "gardner-aa";
     for (int k = 1; k < argc; ++k)
         o.command += std::string(" ") + argv[k];
 
-    // Each action checks its value at once; the first refusal stops the
-    // parse, as ArgParse's own do.
-    error.clear();
     OIIO::ArgParse ap;
-    auto refuse = [&](const std::string& why) {
-        if (!why.empty() && error.empty()) {
-            error = why;
-            ap.abort();
-        }
-    };
+    tools::ArgChecks checks(ap);
     ap.intro(kIntro)
         .usage("gardner-aa [options] [key=value ...]")
         .epilog(kKeys)
@@ -189,24 +184,25 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
         .add_version(gardner::version())
         .exit_on_error(false);
     ap.arg("key=value").hidden().action([&](OIIO::cspan<const char*> a) {
-        refuse(parse_key(a[0], o));
+        checks.refuse(parse_key(a[0], o));
     });
     // An option with a value: `check` reads it into `o`, or says why not.
-    using Check = std::string (*)(const std::string&, Options&);
+    using Check = Status (*)(const std::string&, Options&);
     auto value  = [&](const char* spec, const char* help, Check check) {
-        ap.arg(spec).help(help).action(
-            [&, check](OIIO::cspan<const char*> a) { refuse(check(a[1], o)); });
+        ap.arg(spec).help(help).action([&, check](OIIO::cspan<const char*> a) {
+            checks.refuse(check(a[1], o));
+        });
     };
     auto flag = [&](const char* spec, const char* help, bool& dest, bool set) {
         ap.arg(spec).help(help).action(
             [&dest, set](OIIO::cspan<const char*>) { dest = set; });
     };
 
-    ap.separator("Scenes and sizes:");
-    value("--scenes %s:LIST",
+    ap.separator("Setups and sizes:");
+    value("--setups %s:LIST",
           "comma-separated: sky, sky_rotated, zoom, ellipsoids (default all)",
           [](const std::string& v, Options& o) {
-              return parse_scenes(v, o.scenes);
+              return parse_setups(v, o.setups);
           });
     value("--res %s:WxH", "sky and ellipsoid images (default 512x256)",
           [](const std::string& v, Options& o) {
@@ -281,9 +277,10 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
     value("--out %s:DIR",
           "write table.txt, table.csv, profile.csv and images there (created "
           "if missing; nothing is written if the run fails)",
-          [](const std::string& v, Options& o) -> std::string {
+          [](const std::string& v, Options& o) -> Status {
               if (v.empty())
-                  return "option '--out': expected a folder name";
+                  return Status::usage("option '--out': expected a folder "
+                                       "name");
               o.out = v;
               return {};
           });
@@ -291,9 +288,9 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
           "print the scene of setup sky, sky_rotated or ellipsoids (its "
           "first frame at --res, with the model keys), as gardner-composite "
           "reads it, and exit: the same scene renders the same pixels there",
-          [](const std::string& v, Options& o) -> std::string {
+          [](const std::string& v, Options& o) -> Status {
               if (v != "sky" && v != "sky_rotated" && v != "ellipsoids")
-                  return option_message("--print-scene", v,
+                  return option_refusal("--print-scene", v,
                                         "sky, sky_rotated or ellipsoids");
               o.print_scene = v;
               return {};
@@ -302,14 +299,9 @@ parse_args(int argc, const char* const* argv, Options& o, std::string& error)
     flag("-q", "the same as --quiet", o.quiet, true);
     tools::add_help_alias(ap);
 
-    if (ap.parse_args(argc, const_cast<const char**>(argv)) < 0) {
-        error = tools::argparse_error(ap.geterror());
-        return ParseStatus::Error;
-    }
-    if (!error.empty())
-        return ParseStatus::Error;
-    if (ap.aborted())
-        return ParseStatus::Done;
+    Expected<ParseStatus> parsed = checks.parse(argc, argv);
+    if (!parsed || *parsed == ParseStatus::Done)
+        return parsed;
     if (o.frame_width == 0) {
         o.frame_width  = std::max(2, o.width / 2);
         o.frame_height = std::max(2, o.height / 2);

@@ -20,7 +20,7 @@ namespace gardner::aa {
 
 /// What the command line asks for, with the defaults of --help.
 struct Options {
-    std::vector<std::string> scenes { "sky", "sky_rotated", "zoom",
+    std::vector<std::string> setups { "sky", "sky_rotated", "zoom",
                                       "ellipsoids" };
     int width = 512, height = 256;  ///< --res: sky and ellipsoids
     int zoom_width = 128, zoom_height = 128, zoom_frames = 12;
@@ -45,12 +45,11 @@ struct Options {
 
 using tools::ParseStatus;
 
-/// Read `argv` into `options`.  On Error, `error` is the message without
-/// the program's name ("option '--ref': '6' is not valid; expected a
-/// multiple of 4 in 4..64 ...").  Nothing is written but --help's and
-/// --version's text on stdout.
-ParseStatus
-parse_args(int argc, const char* const* argv, Options& options,
-           std::string& error);
+/// Read `argv` into `options`: Run, Done after --help or --version, or the
+/// usage failure, its message without the program's name ("option
+/// '--ref': '6' is not valid; expected a multiple of 4 in 4..64 ...").
+/// Nothing is written but --help's and --version's text on stdout.
+Expected<ParseStatus>
+parse_args(int argc, const char* const* argv, Options& options);
 
 }  // namespace gardner::aa

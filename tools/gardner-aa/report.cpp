@@ -49,11 +49,11 @@ namespace {
         return right ? sp + s + " " : s + sp + " ";
     }
 
-    const Row* find(const std::vector<Row>& rows, const std::string& scene,
+    const Row* find(const std::vector<Row>& rows, const std::string& name,
                     const std::string& mode)
     {
         for (const Row& r : rows)
-            if (r.scene == scene && r.mode == mode)
+            if (r.setup == name && r.mode == mode)
                 return &r;
         return nullptr;
     }
@@ -74,12 +74,12 @@ namespace {
 }  // namespace
 
 double
-ratio_of(const std::vector<Row>& rows, const std::string& scene, int c,
+ratio_of(const std::vector<Row>& rows, const std::string& name, int c,
          const std::string& mode, const std::string& against,
          double (ChannelStats::*figure)() const)
 {
-    const Row* a = find(rows, scene, mode);
-    const Row* b = find(rows, scene, against);
+    const Row* a = find(rows, name, mode);
+    const Row* b = find(rows, name, against);
     if (!a || !b)
         return std::numeric_limits<double>::quiet_NaN();
     return (a->stats[c].*figure)() / (b->stats[c].*figure)();
@@ -109,14 +109,14 @@ format_table(const std::vector<Row>& rows, const std::string& header)
             if (r.reference) {
                 if (c != 0)
                     continue;
-                t += pad(r.scene, 11, false) + pad("all", 3, false)
+                t += pad(r.setup, 11, false) + pad("all", 3, false)
                      + pad(r.mode, 13, false) + pad(std::to_string(r.spp), 4)
                      + std::string(8 + 7 + 8 * kBands + 8, ' ')
                      + pad(num(r.ns_per_pixel, "%.0f"), 8) + "\n";
                 continue;
             }
             const ChannelStats& s = r.stats[c];
-            t += pad(r.scene, 11, false) + pad(kChannelNames[c], 3, false)
+            t += pad(r.setup, 11, false) + pad(kChannelNames[c], 3, false)
                  + pad(r.mode, 13, false) + pad(std::to_string(r.spp), 4)
                  + pad(num(s.rmse()), 7) + pad(num(s.max, "%.3f"), 6);
             for (int b = 0; b < kBands; ++b)
@@ -141,12 +141,12 @@ format_table(const std::vector<Row>& rows, const std::string& header)
         return std::string(what) + " " + num(v, "%.2f") + " ("
                + verdict(v, limit) + ")";
     };
-    std::string scenes_seen;
+    std::string setups_seen;
     for (const Row& r : rows) {
-        if (scenes_seen.find("|" + r.scene + "|") != std::string::npos)
+        if (setups_seen.find("|" + r.setup + "|") != std::string::npos)
             continue;
-        scenes_seen += "|" + r.scene + "|";
-        const std::string& sc = r.scene;
+        setups_seen += "|" + r.setup + "|";
+        const std::string& sc = r.setup;
         if (!find(rows, sc, kDefaultRow) || !find(rows, sc, "none 4x4"))
             continue;
         const Row* def = find(rows, sc, kDefaultRow);
@@ -217,7 +217,7 @@ format_csv(const std::vector<Row>& rows)
             if (r.reference && c > 0)
                 continue;
             const ChannelStats& s = r.stats[c];
-            t += r.scene + "," + (r.reference ? "all" : kChannelNames[c]) + ","
+            t += r.setup + "," + (r.reference ? "all" : kChannelNames[c]) + ","
                  + r.mode + "," + std::to_string(r.spp);
             if (r.reference) {
                 t += ",,";
@@ -248,7 +248,7 @@ format_profile(const std::vector<Row>& rows,
             continue;
         const Bins* b = nullptr;
         for (auto& sb : bins)
-            if (sb.first == r.scene)
+            if (sb.first == r.setup)
                 b = &sb.second;
         if (!b)
             continue;
@@ -257,7 +257,7 @@ format_profile(const std::vector<Row>& rows,
             for (int k = 0; k < b->count && k < int(s.profile_n.size()); ++k) {
                 if (!s.profile_n[k])
                     continue;
-                t += r.scene + "," + r.mode + "," + kChannelNames[c] + ","
+                t += r.setup + "," + r.mode + "," + kChannelNames[c] + ","
                      + b->quantity + "," + csv(b->edge(k)) + ","
                      + csv(b->edge(k + 1)) + ","
                      + std::to_string(s.profile_n[k]) + ","
@@ -269,33 +269,29 @@ format_profile(const std::vector<Row>& rows,
     return t;
 }
 
-std::unique_ptr<OutputDir>
-OutputDir::open(const std::string& dir, std::string* error)
+Expected<std::unique_ptr<OutputDir>>
+OutputDir::open(const std::string& dir)
 {
     struct stat st;
     if (stat(dir.c_str(), &st) != 0) {
-        if (mkdir(dir.c_str(), 0777) != 0) {
-            *error = "option '--out': cannot create folder '" + dir
-                     + "': " + std::strerror(errno);
-            return nullptr;
-        }
+        if (mkdir(dir.c_str(), 0777) != 0)
+            return Status::usage("option '--out': cannot create folder '" + dir
+                                 + "': " + std::strerror(errno));
     } else if (!S_ISDIR(st.st_mode)) {
-        *error = "option '--out': '" + dir + "' exists and is not a folder";
-        return nullptr;
+        return Status::usage("option '--out': '" + dir
+                             + "' exists and is not a folder");
     }
     std::unique_ptr<OutputDir> out(new OutputDir);
     out->m_dir     = dir;
     std::string tp = dir + "/.gardner-aa.XXXXXX";
     std::vector<char> buf(tp.begin(), tp.end());
     buf.push_back('\0');
-    if (!mkdtemp(buf.data())) {
-        *error = "option '--out': cannot write in '" + dir
-                 + "': " + std::strerror(errno);
-        return nullptr;
-    }
+    if (!mkdtemp(buf.data()))
+        return Status::usage("option '--out': cannot write in '" + dir
+                             + "': " + std::strerror(errno));
     out->m_stage = buf.data();
     cleanup_register(out->m_stage);
-    return out;
+    return std::move(out);  // into the Expected
 }
 
 OutputDir::~OutputDir() { remove_tree(m_stage); }
@@ -306,36 +302,31 @@ OutputDir::scratch(const std::string& name) const
     return m_stage + "/" + name;
 }
 
-bool
-OutputDir::write_text(const std::string& name, const std::string& text,
-                      std::string* error)
+Status
+OutputDir::write_text(const std::string& name, const std::string& text)
 {
     std::string path = scratch(name);
     cleanup_register(path);
     std::ofstream f(path, std::ios::binary);
     f << text;
     f.close();
-    if (!f) {
-        *error = "cannot write '" + path + "'";
-        return false;
-    }
+    if (!f)
+        return Status::error("cannot write '" + path + "'");
     m_files.push_back(name);
-    return true;
+    return {};
 }
 
-bool
+Status
 OutputDir::write_image(const std::string& name,
                        const std::vector<std::string>& channels, int width,
-                       int height, const std::vector<float>& pixels,
-                       std::string* error)
+                       int height, const std::vector<float>& pixels)
 {
     std::string path = scratch(name);
     cleanup_register(path);
     auto out = OIIO::ImageOutput::create(path);
-    if (!out) {
-        *error = "cannot write '" + path + "': " + OIIO::geterror();
-        return false;
-    }
+    if (!out)
+        return Status::error("cannot write '" + path
+                             + "': " + OIIO::geterror());
     OIIO::ImageSpec spec(width, height, int(channels.size()),
                          OIIO::TypeDesc::FLOAT);
     spec.channelnames = channels;
@@ -343,25 +334,21 @@ OutputDir::write_image(const std::string& name,
     spec.attribute("Software", "gardner-aa");
     if (!out->open(path, spec)
         || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data())
-        || !out->close()) {
-        *error = "cannot write '" + path + "': " + out->geterror();
-        return false;
-    }
+        || !out->close())
+        return Status::error("cannot write '" + path + "': " + out->geterror());
     m_files.push_back(name);
-    return true;
+    return {};
 }
 
-bool
-OutputDir::commit(std::string* error)
+Status
+OutputDir::commit()
 {
     for (const std::string& f : m_files)
-        if (std::rename(scratch(f).c_str(), (m_dir + "/" + f).c_str()) != 0) {
-            *error = "cannot move '" + f + "' into '" + m_dir
-                     + "': " + std::strerror(errno);
-            return false;
-        }
+        if (std::rename(scratch(f).c_str(), (m_dir + "/" + f).c_str()) != 0)
+            return Status::error("cannot move '" + f + "' into '" + m_dir
+                                 + "': " + std::strerror(errno));
     m_files.clear();
-    return true;
+    return {};
 }
 
 }  // namespace gardner::aa

@@ -17,9 +17,9 @@
 
 namespace gardner::aa {
 
-/// One line of the table: one render of one scene.
+/// One line of the table: one render of one setup.
 struct Row {
-    std::string scene;
+    std::string setup;
     std::string mode;    ///< none, truncate, fade, box, box r1, ..., reference
     int spp        = 1;  ///< samples per pixel
     bool reference = false;
@@ -27,12 +27,12 @@ struct Row {
     double ns_per_pixel = 0;
 };
 
-/// The fixed-width text table, then the targets checked per scene
+/// The fixed-width text table, then the targets checked per setup
 /// and channel.
 std::string
 format_table(const std::vector<Row>& rows, const std::string& header);
 
-/// Every measured figure, one line per (scene, mode, channel).
+/// Every measured figure, one line per (setup, mode, channel).
 std::string
 format_csv(const std::vector<Row>& rows);
 
@@ -46,10 +46,10 @@ constexpr const char* kDefaultRow = "box";
 /// The experiment docs/aa.md measures against the targets too.
 constexpr const char* kExpectRow = "box+erf";
 
-/// `mode`'s figure over `against`'s, of one scene and channel (NaN when a
+/// `mode`'s figure over `against`'s, of one setup and channel (NaN when a
 /// row is missing).
 double
-ratio_of(const std::vector<Row>& rows, const std::string& scene, int channel,
+ratio_of(const std::vector<Row>& rows, const std::string& name, int channel,
          const std::string& mode, const std::string& against,
          double (ChannelStats::*figure)() const);
 
@@ -58,23 +58,22 @@ ratio_of(const std::vector<Row>& rows, const std::string& scene, int channel,
 /// not committed.
 class OutputDir {
 public:
-    static std::unique_ptr<OutputDir> open(const std::string& dir,
-                                           std::string* error);
+    /// The folder `dir` (created if missing) and its staging folder; a
+    /// usage failure (option '--out') if either cannot be made.
+    static Expected<std::unique_ptr<OutputDir>> open(const std::string& dir);
     ~OutputDir();
 
     /// A path in the staging folder for a scratch file never committed.
     std::string scratch(const std::string& name) const;
 
-    bool write_text(const std::string& name, const std::string& text,
-                    std::string* error);
+    Status write_text(const std::string& name, const std::string& text);
     /// A float OpenEXR of `nch` interleaved channels, row 0 at the top.
-    bool write_image(const std::string& name,
-                     const std::vector<std::string>& channels, int width,
-                     int height, const std::vector<float>& pixels,
-                     std::string* error);
-    /// Move every written file into the folder; false and `error` if a
-    /// rename fails.
-    bool commit(std::string* error);
+    Status write_image(const std::string& name,
+                       const std::vector<std::string>& channels, int width,
+                       int height, const std::vector<float>& pixels);
+    /// Move every written file into the folder; the failure if a rename
+    /// fails.
+    Status commit();
 
 private:
     std::string m_dir, m_stage;

@@ -28,7 +28,7 @@ namespace {
     {
         const char* a = "aa";
         return {
-            // gardner-aa's scene keys (aa.md); the sky's are the plug-in's.
+            // gardner-aa's setup keys (aa.md); the sky's are the plug-in's.
             real_key(a, "altitude", kAny, "2", nullptr, "the sky plane Z = A"),
             real_key(a, "camera_height", kAny, "0", nullptr, "the camera's Z"),
             real_key(a, "heading", kAny, "0", kDegrees, "as the plug-in's"),
@@ -291,22 +291,19 @@ namespace {
     }
 
     /// The view of a setup's scene text, through the scene library.
-    std::unique_ptr<View> rendered_view(const std::string& json,
-                                        const Lighting& light,
-                                        std::string* error)
+    Expected<std::unique_ptr<View>> rendered_view(const std::string& json,
+                                                  const Lighting& light)
     {
         scene::Scene sc;
-        Status why = scene::parse_scene(json, "", sc);
-        if (why.ok()) {
-            scene::Background black;  // transparent: composites add nothing
-            black.color = glm::dvec4(0.0);
-            auto r      = scene::Renderer::Create(sc, black);
-            if (r)
-                return std::make_unique<RenderedView>(std::move(*r), light);
-            why = r.status();
-        }
-        report_failure(why, error);
-        return nullptr;
+        if (Status why = scene::parse_scene(json, "", sc); !why.ok())
+            return why;
+        scene::Background black;  // transparent: composites add nothing
+        black.color = glm::dvec4(0.0);
+        auto r      = scene::Renderer::Create(sc, black);
+        if (!r)
+            return r.status();
+        return std::unique_ptr<View>(
+            std::make_unique<RenderedView>(std::move(*r), light));
     }
 
 }  // namespace
@@ -322,31 +319,23 @@ sky_scene_json(const SetupParams& p, const Lighting& light, int W, int H,
            + json_number(p.altitude) + json_model_keys(light.model) + "}]\n}\n";
 }
 
-std::unique_ptr<View>
+Expected<std::unique_ptr<View>>
 make_sky_view(const SetupParams& p, const Lighting& light, int W, int H,
-              int frame, std::string* error)
+              int frame)
 {
-    if (p.altitude == p.camera_height) {
-        if (error)
-            *error = "the camera is on the sky plane (altitude = "
-                     "camera_height): it sees the plane edge-on";
-        return nullptr;
-    }
+    if (p.altitude == p.camera_height)
+        return Status::error("the camera is on the sky plane (altitude = "
+                             "camera_height): it sees the plane edge-on");
     glm::dvec3 forward, up;
     Camera::orientation(p.heading, p.pitch, p.roll, forward, up);
     Expected<Camera> camera = Camera::pinhole(frame_position(p, p.pitch, frame),
                                               forward, up, p.fov, W, H);
-    if (!camera) {
-        report_failure(camera.status(), error);
-        return nullptr;
-    }
-    if (!camera_sees_plane(*camera, p.altitude)) {
-        if (error)
-            *error = "the sky camera sees no plane: with the camera below "
-                     "the plane, raise pitch or fov";
-        return nullptr;
-    }
-    return rendered_view(sky_scene_json(p, light, W, H, frame), light, error);
+    if (!camera)
+        return camera.status();
+    if (!camera_sees_plane(*camera, p.altitude))
+        return Status::error("the sky camera sees no plane: with the camera "
+                             "below the plane, raise pitch or fov");
+    return rendered_view(sky_scene_json(p, light, W, H, frame), light);
 }
 
 double
@@ -404,18 +393,14 @@ ellipsoid_scene_json(const SetupParams& p, const Lighting& light, int W, int H,
            + "]}]\n}\n";
 }
 
-std::unique_ptr<View>
+Expected<std::unique_ptr<View>>
 make_ellipsoid_view(const SetupParams& p, const Lighting& light, int W, int H,
-                    int frame, std::string* error)
+                    int frame)
 {
-    if (p.altitude == p.camera_height) {
-        if (error)
-            *error = "the ellipsoid deck is at the camera's height "
-                     "(altitude = camera_height)";
-        return nullptr;
-    }
-    return rendered_view(ellipsoid_scene_json(p, light, W, H, frame), light,
-                         error);
+    if (p.altitude == p.camera_height)
+        return Status::error("the ellipsoid deck is at the camera's height "
+                             "(altitude = camera_height)");
+    return rendered_view(ellipsoid_scene_json(p, light, W, H, frame), light);
 }
 
 }  // namespace gardner::aa

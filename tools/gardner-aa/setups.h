@@ -4,7 +4,7 @@
 #pragma once
 
 /// \file
-/// The four scenes of issues 6 and 12, each as a sequence of frames (Views): what
+/// The four setups of issues 6 and 12, each as a sequence of frames (Views): what
 /// one sample at a continuous pixel position sees, textured by any Shader.
 ///
 ///   sky         the sky plane Z = altitude receding to the horizon, seen
@@ -31,6 +31,7 @@
 #include "gardner/limb.h"
 #include "gardner/params.h"
 #include "gardner/quadric.h"
+#include "gardner/status.h"
 
 #include <limits>
 #include <memory>
@@ -38,17 +39,6 @@
 #include <vector>
 
 namespace gardner::aa {
-
-/// gardner-aa's functions still report through a `std::string* error`
-/// (issue 21: not yet converted to Status): `failed`'s message into
-/// `error` (when given), and false, to return.
-inline bool
-report_failure(const Status& failed, std::string* error)
-{
-    if (error)
-        *error = failed.message();
-    return false;
-}
 
 /// What one sample sees.
 struct Sample {
@@ -81,7 +71,7 @@ public:
     virtual int height() const = 0;
     /// The samples at n continuous pixel positions (px[k], py[k]) into
     /// out[k]; pixel (i, j)'s centre is (i + 0.5, j + 0.5).  Each equals
-    /// the sample at that position alone whatever n: the scenes find the
+    /// the sample at that position alone whatever n: the setups find the
     /// geometry of every sample, shade them in one Shader batch call, then
     /// light them.
     virtual void sample_row(int n, const double* px, const double* py,
@@ -95,7 +85,7 @@ public:
     }
 };
 
-/// The scenes' geometry, set by `key=value` arguments next to the model's.
+/// The setups' geometry, set by `key=value` arguments next to the model's.
 /// gardner-aa's setup keys (aa.md), registered with the key table (keys.h):
 /// the `aa` section, whose defaults SetupParams takes.
 const KeyTable&
@@ -127,10 +117,10 @@ struct SetupParams {
     double field_fov   = aa_key_default("field_fov");
 };
 
-/// Set one scene key (altitude, camera_height, heading, pitch, roll, fov,
+/// Set one setup key (altitude, camera_height, heading, pitch, roll, fov,
 /// step, zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov): OK, or
 /// the failure in set_param()'s words; `known` tells whether `key` is a
-/// scene key at all.
+/// setup key at all.
 Status
 set_setup_param(SetupParams& p, const std::string& key,
                 const std::string& value, bool& known);
@@ -138,11 +128,11 @@ set_setup_param(SetupParams& p, const std::string& key,
 /// sky_rotated: the sky scene's heading and roll plus these (degrees).
 constexpr double kRotatedHeading = 35, kRotatedRoll = 20;
 
-/// The sky frame `frame` (0: the table's), W × H; nothing and `error` for
-/// a camera that sees no plane.
-std::unique_ptr<View>
+/// The sky frame `frame` (0: the table's), W × H; the failure for a
+/// camera that sees no plane.
+Expected<std::unique_ptr<View>>
 make_sky_view(const SetupParams& p, const Lighting& light, int W, int H,
-              int frame, std::string* error);
+              int frame);
 
 /// Zoom frame k of n: footprint ν_k = zoom_from·(zoom_to/zoom_from)^(k/(n-1))
 /// base periods, i.e. a window ν_k·H/max(fx, fy) units high (square
@@ -169,8 +159,8 @@ ellipsoid_scene_json(const SetupParams& p, const Lighting& light, int W, int H,
 
 /// The ellipsoid field, W × H, seen from the camera of frame `frame`
 /// (moved forward as the sky's).
-std::unique_ptr<View>
+Expected<std::unique_ptr<View>>
 make_ellipsoid_view(const SetupParams& p, const Lighting& light, int W, int H,
-                    int frame, std::string* error);
+                    int frame);
 
 }  // namespace gardner::aa

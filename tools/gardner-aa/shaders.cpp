@@ -211,7 +211,7 @@ bake_resolution(const GardnerTexture& texture, double period, int max_side)
     return std::min(N, max_side);
 }
 
-std::string
+Status
 bake_texture(const GardnerTexture& texture, const Translucency& tr,
              double period, int N, const std::string& path)
 {
@@ -235,8 +235,8 @@ bake_texture(const GardnerTexture& texture, const Translucency& tr,
     std::ostringstream log;
     if (!OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture,
                                           src, path, config, &log))
-        return "maketx (ImageBufAlgo::make_texture) failed for '" + path
-               + "': " + OIIO::geterror() + log.str();
+        return Status::error("maketx (ImageBufAlgo::make_texture) failed for '"
+                             + path + "': " + OIIO::geterror() + log.str());
     return {};
 }
 

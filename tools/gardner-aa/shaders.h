@@ -13,6 +13,7 @@
 ///                        by maketx's engine, filtered by OpenImageIO's
 ///                        TextureSystem from the same ray differentials.
 
+#include "gardner/status.h"
 #include "gardner/texture.h"
 
 #include <OpenImageIO/texture.h>
@@ -169,9 +170,9 @@ bake_resolution(const GardnerTexture& texture, double period, int max_side);
 /// at N × N, channels T and TR, through ImageBufAlgo::make_texture with
 /// maketx's defaults (box filter for the MIP levels, tiles 64 × 64) and
 /// periodic wrap, float texels.  `texture` should be the default aa=fade:
-/// at this resolution it keeps every term the bake resolves.  Returns an
-/// empty string or the error.
-std::string
+/// at this resolution it keeps every term the bake resolves.  maketx's
+/// failure if it fails.
+Status
 bake_texture(const GardnerTexture& texture, const Translucency& tr,
              double period, int N, const std::string& path);
 

@@ -79,7 +79,7 @@ namespace {
         return render_supersampled(view, *v.shader, v.n, 1, 2, threads).image;
     }
 
-    /// Nanoseconds per pixel on one thread, averaged over `views` (a scene's
+    /// Nanoseconds per pixel on one thread, averaged over `views` (a setup's
     /// frames), `seconds` of timing runs in all.
     double time_views(const std::vector<std::unique_ptr<View>>& views,
                       const Shader& shader, int n, double seconds)
@@ -90,46 +90,43 @@ namespace {
         return sum / views.size();
     }
 
-    /// Flicker and pop into `rows` (one per variant): the camera of `scene`
+    /// Flicker and pop into `rows` (one per variant): the camera of `name`
     /// moving forward over o.frames frames, each render against its own
     /// reference.
-    bool measure_flicker(const Setup& setup, const std::string& scene,
-                         const std::vector<const Variant*>& variants,
-                         const ProgressFn& progress, std::vector<Row>& rows,
-                         std::string* error)
+    Status measure_flicker(const Setup& setup, const std::string& name,
+                           const std::vector<const Variant*>& variants,
+                           const ProgressFn& progress, std::vector<Row>& rows)
     {
         const Options& o = *setup.o;
         std::vector<FlickerMeter> meters(variants.size());
         for (int f = 0; f < o.frames; ++f) {
-            progress(scene + " temporal frame " + std::to_string(f + 1) + " of "
+            progress(name + " temporal frame " + std::to_string(f + 1) + " of "
                      + std::to_string(o.frames));
-            std::unique_ptr<View> view = make_view(setup, scene, f,
-                                                   o.frame_width,
-                                                   o.frame_height, 1, error);
+            Expected<std::unique_ptr<View>> view
+                = make_view(setup, name, f, o.frame_width, o.frame_height, 1);
             if (!view)
-                return false;
-            Frame ref = render_supersampled(*view, *setup.none, o.frame_ref, 1,
+                return view.status();
+            Frame ref = render_supersampled(**view, *setup.none, o.frame_ref, 1,
                                             1, o.threads)
                             .image;
             for (size_t k = 0; k < variants.size(); ++k)
                 meters[k].add(rows[k].stats,
-                              render(*view, *variants[k], o.threads), ref);
+                              render(**view, *variants[k], o.threads), ref);
         }
-        return true;
+        return {};
     }
 
     /// The bins of the error profile, from the first frame's reference: one
     /// per zoom frame, centred on its footprint, or 24 over the distances of
     /// the measured pixels.
-    bool make_bins(const Options& o, const std::string& scene, int nframes,
-                   const Frame& ref, Bins& bins, std::string* error)
+    Expected<Bins> make_bins(const Options& o, const std::string& name,
+                             int nframes, const Frame& ref)
     {
-        if (scene == "zoom") {
+        if (name == "zoom") {
             double nu0  = zoom_footprint(o.setup, 0, nframes);
             double nu1  = zoom_footprint(o.setup, nframes - 1, nframes);
             double half = std::sqrt(std::pow(nu1 / nu0, 1.0 / (nframes - 1)));
-            bins        = { "nu", nu0 / half, nu1 * half, nframes };
-            return true;
+            return Bins { "nu", nu0 / half, nu1 * half, nframes };
         }
         double lo = HUGE_VAL, hi = 0;
         for (size_t k = 0; k < ref.size(); ++k)
@@ -137,30 +134,27 @@ namespace {
                 lo = std::min(lo, double(ref.distance[k]));
                 hi = std::max(hi, double(ref.distance[k]));
             }
-        if (!(hi > lo)) {
-            *error = "scene '" + scene
-                     + "': no pixel sees one surface in all its reference "
-                       "samples; widen the view";
-            return false;
-        }
-        bins = { "distance", lo, hi * (1 + 1e-9), 24 };
-        return true;
+        if (!(hi > lo))
+            return Status::error("setup '" + name
+                                 + "': no pixel sees one surface in all its "
+                                   "reference samples; widen the view");
+        return Bins { "distance", lo, hi * (1 + 1e-9), 24 };
     }
 
 }  // namespace
 
 std::vector<const Variant*>
-Setup::variants_of(const std::string& scene) const
+Setup::variants_of(const std::string& name) const
 {
     std::vector<const Variant*> vs;
     for (const Variant& v : variants)
-        if (!(v.planar_only && scene == "ellipsoids"))
+        if (!(v.planar_only && name == "ellipsoids"))
             vs.push_back(&v);
     return vs;
 }
 
-bool
-make_setup(const Options& o, Setup& setup, std::string* error)
+Status
+make_setup(const Options& o, Setup& setup)
 {
     setup.o             = &o;
     setup.light.shading = o.model.shading;
@@ -179,7 +173,7 @@ make_setup(const Options& o, Setup& setup, std::string* error)
         tp.aa            = m;
         auto t           = GardnerTexture::Create(tp);
         if (!t)
-            return report_failure(t.status(), error);
+            return Status::usage(t.status().message());
         setup.textures.push_back(*t);
     }
     auto add = [&](std::string name, std::unique_ptr<Shader> shader) {
@@ -206,7 +200,7 @@ make_setup(const Options& o, Setup& setup, std::string* error)
                 tp.aa_cutoff /= 2;
             auto t = GardnerTexture::Create(tp);
             if (!t)
-                return report_failure(t.status(), error);
+                return Status::usage(t.status().message());
             setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
             add(std::string(aa_mode_name(m)) + " r1",
                 std::make_unique<GardnerShader>(*setup.revision1.back(),
@@ -222,7 +216,7 @@ make_setup(const Options& o, Setup& setup, std::string* error)
         tp.aa_phase      = AAPhase::Sidebands;
         auto t           = GardnerTexture::Create(tp);
         if (!t)
-            return report_failure(t.status(), error);
+            return Status::usage(t.status().message());
         setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
         add("box r3",
             std::make_unique<GardnerShader>(*setup.revision1.back(), setup.tr,
@@ -240,7 +234,7 @@ make_setup(const Options& o, Setup& setup, std::string* error)
         add("box+sb",
             std::make_unique<SidebandShader>(setup.textures[3], setup.tr, k));
     setup.variants.push_back({ "none 4x4", setup.none, 4 });
-    return true;
+    return {};
 }
 
 std::string
@@ -259,32 +253,30 @@ setup_scene_text(const Options& o, const std::string& name)
     return sky_scene_json(p, light, o.width, o.height, 0);
 }
 
-std::unique_ptr<View>
-make_view(const Setup& setup, const std::string& scene, int frame, int W, int H,
-          int nframes, std::string* error)
+Expected<std::unique_ptr<View>>
+make_view(const Setup& setup, const std::string& name, int frame, int W, int H,
+          int nframes)
 {
-    std::string err;
-    std::unique_ptr<View> v;
-    if (scene == "sky") {
-        v = make_sky_view(setup.o->setup, setup.light, W, H, frame, &err);
-    } else if (scene == "sky_rotated") {
-        SetupParams p = setup.o->setup;
+    if (name == "zoom")
+        return make_zoom_view(setup.o->setup, setup.light, W, H, frame,
+                              nframes);
+    SetupParams p = setup.o->setup;
+    if (name == "sky_rotated") {
         p.heading += kRotatedHeading;
         p.roll += kRotatedRoll;
-        v = make_sky_view(p, setup.light, W, H, frame, &err);
-    } else if (scene == "zoom") {
-        v = make_zoom_view(setup.o->setup, setup.light, W, H, frame, nframes);
-    } else {
-        v = make_ellipsoid_view(setup.o->setup, setup.light, W, H, frame, &err);
     }
+    Expected<std::unique_ptr<View>> v
+        = name == "ellipsoids"
+              ? make_ellipsoid_view(p, setup.light, W, H, frame)
+              : make_sky_view(p, setup.light, W, H, frame);
     if (!v)
-        *error = "scene '" + scene + "': " + err;
+        return v.status().prefixed("setup '" + name + "': ");
     return v;
 }
 
-bool
+Status
 add_texture_system(Setup& setup, const std::string& scratch_dir,
-                   const ProgressFn& progress, std::string* error)
+                   const ProgressFn& progress)
 {
     const Options& o        = *setup.o;
     std::optional<double> P = texture_period(o.model.texture);
@@ -293,22 +285,19 @@ add_texture_system(Setup& setup, const std::string& scratch_dir,
                      "repeat (it needs fx*P and fy*P even integers for "
                      "some P and an integer lacunarity), so one period "
                      "cannot be baked.\n";
-        return true;
+        return {};
     }
-    if (scratch_dir.empty()) {
-        *error = "cannot create a scratch folder for the baked texture";
-        return false;
-    }
+    if (scratch_dir.empty())
+        return Status::error(
+            "cannot create a scratch folder for the baked texture");
     int N            = bake_resolution(setup.textures[2], *P, o.bake_max);
     std::string path = scratch_dir + "/bake.tx";
     progress("baking " + std::to_string(N) + "x" + std::to_string(N)
              + " texels over one period and running maketx");
-    auto t0         = std::chrono::steady_clock::now();
-    std::string err = bake_texture(setup.textures[2], setup.tr, *P, N, path);
-    if (!err.empty()) {
-        *error = err;
-        return false;
-    }
+    auto t0 = std::chrono::steady_clock::now();
+    if (Status s = bake_texture(setup.textures[2], setup.tr, *P, N, path);
+        !s.ok())
+        return s;
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now()
                                                 - t0)
                       .count();
@@ -330,34 +319,34 @@ add_texture_system(Setup& setup, const std::string& scratch_dir,
                                                   mode));
         setup.variants.push_back({ name, setup.shaders.back().get(), 1, true });
     }
-    return true;
+    return {};
 }
 
-bool
-measure_scene(const Setup& setup, const std::string& scene,
-              const ProgressFn& progress, Results& results, std::string* error)
+Status
+measure_setup(const Setup& setup, const std::string& name,
+              const ProgressFn& progress, Results& results)
 {
     const Options& o  = *setup.o;
-    const bool zoom   = scene == "zoom";
+    const bool zoom   = name == "zoom";
     const int W       = zoom ? o.zoom_width : o.width;
     const int H       = zoom ? o.zoom_height : o.height;
     const int nframes = zoom ? o.zoom_frames : 1;
     constexpr int s   = 4;  // fine-grid points per pixel for the spectrum
 
-    const std::vector<const Variant*> variants = setup.variants_of(scene);
+    const std::vector<const Variant*> variants = setup.variants_of(name);
     Row ref_row;
-    ref_row.scene     = scene;
+    ref_row.setup     = name;
     ref_row.mode      = "reference";
     ref_row.spp       = o.ref * o.ref;
     ref_row.reference = true;
     std::vector<Row> vrows(variants.size());
     for (size_t k = 0; k < variants.size(); ++k) {
-        vrows[k].scene = scene;
+        vrows[k].setup = name;
         vrows[k].mode  = variants[k]->name;
         vrows[k].spp   = variants[k]->n * variants[k]->n;
     }
-    results.images.push_back({ scene, SceneImages() });
-    SceneImages& images = results.images.back().second;
+    results.images.push_back({ name, SetupImages() });
+    SetupImages& images = results.images.back().second;
     images.width        = W;
     images.height       = H * nframes;
     images.renders.assign(variants.size(), {});
@@ -365,47 +354,54 @@ measure_scene(const Setup& setup, const std::string& scene,
     Bins bins;
     std::vector<std::unique_ptr<View>> views;  // every frame's, for the timing
     for (int f = 0; f < nframes; ++f) {
-        views.push_back(make_view(setup, scene, f, W, H, nframes, error));
-        if (!views.back())
-            return false;
+        Expected<std::unique_ptr<View>> made = make_view(setup, name, f, W, H,
+                                                         nframes);
+        if (!made)
+            return made.status();
+        views.push_back(std::move(*made));
         const View* view = views.back().get();
-        progress(scene + (zoom ? " frame " + std::to_string(f) : "")
+        progress(name + (zoom ? " frame " + std::to_string(f) : "")
                  + ": reference " + std::to_string(o.ref) + "x"
                  + std::to_string(o.ref));
         Supersampled ref = render_supersampled(*view, *setup.none, o.ref, s, 1,
                                                o.threads);
         if (f == 0) {
-            if (!make_bins(o, scene, nframes, ref.image, bins, error))
-                return false;
-            results.bins.push_back({ scene, bins });
+            Expected<Bins> b = make_bins(o, name, nframes, ref.image);
+            if (!b)
+                return b.status();
+            bins = *b;
+            results.bins.push_back({ name, bins });
         }
         append(images.reference, ref.image, true);
         for (size_t k = 0; k < variants.size(); ++k) {
             const Variant& v = *variants[k];
             Frame img        = render(*view, v, o.threads);
             add_errors(vrows[k].stats, img, ref.image, bins);
-            if (v.n == 1
-                && !add_alias(vrows[k].stats,
-                              render_fine(*view, *v.shader, s, o.threads), ref,
-                              o.threads, error))
-                return false;
+            if (v.n == 1) {
+                Status a = add_alias(vrows[k].stats,
+                                     render_fine(*view, *v.shader, s, o.threads),
+                                     ref, o.threads);
+                if (!a.ok())
+                    return a;
+            }
             append(images.renders[k], img, false);
         }
     }
 
-    progress(scene + ": timing");
+    progress(name + ": timing");
     ref_row.ns_per_pixel = time_views(views, *setup.none, o.ref, o.time);
     for (size_t k = 0; k < variants.size(); ++k)
         vrows[k].ns_per_pixel = time_views(views, *variants[k]->shader,
                                            variants[k]->n, o.time);
     // The zoom's frames are a sweep too coarse for an animation.
-    if (!zoom && o.frames >= 2
-        && !measure_flicker(setup, scene, variants, progress, vrows, error))
-        return false;
+    if (!zoom && o.frames >= 2)
+        if (Status f = measure_flicker(setup, name, variants, progress, vrows);
+            !f.ok())
+            return f;
     results.rows.push_back(std::move(ref_row));
     for (Row& r : vrows)
         results.rows.push_back(std::move(r));
-    return true;
+    return {};
 }
 
 std::string
@@ -431,88 +427,99 @@ format_header(const Setup& setup)
     return header + buf + setup.log + "\n";
 }
 
-bool
-write_outputs(const Setup& setup, const Results& results, OutputDir& out,
-              std::string* error)
+Status
+write_outputs(const Setup& setup, const Results& results, OutputDir& out)
 {
-    if (!out.write_text("table.txt", results.table, error)
-        || !out.write_text("table.csv", format_csv(results.rows), error)
-        || !out.write_text("profile.csv",
-                           format_profile(results.rows, results.bins), error))
-        return false;
-    for (const auto& [scene, im] : results.images) {
-        if (!out.write_image(scene + "_reference.exr",
-                             { "T", "TR", "S", "nu", "distance", "measured" },
-                             im.width, im.height, im.reference, error))
-            return false;
-        const std::vector<const Variant*> vs = setup.variants_of(scene);
+    const std::pair<const char*, std::string> texts[] = {
+        { "table.txt", results.table },
+        { "table.csv", format_csv(results.rows) },
+        { "profile.csv", format_profile(results.rows, results.bins) },
+    };
+    for (const auto& [file, text] : texts)
+        if (Status s = out.write_text(file, text); !s.ok())
+            return s;
+    const std::vector<std::string> rgb = { "T", "TR", "S" };
+    for (const auto& [name, im] : results.images) {
+        if (Status s
+            = out.write_image(name + "_reference.exr",
+                              { "T", "TR", "S", "nu", "distance", "measured" },
+                              im.width, im.height, im.reference);
+            !s.ok())
+            return s;
+        const std::vector<const Variant*> vs = setup.variants_of(name);
         for (size_t k = 0; k < vs.size(); ++k) {
             const std::vector<float>& r = im.renders[k];
             std::vector<float> diff(r.size());
             for (size_t p = 0; p < r.size(); ++p)
                 diff[p] = r[p] - im.reference[p / 3 * 6 + p % 3];
-            std::string base = scene + "_" + file_name(vs[k]->name);
-            if (!out.write_image(base + ".exr", { "T", "TR", "S" }, im.width,
-                                 im.height, r, error)
-                || !out.write_image(base + "_diff.exr", { "T", "TR", "S" },
-                                    im.width, im.height, diff, error))
-                return false;
+            std::string base = name + "_" + file_name(vs[k]->name);
+            Status s = out.write_image(base + ".exr", rgb, im.width, im.height,
+                                       r);
+            if (s.ok())
+                s = out.write_image(base + "_diff.exr", rgb, im.width,
+                                    im.height, diff);
+            if (!s.ok())
+                return s;
         }
     }
-    return true;
+    return {};
 }
 
-bool
+Status
 run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
-    Results& results, Status& failure)
+    Results& results)
 {
-    auto fail = [&](std::string why, bool usage) {
-        failure = Status::error(std::move(why), usage ? 2 : 1);
-        return false;
-    };
-    std::string err;
     Setup setup;
-    if (!make_setup(o, setup, &err))
-        return fail(err, true);
-    // Every scene's camera, before anything is written.
-    for (const std::string& scene : o.scenes) {
-        bool zoom = scene == "zoom";
-        if (!make_view(setup, scene, 0, zoom ? o.zoom_width : o.width,
-                       zoom ? o.zoom_height : o.height, o.zoom_frames, &err))
-            return fail(err, false);
+    if (Status s = make_setup(o, setup); !s.ok())
+        return s;
+    // Every setup's camera, before anything is written.
+    for (const std::string& name : o.setups) {
+        bool zoom = name == "zoom";
+        auto view = make_view(setup, name, 0, zoom ? o.zoom_width : o.width,
+                              zoom ? o.zoom_height : o.height, o.zoom_frames);
+        if (!view)
+            return view.status();
     }
     std::unique_ptr<OutputDir> out;
-    if (!o.out.empty() && !(out = OutputDir::open(o.out, &err)))
-        return fail(err, true);
+    if (!o.out.empty()) {
+        Expected<std::unique_ptr<OutputDir>> opened = OutputDir::open(o.out);
+        if (!opened)
+            return opened.status();
+        out = std::move(*opened);
+    }
 
     // What a user would do instead: bake one period, maketx, TextureSystem.
     ScratchDir scratch;
-    bool planar_scene = false;
-    for (const std::string& s : o.scenes)
-        planar_scene |= s != "ellipsoids";
-    if (o.texture_system && planar_scene
-        && !add_texture_system(setup, scratch.path, progress, &err))
-        return fail(err, false);
+    bool planar_setup = false;
+    for (const std::string& s : o.setups)
+        planar_setup |= s != "ellipsoids";
+    if (o.texture_system && planar_setup)
+        if (Status s = add_texture_system(setup, scratch.path, progress);
+            !s.ok())
+            return s;
 
-    for (const std::string& scene : o.scenes)
-        if (!measure_scene(setup, scene, progress, results, &err))
-            return fail(err, false);
+    for (const std::string& name : o.setups)
+        if (Status s = measure_setup(setup, name, progress, results); !s.ok())
+            return s;
     if (setup.ts) {
         std::string e = setup.ts->geterror();
         if (!e.empty())
-            return fail("TextureSystem: " + e, false);
+            return Status::error("TextureSystem: " + e);
     }
 
     results.table = format_table(results.rows, format_header(setup));
     if (table_stream)
         std::fputs(results.table.c_str(), table_stream);
     if (out) {
-        if (!write_outputs(setup, results, *out, &err) || !out->commit(&err))
-            return fail(err, false);
+        Status s = write_outputs(setup, results, *out);
+        if (s.ok())
+            s = out->commit();
+        if (!s.ok())
+            return s;
         progress("wrote " + o.out
                  + "/table.txt, table.csv, profile.csv and images");
     }
-    return true;
+    return {};
 }
 
 }  // namespace gardner::aa

@@ -4,15 +4,14 @@
 #pragma once
 
 /// \file
-/// A run of gardner-aa: the renders the options ask for, each scene
+/// A run of gardner-aa: the renders the options ask for, each setup
 /// measured against its reference, the table, and the output folder.
 /// Every function returns its failure; only main() exits.
 ///
 ///     Options o;  ... parse_args() ...
 ///     Results results;
-///     Status failure;
-///     if (!run(o, progress, stdout, results, failure))
-///         tools::exit_with_error(failure);  // exits failure.exit_status()
+///     if (Status s = run(o, progress, stdout, results); !s.ok())
+///         tools::exit_with_error(s);  // exits s.exit_status()
 
 #include "measure.h"
 #include "options.h"
@@ -61,33 +60,33 @@ struct Setup {
     const Shader* none = nullptr;   ///< aa=none, for the references
     std::string log;                ///< notes for the table's header
 
-    /// The rows of `scene` (no TextureSystem rows on the ellipsoids).
-    std::vector<const Variant*> variants_of(const std::string& scene) const;
+    /// The rows of setup `name` (no TextureSystem rows on the ellipsoids).
+    std::vector<const Variant*> variants_of(const std::string& name) const;
 };
 
 /// Every render but the TextureSystem rows, with the options' model keys:
 /// the four modes, revision 1's (unless --no-revision-1), the experiments
-/// box+erf and box+sb if asked for, and 4×4 aa=none.  False and `error`
-/// (a usage failure: the keys) if a texture cannot be made.
-bool
-make_setup(const Options& o, Setup& setup, std::string* error);
+/// box+erf and box+sb if asked for, and 4×4 aa=none.  A usage failure
+/// (the keys) if a texture cannot be made.
+Status
+make_setup(const Options& o, Setup& setup);
 
-/// The camera of `scene`'s `frame` of `nframes`, W × H pixels; null and
-/// `error` ("scene 'sky': ...") if the scene cannot be made.
-std::unique_ptr<View>
-make_view(const Setup& setup, const std::string& scene, int frame, int W, int H,
-          int nframes, std::string* error);
+/// The camera of setup `name`'s `frame` of `nframes`, W × H pixels; the
+/// failure ("setup 'sky': ...") if the setup cannot be made.
+Expected<std::unique_ptr<View>>
+make_view(const Setup& setup, const std::string& name, int frame, int W, int H,
+          int nframes);
 
 /// The rows ts trilinear and ts aniso: one period of the texture baked at
 /// `scratch_dir`/bake.tx by maketx, looked up by TextureSystem; none (a
-/// note in setup.log) when the texture does not repeat.  False and
-/// `error` if baking fails.
-bool
+/// note in setup.log) when the texture does not repeat.  The failure if
+/// baking fails.
+Status
 add_texture_system(Setup& setup, const std::string& scratch_dir,
-                   const ProgressFn& progress, std::string* error);
+                   const ProgressFn& progress);
 
-/// Images of one scene, frames stacked top to bottom.
-struct SceneImages {
+/// Images of one setup, frames stacked top to bottom.
+struct SetupImages {
     int width = 0, height = 0;     ///< of the stack
     std::vector<float> reference;  ///< T, TR, S, nu, distance, measured
     std::vector<std::vector<float>> renders;  ///< per variant: T, TR, S
@@ -95,28 +94,27 @@ struct SceneImages {
 
 /// What a run measured.
 struct Results {
-    std::vector<Row> rows;  ///< per scene: the reference, then each variant
+    std::vector<Row> rows;  ///< per setup: the reference, then each variant
     std::vector<std::pair<std::string, Bins>> bins;
-    std::vector<std::pair<std::string, SceneImages>> images;
+    std::vector<std::pair<std::string, SetupImages>> images;
     std::string table;  ///< format_table() under the header
 };
 
-/// The table's rows of one scene, its bins and images, appended to
-/// `results`.  False and `error` if a view or the FFT fails.
-bool
-measure_scene(const Setup& setup, const std::string& scene,
-              const ProgressFn& progress, Results& results, std::string* error);
+/// The table's rows of one setup, its bins and images, appended to
+/// `results`.  The failure if a view or the FFT fails.
+Status
+measure_setup(const Setup& setup, const std::string& name,
+              const ProgressFn& progress, Results& results);
 
-/// The table's header: the command line, the model, the scenes' sizes and
+/// The table's header: the command line, the model, the setups' sizes and
 /// cameras, and setup.log.
 std::string
 format_header(const Setup& setup);
 
-/// table.txt, table.csv, profile.csv and every scene's images, staged in
+/// table.txt, table.csv, profile.csv and every setup's images, staged in
 /// `out` (OutputDir::commit() moves them into place).
-bool
-write_outputs(const Setup& setup, const Results& results, OutputDir& out,
-              std::string* error);
+Status
+write_outputs(const Setup& setup, const Results& results, OutputDir& out);
 
 /// The scene text (gardner-composite's JSON) of setup `name` (sky,
 /// sky_rotated or ellipsoids), frame 0 at o.width × o.height with the
@@ -125,16 +123,16 @@ std::string
 setup_scene_text(const Options& o, const std::string& name);
 
 /// The whole run: make the renders, check every camera, open --out (before
-/// anything is measured), bake for TextureSystem, measure every scene,
+/// anything is measured), bake for TextureSystem, measure every setup,
 /// print the table on `table_stream` (if not null) and write the outputs.
 /// A failure is the tools' Status (common/program.h): status 2 where the
 /// command line asked for something that cannot be, 1 where the run failed.
 /// Rows run on at most o.threads threads of OpenImageIO's pool (0: all of
 /// it; main() sizes it with the `threads` attribute), with the same
-/// results on any number.  False and `failure` if anything fails; the
-/// output folder is then as it was.
-bool
+/// results on any number.  The failure if anything fails; the output
+/// folder is then as it was.
+Status
 run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
-    Results& results, Status& failure);
+    Results& results);
 
 }  // namespace gardner::aa

@@ -24,45 +24,57 @@ namespace {
     }
 
 
-    /// --isa's NAME into `isa`; empty, or what is wrong.
-    std::string parse_isa(const std::string& name, PacketIsa& isa)
+    /// --isa's NAME into `isa`: OK, or what is wrong.
+    Status parse_isa(const std::string& name, PacketIsa& isa)
     {
         for (PacketIsa candidate :
              { PacketIsa::SSE2, PacketIsa::AVX2, PacketIsa::AVX512 })
             if (name == packet_isa_name(candidate)) {
                 if (!packet_isa_supported(candidate))
-                    return "--isa: this CPU does not run " + name;
+                    return Status::usage("--isa: this CPU does not run "
+                                         + name);
                 isa = candidate;
                 return {};
             }
-        return "--isa: '" + name + "'; expected sse2, avx2 or avx512f";
+        return Status::usage("--isa: '" + name
+                             + "'; expected sse2, avx2 or avx512f");
     }
 
-    /// The values ArgParse stored, checked into `o`; empty, or what is
-    /// wrong.
-    std::string check_options(OIIO::ArgParse& ap, Options& o)
+    /// `s`'s message after `option`'s name, a usage failure; OK stays OK.
+    Status refused(const char* option, const Status& s)
     {
-        Status s = tools::parse_resolution(ap["res"].get(), o.width, o.height);
-        if (!s.ok())
-            return "--res: " + s.message();
+        if (s.ok())
+            return s;
+        return Status::usage(std::string(option) + ": " + s.message());
+    }
+
+    /// The values ArgParse stored, checked into `o`: OK, or what is wrong.
+    Status check_options(OIIO::ArgParse& ap, Options& o)
+    {
+        if (Status s = refused("--res",
+                               tools::parse_resolution(ap["res"].get(), o.width,
+                                                       o.height));
+            !s.ok())
+            return s;
         const std::string repeat = ap["repeat"].get();
         o.repeat                 = OIIO::Strutil::stoi(repeat);
         if (!OIIO::Strutil::string_is_int(repeat) || o.repeat < 1)
-            return "--repeat: '" + repeat + "'; expected an integer >= 1";
+            return Status::usage("--repeat: '" + repeat
+                                 + "'; expected an integer >= 1");
         const std::string isa = ap["isa"].get();
-        std::string why;
-        if (!isa.empty() && !(why = parse_isa(isa, o.isa)).empty())
-            return why;
+        if (!isa.empty())
+            if (Status s = parse_isa(isa, o.isa); !s.ok())
+                return s;
         o.terms = ap["terms"].get();
         if (!o.terms.empty())
             if (Status t = set_param(o.params, "terms", o.terms); !t.ok())
-                return "--terms: " + t.message();
+                return refused("--terms", t);
         o.keys = ap["keys"].get();
         if (Status k = split_key_values(o.keys, o.key_values); !k.ok())
-            return "--keys: " + k.message();
+            return refused("--keys", k);
         for (const KeyValue& kv : o.key_values)
             if (Status k = set_param(o.params, kv.key, kv.value); !k.ok())
-                return "--keys: " + k.message();
+                return refused("--keys", k);
         o.scene       = ap["scene"].get();
         o.scene_given = o.scene != default_scene();
         return {};
@@ -70,10 +82,11 @@ namespace {
 
 }  // namespace
 
-ParseStatus
-parse_command_line(int argc, const char** argv, Options& o, std::string& error)
+Expected<ParseStatus>
+parse_command_line(int argc, const char* const* argv, Options& o)
 {
     OIIO::ArgParse ap;
+    tools::ArgChecks checks(ap);
     ap.intro("gardner-bench -- the plane view's speed against the paths a "
              "user would otherwise take, measured in the same run")
         .usage("gardner-bench [--res WxH] [--terms N] [--repeat N] "
@@ -108,17 +121,15 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
               "--res (default bench500.json, installed in "
               "share/gardner/scenes, or the source tree's tools/scenes)");
     tools::add_help_alias(ap);
-    ap["res"]    = "2048x1024";
-    ap["scene"]  = default_scene();
-    ap["repeat"] = "3";
-    if (ap.parse_args(argc, argv) < 0) {
-        error = tools::argparse_error(ap.geterror());
-        return ParseStatus::Error;
-    }
-    if (ap.aborted())
-        return ParseStatus::Done;
-    error = check_options(ap, o);
-    return error.empty() ? ParseStatus::Run : ParseStatus::Error;
+    ap["res"]                    = "2048x1024";
+    ap["scene"]                  = default_scene();
+    ap["repeat"]                 = "3";
+    Expected<ParseStatus> parsed = checks.parse(argc, argv);
+    if (!parsed || *parsed == ParseStatus::Done)
+        return parsed;
+    if (Status s = check_options(ap, o); !s.ok())
+        return s;
+    return ParseStatus::Run;
 }
 
 }  // namespace gardner::bench

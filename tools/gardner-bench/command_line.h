@@ -35,11 +35,10 @@ struct Options {
         ///< where it is not there
 };
 
-/// Read `argv`.  On Error, `error` is the message without the program's
-/// name ("--repeat: '0'; expected an integer >= 1").  --help and
-/// --version print to stdout.
-ParseStatus
-parse_command_line(int argc, const char** argv, Options& options,
-                   std::string& error);
+/// Read `argv`: Run, Done after --help or --version (printed on stdout),
+/// or the usage failure, its message without the program's name
+/// ("--repeat: '0'; expected an integer >= 1").
+Expected<ParseStatus>
+parse_command_line(int argc, const char* const* argv, Options& options);
 
 }  // namespace gardner::bench

@@ -57,16 +57,9 @@ int
 main(int argc, char** argv)
 {
     using namespace gardner::bench;
-    gardner::tools::set_program_name("gardner-bench");
-    Options o;
-    std::string why;
-    switch (parse_command_line(argc, (const char**)argv, o, why)) {
-    case ParseStatus::Done: return 0;
-    case ParseStatus::Error: gardner::tools::usage_error(why);
-    case ParseStatus::Run: break;
-    }
-    gardner::tools::add_plugin_paths();  // as gardner-composite finds it
-    if (gardner::Status e = run(o, stdout); !e.ok())
-        gardner::tools::exit_with_error(e);
-    return 0;
+    return gardner::tools::run_program<Options>(
+        "gardner-bench", argc, argv, parse_command_line, [](const Options& o) {
+            gardner::tools::add_plugin_paths();  // as gardner-composite finds it
+            return run(o, stdout);
+        });
 }

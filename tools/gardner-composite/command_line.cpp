@@ -21,22 +21,23 @@ namespace gardner::composite {
 
 namespace {
 
-    /// `text` as an integer in [lo, hi] into `out`; empty, or why not.
-    std::string parse_int(const std::string& opt, const std::string& text,
-                          int lo, int hi, int& out)
+    /// `text` as an integer in [lo, hi] into `out`: OK, or why not.
+    Status parse_int(const std::string& opt, const std::string& text, int lo,
+                     int hi, int& out)
     {
         int64_t v;
         if (!gardner::parse_integer(text, v).ok() || v < lo || v > hi)
-            return opt + ": '" + text + "' is not an integer in "
-                   + std::to_string(lo) + ".." + std::to_string(hi);
+            return Status::usage(opt + ": '" + text + "' is not an integer in "
+                                 + std::to_string(lo) + ".."
+                                 + std::to_string(hi));
         out = int(v);
         return {};
     }
 
     /// `SIZE` of --max-memory: a whole number of bytes, or with a K, M, G or T
     /// suffix (powers of 1024).
-    std::string parse_size(const std::string& opt, const std::string& text,
-                           uint64_t& out)
+    Status parse_size(const std::string& opt, const std::string& text,
+                      uint64_t& out)
     {
         std::string digits = text;
         uint64_t unit      = 1;
@@ -53,16 +54,16 @@ namespace {
         int64_t v;
         if (!gardner::parse_integer(digits, v).ok() || v < 1
             || uint64_t(v) > UINT64_MAX / unit)
-            return opt + ": '" + text
-                   + "' is not a size; expected a whole number of bytes >= 1, "
-                     "optionally with K, M, G or T";
+            return Status::usage(
+                opt + ": '" + text
+                + "' is not a size; expected a whole number of bytes >= 1, "
+                  "optionally with K, M, G or T");
         out = uint64_t(v) * unit;
         return {};
     }
 
-    /// Option `a` with value `v` into `o`; empty, or what is wrong.
-    std::string apply_option(const std::string& a, const std::string& v,
-                             Options& o)
+    /// Option `a` with value `v` into `o`: OK, or what is wrong.
+    Status apply_option(const std::string& a, const std::string& v, Options& o)
     {
         if (a == "--type") {
             if (v == "half")
@@ -70,13 +71,15 @@ namespace {
             else if (v == "float")
                 o.type = OIIO::TypeDesc::FLOAT;
             else
-                return "--type: '" + v + "'; expected half or float";
+                return Status::usage("--type: '" + v
+                                     + "'; expected half or float");
         } else if (a == "--compression") {
             if (!is_exr_compression(v))
-                return "--compression: '" + v
-                       + "'; expected none, rle, zips, zip, piz, pxr24, "
-                         "b44, b44a, dwaa or dwab (zip and zips may add "
-                         ":LEVEL, 1..9)";
+                return Status::usage(
+                    "--compression: '" + v
+                    + "'; expected none, rle, zips, zip, piz, pxr24, "
+                      "b44, b44a, dwaa or dwab (zip and zips may add "
+                      ":LEVEL, 1..9)");
             o.compression = v;
         } else if (a == "--samples") {
             return parse_int(a, v, 1, 64, o.samples);
@@ -84,12 +87,13 @@ namespace {
             return parse_int(a, v, 1, 1024, o.threads);
         } else if (a == "--res") {
             Status s = tools::parse_resolution(v, o.res_w, o.res_h);
-            return s.ok() ? std::string() : "--res: " + s.message();
+            if (!s.ok())
+                return Status::usage("--res: " + s.message());
         } else if (a == "--far-depth") {
             double d;
             if (!gardner::parse_number(v, d).ok() || !(d > 0) || !(d <= 3.4e38))
-                return "--far-depth: '" + v
-                       + "' is not a number in (0, 3.4e38]";
+                return Status::usage("--far-depth: '" + v
+                                     + "' is not a number in (0, 3.4e38]");
             o.far_depth = float(d);
         } else if (a == "--progress") {
             if (v == "bar")
@@ -99,18 +103,20 @@ namespace {
             else if (v == "none")
                 o.progress = ProgressMode::None;
             else
-                return "--progress: '" + v + "'; expected bar, lines or none";
+                return Status::usage("--progress: '" + v
+                                     + "'; expected bar, lines or none");
         } else if (a == "--frames") {
             if (Status s = parse_frames(v, o.frames); !s.ok())
-                return "--frames: " + s.message();
+                return Status::usage("--frames: " + s.message());
         } else if (a == "--fps") {
             if (!gardner::parse_number(v, o.fps).ok() || !(o.fps > 0))
-                return "--fps: '" + v + "' is not a number > 0";
+                return Status::usage("--fps: '" + v + "' is not a number > 0");
         } else if (a == "--framepadding") {
             return parse_int(a, v, 1, 20, o.frame_padding);
         } else if (a == "--time") {
             if (!gardner::parse_number(v, o.time).ok())
-                return "--time: '" + v + "' is not a number of seconds";
+                return Status::usage("--time: '" + v
+                                     + "' is not a number of seconds");
             o.time_given = true;
         } else if (a == "--region") {
             o.region_text = v;
@@ -124,8 +130,9 @@ namespace {
                 || !gardner::parse_integer(v.substr(0, slash), i).ok()
                 || !gardner::parse_integer(v.substr(slash + 1), n).ok() || n < 1
                 || n > most || i < 1 || i > n)
-                return "--tile: '" + v + "'; expected I/N with N in 1.."
-                       + std::to_string(most) + " and I in 1..N (tile I of N)";
+                return Status::usage(
+                    "--tile: '" + v + "'; expected I/N with N in 1.."
+                    + std::to_string(most) + " and I in 1..N (tile I of N)");
             o.tile = int(i), o.tiles = int(n);
         } else if (a == "--max-memory") {
             return parse_size(a, v, o.max_memory);
@@ -144,42 +151,45 @@ namespace {
     }
 
     /// What no single option shows: the scene, the outputs and options that
-    /// exclude each other; warnings go to o.warnings.  Empty, or what is
+    /// exclude each other; warnings go to o.warnings.  OK, or what is
     /// wrong.
-    std::string check_options(const std::vector<std::string>& positional,
-                              Options& o)
+    Status check_options(const std::vector<std::string>& positional, Options& o)
     {
         if (positional.size() > 1)
-            return "one scene file only (got '" + positional[0] + "' and '"
-                   + positional[1] + "')";
+            return Status::usage("one scene file only (got '" + positional[0]
+                                 + "' and '" + positional[1] + "')");
         if (!positional.empty())
             o.scene_file = positional[0];
         if (o.default_scene && !o.scene_file.empty())
-            return "give a scene file or --default-scene, not both";
+            return Status::usage(
+                "give a scene file or --default-scene, not both");
         if (!o.default_scene && o.scene_file.empty())
-            return "no scene: give a scene file or --default-scene";
+            return Status::usage(
+                "no scene: give a scene file or --default-scene");
         if (o.outputs.empty())
-            return "no output: give -o FILE";
+            return Status::usage("no output: give -o FILE");
         for (size_t k = 0; k < o.outputs.size(); ++k) {
             OutputFile f;
             std::string why = output_type(o.outputs[k], f);
             if (!why.empty())
-                return "-o " + o.outputs[k] + ": " + why;
+                return Status::usage("-o " + o.outputs[k] + ": " + why);
             for (size_t m = 0; m < k; ++m)
                 if (o.outputs[m] == o.outputs[k])
-                    return "-o " + o.outputs[k] + ": given twice";
+                    return Status::usage("-o " + o.outputs[k]
+                                         + ": given twice");
         }
         if (!o.frames.empty() && o.time_given)
-            return "give --frames or --time, not both";
+            return Status::usage("give --frames or --time, not both");
         if (!o.region_text.empty() && o.tiles)
-            return "give --region or --tile, not both";
+            return Status::usage("give --region or --tile, not both");
         if (o.frames.size() > 1)
             for (const std::string& out : o.outputs)
                 if (!has_frame_pattern(out))
-                    return "-o " + out
-                           + ": with several --frames every output needs a "
-                             "frame-number wildcard (# for 4 digits, @ for "
-                             "one, or %04d)";
+                    return Status::usage(
+                        "-o " + out
+                        + ": with several --frames every output needs a "
+                          "frame-number wildcard (# for 4 digits, @ for "
+                          "one, or %04d)");
         if (!o.frames.empty())
             for (const std::string& out : o.outputs) {
                 std::string w = frame_pattern_warning(out, o.frame_padding);
@@ -191,14 +201,15 @@ namespace {
 
 }  // namespace
 
-ParseStatus
-parse_command_line(int argc, const char** argv, Options& o, std::string& error)
+Expected<ParseStatus>
+parse_command_line(int argc, const char* const* argv, Options& o)
 {
     // Each option's text as given (the last one wins, as in oiiotool); the
     // values are checked after the whole line is read.
     std::vector<std::pair<std::string, std::string>> given;
     std::vector<std::string> positional;
     OIIO::ArgParse ap;
+    tools::ArgChecks checks(ap);
     ap.intro("gardner-composite -- render a Gardner cloud scene (a JSON file "
              "of at most 256 MiB, or - for standard input) into a "
              "scene-linear multi-layer OpenEXR (R,G,B,A, <layer>.R,G,B,A, Z) "
@@ -305,21 +316,15 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
     flag("--verbose", "the same as -v", o.verbose);
     tools::add_help_alias(ap);
 
-    if (ap.parse_args(argc, argv) < 0) {
-        error = tools::argparse_error(ap.geterror());
-        return ParseStatus::Error;
-    }
-    if (ap.aborted())
-        return ParseStatus::Done;
-    if (o.print_default_scene)
-        return ParseStatus::Run;
-    for (const auto& [a, v] : given) {
-        error = apply_option(a, v, o);
-        if (!error.empty())
-            return ParseStatus::Error;
-    }
-    error = check_options(positional, o);
-    return error.empty() ? ParseStatus::Run : ParseStatus::Error;
+    Expected<ParseStatus> parsed = checks.parse(argc, argv);
+    if (!parsed || *parsed == ParseStatus::Done || o.print_default_scene)
+        return parsed;
+    for (const auto& [a, v] : given)
+        if (Status s = apply_option(a, v, o); !s.ok())
+            return s;
+    if (Status s = check_options(positional, o); !s.ok())
+        return s;
+    return ParseStatus::Run;
 }
 
 }  // namespace gardner::composite

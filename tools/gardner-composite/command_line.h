@@ -48,11 +48,10 @@ struct Options {
     std::vector<std::string> warnings;  ///< one stderr line each
 };
 
-/// Read `argv`.  On Error, `error` is the message without the program's
-/// name ("--samples: '0' is not an integer in 1..64").  --help and
-/// --version print to stdout.
-ParseStatus
-parse_command_line(int argc, const char** argv, Options& options,
-                   std::string& error);
+/// Read `argv`: Run, Done after --help or --version (printed on stdout),
+/// or the usage failure, its message without the program's name
+/// ("--samples: '0' is not an integer in 1..64").
+Expected<ParseStatus>
+parse_command_line(int argc, const char* const* argv, Options& options);
 
 }  // namespace gardner::composite

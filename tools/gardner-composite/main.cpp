@@ -25,30 +25,22 @@ using namespace gardner::composite;
 int
 main(int argc, char** argv)
 {
-    Options o;
-    std::string why;
-    gardner::tools::set_program_name("gardner-composite");
-    switch (parse_command_line(argc, (const char**)argv, o, why)) {
-    case ParseStatus::Done: return 0;
-    case ParseStatus::Error: gardner::tools::usage_error(why);
-    case ParseStatus::Run: break;
-    }
-    if (o.print_default_scene) {
-        std::fputs(default_scene_text().c_str(), stdout);
-        return 0;
-    }
-    for (const std::string& w : o.warnings)
-        std::fprintf(stderr, "gardner-composite: warning: %s\n", w.c_str());
-    gardner::tools::add_plugin_paths();
-    if (o.threads > 0)
-        OIIO::attribute("threads", o.threads);
-    // Status 2: what the command line asked for is wrong (a --region
-    // outside the frame, a display output of a part), a usage error like
-    // those of parse_command_line().
-    if (gardner::Status e = run(o); !e.ok()) {
-        if (e.exit_status() == 2)
-            gardner::tools::usage_error(e.message());
-        gardner::tools::fatal(e.message(), e.exit_status());
-    }
-    return 0;
+    return gardner::tools::run_program<Options>(
+        "gardner-composite", argc, argv, parse_command_line,
+        [](const Options& o) -> gardner::Status {
+            if (o.print_default_scene) {
+                std::fputs(default_scene_text().c_str(), stdout);
+                return {};
+            }
+            for (const std::string& w : o.warnings)
+                std::fprintf(stderr, "gardner-composite: warning: %s\n",
+                             w.c_str());
+            gardner::tools::add_plugin_paths();
+            if (o.threads > 0)
+                OIIO::attribute("threads", o.threads);
+            // Status 2: what the command line asked for is wrong (a
+            // --region outside the frame, a display output of a part), a
+            // usage error like those of parse_command_line().
+            return run(o);
+        });
 }

@@ -34,50 +34,43 @@ namespace {
           "    $ gardner-povray scene.json --layer cumulus --sigma 0.01 "
           "--samples 20 -o cumulus.pov\n";
 
-    std::string parse_sigma(const std::string& v, double& sigma)
+    Status parse_sigma(const std::string& v, double& sigma)
     {
         double d = OIIO::Strutil::stod(v);
         if (!OIIO::Strutil::string_is_float(v) || !(d > 0) || !std::isfinite(d))
-            return "--sigma: '" + v
-                   + "'; expected a density > 0 per world unit";
+            return Status::usage("--sigma: '" + v
+                                 + "'; expected a density > 0 per world unit");
         sigma = d;
         return {};
     }
 
-    std::string parse_samples(const std::string& v, int& samples)
+    Status parse_samples(const std::string& v, int& samples)
     {
         int n = OIIO::Strutil::stoi(v);
         if (!OIIO::Strutil::string_is_int(v) || n < 1 || n > 10000)
-            return "--samples: '" + v + "'; expected an integer in 1..10000";
+            return Status::usage("--samples: '" + v
+                                 + "'; expected an integer in 1..10000");
         samples = n;
         return {};
     }
 
-    /// What no single option shows; empty, or what is wrong.
-    std::string check_options(const Options& o)
+    /// What no single option shows: OK, or what is wrong.
+    Status check_options(const Options& o)
     {
         if (o.scene_file.empty() == !o.default_scene)
-            return "expected one scene file or --default-scene";
+            return Status::usage("expected one scene file or --default-scene");
         if (o.out.empty())
-            return "expected -o OUT.pov";
+            return Status::usage("expected -o OUT.pov");
         return {};
     }
 
 }  // namespace
 
-ParseStatus
-parse_command_line(int argc, const char** argv, Options& o, std::string& error)
+Expected<ParseStatus>
+parse_command_line(int argc, const char* const* argv, Options& o)
 {
-    // Each action checks its value at once; the first refusal stops the
-    // parse.
-    error.clear();
     OIIO::ArgParse ap;
-    auto refuse = [&](const std::string& why) {
-        if (!why.empty() && error.empty()) {
-            error = why;
-            ap.abort();
-        }
-    };
+    tools::ArgChecks checks(ap);
     ap.intro(kIntro)
         .usage("gardner-povray SCENE.json|--default-scene -o OUT.pov "
                "[options]")
@@ -87,7 +80,7 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
         .exit_on_error(false);
     ap.arg("filename").hidden().action([&](OIIO::cspan<const char*> a) {
         if (!o.scene_file.empty())
-            refuse("more than one scene given");
+            checks.refuse(Status::usage("more than one scene given"));
         o.scene_file = a[0];
     });
     ap.arg("-o %s:OUT.pov")
@@ -102,30 +95,26 @@ parse_command_line(int argc, const char** argv, Options& o, std::string& error)
     ap.arg("--sigma %s:S")
         .help("the media's density per world unit (default 0.006)")
         .action([&](OIIO::cspan<const char*> a) {
-            refuse(parse_sigma(a[1], o.sigma));
+            checks.refuse(parse_sigma(a[1], o.sigma));
         });
     ap.arg("--samples %s:N")
         .help("media samples per interval, 1..10000 (default 640)")
         .action([&](OIIO::cspan<const char*> a) {
-            refuse(parse_samples(a[1], o.samples));
+            checks.refuse(parse_samples(a[1], o.samples));
         });
     ap.arg("--res %s:WxH")
         .help("the image size (default: the scene camera's)")
         .action([&](OIIO::cspan<const char*> a) {
-            Status s = tools::parse_resolution(a[1], o.width, o.height);
-            refuse(s.ok() ? std::string() : "--res: " + s.message());
+            checks.refuse(tools::parse_resolution(a[1], o.width, o.height)
+                              .prefixed("--res: "));
         });
     tools::add_help_alias(ap);
-    if (ap.parse_args(argc, argv) < 0) {
-        error = tools::argparse_error(ap.geterror());
-        return ParseStatus::Error;
-    }
-    if (!error.empty())
-        return ParseStatus::Error;
-    if (ap.aborted())  // --help or --version, already answered
-        return ParseStatus::Done;
-    error = check_options(o);
-    return error.empty() ? ParseStatus::Run : ParseStatus::Error;
+    Expected<ParseStatus> parsed = checks.parse(argc, argv);
+    if (!parsed || *parsed == ParseStatus::Done)
+        return parsed;
+    if (Status s = check_options(o); !s.ok())
+        return s;
+    return ParseStatus::Run;
 }
 
 }  // namespace gardner::povray

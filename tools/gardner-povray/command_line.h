@@ -28,11 +28,10 @@ struct Options {
     int width = 0, height = 0;   ///< --res; 0: the scene camera's
 };
 
-/// Read `argv`.  On Error, `error` is the message without the program's
-/// name ("--samples: '0'; expected an integer in 1..10000").  --help and
-/// --version print to stdout.
-ParseStatus
-parse_command_line(int argc, const char** argv, Options& options,
-                   std::string& error);
+/// Read `argv`: Run, Done after --help or --version (printed on stdout),
+/// or the usage failure, its message without the program's name
+/// ("--samples: '0'; expected an integer in 1..10000").
+Expected<ParseStatus>
+parse_command_line(int argc, const char* const* argv, Options& options);
 
 }  // namespace gardner::povray

@@ -23,15 +23,9 @@ int
 main(int argc, char** argv)
 {
     using namespace gardner::povray;
-    gardner::tools::set_program_name("gardner-povray");
-    Options o;
-    std::string why;
-    switch (parse_command_line(argc, (const char**)argv, o, why)) {
-    case ParseStatus::Done: return 0;
-    case ParseStatus::Error: gardner::tools::usage_error(why);
-    case ParseStatus::Run: break;
-    }
-    if (gardner::Status e = run(o); !e.ok())
-        gardner::tools::exit_with_error(e);
-    return 0;
+    return gardner::tools::run_program<Options>("gardner-povray", argc, argv,
+                                                parse_command_line,
+                                                [](const Options& o) {
+                                                    return run(o);
+                                                });
 }
