@@ -360,11 +360,11 @@ TEST_CASE("chromaticities come from the config for every working space",
         ColorSettings s;
         s.working_space   = c.space;
         s.display_outputs = false;
-        std::string err;
-        auto color = ColorPipeline::Create(s, &err);
+        auto color        = ColorPipeline::Create(s);
         REQUIRE(color);
+        REQUIRE(*color);
         float xy[8];
-        REQUIRE(color->chromaticities(xy));
+        REQUIRE((*color)->chromaticities(xy));
         for (int k = 0; k < 8; ++k) {
             INFO(c.space << " [" << k << "]");
             CHECK(std::fabs(xy[k] - c.xy[k]) < 2e-6);

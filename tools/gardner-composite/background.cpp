@@ -51,7 +51,7 @@ namespace {
 
 }  // namespace
 
-std::string
+Status
 prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
                    int width, int height, uint64_t max_source_bytes,
                    Background& out)
@@ -71,33 +71,37 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
     // ImageBuf::read() crashes when its own allocation fails.
     auto in = OIIO::ImageInput::open(desc.image);
     if (!in)
-        return "background.image: cannot read '" + tried_path(desc.image)
-               + "': " + open_error(desc.image);
+        return Status::error("background.image: cannot read '"
+                             + tried_path(desc.image)
+                             + "': " + open_error(desc.image));
     OIIO::ImageSpec spec  = in->spec();
     const uint64_t values = uint64_t(std::max(spec.width, 0))
                             * uint64_t(std::max(spec.height, 0))
                             * uint64_t(std::max(spec.depth, 1))
                             * uint64_t(std::max(spec.nchannels, 0));
     if (values == 0 || spec.deep)
-        return "background.image: '" + desc.image
-               + "' has no pixels to read (expected a flat 2D image)";
+        return Status::error(
+            "background.image: '" + desc.image
+            + "' has no pixels to read (expected a flat 2D image)");
     if (values > max_source_bytes / sizeof(float))
-        return "background.image: '" + desc.image + "' is "
-               + std::to_string(spec.width) + "x" + std::to_string(spec.height)
-               + " with " + std::to_string(spec.nchannels) + " channel(s), "
-               + std::to_string(values * sizeof(float) >> 20)
-               + " MiB as float, more than the "
-               + std::to_string(max_source_bytes >> 20)
-               + " MiB the memory limit leaves for it; use a smaller "
-                 "plate or raise the limit with --max-memory";
+        return Status::error(
+            "background.image: '" + desc.image + "' is "
+            + std::to_string(spec.width) + "x" + std::to_string(spec.height)
+            + " with " + std::to_string(spec.nchannels) + " channel(s), "
+            + std::to_string(values * sizeof(float) >> 20)
+            + " MiB as float, more than the "
+            + std::to_string(max_source_bytes >> 20)
+            + " MiB the memory limit leaves for it; use a smaller "
+              "plate or raise the limit with --max-memory");
     std::unique_ptr<float[]> pixels(new (std::nothrow) float[values]);
     if (!pixels)
-        return "background.image: '" + desc.image + "': cannot allocate "
-               + std::to_string(values * sizeof(float) >> 20)
-               + " MiB for its pixels";
+        return Status::error("background.image: '" + desc.image
+                             + "': cannot allocate "
+                             + std::to_string(values * sizeof(float) >> 20)
+                             + " MiB for its pixels");
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.get()))
-        return "background.image: cannot read '" + tried_path(desc.image)
-               + "': " + in->geterror();
+        return Status::error("background.image: cannot read '"
+                             + tried_path(desc.image) + "': " + in->geterror());
     in->close();
     spec.set_format(OIIO::TypeFloat);
     OIIO::ImageBuf src(spec, pixels.get());  // wraps, does not copy
@@ -107,19 +111,21 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
     if (!desc.colorspace.empty()) {
         from = color.resolve_colorspace(desc.colorspace);
         if (from.empty())
-            return "background.colorspace: '" + desc.colorspace
-                   + "' is not a colour space of the OpenColorIO config "
-                   + color.config_description();
+            return Status::error(
+                "background.colorspace: '" + desc.colorspace
+                + "' is not a colour space of the OpenColorIO config "
+                + color.config_description());
     } else {
         std::string meta = spec.get_string_attribute("oiio:ColorSpace");
         from             = meta.empty() ? "" : color.resolve_colorspace(meta);
         if (from.empty())
-            return "background.colorspace: the image "
-                   + (meta.empty() ? std::string("declares no colour space")
-                                   : "declares '" + meta
-                                         + "', which the config does not "
-                                           "know")
-                   + "; give one, e.g. \"sRGB - Texture\"";
+            return Status::error(
+                "background.colorspace: the image "
+                + (meta.empty() ? std::string("declares no colour space")
+                                : "declares '" + meta
+                                      + "', which the config does not "
+                                        "know")
+                + "; give one, e.g. \"sRGB - Texture\"");
     }
 
     // RGB(A) by name, else the first channel as grey.
@@ -134,8 +140,8 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
         OIIO::ROI roi(0, width, 0, height, 0, 1, 0, spec.nchannels);
         resized = OIIO::ImageBufAlgo::resize(src, "", 0, roi);
         if (resized.has_error())
-            return "background.image: cannot resize '" + desc.image
-                   + "': " + resized.geterror();
+            return Status::error("background.image: cannot resize '"
+                                 + desc.image + "': " + resized.geterror());
     }
     const OIIO::ImageBuf& plate = resized.initialized() ? resized : src;
     const size_t n              = size_t(width) * height;
@@ -159,17 +165,18 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
         }
     std::string err = color.to_working(from, out.plate.data(), n, 4);
     if (!err.empty())
-        return "background.colorspace: " + err;
+        return Status::error("background.colorspace: " + err);
     // An inf or NaN in the plate (or made by its conversion) would spread
     // into every cloud pixel over it: refused, naming the first.
     for (size_t k = 0; k < n; ++k)
         for (int c = 0; c < 4; ++c)
             if (!std::isfinite(out.plate[4 * k + c]))
-                return "background.image: '" + desc.image + "' at pixel ("
-                       + std::to_string(k % size_t(width)) + ", "
-                       + std::to_string(k / size_t(width))
-                       + ") of the frame is not finite in the working space "
-                         "(inf or NaN); expected finite colours";
+                return Status::error(
+                    "background.image: '" + desc.image + "' at pixel ("
+                    + std::to_string(k % size_t(width)) + ", "
+                    + std::to_string(k / size_t(width))
+                    + ") of the frame is not finite in the working space "
+                      "(inf or NaN); expected finite colours");
     for (size_t k = 0; k < n; ++k)
         for (int c = 0; c < 3; ++c)
             out.plate[4 * k + c] *= out.plate[4 * k + 3];

@@ -23,9 +23,9 @@ using namespace gardner::scene;  // the scene library, which the tool fronts
 /// Build the background for a `width` × `height` render.  A plate of
 /// another size is resized (OpenImageIO's default filter) to the frame.
 /// A plate whose pixels, as float, would take more than `max_source_bytes`
-/// is refused from its header, before any pixel is read.  Returns an empty
-/// string or the error, naming its JSON path.
-std::string
+/// is refused from its header, before any pixel is read.  OK, or the
+/// error, naming its JSON path.
+Status
 prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
                    int width, int height, uint64_t max_source_bytes,
                    Background& out);

@@ -79,14 +79,9 @@ namespace {
 
 }  // namespace
 
-std::unique_ptr<ColorPipeline>
-ColorPipeline::Create(const ColorSettings& s, std::string* error)
+Expected<std::unique_ptr<ColorPipeline>>
+ColorPipeline::Create(const ColorSettings& s)
 {
-    auto fail = [error](const std::string& why) {
-        if (error)
-            *error = why;
-        return nullptr;
-    };
     std::unique_ptr<ColorPipeline> p(new ColorPipeline);
     try {
         // As every OCIO tool: --colorconfig, else $OCIO, else ours.
@@ -105,7 +100,8 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
         }
     } catch (const OCIO::Exception& e) {
         std::string from = !s.config_file.empty() ? "--colorconfig" : "$OCIO";
-        return fail(from + ": cannot load the OpenColorIO config: " + e.what());
+        return Status::error(
+            from + ": cannot load the OpenColorIO config: " + e.what());
     }
     const OCIO::ConstConfigRcPtr& config = p->m_impl->config;
     std::string cfg = " of the OpenColorIO config " + p->m_config_desc;
@@ -116,13 +112,13 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
     std::string ws_from = where(s.working_space_from, "color.working_space");
     OCIO::ConstColorSpaceRcPtr wcs = config->getColorSpace(ws.c_str());
     if (!wcs)
-        return fail(ws_from + ": '" + ws + "' is not a colour space" + cfg
-                    + "; expected one of "
-                    + quoted_list(colorspace_names(config)));
+        return Status::error(ws_from + ": '" + ws + "' is not a colour space"
+                             + cfg + "; expected one of "
+                             + quoted_list(colorspace_names(config)));
     if (wcs->isData())
-        return fail(ws_from + ": '" + ws
-                    + "' is a data space; the working "
-                      "space must hold colours");
+        return Status::error(ws_from + ": '" + ws
+                             + "' is a data space; the working "
+                               "space must hold colours");
     // Light adds and scales only in a scene-linear space (model.md §9's
     // composite); a display space would also label the EXR wrongly.
     if (!is_scene_linear(config, wcs)) {
@@ -134,11 +130,11 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
         if (!encoding.empty())
             kind += ", encoding " + encoding;
         std::vector<std::string> valid = scene_linear_names(config);
-        return fail(ws_from + ": '" + ws + "' is " + kind
-                    + "; the working space must be scene-linear: "
-                    + (valid.empty()
-                           ? std::string("the config") + cfg + " has none"
-                           : "one of " + quoted_list(valid)));
+        return Status::error(
+            ws_from + ": '" + ws + "' is " + kind
+            + "; the working space must be scene-linear: "
+            + (valid.empty() ? std::string("the config") + cfg + " has none"
+                             : "one of " + quoted_list(valid)));
     }
     p->m_working = wcs->getName();
 
@@ -152,9 +148,9 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
         display_ok |= displays.back() == display;
     }
     if (!display_ok)
-        return fail(where(s.display_from, "color.display") + ": '" + display
-                    + "' is not a display" + cfg + "; expected one of "
-                    + quoted_list(displays));
+        return Status::error(where(s.display_from, "color.display") + ": '"
+                             + display + "' is not a display" + cfg
+                             + "; expected one of " + quoted_list(displays));
     std::string view = s.view.empty() ? config->getDefaultView(display.c_str())
                                       : s.view;
     std::vector<std::string> views;
@@ -164,9 +160,9 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
         view_ok |= views.back() == view;
     }
     if (!view_ok)
-        return fail(where(s.view_from, "color.view") + ": '" + view
-                    + "' is not a view of display '" + display + "'" + cfg
-                    + "; expected one of " + quoted_list(views));
+        return Status::error(where(s.view_from, "color.view") + ": '" + view
+                             + "' is not a view of display '" + display + "'"
+                             + cfg + "; expected one of " + quoted_list(views));
     p->m_display = display;
     p->m_view    = view;
 
@@ -174,14 +170,14 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
         std::vector<std::string> looks;
         for (int i = 0; i < config->getNumLooks(); ++i)
             looks.emplace_back(config->getLookNameByIndex(i));
-        return fail(where(s.look_from, "color.look") + ": '" + s.look
-                    + "' is not a look" + cfg + "; expected one of "
-                    + (looks.empty() ? "(none)" : quoted_list(looks)));
+        return Status::error(where(s.look_from, "color.look") + ": '" + s.look
+                             + "' is not a look" + cfg + "; expected one of "
+                             + (looks.empty() ? "(none)" : quoted_list(looks)));
     }
     p->m_look = s.look;
 
     if (!s.display_outputs)
-        return p;
+        return std::move(p);  // into the Expected
     try {
         // Look (in its process space, back to the working space), then
         // the display's view.
@@ -202,10 +198,11 @@ ColorPipeline::Create(const ColorSettings& s, std::string* error)
         p->m_impl->display
             = config->getProcessor(group)->getDefaultCPUProcessor();
     } catch (const OCIO::Exception& e) {
-        return fail(where(s.view_from, "color.view")
-                    + ": cannot build the display transform: " + e.what());
+        return Status::error(where(s.view_from, "color.view")
+                             + ": cannot build the display transform: "
+                             + e.what());
     }
-    return p;
+    return std::move(p);
 }
 
 namespace {

@@ -10,6 +10,8 @@
 /// processors that bring background images into the working space and the
 /// composite out to a display.
 
+#include "gardner/status.h"
+
 #include <memory>
 #include <string>
 
@@ -39,11 +41,11 @@ builtin_ocio_config_text();
 
 class ColorPipeline {
 public:
-    /// Load the config and check every name against it; on failure returns
-    /// nullptr and sets `error` ("color.view: 'Filmic' is not a view of
-    /// display 'sRGB - Display'; expected one of ...").
-    static std::unique_ptr<ColorPipeline> Create(const ColorSettings& settings,
-                                                 std::string* error);
+    /// Load the config and check every name against it: the pipeline, or
+    /// the failure ("color.view: 'Filmic' is not a view of display 'sRGB -
+    /// Display'; expected one of ...").
+    static Expected<std::unique_ptr<ColorPipeline>>
+    Create(const ColorSettings& settings);
     ~ColorPipeline();
 
     /// Where the config came from: a file name or "built-in".

@@ -170,9 +170,9 @@ namespace {
             return Status::usage("no output: give -o FILE");
         for (size_t k = 0; k < o.outputs.size(); ++k) {
             OutputFile f;
-            std::string why = output_type(o.outputs[k], f);
-            if (!why.empty())
-                return Status::usage("-o " + o.outputs[k] + ": " + why);
+            if (Status why = output_type(o.outputs[k], f); !why.ok())
+                return Status::usage("-o " + o.outputs[k] + ": "
+                                     + why.message());
             for (size_t m = 0; m < k; ++m)
                 if (o.outputs[m] == o.outputs[k])
                     return Status::usage("-o " + o.outputs[k]

@@ -121,10 +121,10 @@ namespace {
         pick(cs.view, cs.view_from, sc.view, "color.view");
         pick(cs.look, cs.look_from, sc.look, "color.look");
         cs.display_outputs = plan.want_display;
-        std::string err;
-        color = ColorPipeline::Create(cs, &err);
-        if (!color)
-            return Status::error(scene_name(o) + ": " + err);
+        auto made          = ColorPipeline::Create(cs);
+        if (!made)
+            return made.status().prefixed(scene_name(o) + ": ");
+        color = std::move(*made);
         return {};
     }
 
@@ -141,12 +141,12 @@ namespace {
                                           ? 0
                                           : uint64_t(scene.camera.width)
                                                 * scene.camera.height * 4 * 4;
-        std::string err
+        if (Status s
             = prepare_background(scene.background, color, scene.camera.width,
                                  scene.camera.height,
                                  plan.limit - plan.need + plate_source, bg);
-        if (!err.empty())
-            return Status::error(scene_name(o) + ": " + err);
+            !s.ok())
+            return s.prefixed(scene_name(o) + ": ");
         auto made = Renderer::Create(scene, std::move(bg));
         if (!made)
             return made.status().prefixed(scene_name(o) + ": ");
@@ -304,9 +304,8 @@ plan_frame(const Options& o, const SceneDocument& document,
     std::set<std::string> seen;
     for (const std::string& path : job.paths) {
         OutputFile f;
-        std::string why = plan_output(path, f);
-        if (!why.empty())
-            return Status::error("-o " + path + ": " + why);
+        if (Status why = plan_output(path, f); !why.ok())
+            return why.prefixed("-o " + path + ": ");
         if (!seen.insert(path).second)
             return Status::usage("-o " + path + ": given twice");
         if (partial && !f.exr)
@@ -413,7 +412,7 @@ namespace {
         if (plan.want_display)
             color.to_display(px.display.data(), size_t(W) * H);
         for (OutputFile& f : outputs.files()) {
-            std::string why;
+            Status why;
             if (f.exr) {
                 why = outputs.write_exr(f, *px.exr, o.compression, meta,
                                         extras);
@@ -425,13 +424,10 @@ namespace {
                     m.attribute("composite:look", color.look());
                 why = outputs.write_display(f, px.display.data(), W, H, m);
             }
-            if (!why.empty())
-                return Status::error("-o " + f.path + ": " + why);
+            if (!why.ok())
+                return why.prefixed("-o " + f.path + ": ");
         }
-        std::string why = outputs.commit();
-        if (!why.empty())
-            return Status::error(why);
-        return {};
+        return outputs.commit();
     }
 
     /// -v: each cluster and field layer's ellipsoids, estimated from its

@@ -134,7 +134,7 @@ namespace {
 
 }  // namespace
 
-std::string
+Status
 output_type(const std::string& path, OutputFile& out)
 {
     size_t slash     = path.find_last_of('/');
@@ -151,15 +151,16 @@ output_type(const std::string& path, OutputFile& out)
     else if (ext == ".tif" || ext == ".tiff")
         out.format = "tiff";
     else
-        return "unsupported output type '" + ext
-               + "'; expected .exr (scene-linear) or .png, .jpg, .tif "
-                 "(display-referred)";
+        return Status::error(
+            "unsupported output type '" + ext
+            + "'; expected .exr (scene-linear) or .png, .jpg, .tif "
+              "(display-referred)");
     if (base.size() <= ext.size())
-        return "the file name is empty";
+        return Status::error("the file name is empty");
     return {};
 }
 
-std::string
+Status
 plan_output(const std::string& path, OutputFile& out, bool probe)
 {
     out              = OutputFile();
@@ -170,24 +171,24 @@ plan_output(const std::string& path, OutputFile& out, bool probe)
                                                   : path.substr(slash + 1);
     if (dir.empty())
         dir = "/";
-    if (std::string why = output_type(path, out); !why.empty())
+    if (Status why = output_type(path, out); !why.ok())
         return why;
     struct stat st;
     if (stat(dir.c_str(), &st) != 0)
-        return "the folder '" + dir + "' does not exist";
+        return Status::error("the folder '" + dir + "' does not exist");
     if (!S_ISDIR(st.st_mode))
-        return "'" + dir + "' is not a folder";
+        return Status::error("'" + dir + "' is not a folder");
     if (access(dir.c_str(), W_OK) != 0)
-        return "the folder '" + dir + "' is not writable";
+        return Status::error("the folder '" + dir + "' is not writable");
     if (stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-        return "is a folder";
+        return Status::error("is a folder");
     long name_max = pathconf(dir.c_str(), _PC_NAME_MAX);
     if (name_max <= 0)
         name_max = 255;
     if (base.size() > size_t(name_max))
-        return "the file name is " + std::to_string(base.size())
-               + " bytes, more than the folder's limit of "
-               + std::to_string(name_max);
+        return Status::error("the file name is " + std::to_string(base.size())
+                             + " bytes, more than the folder's limit of "
+                             + std::to_string(name_max));
     // Hidden, in the same folder (so that rename() is atomic), and unique
     // to this process and output; the name is cut to fit the folder's
     // limit (remove_stale_temporaries() knows it).
@@ -200,9 +201,9 @@ plan_output(const std::string& path, OutputFile& out, bool probe)
     out.temp = (slash == std::string::npos ? "" : path.substr(0, slash + 1))
                + "." + stem + suffix;
     if (out.temp.size() >= sizeof(g_temps[0]))
-        return "the path is " + std::to_string(path.size())
-               + " bytes, too long to write (the limit is about "
-               + std::to_string(sizeof(g_temps[0]) - 32) + ")";
+        return Status::error("the path is " + std::to_string(path.size())
+                             + " bytes, too long to write (the limit is about "
+                             + std::to_string(sizeof(g_temps[0]) - 32) + ")");
     if (!probe)
         return {};
     // Create the temporary and remove it: the folder takes a new file of
@@ -211,8 +212,8 @@ plan_output(const std::string& path, OutputFile& out, bool probe)
     int fd = open(out.temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC,
                   0666);
     if (fd < 0)
-        return "cannot create a file in the folder '" + dir
-               + "': " + std::strerror(errno);
+        return Status::error("cannot create a file in the folder '" + dir
+                             + "': " + std::strerror(errno));
     close(fd);
     unlink(out.temp.c_str());
     remove_stale_temporaries(dir, base, size_t(name_max));
@@ -233,33 +234,37 @@ OutputSet::~OutputSet()
         }
 }
 
-std::string
+Status
 OutputSet::write(OutputFile& f, const OIIO::ImageSpec& spec, const void* pixels,
                  OIIO::TypeDesc format)
 {
     auto out = OIIO::ImageOutput::create(f.format);
     if (!out)
-        return "cannot create a " + f.format + " writer: " + OIIO::geterror();
+        return Status::error("cannot create a " + f.format
+                             + " writer: " + OIIO::geterror());
     register_temp(f.temp);
     if (!out->open(f.temp, spec) || !out->write_image(format, pixels)
         || !out->close()) {
         std::string why = out->geterror();
-        return why.empty() ? "the write failed" : why;
+        return Status::error(why.empty() ? "the write failed" : why);
     }
     return {};
 }
 
-std::string
+Status
 OutputSet::write_exr(OutputFile& f, const ExrImage& image,
                      const std::string& compression,
                      const OIIO::ParamValueList& metadata,
                      const ExrHeaderExtras& extras)
 {
     register_temp(f.temp);
-    return image.write(f.temp, compression, metadata, extras);
+    std::string why = image.write(f.temp, compression, metadata, extras);
+    if (!why.empty())
+        return Status::error(why);
+    return {};
 }
 
-std::string
+Status
 OutputSet::write_display(OutputFile& f, const float* rgba, int width,
                          int height, const OIIO::ParamValueList& metadata)
 {
@@ -279,15 +284,16 @@ OutputSet::write_display(OutputFile& f, const float* rgba, int width,
     return write(f, spec, rgba, OIIO::TypeFloat);
 }
 
-std::string
+Status
 OutputSet::commit()
 {
     for (OutputFile& f : m_files) {
         if (f.temp.empty())
             continue;
         if (std::rename(f.temp.c_str(), f.path.c_str()) != 0)
-            return f.path + ": cannot rename the finished file into place: "
-                   + std::strerror(errno);
+            return Status::error(
+                f.path + ": cannot rename the finished file into place: "
+                + std::strerror(errno));
         unregister_temp(f.temp);
         f.temp.clear();
     }

@@ -14,6 +14,8 @@
 
 #include "exr.h"
 
+#include "gardner/status.h"
+
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/paramlist.h>
 #include <OpenImageIO/typedesc.h>
@@ -33,9 +35,9 @@ struct OutputFile {
 
 /// The type of output `path` names by its extension (.exr, .png,
 /// .jpg/.jpeg, .tif/.tiff, in any case) into `out.exr` and `out.format`:
-/// empty, or why no writer takes it.  From the name alone, so that the
+/// OK, or why no writer takes it.  From the name alone, so that the
 /// command line is checked before any file is read.
-std::string
+Status
 output_type(const std::string& path, OutputFile& out);
 
 /// Check `path` before anything is rendered: its output_type(), an
@@ -44,8 +46,8 @@ output_type(const std::string& path, OutputFile& out);
 /// With `probe`, the temporary is created and removed again (the folder
 /// really takes a new file), and the temporaries of this output that a
 /// killed run left (`.NAME.tmp-PID-N` whose process is gone) are removed.
-/// Returns an empty string or the reason.
-std::string
+/// OK, or the reason.
+Status
 plan_output(const std::string& path, OutputFile& out, bool probe = true);
 
 /// The outputs of one run.  Files are written to temporaries; commit()
@@ -61,23 +63,22 @@ public:
     std::vector<OutputFile>& files() { return m_files; }
 
     /// Write the scene-linear image (see ExrImage::write()).
-    std::string write_exr(OutputFile& f, const ExrImage& image,
-                          const std::string& compression,
-                          const OIIO::ParamValueList& metadata,
-                          const ExrHeaderExtras& extras);
+    Status write_exr(OutputFile& f, const ExrImage& image,
+                     const std::string& compression,
+                     const OIIO::ParamValueList& metadata,
+                     const ExrHeaderExtras& extras);
 
     /// Write a display-referred image from premultiplied RGBA in [0, 1]:
     /// 8 bits for PNG and JPEG (JPEG without alpha), 16 for TIFF.
-    std::string write_display(OutputFile& f, const float* rgba, int width,
-                              int height, const OIIO::ParamValueList& metadata);
+    Status write_display(OutputFile& f, const float* rgba, int width,
+                         int height, const OIIO::ParamValueList& metadata);
 
-    /// Rename every temporary into place.  Returns an empty string or the
-    /// first failure.
-    std::string commit();
+    /// Rename every temporary into place: OK, or the first failure.
+    Status commit();
 
 private:
-    std::string write(OutputFile& f, const OIIO::ImageSpec& spec,
-                      const void* pixels, OIIO::TypeDesc format);
+    Status write(OutputFile& f, const OIIO::ImageSpec& spec, const void* pixels,
+                 OIIO::TypeDesc format);
     std::vector<OutputFile> m_files;
 };
 

@@ -74,9 +74,8 @@ namespace {
                 if (per_frame && !folders.insert(folder(path)).second)
                     continue;
                 OutputFile plan;
-                std::string why = plan_output(path, plan);
-                if (!why.empty())
-                    return Status::error("-o " + path + ": " + why);
+                if (Status why = plan_output(path, plan); !why.ok())
+                    return why.prefixed("-o " + path + ": ");
             }
         }
         return {};
