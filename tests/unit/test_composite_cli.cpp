@@ -326,7 +326,7 @@ TEST_CASE("the EXR's Z is finite where nothing is hit", "[cli]")
                                 0,    0,    0,    0, HUGE_VALF };
         img.store_row(0, row);
         ExrHeaderExtras extras;
-        REQUIRE(img.write(name, "zip", {}, extras).empty());
+        REQUIRE(img.write(name, "zip", {}, extras).ok());
         auto in = OIIO::ImageInput::open(name);
         REQUIRE(in);
         float z[2];

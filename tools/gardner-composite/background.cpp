@@ -163,9 +163,8 @@ prepare_background(const BackgroundDesc& desc, const ColorPipeline& color,
             p[2]     = pixel[b] * un;
             p[3]     = alpha;
         }
-    std::string err = color.to_working(from, out.plate.data(), n, 4);
-    if (!err.empty())
-        return Status::error("background.colorspace: " + err);
+    if (Status s = color.to_working(from, out.plate.data(), n, 4); !s.ok())
+        return s.prefixed("background.colorspace: ");
     // An inf or NaN in the plate (or made by its conversion) would spread
     // into every cloud pixel over it: refused, naming the first.
     for (size_t k = 0; k < n; ++k)

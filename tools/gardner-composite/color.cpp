@@ -327,7 +327,7 @@ ColorPipeline::resolve_colorspace(const std::string& name) const
     return cs ? cs->getName() : std::string();
 }
 
-std::string
+Status
 ColorPipeline::to_working(const std::string& from, float* rgb, size_t npixels,
                           size_t stride) const
 {
@@ -342,8 +342,8 @@ ColorPipeline::to_working(const std::string& from, float* rgb, size_t npixels,
                                    ptrdiff_t(npixels * stride * sizeof(float)));
         cpu->apply(desc);
     } catch (const OCIO::Exception& e) {
-        return std::string("cannot convert from '") + from + "' to '"
-               + m_working + "': " + e.what();
+        return Status::error("cannot convert from '" + from + "' to '"
+                             + m_working + "': " + e.what());
     }
     return {};
 }

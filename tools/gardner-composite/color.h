@@ -72,9 +72,9 @@ public:
 
     /// Convert `npixels` straight (un-premultiplied) RGB triples, `stride`
     /// floats apart, from colour space `from` to the working space.
-    /// Returns an empty string or the reason.
-    std::string to_working(const std::string& from, float* rgb, size_t npixels,
-                           size_t stride) const;
+    /// OK, or the reason.
+    Status to_working(const std::string& from, float* rgb, size_t npixels,
+                      size_t stride) const;
 
     /// The display-referred image: premultiplied RGBA in the working space,
     /// in place, through look (if any), display and view.  Colour is

@@ -113,7 +113,7 @@ ExrImage::store_row(int j, const float* row)
     }
 }
 
-std::string
+Status
 ExrImage::write(const std::string& path, const std::string& compression,
                 const OIIO::ParamValueList& metadata,
                 const ExrHeaderExtras& extras) const
@@ -121,7 +121,7 @@ ExrImage::write(const std::string& path, const std::string& compression,
     Imf::Compression comp;
     int level;
     if (!parse_compression(compression, comp, level))
-        return "unknown EXR compression '" + compression + "'";
+        return Status::error("unknown EXR compression '" + compression + "'");
     try {
         // OpenEXR's compression threads follow OpenImageIO's `threads`
         // attribute, which --threads sets (0: one per core).
@@ -185,7 +185,7 @@ ExrImage::write(const std::string& path, const std::string& compression,
         file.setFrameBuffer(fb);
         file.writePixels(m_height);
     } catch (const std::exception& e) {
-        return e.what();
+        return Status::error(e.what());
     }
     return {};
 }

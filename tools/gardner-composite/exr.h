@@ -12,6 +12,7 @@
 /// conversion buffer cost as much as the compression.
 
 #include "gardner/scene/render.h"
+#include "gardner/status.h"
 
 #include <OpenImageIO/paramlist.h>
 
@@ -66,10 +67,10 @@ public:
 
     /// Write the image to `path`.  `metadata` becomes header attributes
     /// (strings, integers and floats), `extras` the standard attributes.
-    /// Returns an empty string or the reason.
-    std::string write(const std::string& path, const std::string& compression,
-                      const OIIO::ParamValueList& metadata,
-                      const ExrHeaderExtras& extras) const;
+    /// OK, or the reason.
+    Status write(const std::string& path, const std::string& compression,
+                 const OIIO::ParamValueList& metadata,
+                 const ExrHeaderExtras& extras) const;
 
 private:
     PixelRect m_data;

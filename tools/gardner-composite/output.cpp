@@ -258,10 +258,7 @@ OutputSet::write_exr(OutputFile& f, const ExrImage& image,
                      const ExrHeaderExtras& extras)
 {
     register_temp(f.temp);
-    std::string why = image.write(f.temp, compression, metadata, extras);
-    if (!why.empty())
-        return Status::error(why);
-    return {};
+    return image.write(f.temp, compression, metadata, extras);
 }
 
 Status
