@@ -95,6 +95,18 @@ public:
     /// (argparse_error()) or the first refusal, both usage failures; Done
     /// after --help or --version; else Run.
     Expected<ParseStatus> parse(int argc, const char* const* argv);
+    /// parse(), then, when it is Run, `check()`: what no single option
+    /// shows (a Status; a failure is a usage failure).
+    template<class Check>
+    Expected<ParseStatus> parse(int argc, const char* const* argv, Check check)
+    {
+        Expected<ParseStatus> parsed = parse(argc, argv);
+        if (!parsed || *parsed == ParseStatus::Done)
+            return parsed;
+        if (Status s = check(); !s.ok())
+            return Status::usage(s.message());
+        return ParseStatus::Run;
+    }
 
 private:
     OIIO::ArgParse& m_ap;

@@ -299,14 +299,13 @@ parse_args(int argc, const char* const* argv, Options& o)
     flag("-q", "the same as --quiet", o.quiet, true);
     tools::add_help_alias(ap);
 
-    Expected<ParseStatus> parsed = checks.parse(argc, argv);
-    if (!parsed || *parsed == ParseStatus::Done)
-        return parsed;
-    if (o.frame_width == 0) {
-        o.frame_width  = std::max(2, o.width / 2);
-        o.frame_height = std::max(2, o.height / 2);
-    }
-    return ParseStatus::Run;
+    return checks.parse(argc, argv, [&] {
+        if (o.frame_width == 0) {  // --frame-res's default: half of --res
+            o.frame_width  = std::max(2, o.width / 2);
+            o.frame_height = std::max(2, o.height / 2);
+        }
+        return Status();
+    });
 }
 
 }  // namespace gardner::aa

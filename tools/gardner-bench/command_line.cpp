@@ -121,15 +121,10 @@ parse_command_line(int argc, const char* const* argv, Options& o)
               "--res (default bench500.json, installed in "
               "share/gardner/scenes, or the source tree's tools/scenes)");
     tools::add_help_alias(ap);
-    ap["res"]                    = "2048x1024";
-    ap["scene"]                  = default_scene();
-    ap["repeat"]                 = "3";
-    Expected<ParseStatus> parsed = checks.parse(argc, argv);
-    if (!parsed || *parsed == ParseStatus::Done)
-        return parsed;
-    if (Status s = check_options(ap, o); !s.ok())
-        return s;
-    return ParseStatus::Run;
+    ap["res"]    = "2048x1024";
+    ap["scene"]  = default_scene();
+    ap["repeat"] = "3";
+    return checks.parse(argc, argv, [&] { return check_options(ap, o); });
 }
 
 }  // namespace gardner::bench

@@ -316,15 +316,14 @@ parse_command_line(int argc, const char* const* argv, Options& o)
     flag("--verbose", "the same as -v", o.verbose);
     tools::add_help_alias(ap);
 
-    Expected<ParseStatus> parsed = checks.parse(argc, argv);
-    if (!parsed || *parsed == ParseStatus::Done || o.print_default_scene)
-        return parsed;
-    for (const auto& [a, v] : given)
-        if (Status s = apply_option(a, v, o); !s.ok())
-            return s;
-    if (Status s = check_options(positional, o); !s.ok())
-        return s;
-    return ParseStatus::Run;
+    return checks.parse(argc, argv, [&]() -> Status {
+        if (o.print_default_scene)
+            return {};
+        for (const auto& [a, v] : given)
+            if (Status s = apply_option(a, v, o); !s.ok())
+                return s;
+        return check_options(positional, o);
+    });
 }
 
 }  // namespace gardner::composite

@@ -109,12 +109,7 @@ parse_command_line(int argc, const char* const* argv, Options& o)
                               .prefixed("--res: "));
         });
     tools::add_help_alias(ap);
-    Expected<ParseStatus> parsed = checks.parse(argc, argv);
-    if (!parsed || *parsed == ParseStatus::Done)
-        return parsed;
-    if (Status s = check_options(o); !s.ok())
-        return s;
-    return ParseStatus::Run;
+    return checks.parse(argc, argv, [&] { return check_options(o); });
 }
 
 }  // namespace gardner::povray
