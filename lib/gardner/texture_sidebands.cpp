@@ -31,14 +31,11 @@ namespace {
 
     using cplx = std::complex<double>;
 
-    /// Below this |ω| (radians per pixel) of every significant sideband the
+    /// Below this |ω| (radians per pixel) of every significant sideband (the
+    /// n up to GardnerTexture's m_Ns, the last with |J_n| >= 1e-6) the
     /// box weight's degree-4 Taylor polynomial is used: sinc(ω/2)'s first
     /// left-out term ω⁶/322560 is below 1e-5 there.
     constexpr double kSmallOmega = 1.2;
-
-    /// |J_n| below this counts as insignificant for choosing the way: the
-    /// polynomial's error on those sidebands stays below ~1e-6.
-    constexpr double kSignificantJ = 1e-6;
 
     /// e^{2πi·t}, t in cycles.  Past |t| = 2⁵¹ a double holds no fraction
     /// of a cycle and reduce_cycles() none either: the angle is then 0, so
