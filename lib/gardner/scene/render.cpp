@@ -88,12 +88,6 @@ Renderer::add_material(const ModelParams& p, const std::string& path,
     return by_key[key] = int(m_materials.size()) - 1;
 }
 
-bool
-Renderer::sees_plane(double altitude) const
-{
-    return camera_sees_plane(m_camera, altitude);
-}
-
 void
 Renderer::add_shadow_groups(const LayerDesc& desc,
                             const std::vector<int>& object_of)
@@ -146,7 +140,8 @@ Renderer::add_layer(const LayerDesc& desc, int index,
         layer.rotated = true;
         layer.tex_rot = texture_rotation_matrix(desc.texture_rotation);
     }
-    if ((layer.plane || layer.ground) && sees_plane(layer.altitude))
+    if ((layer.plane || layer.ground)
+        && camera_sees_plane(m_camera, layer.altitude))
         sees_something = true;
     const size_t first_object = m_objects.size();
     std::vector<int> object_of(desc.ellipsoids.size(), -1);

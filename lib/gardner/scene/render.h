@@ -268,8 +268,6 @@ private:
     Status add_layer(const LayerDesc& desc, int index,
                      std::map<std::string, int>& materials,
                      bool& sees_something);
-    /// Whether some ray of the camera meets the plane Z = `altitude` ahead.
-    bool sees_plane(double altitude) const;
     /// shadow_density: the occluders of the layer's groups, and each
     /// visible ellipsoid's (object_of: desc's ellipsoid to m_objects, or -1).
     void add_shadow_groups(const LayerDesc& desc,

@@ -669,37 +669,33 @@ namespace {
         // §10.2).
         if (preset && !sheet)
             layer.shadow_density = preset->shadow_density;
-        if (const Json* v = obj.get("shadow_density")) {
-            if (sheet)
-                throw SceneError(obj.path_of("shadow_density"),
-                                 "only ellipsoids shadow each other; a " + type
-                                     + " layer has no shadow_density");
-            layer.shadow_density
-                = read_key_number(*v, obj.path_of("shadow_density"),
-                                  scene_key("layer", "shadow_density"));
-        }
-        // shadow_terms (SPEC §6.1): `all` (revision 2) or `direct` (revision
-        // 1); shadow_sampling (model.md §10.9): `surface` or `depth`.
-        for (const char* key : { "shadow_terms", "shadow_sampling" }) {
+        // The shadow keys are the ellipsoids': a sheet refuses each.
+        auto shadow_key = [&](const char* key) -> const Json* {
             const Json* v = obj.get(key);
-            if (!v)
-                continue;
-            if (sheet)
+            if (v && sheet)
                 throw SceneError(obj.path_of(key),
                                  "only ellipsoids shadow each other; a " + type
                                      + " layer has no " + key);
-            if (key == std::string_view("shadow_terms"))
-                layer.shadow_terms = read_layer_word(*v, obj.path_of(key), key,
-                                                     { "all", "direct" })
-                                             == 0
-                                         ? ShadowTerms::DirectTexture
-                                         : ShadowTerms::Direct;
-            else
-                layer.shadow_at_depth = read_layer_word(*v, obj.path_of(key),
-                                                        key,
-                                                        { "surface", "depth" })
-                                        == 1;
-        }
+            return v;
+        };
+        if (const Json* v = shadow_key("shadow_density"))
+            layer.shadow_density
+                = read_key_number(*v, obj.path_of("shadow_density"),
+                                  scene_key("layer", "shadow_density"));
+        // SPEC §6.1: `all` (revision 2) or `direct` (revision 1).
+        if (const Json* v = shadow_key("shadow_terms"))
+            layer.shadow_terms
+                = read_layer_word(*v, obj.path_of("shadow_terms"),
+                                  "shadow_terms", { "all", "direct" })
+                          == 0
+                      ? ShadowTerms::DirectTexture
+                      : ShadowTerms::Direct;
+        // model.md §10.9: `surface` (the SPEC's) or `depth`.
+        if (const Json* v = shadow_key("shadow_sampling"))
+            layer.shadow_at_depth
+                = read_layer_word(*v, obj.path_of("shadow_sampling"),
+                                  "shadow_sampling", { "surface", "depth" })
+                  == 1;
         if (type == "ground") {
             // model.md §10: the plane Z = 0, opaque, seen from above.
             layer.kind = LayerDesc::Kind::Ground;
