@@ -57,7 +57,7 @@ namespace {
                        "weighting mode (§5.3)"),
             real_key(m, "aa_cutoff", kPositive, "1", nullptr,
                      "q, scales the cut-off (§5.3)"),
-            with_expected(choice_key(m, "aa_phase", "filter",
+            with_expected(choice_key(m, "aa_phase", "sidebands",
                                      "filter, carson, sidebands",
                                      "filtering of the phase modulation (§5.2)"),
                           "filter, carson or sidebands (model.md §5.2)"),
@@ -80,10 +80,10 @@ namespace {
                      "fraction of the plane not fully transparent; `unset`"),
             real_key(m, "aa_widen", kNonNegative, "12", nullptr,
                      "widening of the translucency ramp (§5.5)"),
-            with_expected(choice_key(m, "aa_ramp", "widen",
+            with_expected(choice_key(m, "aa_ramp", "expect",
                                      "expect, widen, none",
-                                     "translucency of the filtered T (§5.5)"),
-                          "expect, widen or none (model.md §5.5)"),
+                                     "translucency of the filtered T (§5.6)"),
+                          "expect, widen or none (model.md §5.6)"),
 
         };
     }

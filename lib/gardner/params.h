@@ -28,18 +28,18 @@ namespace gardner {
 enum class AAMode { None, Truncate, Fade, Box };
 
 /// How a term's phase modulation (eq. 6, 7) is antialiased (model.md §5.2).
-/// `Filter`, the default (texture.h), weights the carrier by its own
-/// frequency and filters only the modulation's sidebands, keeping the
-/// carrier J₀(β)·sin a.  `Carson` is the first revision: the modulation
-/// counts in the term's rate, so the whole term goes when it wobbles faster
-/// than Nyquist.  `Sidebands` (revision 3, texture.h) weights every
-/// Jacobi-Anger sideband of a term by its own wave vector.
+/// `Sidebands`, the default (revision 3, texture.h), weights every
+/// Jacobi-Anger sideband of a term by its own wave vector.  `Filter`
+/// (revision 2) weights the carrier by its own frequency and filters only
+/// the modulation's sidebands, keeping the carrier J₀(β)·sin a.  `Carson`
+/// is the first revision: the modulation counts in the term's rate, so the
+/// whole term goes when it wobbles faster than Nyquist.
 enum class AAPhase { Carson, Filter, Sidebands };
 
 /// model.md §5.5: how translucency (eq. 9, 11) follows from a filtered T.
-/// `Expect` is the ramp's expectation over the variance the filter removed,
-/// `Widen` (revision 2) the ramp widened by `aa_widen`, `None` eq. 9/11 on
-/// the filtered T.
+/// `Expect`, the default (revision 3), is the ramp's expectation over the
+/// variance the filter removed, `Widen` (revision 2) the ramp widened by
+/// `aa_widen`, `None` eq. 9/11 on the filtered T.
 enum class AARamp { Expect, Widen, None };
 
 constexpr int kMaxTerms     = 16;  ///< largest explicit `terms`
@@ -64,7 +64,7 @@ struct TextureParams {
     double evolve    = 0;     ///< radians per second
     AAMode aa        = AAMode::Box;
     double aa_cutoff = 1;                ///< q of model.md §5.3
-    AAPhase aa_phase = AAPhase::Filter;  ///< model.md §5.2: see AAPhase
+    AAPhase aa_phase = AAPhase::Sidebands;  ///< model.md §5.2: see AAPhase
 };
 
 /// model.md §6: shading, eq. 8.
@@ -86,7 +86,7 @@ struct TranslucencyParams {
     /// the antialiasing weights removed (shading.h, widen_ramp()); 0 is
     /// eq. 9 and 11 exactly.
     double aa_widen = 12;
-    AARamp aa_ramp  = AARamp::Widen;  ///< model.md §5.5: see AARamp
+    AARamp aa_ramp  = AARamp::Expect;  ///< model.md §5.6: see AARamp
 };
 
 /// Every model parameter, grouped as the model groups them.
