@@ -82,8 +82,8 @@ namespace {
                      "widening of the translucency ramp (§5.5)"),
             with_expected(choice_key(m, "aa_ramp", "expect",
                                      "expect, widen, none",
-                                     "translucency of the filtered T (§5.6)"),
-                          "expect, widen or none (model.md §5.6)"),
+                                     "translucency of the filtered T (§5.5)"),
+                          "expect, widen or none (model.md §5.5)"),
 
         };
     }

@@ -86,7 +86,7 @@ struct TranslucencyParams {
     /// the antialiasing weights removed (shading.h, widen_ramp()); 0 is
     /// eq. 9 and 11 exactly.
     double aa_widen = 12;
-    AARamp aa_ramp  = AARamp::Expect;  ///< model.md §5.6: see AARamp
+    AARamp aa_ramp  = AARamp::Expect;  ///< model.md §5.5: see AARamp
 };
 
 /// Every model parameter, grouped as the model groups them.

@@ -135,20 +135,16 @@ GardnerTexture::Create(const TextureParams& params)
     tex.m_J0  = std::cyl_bessel_j(0.0, params.phase);
     tex.m_J0z = std::cyl_bessel_j(0.0, params.zphase);
     tex.m_K   = 1.0 / ((sumC + tex.m_T0) * (sumC + tex.m_T0));  // eq. 3
-    // aa_phase=sidebands: J_n up to the last that is not negligible, and
-    // J_-n = (-1)^n J_n.
-    auto bessels = [](double beta, double* J, int& N) {
-        N = 0;
+    // aa_phase=sidebands: J_n for |n| <= kMaxSideband, J_-n = (-1)^n J_n.
+    auto bessels = [](double beta, double* J) {
         for (int k = 0; k <= kMaxSideband; ++k) {
             double j            = std::cyl_bessel_j(double(k), beta);
             J[kMaxSideband + k] = j;
             J[kMaxSideband - k] = k % 2 ? -j : j;
-            if (std::fabs(j) >= kSidebandJ)
-                N = k;
         }
     };
-    bessels(params.phase, tex.m_Jn, tex.m_N);
-    bessels(params.zphase, tex.m_Jzn, tex.m_Nz);
+    bessels(params.phase, tex.m_Jn);
+    bessels(params.zphase, tex.m_Jzn);
     // The last n whose J_n the small-footprint sum must fit (texture_sidebands.cpp).
     auto significant = [](const double* J) {
         int Ns = 0;
@@ -159,6 +155,35 @@ GardnerTexture::Create(const TextureParams& params)
     };
     tex.m_Ns  = significant(tex.m_Jn);
     tex.m_Nzs = significant(tex.m_Jzn);
+    // The sideband sums' last n: the tail past it, both sides, within
+    // kSidebandTail.
+    auto tail_end = [](const double* J) {
+        double tail = 0;
+        int N       = kMaxSideband;
+        while (N > 0
+               && tail + 2 * std::fabs(J[kMaxSideband + N]) <= kSidebandTail)
+            tail += 2 * std::fabs(J[kMaxSideband + N--]);
+        return N;
+    };
+    tex.m_N  = tail_end(tex.m_Jn);
+    tex.m_Nz = tail_end(tex.m_Jzn);
+    // The small-footprint sum's Minkowski constants (texture.h, m_gate).
+    auto moment = [](const double* J, int k) {
+        double a = 0;
+        for (int n = -kMaxSideband; n <= kMaxSideband; ++n)
+            a += std::fabs(J[kMaxSideband + n]) * std::pow(std::abs(n), k);
+        return a;
+    };
+    const double S1 = moment(tex.m_Jn, 0), S2 = moment(tex.m_Jzn, 0);
+    for (int g = 0; g < 2; ++g) {
+        const int k     = g == 0 ? 6 : 8;
+        const double A1 = moment(tex.m_Jn, k), A2 = moment(tex.m_Jzn, k);
+        tex.m_gate[0][3 * g]     = std::pow(S1, 1.0 / k);
+        tex.m_gate[0][3 * g + 1] = std::pow(A1, 1.0 / k);
+        tex.m_gate[1][3 * g]     = std::pow(S1 * S2, 1.0 / k);
+        tex.m_gate[1][3 * g + 1] = std::pow(A1 * S2, 1.0 / k);
+        tex.m_gate[1][3 * g + 2] = std::pow(S1 * A2, 1.0 / k);
+    }
     // Each value is in range alone, but their products may not be: the
     // highest term's frequency fx·lacunarity^(n-1) and the amplitudes'
     // sum must stay finite, and K positive.
@@ -464,11 +489,11 @@ GardnerTexture::removed_variance(const Footprint& fp, bool three_d) const
 
 double
 GardnerTexture::eval_at(const glm::dvec3& p, bool three_d, const Footprint& fp,
-                        double* removed) const
+                        double* removed, PacketIsa isa) const
 {
     // aa=none: every weight 1, the closed form of eq. 6/7 (below).
     if (m_params.aa_phase == AAPhase::Sidebands && m_params.aa != AAMode::None)
-        return eval_sidebands(p, three_d, fp, removed);
+        return eval_sidebands(p, three_d, fp, removed, isa);
     if (m_params.aa_phase == AAPhase::Filter) {
         FilterWeights w;
         filter_weights(fp, three_d, w);

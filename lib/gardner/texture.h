@@ -92,6 +92,14 @@ struct FilterWeights {
 /// kSidebandJ is left out (far below 5.2's tolerance of 2e-4 in T).
 constexpr int kMaxSideband  = 30;
 constexpr double kSidebandJ = 1e-9;
+/// The sideband sums (texture_sidebands.cpp, the plane view's bulk path)
+/// stop at the |n| past which Σ|J_n| over both sides is at most
+/// kSidebandTail: a term's sum then errs by under 6e-6·C_i at the default
+/// phases, T by under 5e-6 (5.2's tolerance is 2e-4), and evaluators that
+/// sum the whole series in closed form (eq. 6/7, the small-footprint
+/// polynomial) agree with those that truncate it to well within 5.7's
+/// 1e-5.
+constexpr double kSidebandTail = 1e-6;
 
 /// The instruction sets of the packet evaluator (GardnerTexture::eval2d_packet()),
 /// each a build of the same source: `Best` is the widest this CPU runs.
@@ -225,18 +233,20 @@ private:
     double eval_filtered(const glm::dvec3& p, bool three_d,
                          const FilterWeights& w) const;
     /// `aa_phase=sidebands`: T and, with `removed`, σ² of model.md §5.5
-    /// (texture_sidebands.cpp).
+    /// (texture_sidebands.cpp), its full sums by `isa`'s build (every
+    /// build gives the same bits).
     double eval_sidebands(const glm::dvec3& p, bool three_d,
-                          const Footprint& fp, double* removed) const;
+                          const Footprint& fp, double* removed,
+                          PacketIsa isa = PacketIsa::Best) const;
     /// removed_variance() from weights already computed.
     double removed_variance_of(const FilterWeights& w, bool three_d) const;
     double removed_variance_of(const double* wx, int nx, const double* wy,
                                int ny) const;
     /// Rx, Ry, Vx, Vy of removed_variance() from the kept fractions.
     double removed_variance_of(const double* kx, const double* ky) const;
-    /// eval2d() and eval3d().
+    /// eval2d() and eval3d(); `isa` as eval_sidebands()'.
     double eval_at(const glm::dvec3& p, bool three_d, const Footprint& fp,
-                   double* removed) const;
+                   double* removed, PacketIsa isa = PacketIsa::Best) const;
 
     TextureParams m_params;
     std::vector<Term> m_terms;
@@ -245,8 +255,13 @@ private:
     double m_J0 = 1, m_J0z = 1;
     double m_Jn[2 * kMaxSideband + 1]  = {};
     double m_Jzn[2 * kMaxSideband + 1] = {};
-    int m_N = 0, m_Nz = 0;
+    int m_N = 0, m_Nz = 0;    ///< the sideband sums' last n (kSidebandTail)
     int m_Ns = 0, m_Nzs = 0;  ///< the last n with |J_n| >= 1e-6
+    /// texture_sidebands.cpp's taylor_bound(), 2-D and 3-D: for k = 6 and
+    /// 8, (S1·S2)^(1/k), (A1_k·S2)^(1/k), (S1·A2_k)^(1/k), S = Σ_n |J_n|,
+    /// A_k = Σ_n |J_n|·|n|^k of phase (1) and zphase (2; in 2-D S2 = 1,
+    /// A2 = 0).
+    double m_gate[2][6] = {};
 };
 
 }  // namespace gardner

@@ -151,9 +151,10 @@ GardnerTexture::eval_packet(PacketIsa isa, bool three_d, const glm::dvec3* P,
 {
     if (m_params.aa_phase != AAPhase::Filter) {
         for (int k = 0; k < n; ++k)
-            T[k] = eval_at(to_texture_space(
-                               three_d ? P[k] : glm::dvec3(P[k].x, P[k].y, 0.0)),
-                           three_d, fp[k], removed ? removed + k : nullptr);
+            T[k]
+                = eval_at(to_texture_space(
+                              three_d ? P[k] : glm::dvec3(P[k].x, P[k].y, 0.0)),
+                          three_d, fp[k], removed ? removed + k : nullptr, isa);
         return;
     }
     PacketModel model;

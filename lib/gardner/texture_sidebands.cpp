@@ -9,11 +9,15 @@
 /// * every significant sideband's weight 1 (`truncate`, `fade` below qπ):
 ///   eq. 6/7 itself, sin(c + β1 sin θ1 + β2 sin θ2);
 /// * a small footprint (`box`, every significant sideband's |ω| below
-///   kSmallOmega): the weight's Taylor polynomial in (n, m) to degree 4,
+///   the Taylor remainder's bound within kSmallTolerance): the weight's
+///   Taylor polynomial in (n, m) to degree 4,
 ///   whose sums against J_n·e^{inθ} are the derivatives of e^{iβ sin θ}
 ///   (moment_phasors()), and the kept power κ from Σ n^k J_n² likewise;
-/// * otherwise the sum itself, over the sidebands below the cutoff only
-///   (an interval of n per m), each weight's sines by rotation along n.
+/// * otherwise the sum itself (texture_sidebands_kernel.inc, vectorised
+///   along n and built for each instruction set), over the sidebands below
+///   the cutoff only (an interval of n per m) and up to |n|, |m| past which
+///   the J's left out sum to kSidebandTail, the sines of each sideband's
+///   phase and weight from tables in n and m made by rotation.
 
 #include "gardner/texture.h"
 
@@ -24,6 +28,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstring>
 
 namespace gardner {
 
@@ -31,11 +36,9 @@ namespace {
 
     using cplx = std::complex<double>;
 
-    /// Below this |ω| (radians per pixel) of every significant sideband (the
-    /// n up to GardnerTexture's m_Ns, the last with |J_n| >= 1e-6) the
-    /// box weight's degree-4 Taylor polynomial is used: sinc(ω/2)'s first
-    /// left-out term ω⁶/322560 is below 1e-5 there.
-    constexpr double kSmallOmega = 1.2;
+    /// The small-footprint sum's share of 5.2's tolerance, in T, for each
+    /// term of each series: at most 48 of them (24 terms), 1e-4 in all.
+    constexpr double kSmallTolerance = 2e-6;
 
     /// e^{2πi·t}, t in cycles.  Past |t| = 2⁵¹ a double holds no fraction
     /// of a cycle and reduce_cycles() none either: the angle is then 0, so
@@ -57,11 +60,42 @@ namespace {
     };
 
     /// A term of one series: carrier (u0, v0) and phase c (cycles), two
-    /// modulations (the second with N = 0, J = {1} in 2-D).
+    /// modulations (the second with N = 0, J = {1} in 2-D), the Minkowski
+    /// constants of GardnerTexture::m_gate, and the error in the series'
+    /// sum that kSmallTolerance allows this term.
     struct SeriesTerm {
         double u0, v0, c;
         Modulation m1, m2;
+        const double* gate;
+        double budget;
     };
+
+    /// A bound on Σ_(n,m) |J_n·J_m|·|w - P| for the box weight w =
+    /// sinc(u/2)·sinc(v/2) and P its Taylor polynomial of total degree 4
+    /// (small_sum()).  With x = |u|/2, y = |v|/2, |w - P| <= 0.0016·(x⁶ +
+    /// y⁶) + 1e-4·(x⁸ + y⁸): sinc's remainder x⁶/5040 (Lagrange) and the
+    /// product's dropped x²y⁴/720 + x⁴y²/720 <= (x⁶ + y⁶)/720, the rest and
+    /// P's growth where w is 0 (x >= π) under the x⁸ term.  Each sideband's
+    /// x is at most a = (|u0| + |n|·|du1| + |m|·|du2|)/2, and by Minkowski's
+    /// inequality Σ |J_n·J_m|·a^k <= (|u0|·g0 + |du1|·g1 + |du2|·g2)^k / 2^k,
+    /// g the constants of m_gate for k = 6 (g[0..2]) and 8 (g[3..5]).
+    double taylor_bound(const SeriesTerm& s)
+    {
+        const double* g = s.gate;
+        auto power      = [&](double u0, double du1, double du2, int k) {
+            const double a = 0.5
+                             * (std::fabs(u0) * g[k] + std::fabs(du1) * g[k + 1]
+                                + std::fabs(du2) * g[k + 2]);
+            const double a2 = a * a, a6 = a2 * a2 * a2;
+            return k == 0 ? a6 : a6 * a2;
+        };
+        return 0.0016
+                   * (power(s.u0, s.m1.du, s.m2.du, 0)
+                      + power(s.v0, s.m1.dv, s.m2.dv, 0))
+               + 1e-4
+                     * (power(s.u0, s.m1.du, s.m2.du, 3)
+                        + power(s.v0, s.m1.dv, s.m2.dv, 3));
+    }
 
     /// Polynomials in (n, m) of total degree <= 4: p[a][b] is n^a·m^b's.
     struct Poly {
@@ -164,6 +198,75 @@ namespace {
         return (phasor(s.c + mod / kTwoPi) * sum).imag();
     }
 
+    /// The lanes of a row of the full sum: n = -N..N, padded to a whole
+    /// number of the widest vector (8 doubles).
+    constexpr int kGridLanes = (2 * kMaxSideband + 1 + 7) / 8 * 8;
+    constexpr int kGridRows  = 2 * kMaxSideband + 1;
+
+    /// One term's full sideband sum, laid out for sideband_grid_sum(): lane
+    /// l is sideband n = l - N of the first modulation, row r one m of the
+    /// second.  The sideband (n, m) has the pixel-space frequency
+    /// (U_r + nu_l, V_r + nv_l), the weight's sines sin((U + n·du)/2) =
+    /// sU·cu + cU·su (likewise v) and the phase's sine sC·ct + cC·st.
+    struct SidebandGrid {
+        AAMode mode;
+        double q_pi, cut;
+        int lanes, rows;
+        double J[kGridLanes];                   ///< J_n(β1), 0 in the padding
+        double nu[kGridLanes], nv[kGridLanes];  ///< n·du1, n·dv1
+        double su[kGridLanes], cu[kGridLanes];  ///< sin, cos of n·du1/2
+        double sv[kGridLanes], cv[kGridLanes];  ///< sin, cos of n·dv1/2
+        double st[kGridLanes], ct[kGridLanes];  ///< sin, cos of n·θ1
+        double Jm[kGridRows], U[kGridRows], V[kGridRows];
+        double sU[kGridRows], cU[kGridRows], sV[kGridRows], cV[kGridRows];
+        double sC[kGridRows], cC[kGridRows];     ///< sin, cos of c + m·θ2
+        int first[kGridRows], last[kGridRows];   ///< the band's lanes
+        double sum[kGridLanes], k2[kGridLanes];  ///< per lane, out
+        long long any[kGridLanes];               ///< per lane, out
+    };
+
+}  // namespace
+
+#define GARDNER_ISA_KERNEL "texture_sidebands_kernel.inc"
+#include "isa_builds.inc"
+#undef GARDNER_ISA_KERNEL
+
+namespace {
+
+    /// sideband_grid_sum() of `isa`'s build (the widest this CPU runs for
+    /// Best); every build gives the same bits.
+    void grid_sum(SidebandGrid& g, PacketIsa isa)
+    {
+        switch (packet_isa_resolve(isa)) {
+        case PacketIsa::AVX512: avx512::sideband_grid_sum(g); break;
+        case PacketIsa::AVX2: avx2::sideband_grid_sum(g); break;
+        default: sse2::sideband_grid_sum(g); break;
+        }
+    }
+
+    /// sin and cos of 2π·k·step for k = -N..N, at s[k + N] and c[k + N], by
+    /// rotation outward from k = 0.
+    void rotations(double step, int N, double* s, double* c)
+    {
+        const cplx e = phasor(step);
+        double re = 1, im = 0;
+        s[N] = 0, c[N] = 1;
+        for (int k = 1; k <= N; ++k) {
+            const double r = re * e.real() - im * e.imag();
+            im             = re * e.imag() + im * e.real();
+            re             = r;
+            s[N + k] = im, c[N + k] = re;
+            s[N - k] = -im, c[N - k] = re;
+        }
+    }
+
+    /// (a + ib)·e, written out (std::complex's product checks for NaN).
+    inline void rotate(double a, double b, const cplx& e, double& s, double& c)
+    {
+        c = a * e.real() - b * e.imag();
+        s = a * e.imag() + b * e.real();
+    }
+
     /// The n with |a + n·d| < L (d may be 0), widened by one each side and
     /// clipped to [-N, N]; the caller checks each n exactly.
     bool band(double a, double d, double L, int N, int& lo, int& hi)
@@ -180,17 +283,11 @@ namespace {
         return lo <= hi;
     }
 
-    /// sin(x)/x from sin x, with its Taylor limit near 0.
-    inline double sinc_of(double s, double x)
-    {
-        return std::fabs(x) < 1e-4 ? 1.0 - x * x / 6 : s / x;
-    }
-
     /// Term i's Σ_n Σ_m J_n(β1)·J_m(β2)·w_(n,m)·sin(c + nθ1 + mθ2) (model.md
     /// §5.2) and its kept power κ = Σ J_n²·J_m²·w² (§5.5); `any` becomes
     /// whether some significant sideband's weight is not 0.
     double term_sum(AAMode mode, double q, const SeriesTerm& s, bool three_d,
-                    double& kappa, bool& any)
+                    PacketIsa isa, double& kappa, bool& any)
     {
         // Every significant sideband's largest |ω_u|, |ω_v|, and at least
         // the first's: the polynomial's coefficients must stay finite.
@@ -200,9 +297,11 @@ namespace {
                             + N2s * std::fabs(s.m2.du);
         const double vmax = std::fabs(s.v0) + N1s * std::fabs(s.m1.dv)
                             + N2s * std::fabs(s.m2.dv);
-        if (mode == AAMode::Box
-            && umax * umax + vmax * vmax <= kSmallOmega * kSmallOmega
-            && std::max(umax, vmax) < kTwoPi * q) {
+        // The moments of e^{iβ sin θ} are polynomials in β to β⁴: finite
+        // for any β the sidebands hold (|n| <= kMaxSideband).
+        if (mode == AAMode::Box && std::max(umax, vmax) < kTwoPi * q
+            && s.m1.beta <= kMaxSideband && s.m2.beta <= kMaxSideband
+            && taylor_bound(s) <= s.budget) {
             any = true;
             return small_sum(s, three_d, kappa);
         }
@@ -220,16 +319,41 @@ namespace {
                                ? q * kPi
                                : (mode == AAMode::Fade ? 2 * q * kPi
                                                        : kTwoPi * q);
-        const double c   = reduce_cycles(s.c);
-        const double t1  = reduce_cycles(s.m1.theta);
-        const double t2  = reduce_cycles(s.m2.theta);
-        const cplx e1    = phasor(t1);
-        // Half the step of ω per sideband, in cycles, for the box's sines.
-        const double hu = s.m1.du / (2 * kTwoPi), hv = s.m1.dv / (2 * kTwoPi);
-        const cplx eu = phasor(hu), ev = phasor(hv);
-        double sum = 0, k2 = 0;
         const int N1 = s.m1.N, N2 = s.m2.N;
-        for (int m = -N2; m <= N2; ++m) {
+        // The rows m that can hold a sideband below the cutoff: |U_m| and
+        // |V_m| below the cutoff plus the first modulation's widest reach.
+        int m_lo, m_hi, v_lo, v_hi;
+        if (!band(s.u0, s.m2.du, cut + N1 * std::fabs(s.m1.du), N2, m_lo, m_hi)
+            || !band(s.v0, s.m2.dv, cut + N1 * std::fabs(s.m1.dv), N2, v_lo,
+                     v_hi))
+            return kappa = 0, 0.0;
+        m_lo = std::max(m_lo, v_lo);
+        m_hi = std::min(m_hi, v_hi);
+        SidebandGrid g;
+        g.mode  = mode;
+        g.q_pi  = q * kPi;
+        g.cut   = cut;
+        g.lanes = (2 * N1 + 1 + 7) / 8 * 8;
+        g.rows  = 0;
+        // Each row's J_m, (U, V), band of lanes, and the sines of its
+        // weights' half angles and of c + m·θ2, by rotation from m_lo's.
+        const double t2 = reduce_cycles(s.m2.theta);
+        cplx step_c, step_u, step_v;
+        if (m_hi > m_lo) {
+            step_c = phasor(t2);
+            step_u = phasor(s.m2.du / (2 * kTwoPi));
+            step_v = phasor(s.m2.dv / (2 * kTwoPi));
+        }
+        cplx pc = phasor(reduce_cycles(s.c) + m_lo * t2);
+        cplx pu = phasor((s.u0 + m_lo * s.m2.du) / (2 * kTwoPi));
+        cplx pv = phasor((s.v0 + m_lo * s.m2.dv) / (2 * kTwoPi));
+        for (int m = m_lo; m <= m_hi; ++m) {
+            if (m > m_lo) {
+                double sn, cs;
+                rotate(pc.real(), pc.imag(), step_c, sn, cs), pc = { cs, sn };
+                rotate(pu.real(), pu.imag(), step_u, sn, cs), pu = { cs, sn };
+                rotate(pv.real(), pv.imag(), step_v, sn, cs), pv = { cs, sn };
+            }
             const double jm = s.m2.J[m];
             if (std::fabs(jm) < kSidebandJ)
                 continue;
@@ -241,31 +365,39 @@ namespace {
             const int lo = std::max(lo_u, lo_v), hi = std::min(hi_u, hi_v);
             if (lo > hi)
                 continue;
-            // At n = lo: the sideband's phasor, and e^{iu/2}, e^{iv/2}.
-            cplx ph = phasor(c + lo * t1 + m * t2);
-            cplx pu = phasor((U + lo * s.m1.du) / (2 * kTwoPi));
-            cplx pv = phasor((V + lo * s.m1.dv) / (2 * kTwoPi));
-            for (int n = lo; n <= hi; ++n, ph *= e1, pu *= eu, pv *= ev) {
-                const double j = s.m1.J[n] * jm;
-                if (std::fabs(j) < kSidebandJ)
-                    continue;
-                const double u = U + n * s.m1.du, v = V + n * s.m1.dv;
-                const double rho = std::max(std::fabs(u), std::fabs(v));
-                double w;
-                if (mode == AAMode::Box)
-                    w = rho < cut ? sinc_of(pu.imag(), u / 2)
-                                        * sinc_of(pv.imag(), v / 2)
-                                  : 0.0;
-                else if (mode == AAMode::Fade)
-                    w = 1.0 - smoothstep(q * kPi, 2 * q * kPi, rho);
-                else
-                    w = rho <= cut ? 1.0 : 0.0;
-                if (w == 0)
-                    continue;
-                any = true;
-                sum += j * w * ph.imag();
-                k2 += j * j * w * w;
-            }
+            const int r = g.rows++;
+            g.Jm[r]     = jm;
+            g.U[r]      = U;
+            g.V[r]      = V;
+            g.first[r]  = lo + N1;
+            g.last[r]   = hi + N1;
+            g.sC[r] = pc.imag(), g.cC[r] = pc.real();
+            g.sU[r] = pu.imag(), g.cU[r] = pu.real();
+            g.sV[r] = pv.imag(), g.cV[r] = pv.real();
+        }
+        if (g.rows == 0)
+            return kappa = 0, 0.0;
+        // The lanes: n·du1, n·dv1, and the rotations by n of θ1 and of the
+        // weights' half angles (in cycles: ω/2 / 2π).
+        for (int l = 0; l < g.lanes; ++l) {
+            const int n = l - N1;
+            g.J[l]      = n <= N1 ? s.m1.J[n] : 0.0;
+            g.nu[l]     = n * s.m1.du;
+            g.nv[l]     = n * s.m1.dv;
+            g.sum[l] = g.k2[l] = 0;
+            g.any[l]           = 0;
+        }
+        rotations(reduce_cycles(s.m1.theta), N1, g.st, g.ct);
+        rotations(s.m1.du / (2 * kTwoPi), N1, g.su, g.cu);
+        rotations(s.m1.dv / (2 * kTwoPi), N1, g.sv, g.cv);
+        for (int l = 2 * N1 + 1; l < g.lanes; ++l)
+            g.st[l] = g.ct[l] = g.su[l] = g.cu[l] = g.sv[l] = g.cv[l] = 0;
+        grid_sum(g, isa);
+        double sum = 0, k2 = 0;
+        for (int l = 0; l < g.lanes; ++l) {
+            sum += g.sum[l];
+            k2 += g.k2[l];
+            any = any || g.any[l] != 0;
         }
         kappa = std::min(k2, 1.0);
         return sum;
@@ -277,7 +409,8 @@ namespace {
 
 double
 GardnerTexture::eval_sidebands(const glm::dvec3& p, bool three_d,
-                               const Footprint& fp, double* removed) const
+                               const Footprint& fp, double* removed,
+                               PacketIsa isa) const
 {
     // In 2-D there is no second modulation: one sideband m = 0, J = 1.
     static const double kOne = 1.0;
@@ -287,6 +420,7 @@ GardnerTexture::eval_sidebands(const glm::dvec3& p, bool three_d,
     double Sx = 0, Sy = 0;
     bool x_on = true, y_on = true;
     const double phase = m_params.phase, zphase = m_params.zphase;
+    const double sqrt_K = std::sqrt(m_K);  // 1/(ΣC + T0): T's change per S
     for (int i = 0; i < n && (x_on || y_on); ++i) {
         const double FX = kTwoPi * t[i].fx, FY = kTwoPi * t[i].fy;
         // eq. 7's modulation θ2 = FX·z/2, k2 = (0, 0, FX/2), both series.
@@ -311,7 +445,13 @@ GardnerTexture::eval_sidebands(const glm::dvec3& p, bool three_d,
                 on = false;
                 return 0.0;
             }
-            SeriesTerm s { u0, v0, c, Modulation(), m2 };
+            SeriesTerm s { u0,
+                           v0,
+                           c,
+                           Modulation(),
+                           m2,
+                           m_gate[three_d],
+                           kSmallTolerance / (t[i].C * sqrt_K) };
             s.m1.du    = du;
             s.m1.dv    = dv;
             s.m1.theta = th;
@@ -321,7 +461,7 @@ GardnerTexture::eval_sidebands(const glm::dvec3& p, bool three_d,
             s.m1.Ns    = m_Ns;
             bool any   = false;
             double v   = term_sum(m_params.aa, m_params.aa_cutoff, s, three_d,
-                                  kappa, any);
+                                  isa, kappa, any);
             on         = any;
             return v;
         };

@@ -288,7 +288,8 @@ TEST_CASE("Sidebands: aa=none is the closed form of eq. 6/7", "[sidebands]")
 
 
 
-TEST_CASE("Sidebands: the packet path equals the per-sample path",
+TEST_CASE("Sidebands: the packet path equals the per-sample path on every "
+          "instruction set",
           "[sidebands]")
 {
     TestRng rng(12);
@@ -321,9 +322,12 @@ TEST_CASE("Sidebands: the packet path equals the per-sample path",
                                   - double(
                                       reference(tex, P[j], fp[j], three_d).T))
                               <= 2e-4);
-                        CHECK(std::fabs(T[j] - t)
-                              <= 1e-5);  // revision 3: evaluators agree to 1e-5
-                        CHECK(std::fabs(R[j] - s2) <= 1e-5);
+                        // The packets take the per-sample path with the
+                        // full sums of `isa`'s build, which gives every
+                        // instruction set the same bits
+                        // (texture_sidebands_kernel.inc).
+                        CHECK(T[j] == t);
+                        CHECK(R[j] == s2);
                     }
                 }
             }
