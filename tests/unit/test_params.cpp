@@ -466,7 +466,9 @@ TEST_CASE("Params: aa_phase accepts carson, filter and sidebands", "[params]")
 TEST_CASE("Params: aa_ramp accepts expect, widen and none", "[params]")
 {
     ModelParams p;
-    CHECK(p.translucency.aa_ramp == AARamp::Widen);  // the default, for now
+    CHECK(p.translucency.aa_ramp == AARamp::Expect);  // revision 3's default
+    CHECK(set_param(p, "aa_ramp", "widen").message() == "");
+    CHECK(p.translucency.aa_ramp == AARamp::Widen);
     CHECK(set_param(p, "aa_ramp", "expect").message() == "");
     CHECK(p.translucency.aa_ramp == AARamp::Expect);
     CHECK(set_param(p, "aa_ramp", " none").message() == "");
@@ -475,7 +477,7 @@ TEST_CASE("Params: aa_ramp accepts expect, widen and none", "[params]")
     CHECK(p.translucency.aa_ramp == AARamp::Widen);
     CHECK(set_param(p, "aa_ramp", "erf").message()
           == "key 'aa_ramp': 'erf' is not a mode; expected expect, widen or "
-             "none (model.md §5.5)");
+             "none (model.md §5.6)");
     CHECK(p.translucency.aa_ramp == AARamp::Widen);
 }
 
