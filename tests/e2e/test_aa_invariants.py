@@ -1,30 +1,30 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: the antialiasing suite's invariants (issues 6 and 12), at
-small sizes.
+"""End-to-end: the antialiasing suite's invariants (issues 6, 12 and 22),
+at small sizes.
 
-Runs the built gardner-aa once on its four scenes (the sky plane to the
+Runs the built gardner-aa once on its four setups (the sky plane to the
 horizon, the same sky seen with heading 35 and roll 20 so that footprints
 are turned against the texture axes, the zoom sweep of the plane view, the
-ellipsoid field at a grazing angle), 1 sample per pixel against an 8x8
-stratified aa=none reference, and asserts on its table.csv, channel by
-channel, for the model's modes with the defaults (model.md §5, revision 2:
-aa_phase=filter, aa_widen=12):
+ellipsoid field at a grazing angle), 1 sample per pixel against
+an 8x8 stratified aa=none reference, and asserts on its table.csv, channel
+by channel, for the model's modes with the defaults (model.md §5,
+revision 3: aa_phase=sidebands, aa_ramp=expect):
 
 * the claim itself: every mode removes most of the aliased energy of
   aa=none, and each beats none on T, TR and S;
-* box (the default) beats truncate on every channel;
-* revision 2 beats revision 1 (rows `r1`: aa_phase=carson, aa_widen=0,
-  revision 1's fade) mode for mode, on every channel;
-* the experiment box+erf (TR as the expectation of the ramp over a normal
-  T of the removed variance) beats box on TR and S;
-* the TextureSystem rows are there and beat none.
-
-"fade beats truncate on T" (the order of the modes docs/aa.md expects) holds on the
-sky and the zoom and is asserted there; elsewhere it does not hold and is printed as a
-KNOWN line with the measured figures (docs/aa.md explains why), not
-counted; each says so when it starts to hold.
+* box (the default) beats truncate, and fade beats truncate on T;
+* revision 3 beats revision 2's box (row `box r2`: aa_phase=filter,
+  aa_ramp=widen) on every channel, and revision 3's modes beat revision
+  1's (rows `r1`: aa_phase=carson, aa_ramp=widen with aa_widen=0,
+  revision 1's fade) mode for mode;
+* the experiment box+erf (revision 2's box with TR the ramp's expectation
+  over σ² alone) beats box r2 on TR and S;
+* the TextureSystem rows are there and beat none;
+* issue 22's targets for box where they hold at this size; the others are
+  printed as KNOWN lines with their figures, not counted, and say so when
+  they start to hold.
 
 Margins: each check is `lhs <= factor * rhs`, factor chosen with headroom
 above what this configuration measures (the measured ratio is printed).
@@ -49,6 +49,7 @@ t = e2e.Test("aa_invariants")
 ARGS = ["-q", "--res", "96x64", "--ref", "8", "--zoom-res", "48x48",
         "--zoom-frames", "6", "--frames", "0", "--time", "0.002"]
 SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids")
+SKIES = ("sky", "sky_rotated")
 CHANNELS = ("T", "TR", "S")
 
 
@@ -82,35 +83,24 @@ def known(what, lhs, rhs):
         "does not hold (docs/aa.md)"))
 
 
-# Issue 12's "fade beats truncate on T", where it does not hold (scene,
-# channel): reported, not counted.
-KNOWN_FADE_VS_TRUNCATE = {("sky_rotated", "T"), ("ellipsoids", "T")}
-
-
-def expect(known_set, what, scene, ch, lhs, rhs, factor):
-    if (scene, ch) in known_set or ("*", ch) in known_set:
-        known(what, lhs, rhs)
-    else:
-        at_most(what, lhs, rhs, factor)
-
-
 # --------------------------------------------------------------------------
-# Margins (lhs <= factor * rhs).  The worst ratio over scenes and channels
+# Margins (lhs <= factor * rhs).  The worst ratio over setups and channels
 # measured at this configuration when the test was written: alias of a
-# mode / none's 0.64 (fade, ellipsoids TR; revision 2's fade keeps terms
-# up to 2*pi); truncate and fade / none 0.65, box / none 0.42; a mode / its
-# revision-1 row 0.78; box / truncate 0.82; box+erf / box on TR and S
-# 0.92; TextureSystem / none 0.47; fade / truncate on T 0.99 (sky), 1.00
-# (zoom, 0.998).
+# mode / none's 0.42 (fade, ellipsoids TR); truncate and fade / none 0.48,
+# box / none 0.30; a mode / its revision-1 row 0.70 (truncate, sky_rotated
+# T); box / truncate 0.64; box / box r2 0.96 (zoom T; 0.40-0.73 elsewhere);
+# box+erf / box r2 on TR and S 0.92; TextureSystem / none 0.47; fade /
+# truncate on T 0.99 (zoom), 0.96 (ellipsoids), 0.80-0.82 on the skies.
 # Results are deterministic: only a change of the code moves them.
 # --------------------------------------------------------------------------
 MARGINS = {
-    "alias": 0.7,            # filtered alias energy / none's
-    "mode_none": 0.8,        # truncate, fade RMSE / none's
-    "box_none": 0.6,         # box RMSE / none's
+    "alias": 0.5,            # filtered alias energy / none's
+    "mode_none": 0.6,        # truncate, fade RMSE / none's
+    "box_none": 0.4,         # box RMSE / none's
     "revision": 0.85,        # a mode's RMSE / its revision-1 row's
-    "box_truncate": 0.9,     # box RMSE / truncate's
-    "erf_box": 0.97,         # box+erf / box on TR and S
+    "box_truncate": 0.75,    # box RMSE / truncate's
+    "box_r2": 1.0,           # box (revision 3) / box r2 (revision 2)
+    "erf_r2": 0.97,          # box+erf / box r2 on TR and S
     "ts_none": 0.6,          # TextureSystem / none
     "fade_truncate": 1.0,    # fade / truncate on T
 }
@@ -132,41 +122,44 @@ for scene in SCENES:
         at_most("%s %s: box beats truncate" % (scene, ch),
                 value(scene, ch, "box"), value(scene, ch, "truncate"),
                 MARGINS["box_truncate"])
+        at_most("%s %s: box (revision 3) beats box r2 (revision 2)"
+                % (scene, ch), value(scene, ch, "box"),
+                value(scene, ch, "box r2"), MARGINS["box_r2"])
         if ch == "T":
-            expect(KNOWN_FADE_VS_TRUNCATE, "%s T: fade beats truncate" % scene,
-                   scene, ch, value(scene, ch, "fade"),
-                   value(scene, ch, "truncate"), MARGINS["fade_truncate"])
+            at_most("%s T: fade beats truncate" % scene,
+                    value(scene, ch, "fade"), value(scene, ch, "truncate"),
+                    MARGINS["fade_truncate"])
         else:
-            at_most("%s %s: box+erf beats box" % (scene, ch),
-                    value(scene, ch, "box+erf"), value(scene, ch, "box"),
-                    MARGINS["erf_box"])
+            at_most("%s %s: box+erf beats box r2" % (scene, ch),
+                    value(scene, ch, "box+erf"), value(scene, ch, "box r2"),
+                    MARGINS["erf_r2"])
         if scene != "ellipsoids":
             for mode in ("ts trilinear", "ts aniso"):
                 at_most("%s %s: %s beats none" % (scene, ch, mode),
                         value(scene, ch, mode), none, MARGINS["ts_none"])
 
-# Issue 12's targets for the default (box) at this size: RMSE of T within
-# 1.5x the 4x4 render's, TR and S within 2x; on the planar scenes no worse
-# than ts aniso.  Where the default misses one it is a KNOWN line (docs/aa.md
-# gives the full-size figures and why).
-KNOWN_TARGETS = {("ellipsoids", "T", "4x4"), ("ellipsoids", "TR", "4x4"),
-                 ("sky_rotated", "T", "ts"), ("zoom", "TR", "ts")}
-for scene in ("sky", "sky_rotated"):
-    for ch in ("TR", "S"):
-        KNOWN_TARGETS.add((scene, ch, "ts"))
+# Issue 22's targets for the default (box) at this size: on the skies RMSE
+# within 0.5x ts aniso's on T and 0.9x on TR and S; on the zoom 0.6x on
+# each; on the ellipsoids within 1.0x the 4x4 render's on T and 1.5x on TR
+# and S.  Where box misses one here it is a KNOWN line (docs/aa.md gives
+# the full-size figures): at 8x8 reference samples and a few thousand
+# pixels, T on both skies is at 0.52-0.57x ts aniso, TR and S at
+# 0.90-0.94x.
+LIMITS = {"T": 0.5, "TR": 0.9, "S": 0.9}
+KNOWN_TARGETS = {(s, ch) for s in SKIES for ch in CHANNELS}
 for scene in SCENES:
     for ch in CHANNELS:
-        checks = [("4x4", "none 4x4", 1.5 if ch == "T" else 2.0)]
-        if scene != "ellipsoids":
-            checks.append(("ts", "ts aniso", 1.0))
-        for tag, other, factor in checks:
-            what = "%s %s: target: box within %gx %s" % (scene, ch, factor,
-                                                         other)
-            lhs, rhs = value(scene, ch, "box"), value(scene, ch, other)
-            if (scene, ch, tag) in KNOWN_TARGETS:
-                known(what, lhs, factor * rhs)
-            else:
-                at_most(what, lhs, rhs, factor)
+        if scene == "ellipsoids":
+            other, factor = "none 4x4", 1.0 if ch == "T" else 1.5
+        else:
+            other = "ts aniso"
+            factor = 0.6 if scene == "zoom" else LIMITS[ch]
+        what = "%s %s: target: box within %gx %s" % (scene, ch, factor, other)
+        lhs, rhs = value(scene, ch, "box"), value(scene, ch, other)
+        if (scene, ch) in KNOWN_TARGETS:
+            known(what, lhs, factor * rhs)
+        else:
+            at_most(what, lhs, rhs, factor)
 
 # Every band with pixels has its figures; the bands split the image.
 for scene in SCENES:

@@ -1,25 +1,27 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""End-to-end: flicker (issues 6 and 12), at small sizes.
+"""End-to-end: flicker (issues 6, 12 and 22), at small sizes.
 
 Runs the built gardner-aa with the sky, rotated sky and ellipsoid cameras
 moving forward along their view direction over 8 frames (1% of the deck's
 height per frame: under a pixel per frame) against an 8x8 stratified
-aa=none reference per frame, and asserts on table.csv, per scene and
-channel, for the model's modes with the defaults (model.md §5 revision 2):
+aa=none reference per frame, and asserts on table.csv, per setup and
+channel, for
+the model's modes with the defaults (model.md §5 revision 3):
 
 * the filtered modes remove most of the flicker of aa=none (flicker: mean
   |frame-to-frame change - the reference's|), and so does TextureSystem;
-* box flickers less than truncate, by the margin recorded below;
-* the targets of docs/aa.md for the default (box): its flicker at most the 4x4
-  aa=none render's, and its "pop" (the error's second difference in time:
-  a jump shows there, a gradual change does not) at most truncate's;
+* box flickers less than truncate, by the margin recorded below, and less
+  than revision 2's box (box r2);
+* issue 22's target for the default (box): its flicker at most 0.8x the
+  4x4 aa=none render's, on every animated setup and channel; and issue
+  12's, its "pop" (the error's second difference in time: a jump shows
+  there, a gradual change does not) at most truncate's;
 * the reference itself changes from frame to frame (the camera moves).
 
-Revision 2's fade (smoothstep from pi to 2pi) keeps terms past Nyquist
-that truncate removes: it flickers and pops about as much as truncate or
-more.  Those comparisons are printed as KNOWN lines, not counted.
+fade against truncate (flicker and pop) is printed as KNOWN lines, not
+counted: revision 3's fade is level with truncate on TR and S.
 """
 
 import os
@@ -44,15 +46,16 @@ ARGS = ["-q", "--setups", "sky,sky_rotated,ellipsoids", "--res", "48x32",
 SCENES = ("sky", "sky_rotated", "ellipsoids")
 CHANNELS = ("T", "TR", "S")
 
-# The worst ratio over scenes and channels measured when the test was
-# written: a mode's flicker / none's 0.34 (TextureSystem included),
-# box/truncate 0.85, box at 1 spp / none at 4x4 0.67, box's pop /
-# truncate's 0.93.  Deterministic.
+# The worst ratio over setups and channels measured when the test was
+# written: a mode's flicker / none's 0.25 (TextureSystem included),
+# box/truncate 0.80, box/box r2 0.93, box at 1 spp / none at 4x4 0.53,
+# box's pop / truncate's 0.92.  Deterministic.
 MARGINS = {
     "none": 0.5,          # a filtered mode's flicker / none's
     "box_truncate": 0.9,
-    "box_4x4": 0.8,       # target: <= 1
-    "box_pop": 0.97,      # target: <= 1
+    "box_r2": 0.97,       # box (revision 3) / box r2 (revision 2)
+    "box_4x4": 0.8,       # issue 22's target
+    "box_pop": 1.0,       # issue 12's target
 }
 
 
@@ -96,8 +99,11 @@ for scene in SCENES:
         at_most("%s %s: box flickers less than truncate" % (scene, ch),
                 value(scene, ch, "box"), value(scene, ch, "truncate"),
                 MARGINS["box_truncate"])
-        at_most("%s %s: target: box at 1 spp flickers less than none at 4x4"
+        at_most("%s %s: box (revision 3) flickers less than box r2"
                 % (scene, ch), value(scene, ch, "box"),
+                value(scene, ch, "box r2"), MARGINS["box_r2"])
+        at_most("%s %s: target: box at 1 spp flickers at most 0.8x none at "
+                "4x4" % (scene, ch), value(scene, ch, "box"),
                 value(scene, ch, "none 4x4"), MARGINS["box_4x4"])
         at_most("%s %s: target: box pops less than truncate" % (scene, ch),
                 value(scene, ch, "box", "pop"),

@@ -4,12 +4,14 @@
 """End-to-end: gardner-aa as a tool (issues 6 and 12).
 
 * Outputs: table.txt (with the targets), table.csv, profile.csv and, per
-  scene, the reference, every render and its difference image, with the
+  setup, the reference, every render and its difference image, with the
   documented channels; each difference image is render - reference.
 * It measures what users get: its sky renders equal the plug-in's
-  `view=sky` T and TR bit for bit in every aa mode, with the defaults and
-  as revision 1 (aa_phase=carson:aa_widen=0, fade at half the cutoff), and
-  its shaded result equals the plug-in's R (color 1, premultiplied).
+  `view=sky` T and TR bit for bit in every aa mode, with the defaults
+  (revision 3), as revision 1 (aa_phase=carson:aa_ramp=widen:aa_widen=0,
+  fade at half the cutoff) and as revision 2's box
+  (aa_phase=filter:aa_ramp=widen), and its shaded result equals the
+  plug-in's R (color 1, premultiplied).
 * Its own evaluators agree with the library's: with aa_cutoff so large
   that fade keeps every term, fade and fade r1 equal none.
 * Determinism: two runs on 1 and 2 threads write the same pixels and the
@@ -46,7 +48,7 @@ SMALL = ["-q", "--res", "48x32", "--ref", "4", "--zoom-res", "24x24",
          "--zoom-frames", "3", "--frames", "3", "--frame-res", "24x16",
          "--frame-ref", "2", "--time", "0"]
 MODES = ["none", "truncate", "fade", "box", "truncate r1", "fade r1",
-         "box r1", "box r3", "box+erf", "none 4x4"]
+         "box r1", "box r2", "box+erf", "none 4x4"]
 SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids")
 TS_MODES = ["ts trilinear", "ts aniso"]
 
@@ -102,9 +104,10 @@ t.check("table.csv has the documented columns",
         header[:6] == ["scene", "channel", "mode", "spp", "rmse", "max"]
         and "alias_rms" in header and "flicker" in header
         and "pop" in header and "ns_per_pixel" in header, header)
-t.check("table.csv: one row per scene, channel and render, and one per "
-        "reference", len(csv_rows) == 4 + 3 * (3 * (len(MODES) + 2)
-                                                + len(MODES)), len(csv_rows))
+planar = len(SCENES) - 1  # every setup but the ellipsoids has ts rows
+t.check("table.csv: one row per setup, channel and render, and one per "
+        "reference", len(csv_rows) == len(SCENES) + 3 * (
+            planar * (len(MODES) + 2) + len(MODES)), len(csv_rows))
 prof = open(os.path.join(out1, "profile.csv")).read().splitlines()
 t.check("profile.csv has rows for the plot",
         prof[0] == "scene,mode,channel,quantity,lo,hi,pixels,rmse"
@@ -129,29 +132,42 @@ t.check("the zoom frames are stacked top to bottom (24 x 3*24)",
 # --------------------------------------------------------------------------
 # What the plug-in serves
 # --------------------------------------------------------------------------
-# The model's rows take the defaults (revision 2); the r1 rows are revision
-# 1's keys, box r3 revision 3's (model.md §5.6).
+# The model's rows take the defaults (revision 3); the r1 rows are revision
+# 1's keys, box r2 revision 2's (model.md §5.7).  gardner-aa renders through
+# the scene renderer's packets, the plug-in's sky view through its own
+# loop; both call the library's evaluators and filtered_translucency(), so
+# the values agree bit for bit (SPEC 5.7 would allow 1e-5).
 PLUGIN_KEYS = {"none": "aa=none", "truncate": "aa=truncate", "fade": "aa=fade",
                "box": "aa=box",
-               "truncate r1": "aa=truncate:aa_phase=carson:aa_widen=0",
-               "fade r1": "aa=fade:aa_cutoff=0.5:aa_phase=carson:aa_widen=0",
-               "box r1": "aa=box:aa_phase=carson:aa_widen=0",
-               "box r3": "aa=box:aa_phase=sidebands:aa_ramp=expect"}
-for mode, keys in PLUGIN_KEYS.items():
-    mine = channels(os.path.join(out1, "sky_%s.exr" % stem(mode)))
-    name = ("gardner:res=48x32:view=sky:altitude=2:pitch=10:fov=40:seed=3:"
-            "%s:channels=T,TR,R,A" % keys)
+               "truncate r1": "aa=truncate:aa_phase=carson:aa_ramp=widen:"
+                              "aa_widen=0",
+               "fade r1": "aa=fade:aa_cutoff=0.5:aa_phase=carson:"
+                          "aa_ramp=widen:aa_widen=0",
+               "box r1": "aa=box:aa_phase=carson:aa_ramp=widen:aa_widen=0",
+               "box r2": "aa=box:aa_phase=filter:aa_ramp=widen"}
+
+
+def same_as_plugin(setup, mode, res, camera, keys):
+    """The setup's render of `mode` against the plug-in's view=sky."""
+    mine = channels(os.path.join(out1, "%s_%s.exr" % (setup, stem(mode))))
+    name = ("gardner:res=%s:view=sky:altitude=2:fov=40:%s:%s:channels=T,TR,R,A"
+            % (res, camera, keys))
     img = t.guard("read %s" % name, e2e.read_image, name)
     if img is None:
-        continue
-    t.check("sky %s: T and TR equal the plug-in's view=sky bit for bit"
-            % mode, np.array_equal(mine["T"], img.channel("T"))
+        return
+    t.check("%s %s: T and TR equal the plug-in's view=sky bit for bit"
+            % (setup, mode), np.array_equal(mine["T"], img.channel("T"))
             and np.array_equal(mine["TR"], img.channel("TR")),
             "max |dT| %g, |dTR| %g" % (
                 e2e.max_abs(mine["T"], img.channel("T")),
                 e2e.max_abs(mine["TR"], img.channel("TR"))))
-    t.check_close("sky %s: S equals the plug-in's R" % mode, mine["S"],
-                  img.channel("R"), 1e-6)
+    t.check_close("%s %s: S equals the plug-in's R" % (setup, mode),
+                  mine["S"], img.channel("R"), 1e-6)
+
+
+for mode, keys in PLUGIN_KEYS.items():
+    same_as_plugin("sky", mode, "48x32", "pitch=10:seed=3", keys)
+
 
 # --------------------------------------------------------------------------
 # Determinism and threads
@@ -188,14 +204,23 @@ out3 = t.path("run3")
 r3 = run_tool(SMALL + ["--setups", "sky,ellipsoids", "--no-texture-system",
                        "--out", out3, "aa_cutoff=1e9", "seed=5"])
 t.check("a run with aa_cutoff=1e9 succeeds", r3.rc == 0, r3)
+# On the ellipsoids aa_ramp=expect takes the limb function's change across
+# the pixel into s² even where no term is filtered (SPEC 5.6), so revision
+# 1's TR (eq. 11 itself) differs from none's there; T stays equal.
 for scene in ("sky", "ellipsoids"):
     base = channels(os.path.join(out3, "%s_none.exr" % scene))
     for m in ("fade", "fade r1"):
         other = channels(os.path.join(out3, "%s_%s.exr" % (scene, stem(m))))
-        t.check("%s, every term kept: %s equals none" % (scene, m),
-                all(e2e.max_abs(other[c], base[c]) <= 1e-6
-                    for c in ("T", "TR", "S")),
+        same = ("T",) if (scene, m) == ("ellipsoids", "fade r1") \
+            else ("T", "TR", "S")
+        t.check("%s, every term kept: %s equals none on %s"
+                % (scene, m, ", ".join(same)),
+                all(e2e.max_abs(other[c], base[c]) <= 1e-6 for c in same),
                 {c: e2e.max_abs(other[c], base[c]) for c in base})
+other = channels(os.path.join(out3, "ellipsoids_fade_r1.exr"))
+t.check("ellipsoids, every term kept: none's TR has the limb term, "
+        "revision 1's not", e2e.max_abs(other["TR"], base["TR"]) > 1e-3,
+        e2e.max_abs(other["TR"], base["TR"]))
 
 # The --sidebands experiment is the series itself where the footprint
 # filters nothing: with low base frequencies, at the pixels whose footprint
@@ -225,10 +250,11 @@ for scene, tol in (("sky", 1e-6), ("ellipsoids", 2e-5)):
 # --------------------------------------------------------------------------
 # --help and --version
 # --------------------------------------------------------------------------
-OPTIONS = ["--setups", "--res", "--zoom-res", "--zoom-frames", "--ref",
-           "--frames", "--frame-res", "--frame-ref", "--no-revision-1",
-           "--no-erf", "--sidebands", "--no-texture-system", "--bake-max",
-           "--time", "--threads", "--out", "--quiet", "-q", "-h", "--help",
+OPTIONS = ["--setups", "--res", "--zoom-res", "--zoom-frames",
+           "--ref", "--frames", "--frame-res", "--frame-ref",
+           "--no-revision-1", "--no-revision-2", "--no-erf", "--sidebands",
+           "--no-texture-system", "--bake-max", "--time", "--threads",
+           "--out", "--print-scene", "--quiet", "-q", "-h", "--help",
            "--version"]
 for flag in ("--help", "-h"):
     r = run_tool([flag])

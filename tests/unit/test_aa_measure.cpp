@@ -152,7 +152,7 @@ TEST_CASE("aa run: the figures do not depend on the thread count", "[aa]")
     auto quiet = [](const std::string&) {};
     REQUIRE(run(o1, quiet, nullptr, r1).ok());
     REQUIRE(run(o2, quiet, nullptr, r2).ok());
-    // Per setup: the reference, the four modes, box r3, box+erf and none 4x4.
+    // Per setup: the reference, the four modes, box r2, box+erf and none 4x4.
     REQUIRE(r1.rows.size() == 2 * 8);
     REQUIRE(r2.rows.size() == r1.rows.size());
     for (size_t k = 0; k < r1.rows.size(); ++k) {

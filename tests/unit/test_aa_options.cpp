@@ -62,7 +62,7 @@ TEST_CASE("aa options: the defaults of --help", "[aa]")
     // --frame-res defaults to half of --res.
     CHECK((o.frames == 8 && o.frame_width == 256 && o.frame_height == 128));
     CHECK(o.frame_ref == 8);
-    CHECK((o.texture_system && o.revision1 && o.expect_row));
+    CHECK((o.texture_system && o.revision1 && o.revision2 && o.expect_row));
     CHECK_FALSE(o.sideband_row);
     CHECK(o.bake_max == 4096);
     CHECK(o.time == 0.1);
@@ -91,6 +91,7 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
                     "--frame-ref",
                     "2",
                     "--no-revision-1",
+                    "--no-revision-2",
                     "--no-erf",
                     "--sidebands",
                     "--no-texture-system",
@@ -115,7 +116,8 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
     CHECK(o.ref == 8);
     CHECK((o.frames == 3 && o.frame_width == 48 && o.frame_height == 32));
     CHECK(o.frame_ref == 2);
-    CHECK_FALSE((o.revision1 || o.expect_row || o.texture_system));
+    CHECK_FALSE(
+        (o.revision1 || o.revision2 || o.expect_row || o.texture_system));
     CHECK(o.sideband_row);
     CHECK(o.bake_max == 64);
     CHECK(o.time == 0.25);

@@ -5,7 +5,8 @@
 // (View::sample_row(), one Shader batch call) gives every sample what
 // sample() gives it alone, whatever the row's length and order, and the
 // packet evaluator behind GardnerShader's batches stays within
-// kPacketTolerance of the sample-by-sample plane() and ellipsoid().
+// kPacketTolerance of the sample-by-sample plane() and ellipsoid(), under
+// every aa_ramp.
 
 #include "setups.h"
 
@@ -37,10 +38,10 @@ public:
         m_inner.plane(P, dPdu, dPdv, T, TR);
     }
     void ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
-                   const glm::dvec3& dPdv, double g, double& T,
+                   const glm::dvec3& dPdv, const LimbSample& limb, double& T,
                    double& TR) const override
     {
-        m_inner.ellipsoid(P, dPdu, dPdv, g, T, TR);
+        m_inner.ellipsoid(P, dPdu, dPdv, limb, T, TR);
     }
 
 private:
@@ -77,14 +78,17 @@ views(const Lighting& light)
 TEST_CASE("aa views: a row of samples is each sample alone", "[aa]")
 {
     Lighting light;
-    const AAMode modes[] = { AAMode::None, AAMode::Fade, AAMode::Box };
+    const AAMode modes[]   = { AAMode::None, AAMode::Fade, AAMode::Box };
+    const RampKeys ramps[] = { { AARamp::Expect, 12, true },
+                               { AARamp::Widen, 12, true },
+                               { AARamp::None, 12, true } };
     for (AAMode mode : modes)
-        for (bool widen : { false, true }) {
+        for (const RampKeys& ramp : ramps) {
             TextureParams tp;
             tp.aa  = mode;
             auto t = GardnerTexture::Create(tp);
             REQUIRE(t);
-            GardnerShader shader(*t, Translucency(), Widen { widen, 12 });
+            GardnerShader shader(*t, Translucency(), ramp);
             OneByOne one(shader);
             for (const auto& view : views(light)) {
                 const int W = view->width(), H = view->height();
@@ -122,8 +126,9 @@ TEST_CASE("aa views: a row of samples is each sample alone", "[aa]")
                     apart += !(o.nu == alone.nu && o.id == alone.id
                                && o.distance == alone.distance);
                 }
-                INFO("aa " << int(mode) << " widen " << widen << ", " << W
-                           << "x" << H);
+                INFO("aa " << int(mode) << " aa_ramp "
+                           << aa_ramp_name(ramp.aa_ramp) << ", " << W << "x"
+                           << H);
                 CHECK(hits > n / 4);
                 CHECK(differ == 0);
                 CHECK(apart == 0);

@@ -22,16 +22,17 @@ namespace {
         = "gardner-aa -- measure the Gardner texture's antialiasing (the series "
           "filtered against the footprint, model.md §5) in the setups sky, "
           "sky_rotated, zoom and ellipsoids: each aa mode at one sample per "
-          "pixel (with the model's keys: revision 2's aa_phase=filter and "
-          "aa_widen=12 unless given), and revision 1's modes, against a "
-          "reference of N x N stratified aa=none samples per pixel (box "
-          "filter), next to a 4x4 stratified aa=none render and to "
+          "pixel (with the model's keys: revision 3's aa_phase=sidebands and "
+          "aa_ramp=expect unless given), revision 1's modes and revision 2's "
+          "box, against a reference of N x N stratified aa=none samples per "
+          "pixel (box filter), next to a 4x4 stratified aa=none render and to "
           "OpenImageIO's TextureSystem (trilinear, anisotropic) on a maketx "
           "texture.";
 
     const char* kKeys
         = "key=value: a model key (model names, as in the plug-in: seed=3, "
-          "terms=8, t1=0.3, ...; not aa, which every row sets) or a setup key: "
+          "terms=8, t1=0.3, aa_ramp=widen, ...; not aa, which every row sets) "
+          "or a setup key: "
           "altitude, camera_height, heading, pitch, roll, fov, step, "
           "zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.\n"
           "\n"
@@ -237,21 +238,22 @@ parse_args(int argc, const char* const* argv, Options& o)
     ap.separator("Rows:");
     flag("--no-revision-1",
          "no rows truncate r1, fade r1, box r1 (model.md §5's first "
-         "revision: aa_phase=carson, aa_widen=0, fade over q*pi/2..q*pi)",
+         "revision: aa_phase=carson, aa_ramp=widen with aa_widen=0, fade "
+         "over q*pi/2..q*pi)",
          o.revision1, false);
-    flag("--no-revision-3",
-         "no row box r3 (model.md §5's third revision, opt-in: "
-         "aa_phase=sidebands, aa_ramp=expect)",
-         o.revision3, false);
+    flag("--no-revision-2",
+         "no row box r2 (model.md §5's second revision: aa_phase=filter, "
+         "aa_ramp=widen with the model's aa_widen)",
+         o.revision2, false);
     flag("--no-erf",
-         "no row box+erf (box with TR the expectation of eq. 9/11's ramp "
-         "over a normal T of the removed variance, instead of aa_widen's "
-         "wider D)",
+         "no row box+erf (an experiment of docs/aa.md, on revision 2's box: "
+         "TR the expectation of eq. 9/11's ramp over a normal T of the "
+         "removed variance, instead of aa_widen's wider D)",
          o.expect_row, false);
     flag("--sidebands",
-         "add the row box+sb: every term's Jacobi-Anger sidebands each "
-         "weighted by the box filter of its own wave vector (an experiment "
-         "of docs/aa.md; some 50x slower)",
+         "add the row box+sb (an experiment of docs/aa.md, on revision 2's "
+         "box: every term's Jacobi-Anger sidebands each weighted by the box "
+         "filter of its own wave vector, TR by aa_widen; some 50x slower)",
          o.sideband_row, true);
     flag("--no-texture-system", "no bake, maketx or TextureSystem rows",
          o.texture_system, false);

@@ -30,7 +30,7 @@ struct Options {
     bool texture_system = true;   ///< the ts rows
     bool revision1      = true;   ///< the r1 rows (model.md §5, revision 1)
     bool expect_row     = true;   ///< the box+erf row (docs/aa.md)
-    bool revision3      = true;   ///< the box r3 row (model.md §5, revision 3)
+    bool revision2      = true;   ///< the box r2 row (model.md §5, revision 2)
     bool sideband_row   = false;  ///< the box+sb row (docs/aa.md), slow
     int bake_max        = 4096;   ///< largest side of the baked texture
     double time         = 0.1;    ///< seconds per timing run

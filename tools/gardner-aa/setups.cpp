@@ -68,7 +68,7 @@ namespace {
         void shade(const scene::ShadeBatch& b) const override
         {
             if (b.three_d)
-                m_shader.ellipsoid_batch(b.n, b.P, b.dPdu, b.dPdv, b.g, b.T,
+                m_shader.ellipsoid_batch(b.n, b.P, b.dPdu, b.dPdv, b.limb, b.T,
                                          b.TR);
             else
                 m_shader.plane_batch(b.n, b.P, b.dPdu, b.dPdv, b.T, b.TR);

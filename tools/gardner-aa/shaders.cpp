@@ -19,22 +19,19 @@
 namespace gardner::aa {
 
 double
-ramp_expectation(double mu, double thr, double D, double s2)
+GardnerShader::translucency(double T, double sigma2,
+                            const LimbSample* limb) const
 {
-    return gardner::ramp_expectation(mu, thr, D, s2);  // model.md §5.5
-}
-
-double
-GardnerShader::translucency(double T, double thr, double sigma2) const
-{
-    const double D = m_tr.D;
-    if (!m_widen.on)
-        return std::clamp(1 - (T - thr) / D, 0.0, 1.0);  // eq. 9 / 11
-    if (m_widen.expect)
-        return ramp_expectation(T, thr, D, m_widen.k * sigma2);
-    // The library's aa_widen: the same ramp with moved thresholds.
-    Ramp r = widen_ramp({ thr, thr, D }, m_widen.k, sigma2);
-    return translucency_plane(T, r.T1, r.D);
+    // model.md §5.6, the library's: eq. 9 or 11 under the row's aa_ramp.
+    LimbSample l;
+    if (limb) {
+        l = *limb;
+        if (!m_ramp.limb_term)
+            l.g_u = l.g_v = 0;  // s² = σ² alone
+    }
+    return filtered_translucency(T, { m_tr.T1, m_tr.T2, m_tr.D },
+                                 m_ramp.aa_ramp, m_ramp.aa_widen, sigma2,
+                                 limb ? &l : nullptr);
 }
 
 void
@@ -43,20 +40,19 @@ GardnerShader::plane(const glm::dvec3& P, const glm::dvec3& dPdu,
 {
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
     double s2    = 0;  // σ² from the same weights, as the library's views
-    T            = m_texture.eval2d(P.x, P.y, fp, m_widen.on ? &s2 : nullptr);
-    TR           = translucency(T, m_tr.T1, s2);
+    T  = m_texture.eval2d(P.x, P.y, fp, wants_sigma2() ? &s2 : nullptr);
+    TR = translucency(T, s2, nullptr);
 }
 
 void
 GardnerShader::ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
-                         const glm::dvec3& dPdv, double g, double& T,
-                         double& TR) const
+                         const glm::dvec3& dPdv, const LimbSample& limb,
+                         double& T, double& TR) const
 {
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
     double s2    = 0;
-    T            = m_texture.eval3d(P, fp, m_widen.on ? &s2 : nullptr);
-    // eq. 11: the threshold rises from T1 at the centre to T2 at the limb.
-    TR = translucency(T, m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g), s2);
+    T            = m_texture.eval3d(P, fp, wants_sigma2() ? &s2 : nullptr);
+    TR           = translucency(T, s2, &limb);
 }
 
 void
@@ -76,15 +72,16 @@ GardnerShader::plane_batch(int n, const glm::dvec3* P, const glm::dvec3* dPdu,
     for (int k = 0; k < n; ++k)
         X[k] = P[k].x, Y[k] = P[k].y;
     m_texture.eval2d_packet(X.data(), Y.data(), fp.data(), n, T,
-                            m_widen.on ? s2.data() : nullptr);
+                            wants_sigma2() ? s2.data() : nullptr);
     for (int k = 0; k < n; ++k)
-        TR[k] = translucency(T[k], m_tr.T1, s2[k]);
+        TR[k] = translucency(T[k], s2[k], nullptr);
 }
 
 void
 GardnerShader::ellipsoid_batch(int n, const glm::dvec3* P,
                                const glm::dvec3* dPdu, const glm::dvec3* dPdv,
-                               const double* g, double* T, double* TR) const
+                               const LimbSample* limb, double* T,
+                               double* TR) const
 {
     thread_local std::vector<Footprint> fp;
     thread_local std::vector<double> s2;
@@ -93,11 +90,9 @@ GardnerShader::ellipsoid_batch(int n, const glm::dvec3* P,
     for (int k = 0; k < n; ++k)
         fp[k] = footprint_from_derivatives(dPdu[k], dPdv[k]);
     m_texture.eval3d_packet(P, fp.data(), n, T,
-                            m_widen.on ? s2.data() : nullptr);
-    // eq. 11: the threshold rises from T1 at the centre to T2 at the limb.
+                            wants_sigma2() ? s2.data() : nullptr);
     for (int k = 0; k < n; ++k)
-        TR[k] = translucency(T[k], m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g[k]),
-                             s2[k]);
+        TR[k] = translucency(T[k], s2[k], &limb[k]);
 }
 
 SidebandShader::SidebandShader(const GardnerTexture& texture,
@@ -174,12 +169,12 @@ SidebandShader::plane(const glm::dvec3& P, const glm::dvec3& dPdu,
 
 void
 SidebandShader::ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
-                          const glm::dvec3& dPdv, double g, double& T,
-                          double& TR) const
+                          const glm::dvec3& dPdv, const LimbSample& limb,
+                          double& T, double& TR) const
 {
     Footprint fp = footprint_from_derivatives(dPdu, dPdv);
     T            = eval(P, fp, true);
-    double thr   = m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - g);  // eq. 11
+    double thr   = m_tr.T1 + (m_tr.T2 - m_tr.T1) * (1 - limb.g);  // eq. 11
     Ramp r       = widen_ramp({ thr, thr, m_tr.D }, m_k,
                               m_texture.removed_variance(fp, true));
     TR           = translucency_plane(T, r.T1, r.D);

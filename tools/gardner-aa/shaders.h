@@ -7,12 +7,14 @@
 /// How a surface sample gets its texture T and translucency TR, the one
 /// thing that differs between the renders gardner-aa compares:
 ///   GardnerShader        the series itself in one `aa` mode (model.md §5.3),
-///                        optionally with D widened by the footprint;
+///                        made translucent by one `aa_ramp` (§5.6);
+///   SidebandShader       the experiment box+sb;
 ///   TextureSystemShader  what a user would do instead: the texture baked
 ///                        over one period, made a MIP-mapped tiled texture
 ///                        by maketx's engine, filtered by OpenImageIO's
 ///                        TextureSystem from the same ray differentials.
 
+#include "gardner/shading.h"
 #include "gardner/status.h"
 #include "gardner/texture.h"
 
@@ -40,10 +42,12 @@ public:
     virtual void plane(const glm::dvec3& P, const glm::dvec3& dPdu,
                        const glm::dvec3& dPdv, double& T, double& TR) const = 0;
 
-    /// T (eq. 3, 7) and TR (eq. 11, limb value g) on an ellipsoid.
+    /// T (eq. 3, 7) and TR (eq. 11) on an ellipsoid: the limb value g and
+    /// its change per pixel step, as the renderer computes them (model.md
+    /// §7.1, §5.6).
     virtual void ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
-                           const glm::dvec3& dPdv, double g, double& T,
-                           double& TR) const = 0;
+                           const glm::dvec3& dPdv, const LimbSample& limb,
+                           double& T, double& TR) const = 0;
 
     /// plane() at n samples (arrays of n); one call per row or block of
     /// samples lets a shader evaluate them together.  Each sample's T and
@@ -59,50 +63,49 @@ public:
     /// ellipsoid() at n samples, as plane_batch().
     virtual void ellipsoid_batch(int n, const glm::dvec3* P,
                                  const glm::dvec3* dPdu, const glm::dvec3* dPdv,
-                                 const double* g, double* T, double* TR) const
+                                 const LimbSample* limb, double* T,
+                                 double* TR) const
     {
         for (int k = 0; k < n; ++k)
-            ellipsoid(P[k], dPdu[k], dPdv[k], g[k], T[k], TR[k]);
+            ellipsoid(P[k], dPdu[k], dPdv[k], limb[k], T[k], TR[k]);
     }
 
     /// False when ellipsoid() cannot be served (a 2-D texture file).
     virtual bool serves_ellipsoids() const { return true; }
 };
 
-/// The library's `aa_widen` (shading.h, widen_ramp()): eq. 9 and 11 with
-/// D widened by the variance of T the weights removed from the sample,
-/// D' = sqrt(D² + k·σ²) about the ramp's midpoint; k = 12 matches a ramp
-/// smoothed by a spread of variance σ².
-struct Widen {
-    bool on  = false;
-    double k = 12;
-    /// Instead of a wider D: TR is the expectation of eq. 9/11's ramp over
-    /// a normal distribution of T about the sample's value with the
-    /// removed variance times `k` (ramp_expectation()).
-    bool expect = false;
+/// How a row makes its filtered T translucent: the model's `aa_ramp` and
+/// `aa_widen` (model.md §5.6), through the library's
+/// filtered_translucency(), as the plug-in and the renderer do.
+struct RampKeys {
+    AARamp aa_ramp  = AARamp::Expect;
+    double aa_widen = 12;  ///< AARamp::Widen only
+    /// AARamp::Expect on ellipsoids: false leaves eq. 11's threshold
+    /// variation (T2 - T1)²(g_u² + g_v²)/12 out of s², σ² alone (the
+    /// experiment box+erf, as it was measured against revision 2).
+    bool limb_term = true;
 };
 
-/// E[clamp(1 - (t - thr)/D, 0, 1)] for t ~ N(mu, s2): the ramp is the mean
-/// over s in [thr, thr + D] of the step 1[t < s], so with Φ the normal
-/// distribution and G(z) = z·Φ(z) + φ(z) its integral,
-///     E = (σ/D)·(G((thr + D - mu)/σ) - G((thr - mu)/σ));
-/// s2 = 0 is the ramp itself.
-double
-ramp_expectation(double mu, double thr, double D, double s2);
+/// The RampKeys of the model's keys.
+inline RampKeys
+ramp_keys(const TranslucencyParams& p)
+{
+    return { p.aa_ramp, p.aa_widen, true };
+}
 
 class GardnerShader final : public Shader {
 public:
     GardnerShader(const GardnerTexture& texture, const Translucency& tr,
-                  const Widen& widen = Widen())
+                  const RampKeys& ramp = RampKeys())
         : m_texture(texture)
         , m_tr(tr)
-        , m_widen(widen)
+        , m_ramp(ramp)
     {
     }
     void plane(const glm::dvec3& P, const glm::dvec3& dPdu,
                const glm::dvec3& dPdv, double& T, double& TR) const override;
     void ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
-                   const glm::dvec3& dPdv, double g, double& T,
+                   const glm::dvec3& dPdv, const LimbSample& limb, double& T,
                    double& TR) const override;
     /// The library's packet evaluator (GardnerTexture::eval2d_packet()):
     /// plane()'s values within kPacketTolerance, bit for bit but under
@@ -112,17 +115,23 @@ public:
                      double* TR) const override;
     /// GardnerTexture::eval3d_packet(), as plane_batch().
     void ellipsoid_batch(int n, const glm::dvec3* P, const glm::dvec3* dPdu,
-                         const glm::dvec3* dPdv, const double* g, double* T,
-                         double* TR) const override;
+                         const glm::dvec3* dPdv, const LimbSample* limb,
+                         double* T, double* TR) const override;
 
 private:
-    /// eq. 9/11 with threshold `thr` (T1, or eq. 11's T1 + (T2-T1)(1-g)).
-    /// σ² is removed_variance() at the sample's footprint.
-    double translucency(double T, double thr, double sigma2) const;
+    /// Whether TR needs σ², the variance the weights removed.
+    bool wants_sigma2() const
+    {
+        return m_ramp.aa_ramp == AARamp::Expect
+               || (m_ramp.aa_ramp == AARamp::Widen && m_ramp.aa_widen > 0);
+    }
+    /// filtered_translucency(): eq. 9 (`limb` null) or eq. 11 under the
+    /// row's aa_ramp, σ² the removed variance at the sample's footprint.
+    double translucency(double T, double sigma2, const LimbSample* limb) const;
 
     const GardnerTexture& m_texture;
     Translucency m_tr;
-    Widen m_widen;
+    RampKeys m_ramp;
 };
 
 /// An experiment (`--sidebands`): each term of eq. 6/7 expanded by
@@ -131,7 +140,9 @@ private:
 /// + n·modulation + m·zphase modulation) over the footprint,
 /// sinc(ω_u/2)·sinc(ω_v/2) with no cut-off, |n|, |m| up to 8: the exact box
 /// filter of every term, at some 300 sines a term.  T only; TR is eq. 9/11
-/// widened by the library's removed variance (`aa_widen`).
+/// widened (`aa_widen`, revision 2's ramp) by the removed variance of
+/// `texture`, revision 2's box (aa_phase=filter): the experiment as it was
+/// measured against revision 2, which revision 3 made the model.
 class SidebandShader final : public Shader {
 public:
     SidebandShader(const GardnerTexture& texture, const Translucency& tr,
@@ -139,7 +150,7 @@ public:
     void plane(const glm::dvec3& P, const glm::dvec3& dPdu,
                const glm::dvec3& dPdv, double& T, double& TR) const override;
     void ellipsoid(const glm::dvec3& P, const glm::dvec3& dPdu,
-                   const glm::dvec3& dPdv, double g, double& T,
+                   const glm::dvec3& dPdv, const LimbSample& limb, double& T,
                    double& TR) const override;
 
 private:
@@ -187,7 +198,7 @@ public:
     void plane(const glm::dvec3& P, const glm::dvec3& dPdu,
                const glm::dvec3& dPdv, double& T, double& TR) const override;
     void ellipsoid(const glm::dvec3&, const glm::dvec3&, const glm::dvec3&,
-                   double, double& T, double& TR) const override
+                   const LimbSample&, double& T, double& TR) const override
     {
         T  = 0;
         TR = 1;

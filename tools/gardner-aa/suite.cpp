@@ -181,58 +181,57 @@ make_setup(const Options& o, Setup& setup)
         setup.variants.push_back(
             { std::move(name), setup.shaders.back().get() });
     };
-    // The model's rows take the model's keys, aa_widen (model.md §5.5)
-    // included, as the plug-in and the compositor do.
-    const double k = o.model.translucency.aa_widen;
+    // The model's rows take the model's keys, aa_phase, aa_ramp and
+    // aa_widen (model.md §5.6) included, as the plug-in and the
+    // compositor do: revision 3 unless given.
     for (int m = 0; m < 4; ++m)
         add(aa_mode_name(modes[m]),
             std::make_unique<GardnerShader>(setup.textures[m], setup.tr,
-                                            Widen { k > 0, k }));
+                                            ramp_keys(o.model.translucency)));
     setup.none = setup.shaders[0].get();
-    if (o.revision1) {
-        // model.md §5.6: revision 1 is aa_phase=carson with aa_widen=0, and
-        // its fade is today's with the cutoff halved.
-        for (AAMode m : { AAMode::Truncate, AAMode::Fade, AAMode::Box }) {
-            TextureParams tp = o.model.texture;
-            tp.aa            = m;
-            tp.aa_phase      = AAPhase::Carson;
-            if (m == AAMode::Fade)
-                tp.aa_cutoff /= 2;
-            auto t = GardnerTexture::Create(tp);
-            if (!t)
-                return Status::usage(t.status().message());
-            setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
-            add(std::string(aa_mode_name(m)) + " r1",
-                std::make_unique<GardnerShader>(*setup.revision1.back(),
-                                                setup.tr, Widen { false, 0 }));
-        }
-    }
-    if (o.revision3) {
-        // model.md §5.6: revision 3 is aa_phase=sidebands with
-        // aa_ramp=expect.  Through the shader hook, which passes g but not
-        // its change per pixel step, so on ellipsoids s² is σ² alone.
+    // model.md §5.7: revision 1 is aa_phase=carson with aa_ramp=widen and
+    // aa_widen=0 (eq. 9/11), and its fade is today's with the cutoff
+    // halved; revision 2 is aa_phase=filter with aa_ramp=widen.
+    auto texture = [&](AAMode m, AAPhase phase,
+                       double cutoff_scale) -> Expected<const GardnerTexture*> {
         TextureParams tp = o.model.texture;
-        tp.aa            = AAMode::Box;
-        tp.aa_phase      = AAPhase::Sidebands;
-        auto t           = GardnerTexture::Create(tp);
+        tp.aa            = m;
+        tp.aa_phase      = phase;
+        tp.aa_cutoff *= cutoff_scale;
+        auto t = GardnerTexture::Create(tp);
         if (!t)
             return Status::usage(t.status().message());
-        setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
-        add("box r3",
-            std::make_unique<GardnerShader>(*setup.revision1.back(), setup.tr,
-                                            Widen { true, 1.0, true }));
-    }
+        setup.revisions.push_back(std::make_unique<GardnerTexture>(*t));
+        return setup.revisions.back().get();
+    };
+    if (o.revision1)
+        for (AAMode m : { AAMode::Truncate, AAMode::Fade, AAMode::Box }) {
+            auto t = texture(m, AAPhase::Carson, m == AAMode::Fade ? 0.5 : 1);
+            if (!t)
+                return t.status();
+            add(std::string(aa_mode_name(m)) + " r1",
+                std::make_unique<GardnerShader>(**t, setup.tr,
+                                                RampKeys { AARamp::Widen, 0 }));
+        }
+    // Revision 2's box: the box r2 row, and what the experiments box+erf
+    // and box+sb were measured against (docs/aa.md), so they keep it.
+    const RampKeys r2_ramp { AARamp::Widen, o.model.translucency.aa_widen };
+    auto r2 = texture(AAMode::Box, AAPhase::Filter, 1);
+    if (!r2)
+        return r2.status();
+    if (o.revision2)
+        add("box r2", std::make_unique<GardnerShader>(**r2, setup.tr, r2_ramp));
     if (o.expect_row) {
-        // The experiment of docs/aa.md: box with TR the expectation of
-        // eq. 9/11's ramp over a normal T of the removed variance
-        // (ramp_expectation()) in place of the widened D.
+        // The experiment that became aa_ramp=expect: revision 2's box with
+        // TR the ramp's expectation over σ² alone (no limb term).
         add("box+erf",
-            std::make_unique<GardnerShader>(setup.textures[3], setup.tr,
-                                            Widen { true, 1.0, true }));
+            std::make_unique<GardnerShader>(**r2, setup.tr,
+                                            RampKeys { AARamp::Expect, 0,
+                                                       false }));
     }
     if (o.sideband_row)
         add("box+sb",
-            std::make_unique<SidebandShader>(setup.textures[3], setup.tr, k));
+            std::make_unique<SidebandShader>(**r2, setup.tr, r2_ramp.aa_widen));
     setup.variants.push_back({ "none 4x4", setup.none, 4 });
     return {};
 }

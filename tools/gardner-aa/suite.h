@@ -54,7 +54,8 @@ struct Setup {
     std::unique_ptr<OIIO::TextureSystem, void (*)(OIIO::TextureSystem*)> ts {
         nullptr, [](OIIO::TextureSystem* t) { OIIO::TextureSystem::destroy(t); }
     };
-    std::vector<std::unique_ptr<GardnerTexture>> revision1;  ///< r1, r3 rows'
+    /// The textures of the r1 and r2 rows and the experiments.
+    std::vector<std::unique_ptr<GardnerTexture>> revisions;
     std::vector<std::unique_ptr<Shader>> shaders;
     std::vector<Variant> variants;  ///< the table's rows after the reference
     const Shader* none = nullptr;   ///< aa=none, for the references
@@ -65,9 +66,10 @@ struct Setup {
 };
 
 /// Every render but the TextureSystem rows, with the options' model keys:
-/// the four modes, revision 1's (unless --no-revision-1), the experiments
-/// box+erf and box+sb if asked for, and 4×4 aa=none.  A usage failure
-/// (the keys) if a texture cannot be made.
+/// the four modes, revision 1's (unless --no-revision-1), revision 2's box
+/// (unless --no-revision-2), the experiments box+erf and box+sb if asked
+/// for, and 4×4 aa=none.  A usage failure (the keys) if a texture cannot
+/// be made.
 Status
 make_setup(const Options& o, Setup& setup);
 

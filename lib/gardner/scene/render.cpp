@@ -339,7 +339,8 @@ Renderer::sun_at_depth(const Object& o,
 }
 
 void
-Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
+Renderer::prepare_hit(const Ray& ray, const Hit& h, bool for_shader,
+                      Surface& s) const
 {
     glm::dvec3 P = ray.o + h.s * ray.d;
     glm::dvec3 dPdu, dPdv;
@@ -384,7 +385,7 @@ Renderer::prepare_hit(const Ray& ray, const Hit& h, Surface& s) const
         if (o.rotated)
             turn_texture(o.tex_rot, o.ellipsoid.center(), P, dPdu, dPdv);
         s.limb.g = o.limb.g(ray.o, ray.d);  // model.md §7.1
-        if (m_materials[s.material].ramp == AARamp::Expect) {
+        if (for_shader || m_materials[s.material].ramp == AARamp::Expect) {
             // model.md §5.5: g's change per pixel step, from the ray's
             // differentials (central differences).
             s.limb.g_u = (o.limb.g(ray.o + ray.dodu, ray.d + ray.dddu)

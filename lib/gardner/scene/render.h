@@ -85,7 +85,10 @@ struct ShadeBatch {
     const glm::dvec3* P    = nullptr;
     const glm::dvec3* dPdu = nullptr;
     const glm::dvec3* dPdv = nullptr;
-    const double* g        = nullptr;  ///< ellipsoids: the limb value (§7.1)
+    /// Ellipsoids: the limb value g (§7.1) and its change per pixel step
+    /// (g_u, g_v: what aa_ramp=expect adds to s², §5.6), as the renderer
+    /// computes them for its own materials.
+    const LimbSample* limb = nullptr;
     double* T              = nullptr;  ///< out: eq. 3 / 7
     double* TR             = nullptr;  ///< out: eq. 9 / 11
 };
@@ -286,8 +289,11 @@ private:
     void find_hits(const Ray& ray, int i, int j, bool cull, int tile,
                    std::vector<Hit>& hits) const;
     /// The geometry half of shading hit `h`: point, normal, footprint,
-    /// texture point and sunlight; what the texture is evaluated at.
-    void prepare_hit(const Ray& ray, const Hit& h, Surface& s) const;
+    /// texture point and sunlight; what the texture is evaluated at.  On
+    /// an ellipsoid g's change per pixel step too where the material's
+    /// aa_ramp is expect, or for a SurfaceShader (`for_shader`).
+    void prepare_hit(const Ray& ray, const Hit& h, bool for_shader,
+                     Surface& s) const;
     /// eq. 9 or 11 from the texture's T and removed variance `s2`: the
     /// hit's translucency TR.
     double translucency(const Hit& h, const Surface& s, double T,

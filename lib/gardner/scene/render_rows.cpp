@@ -72,11 +72,11 @@ Renderer::shade_sample(double px, double py, double scale, bool cull, int tile,
         if (hidden(C, L, dist))
             continue;
         Surface sf;
-        prepare_hit(ray, h, sf);
+        prepare_hit(ray, h, shader != nullptr, sf);
         double T, TR;
         if (shader) {
             shader->shade({ 1, sf.three_d, sf.material, &sf.Pt, &sf.dPdu,
-                            &sf.dPdv, &sf.limb.g, &T, &TR });
+                            &sf.dPdv, &sf.limb, &T, &TR });
         } else {
             const Material& m = m_materials[sf.material];
             double s2 = 0;  // σ² from the same weights as T (model.md §5.5)
@@ -114,7 +114,8 @@ struct Renderer::Scratch {
         std::vector<double> X, Y;
         std::vector<glm::dvec3> P, dPdu, dPdv;
         std::vector<Footprint> fp;
-        std::vector<double> g, T, TR, s2;
+        std::vector<LimbSample> limb;
+        std::vector<double> T, TR, s2;
         void clear()
         {
             sample.clear();
@@ -125,7 +126,7 @@ struct Renderer::Scratch {
             dPdu.clear();
             dPdv.clear();
             fp.clear();
-            g.clear();
+            limb.clear();
         }
     };
     int nacc = 0;  ///< accumulated channels per sample: all but Z
@@ -189,7 +190,8 @@ Renderer::shade_samples(const SurfaceShader* shader, Scratch& scr,
             if (sm.next == sm.end)
                 continue;
             Surface sf;
-            prepare_hit(sm.ray, scr.hits[size_t(sm.next)], sf);
+            prepare_hit(sm.ray, scr.hits[size_t(sm.next)], shader != nullptr,
+                        sf);
             Scratch::Queue& q = scr.queues[2 * size_t(sf.material) + sf.three_d];
             q.sample.push_back(si);
             q.surface.push_back(sf);
@@ -197,7 +199,7 @@ Renderer::shade_samples(const SurfaceShader* shader, Scratch& scr,
                 q.P.push_back(sf.Pt);
                 q.dPdu.push_back(sf.dPdu);
                 q.dPdv.push_back(sf.dPdv);
-                q.g.push_back(sf.limb.g);
+                q.limb.push_back(sf.limb);
             } else if (sf.three_d) {
                 q.P.push_back(sf.Pt);
             } else {
@@ -221,7 +223,7 @@ Renderer::shade_samples(const SurfaceShader* shader, Scratch& scr,
             q.s2.assign(size_t(count), 0.0);
             if (shader) {
                 shader->shade({ count, three_d, int(k / 2), q.P.data(),
-                                q.dPdu.data(), q.dPdv.data(), q.g.data(),
+                                q.dPdu.data(), q.dPdv.data(), q.limb.data(),
                                 q.T.data(), q.TR.data() });
             } else {
                 double* removed = m.wants_sigma2() ? q.s2.data() : nullptr;
