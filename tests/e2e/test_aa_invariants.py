@@ -4,10 +4,11 @@
 """End-to-end: the antialiasing suite's invariants (issues 6, 12 and 22),
 at small sizes.
 
-Runs the built gardner-aa once on its four setups (the sky plane to the
+Runs the built gardner-aa once on its setups (the sky plane to the
 horizon, the same sky seen with heading 35 and roll 20 so that footprints
 are turned against the texture axes, the zoom sweep of the plane view, the
-ellipsoid field at a grazing angle), 1 sample per pixel against
+ellipsoid field at a grazing angle, and the six sweep skies: the sky at
+fixed draws of seed, heading, roll and pitch), 1 sample per pixel against
 an 8x8 stratified aa=none reference, and asserts on its table.csv, channel
 by channel, for the model's modes with the defaults (model.md §5,
 revision 3: aa_phase=sidebands, aa_ramp=expect):
@@ -46,10 +47,12 @@ import aa_table  # noqa: E402
 
 t = e2e.Test("aa_invariants")
 
-ARGS = ["-q", "--res", "96x64", "--ref", "8", "--zoom-res", "48x48",
-        "--zoom-frames", "6", "--frames", "0", "--time", "0.002"]
-SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids")
-SKIES = ("sky", "sky_rotated")
+ARGS = ["-q", "--res", "96x64", "--sweep-res", "64x32", "--ref", "8",
+        "--zoom-res", "48x48", "--zoom-frames", "6", "--frames", "0",
+        "--time", "0.002"]
+SWEEP = tuple("sweep%d" % k for k in range(1, 7))
+SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids") + SWEEP
+SKIES = ("sky", "sky_rotated") + SWEEP
 CHANNELS = ("T", "TR", "S")
 
 
@@ -90,7 +93,7 @@ def known(what, lhs, rhs):
 # box / none 0.30; a mode / its revision-1 row 0.70 (truncate, sky_rotated
 # T); box / truncate 0.64; box / box r2 0.96 (zoom T; 0.40-0.73 elsewhere);
 # box+erf / box r2 on TR and S 0.92; TextureSystem / none 0.47; fade /
-# truncate on T 0.99 (zoom), 0.96 (ellipsoids), 0.80-0.82 on the skies.
+# truncate on T 0.99 (zoom), 0.96 (ellipsoids), 0.80-0.89 on the skies.
 # Results are deterministic: only a change of the code moves them.
 # --------------------------------------------------------------------------
 MARGINS = {
@@ -138,15 +141,17 @@ for scene in SCENES:
                 at_most("%s %s: %s beats none" % (scene, ch, mode),
                         value(scene, ch, mode), none, MARGINS["ts_none"])
 
-# Issue 22's targets for the default (box) at this size: on the skies RMSE
-# within 0.5x ts aniso's on T and 0.9x on TR and S; on the zoom 0.6x on
-# each; on the ellipsoids within 1.0x the 4x4 render's on T and 1.5x on TR
-# and S.  Where box misses one here it is a KNOWN line (docs/aa.md gives
-# the full-size figures): at 8x8 reference samples and a few thousand
-# pixels, T on both skies is at 0.52-0.57x ts aniso, TR and S at
-# 0.90-0.94x.
+# Issue 22's targets for the default (box) at this size: on the skies (the
+# sweep's too) RMSE within 0.5x ts aniso's on T and 0.9x on TR and S; on
+# the zoom 0.6x on each; on the ellipsoids within 1.0x the 4x4 render's on
+# T and 1.5x on TR and S.  Where box misses one here it is a KNOWN line
+# (docs/aa.md gives the full-size figures): at 8x8 reference samples and a
+# few thousand pixels, T on every sky is at 0.52-0.59x ts aniso, TR and S
+# on sky and sky_rotated at 0.90-0.94x, sweep3's TR at 0.901x.
 LIMITS = {"T": 0.5, "TR": 0.9, "S": 0.9}
-KNOWN_TARGETS = {(s, ch) for s in SKIES for ch in CHANNELS}
+KNOWN_TARGETS = {(s, "T") for s in SKIES} | {
+    (s, ch) for s in ("sky", "sky_rotated") for ch in ("TR", "S")} | {
+    ("sweep3", "TR")}
 for scene in SCENES:
     for ch in CHANNELS:
         if scene == "ellipsoids":

@@ -12,7 +12,8 @@ aa_ramp=expect), whose s² on the ellipsoids holds the limb function's
 change per pixel step (SPEC 5.6): gardner-aa's shader hook gets g, g_u and
 g_v from the renderer, so its ellipsoids equal the composite's; without
 g_u, g_v they would differ by some 0.3 in A.  The ellipsoids are checked
-at revision 2's keys too (the box r2 row's)."""
+at revision 2's keys too (the box r2 row's), a sweep sky at its own seed
+and camera."""
 
 import json
 
@@ -23,11 +24,11 @@ import gardner_e2e as e2e
 t = e2e.Test("aa_measures_the_renderer")
 W, H = 48, 24
 
-SIZE = ["--res", "%dx%d" % (W, H)]
+SIZE = ["--res", "%dx%d" % (W, H), "--sweep-res", "%dx%d" % (W, H)]
 REVISION_2 = ["aa_phase=filter", "aa_ramp=widen"]
 
 for setup, keys in (("sky", []), ("sky_rotated", []), ("ellipsoids", []),
-                    ("ellipsoids", REVISION_2)):
+                    ("ellipsoids", REVISION_2), ("sweep2", [])):
     label = setup + (" (revision 2's keys)" if keys else "")
     stem = setup + ("-r2" if keys else "")
     r = aa_e2e.run_tool(["--print-scene", setup] + SIZE + keys)
@@ -74,6 +75,6 @@ for setup, keys in (("sky", []), ("sky_rotated", []), ("ellipsoids", []),
 r = aa_e2e.run_tool(["--print-scene", "zoom"])
 t.check("--print-scene zoom is a usage error naming the choices",
         r.rc == 2 and "--print-scene" in r.err
-        and "sky, sky_rotated or ellipsoids" in r.err, r)
+        and "sky, sky_rotated, ellipsoids or sweep1 .. sweep6" in r.err, r)
 
 t.finish()

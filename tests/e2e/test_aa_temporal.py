@@ -6,8 +6,8 @@
 Runs the built gardner-aa with the sky, rotated sky and ellipsoid cameras
 moving forward along their view direction over 8 frames (1% of the deck's
 height per frame: under a pixel per frame) against an 8x8 stratified
-aa=none reference per frame, and asserts on table.csv, per setup and
-channel, for
+aa=none reference per frame, then the six sweep skies the same way at a
+smaller frame size, and asserts on table.csv, per setup and channel, for
 the model's modes with the defaults (model.md §5 revision 3):
 
 * the filtered modes remove most of the flicker of aa=none (flicker: mean
@@ -43,13 +43,18 @@ t = e2e.Test("aa_temporal")
 ARGS = ["-q", "--setups", "sky,sky_rotated,ellipsoids", "--res", "48x32",
         "--ref", "4", "--frames", "8", "--frame-res", "96x64", "--frame-ref",
         "8", "--time", "0.002", "step=0.01"]
-SCENES = ("sky", "sky_rotated", "ellipsoids")
+SWEEP = tuple("sweep%d" % k for k in range(1, 7))
+SWEEP_ARGS = ["-q", "--setups", ",".join(SWEEP), "--sweep-res", "32x16",
+              "--ref", "4", "--frames", "8", "--frame-res", "64x32",
+              "--frame-ref", "8", "--time", "0.002", "step=0.01"]
+SCENES = ("sky", "sky_rotated", "ellipsoids") + SWEEP
 CHANNELS = ("T", "TR", "S")
 
 # The worst ratio over setups and channels measured when the test was
 # written: a mode's flicker / none's 0.25 (TextureSystem included),
-# box/truncate 0.80, box/box r2 0.93, box at 1 spp / none at 4x4 0.53,
-# box's pop / truncate's 0.92.  Deterministic.
+# box/truncate 0.87 (sweep5 TR), box/box r2 0.93, box at 1 spp / none at
+# 4x4 0.53, box's pop / truncate's 0.98 (sweep5 TR; 0.92 on the suite's
+# setups).  Deterministic.
 MARGINS = {
     "none": 0.5,          # a filtered mode's flicker / none's
     "box_truncate": 0.9,
@@ -59,11 +64,14 @@ MARGINS = {
 }
 
 
-out = t.path("out")
-r = run_tool(ARGS + ["--out", out])
-if not t.check("gardner-aa runs", r.rc == 0, r):
-    t.finish()
-rows = aa_table.read(os.path.join(out, "table.csv"))
+rows = {}
+for name, args in (("out", ARGS), ("sweep", SWEEP_ARGS)):
+    out = t.path(name)
+    r = run_tool(args + ["--out", out])
+    if not t.check("gardner-aa runs (%s)" % " ".join(args[2:4]), r.rc == 0,
+                   r):
+        t.finish()
+    rows.update(aa_table.read(os.path.join(out, "table.csv")))
 
 
 def value(scene, ch, mode, col="flicker"):

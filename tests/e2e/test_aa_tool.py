@@ -4,14 +4,16 @@
 """End-to-end: gardner-aa as a tool (issues 6 and 12).
 
 * Outputs: table.txt (with the targets), table.csv, profile.csv and, per
-  setup, the reference, every render and its difference image, with the
-  documented channels; each difference image is render - reference.
+  setup (the sweep skies too), the reference, every render and its
+  difference image, with the documented channels; each difference image is
+  render - reference.
 * It measures what users get: its sky renders equal the plug-in's
   `view=sky` T and TR bit for bit in every aa mode, with the defaults
   (revision 3), as revision 1 (aa_phase=carson:aa_ramp=widen:aa_widen=0,
   fade at half the cutoff) and as revision 2's box
   (aa_phase=filter:aa_ramp=widen), and its shaded result equals the
-  plug-in's R (color 1, premultiplied).
+  plug-in's R (color 1, premultiplied); a sweep sky is the plug-in's sky
+  at the sweep's seed, heading, roll and pitch.
 * Its own evaluators agree with the library's: with aa_cutoff so large
   that fade keeps every term, fade and fade r1 equal none.
 * Determinism: two runs on 1 and 2 threads write the same pixels and the
@@ -25,6 +27,7 @@
 """
 
 import csv
+import json
 import os
 import re
 import signal
@@ -44,12 +47,13 @@ import numpy as np  # noqa: E402
 t = e2e.Test("aa_tool")
 
 PLOT = os.path.join(e2e.SOURCE_DIR, "tools", "gardner-aa", "plot.py")
-SMALL = ["-q", "--res", "48x32", "--ref", "4", "--zoom-res", "24x24",
-         "--zoom-frames", "3", "--frames", "3", "--frame-res", "24x16",
-         "--frame-ref", "2", "--time", "0"]
+SMALL = ["-q", "--res", "48x32", "--sweep-res", "32x16", "--ref", "4",
+         "--zoom-res", "24x24", "--zoom-frames", "3", "--frames", "3",
+         "--frame-res", "24x16", "--frame-ref", "2", "--time", "0"]
 MODES = ["none", "truncate", "fade", "box", "truncate r1", "fade r1",
          "box r1", "box r2", "box+erf", "none 4x4"]
-SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids")
+SWEEP = tuple("sweep%d" % k for k in range(1, 7))
+SCENES = ("sky", "sky_rotated", "zoom", "ellipsoids") + SWEEP
 TS_MODES = ["ts trilinear", "ts aniso"]
 
 
@@ -93,8 +97,16 @@ t.check("every output is written, nothing else (%d files)" % len(files),
                                   sorted(set(files) - expected)))
 table_txt = open(os.path.join(out1, "table.txt")).read()
 t.check("table.txt has the table and the targets",
-        "Targets (docs/aa.md)" in table_txt and "rmse/4x4" in table_txt
+        "Targets (issue 22, docs/aa.md)" in table_txt
+        and "rmse/4x4" in table_txt and "rmse/ts aniso" in table_txt
         and "ns/px" in table_txt, table_txt[:2000])
+t.check("the targets hold every sweep sky to the sky's limits, with its "
+        "flicker", all(re.search(r"^%s +T +rmse/ts aniso [0-9.]+ \((met|MISSED),"
+                                 r" <= 0\.5\)  flicker/4x4" % s, table_txt,
+                                 re.M) for s in SWEEP), table_txt[-4000:])
+t.check("the header lists the sweep's draws",
+        all(re.search(r"^%s: 32x16, the sky at seed [0-9]+, heading" % s,
+                      table_txt, re.M) for s in SWEEP), table_txt[:3000])
 t.check("the table goes to stdout too", r.out == table_txt,
         "stdout and table.txt differ")
 with open(os.path.join(out1, "table.csv"), newline="") as f:
@@ -167,6 +179,20 @@ def same_as_plugin(setup, mode, res, camera, keys):
 
 for mode, keys in PLUGIN_KEYS.items():
     same_as_plugin("sky", mode, "48x32", "pitch=10:seed=3", keys)
+# A sweep sky is the plug-in's sky at the sweep's seed and camera, which
+# --print-scene gives exactly (the header rounds the angles).
+for setup in ("sweep1", "sweep4"):
+    r = run_tool(SMALL + ["--print-scene", setup])
+    if not t.check("--print-scene %s prints its scene" % setup, r.rc == 0, r):
+        continue
+    scene = json.loads(r.out)
+    cam, layer = scene["camera"], scene["layers"][0]
+    t.check("%s: the scene is the sweep's size, 32x16" % setup,
+            cam["resolution"] == [32, 16], cam)
+    camera = "heading=%r:roll=%r:pitch=%r:seed=%d" % (
+        cam["heading"], cam["roll"], cam["pitch"], layer["seed"])
+    for mode in ("box", "box r2"):
+        same_as_plugin(setup, mode, "32x16", camera, PLUGIN_KEYS[mode])
 
 
 # --------------------------------------------------------------------------
@@ -250,7 +276,7 @@ for scene, tol in (("sky", 1e-6), ("ellipsoids", 2e-5)):
 # --------------------------------------------------------------------------
 # --help and --version
 # --------------------------------------------------------------------------
-OPTIONS = ["--setups", "--res", "--zoom-res", "--zoom-frames",
+OPTIONS = ["--setups", "--res", "--sweep-res", "--zoom-res", "--zoom-frames",
            "--ref", "--frames", "--frame-res", "--frame-ref",
            "--no-revision-1", "--no-revision-2", "--no-erf", "--sidebands",
            "--no-texture-system", "--bake-max", "--time", "--threads",
@@ -275,7 +301,8 @@ BAD = [
     (["--res", "0x5"], "option '--res'", "expected WxH"),
     (["--ref", "6"], "option '--ref'", "a multiple of 4"),
     (["--setups", "sky,moon"], "option '--setups'",
-     "sky, sky_rotated, zoom, ellipsoids"),
+     "sky, sky_rotated, zoom, ellipsoids, sweep1, sweep2, sweep3, sweep4, "
+     "sweep5, sweep6"),
     (["--bogus"], "unknown option '--bogus'", ""),
     (["--out"], "--out needs a value", ""),
     (["gain=1.5"], "key 'gain'", "expected a number in (0, 1)"),

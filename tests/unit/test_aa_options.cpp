@@ -53,9 +53,11 @@ TEST_CASE("aa options: the defaults of --help", "[aa]")
     REQUIRE(parse({}, o, error) == Parsed::Run);
     CHECK(error.empty());
     CHECK(o.setups
-          == std::vector<std::string> { "sky", "sky_rotated", "zoom",
-                                        "ellipsoids" });
+          == std::vector<std::string> {
+              "sky", "sky_rotated", "zoom", "ellipsoids", "sweep1", "sweep2",
+              "sweep3", "sweep4", "sweep5", "sweep6" });
     CHECK((o.width == 512 && o.height == 256));
+    CHECK((o.sweep_width == 256 && o.sweep_height == 128));
     CHECK((o.zoom_width == 128 && o.zoom_height == 128));
     CHECK(o.zoom_frames == 12);
     CHECK(o.ref == 16);
@@ -77,9 +79,11 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
     Options o;
     std::string error;
     REQUIRE(parse({ "--setups",
-                    "zoom,sky",
+                    "zoom,sky,sweep4",
                     "--res",
                     "96x64",
+                    "--sweep-res",
+                    "40x20",
                     "--zoom-res",
                     "48x40",
                     "--zoom-frames",
@@ -109,8 +113,9 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
                   o, error)
             == Parsed::Run);
     CHECK(error.empty());
-    CHECK(o.setups == std::vector<std::string> { "zoom", "sky" });
+    CHECK(o.setups == std::vector<std::string> { "zoom", "sky", "sweep4" });
     CHECK((o.width == 96 && o.height == 64));
+    CHECK((o.sweep_width == 40 && o.sweep_height == 20));
     CHECK((o.zoom_width == 48 && o.zoom_height == 40));
     CHECK(o.zoom_frames == 6);
     CHECK(o.ref == 8);
@@ -126,7 +131,8 @@ TEST_CASE("aa options: every option and key is read", "[aa]")
     CHECK(o.quiet);
     CHECK(o.model.texture.seed == 3);
     CHECK(o.setup.pitch == 20);
-    CHECK(o.command.rfind("gardner-aa --setups zoom,sky --res 96x64", 0) == 0);
+    CHECK(o.command.rfind("gardner-aa --setups zoom,sky,sweep4 --res 96x64", 0)
+          == 0);
 
     REQUIRE(
         parse({ "--frame-res", "30x20", "--res", "96x64", "--quiet" }, o, error)
@@ -173,7 +179,18 @@ TEST_CASE("aa options: a refusal names the option and what it expects", "[aa]")
              "60]");
     CHECK(error_of({ "--setups", "sky,moon" })
           == "option '--setups': 'sky,moon' is not valid; expected a "
-             "comma-separated list of sky, sky_rotated, zoom, ellipsoids");
+             "comma-separated list of sky, sky_rotated, zoom, ellipsoids, "
+             "sweep1, sweep2, sweep3, sweep4, sweep5, sweep6");
+    CHECK(error_of({ "--setups", "sweep7" })
+          == "option '--setups': 'sweep7' is not valid; expected a "
+             "comma-separated list of sky, sky_rotated, zoom, ellipsoids, "
+             "sweep1, sweep2, sweep3, sweep4, sweep5, sweep6");
+    CHECK(error_of({ "--print-scene", "zoom" })
+          == "option '--print-scene': 'zoom' is not valid; expected sky, "
+             "sky_rotated, ellipsoids or sweep1 .. sweep6");
+    CHECK(error_of({ "--sweep-res", "1x1" })
+          == "option '--sweep-res': '1x1' is out of range; expected WxH with "
+             "W and H integers from 2 to 8192");
     CHECK(error_of({ "--setups", "sky,sky" })
           == "option '--setups': 'sky,sky' is not valid; expected each setup "
              "once");

@@ -10,6 +10,7 @@ add_library(gardner_aa_lib STATIC
     measure.cpp
     options.cpp
     report.cpp
+    run.cpp
     sampling.cpp
     setups.cpp
     shaders.cpp

@@ -3,12 +3,12 @@
 
 /// \file
 /// gardner-aa: is the series filtered against the footprint (model.md §5) an
-/// antialiasing filter?  Renders four setups in every `aa` mode at one
-/// sample per pixel, with the model's keys (revision 3 by default), as
-/// revision 1 had them and in revision 2's box, and measures them against
-/// a brute-force supersampled aa=none reference, next to a 4×4-supersampled
-/// aa=none render and to what a user would do instead (bake, maketx,
-/// TextureSystem).  The run is suite.h's; this reads the command line and
+/// antialiasing filter?  Renders its setups (four, and six sweep skies) in
+/// every `aa` mode at one sample per pixel, with the model's keys
+/// (revision 3 by default), as revision 1 had them and in revision 2's box,
+/// and measures them against a brute-force supersampled aa=none reference,
+/// next to a 4×4-supersampled aa=none render and to what a user would do
+/// instead (bake, maketx, TextureSystem).  The run is suite.h's; this reads the command line and
 /// turns failures into exit codes.
 ///
 ///   gardner-aa [options] [key=value ...]

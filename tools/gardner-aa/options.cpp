@@ -21,20 +21,21 @@ namespace {
     const char* kIntro
         = "gardner-aa -- measure the Gardner texture's antialiasing (the series "
           "filtered against the footprint, model.md §5) in the setups sky, "
-          "sky_rotated, zoom and ellipsoids: each aa mode at one sample per "
-          "pixel (with the model's keys: revision 3's aa_phase=sidebands and "
-          "aa_ramp=expect unless given), revision 1's modes and revision 2's "
-          "box, against a reference of N x N stratified aa=none samples per "
-          "pixel (box filter), next to a 4x4 stratified aa=none render and to "
-          "OpenImageIO's TextureSystem (trilinear, anisotropic) on a maketx "
-          "texture.";
+          "sky_rotated, zoom, ellipsoids and the six sweep skies: each aa "
+          "mode at one sample per pixel (with the model's keys: revision 3's "
+          "aa_phase=sidebands and aa_ramp=expect unless given), revision 1's "
+          "modes and revision 2's box, against a reference of N x N "
+          "stratified aa=none samples per pixel (box filter), next to a 4x4 "
+          "stratified aa=none render and to OpenImageIO's TextureSystem "
+          "(trilinear, anisotropic) on a maketx texture.";
 
     const char* kKeys
         = "key=value: a model key (model names, as in the plug-in: seed=3, "
           "terms=8, t1=0.3, aa_ramp=widen, ...; not aa, which every row sets) "
-          "or a setup key: "
-          "altitude, camera_height, heading, pitch, roll, fov, step, "
-          "zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.\n"
+          "or a setup key: altitude, camera_height, heading, pitch, roll, fov, "
+          "step, zoom=NU0,NU1, zoom_center=X,Y, field_pitch, field_fov.  The "
+          "sweep skies take every key but seed, heading, roll and pitch, "
+          "which they draw.\n"
           "\n"
           "Examples:\n"
           "  A quick look (seconds; no timings): the zoom sweep, small:\n"
@@ -43,11 +44,14 @@ namespace {
           "  The sky at seed 3 with 8 terms, its table and images in aa-sky/:\n"
           "    $ gardner-aa --setups sky --res 96x48 --ref 4 --frames 0 "
           "--no-texture-system --time 0 -q --out aa-sky seed=3 terms=8\n"
-          "  The full measurement of docs/aa.md is gardner-aa --out aa (about "
-          "2\n"
-          "  minutes on 2 cores).\n";
+          "  The full measurement of docs/aa.md is gardner-aa --out aa\n"
+          "  (docs/aa.md states its time).\n";
 
-    const char* kSetupNames[] = { "sky", "sky_rotated", "zoom", "ellipsoids" };
+    const char* kSetupNames[]
+        = { "sky",    "sky_rotated", "zoom",   "ellipsoids", "sweep1",
+            "sweep2", "sweep3",      "sweep4", "sweep5",     "sweep6" };
+    const char* kSetupList = "sky, sky_rotated, zoom, ellipsoids, sweep1, "
+                             "sweep2, sweep3, sweep4, sweep5, sweep6";
 
     Status option_refusal(const std::string& opt, const std::string& value,
                           const std::string& expected)
@@ -103,8 +107,9 @@ namespace {
             if (std::find(std::begin(kSetupNames), std::end(kSetupNames), s)
                 == std::end(kSetupNames))
                 return option_refusal("--setups", v,
-                                      "a comma-separated list of sky, "
-                                      "sky_rotated, zoom, ellipsoids");
+                                      std::string("a comma-separated list "
+                                                  "of ")
+                                          + kSetupList);
             if (std::find(list.begin(), list.end(), s) != list.end())
                 return option_refusal("--setups", v, "each setup once");
             list.push_back(s);
@@ -201,13 +206,22 @@ parse_args(int argc, const char* const* argv, Options& o)
 
     ap.separator("Setups and sizes:");
     value("--setups %s:LIST",
-          "comma-separated: sky, sky_rotated, zoom, ellipsoids (default all)",
+          "comma-separated: sky, sky_rotated, zoom, ellipsoids, and the sweep "
+          "skies sweep1 .. sweep6 (the sky at six fixed draws of seed, "
+          "heading, roll and pitch; docs/aa.md) (default all)",
           [](const std::string& v, Options& o) {
               return parse_setups(v, o.setups);
           });
-    value("--res %s:WxH", "sky and ellipsoid images (default 512x256)",
+    value("--res %s:WxH",
+          "sky, sky_rotated and ellipsoid images (default 512x256)",
           [](const std::string& v, Options& o) {
               return parse_res("--res", v, o.width, o.height);
+          });
+    value("--sweep-res %s:WxH",
+          "each sweep sky (default 256x128: a quarter of the sky's pixels, "
+          "so that a default run stays within minutes)",
+          [](const std::string& v, Options& o) {
+              return parse_res("--sweep-res", v, o.sweep_width, o.sweep_height);
           });
     value("--zoom-res %s:WxH", "each zoom frame (default 128x128)",
           [](const std::string& v, Options& o) {
@@ -222,8 +236,8 @@ parse_args(int argc, const char* const* argv, Options& o)
           "(default 16)",
           [](const std::string& v, Options& o) { return parse_ref(v, o.ref); });
     value("--frames %s:N",
-          "frames of the sky and ellipsoid cameras moving forward, for "
-          "flicker, 0..256 (default 8; 0 or 1: none)",
+          "frames of the sky, sweep and ellipsoid cameras moving forward, "
+          "for flicker, 0..256 (default 8; 0 or 1: none)",
           [](const std::string& v, Options& o) {
               return parse_int("--frames", v, 0, 256, o.frames);
           });
@@ -287,13 +301,17 @@ parse_args(int argc, const char* const* argv, Options& o)
               return {};
           });
     value("--print-scene %s:SETUP",
-          "print the scene of setup sky, sky_rotated or ellipsoids (its "
-          "first frame at --res, with the model keys), as gardner-composite "
-          "reads it, and exit: the same scene renders the same pixels there",
+          "print the scene of setup sky, sky_rotated, ellipsoids or a sweep "
+          "sky (its first frame at --res, a sweep sky's at --sweep-res, with "
+          "the model keys), as "
+          "gardner-composite reads it, and exit: the same scene renders the "
+          "same pixels there",
           [](const std::string& v, Options& o) -> Status {
-              if (v != "sky" && v != "sky_rotated" && v != "ellipsoids")
+              if (v != "sky" && v != "sky_rotated" && v != "ellipsoids"
+                  && !sweep_index(v))
                   return option_refusal("--print-scene", v,
-                                        "sky, sky_rotated or ellipsoids");
+                                        "sky, sky_rotated, ellipsoids or "
+                                        "sweep1 .. sweep6");
               o.print_scene = v;
               return {};
           });

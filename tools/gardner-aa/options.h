@@ -20,10 +20,15 @@ namespace gardner::aa {
 
 /// What the command line asks for, with the defaults of --help.
 struct Options {
-    std::vector<std::string> setups { "sky", "sky_rotated", "zoom",
-                                      "ellipsoids" };
-    int width = 512, height = 256;  ///< --res: sky and ellipsoids
+    std::vector<std::string> setups { "sky",        "sky_rotated", "zoom",
+                                      "ellipsoids", "sweep1",      "sweep2",
+                                      "sweep3",     "sweep4",      "sweep5",
+                                      "sweep6" };
+    int width = 512, height = 256;  ///< --res: sky, sky_rotated, ellipsoids
     int zoom_width = 128, zoom_height = 128, zoom_frames = 12;
+    /// --sweep-res: each sweep sky (a quarter of the sky's pixels, so that
+    /// the six keep a default run within minutes).
+    int sweep_width = 256, sweep_height = 128;
     int ref = 16;  ///< the reference's n × n; a multiple of 4
     /// Temporal frames; their size (0: half of --res) and reference.
     int frames = 8, frame_width = 0, frame_height = 0, frame_ref = 8;

@@ -85,6 +85,105 @@ ratio_of(const std::vector<Row>& rows, const std::string& name, int c,
     return (a->stats[c].*figure)() / (b->stats[c].*figure)();
 }
 
+TargetKind
+target_kind(const std::string& setup)
+{
+    if (setup == "zoom")
+        return TargetKind::Zoom;
+    if (setup == "ellipsoids")
+        return TargetKind::Ellipsoids;
+    return TargetKind::Sky;  // sky, sky_rotated, the sweep skies
+}
+
+Target
+rmse_target(TargetKind kind, int channel)
+{
+    switch (kind) {
+    case TargetKind::Sky: return { "ts aniso", channel == 0 ? 0.5 : 0.9 };
+    case TargetKind::Zoom: return { "ts aniso", 0.6 };
+    case TargetKind::Ellipsoids:
+        return { "none 4x4", channel == 0 ? 1.0 : 1.5 };
+    }
+    return {};
+}
+
+namespace {
+
+    /// One target's figure, "rmse/ts aniso 0.42 (met, <= 0.5)", counted.
+    struct Verdicts {
+        int met = 0, missed = 0;
+        std::string figure(const char* what, double v, double limit)
+        {
+            const char* verdict = "n/a";
+            if (!std::isnan(v)) {
+                bool ok = v <= limit;
+                verdict = ok ? "met" : "MISSED";
+                ++(ok ? met : missed);
+            }
+            return std::string(what) + " " + num(v, "%.2f") + " (" + verdict
+                   + ", <= " + num(limit, "%g") + ")";
+        }
+    };
+
+    /// A setup's lines of the targets: time, then per channel RMSE and
+    /// (animated setups) flicker.
+    std::string setup_targets(const std::vector<Row>& rows,
+                              const std::string& sc, Verdicts& v)
+    {
+        const Row* def = find(rows, sc, kDefaultRow);
+        const Row* ss  = find(rows, sc, "none 4x4");
+        std::string t  = pad(sc, 12, false)
+                        + v.figure("time/4x4",
+                                   def->ns_per_pixel / ss->ns_per_pixel,
+                                   kTimeTarget)
+                        + "\n";
+        for (int c = 0; c < kChannels; ++c) {
+            Target target     = rmse_target(target_kind(sc), c);
+            std::string label = target.against == "none 4x4" ? "4x4"
+                                                             : target.against;
+            t += pad(sc, 12, false) + pad(kChannelNames[c], 3, false)
+                 + v.figure(("rmse/" + label).c_str(),
+                            ratio_of(rows, sc, c, kDefaultRow, target.against,
+                                     &ChannelStats::rmse),
+                            target.limit);
+            if (!std::isnan(def->stats[c].mean_flicker()))
+                t += "  "
+                     + v.figure("flicker/4x4",
+                                ratio_of(rows, sc, c, kDefaultRow, "none 4x4",
+                                         &ChannelStats::mean_flicker),
+                                kFlickerTarget);
+            t += "\n";
+        }
+        return t;
+    }
+
+}  // namespace
+
+std::string
+format_targets(const std::vector<Row>& rows)
+{
+    std::string t
+        = "\nTargets (issue 22, docs/aa.md): the default ("
+          + std::string(kDefaultRow)
+          + ") at 1 spp, its RMSE over ts aniso's\non sky, sky_rotated and "
+            "the sweep skies <= 0.5 on T, 0.9 on TR and S; on the zoom\n"
+            "<= 0.6 on T, TR and S; on the ellipsoids over the 4x4 aa=none "
+            "render's <= 1.0 on T,\n1.5 on TR and S; on every animated setup "
+            "its flicker <= 0.8 of the 4x4 render's;\non every setup its "
+            "time <= 1/8 of the 4x4 render's.\n\n";
+    std::string seen;
+    Verdicts v;
+    for (const Row& r : rows) {
+        if (seen.find("|" + r.setup + "|") != std::string::npos)
+            continue;
+        seen += "|" + r.setup + "|";
+        if (find(rows, r.setup, kDefaultRow) && find(rows, r.setup, "none 4x4"))
+            t += setup_targets(rows, r.setup, v);
+    }
+    return t + "targets met: " + std::to_string(v.met)
+           + ", missed: " + std::to_string(v.missed) + "\n";
+}
+
 std::string
 format_table(const std::vector<Row>& rows, const std::string& header)
 {
@@ -127,80 +226,7 @@ format_table(const std::vector<Row>& rows, const std::string& header)
                  + "\n";
         }
     }
-    t += "\nTargets (docs/aa.md): at 1 spp the default ("
-         + std::string(kDefaultRow)
-         + ") within 1.5x the RMSE of the 4x4\naa=none render on T and 2x on "
-           "TR and S, in at most 1/8 of its time; on sky,\nsky_rotated and zoom "
-           "no worse than ts aniso; its flicker at most the 4x4\nrender's and "
-           "its pop at most truncate's (animated scenes); fade at most\n"
-           "truncate on T.\n\n";
-    auto verdict = [](double v, double limit) {
-        return std::isnan(v) ? "n/a" : (v <= limit ? "met" : "MISSED");
-    };
-    auto figure = [&](const char* what, double v, double limit) {
-        return std::string(what) + " " + num(v, "%.2f") + " ("
-               + verdict(v, limit) + ")";
-    };
-    std::string setups_seen;
-    for (const Row& r : rows) {
-        if (setups_seen.find("|" + r.setup + "|") != std::string::npos)
-            continue;
-        setups_seen += "|" + r.setup + "|";
-        const std::string& sc = r.setup;
-        if (!find(rows, sc, kDefaultRow) || !find(rows, sc, "none 4x4"))
-            continue;
-        const Row* def = find(rows, sc, kDefaultRow);
-        const Row* ss  = find(rows, sc, "none 4x4");
-        t += pad(sc, 12, false)
-             + figure("time/4x4", def->ns_per_pixel / ss->ns_per_pixel, 0.125)
-             + "  "
-             + figure("T fade/truncate",
-                      ratio_of(rows, sc, 0, "fade", "truncate",
-                               &ChannelStats::rmse),
-                      1.0)
-             + "\n";
-        for (int c = 0; c < kChannels; ++c) {
-            t += pad(sc, 12, false) + pad(kChannelNames[c], 3, false)
-                 + figure("rmse/4x4",
-                          ratio_of(rows, sc, c, kDefaultRow, "none 4x4",
-                                   &ChannelStats::rmse),
-                          c == 0 ? 1.5 : 2.0);
-            if (find(rows, sc, "ts aniso"))
-                t += "  "
-                     + figure("rmse/ts aniso",
-                              ratio_of(rows, sc, c, kDefaultRow, "ts aniso",
-                                       &ChannelStats::rmse),
-                              1.0);
-            // The experiment's row, where it differs (TR and S).
-            if (c > 0 && find(rows, sc, kExpectRow)) {
-                t += "  " + std::string(kExpectRow) + ": "
-                     + figure("rmse/4x4",
-                              ratio_of(rows, sc, c, kExpectRow, "none 4x4",
-                                       &ChannelStats::rmse),
-                              2.0);
-                if (find(rows, sc, "ts aniso"))
-                    t += " "
-                         + figure("/ts aniso",
-                                  ratio_of(rows, sc, c, kExpectRow, "ts aniso",
-                                           &ChannelStats::rmse),
-                                  1.0);
-            }
-            double fl = def->stats[c].mean_flicker();
-            if (!std::isnan(fl))
-                t += "  "
-                     + figure("flicker/4x4",
-                              ratio_of(rows, sc, c, kDefaultRow, "none 4x4",
-                                       &ChannelStats::mean_flicker),
-                              1.0)
-                     + "  "
-                     + figure("pop/truncate",
-                              ratio_of(rows, sc, c, kDefaultRow, "truncate",
-                                       &ChannelStats::mean_pop),
-                              1.0);
-            t += "\n";
-        }
-    }
-    return t;
+    return t + format_targets(rows);
 }
 
 std::string

@@ -43,8 +43,39 @@ format_profile(const std::vector<Row>& rows,
 
 /// The row the issue's targets judge: the model's default mode.
 constexpr const char* kDefaultRow = "box";
-/// The experiment docs/aa.md measures against the targets too.
-constexpr const char* kExpectRow = "box+erf";
+
+/// Issue 22's targets for kDefaultRow, by the kind of setup.
+enum class TargetKind {
+    Sky,        ///< sky, sky_rotated and the sweep skies
+    Zoom,       ///< the plane view's zoom sweep
+    Ellipsoids  ///< the ellipsoid field
+};
+
+/// The kind of setup `setup` (table.csv's setup column).
+TargetKind
+target_kind(const std::string& setup);
+
+/// A target on the RMSE: at most `limit` times the RMSE of row `against`.
+struct Target {
+    std::string against;
+    double limit = 0;
+};
+
+/// The RMSE target of `kind` on `channel` (T, TR, S): over ts aniso's
+/// 0.5, 0.9, 0.9 on the skies and 0.6 on the zoom; over the 4x4 render's
+/// 1.0, 1.5, 1.5 on the ellipsoids.
+Target
+rmse_target(TargetKind kind, int channel);
+
+/// On every animated setup: flicker at most this times the 4x4 render's.
+constexpr double kFlickerTarget = 0.8;
+/// On every setup: time per pixel at most this times the 4x4 render's.
+constexpr double kTimeTarget = 0.125;
+
+/// table.txt's last section: each target per setup and channel with its
+/// figure and `met` or `MISSED`, then the counts.
+std::string
+format_targets(const std::vector<Row>& rows);
 
 /// `mode`'s figure over `against`'s, of one setup and channel (NaN when a
 /// row is missing).

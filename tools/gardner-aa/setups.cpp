@@ -338,6 +338,29 @@ make_sky_view(const SetupParams& p, const Lighting& light, int W, int H,
     return rendered_view(sky_scene_json(p, light, W, H, frame), light);
 }
 
+SweepSky
+sweep_sky(int k)
+{
+    constexpr uint64_t kGamma = 0x9e3779b97f4a7c15ull;  // SplitMix64's step
+    uint64_t x                = kSweepState + uint64_t(4 * (k - 1)) * kGamma;
+    auto next                 = [&x] { return mix64(x += kGamma); };
+    SweepSky s;
+    s.seed    = next();
+    s.heading = 360 * hash_to_unit(next());
+    s.roll    = -30 + 60 * hash_to_unit(next());
+    s.pitch   = 5 + 15 * hash_to_unit(next());
+    return s;
+}
+
+int
+sweep_index(const std::string& name)
+{
+    for (int k = 1; k <= kSweepSkies; ++k)
+        if (name == "sweep" + std::to_string(k))
+            return k;
+    return 0;
+}
+
 double
 zoom_footprint(const SetupParams& p, int k, int n)
 {

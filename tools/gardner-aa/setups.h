@@ -4,8 +4,9 @@
 #pragma once
 
 /// \file
-/// The four setups of issues 6 and 12, each as a sequence of frames (Views): what
-/// one sample at a continuous pixel position sees, textured by any Shader.
+/// The setups of issues 6, 12 and 22, each as a sequence of frames (Views):
+/// what one sample at a continuous pixel position sees, textured by any
+/// Shader.
 ///
 ///   sky         the sky plane Z = altitude receding to the horizon, seen
 ///               through a pinhole camera on the ground (the plug-in's
@@ -13,6 +14,9 @@
 ///   sky_rotated the same camera turned by kRotatedHeading of heading and
 ///               kRotatedRoll of roll, so that footprints are rotated
 ///               against the texture axes (model.md §5.1's box filter).
+///   sweep1..6   the sky at six (seed, heading, roll, pitch) drawn by
+///               sweep_sky() from a fixed generator: skies the suite was
+///               not tuned to.
 ///   zoom        the plane view (model.md §8) in a geometric zoom sweep, from
 ///               many pixels per base period to many periods per pixel.
 ///   ellipsoids  a field of flattened ellipsoids at the cloud deck, seen
@@ -33,6 +37,7 @@
 #include "gardner/quadric.h"
 #include "gardner/status.h"
 
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -127,6 +132,33 @@ set_setup_param(SetupParams& p, const std::string& key,
 
 /// sky_rotated: the sky scene's heading and roll plus these (degrees).
 constexpr double kRotatedHeading = 35, kRotatedRoll = 20;
+
+/// The sweep (issue 22): the sky setup at kSweepSkies draws of its seed and
+/// camera, named sweep1 .. sweep6.
+constexpr int kSweepSkies = 6;
+
+/// One sky of the sweep: the texture's seed and the camera's angles
+/// (degrees); the sky's other keys stay the run's.
+struct SweepSky {
+    uint64_t seed  = 0;
+    double heading = 0, roll = 0, pitch = 0;
+};
+
+/// The state the sweep's generator starts from (issue 22).
+constexpr uint64_t kSweepState = 22;
+
+/// Sky k of the sweep, k in 1..kSweepSkies, from SplitMix64 started at
+/// kSweepState (x += 0x9e3779b97f4a7c15, out = mix64(x), util/hash.h): its
+/// outputs 4k-3 .. 4k are the seed (all 64 bits), the heading in [0, 360),
+/// the roll in [-30, 30) and the pitch in [5, 20) degrees, each angle
+/// from the output's top 53 bits (hash_to_unit()).  Pitch below half the
+/// default 40° field of view keeps the horizon in the image.
+SweepSky
+sweep_sky(int k);
+
+/// k for the setup name "sweep<k>", k in 1..kSweepSkies; 0 for any other.
+int
+sweep_index(const std::string& name);
 
 /// The sky frame `frame` (0: the table's), W × H; the failure for a
 /// camera that sees no plane.

@@ -3,7 +3,6 @@
 
 #include "suite.h"
 
-#include "cleanup.h"
 #include "sampling.h"
 #include "setups.h"
 
@@ -13,41 +12,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <unistd.h>
 
 namespace gardner::aa {
 
 namespace {
-
-    /// A folder for the baked texture, removed when done (and, through
-    /// cleanup.h, when the program ends early).
-    struct ScratchDir {
-        std::string path;
-        ScratchDir()
-        {
-            const char* tmp = std::getenv("TMPDIR");
-            std::string t   = std::string(tmp && *tmp ? tmp : "/tmp")
-                            + "/gardner-aa.XXXXXX";
-            std::vector<char> buf(t.begin(), t.end());
-            buf.push_back('\0');
-            if (mkdtemp(buf.data())) {
-                path = buf.data();
-                cleanup_register(path);
-                // make_texture writes bake.temp.tx, then renames it bake.tx.
-                cleanup_register(path + "/bake.temp.tx");
-                cleanup_register(path + "/bake.tx");
-            }
-        }
-        ~ScratchDir()
-        {
-            if (!path.empty()) {
-                std::remove((path + "/bake.tx").c_str());
-                std::remove((path + "/bake.temp.tx").c_str());
-                rmdir(path.c_str());
-            }
-        }
-    };
 
     void append(std::vector<float>& dst, const Frame& f, bool geometry)
     {
@@ -236,9 +204,25 @@ make_setup(const Options& o, Setup& setup)
     return {};
 }
 
+Options
+sweep_options(const Options& o, int k)
+{
+    const SweepSky sky   = sweep_sky(k);
+    Options s            = o;
+    s.model.texture.seed = sky.seed;
+    s.setup.heading      = sky.heading;
+    s.setup.roll         = sky.roll;
+    s.setup.pitch        = sky.pitch;
+    s.width              = o.sweep_width;
+    s.height             = o.sweep_height;
+    return s;
+}
+
 std::string
 setup_scene_text(const Options& o, const std::string& name)
 {
+    if (int k = sweep_index(name))
+        return setup_scene_text(sweep_options(o, k), "sky");
     Lighting light;
     light.shading = o.model.shading;
     light.model   = o.model;
@@ -274,7 +258,7 @@ make_view(const Setup& setup, const std::string& name, int frame, int W, int H,
 }
 
 Status
-add_texture_system(Setup& setup, const std::string& scratch_dir,
+add_texture_system(Setup& setup, const std::string& path,
                    const ProgressFn& progress)
 {
     const Options& o        = *setup.o;
@@ -286,11 +270,10 @@ add_texture_system(Setup& setup, const std::string& scratch_dir,
                      "cannot be baked.\n";
         return {};
     }
-    if (scratch_dir.empty())
+    if (path.empty())
         return Status::error(
             "cannot create a scratch folder for the baked texture");
-    int N            = bake_resolution(setup.textures[2], *P, o.bake_max);
-    std::string path = scratch_dir + "/bake.tx";
+    int N = bake_resolution(setup.textures[2], *P, o.bake_max);
     progress("baking " + std::to_string(N) + "x" + std::to_string(N)
              + " texels over one period and running maketx");
     auto t0 = std::chrono::steady_clock::now();
@@ -349,6 +332,8 @@ measure_setup(const Setup& setup, const std::string& name,
     images.width        = W;
     images.height       = H * nframes;
     images.renders.assign(variants.size(), {});
+    for (const Variant* v : variants)
+        images.names.push_back(v->name);
 
     Bins bins;
     std::vector<std::unique_ptr<View>> views;  // every frame's, for the timing
@@ -423,11 +408,23 @@ format_header(const Setup& setup)
         o.zoom_height, o.setup.zoom_from, o.setup.zoom_to, o.width, o.height,
         o.setup.field_pitch, o.setup.field_fov, o.ref, o.ref, o.frames,
         o.frame_width, o.frame_height, o.setup.step, o.frame_ref, o.frame_ref);
-    return header + buf + setup.log + "\n";
+    header += buf;
+    for (const std::string& name : o.setups)
+        if (int k = sweep_index(name)) {
+            const SweepSky sky = sweep_sky(k);
+            std::snprintf(buf, sizeof(buf),
+                          "%s: %dx%d, the sky at seed %llu, heading %.2f, "
+                          "roll %.2f, pitch %.2f (sweep_sky(%d)).\n",
+                          name.c_str(), o.sweep_width, o.sweep_height,
+                          (unsigned long long)sky.seed, sky.heading, sky.roll,
+                          sky.pitch, k);
+            header += buf;
+        }
+    return header + setup.log + "\n";
 }
 
 Status
-write_outputs(const Setup& setup, const Results& results, OutputDir& out)
+write_outputs(const Results& results, OutputDir& out)
 {
     const std::pair<const char*, std::string> texts[] = {
         { "table.txt", results.table },
@@ -445,13 +442,12 @@ write_outputs(const Setup& setup, const Results& results, OutputDir& out)
                               im.width, im.height, im.reference);
             !s.ok())
             return s;
-        const std::vector<const Variant*> vs = setup.variants_of(name);
-        for (size_t k = 0; k < vs.size(); ++k) {
+        for (size_t k = 0; k < im.renders.size(); ++k) {
             const std::vector<float>& r = im.renders[k];
             std::vector<float> diff(r.size());
             for (size_t p = 0; p < r.size(); ++p)
                 diff[p] = r[p] - im.reference[p / 3 * 6 + p % 3];
-            std::string base = name + "_" + file_name(vs[k]->name);
+            std::string base = name + "_" + file_name(im.names[k]);
             Status s = out.write_image(base + ".exr", rgb, im.width, im.height,
                                        r);
             if (s.ok())
@@ -460,63 +456,6 @@ write_outputs(const Setup& setup, const Results& results, OutputDir& out)
             if (!s.ok())
                 return s;
         }
-    }
-    return {};
-}
-
-Status
-run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
-    Results& results)
-{
-    Setup setup;
-    if (Status s = make_setup(o, setup); !s.ok())
-        return s;
-    // Every setup's camera, before anything is written.
-    for (const std::string& name : o.setups) {
-        bool zoom = name == "zoom";
-        auto view = make_view(setup, name, 0, zoom ? o.zoom_width : o.width,
-                              zoom ? o.zoom_height : o.height, o.zoom_frames);
-        if (!view)
-            return view.status();
-    }
-    std::unique_ptr<OutputDir> out;
-    if (!o.out.empty()) {
-        Expected<std::unique_ptr<OutputDir>> opened = OutputDir::open(o.out);
-        if (!opened)
-            return opened.status();
-        out = std::move(*opened);
-    }
-
-    // What a user would do instead: bake one period, maketx, TextureSystem.
-    ScratchDir scratch;
-    bool planar_setup = false;
-    for (const std::string& s : o.setups)
-        planar_setup |= s != "ellipsoids";
-    if (o.texture_system && planar_setup)
-        if (Status s = add_texture_system(setup, scratch.path, progress);
-            !s.ok())
-            return s;
-
-    for (const std::string& name : o.setups)
-        if (Status s = measure_setup(setup, name, progress, results); !s.ok())
-            return s;
-    if (setup.ts) {
-        std::string e = setup.ts->geterror();
-        if (!e.empty())
-            return Status::error("TextureSystem: " + e);
-    }
-
-    results.table = format_table(results.rows, format_header(setup));
-    if (table_stream)
-        std::fputs(results.table.c_str(), table_stream);
-    if (out) {
-        Status s = write_outputs(setup, results, *out);
-        if (s.ok())
-            s = out->commit();
-        if (!s.ok())
-            return s;
-        progress("wrote " + o.out
-                 + "/table.txt, table.csv, profile.csv and images");
     }
     return {};
 }

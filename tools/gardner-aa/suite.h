@@ -80,11 +80,11 @@ make_view(const Setup& setup, const std::string& name, int frame, int W, int H,
           int nframes);
 
 /// The rows ts trilinear and ts aniso: one period of the texture baked at
-/// `scratch_dir`/bake.tx by maketx, looked up by TextureSystem; none (a
-/// note in setup.log) when the texture does not repeat.  The failure if
-/// baking fails.
+/// `path` (a .tx file) by maketx, looked up by TextureSystem; none (a note
+/// in setup.log) when the texture does not repeat.  The failure if baking
+/// fails.
 Status
-add_texture_system(Setup& setup, const std::string& scratch_dir,
+add_texture_system(Setup& setup, const std::string& path,
                    const ProgressFn& progress);
 
 /// Images of one setup, frames stacked top to bottom.
@@ -92,6 +92,7 @@ struct SetupImages {
     int width = 0, height = 0;     ///< of the stack
     std::vector<float> reference;  ///< T, TR, S, nu, distance, measured
     std::vector<std::vector<float>> renders;  ///< per variant: T, TR, S
+    std::vector<std::string> names;           ///< per variant: its row
 };
 
 /// What a run measured.
@@ -116,11 +117,16 @@ format_header(const Setup& setup);
 /// table.txt, table.csv, profile.csv and every setup's images, staged in
 /// `out` (OutputDir::commit() moves them into place).
 Status
-write_outputs(const Setup& setup, const Results& results, OutputDir& out);
+write_outputs(const Results& results, OutputDir& out);
+
+/// The options sweep sky `k` is measured with (setups.h, sweep_sky()):
+/// `o` with the sky's seed, heading, roll and pitch.
+Options
+sweep_options(const Options& o, int k);
 
 /// The scene text (gardner-composite's JSON) of setup `name` (sky,
-/// sky_rotated or ellipsoids), frame 0 at o.width × o.height with the
-/// model keys: what the setup renders through the scene library.
+/// sky_rotated, ellipsoids or a sweep sky), frame 0 at o.width × o.height
+/// with the model keys: what the setup renders through the scene library.
 std::string
 setup_scene_text(const Options& o, const std::string& name);
 
