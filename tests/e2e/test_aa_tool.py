@@ -113,7 +113,7 @@ with open(os.path.join(out1, "table.csv"), newline="") as f:
     csv_rows = list(csv.DictReader(f))
 header = list(csv_rows[0].keys())
 t.check("table.csv has the documented columns",
-        header[:6] == ["scene", "channel", "mode", "spp", "rmse", "max"]
+        header[:6] == ["setup", "channel", "mode", "spp", "rmse", "max"]
         and "alias_rms" in header and "flicker" in header
         and "pop" in header and "ns_per_pixel" in header, header)
 planar = len(SCENES) - 1  # every setup but the ellipsoids has ts rows
@@ -122,7 +122,7 @@ t.check("table.csv: one row per setup, channel and render, and one per "
             planar * (len(MODES) + 2) + len(MODES)), len(csv_rows))
 prof = open(os.path.join(out1, "profile.csv")).read().splitlines()
 t.check("profile.csv has rows for the plot",
-        prof[0] == "scene,mode,channel,quantity,lo,hi,pixels,rmse"
+        prof[0] == "setup,mode,channel,quantity,lo,hi,pixels,rmse"
         and len(prof) > 50, prof[:3])
 
 ref = channels(os.path.join(out1, "sky_reference.exr"))

@@ -1,7 +1,7 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""Read gardner-aa's table.csv: one dict per (scene, channel, mode).
+"""Read gardner-aa's table.csv: one dict per (setup, channel, mode).
 
     import aa_table
     rows = aa_table.read("out/aa/table.csv")
@@ -30,6 +30,6 @@ def read(path):
     rows = {}
     with open(path, newline="") as f:
         for r in csv.DictReader(f, restval=""):
-            key = (r["scene"], r["channel"], r["mode"])
+            key = (r["setup"], r["channel"], r["mode"])
             rows[key] = {k: _value(v) for k, v in r.items()}
     return rows

@@ -10,12 +10,12 @@ Reads OUT/profile.csv, OUT/table.csv and OUT/sky_*.exr (written by `gardner-aa -
 and writes, into DIR (default OUT):
 
   <prefix>error_vs_distance.png  RMSE against the reference per distance
-                                 bin (sky, ellipsoids) or footprint (zoom),
-                                 one line per render
+                                 bin (skies, sweep skies, ellipsoids) or
+                                 footprint (zoom), one line per render
   <prefix>horizon.png            the sky just above the horizon in every
                                  render, one strip each, top to bottom
   <prefix>table.md               table.csv as Markdown tables, one per
-                                 scene and channel (for the README)
+                                 setup and channel (for the README)
 
 Needs Debian's python3-matplotlib, python3-numpy and python3-openimageio.
 Files are written under a temporary name and renamed, so a failed run leaves
@@ -39,8 +39,9 @@ except ImportError as e:
              "(python3-numpy, python3-matplotlib, python3-openimageio)" % e)
 
 # Renders in the table's order, with a style per family: the model's modes
-# (revision 2) solid, revision 1's dashed, the experiments (ramp
-# expectation, sidebands) dotted, the alternatives in grey and black.
+# (revision 3 by default) solid, revision 1's dashed, revision 2's box
+# dash-dotted, the experiments on revision 2's box (ramp expectation,
+# sidebands) dotted, the alternatives in grey and black.
 STYLE = {
     "none": dict(color="#d62728", ls="-"),
     "truncate": dict(color="#ff7f0e", ls="-"),
@@ -49,6 +50,7 @@ STYLE = {
     "truncate r1": dict(color="#ff7f0e", ls="--"),
     "fade r1": dict(color="#2ca02c", ls="--"),
     "box r1": dict(color="#1f77b4", ls="--"),
+    "box r2": dict(color="#17becf", ls="-."),
     "box+erf": dict(color="#9467bd", ls=":"),
     "box+sb": dict(color="#8c564b", ls=":"),
     "none 4x4": dict(color="black", ls="-"),
@@ -58,23 +60,33 @@ STYLE = {
 SKY_BLUE = np.array([0.18, 0.32, 0.62], dtype=np.float32)
 
 
+# gardner-aa's setups in its order; any other name after them.
+SETUPS = ["sky", "sky_rotated", "zoom", "ellipsoids"] + [
+    "sweep%d" % k for k in range(1, 7)]
+
+
+def setup_order(name):
+    return (SETUPS.index(name), name) if name in SETUPS else (len(SETUPS),
+                                                               name)
+
+
 def fail(why):
     sys.exit("plot.py: " + why)
 
 
 def read_profile(path):
-    """{(scene, channel): {mode: (x_mid, rmse)}} and each scene's quantity."""
+    """{(setup, channel): {mode: (x_mid, rmse)}} and each setup's quantity."""
     if not os.path.isfile(path):
         fail("%s is missing; run gardner-aa --out first" % path)
     out, quantity = {}, {}
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
-            key = (row["scene"], row["channel"])
+            key = (row["setup"], row["channel"])
             lo, hi = float(row["lo"]), float(row["hi"])
             xs, ys = out.setdefault(key, {}).setdefault(row["mode"], ([], []))
             xs.append((lo * hi) ** 0.5)
             ys.append(float(row["rmse"]))
-            quantity[row["scene"]] = row["quantity"]
+            quantity[row["setup"]] = row["quantity"]
     return out, quantity
 
 
@@ -109,6 +121,10 @@ def plot_profiles(profile, quantity, path):
                                   ("zoom", "T"), ("ellipsoids", "T"),
                                   ("ellipsoids", "TR"), ("ellipsoids", "S")]
               if (s, c) in profile]
+    # Every other setup (the sweep skies) by its T, in gardner-aa's order.
+    panels += sorted({(s, c) for s, c in profile
+                      if c == "T" and s not in SETUPS[:4]},
+                     key=lambda sc: setup_order(sc[0]))
     if not panels:
         fail("profile.csv holds no rows")
     cols = 3 if len(panels) > 2 else len(panels)
@@ -117,22 +133,22 @@ def plot_profiles(profile, quantity, path):
                              squeeze=False)
     for ax in axes.flat[len(panels):]:
         ax.axis("off")
-    for ax, (scene, ch) in zip(axes.flat, panels):
-        modes = profile[(scene, ch)]
+    for ax, (setup, ch) in zip(axes.flat, panels):
+        modes = profile[(setup, ch)]
         for mode in STYLE:
             if mode not in modes:
                 continue
-            if ch == "T" and mode == "box+erf":  # T is box's
+            if ch == "T" and mode == "box+erf":  # T is box r2's
                 continue  # the ramp changes TR and S only
             xs, ys = modes[mode]
             ax.plot(xs, ys, label=mode, lw=1.4, **STYLE[mode])
         ax.set_xscale("log")
         ax.set_yscale("log")
-        q = quantity[scene]
+        q = quantity[setup]
         ax.set_xlabel("distance (world units)" if q == "distance"
                       else "footprint, base periods per pixel")
         ax.set_ylabel("RMSE of %s" % ch)
-        ax.set_title("%s: %s" % (scene, ch))
+        ax.set_title("%s: %s" % (setup, ch))
         ax.grid(True, which="both", alpha=0.25)
     seen = {}
     for ax in axes.flat[:len(panels)]:
@@ -214,20 +230,21 @@ def fmt(v, spec="%.4f"):
 
 
 def write_markdown(table_csv, path):
-    """table.csv as Markdown: per scene and channel, one row per render."""
+    """table.csv as Markdown: per setup and channel, one row per render."""
     with open(table_csv, newline="") as f:
         rows = list(csv.DictReader(f, restval=""))
-    refs = {r["scene"]: r for r in rows if r["channel"] == "all"}
+    refs = {r["setup"]: r for r in rows if r["channel"] == "all"}
     lines = []
-    for scene in ("sky", "sky_rotated", "zoom", "ellipsoids"):
+    setups = sorted({r["setup"] for r in rows}, key=setup_order)
+    for setup in setups:
         for ch in ("T", "TR", "S"):
-            sel = [r for r in rows if r["scene"] == scene
+            sel = [r for r in rows if r["setup"] == setup
                    and r["channel"] == ch]
             if not sel:
                 continue
-            ref = refs.get(scene)
+            ref = refs.get(setup)
             lines.append("**%s, %s** (reference: %s spp, %s ns/pixel)\n"
-                         % (scene, ch, ref["spp"] if ref else "?",
+                         % (setup, ch, ref["spp"] if ref else "?",
                             fmt(ref["ns_per_pixel"], "%.0f") if ref else "?"))
             lines.append("| render | spp | RMSE | max | near | middle | far "
                          "| horizon | alias | ns/px | flicker |")
@@ -266,8 +283,9 @@ def main():
     written = [a.prefix + "error_vs_distance.png"]
     if os.path.isfile(os.path.join(a.out, "sky_reference.exr")):
         plot_horizon(a.out, os.path.join(dest, a.prefix + "horizon.png"),
-                     ["none", "box r1", "truncate", "fade", "box", "box+erf",
-                      "box+sb", "none 4x4", "ts trilinear", "ts aniso"])
+                     ["none", "box r1", "truncate", "fade", "box r2",
+                      "box+erf", "box+sb", "box", "none 4x4", "ts trilinear",
+                      "ts aniso"])
         written.append(a.prefix + "horizon.png")
     table_csv = os.path.join(a.out, "table.csv")
     if os.path.isfile(table_csv):

@@ -195,7 +195,7 @@ format_table(const std::vector<Row>& rows, const std::string& header)
          "flicker: mean |frame-to-frame change - the reference's|; pop: mean "
          "|its change\nfrom one frame to the next| (a jump shows, a gradual "
          "change does not).\n\n";
-    std::string h = pad("scene", 11, false) + pad("ch", 3, false)
+    std::string h = pad("setup", 11, false) + pad("ch", 3, false)
                     + pad("mode", 13, false) + pad("spp", 4) + pad("rmse", 7)
                     + pad("max", 6) + pad("near", 7) + pad("middle", 7)
                     + pad("far", 7) + pad("horizon", 7) + pad("alias", 7)
@@ -232,7 +232,7 @@ format_table(const std::vector<Row>& rows, const std::string& header)
 std::string
 format_csv(const std::vector<Row>& rows)
 {
-    std::string t = "scene,channel,mode,spp,rmse,max";
+    std::string t = "setup,channel,mode,spp,rmse,max";
     for (int b = 0; b < kBands; ++b)
         t += std::string(",rmse_") + kBandNames[b] + ",max_" + kBandNames[b]
              + ",pixels_" + kBandNames[b];
@@ -268,7 +268,7 @@ std::string
 format_profile(const std::vector<Row>& rows,
                const std::vector<std::pair<std::string, Bins>>& bins)
 {
-    std::string t = "scene,mode,channel,quantity,lo,hi,pixels,rmse\n";
+    std::string t = "setup,mode,channel,quantity,lo,hi,pixels,rmse\n";
     for (const Row& r : rows) {
         if (r.reference)
             continue;
