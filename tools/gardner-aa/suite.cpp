@@ -3,7 +3,6 @@
 
 #include "suite.h"
 
-#include "cleanup.h"
 #include "sampling.h"
 #include "setups.h"
 
@@ -13,41 +12,10 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <unistd.h>
 
 namespace gardner::aa {
 
 namespace {
-
-    /// A folder for the baked texture, removed when done (and, through
-    /// cleanup.h, when the program ends early).
-    struct ScratchDir {
-        std::string path;
-        ScratchDir()
-        {
-            const char* tmp = std::getenv("TMPDIR");
-            std::string t   = std::string(tmp && *tmp ? tmp : "/tmp")
-                            + "/gardner-aa.XXXXXX";
-            std::vector<char> buf(t.begin(), t.end());
-            buf.push_back('\0');
-            if (mkdtemp(buf.data())) {
-                path = buf.data();
-                cleanup_register(path);
-                // make_texture writes bake.temp.tx, then renames it bake.tx.
-                cleanup_register(path + "/bake.temp.tx");
-                cleanup_register(path + "/bake.tx");
-            }
-        }
-        ~ScratchDir()
-        {
-            if (!path.empty()) {
-                std::remove((path + "/bake.tx").c_str());
-                std::remove((path + "/bake.temp.tx").c_str());
-                rmdir(path.c_str());
-            }
-        }
-    };
 
     void append(std::vector<float>& dst, const Frame& f, bool geometry)
     {
@@ -181,65 +149,80 @@ make_setup(const Options& o, Setup& setup)
         setup.variants.push_back(
             { std::move(name), setup.shaders.back().get() });
     };
-    // The model's rows take the model's keys, aa_widen (model.md §5.5)
-    // included, as the plug-in and the compositor do.
-    const double k = o.model.translucency.aa_widen;
+    // The model's rows take the model's keys, aa_phase, aa_ramp and
+    // aa_widen (model.md §5.6) included, as the plug-in and the
+    // compositor do: revision 3 unless given.
     for (int m = 0; m < 4; ++m)
         add(aa_mode_name(modes[m]),
             std::make_unique<GardnerShader>(setup.textures[m], setup.tr,
-                                            Widen { k > 0, k }));
+                                            ramp_keys(o.model.translucency)));
     setup.none = setup.shaders[0].get();
-    if (o.revision1) {
-        // model.md §5.6: revision 1 is aa_phase=carson with aa_widen=0, and
-        // its fade is today's with the cutoff halved.
-        for (AAMode m : { AAMode::Truncate, AAMode::Fade, AAMode::Box }) {
-            TextureParams tp = o.model.texture;
-            tp.aa            = m;
-            tp.aa_phase      = AAPhase::Carson;
-            if (m == AAMode::Fade)
-                tp.aa_cutoff /= 2;
-            auto t = GardnerTexture::Create(tp);
-            if (!t)
-                return Status::usage(t.status().message());
-            setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
-            add(std::string(aa_mode_name(m)) + " r1",
-                std::make_unique<GardnerShader>(*setup.revision1.back(),
-                                                setup.tr, Widen { false, 0 }));
-        }
-    }
-    if (o.revision3) {
-        // model.md §5.6: revision 3 is aa_phase=sidebands with
-        // aa_ramp=expect.  Through the shader hook, which passes g but not
-        // its change per pixel step, so on ellipsoids s² is σ² alone.
+    // model.md §5.7: revision 1 is aa_phase=carson with aa_ramp=widen and
+    // aa_widen=0 (eq. 9/11), and its fade is today's with the cutoff
+    // halved; revision 2 is aa_phase=filter with aa_ramp=widen.
+    auto texture = [&](AAMode m, AAPhase phase,
+                       double cutoff_scale) -> Expected<const GardnerTexture*> {
         TextureParams tp = o.model.texture;
-        tp.aa            = AAMode::Box;
-        tp.aa_phase      = AAPhase::Sidebands;
-        auto t           = GardnerTexture::Create(tp);
+        tp.aa            = m;
+        tp.aa_phase      = phase;
+        tp.aa_cutoff *= cutoff_scale;
+        auto t = GardnerTexture::Create(tp);
         if (!t)
             return Status::usage(t.status().message());
-        setup.revision1.push_back(std::make_unique<GardnerTexture>(*t));
-        add("box r3",
-            std::make_unique<GardnerShader>(*setup.revision1.back(), setup.tr,
-                                            Widen { true, 1.0, true }));
-    }
+        setup.revisions.push_back(std::make_unique<GardnerTexture>(*t));
+        return setup.revisions.back().get();
+    };
+    if (o.revision1)
+        for (AAMode m : { AAMode::Truncate, AAMode::Fade, AAMode::Box }) {
+            auto t = texture(m, AAPhase::Carson, m == AAMode::Fade ? 0.5 : 1);
+            if (!t)
+                return t.status();
+            add(std::string(aa_mode_name(m)) + " r1",
+                std::make_unique<GardnerShader>(**t, setup.tr,
+                                                RampKeys { AARamp::Widen, 0 }));
+        }
+    // Revision 2's box: the box r2 row, and what the experiments box+erf
+    // and box+sb were measured against (docs/aa.md), so they keep it.
+    const RampKeys r2_ramp { AARamp::Widen, o.model.translucency.aa_widen };
+    auto r2 = texture(AAMode::Box, AAPhase::Filter, 1);
+    if (!r2)
+        return r2.status();
+    if (o.revision2)
+        add("box r2", std::make_unique<GardnerShader>(**r2, setup.tr, r2_ramp));
     if (o.expect_row) {
-        // The experiment of docs/aa.md: box with TR the expectation of
-        // eq. 9/11's ramp over a normal T of the removed variance
-        // (ramp_expectation()) in place of the widened D.
+        // The experiment that became aa_ramp=expect: revision 2's box with
+        // TR the ramp's expectation over σ² alone (no limb term).
         add("box+erf",
-            std::make_unique<GardnerShader>(setup.textures[3], setup.tr,
-                                            Widen { true, 1.0, true }));
+            std::make_unique<GardnerShader>(**r2, setup.tr,
+                                            RampKeys { AARamp::Expect, 0,
+                                                       false }));
     }
     if (o.sideband_row)
         add("box+sb",
-            std::make_unique<SidebandShader>(setup.textures[3], setup.tr, k));
+            std::make_unique<SidebandShader>(**r2, setup.tr, r2_ramp.aa_widen));
     setup.variants.push_back({ "none 4x4", setup.none, 4 });
     return {};
+}
+
+Options
+sweep_options(const Options& o, int k)
+{
+    const SweepSky sky   = sweep_sky(k);
+    Options s            = o;
+    s.model.texture.seed = sky.seed;
+    s.setup.heading      = sky.heading;
+    s.setup.roll         = sky.roll;
+    s.setup.pitch        = sky.pitch;
+    s.width              = o.sweep_width;
+    s.height             = o.sweep_height;
+    return s;
 }
 
 std::string
 setup_scene_text(const Options& o, const std::string& name)
 {
+    if (int k = sweep_index(name))
+        return setup_scene_text(sweep_options(o, k), "sky");
     Lighting light;
     light.shading = o.model.shading;
     light.model   = o.model;
@@ -275,7 +258,7 @@ make_view(const Setup& setup, const std::string& name, int frame, int W, int H,
 }
 
 Status
-add_texture_system(Setup& setup, const std::string& scratch_dir,
+add_texture_system(Setup& setup, const std::string& path,
                    const ProgressFn& progress)
 {
     const Options& o        = *setup.o;
@@ -287,11 +270,10 @@ add_texture_system(Setup& setup, const std::string& scratch_dir,
                      "cannot be baked.\n";
         return {};
     }
-    if (scratch_dir.empty())
+    if (path.empty())
         return Status::error(
             "cannot create a scratch folder for the baked texture");
-    int N            = bake_resolution(setup.textures[2], *P, o.bake_max);
-    std::string path = scratch_dir + "/bake.tx";
+    int N = bake_resolution(setup.textures[2], *P, o.bake_max);
     progress("baking " + std::to_string(N) + "x" + std::to_string(N)
              + " texels over one period and running maketx");
     auto t0 = std::chrono::steady_clock::now();
@@ -350,6 +332,8 @@ measure_setup(const Setup& setup, const std::string& name,
     images.width        = W;
     images.height       = H * nframes;
     images.renders.assign(variants.size(), {});
+    for (const Variant* v : variants)
+        images.names.push_back(v->name);
 
     Bins bins;
     std::vector<std::unique_ptr<View>> views;  // every frame's, for the timing
@@ -424,11 +408,23 @@ format_header(const Setup& setup)
         o.zoom_height, o.setup.zoom_from, o.setup.zoom_to, o.width, o.height,
         o.setup.field_pitch, o.setup.field_fov, o.ref, o.ref, o.frames,
         o.frame_width, o.frame_height, o.setup.step, o.frame_ref, o.frame_ref);
-    return header + buf + setup.log + "\n";
+    header += buf;
+    for (const std::string& name : o.setups)
+        if (int k = sweep_index(name)) {
+            const SweepSky sky = sweep_sky(k);
+            std::snprintf(buf, sizeof(buf),
+                          "%s: %dx%d, the sky at seed %llu, heading %.2f, "
+                          "roll %.2f, pitch %.2f (sweep_sky(%d)).\n",
+                          name.c_str(), o.sweep_width, o.sweep_height,
+                          (unsigned long long)sky.seed, sky.heading, sky.roll,
+                          sky.pitch, k);
+            header += buf;
+        }
+    return header + setup.log + "\n";
 }
 
 Status
-write_outputs(const Setup& setup, const Results& results, OutputDir& out)
+write_outputs(const Results& results, OutputDir& out)
 {
     const std::pair<const char*, std::string> texts[] = {
         { "table.txt", results.table },
@@ -446,13 +442,12 @@ write_outputs(const Setup& setup, const Results& results, OutputDir& out)
                               im.width, im.height, im.reference);
             !s.ok())
             return s;
-        const std::vector<const Variant*> vs = setup.variants_of(name);
-        for (size_t k = 0; k < vs.size(); ++k) {
+        for (size_t k = 0; k < im.renders.size(); ++k) {
             const std::vector<float>& r = im.renders[k];
             std::vector<float> diff(r.size());
             for (size_t p = 0; p < r.size(); ++p)
                 diff[p] = r[p] - im.reference[p / 3 * 6 + p % 3];
-            std::string base = name + "_" + file_name(vs[k]->name);
+            std::string base = name + "_" + file_name(im.names[k]);
             Status s = out.write_image(base + ".exr", rgb, im.width, im.height,
                                        r);
             if (s.ok())
@@ -461,63 +456,6 @@ write_outputs(const Setup& setup, const Results& results, OutputDir& out)
             if (!s.ok())
                 return s;
         }
-    }
-    return {};
-}
-
-Status
-run(const Options& o, const ProgressFn& progress, std::FILE* table_stream,
-    Results& results)
-{
-    Setup setup;
-    if (Status s = make_setup(o, setup); !s.ok())
-        return s;
-    // Every setup's camera, before anything is written.
-    for (const std::string& name : o.setups) {
-        bool zoom = name == "zoom";
-        auto view = make_view(setup, name, 0, zoom ? o.zoom_width : o.width,
-                              zoom ? o.zoom_height : o.height, o.zoom_frames);
-        if (!view)
-            return view.status();
-    }
-    std::unique_ptr<OutputDir> out;
-    if (!o.out.empty()) {
-        Expected<std::unique_ptr<OutputDir>> opened = OutputDir::open(o.out);
-        if (!opened)
-            return opened.status();
-        out = std::move(*opened);
-    }
-
-    // What a user would do instead: bake one period, maketx, TextureSystem.
-    ScratchDir scratch;
-    bool planar_setup = false;
-    for (const std::string& s : o.setups)
-        planar_setup |= s != "ellipsoids";
-    if (o.texture_system && planar_setup)
-        if (Status s = add_texture_system(setup, scratch.path, progress);
-            !s.ok())
-            return s;
-
-    for (const std::string& name : o.setups)
-        if (Status s = measure_setup(setup, name, progress, results); !s.ok())
-            return s;
-    if (setup.ts) {
-        std::string e = setup.ts->geterror();
-        if (!e.empty())
-            return Status::error("TextureSystem: " + e);
-    }
-
-    results.table = format_table(results.rows, format_header(setup));
-    if (table_stream)
-        std::fputs(results.table.c_str(), table_stream);
-    if (out) {
-        Status s = write_outputs(setup, results, *out);
-        if (s.ok())
-            s = out->commit();
-        if (!s.ok())
-            return s;
-        progress("wrote " + o.out
-                 + "/table.txt, table.csv, profile.csv and images");
     }
     return {};
 }
