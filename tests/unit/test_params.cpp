@@ -477,7 +477,7 @@ TEST_CASE("Params: aa_ramp accepts expect, widen and none", "[params]")
     CHECK(p.translucency.aa_ramp == AARamp::Widen);
     CHECK(set_param(p, "aa_ramp", "erf").message()
           == "key 'aa_ramp': 'erf' is not a mode; expected expect, widen or "
-             "none (model.md §5.6)");
+             "none (model.md §5.5)");
     CHECK(p.translucency.aa_ramp == AARamp::Widen);
 }
 
