@@ -317,7 +317,7 @@ OutputDir::open(const std::string& dir)
                              + "': " + std::strerror(errno));
     out->m_stage = buf.data();
     cleanup_register(out->m_stage);
-    return std::move(out);  // into the Expected
+    return out;  // moved into the Expected (implicit move, C++17)
 }
 
 OutputDir::~OutputDir() { remove_tree(m_stage); }
