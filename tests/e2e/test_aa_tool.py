@@ -350,7 +350,7 @@ t.check("... and leaves the output folder as it was",
 # --------------------------------------------------------------------------
 r = e2e.run([sys.executable, PLOT, out1, "--dest", t.dir, "--prefix", "x_"])
 t.check("plot.py runs", r.rc == 0, r)
-for name in ("x_error_vs_distance.png", "x_horizon.png"):
+for name in ("x_error_vs_distance.png", "x_horizon.png", "x_readme.png"):
     path = t.path(name)
     ok = os.path.isfile(path) and e2e.file_bytes(path)[:8] == b"\x89PNG\r\n\x1a\n"
     t.check("plot.py writes %s" % name, ok)

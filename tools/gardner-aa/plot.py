@@ -14,6 +14,9 @@ and writes, into DIR (default OUT):
                                  footprint (zoom), one line per render
   <prefix>horizon.png            the sky just above the horizon in every
                                  render, one strip each, top to bottom
+  <prefix>readme.png             the same for the reference, none, box r2,
+                                 the default box and ts aniso (the README's
+                                 antialiasing picture)
   <prefix>table.md               table.csv as Markdown tables, one per
                                  setup and channel (for the README)
 
@@ -287,6 +290,9 @@ def main():
                       "box+erf", "box+sb", "box", "none 4x4", "ts trilinear",
                       "ts aniso"])
         written.append(a.prefix + "horizon.png")
+        plot_horizon(a.out, os.path.join(dest, a.prefix + "readme.png"),
+                     ["none", "box r2", "box", "ts aniso"])
+        written.append(a.prefix + "readme.png")
     table_csv = os.path.join(a.out, "table.csv")
     if os.path.isfile(table_csv):
         write_markdown(table_csv, os.path.join(dest, a.prefix + "table.md"))
