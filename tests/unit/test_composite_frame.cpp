@@ -234,10 +234,12 @@ TEST_CASE("a camera that sees nothing names the scene", "[frame]")
     o.scene_file    = "down.json";
     o.res_w = o.res_h = 0;
     SceneDocument down;
-    down.parse(R"({
+    REQUIRE(down.parse(R"({
         "camera": {"position": [0, 0, 0], "heading": 0, "pitch": -60,
                    "vfov": 30, "resolution": [32, 18]},
-        "layers": [{"name": "sky", "type": "plane", "altitude": 12}]})");
+        "layers": [{"name": "sky", "type": "plane", "altitude": 12}]})")
+                .message()
+            == "");
     Status e = render_frame(o, down, "", { 0.0, -1, o.outputs });
     CHECK(e.exit_status() == 1);
     CHECK(e.message()
