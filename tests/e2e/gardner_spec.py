@@ -51,8 +51,9 @@ DEFAULTS = {
     "aa": "box",
     "aa_cutoff": 1.0,
     "aa_widen": 12.0,
-    "aa_phase": "filter",
-    "aa_ramp": "widen",
+    # SPEC 5.7: revision 3 (revision 2 is aa_phase=filter, aa_ramp=widen).
+    "aa_phase": "sidebands",
+    "aa_ramp": "expect",
     # model.md §7
     "t1": 0.25,
     "d": 0.25,
@@ -262,8 +263,11 @@ class Model:
         (truncate: whose carrier's is)."""
         if a is None:
             a, b = (dx, 0.0), (0.0, dy)
-        phase = self.p["phase"]
-        J = {n: bessel_j(n, phase) for n in range(-SIDEBANDS, SIDEBANDS + 1)}
+        if not hasattr(self, "_J"):
+            phase = self.p["phase"]
+            self._J = {n: bessel_j(n, phase)
+                       for n in range(-SIDEBANDS, SIDEBANDS + 1)}
+        J = self._J
         shape = np.broadcast(x, y).shape
         out = []
         for axis in (0, 1):
@@ -278,14 +282,22 @@ class Model:
                 if (self.p["aa"] == "truncate"
                         and self.weight_of(kc, a, b) == 0):
                     break
-                term, kappa = np.zeros(shape), 0.0
+                ns, jw, kappa = [], [], 0.0
                 for n, j in J.items():
                     w = self.weight_of((kc[0] + n * k1[0], kc[1] + n * k1[1]),
                                        a, b)
-                    term = term + j * w * np.sin(c + n * th)
+                    if w != 0:  # a sideband of weight 0 adds nothing
+                        ns.append(n)
+                        jw.append(j * w)
                     kappa += j * j * w * w
                 if kappa == 0:
                     break
+                if shape == ():  # one sample: every sideband at once
+                    term = np.dot(jw, np.sin(c + np.asarray(ns) * th))
+                else:
+                    term = np.zeros(shape)
+                    for n, v in zip(ns, jw):
+                        term = term + v * np.sin(c + n * th)
                 S = S + t.C * term
                 kappas.append(kappa)
             out.append((S, kappas))
@@ -351,8 +363,10 @@ class Model:
         return np.clip(self.K * (Sx + self.T0) * (Sy + self.T0), 0.0, 1.0)
 
     def TR(self, T, T1, dx=0.0, dy=0.0, a=None, b=None):
-        """eq. 9 with D widened by aa_widen (model.md §5.5) at the
-        footprint: D' = sqrt(D^2 + k sigma^2) about the midpoint T1 + D/2."""
+        """eq. 9 of the filtered T at the footprint (model.md §5.5):
+        aa_ramp=expect, the ramp's expectation over the removed variance
+        sigma^2; widen, D widened by aa_widen, D' = sqrt(D^2 + k sigma^2)
+        about the midpoint T1 + D/2; none, eq. 9 itself."""
         D, k = self.p["d"], self.p["aa_widen"]
         if self.p["aa_ramp"] == "expect":
             return ramp_expectation(T, T1, D,
@@ -390,7 +404,8 @@ def ramp_expectation(T, thr, D, s2):
     erfc = np.frompyfunc(math.erfc, 1, 1)
 
     def G(z):
-        Phi = 0.5 * erfc(-z / math.sqrt(2.0)).astype(np.float64)
+        # asarray: frompyfunc gives a Python float for a scalar z.
+        Phi = 0.5 * np.asarray(erfc(-z / math.sqrt(2.0)), dtype=np.float64)
         return z * Phi + np.exp(-0.5 * z * z) / math.sqrt(2.0 * math.pi)
     z = (np.asarray(T, dtype=np.float64) - thr) / s
     return np.clip(1.0 - (s / D) * (G(z) - G(z - D / s)), 0.0, 1.0)
@@ -453,7 +468,7 @@ def plane_image(width, height, params=None, window=None, T1=None):
     T = m.T(X, Y, dx, dy)
     if T1 is None:
         T1 = m.p["t1"]
-    # aa_widen: eq. 9 widened about its midpoint (T1 + D/2).
+    # eq. 9 of the filtered T, as aa_ramp says (model.md §5.5).
     return T, m.TR(T, T1, dx, dy)
 
 
