@@ -119,7 +119,7 @@ unusual_params()
     t.evolve                = 0.3;
     t.aa                    = AAMode::Truncate;  // not the default box
     t.aa_cutoff             = 0.8;
-    t.aa_phase              = AAPhase::Carson;  // not the default filter
+    t.aa_phase              = AAPhase::Carson;  // not the default sidebands
     p.shading.ambient       = 0.125;
     p.shading.texmix        = 1;
     p.shading.specmix       = 0;
@@ -130,7 +130,7 @@ unusual_params()
     p.translucency.d        = 0.05;
     p.translucency.coverage = 0.6;
     p.translucency.aa_widen = 12.5;
-    p.translucency.aa_ramp  = AARamp::Expect;  // not the default widen
+    p.translucency.aa_ramp  = AARamp::Widen;  // not the default expect
     return p;
 }
 
@@ -204,9 +204,9 @@ TEST_CASE("Params: param_strings of the defaults lists the model defaults",
     CHECK(value_of(p, "terms") == "6");
     CHECK(value_of(p, "t0") == "auto");
     CHECK(value_of(p, "seed") == "0");
-    CHECK(value_of(p, "aa") == "box");  // model.md §5.6, revision 2
-    CHECK(value_of(p, "aa_phase") == "filter");
-    CHECK(value_of(p, "aa_ramp") == "widen");  // model.md §5.6: revision 2's
+    CHECK(value_of(p, "aa") == "box");              // model.md §5.6
+    CHECK(value_of(p, "aa_phase") == "sidebands");  // SPEC 5.7: revision 3
+    CHECK(value_of(p, "aa_ramp") == "expect");
     CHECK(numbers(value_of(p, "offset")) == std::vector<double> { 0, 0, 0 });
     CHECK(numbers(value_of(p, "wind")) == std::vector<double> { 0, 0, 0 });
     CHECK(numbers(value_of(p, "color")) == std::vector<double> { 1, 1, 1 });
@@ -234,7 +234,7 @@ TEST_CASE("Params: every model name accepts its default", "[params]")
             { "evolve", "0" },
             { "aa", "box" },
             { "aa_cutoff", "1" },
-            { "aa_phase", "filter" },
+            { "aa_phase", "sidebands" },
             { "ambient", "0.5" },
             { "texmix", "0.4" },
             { "specmix", "0.25" },
@@ -244,7 +244,7 @@ TEST_CASE("Params: every model name accepts its default", "[params]")
             { "t2", "0.45" },
             { "d", "0.25" },
             { "aa_widen", "12" },
-            { "aa_ramp", "widen" } };
+            { "aa_ramp", "expect" } };
     ModelParams p = unusual_params();
     for (auto& kv : defaults) {
         CAPTURE(kv.first, kv.second);
@@ -466,16 +466,17 @@ TEST_CASE("Params: aa_phase accepts carson, filter and sidebands", "[params]")
 TEST_CASE("Params: aa_ramp accepts expect, widen and none", "[params]")
 {
     ModelParams p;
-    CHECK(p.translucency.aa_ramp == AARamp::Widen);  // the default, for now
-    CHECK(set_param(p, "aa_ramp", "expect").message() == "");
-    CHECK(p.translucency.aa_ramp == AARamp::Expect);
-    CHECK(set_param(p, "aa_ramp", " none").message() == "");
-    CHECK(p.translucency.aa_ramp == AARamp::None);
+    CHECK(p.translucency.aa_ramp == AARamp::Expect);  // SPEC 5.7: revision 3
     CHECK(set_param(p, "aa_ramp", "widen").message() == "");
     CHECK(p.translucency.aa_ramp == AARamp::Widen);
+    CHECK(set_param(p, "aa_ramp", " none").message() == "");
+    CHECK(p.translucency.aa_ramp == AARamp::None);
+    CHECK(set_param(p, "aa_ramp", "expect").message() == "");
+    CHECK(p.translucency.aa_ramp == AARamp::Expect);
+    CHECK(set_param(p, "aa_ramp", "widen").message() == "");
     CHECK(set_param(p, "aa_ramp", "erf").message()
           == "key 'aa_ramp': 'erf' is not a mode; expected expect, widen or "
-             "none (model.md §5.5)");
+             "none (model.md §5.6)");
     CHECK(p.translucency.aa_ramp == AARamp::Widen);
 }
 
