@@ -12,6 +12,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -349,39 +350,78 @@ TEST_CASE("AA: the 3-D rate adds the zphase term, 2-D ignores dz", "[aa]")
 
 
 
+namespace {
+
+/// Revision 3 in 3-D at Footprint{10, 10, 10}, a = (10, 0, 10) and
+/// b = (0, 10, 0): sideband (n, m) = (0, -2) of every x-series term has
+/// k·a = 10·FX - 2·(FX/2)·10 = 0 and k·b = 0, so it keeps the weight 1
+/// (model.md §5.2, 5.3) while every other sideband is past the cutoff:
+/// T = K·(Sx + T0)·T0 with Sx = Σ C_i·J_0(phase)·J_2(zphase)·sin(FX_i·(x -
+/// z) + ψx_i) (J_-2 = J_2).  Truncate's carriers stop both series.
+double
+sidebands_huge_3d(const GardnerTexture& tex, const glm::dvec3& p)
+{
+    const TextureParams& prm = tex.params();
+    if (prm.aa == AAMode::Truncate)
+        return tex.K() * tex.T0() * tex.T0();
+    const double J = std::cyl_bessel_j(0.0, prm.phase)
+                     * std::cyl_bessel_j(2.0, prm.zphase);
+    double Sx = 0;
+    for (const GardnerTexture::Term& t : tex.terms())
+        Sx += t.C * J * std::sin(2 * kTestPi * (t.fx * (p.x - p.z) + t.psix));
+    return std::clamp(tex.K() * (Sx + tex.T0()) * tex.T0(), 0.0, 1.0);
+}
+
+}  // namespace
+
+
+
 TEST_CASE("AA: removing every term leaves T = K*T0^2, K unchanged", "[aa]")
 {
-    for (AAMode mode : { AAMode::Truncate, AAMode::Fade, AAMode::Box }) {
-        for (int terms : { 1, 6, 16 }) {
-            for (double t0 : { -1.0, 0.5, 3.0 }) {  // -1: auto
-                TextureParams p;
-                p.aa    = mode;
-                p.terms = terms;
-                p.gain  = 0.6;
-                p.c1    = 1.5;
-                p.seed  = 4;
-                if (t0 >= 0)
-                    p.t0 = t0;
-                GardnerTexture tex = make(p);
-                double sumC        = 0;
-                for (int i = 0; i < terms; ++i)
-                    sumC += 1.5 * std::pow(0.6, i);
-                double T0   = t0 >= 0 ? t0 : sumC;
-                double want = T0 * T0 / ((sumC + T0) * (sumC + T0));
-                Footprint huge { 10.0, 10.0, 10.0 };
-                double wx[24], wy[24];
-                int nx, ny;
-                tex.weights(huge, false, wx, &nx, wy, &ny);
-                REQUIRE(nx == 0);
-                REQUIRE(ny == 0);
-                CAPTURE(aa_mode_name(mode), terms, t0);
-                CHECK(tex.eval2d(0.3, 0.7, huge)
-                      == Approx(want).epsilon(1e-12));
-                CHECK(tex.eval3d({ 0.3, 0.7, 0.2 }, huge)
-                      == Approx(want).epsilon(1e-12));
-                if (t0 < 0) {
-                    CHECK(tex.eval2d(-1.1, 2.9, huge)
-                          == Approx(0.25).epsilon(1e-12));
+    for (AAPhase phase :
+         { AAPhase::Carson, AAPhase::Filter, AAPhase::Sidebands }) {
+        for (AAMode mode : { AAMode::Truncate, AAMode::Fade, AAMode::Box }) {
+            for (int terms : { 1, 6, 16 }) {
+                for (double t0 : { -1.0, 0.5, 3.0 }) {  // -1: auto
+                    TextureParams p;
+                    p.aa_phase = phase;
+                    p.aa       = mode;
+                    p.terms    = terms;
+                    p.gain     = 0.6;
+                    p.c1       = 1.5;
+                    p.seed     = 4;
+                    if (t0 >= 0)
+                        p.t0 = t0;
+                    GardnerTexture tex = make(p);
+                    double sumC        = 0;
+                    for (int i = 0; i < terms; ++i)
+                        sumC += 1.5 * std::pow(0.6, i);
+                    double T0   = t0 >= 0 ? t0 : sumC;
+                    double want = T0 * T0 / ((sumC + T0) * (sumC + T0));
+                    Footprint huge { 10.0, 10.0, 10.0 };
+                    double wx[24], wy[24];
+                    int nx, ny;
+                    tex.weights(huge, false, wx, &nx, wy, &ny);
+                    REQUIRE(nx == 0);
+                    REQUIRE(ny == 0);
+                    CAPTURE(aa_phase_name(phase), aa_mode_name(mode), terms,
+                            t0);
+                    CHECK(tex.eval2d(0.3, 0.7, huge)
+                          == Approx(want).epsilon(1e-12));
+                    const glm::dvec3 p3 { 0.3, 0.7, 0.2 };
+                    if (phase != AAPhase::Sidebands) {
+                        CHECK(tex.eval3d(p3, huge)
+                              == Approx(want).epsilon(1e-12));
+                    } else {
+                        // Within model.md §5.2's tolerance of the sum.
+                        CHECK(
+                            tex.eval3d(p3, huge)
+                            == Approx(sidebands_huge_3d(tex, p3)).margin(2e-4));
+                    }
+                    if (t0 < 0) {
+                        CHECK(tex.eval2d(-1.1, 2.9, huge)
+                              == Approx(0.25).epsilon(1e-12));
+                    }
                 }
             }
         }
