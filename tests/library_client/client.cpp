@@ -111,7 +111,8 @@ print_plane(const gardner::GardnerTexture& tex,
     gardner::Window window { 0, 0, double(W) / H, 1 };
     double T1 = gardner::resolve_t1(params.texture, params.translucency);
     gardner::PlaneView view(tex, T1, params.translucency.d, W, H, window,
-                            params.translucency.aa_widen);
+                            params.translucency.aa_widen,
+                            params.translucency.aa_ramp);
     std::vector<float> T(size_t(W) * H), TR(size_t(W) * H);
     view.render(0, W, 0, H, T.data(), TR.data(), 1, W);
     // [api.md end]
