@@ -40,8 +40,9 @@ def scene(camera):
         "layers": [{
             "name": "cloud", "type": "ellipsoids",
             "terms": 1, "fx": 1e6, "fy": 1e6,
-            # eq. 11 itself: D not widened by the removed term (model.md §5.5)
-            "aa_widen": 0,
+            # eq. 11 itself on the filtered T, not widened or spread by the
+            # removed term's variance (model.md §5.5)
+            "aa_ramp": "none",
             "t1": T1, "t2": T2, "d": D, "ambient": 1, "color": list(COLOR),
             "ellipsoids": [{"center": list(CENTER), "radii": list(RADII)}],
         }],

@@ -52,7 +52,7 @@ SIGMA, AMB = 0.01, 0.2
 def scene(density, texmix=0.0, terms=None, sampling="surface"):
     layer = {
         "name": "cloud", "type": "ellipsoids",
-        "terms": 1, "fx": 1e6, "fy": 1e6, "aa_widen": 0,
+        "terms": 1, "fx": 1e6, "fy": 1e6, "aa_ramp": "none",
         "t1": -2, "t2": -2, "d": 1, "ambient": AMB, "texmix": texmix,
         "specmix": 0,
         "ellipsoids": [{"center": [0, 0, 0], "radii": [R, R, R]},
