@@ -4,7 +4,8 @@
 """End-to-end: a sky-plane layer rendered by gardner-composite equals the
 model (docs/model.md), computed independently in numpy: the texture of eq. 3-6 with the
 footprint of model.md §5 (gardner_spec.py), eq. 8 shading with Lambert and Phong
-from the sun, eq. 9 translucency, premultiplied.
+from the sun, eq. 9 translucency of the filtered T (model.md §5.5),
+premultiplied.
 
 An orthographic camera looking straight at the plane samples it on a
 regular grid whose pixel footprint is exactly the plane view's (model.md §8):
@@ -105,11 +106,13 @@ for label, z, look, up, N, flip in (
                                                abs(ALT - z)), 1e-3)
 
 # aa_widen (model.md §5.5): eq. 9 widened by the variance the weights
-# removed, as gardner_spec computes it; the default 12 against 0.
+# removed, as gardner_spec computes it; the default 12 against 0.  It acts
+# under aa_ramp=widen only: revision 2's keys, and revision 1's phase.
 cam = {"position": [CX, CY, 0.0], "look_at": [CX, CY, 1.0], "up": [0, -1, 0],
        "orthographic": True, "view_height": 1.0, "resolution": [W, H]}
-for extra in ({"aa_widen": 12.0},
-              {"aa_widen": 3.0, "aa": "box", "aa_phase": "carson"}):
+for extra in ({"aa_widen": 12.0, "aa_phase": "filter", "aa_ramp": "widen"},
+              {"aa_widen": 3.0, "aa": "box", "aa_phase": "carson",
+               "aa_ramp": "widen"}):
     tag = ", ".join("%s=%s" % kv for kv in extra.items())
     r, img = ce.render(t, scene(cam, 40, extra), "widen.exr", "--type",
                        "float")

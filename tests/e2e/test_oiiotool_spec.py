@@ -175,21 +175,28 @@ more = [
     "gardner:res=256x128:aa=truncate:aa_cutoff=2",
     "gardner:res=256x128:t1=0.4:d=0.1",
     "gardner:res=256x128:t1=-0.2:d=2.5:seed=9",
-    # aa_widen (model.md §5.5): eq. 9 widened by the removed variance.
-    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=12:seed=3",
-    "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_widen=4:t1=0.3",
-    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=0:seed=3",
-    # aa_phase (model.md §5.2): the modulation's sidebands filtered apart
-    # from the carrier (the default), and revision 1's Carson rate.
-    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=filter:seed=3",
+    # aa_widen (model.md §5.5): eq. 9 widened by the removed variance,
+    # under aa_ramp=widen: revision 2's keys, and the sidebands' variance.
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=12:seed=3"
+    ":aa_phase=filter:aa_ramp=widen",
+    "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_widen=4:t1=0.3"
+    ":aa_ramp=widen",
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_widen=0:seed=3"
+    ":aa_phase=filter:aa_ramp=widen",
+    # aa_phase (model.md §5.2): revision 2's modulation filtered apart from
+    # the carrier, and revision 1's Carson rate, under their keys.
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=filter:seed=3"
+    ":aa_ramp=widen",
     "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=filter:phase=2.5"
-    ":terms=auto",
-    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=carson:aa_widen=0",
-    "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=carson:aa_widen=12",
+    ":terms=auto:aa_ramp=widen",
+    "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=carson:aa_widen=0"
+    ":aa_ramp=widen",
+    "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=carson:aa_widen=12"
+    ":aa_ramp=widen",
     "gardner:res=128x64:window=0,0,24,12:aa=truncate:aa_phase=carson"
-    ":aa_widen=0:seed=3",
-    # Revision 3 (opt-in): every sideband filtered by its own wave vector,
-    # and TR as the ramp's expectation (model.md §5.2, 5.5).
+    ":aa_widen=0:seed=3:aa_ramp=widen",
+    # Revision 3 (the defaults) spelled out: every sideband filtered by its
+    # own wave vector, and TR as the ramp's expectation (model.md §5.2, 5.5).
     "gardner:res=128x64:window=0,0,24,12:aa=box:aa_phase=sidebands:seed=3"
     ":aa_ramp=expect",
     "gardner:res=128x64:window=0,0,12,6:aa=fade:aa_phase=sidebands"
@@ -228,12 +235,16 @@ ev0 = spec.image_for_name("gardner:res=256x128:seed=7")[0]
 t.check("control: evolve changes the model model",
         e2e.max_abs(ev, ev0) > 10 * TOL)
 r3 = "gardner:res=128x64:window=0,0,24,12:aa=box:seed=3"
-sb = spec.image_for_name(r3 + ":aa_phase=sidebands:aa_ramp=expect")
-fl = spec.image_for_name(r3 + ":aa_phase=sidebands")
+sb = spec.image_for_name(r3)  # the defaults: sidebands, expect
+wd = spec.image_for_name(r3 + ":aa_ramp=widen")
+t.check("control: the model's defaults are aa_phase=sidebands and "
+        "aa_ramp=expect", e2e.max_abs(sb[1], spec.image_for_name(
+            r3 + ":aa_phase=sidebands:aa_ramp=expect")[1]) == 0)
 t.check("control: aa_phase=sidebands's T is not aa_phase=filter's",
-        e2e.max_abs(sb[0], spec.image_for_name(r3)[0]) > 10 * TOL)
+        e2e.max_abs(sb[0], spec.image_for_name(r3 + ":aa_phase=filter")[0])
+        > 10 * TOL)
 t.check("control: aa_ramp=expect's TR is not aa_ramp=widen's",
-        e2e.max_abs(sb[1], fl[1]) > 10 * TOL)
+        e2e.max_abs(sb[1], wd[1]) > 10 * TOL)
 t.check("control: time alone changes nothing in the model model",
         e2e.max_abs(spec.image_for_name("gardner:res=256x128:time=4")[0],
                     ref0) == 0)
