@@ -16,13 +16,14 @@ documentation:
   P(u, v) = O + s(u, v) d(u, v), s = (A - h)/d_z,
   dP/du = s (dd/du - (dd/du)_z / d_z * d), likewise for v, where
   dd/du = right * 2 tan(fov/2) aspect / W, dd/dv = -up * 2 tan(fov/2) / H;
-  a = dP/du, b = dP/dv span the footprint's parallelogram (the box weight
-  and aa_phase=filter), Dx = max(|dPx/du|, |dPx/dv|), Dy likewise
-  (aa_phase=carson).  (Checked here against tiny central differences of
-  the exact intersection.)
+  a = dP/du, b = dP/dv span the footprint's parallelogram (the box weight,
+  aa_phase=sidebands and filter), Dx = max(|dPx/du|, |dPx/dv|), Dy
+  likewise (aa_phase=carson).  (Checked here against tiny central
+  differences of the exact intersection.)
 
 then gardner_spec's texture with each pixel's own antialiasing weights, and
-eq. 9 with D widened by aa_widen (model.md §5.5).  The plug-in's T and TR must match to 2e-4 for two cameras and every
+eq. 9 of the filtered T (the defaults: aa_phase=sidebands, aa_ramp=expect,
+model.md §5.2, 5.5).  The plug-in's T and TR must match to 2e-4 for two cameras and every
 `aa` mode; pixels whose ray misses the plane are T = 0, TR = 1 exactly; near
 the horizon `aa=fade` truncates the series, so those rows vary less than
 with `aa=none`.
@@ -109,7 +110,7 @@ def footprints(cam, W, H):
 
 def reference(cam, W, H, params):
     """(T, TR, hit mask): gardner_spec's texture at each hit point with that
-    pixel's footprint (model.md §5.1), eq. 9 widened by aa_widen (§5.5);
+    pixel's footprint (model.md §5.1), eq. 9 as aa_ramp says (§5.5);
     T = 0, TR = 1 off the plane."""
     model = spec.Model(params)
     P, _, mask = hits(cam, W, H)

@@ -100,12 +100,14 @@ t.check("control: a plain name differs from preset=cirrus",
         px.get("plain") is not None and px.get("plane_preset") is not None
         and ph.bits_detail(px["plain"], px["plane_preset"]) != "")
 for tag in ("plane_preset", "sky_preset"):
-    # (At 64x32 the series is short and cirrus faint, but not absent.)
-    t.check("control: %s is not empty sky (some A > 0.02, some A = 0)"
-            % tag,
+    # (At 64x32 the series is short and cirrus faint, but not absent.  Its
+    # clear sky is A < 0.01, not 0: under aa_ramp=expect, model.md §5.5, a
+    # pixel whose texture the filter smoothed keeps the ramp's tail.)
+    t.check("control: %s is not empty sky nor an even veil (some A > 0.02, "
+            "some A < 0.01)" % tag,
             px.get(tag) is not None
             and float(px[tag][:, :, 2].max()) > 0.02
-            and float(px[tag][:, :, 2].min()) == 0,
+            and float(px[tag][:, :, 2].min()) < 0.01,
             px.get(tag) is not None and (float(px[tag][:, :, 2].min()),
                                          float(px[tag][:, :, 2].max())))
 
