@@ -184,9 +184,15 @@ t.check("... a live process's and another output's are kept",
         os.path.exists(alive) and os.path.exists(other))
 for p_ in (alive, other, target):
     os.remove(p_)
-# And a real one: SIGKILL while the EXR is written.
-args = [ce.COMPOSITE, "--default-scene", "-q", "--res", "640x360",
-        "--samples", "4", "-o", target]
+# And a real one: SIGKILL while the EXR is written.  The default scene
+# under revision 2's antialiasing keys (model.md §5.6): revision 3's
+# sidebands on its ellipsoids took some 15 times as long, past the
+# deadline below, and this is about the temporary, not the texture.
+default = json.loads(e2e.run([ce.COMPOSITE, "--print-default-scene"]).out)
+for layer in default["layers"]:
+    layer.update({"aa_phase": "filter", "aa_ramp": "widen"})
+args = [ce.COMPOSITE, ce.write_scene(t, "default_r2.json", default), "-q",
+        "--res", "640x360", "--samples", "4", "-o", target]
 proc = subprocess.Popen(args, stdout=subprocess.DEVNULL,
                         stderr=subprocess.DEVNULL)
 left = []
