@@ -60,7 +60,8 @@ TEST_CASE("Widen: removed_variance is the spread of T inside the footprint",
         // The midpoint rule's error is about (FΔ)²/(24 M²) of a term.
         CHECK(tex.removed_variance(fp, false) == Approx(direct).epsilon(2e-3));
     }
-    for (AAPhase ph : { AAPhase::Filter, AAPhase::Carson }) {
+    for (AAPhase ph :
+         { AAPhase::Sidebands, AAPhase::Filter, AAPhase::Carson }) {
         CAPTURE(aa_phase_name(ph));
         TextureParams p;  // box: a tiny footprint removes a tiny variance
         p.aa_phase         = ph;
