@@ -272,6 +272,9 @@ double
 max_error(const TextureParams& p, bool three_d, const Footprint& fp,
           double extent, int count, uint64_t rng_seed = 1)
 {
+    // aa_phase=sidebands (the default) has its reference in
+    // test_sidebands.cpp; with aa=none every aa_phase is the closed form.
+    REQUIRE((p.aa_phase != AAPhase::Sidebands || p.aa == AAMode::None));
     GardnerTexture tex = make(p);
     TestRng rng(rng_seed);
     double worst = 0;
@@ -281,7 +284,7 @@ max_error(const TextureParams& p, bool three_d, const Footprint& fp,
         double Z   = rng.uniform(-extent, extent);
         double got = three_d ? tex.eval3d({ X, Y, Z }, fp)
                              : tex.eval2d(X, Y, fp);
-        // model.md §5.2: the filtered series (the default) or Carson's.
+        // model.md §5.2: revision 2's filtered series or Carson's.
         double want = p.aa_phase == AAPhase::Filter
                           ? double(ref_eval_filtered(p, X, Y, Z, three_d, fp))
                           : double(ref_eval(p, X, Y, Z, three_d, fp).T);
