@@ -265,6 +265,48 @@ TEST_CASE("Sidebands: a filtered footprint changes T (the test can fail)",
 
 
 
+TEST_CASE("Sidebands: axis-aligned footprints, rates exactly at the cutoff",
+          "[sidebands]")
+{
+    // The plane view's footprint a = (Δx, 0, 0), b = (0, Δy, 0) (model.md
+    // §8), and Footprint(Δx, Δy, Δz)'s a = (Δx, 0, Δz): the x series'
+    // sidebands all share one ω_u (and in 2-D the y series' one ω_v).  In
+    // 2-D at Δ = 2^-k, lacunarity 2 (the plug-in's default window at a
+    // power-of-two height), a carrier's ρ is q·π or 2q·π exactly, where
+    // truncate's weight is still 1 (ρ <= q·π, §5.3).  In 3-D a sideband's
+    // ρ there is a sum that rounds either way (in the reference too), so
+    // truncate's 3-D footprints stay off the cutoff (0.9·2^-k).
+    TestRng rng(2025);
+    for (AAMode mode : { AAMode::Truncate, AAMode::Fade, AAMode::Box })
+        for (bool three_d : { false, true })
+            for (int k = 3; k <= 7; ++k)
+                for (int terms : { 6, 0 }) {
+                    TextureParams p;
+                    p.aa               = mode;
+                    p.aa_phase         = AAPhase::Sidebands;
+                    p.terms            = terms;
+                    p.seed             = 3;
+                    GardnerTexture tex = make(p);
+                    const double d     = std::ldexp(
+                            three_d && mode == AAMode::Truncate ? 0.9 : 1.0, -k);
+                    const Footprint fp(d, d, three_d ? d : 0.0);
+                    for (int j = 0; j < 4; ++j) {
+                        glm::dvec3 P(rng.uniform(-5, 5), rng.uniform(-5, 5),
+                                     three_d ? rng.uniform(-5, 5) : 0.0);
+                        double s2   = -1;
+                        double T    = three_d ? tex.eval3d(P, fp, &s2)
+                                              : tex.eval2d(P.x, P.y, fp, &s2);
+                        Reference r = reference(tex, P, fp, three_d);
+                        CAPTURE(aa_mode_name(mode), three_d, k, terms, j, T,
+                                double(r.T), s2, double(r.sigma2));
+                        CHECK(std::fabs(T - double(r.T)) <= 2e-4);
+                        CHECK(std::fabs(s2 - double(r.sigma2)) <= 2e-4);
+                    }
+                }
+}
+
+
+
 TEST_CASE("Sidebands: aa=none is the closed form of eq. 6/7", "[sidebands]")
 {
     TestRng rng(11);
