@@ -200,6 +200,10 @@ def edge_step(sampling):
     for layer in sc["layers"]:
         if layer["type"] == "ellipsoids":
             layer["shadow_sampling"] = sampling
+            # look.md's measurement, under revision 2's antialiasing keys
+            # (model.md §5.6): the step is the shadow's, and revision 3's
+            # sidebands cost this 640x360 cumulus several times as much.
+            layer.update({"aa_phase": "filter", "aa_ramp": "widen"})
     sc["camera"]["resolution"] = [640, 360]
     sc["layers"] = [l for l in sc["layers"] if l["type"] == "ellipsoids"]
     sc["background"] = {"color": [0, 0, 0, 0]}
