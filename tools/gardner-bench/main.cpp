@@ -27,7 +27,8 @@
 ///            camera (the `view` keys' defaults, keys.h), T and TR, each row's
 ///            hits in packets (GardnerTexture::eval2d_packet) ...
 ///   skyplain ... and SkyView::render_plain, eval2d per pixel; both with
-///            the model's aa_widen, so with the removed variance
+///            the model's aa_ramp (and aa_widen), so with the removed
+///            variance
 ///   composite1 gardner-composite's render of `--scene` (default
 ///            tools/scenes/bench500.json, 500 ellipsoids over sky planes) at
 ///            --res, packets, on 1 thread (no file written) ...
