@@ -10,6 +10,11 @@ under test: with one term of frequency 1e6 cycles per unit every footprint
 truncates the series (model.md §5.3, weight 0), so Sx = Sy = 0 and
 T = K·T0² = (T0/(C1 + T0))² = 1/4 exactly (t0 = auto = C1).  With
 ambient = 1, eq. 8 gives I = 1 and the premultiplied colour is color·α.
+
+Under aa_ramp=none that is eq. 11 itself; under the default aa_ramp=expect
+(model.md §5.5) the opacity is the ramp's expectation with s² = σ² +
+(T2 - T1)²·(g_u² + g_v²)/12, σ² the removed term's variance and g_u, g_v
+central differences of g over one pixel step, also computed here.
 """
 
 import math
@@ -22,6 +27,7 @@ import numpy as np  # noqa: E402
 
 import gardner_e2e as e2e  # noqa: E402
 import composite_e2e as ce  # noqa: E402
+import gardner_spec as spec  # noqa: E402
 
 t = e2e.Test("composite_ellipsoid")
 
@@ -32,7 +38,7 @@ COLOR = (1.0, 0.5, 0.25)
 T_CONST = 0.25
 
 
-def scene(camera):
+def scene(camera, ramp="none"):
     return {
         "camera": camera,
         "sun": {"azimuth": 30, "elevation": 40},
@@ -40,9 +46,9 @@ def scene(camera):
         "layers": [{
             "name": "cloud", "type": "ellipsoids",
             "terms": 1, "fx": 1e6, "fy": 1e6,
-            # eq. 11 itself on the filtered T, not widened or spread by the
-            # removed term's variance (model.md §5.5)
-            "aa_ramp": "none",
+            # "none": eq. 11 itself on the filtered T, not widened or
+            # spread by the removed term's variance (model.md §5.5)
+            "aa_ramp": ramp,
             "t1": T1, "t2": T2, "d": D, "ambient": 1, "color": list(COLOR),
             "ellipsoids": [{"center": list(CENTER), "radii": list(RADII)}],
         }],
@@ -53,6 +59,42 @@ def eq11_alpha(g, hit):
     """alpha = 1 - TR, TR = clamp(1 - (It - T1 - (T2 - T1)(1 - g))/D)."""
     TR = np.clip(1 - (T_CONST - T1 - (T2 - T1) * (1 - g)) / D, 0, 1)
     return np.where(hit, 1 - TR, 0.0)
+
+
+# model.md §5.5: the one term (C1 = 1, T0 = 1, K = 1/4) removed from both
+# series, Rx = Ry = C1²/2, Vx = Vy = 0.
+K, T0, R_ = 0.25, 1.0, 0.5
+SIGMA2 = K * K * (T0 * T0 * R_ + T0 * T0 * R_ + R_ * R_)
+
+
+def expect_alpha(g, g_u, g_v, hit):
+    """alpha = 1 - TR, TR the ramp's expectation about eq. 11's threshold
+    with s² = σ² + (T2 - T1)²(g_u² + g_v²)/12 (aa_ramp=expect)."""
+    s2 = SIGMA2 + (T2 - T1) ** 2 * (g_u * g_u + g_v * g_v) / 12
+    TR = np.array([float(spec.ramp_expectation(T_CONST, T1 + (T2 - T1)
+                                               * (1 - gk), D, sk))
+                   for gk, sk in zip(g.ravel(), s2.ravel())]).reshape(g.shape)
+    return np.where(hit, 1 - TR, 0.0)
+
+
+def check_expect(label, camera, g, g_u, g_v, hit):
+    """The same ellipsoid under aa_ramp=expect."""
+    r, img = ce.render(t, scene(camera, "expect"), label + "_expect.exr",
+                       "--type", "float")
+    if not t.check("%s, aa_ramp=expect: render exits 0" % label, r.rc == 0, r):
+        return
+    A, plain = img.channel("A"), eq11_alpha(g, hit)
+    expected = expect_alpha(g, g_u, g_v, hit)
+    t.check("%s, aa_ramp=expect: not eq. 11 itself (the test can fail: "
+            "max %.3f)" % (label, float(np.max(np.abs(expected - plain)))),
+            float(np.max(np.abs(expected - plain))) > 0.01)
+    t.check_close("%s, aa_ramp=expect: opacity everywhere is the ramp's "
+                  "expectation (σ² = %.6f, g's change per pixel)"
+                  % (label, SIGMA2), A, expected, 1e-5)
+    flat = expect_alpha(g, 0 * g, 0 * g, hit)
+    t.check("%s, aa_ramp=expect: g's change counts (without it max %.2g)"
+            % (label, float(np.max(np.abs(flat - expected)))),
+            float(np.max(np.abs(flat - expected))) > 1e-4)  # 10 x tol
 
 
 def check_render(label, img, g, hit, dist):
@@ -112,6 +154,14 @@ if img is not None:
     s = (-beta - np.sqrt(np.maximum(f, 0))) / alpha
     dist = s * np.linalg.norm(d, axis=-1)
     check_render("pinhole", img, g, hit, dist)
+    # g's change per pixel step: d moves by R·2·tan(vfov/2)·(W/H)/W along
+    # a row and by -U·2·tan(vfov/2)/H down a column.
+    th = math.tan(math.radians(40) / 2)
+    du, dv = R * (2 * th * W / H / W), -U * (2 * th / H)
+    gat = lambda dd: ce.limb_g(A_, b_, c_, EYE, F, R, U, d + dd)  # noqa: E731
+    check_expect("pinhole", {"position": list(EYE), "look_at": list(CENTER),
+                             "vfov": 40, "resolution": [W, H]},
+                 g, (gat(du) - gat(-du)) / 2, (gat(dv) - gat(-dv)) / 2, hit)
 
 # --------------------------------------------------------------------------
 # Orthographic, head-on: the ray origin moves over the image plane, d fixed.
@@ -147,5 +197,18 @@ if img is not None:
     hit = f > 0
     s = (-beta - np.sqrt(np.maximum(f, 0))) / alpha
     check_render("orthographic", img, g, hit, s)
+
+    def gat(do):
+        """g for the ray origins moved by `do`."""
+        oo = o + do
+        be = np.einsum("i,ij,...j->...", F, A_, oo) + 0.5 * F @ b_
+        ga = np.einsum("...i,ij,...j->...", oo, A_, oo) + oo @ b_ + c_
+        return (be * be - alpha * ga) / fmax
+    du, dv = R * (2 * half_w / W), -U * (2 * half_h / H)
+    check_expect("orthographic", {"position": list(EYE),
+                                  "look_at": list(CENTER),
+                                  "orthographic": True, "view_height": VIEW_H,
+                                  "resolution": [W, H]},
+                 g, (gat(du) - gat(-du)) / 2, (gat(dv) - gat(-dv)) / 2, hit)
 
 t.finish()
