@@ -267,13 +267,13 @@ namespace {
         s = a * e.imag() + b * e.real();
     }
 
-    /// The n with |a + n·d| < L (d may be 0), widened by one each side and
+    /// The n with |a + n·d| <= L (d may be 0), widened by one each side and
     /// clipped to [-N, N]; the caller checks each n exactly.
     bool band(double a, double d, double L, int N, int& lo, int& hi)
     {
         if (d == 0) {
             lo = -N, hi = N;
-            return std::fabs(a) < L;
+            return std::fabs(a) <= L;  // truncate keeps ρ = qπ (§5.3)
         }
         double x0 = (-L - a) / d, x1 = (L - a) / d;
         if (x0 > x1)
