@@ -61,14 +61,14 @@ public:
     /// A `width` × `height` image of `window`.  `T1` is the resolved
     /// threshold (resolve_t1()) and `D` the range of eq. 9, widened by
     /// `aa_widen` (shading.h, widen_ramp(); 0: eq. 9 as the model has it)
-    /// under `aa_ramp=widen`; `aa_ramp=expect` is the ramp's expectation
+    /// under `aa_ramp=widen`; `aa_ramp=expect` (the default) is the ramp's expectation
     /// (ramp_expectation(), model.md §5.5) and ignores `aa_widen`.
     /// Under `aa_phase=sidebands` the sideband sums are separable: per row
     /// and per column, Σ_n J_n·w_n·(cos nθ, sin nθ) stand where eq. 6's
     /// cos PX, sin PX (and PY's) were.
     PlaneView(const GardnerTexture& texture, double T1, double D, int width,
               int height, const Window& window, double aa_widen = 0,
-              AARamp aa_ramp = AARamp::Widen);
+              AARamp aa_ramp = AARamp::Expect);
 
     /// model.md §8: x = x0 + (i + 0.5)·(x1 - x0)/W, y = y0 + (j + 0.5)·(y1 - y0)/H.
     double x_center(int i) const;

@@ -84,7 +84,7 @@ public:
             const Camera& camera, double altitude,
             const ShadingParams& shading = ShadingParams(),
             const glm::dvec3& sun        = glm::dvec3(0.0, 0.0, 1.0),
-            double aa_widen = 0, AARamp aa_ramp = AARamp::Widen);
+            double aa_widen = 0, AARamp aa_ramp = AARamp::Expect);
 
     /// T, TR and I (eq. 3, 9, 8) for pixels [xbegin, xend) × [ybegin,
     /// yend), strided as PlaneView::render(); any output may be null.

@@ -63,7 +63,7 @@ double
 aa_weight(AAMode mode, double aa_cutoff, const glm::dvec3& k,
           const Footprint& fp);
 
-/// `aa_phase=filter` (model.md §5.2, the default): the weights of a term's
+/// `aa_phase=filter` (model.md §5.2, revision 2): the weights of a term's
 /// carrier and of its phase modulations, per series.  A phase-modulated sinusoid
 /// is a carrier plus sidebands (Jacobi-Anger,
 /// sin(a + β sin θ) = Σ_n J_n(β) sin(a + nθ)), and a filter longer than

@@ -105,7 +105,8 @@ non_finite_names(bool bulk, int& accepted, int& tried)
         ++accepted;
         const double T1 = resolve_t1(r.model.texture, r.model.translucency);
         PlaneView view(*tex, T1, r.model.translucency.d, r.width, r.height,
-                       r.resolved_window(), r.model.translucency.aa_widen);
+                       r.resolved_window(), r.model.translucency.aa_widen,
+                       r.model.translucency.aa_ramp);
         std::vector<float> T(size_t(r.width) * r.height),
             TR(size_t(r.width) * r.height);
         if (bulk)

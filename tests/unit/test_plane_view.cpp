@@ -45,7 +45,8 @@ build(const ViewCase& c)
     Built b;
     b.texture = std::make_unique<GardnerTexture>(*tex);
     b.view    = std::make_unique<PlaneView>(*b.texture, c.T1, c.D, c.width,
-                                         c.height, c.window);
+                                         c.height, c.window, 0,
+                                         AARamp::Widen);  // eq. 9 itself
     return b;
 }
 
@@ -171,7 +172,7 @@ TEST_CASE("PlaneView: pixel centres and footprint per model.md §8",
     REQUIRE(tex);
     for (const Window& w : windows) {
         const int W = 37, H = 23;
-        PlaneView v(*tex, 0.25, 0.25, W, H, w);
+        PlaneView v(*tex, 0.25, 0.25, W, H, w, 0, AARamp::Widen);
         CAPTURE(w.x0, w.y0, w.x1, w.y1);
         for (int i = 0; i < W; ++i) {
             long double want = (long double)w.x0

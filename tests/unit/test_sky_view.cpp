@@ -124,7 +124,8 @@ TEST_CASE("Sky view: render gives eval2d at each hit, and T=0, TR=1 "
     Camera cam = ground_camera(10, 8, 0, 40, 30);
     ShadingParams sp;
     glm::dvec3 sun = glm::normalize(glm::dvec3(0.2, 0.4, -1.0));
-    SkyView view(*tex, 0.3, 0.2, cam, 6, sp, sun);
+    SkyView view(*tex, 0.3, 0.2, cam, 6, sp, sun, 0,
+                 AARamp::Widen);  // eq. 9 itself
     std::vector<float> T(40 * 30), TR(40 * 30), I(40 * 30);
     view.render(0, 40, 0, 30, T.data(), TR.data(), I.data(), 1, 40);
     int hits = 0, misses = 0;
@@ -194,7 +195,8 @@ TEST_CASE("Sky view: render's packets give render_plain's pixels, in any "
     Camera cam     = ground_camera(-20, 6, 3, 53, 37);
     glm::dvec3 sun = glm::normalize(glm::dvec3(0.3, -0.2, -1.0));
     for (double widen : { 0.0, 12.0 }) {
-        SkyView view(*tex, 0.3, 0.2, cam, 6, ShadingParams(), sun, widen);
+        SkyView view(*tex, 0.3, 0.2, cam, 6, ShadingParams(), sun, widen,
+                     AARamp::Widen);
         const size_t npx = 53 * 37;
         std::vector<float> T(npx), TR(npx), I(npx), pT(npx), pTR(npx), pI(npx);
         view.render(0, 53, 0, 37, T.data(), TR.data(), I.data(), 1, 53);
@@ -238,7 +240,8 @@ TEST_CASE("Sky view: with aa=fade render is render_plain bit for bit",
     REQUIRE(tex);
     Camera cam     = ground_camera(35, 10, -4, 41, 29);
     glm::dvec3 sun = glm::normalize(glm::dvec3(-0.4, 0.1, -1.0));
-    SkyView view(*tex, 0.3, 0.2, cam, 6, ShadingParams(), sun, 12);
+    SkyView view(*tex, 0.3, 0.2, cam, 6, ShadingParams(), sun, 12,
+                 AARamp::Widen);
     const size_t npx = 41 * 29;
     std::vector<float> T(npx), TR(npx), I(npx), pT(npx), pTR(npx), pI(npx);
     view.render(0, 41, 0, 29, T.data(), TR.data(), I.data(), 1, 41);

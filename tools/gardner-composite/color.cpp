@@ -177,7 +177,7 @@ ColorPipeline::Create(const ColorSettings& s)
     p->m_look = s.look;
 
     if (!s.display_outputs)
-        return std::move(p);  // into the Expected
+        return p;  // moved into the Expected (implicit move, C++17)
     try {
         // Look (in its process space, back to the working space), then
         // the display's view.
@@ -202,7 +202,7 @@ ColorPipeline::Create(const ColorSettings& s)
                              + ": cannot build the display transform: "
                              + e.what());
     }
-    return std::move(p);
+    return p;
 }
 
 namespace {

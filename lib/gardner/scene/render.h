@@ -201,7 +201,7 @@ private:
         ShadingParams shading;
         double T1 = 0, T2 = 0, D = 1;
         double widen = 0;  ///< aa_widen: k of widen_ramp(), 0 unless Widen
-        AARamp ramp  = AARamp::Widen;  ///< model.md §5.5
+        AARamp ramp  = AARamp::Expect;  ///< model.md §5.5
         /// Whether T's evaluation gives the removed variance σ².
         bool wants_sigma2() const
         {
