@@ -145,7 +145,7 @@ t.check("the zoom frames are stacked top to bottom (24 x 3*24)",
 # What the plug-in serves
 # --------------------------------------------------------------------------
 # The model's rows take the defaults (revision 3); the r1 rows are revision
-# 1's keys, box r2 revision 2's (model.md §5.7).  gardner-aa renders through
+# 1's keys, box r2 revision 2's (model.md §5.6).  gardner-aa renders through
 # the scene renderer's packets, the plug-in's sky view through its own
 # loop; both call the library's evaluators and filtered_translucency(), so
 # the values agree bit for bit (SPEC 5.7 would allow 1e-5).

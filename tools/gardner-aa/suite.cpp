@@ -157,7 +157,7 @@ make_setup(const Options& o, Setup& setup)
             std::make_unique<GardnerShader>(setup.textures[m], setup.tr,
                                             ramp_keys(o.model.translucency)));
     setup.none = setup.shaders[0].get();
-    // model.md §5.7: revision 1 is aa_phase=carson with aa_ramp=widen and
+    // model.md §5.6: revision 1 is aa_phase=carson with aa_ramp=widen and
     // aa_widen=0 (eq. 9/11), and its fade is today's with the cutoff
     // halved; revision 2 is aa_phase=filter with aa_ramp=widen.
     auto texture = [&](AAMode m, AAPhase phase,
