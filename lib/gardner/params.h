@@ -63,7 +63,7 @@ struct TextureParams {
     glm::dvec3 wind { 0.0 };  ///< units per second
     double evolve    = 0;     ///< radians per second
     AAMode aa        = AAMode::Box;
-    double aa_cutoff = 1;                ///< q of model.md §5.3
+    double aa_cutoff = 1;                   ///< q of model.md §5.3
     AAPhase aa_phase = AAPhase::Sidebands;  ///< model.md §5.2: see AAPhase
 };
 
