@@ -28,7 +28,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <cstring>
 
 namespace gardner {
 
@@ -244,27 +243,25 @@ namespace {
         }
     }
 
+    /// a·e, written out (std::complex's product checks for NaN).
+    inline cplx times(const cplx& a, const cplx& e)
+    {
+        return { a.real() * e.real() - a.imag() * e.imag(),
+                 a.real() * e.imag() + a.imag() * e.real() };
+    }
+
     /// sin and cos of 2π·k·step for k = -N..N, at s[k + N] and c[k + N], by
     /// rotation outward from k = 0.
     void rotations(double step, int N, double* s, double* c)
     {
         const cplx e = phasor(step);
-        double re = 1, im = 0;
+        cplx p       = 1.0;
         s[N] = 0, c[N] = 1;
         for (int k = 1; k <= N; ++k) {
-            const double r = re * e.real() - im * e.imag();
-            im             = re * e.imag() + im * e.real();
-            re             = r;
-            s[N + k] = im, c[N + k] = re;
-            s[N - k] = -im, c[N - k] = re;
+            p        = times(p, e);
+            s[N + k] = p.imag(), c[N + k] = p.real();
+            s[N - k] = -p.imag(), c[N - k] = p.real();
         }
-    }
-
-    /// (a + ib)·e, written out (std::complex's product checks for NaN).
-    inline void rotate(double a, double b, const cplx& e, double& s, double& c)
-    {
-        c = a * e.real() - b * e.imag();
-        s = a * e.imag() + b * e.real();
     }
 
     /// The n with |a + n·d| <= L (d may be 0), widened by one each side and
@@ -349,10 +346,9 @@ namespace {
         cplx pv = phasor((s.v0 + m_lo * s.m2.dv) / (2 * kTwoPi));
         for (int m = m_lo; m <= m_hi; ++m) {
             if (m > m_lo) {
-                double sn, cs;
-                rotate(pc.real(), pc.imag(), step_c, sn, cs), pc = { cs, sn };
-                rotate(pu.real(), pu.imag(), step_u, sn, cs), pu = { cs, sn };
-                rotate(pv.real(), pv.imag(), step_v, sn, cs), pv = { cs, sn };
+                pc = times(pc, step_c);
+                pu = times(pu, step_u);
+                pv = times(pv, step_v);
             }
             const double jm = s.m2.J[m];
             if (std::fabs(jm) < kSidebandJ)
