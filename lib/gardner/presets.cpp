@@ -68,7 +68,7 @@ namespace {
               ":shininess=4",
               "fx=3e-4:fy=3e-4:gain=0.5:phase=1.2:t1=0.35:d=0.2:ambient=0.45"
               ":texmix=0.6:specmix=0.1",
-              8000, 1500, 1000, 14, false, 0.006 },
+              8000, 1500, 1000, 14, false, kHeapedShadowDensity },
             { "cumulonimbus",
               "towering storm cloud, about 10 km tall, with an anvil top; a dark, "
               "heavy base as a plane",
@@ -78,7 +78,7 @@ namespace {
               ":shininess=4:color=0.9,0.91,0.95",
               "fx=8e-5:fy=9e-5:gain=0.62:phase=2:t1=-0.3:d=0.35:ambient=0.3"
               ":texmix=0.6:specmix=0.02:color=0.45,0.47,0.52",
-              30000, 9000, 9000, 90, true, 0.006 },
+              30000, 9000, 9000, 90, true, kHeapedShadowDensity },
         };
         return presets;
     }

@@ -52,6 +52,11 @@ struct CloudPreset {
     double shadow_density = 0;
 };
 
+/// The `shadow_density` of a cluster or field layer that gives none, and
+/// of a heaped type's layer (model.md §10.2): the extinction per metre the
+/// references are measured at, a mean free path of 167 m.
+constexpr double kHeapedShadowDensity = 0.006;
+
 /// Every cloud type, in the order the README lists them.
 const std::vector<CloudPreset>&
 cloud_presets();

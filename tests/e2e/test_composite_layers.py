@@ -81,9 +81,31 @@ for layer in default["layers"]:
         continue
     alone[n] = img
     L = ce.rgba(img, n)
-    t.check("layer %s: its channels in the full EXR equal a render of it "
-            "alone (identical)" % n, np.array_equal(ce.rgba(full, n), L),
-            "max abs diff %g" % e2e.max_abs(ce.rgba(full, n), L))
+    mine = ce.rgba(full, n)
+    if layer["type"] == "ground":
+        # The clouds shadow the ground (model.md §10.11): alone, it is
+        # the scene's ground with cloud_shadows false, and in the scene no
+        # brighter than that, darker where a cloud's shadow falls.
+        off = json.loads(json.dumps(default))
+        for l in off["layers"]:
+            if l["type"] == "ground":
+                l["cloud_shadows"] = False
+        unshadowed = render("full_unshadowed.exr", off)
+        if unshadowed is not None:
+            t.check("layer %s: with cloud_shadows false its channels in the "
+                    "full EXR equal a render of it alone (identical)" % n,
+                    np.array_equal(ce.rgba(unshadowed, n), L),
+                    "max abs diff %g" % e2e.max_abs(ce.rgba(unshadowed, n),
+                                                    L))
+        darker = L[..., 0] - mine[..., 0]
+        t.check("layer %s: in the scene the clouds' shadows darken it "
+                "(%d pixels, by %.3f at most) and brighten nothing"
+                % (n, (darker > 1e-3).sum(), darker.max()),
+                (darker > 1e-3).sum() > 0 and darker.min() >= -1e-7)
+    else:
+        t.check("layer %s: its channels in the full EXR equal a render of "
+                "it alone (identical)" % n, np.array_equal(mine, L),
+                "max abs diff %g" % e2e.max_abs(mine, L))
     t.check("layer %s: it covers part of the frame (max alpha %.2f)"
             % (n, float(L[..., 3].max())), L[..., 3].max() > 0.5)
     t.check_close("layer %s: alone, the composite is the layer over the "

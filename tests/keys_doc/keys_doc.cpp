@@ -45,7 +45,7 @@ where(const std::string& section)
     if (section == "layer")
         return "a scene file: each object of `layers` "
                "([compositor.md](compositor.md))";
-    if (section == "cluster" || section == "field")
+    if (section == "cluster" || section == "field" || section == "ground")
         return "a scene file: a layer of `\"type\": \"" + section
                + "\"` ([compositor.md](compositor.md))";
     return "a scene file: `" + section + "` ([compositor.md](compositor.md))";

@@ -12,7 +12,9 @@
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
+#include <glm/trigonometric.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace gardner;
@@ -221,4 +223,57 @@ TEST_CASE("sun_candidates keeps every occluder a sun ray from the surface "
                 .message()
                 .empty());
     check_candidates_exact(side);
+}
+
+TEST_CASE("GroundShadowGrid finds every ellipsoid a sun ray from the ground "
+          "meets: a field of clusters under a high and a low sun",
+          "[look]")
+{
+    Scene scene;
+    REQUIRE(parse_scene(
+                R"({"camera": {"position": [0, -3000, 2000], "pitch": -20},
+                    "layers": [{"name": "f", "type": "field",
+                                "preset": "cumulus", "seed": 4,
+                                "region": [-6000, -6000, 6000, 6000],
+                                "cover": 0.2}]})",
+                "", scene)
+                .message()
+                .empty());
+    const std::vector<EllipsoidDesc>& field = scene.layers[0].ellipsoids;
+    REQUIRE(field.size() > 100);
+    for (double elevation : { 60.0, 8.0 }) {
+        double el = glm::radians(elevation), az = glm::radians(110.0);
+        glm::dvec3 L(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el),
+                     std::sin(el));
+        GroundShadowGrid grid(L);
+        for (const EllipsoidDesc& e : field)
+            grid.add(e.ellipsoid);
+        grid.build();
+        REQUIRE(grid.size() == field.size());
+        // A lattice of ground points over the field and its shadows: the
+        // ellipsoids the grid finds against every one the ray meets.
+        size_t met = 0, found_total = 0;
+        std::vector<int> found;
+        for (double X = -30000; X <= 12000; X += 97)
+            for (double Y = -20000; Y <= 12000; Y += 89) {
+                found.clear();
+                grid.find(X, Y, found);
+                REQUIRE(std::is_sorted(found.begin(), found.end()));
+                found_total += found.size();
+                for (size_t k = 0; k < field.size(); ++k) {
+                    if (!field[k].ellipsoid.intersect({ X, Y, 0.0 }, L))
+                        continue;
+                    ++met;
+                    INFO("elevation " << elevation << ", ground (" << X << ", "
+                                      << Y << "), ellipsoid " << k);
+                    REQUIRE(
+                        std::binary_search(found.begin(), found.end(), int(k)));
+                }
+            }
+        INFO("elevation " << elevation);
+        CHECK(met > 1000);
+        // The rectangles bound the ellipses: not many more candidates
+        // than rays that hit.
+        CHECK(found_total < 3 * met);
+    }
 }

@@ -3,7 +3,8 @@
 # SPDX-License-Identifier: Apache-2.0
 
 """Render the README's gallery: every cloud type, a cumulus close-up, a
-cumulus field from the ground and a contact sheet of an animation.
+cumulus field from the ground and from the air (its shadows on the ground)
+and a contact sheet of an animation.
 
     /usr/bin/python3 tools/gallery/make_gallery.py [BUILD_DIR] [OUT_DIR]
 
@@ -48,8 +49,8 @@ SKY = {"gradient": {"zenith": [0.035, 0.1, 0.36],
 HAZE = {"visibility": 50000}
 # The ground of the default scene: fields under the haze.
 GROUND = {"name": "ground", "type": "ground", "terms": "auto",
-          "fx": 0.0021, "fy": 0.0017, "seed": 12, "texture_rotation": 27,
-          "ambient": 0.45, "texmix": 0.55, "specmix": 0.0,
+          "fx": 0.0006, "fy": 0.0005, "seed": 12, "texture_rotation": 27,
+          "ambient": 0.35, "texmix": 0.8, "specmix": 0.0,
           "color": [0.2, 0.25, 0.14]}
 # Heaped clouds: self-shadowed, each ellipsoid's texture turned its own way.
 HEAPED = {"shadow_density": 0.004, "texture_rotation": "random"}
@@ -162,6 +163,13 @@ def make():
                  {"name": "ci", "preset": "cirrus"},
                  {"name": "cuf", "type": "field", "preset": "cumulus",
                   "region": [-25000, 2500, 25000, 45000], "cover": 0.18,
+                  "seed": 21}))
+    # The field from the air, its shadows on the ground (model.md §10.11).
+    render("cloud_shadows",
+           scene({"position": [0, -6000, 5200], "heading": 0, "pitch": -32,
+                  "vfov": 50, "resolution": [960, 540]},
+                 {"name": "cuf", "type": "field", "preset": "cumulus",
+                  "region": [-15000, -4000, 15000, 26000], "cover": 0.15,
                   "seed": 21}))
     # A contact sheet: 12 frames, 2 s apart, of clouds drifting and evolving
     # (frames 0, 6, ..., 66 at 3 frames per second).

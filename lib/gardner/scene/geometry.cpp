@@ -175,6 +175,94 @@ sun_transmittance(const Ellipsoid* const* ellipsoids, size_t n,
     return std::exp(-sigma * sun_chord_length(own, P, L)) * sum / samples;
 }
 
+GroundShadowGrid::GroundShadowGrid(const glm::dvec3& L)
+    : m_L(L)
+{
+}
+
+void
+GroundShadowGrid::add(const Ellipsoid& e)
+{
+    // The shadow is the ellipsoid's image under the projection along L onto
+    // Z = 0, p -> (p.x - p.z·Lx/Lz, p.y - p.z·Ly/Lz): the ellipse of centre
+    // A·c and shape A·S·Aᵀ, whose half-extents are sqrt(aᵀ S a), a A's rows.
+    glm::dvec3 ax(1, 0, -m_L.x / m_L.z), ay(0, 1, -m_L.y / m_L.z);
+    glm::dvec3 c = e.center();
+    glm::dmat3 S = e.shape();
+    double cx = glm::dot(ax, c), cy = glm::dot(ay, c);
+    double hx = std::sqrt(std::max(0.0, glm::dot(ax, S * ax)));
+    double hy = std::sqrt(std::max(0.0, glm::dot(ay, S * ay)));
+    m_bounds.push_back({ cx - hx, cx + hx, cy - hy, cy + hy });
+}
+
+void
+GroundShadowGrid::build()
+{
+    const size_t n = m_bounds.size();
+    if (n == 0)
+        return;
+    double x0 = HUGE_VAL, x1 = -HUGE_VAL, y0 = HUGE_VAL, y1 = -HUGE_VAL;
+    for (const Bounds& b : m_bounds) {
+        x0 = std::min(x0, b.x0);
+        x1 = std::max(x1, b.x1);
+        y0 = std::min(y0, b.y0);
+        y1 = std::max(y1, b.y1);
+    }
+    // Square cells, about one per ellipsoid, at most 1024 along a side.
+    constexpr int kMaxCells = 1024;
+    double w = std::max(x1 - x0, 1e-9), h = std::max(y1 - y0, 1e-9);
+    m_cell = std::max(
+        { std::sqrt(w * h / double(n)), w / kMaxCells, h / kMaxCells });
+    m_x0      = x0;
+    m_y0      = y0;
+    m_nx      = std::clamp(int(std::ceil(w / m_cell)), 1, kMaxCells);
+    m_ny      = std::clamp(int(std::ceil(h / m_cell)), 1, kMaxCells);
+    auto cell = [&](double v, double origin, int cells) {
+        return std::clamp(int(std::floor((v - origin) / m_cell)), 0, cells - 1);
+    };
+    // Two passes: count each cell's ellipsoids, then lay them out.
+    m_start.assign(size_t(m_nx) * m_ny + 1, 0);
+    std::vector<size_t> fill;
+    for (int pass = 0; pass < 2; ++pass) {
+        if (pass == 1) {
+            for (size_t c = 1; c < m_start.size(); ++c)
+                m_start[c] += m_start[c - 1];
+            m_index.resize(m_start.back());
+            fill.assign(m_start.begin(), m_start.end() - 1);
+        }
+        for (size_t k = 0; k < n; ++k) {
+            const Bounds& b = m_bounds[k];
+            for (int cy = cell(b.y0, m_y0, m_ny); cy <= cell(b.y1, m_y0, m_ny);
+                 ++cy)
+                for (int cx = cell(b.x0, m_x0, m_nx);
+                     cx <= cell(b.x1, m_x0, m_nx); ++cx) {
+                    size_t c = size_t(cy) * m_nx + cx;
+                    if (pass == 0)
+                        ++m_start[c + 1];
+                    else
+                        m_index[fill[c]++] = int(k);
+                }
+        }
+    }
+}
+
+void
+GroundShadowGrid::find(double X, double Y, std::vector<int>& out) const
+{
+    if (m_start.empty())
+        return;
+    double fx = std::floor((X - m_x0) / m_cell),
+           fy = std::floor((Y - m_y0) / m_cell);
+    if (!(fx >= 0 && fx < m_nx && fy >= 0 && fy < m_ny))
+        return;
+    size_t c = size_t(fy) * m_nx + size_t(fx);
+    for (size_t k = m_start[c]; k < m_start[c + 1]; ++k) {
+        const Bounds& b = m_bounds[size_t(m_index[k])];
+        if (X >= b.x0 && X <= b.x1 && Y >= b.y0 && Y <= b.y1)
+            out.push_back(m_index[k]);
+    }
+}
+
 glm::dmat3
 texture_rotation_matrix(const glm::dvec3& degrees)
 {

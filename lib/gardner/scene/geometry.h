@@ -58,6 +58,37 @@ sun_transmittance(const Ellipsoid* const* ellipsoids, size_t n,
                   const glm::dvec3& L, const glm::dvec3& d, double chord,
                   double sigma, int samples);
 
+/// The clouds' shadows on the ground (model.md §10.11): which ellipsoids
+/// a ray from a ground point (X, Y, 0) towards the sun can cross, through
+/// a grid of the rectangles that bound their shadows on Z = 0.
+class GroundShadowGrid {
+public:
+    /// For the unit sun direction L, L.z > 0.
+    explicit GroundShadowGrid(const glm::dvec3& L);
+    /// Adds ellipsoid number size() (its shadow's bounds only).
+    void add(const Ellipsoid& e);
+    /// Bins what add() gave; before it find() finds nothing.
+    void build();
+    size_t size() const { return m_bounds.size(); }
+    /// Appends to `out` the numbers, increasing, of the ellipsoids whose
+    /// shadow's rectangle holds (X, Y): every one a sun ray from (X, Y, 0)
+    /// meets, and some it misses.
+    void find(double X, double Y, std::vector<int>& out) const;
+
+private:
+    struct Bounds {
+        double x0, x1, y0, y1;
+    };
+    glm::dvec3 m_L;
+    std::vector<Bounds> m_bounds;
+    double m_x0 = 0, m_y0 = 0, m_cell = 1;
+    int m_nx = 0, m_ny = 0;
+    /// Cell c = cy·m_nx + cx's ellipsoids, m_index[m_start[c],
+    /// m_start[c + 1]), increasing.
+    std::vector<size_t> m_start;
+    std::vector<int> m_index;
+};
+
 /// `texture_rotation` (docs/look.md): the rotation of three angles in
 /// degrees about x, y and z, applied as Z·Y·X (x first), as an
 /// ellipsoid's `rotation`.  Texture space is turned by it about a pivot:

@@ -131,6 +131,7 @@ Renderer::add_layer(const LayerDesc& desc, int index,
     layer.name             = desc.name;
     layer.plane            = desc.kind == LayerDesc::Kind::Plane;
     layer.ground           = desc.kind == LayerDesc::Kind::Ground;
+    layer.cloud_shadows    = layer.ground && desc.cloud_shadows;
     layer.altitude         = layer.ground ? 0.0 : desc.altitude;
     Expected<int> material = add_material(desc.params, desc.path, materials);
     if (!material)
@@ -177,6 +178,109 @@ Renderer::add_layer(const LayerDesc& desc, int index,
     return {};
 }
 
+Status
+Renderer::add_ground_shadows(const Scene& scene,
+                             std::map<std::string, int>& materials)
+{
+    bool wanted = false;
+    for (const Layer& l : m_layers)
+        wanted = wanted || l.cloud_shadows;
+    if (!wanted || !(m_sun_dir.z > 0))
+        return {};
+    m_shadow_grid.emplace(m_sun_dir);
+    for (size_t l = 0; l < scene.layers.size(); ++l) {
+        const LayerDesc& desc = scene.layers[l];
+        if (desc.kind == LayerDesc::Kind::Plane && desc.altitude > 0)
+            m_shadow_planes.push_back(int(l));
+        if (desc.kind != LayerDesc::Kind::Ellipsoids)
+            continue;
+        for (const EllipsoidDesc& ed : desc.ellipsoids) {
+            std::optional<LimbFunction> limb
+                = LimbFunction::orthographic(ed.ellipsoid, -m_sun_dir);
+            if (!limb)
+                continue;
+            Caster c { ed.ellipsoid, *limb, m_layers[l].material };
+            if (ed.has_overrides) {
+                Expected<int> own = add_material(ed.params, ed.path, materials);
+                if (!own)
+                    return own.status();
+                c.material = *own;
+            }
+            if (ed.texture_rotation != glm::dvec3(0.0)) {
+                c.rotated = true;
+                c.tex_rot = texture_rotation_matrix(ed.texture_rotation);
+            }
+            m_shadow_grid->add(ed.ellipsoid);
+            m_casters.push_back(std::move(c));
+        }
+    }
+    m_shadow_grid->build();
+    return {};
+}
+
+double
+Renderer::ground_sun(const glm::dvec3& P, const glm::dvec3& dPdu,
+                     const glm::dvec3& dPdv) const
+{
+    if (!m_shadow_grid)
+        return 1;
+    const glm::dvec3& L = m_sun_dir;
+    double sun          = 1;
+    thread_local std::vector<int> found;
+    found.clear();
+    m_shadow_grid->find(P.x, P.y, found);
+    for (int k : found) {
+        const Caster& c             = m_casters[size_t(k)];
+        std::optional<QuadricHit> q = c.ellipsoid.intersect(P, L);
+        if (!q)
+            continue;
+        // Where the sunlight enters, the point of the chord nearest the
+        // sun; the ground's differentials carried along L to its tangent
+        // plane (model.md §11.11 with L for the ray).
+        glm::dvec3 X  = P + q->s_exit * L;
+        glm::dvec3 N  = c.ellipsoid.normal(X);
+        double NL     = glm::dot(N, L);
+        NL            = NL < 0 ? std::min(NL, -1e-3) : std::max(NL, 1e-3);
+        glm::dvec3 du = dPdu - (glm::dot(N, dPdu) / NL) * L;
+        glm::dvec3 dv = dPdv - (glm::dot(N, dPdv) / NL) * L;
+        LimbSample limb;  // model.md §7.1, as the sun sees the ellipsoid
+        limb.g   = c.limb.g(P, L);
+        limb.g_u = (c.limb.g(P + dPdu, L) - c.limb.g(P - dPdu, L)) / 2;
+        limb.g_v = (c.limb.g(P + dPdv, L) - c.limb.g(P - dPdv, L)) / 2;
+        if (c.rotated)
+            turn_texture(c.tex_rot, c.ellipsoid.center(), X, du, dv);
+        const Material& m = m_materials[size_t(c.material)];
+        double s2         = 0;
+        double T = m.texture->eval3d(X, footprint_from_derivatives(du, dv),
+                                     m.wants_sigma2() ? &s2 : nullptr);
+        sun *= filtered_translucency(T, { m.T1, m.T2, m.D }, m.ramp, m.widen,
+                                     s2, &limb);  // eq. 11
+        if (sun == 0)
+            return 0;
+    }
+    for (int l : m_shadow_planes) {
+        // The sun ray meets the plane Z = A at P + (A / Lz)·L; between
+        // parallel planes the projection along L keeps the footprint.
+        const Layer& layer = m_layers[size_t(l)];
+        const Material& m  = m_materials[size_t(layer.material)];
+        glm::dvec3 Q       = P + (layer.altitude / L.z) * L;
+        glm::dvec3 du = dPdu, dv = dPdv;
+        if (layer.rotated) {
+            const TextureParams& tp = m.texture->params();
+            turn_texture(layer.tex_rot, tp.wind * tp.time, Q, du, dv);
+        }
+        double s2 = 0;
+        double T  = m.texture->eval2d(Q.x, Q.y,
+                                      footprint_from_derivatives(du, dv),
+                                     m.wants_sigma2() ? &s2 : nullptr);
+        sun *= filtered_translucency(T, { m.T1, m.T2, m.D }, m.ramp, m.widen,
+                                     s2, nullptr);  // eq. 9
+        if (sun == 0)
+            return 0;
+    }
+    return sun;
+}
+
 void
 Renderer::bin_tiles()
 {
@@ -221,6 +325,8 @@ Renderer::Create(const Scene& scene, Background background)
             "around it");
     for (Object& o : r->m_objects)
         o.surface += int(r->m_layers.size());
+    if (Status s = r->add_ground_shadows(scene, materials); !s.ok())
+        return s;
     r->bin_tiles();
     return r;
 }
@@ -353,13 +459,15 @@ Renderer::prepare_hit(const Ray& ray, const Hit& h, bool for_shader,
         s.N                      = plane.N;
         dPdu                     = plane.dPdu;
         dPdv                     = plane.dPdv;
+        // The ground's cloud shadows, from the point before its own
+        // texture rotation (model.md §10.11).
+        s.sun = layer.cloud_shadows ? ground_sun(P, dPdu, dPdv) : 1.0;
         if (layer.rotated) {
             // About the texture's drift, wind·time: the turned texture
             // drifts with the wind as the unturned one does.
             const TextureParams& tp = m_materials[s.material].texture->params();
             turn_texture(layer.tex_rot, tp.wind * tp.time, P, dPdu, dPdv);
         }
-        s.sun = 1;
     } else {
         const Object& o = m_objects[h.object];
         s.material      = o.material;

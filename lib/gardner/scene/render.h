@@ -226,11 +226,12 @@ private:
     };
     struct Layer {
         std::string name;
-        bool plane      = false;
-        bool ground     = false;  ///< the opaque plane Z = 0 from above
-        double altitude = 0;
-        int material    = 0;  ///< plane and ground layers
-        bool rotated    = false;
+        bool plane         = false;
+        bool ground        = false;  ///< the opaque plane Z = 0 from above
+        bool cloud_shadows = false;  ///< the ground: the clouds shadow it
+        double altitude    = 0;
+        int material       = 0;  ///< plane and ground layers
+        bool rotated       = false;
         glm::dmat3 tex_rot { 1.0 };
     };
     /// One surface a ray meets, before shading: where along the ray and
@@ -325,6 +326,28 @@ private:
     double sun_at_depth(const Object& o,
                         const std::vector<const Ellipsoid*>& occluders,
                         const Ray& ray, const glm::dvec3& P) const;
+    /// The ground's `cloud_shadows` (model.md §10.11): the sun's
+    /// transmittance to ground point P, whose differentials per sample step
+    /// are dPdu, dPdv: the product of the translucencies TR (eq. 9, eq. 11)
+    /// of every cloud surface the sun ray from P crosses, each as the sun
+    /// sees it (an ellipsoid's limb function g along L, its texture where
+    /// the sunlight enters it), filtered over the ground's footprint
+    /// carried along the ray.
+    double ground_sun(const glm::dvec3& P, const glm::dvec3& dPdu,
+                      const glm::dvec3& dPdv) const;
+    /// Every ellipsoid of the scene (seen or not) and the sky planes above
+    /// the ground, for ground_sun(); with a ground layer that has
+    /// cloud_shadows and the sun above the horizon only.
+    Status add_ground_shadows(const Scene& scene,
+                              std::map<std::string, int>& materials);
+    /// An ellipsoid as the sun sees it, for ground_sun().
+    struct Caster {
+        Ellipsoid ellipsoid;
+        LimbFunction limb;  ///< orthographic along L
+        int material = 0;
+        bool rotated = false;
+        glm::dmat3 tex_rot { 1.0 };
+    };
     /// The depths sun_at_depth() averages over: each shadow edge becomes
     /// this many steps of 1/kShadowDepths of its height.
     static constexpr int kShadowDepths = 16;
@@ -346,6 +369,11 @@ private:
     int m_scene_ellipsoids = 0;  ///< of the layers added so far, seen or not
     std::vector<Ellipsoid> m_occluders;  ///< every shadowing ellipsoid
     std::vector<int> m_occluder_lists;   ///< indices into m_occluders
+    /// add_ground_shadows(): the ellipsoids' grid, the ellipsoids and the
+    /// plane layers ground_sun() crosses.
+    std::optional<GroundShadowGrid> m_shadow_grid;
+    std::vector<Caster> m_casters;
+    std::vector<int> m_shadow_planes;
     bool m_haze              = false;
     double m_haze_visibility = 0;
     glm::dvec3 m_haze_color { 0.0 };

@@ -94,7 +94,8 @@ namespace {
     std::vector<std::string> layer_key_names(const std::string& type)
     {
         if (type == "ground")
-            return { "name", "type", "preset", "texture_rotation" };
+            return { "name", "type", "preset", "texture_rotation",
+                     "cloud_shadows" };
         if (type == "plane")
             return { "name", "type", "preset", "altitude", "texture_rotation" };
         if (type == "ellipsoids")
@@ -665,9 +666,11 @@ namespace {
                                         !sheet,
                                         type == "cluster" || type == "field",
                                         &layer.random_texture_rotation);
-        // A heaped preset shadows unless the layer says otherwise (model.md
-        // §10.2).
-        if (preset && !sheet)
+        // Clusters and fields shadow, and so does a heaped preset's layer,
+        // unless the layer says otherwise (model.md §10.2).
+        if (type == "cluster" || type == "field")
+            layer.shadow_density = kHeapedShadowDensity;
+        else if (preset && !sheet)
             layer.shadow_density = preset->shadow_density;
         // The shadow keys are the ellipsoids': a sheet refuses each.
         auto shadow_key = [&](const char* key) -> const Json* {
@@ -703,6 +706,9 @@ namespace {
                 throw SceneError(obj.path_of("altitude"),
                                  "the ground is the plane Z = 0; it has no "
                                  "altitude");
+            if (const Json* v = obj.get("cloud_shadows"))
+                layer.cloud_shadows = read_bool(*v,
+                                                obj.path_of("cloud_shadows"));
             obj.finish(accepted_text(layer_key_names(type), true));
             layer.params.texture.time += time;
         } else if (type == "plane") {

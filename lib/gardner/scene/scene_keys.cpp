@@ -100,7 +100,7 @@ namespace {
             real_key("layer", "altitude", kAny, "", nullptr,
                      "plane: A of eq. 1; cluster, field: the cloud base"),
             real_key("layer", "shadow_density", kNonNegative,
-                     "0; a heaped preset's 0.006",
+                     "0; clusters, fields, heaped presets: 0.006",
                      "an optical depth per world unit",
                      "sun-ray optical depth"),
             choice_key("layer", "shadow_terms", "all", "all, direct",
@@ -111,6 +111,11 @@ namespace {
                        "behind the surface, or at it"),
             typed_key("layer", "texture_rotation", T::List, kAny, "0", nullptr,
                       "degrees about Z, [x, y, z], or \"random\""),
+
+            // A `ground` layer (model.md §10.11).
+            typed_key("ground", "cloud_shadows", T::Bool, kAny, "true", nullptr,
+                      "the clouds' shadows: the sunlight times the "
+                      "translucency of each cloud the sun ray crosses"),
 
             // A `cluster` layer's shape (model.md §10.3); a heaped preset's
             // shape replaces the defaults.
