@@ -2,9 +2,10 @@
 # Copyright Contributors to the gardner project.
 # SPDX-License-Identifier: Apache-2.0
 
-"""Render the README's gallery: every cloud type, a cumulus close-up, a
-cumulus field from the ground and from the air (its shadows on the ground)
-and a contact sheet of an animation.
+"""Render the README's pictures but the antialiasing one (gardner-aa's
+plot.py makes it, docs/aa.md): the default scene, the plug-in's sky, every
+cloud type, a cumulus close-up, a cumulus field from the ground and from
+the air (its shadows on the ground) and a contact sheet of an animation.
 
     /usr/bin/python3 tools/gallery/make_gallery.py [BUILD_DIR] [OUT_DIR]
 
@@ -136,6 +137,24 @@ def main():
 
 
 def make():
+    # The README's first two pictures: the compositor's default scene, and
+    # the plug-in's plane view as quickstart.sh's preview draws it (T as
+    # colour, 1 - TR as opacity over blue), made at 2048x1024 and reduced.
+    out = os.path.join(SCRATCH, "clouds.png")
+    subprocess.run([COMPOSITE, "--default-scene", "-q", "-o", out],
+                   check=True)
+    install(out, os.path.join(OUT, "clouds.png"))
+    sky, out = os.path.join(SCRATCH, "sky.exr"), os.path.join(SCRATCH,
+                                                              "sky.png")
+    env = dict(os.environ, OIIO_LIBRARY_PATH=os.path.join(BUILD, "plugins"))
+    subprocess.run(["oiiotool", "gardner:res=2048x1024:seed=3", "-d", "float",
+                    "-o", sky], check=True, env=env)
+    subprocess.run(["oiiotool", sky, "--ch", "R=T,G=T,B=T", "--mulc", "0.45",
+                    "--addc", "0.55", sky, "--ch", "R=TR,G=TR,B=TR",
+                    "--invert", "--mul", sky, "--ch", "R=TR,G=TR,B=TR",
+                    "--mulc", "0.22,0.42,0.78", "--add", "--resize", "640x320",
+                    "-d", "uint8", "-o", out], check=True)
+    install(out, os.path.join(OUT, "sky.png"))
     # Every cloud type as the scene layer it makes by default.
     render("preset_cirrus", scene(ground(30), {"name": "c", "preset": "cirrus"}))
     render("preset_cirrostratus",
