@@ -124,6 +124,24 @@ Renderer::add_shadow_groups(const LayerDesc& desc,
 }
 
 Status
+Renderer::ellipsoid_look(const EllipsoidDesc& ed,
+                         std::map<std::string, int>& materials, int& material,
+                         bool& rotated, glm::dmat3& tex_rot)
+{
+    if (ed.has_overrides) {
+        Expected<int> own = add_material(ed.params, ed.path, materials);
+        if (!own)
+            return own.status();
+        material = *own;
+    }
+    if (ed.texture_rotation != glm::dvec3(0.0)) {
+        rotated = true;
+        tex_rot = texture_rotation_matrix(ed.texture_rotation);
+    }
+    return {};
+}
+
+Status
 Renderer::add_layer(const LayerDesc& desc, int index,
                     std::map<std::string, int>& materials, bool& sees_something)
 {
@@ -157,16 +175,10 @@ Renderer::add_layer(const LayerDesc& desc, int index,
             continue;
         Object o { ed.ellipsoid, *limb, index, layer.material, rect };
         o.surface = m_scene_ellipsoids + int(e);  // + the layer count, later
-        if (ed.has_overrides) {
-            Expected<int> own = add_material(ed.params, ed.path, materials);
-            if (!own)
-                return own.status();
-            o.material = *own;
-        }
-        if (ed.texture_rotation != glm::dvec3(0.0)) {
-            o.rotated = true;
-            o.tex_rot = texture_rotation_matrix(ed.texture_rotation);
-        }
+        if (Status s = ellipsoid_look(ed, materials, o.material, o.rotated,
+                                      o.tex_rot);
+            !s.ok())
+            return s;
         object_of[e] = int(m_objects.size());
         m_objects.push_back(std::move(o));
         sees_something = true;
@@ -200,16 +212,10 @@ Renderer::add_ground_shadows(const Scene& scene,
             if (!limb)
                 continue;
             Caster c { ed.ellipsoid, *limb, m_layers[l].material };
-            if (ed.has_overrides) {
-                Expected<int> own = add_material(ed.params, ed.path, materials);
-                if (!own)
-                    return own.status();
-                c.material = *own;
-            }
-            if (ed.texture_rotation != glm::dvec3(0.0)) {
-                c.rotated = true;
-                c.tex_rot = texture_rotation_matrix(ed.texture_rotation);
-            }
+            if (Status s = ellipsoid_look(ed, materials, c.material, c.rotated,
+                                          c.tex_rot);
+                !s.ok())
+                return s;
             m_shadow_grid->add(ed.ellipsoid);
             m_casters.push_back(std::move(c));
         }

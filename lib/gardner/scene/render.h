@@ -267,6 +267,11 @@ private:
     /// equal parameters, `by_key`).
     Expected<int> add_material(const ModelParams& p, const std::string& path,
                                std::map<std::string, int>& by_key);
+    /// An ellipsoid's own material where it overrides its layer's keys
+    /// (`material` keeps the layer's otherwise), and its texture rotation.
+    Status ellipsoid_look(const EllipsoidDesc& ed,
+                          std::map<std::string, int>& materials, int& material,
+                          bool& rotated, glm::dmat3& tex_rot);
     /// Layer `index` with its visible ellipsoids; `sees_something` becomes
     /// true if the camera sees any of it.
     Status add_layer(const LayerDesc& desc, int index,
