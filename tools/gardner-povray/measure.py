@@ -13,9 +13,9 @@ Cycles (`--reference cycles`: multiple scattering, cycles.py reading the same
 * iou: the ellipsoid outlines (gardner's layer with every ellipsoid made
   opaque, t1 = t2 = -2) against the reference's non-black pixels;
 * corr, corr_blur: Pearson correlation of luminance inside the silhouette
-  (gardner's layer alpha > 0.5 and the reference non-black; gardner's
-  colour un-premultiplied), raw and after a Gaussian blur of 1/16 of the
-  silhouette's width taken inside the mask (blur(x·m) / blur(m));
+  (gardner's layer alpha > 0.5, or `--alpha`, and the reference non-black;
+  gardner's colour un-premultiplied), raw and after a Gaussian blur of 1/16
+  of the silhouette's width taken inside the mask (blur(x·m) / blur(m));
 * ratio_g, ratio_ref (also ratio_p with POV-Ray): mean luminance of the
   sun-facing half of the silhouette over the other half, split through its
   centroid by the screen-projected sun direction, for gardner and for the
@@ -26,7 +26,8 @@ Cycles (`--reference cycles`: multiple scattering, cycles.py reading the same
 
     measure.py SCENE.json|default --layer NAME [--reference povray|cycles]
                [--res 320x180] [--sigma 0.006] [--samples N] [--bounces 64]
-               [--seed 0] [--work DIR] [--figure OUT.png] [--json OUT]
+               [--seed 0] [--alpha 0.5] [--work DIR] [--figure OUT.png]
+               [--json OUT]
 """
 
 import argparse
@@ -78,6 +79,18 @@ def gardner_render(build, scene_path, res, out, extra=()):
     return time.monotonic() - t0
 
 
+def same_render(done, text):
+    """Whether `done` records a render of the .pov `text`.  The .pov's
+    first line, a comment naming the scene file, is left out, so that a
+    copy of the scene (a sweep of gardner's keys) reuses the render."""
+    def body(t):
+        return t.split("\n", 1)[1] if t.startswith("//") else t
+    if not os.path.isfile(done):
+        return False
+    with open(done) as f:
+        return body(f.read()) == body(text)
+
+
 def povray_render(build, scene_path, layer, res, sigma, samples, work,
                   stem):
     pov = os.path.join(work, stem + ".pov")
@@ -93,10 +106,8 @@ def povray_render(build, scene_path, layer, res, sigma, samples, work,
     done = pov + ".rendered"
     with open(pov) as f:
         text = f.read()
-    if os.path.isfile(png) and os.path.isfile(done):
-        with open(done) as f:
-            if f.read() == text:
-                return pov, png, float("nan")
+    if os.path.isfile(png) and same_render(done, text):
+        return pov, png, float("nan")
     # Linear 16-bit PNG, no antialiasing (one ray per pixel, as gardner's
     # default), no display window.
     run(["povray", "-D", "-GA", "+W" + w, "+H" + h, "+I" + pov, "+O" + png,
@@ -119,10 +130,8 @@ def cycles_render(build, scene_path, layer, res, sigma, samples, bounces,
     done = pov + ".rendered"
     with open(pov) as f:
         text = f.read() + " ".join(args)
-    if os.path.isfile(exr) and os.path.isfile(done):
-        with open(done) as f:
-            if f.read() == text:
-                return pov, exr, float("nan")
+    if os.path.isfile(exr) and same_render(done, text):
+        return pov, exr, float("nan")
     # Blender is no program of ours: a sanitizer build's preloaded runtime
     # (which our instrumented programs need) is kept out of it.
     env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
@@ -237,7 +246,7 @@ def measure(args):
     o_in = o_a > 0.5
     iou = float((p_in & o_in).sum() / max(1, (p_in | o_in).sum()))
 
-    m = (g_a > 0.5) & p_in
+    m = (g_a > args.alpha) & p_in
     res = {"scene": args.scene, "layer": args.layer, "res": args.res,
            "reference": args.reference, "sigma": args.sigma, "iou": iou,
            "pixels": int(m.sum())}
@@ -330,6 +339,11 @@ def main():
                     help="Cycles' sampling seed (default 0)")
     ap.add_argument("--segments", type=int, default=48,
                     help="Cycles' UV spheres' segments (default 48)")
+    ap.add_argument("--alpha", type=float, default=0.5,
+                    help="gardner's layer alpha above which a pixel is "
+                    "inside the silhouette (default 0.5; a translucent "
+                    "layer, as a plain cluster at the model's defaults, "
+                    "needs less)")
     ap.add_argument("--build", default=os.environ.get(
         "GARDNER_BUILD_DIR", os.path.join(SOURCE, "build")))
     ap.add_argument("--work")
