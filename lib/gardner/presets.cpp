@@ -74,11 +74,11 @@ namespace {
               "heavy base as a plane",
               CloudForm::Heaped, 1000, 500, 2000,
               "terms=auto:fx=5e-4:fy=5e-4:gain=0.68:zphase=3.14159:seed=8"
-              ":t1=-0.25:t2=0.9:d=0.2:ambient=0.3:texmix=0.5:specmix=0.1"
+              ":t1=-0.25:t2=0.9:d=0.2:ambient=0.25:texmix=0.5:specmix=0.1"
               ":shininess=4:color=0.9,0.91,0.95",
               "fx=8e-5:fy=9e-5:gain=0.62:phase=2:t1=-0.3:d=0.35:ambient=0.3"
               ":texmix=0.6:specmix=0.02:color=0.45,0.47,0.52",
-              30000, 9000, 9000, 90, true, 0.006 },
+              30000, 9000, 9000, 90, true, 0.002 },
         };
         return presets;
     }
