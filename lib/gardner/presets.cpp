@@ -58,7 +58,7 @@ namespace {
               "terms=auto:fx=5e-4:fy=8e-4:gain=0.55:phase=1.8:seed=4"
               ":t1=0.06:d=0.2:ambient=0.4:texmix=0.65:specmix=0.05"
               ":color=0.84,0.85,0.88",
-              "", 10000 },
+              "", 10000, 0, 0, 0, false, 0.001, "ambient=0.15:texmix=0.4" },
             { "cumulus",
               "heaped fair-weather cloud with a flat base; scattered puffs as a "
               "plane",
@@ -138,6 +138,9 @@ apply_cloud_preset(const CloudPreset& preset, bool as_plane,
     Status s = apply_keys(preset.keys, params);
     if (s.ok() && as_plane && preset.form == CloudForm::Heaped)
         return apply_keys(preset.plane_keys, params);
+    if (s.ok() && !as_plane && preset.form == CloudForm::Sheet
+        && !preset.heaped_keys.empty())
+        return apply_keys(preset.heaped_keys, params);
     return s;
 }
 

@@ -47,9 +47,14 @@ struct CloudPreset {
     double footprint = 0, height = 0;
     int count  = 0;
     bool anvil = false;  ///< cumulonimbus: a flattened top
-    /// Heaped types: the layer's `shadow_density` when it gives none
-    /// (model.md §10.9), per metre.
+    /// The layer's `shadow_density` when it gives none where the type is
+    /// drawn as ellipsoids (model.md §10.2, §10.9), per metre; 0: a cluster
+    /// or field layer takes kHeapedShadowDensity, listed ellipsoids none.
     double shadow_density = 0;
+    /// Sheet types: keys applied after `keys` where the type is drawn as
+    /// ellipsoids, a cluster, a field or listed ellipsoids (stratocumulus
+    /// where heaped; model.md §10.2).
+    std::string_view heaped_keys;
 };
 
 /// The `shadow_density` of a cluster or field layer that gives none, and
@@ -69,9 +74,10 @@ find_cloud_preset(std::string_view name);
 std::string
 cloud_preset_names();
 
-/// Apply `preset`'s keys to `params` (and its plane_keys when `as_plane`
-/// and the type is heaped): OK, or set_param()'s failure (a preset that
-/// does not parse is a bug a test catches).
+/// Apply `preset`'s keys to `params`, then its plane_keys when `as_plane`
+/// and the type is heaped, or its heaped_keys when not `as_plane` (drawn
+/// as ellipsoids) and the type is a sheet: OK, or set_param()'s failure (a
+/// preset that does not parse is a bug a test catches).
 Status
 apply_cloud_preset(const CloudPreset& preset, bool as_plane,
                    ModelParams& params);

@@ -653,7 +653,8 @@ namespace {
                              "\"field\" or \"ground\", got "
                                  + describe(value["type"]));
         if (preset) {
-            Status s = apply_cloud_preset(*preset, type == "plane",
+            Status s = apply_cloud_preset(*preset,
+                                          type == "plane" || type == "ground",
                                           layer.params);
             if (!s.ok())
                 throw SceneError(obj.path_of("preset"), s.message());
@@ -666,12 +667,17 @@ namespace {
                                         !sheet,
                                         type == "cluster" || type == "field",
                                         &layer.random_texture_rotation);
-        // Clusters and fields shadow, and so does a heaped preset's layer,
-        // unless the layer says otherwise (model.md §10.2).
+        // Clusters and fields shadow, at their preset's density or the
+        // heaped default, and so does a preset's listed-ellipsoids layer
+        // where the preset has a density, unless the layer says otherwise
+        // (model.md §10.2).
+        const double preset_density = preset && !sheet ? preset->shadow_density
+                                                       : 0.0;
         if (type == "cluster" || type == "field")
-            layer.shadow_density = kHeapedShadowDensity;
-        else if (preset && !sheet)
-            layer.shadow_density = preset->shadow_density;
+            layer.shadow_density = preset_density > 0 ? preset_density
+                                                      : kHeapedShadowDensity;
+        else
+            layer.shadow_density = preset_density;
         // The shadow keys are the ellipsoids': a sheet refuses each.
         auto shadow_key = [&](const char* key) -> const Json* {
             const Json* v = obj.get(key);

@@ -100,7 +100,7 @@ namespace {
             real_key("layer", "altitude", kAny, "", nullptr,
                      "plane: A of eq. 1; cluster, field: the cloud base"),
             real_key("layer", "shadow_density", kNonNegative,
-                     "0; clusters, fields, heaped presets: 0.006",
+                     "0; clusters, fields: 0.006 or the preset's",
                      "an optical depth per world unit",
                      "sun-ray optical depth"),
             choice_key("layer", "shadow_terms", "all", "all, direct",
