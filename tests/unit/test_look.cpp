@@ -7,6 +7,7 @@
 #include "gardner/scene/render.h"
 
 #include "gardner/cluster.h"
+#include "gardner/presets.h"
 
 #include <catch2/catch.hpp>
 
@@ -276,4 +277,64 @@ TEST_CASE("GroundShadowGrid finds every ellipsoid a sun ray from the ground "
         // than rays that hit.
         CHECK(found_total < 3 * met);
     }
+}
+
+TEST_CASE("shadow_density's defaults: clusters and fields 0.006 or their "
+          "preset's, listed ellipsoids their preset's or none; stratocumulus "
+          "heaped takes its heaped keys, as a plane its sheet keys",
+          "[look]")
+{
+    // Each layer alone in a scene, seen from below; what parse_scene() read.
+    auto read = [](const std::string& layer) {
+        Scene scene;
+        std::string text = R"({"camera": {"position": [0, 0, 10], "pitch": 30},
+                  "layers": [)"
+                           + layer + "]}";
+        INFO(layer);
+        REQUIRE(parse_scene(text, "", scene).message().empty());
+        REQUIRE(scene.layers.size() == 1);
+        return scene.layers[0];
+    };
+    const std::string cluster
+        = R"({"name": "c", "type": "cluster", "position": [0, 3000],
+              "altitude": 1500)";
+    const std::string field
+        = R"({"name": "f", "type": "field", "region": [-3000, 1000, 3000,
+              7000], "cover": 0.1, "altitude": 1500)";
+    const std::string listed
+        = R"({"name": "e", "type": "ellipsoids", "ellipsoids": [
+              {"center": [0, 3000, 1500], "radii": [300, 300, 200]}])";
+    CHECK(read(cluster + "}").shadow_density == kHeapedShadowDensity);
+    CHECK(read(field + "}").shadow_density == kHeapedShadowDensity);
+    CHECK(read(listed + "}").shadow_density == 0);
+    for (const char* name : { "cumulus", "cumulonimbus", "stratocumulus" }) {
+        const CloudPreset& p = *find_cloud_preset(name);
+        CAPTURE(name);
+        REQUIRE(p.shadow_density > 0);
+        std::string with = std::string(R"(, "preset": ")") + name + "\"}";
+        CHECK(read(cluster + with).shadow_density == p.shadow_density);
+        CHECK(read(field + with).shadow_density == p.shadow_density);
+        CHECK(read(listed + with).shadow_density == p.shadow_density);
+        CHECK(read(cluster + R"(, "shadow_density": 0)" + with).shadow_density
+              == 0);
+    }
+    // A sheet with no density for ellipsoids: a cluster takes the default.
+    CHECK(read(cluster + R"(, "preset": "stratus"})").shadow_density
+          == kHeapedShadowDensity);
+    // stratocumulus: its heaped keys over the sheet's where it is heaped.
+    ModelParams sheet, heaped;
+    const CloudPreset& sc = *find_cloud_preset("stratocumulus");
+    REQUIRE(apply_cloud_preset(sc, true, sheet).message().empty());
+    REQUIRE(apply_cloud_preset(sc, false, heaped).message().empty());
+    CHECK(sheet.shading.ambient == 0.4);
+    CHECK(sheet.shading.texmix == 0.65);
+    CHECK(heaped.shading.ambient == 0.15);
+    CHECK(heaped.shading.texmix == 0.4);
+    CHECK(heaped.texture.fx == sheet.texture.fx);
+    LayerDesc as_cluster = read(cluster + R"(, "preset": "stratocumulus"})");
+    CHECK(as_cluster.params.shading.ambient == 0.15);
+    LayerDesc as_plane = read(R"({"name": "p", "preset": "stratocumulus"})");
+    CHECK(as_plane.kind == LayerDesc::Kind::Plane);
+    CHECK(as_plane.params.shading.ambient == 0.4);
+    CHECK(as_plane.shadow_density == 0);
 }
