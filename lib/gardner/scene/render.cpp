@@ -40,6 +40,24 @@ namespace {
         dPdv          = Rt * dPdv;
     }
 
+    /// The limb value g of `f` on the ray o + s·d (model.md §7.1) and, with
+    /// `steps`, its change per sample step from the ray's differentials
+    /// (do_, dd_ of its origin and direction; model.md §5.5, central
+    /// differences).
+    LimbSample limb_sample(const LimbFunction& f, const glm::dvec3& o,
+                           const glm::dvec3& d, const glm::dvec3& do_u,
+                           const glm::dvec3& dd_u, const glm::dvec3& do_v,
+                           const glm::dvec3& dd_v, bool steps)
+    {
+        LimbSample s;
+        s.g = f.g(o, d);
+        if (steps) {
+            s.g_u = (f.g(o + do_u, d + dd_u) - f.g(o - do_u, d - dd_u)) / 2;
+            s.g_v = (f.g(o + do_v, d + dd_v) - f.g(o - do_v, d - dd_v)) / 2;
+        }
+        return s;
+    }
+
 }  // namespace
 
 void
@@ -249,18 +267,18 @@ Renderer::ground_sun(const glm::dvec3& P, const glm::dvec3& dPdu,
         NL            = NL < 0 ? std::min(NL, -1e-3) : std::max(NL, 1e-3);
         glm::dvec3 du = dPdu - (glm::dot(N, dPdu) / NL) * L;
         glm::dvec3 dv = dPdv - (glm::dot(N, dPdv) / NL) * L;
-        LimbSample limb;  // model.md §7.1, as the sun sees the ellipsoid
-        limb.g   = c.limb.g(P, L);
-        limb.g_u = (c.limb.g(P + dPdu, L) - c.limb.g(P - dPdu, L)) / 2;
-        limb.g_v = (c.limb.g(P + dPdv, L) - c.limb.g(P - dPdv, L)) / 2;
         if (c.rotated)
             turn_texture(c.tex_rot, c.ellipsoid.center(), X, du, dv);
         const Material& m = m_materials[size_t(c.material)];
-        double s2         = 0;
+        // model.md §7.1, as the sun sees the ellipsoid: the ray's origin
+        // moves with the ground's differentials, its direction is L.
+        const glm::dvec3 none(0.0);
+        LimbSample limb = limb_sample(c.limb, P, L, dPdu, none, dPdv, none,
+                                      m.ramp == AARamp::Expect);
+        double s2       = 0;
         double T = m.texture->eval3d(X, footprint_from_derivatives(du, dv),
                                      m.wants_sigma2() ? &s2 : nullptr);
-        sun *= filtered_translucency(T, { m.T1, m.T2, m.D }, m.ramp, m.widen,
-                                     s2, &limb);  // eq. 11
+        sun *= m.translucency(T, s2, &limb);  // eq. 11
         if (sun == 0)
             return 0;
     }
@@ -279,8 +297,7 @@ Renderer::ground_sun(const glm::dvec3& P, const glm::dvec3& dPdu,
         double T  = m.texture->eval2d(Q.x, Q.y,
                                       footprint_from_derivatives(du, dv),
                                      m.wants_sigma2() ? &s2 : nullptr);
-        sun *= filtered_translucency(T, { m.T1, m.T2, m.D }, m.ramp, m.widen,
-                                     s2, nullptr);  // eq. 9
+        sun *= m.translucency(T, s2, nullptr);  // eq. 9
         if (sun == 0)
             return 0;
     }
@@ -498,17 +515,11 @@ Renderer::prepare_hit(const Ray& ray, const Hit& h, bool for_shader,
         }
         if (o.rotated)
             turn_texture(o.tex_rot, o.ellipsoid.center(), P, dPdu, dPdv);
-        s.limb.g = o.limb.g(ray.o, ray.d);  // model.md §7.1
-        if (for_shader || m_materials[s.material].ramp == AARamp::Expect) {
-            // model.md §5.5: g's change per pixel step, from the ray's
-            // differentials (central differences).
-            s.limb.g_u = (o.limb.g(ray.o + ray.dodu, ray.d + ray.dddu)
-                          - o.limb.g(ray.o - ray.dodu, ray.d - ray.dddu))
-                         / 2;
-            s.limb.g_v = (o.limb.g(ray.o + ray.dodv, ray.d + ray.dddv)
-                          - o.limb.g(ray.o - ray.dodv, ray.d - ray.dddv))
-                         / 2;
-        }
+        // model.md §7.1; g's change per pixel step for aa_ramp = expect
+        // (§5.5) or a SurfaceShader.
+        s.limb = limb_sample(
+            o.limb, ray.o, ray.d, ray.dodu, ray.dddu, ray.dodv, ray.dddv,
+            for_shader || m_materials[s.material].ramp == AARamp::Expect);
     }
     s.Pt   = P;
     s.dPdu = dPdu;
@@ -520,9 +531,9 @@ double
 Renderer::translucency(const Hit& h, const Surface& s, double T,
                        double s2) const
 {
-    const Material& m = m_materials[s.material];
-    return filtered_translucency(T, { m.T1, m.T2, m.D }, m.ramp, m.widen, s2,
-                                 h.object < 0 ? nullptr : &s.limb);
+    return m_materials[s.material].translucency(T, s2,
+                                                h.object < 0 ? nullptr
+                                                             : &s.limb);
 }
 
 void

@@ -207,6 +207,13 @@ private:
         {
             return widen > 0 || ramp == AARamp::Expect;
         }
+        /// TR of T and its removed variance `s2`: eq. 9 on a plane (`limb`
+        /// null), eq. 11 on an ellipsoid, as aa_ramp says (model.md §5.5).
+        double translucency(double T, double s2, const LimbSample* limb) const
+        {
+            return filtered_translucency(T, { T1, T2, D }, ramp, widen, s2,
+                                         limb);
+        }
     };
     struct Object {  ///< a visible ellipsoid
         Ellipsoid ellipsoid;

@@ -123,8 +123,8 @@ struct LayerDesc {
     /// depths behind it (`depth`, beyond the SPEC: the default scene's).
     bool shadow_at_depth = false;
     /// `cloud_shadows` (the ground, model.md §10.11): the sunlight reaching
-    /// the ground is dimmed by the ellipsoid layers' shadow_density and the
-    /// sky planes' translucency (eq. 9) along the sun ray.
+    /// the ground is dimmed by the translucency (eq. 9, eq. 11) of every
+    /// cloud its sun ray crosses, as the sun sees it.
     bool cloud_shadows = true;
     /// `texture_rotation` (docs/look.md, beyond the paper): a number (degrees
     /// about Z) or, for ellipsoid layers, three angles [x, y, z]; for
