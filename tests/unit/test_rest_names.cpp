@@ -21,6 +21,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 using namespace gardner;
 using Catch::Matchers::Contains;
 
@@ -34,10 +36,20 @@ name_error(const std::string& name)
 }
 
 /// A preset file in the working directory for the life of the object.
+/// `name` in the working folder, made this process's own: CTest runs each
+/// case in a process of its own, in parallel, and cases that share a file
+/// name must not remove each other's file.
+std::string
+own_name(const std::string& name)
+{
+    return std::to_string(getpid()) + "_" + name;
+}
+
+/// A preset file own_name(p), removed at the end of the case.
 struct PresetFile {
     std::string path;
-    explicit PresetFile(std::string p, const std::string& text = "")
-        : path(std::move(p))
+    explicit PresetFile(const std::string& p, const std::string& text = "")
+        : path(own_name(p))
     {
         std::ofstream(path) << text;
     }
@@ -65,7 +77,7 @@ TEST_CASE("REST names: a missing preset file is an error naming the path",
 {
     // Not the default texture: in a folder without the file the name would
     // otherwise mean something other than in a folder with it.
-    const std::string name = "gardner_rest_missing.gardner";
+    const std::string name = own_name("gardner_rest_missing.gardner");
     REQUIRE_FALSE(OIIO::Filesystem::exists(name));
     const std::string tried = OIIO::Filesystem::current_path() + "/" + name;
     for (const std::string& rest : { name + "?seed=4", name + "?", name }) {
@@ -76,7 +88,8 @@ TEST_CASE("REST names: a missing preset file is an error naming the path",
         CHECK_THAT(name_error(rest), Contains("gardner:key=value"));
     }
     // The same name where the file exists reads it.
-    PresetFile file(name, "seed = 7\n");
+    PresetFile file("gardner_rest_missing.gardner", "seed = 7\n");
+    REQUIRE(file.path == name);
     ImageRequest r;
     CHECK(parse_gardner_name(name + "?res=8x4", r).message() == "");
     CHECK(r.model.texture.seed == 7);
